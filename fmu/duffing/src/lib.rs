@@ -1,0 +1,163 @@
+//! Duffing oscillator rig, paper eq. (9): m y'' + c y' + k y (1 + k' y²) = k x.
+//!
+//! The drive x is displacement-equivalent (static gain 1). Parameters follow DESIGN.md:
+//! m = 100 kg, f_n = 1 Hz, ζ = 0.1, k' = 0 by default.
+
+use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
+
+pub const M: Var = Var::parameter("m", 0, 100.0).unit("kg").describe("Moving mass");
+pub const FN: Var = Var::parameter("fn", 1, 1.0).unit("Hz").describe("Natural frequency of the linear system, sqrt(k/m)/(2 pi)");
+pub const ZETA: Var = Var::parameter("zeta", 2, 0.1).unit("1").describe("Damping ratio of the linear system");
+pub const KP: Var = Var::parameter("kp", 3, 0.0).unit("1/m2").describe("Cubic stiffness coefficient k' (paper eq. 9)");
+pub const SUBSTEPS: Var = Var::integer_parameter("substeps", 4, 8).describe("RK4 substeps per communication step");
+pub const DRIVE: Var = Var::input("drive", 10, 0.0).unit("m").describe("Displacement-equivalent drive x");
+pub const Y: Var = Var::output("y", 20).unit("m").describe("Displacement");
+pub const V: Var = Var::output("v", 21).unit("m/s").describe("Velocity");
+pub const A: Var = Var::output("a", 22).unit("m/s2").describe("Acceleration");
+
+/// Physical coefficients derived from the parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Coefficients {
+    pub m: f64,
+    pub c: f64,
+    pub k: f64,
+    pub kp: f64,
+}
+
+impl Coefficients {
+    pub fn from_parameters(m: f64, fn_hz: f64, zeta: f64, kp: f64) -> Coefficients {
+        let k = m * (2.0 * std::f64::consts::PI * fn_hz).powi(2);
+        Coefficients { m, c: 2.0 * zeta * (k * m).sqrt(), k, kp }
+    }
+
+    /// Acceleration for displacement y, velocity v and drive x.
+    #[inline]
+    pub fn acceleration(&self, y: f64, v: f64, x: f64) -> f64 {
+        (self.k * (x - y * (1.0 + self.kp * y * y)) - self.c * v) / self.m
+    }
+}
+
+/// The rig's dynamic state, integrated with fixed-step RK4.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Duffing {
+    coef: Coefficients,
+    substeps: u32,
+    y: f64,
+    v: f64,
+}
+
+impl Duffing {
+    /// Advances the state by `h` with the drive linear over the step: x(τ) = x0 + dx·τ.
+    pub fn advance(&mut self, x0: f64, dx: f64, h: f64) {
+        let n = self.substeps.max(1);
+        let dt = h / n as f64;
+        let c = self.coef;
+        let (mut y, mut v) = (self.y, self.v);
+        for s in 0..n {
+            let tau = s as f64 * dt;
+            let xa = x0 + dx * tau;
+            let xm = x0 + dx * (tau + 0.5 * dt);
+            let xb = x0 + dx * (tau + dt);
+            let k1y = v;
+            let k1v = c.acceleration(y, v, xa);
+            let k2y = v + 0.5 * dt * k1v;
+            let k2v = c.acceleration(y + 0.5 * dt * k1y, k2y, xm);
+            let k3y = v + 0.5 * dt * k2v;
+            let k3v = c.acceleration(y + 0.5 * dt * k2y, k3y, xm);
+            let k4y = v + dt * k3v;
+            let k4v = c.acceleration(y + dt * k3y, k4y, xb);
+            y += dt / 6.0 * (k1y + 2.0 * k2y + 2.0 * k3y + k4y);
+            v += dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+        }
+        self.y = y;
+        self.v = v;
+    }
+
+    pub fn coefficients(&self) -> Coefficients {
+        self.coef
+    }
+
+    pub fn displacement(&self) -> f64 {
+        self.y
+    }
+
+    pub fn velocity(&self) -> f64 {
+        self.v
+    }
+}
+
+impl Plant for Duffing {
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "Duffing",
+        model_identifier: "duffing",
+        description: "Single-degree-of-freedom Duffing oscillator test rig, m y'' + c y' + k y (1 + k' y^2) = k x",
+        version: env!("CARGO_PKG_VERSION"),
+        author: "rig-iteration project",
+        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 32.0, step_size: 1.0 / 64.0, tolerance: 1e-8 },
+        log_categories: &[],
+    };
+    const VARIABLES: &'static [Var] = &[M, FN, ZETA, KP, SUBSTEPS, DRIVE, Y, V, A];
+
+    fn new() -> Self {
+        Duffing { coef: Coefficients::from_parameters(100.0, 1.0, 0.1, 0.0), substeps: 8, y: 0.0, v: 0.0 }
+    }
+
+    fn initialize(&mut self, io: &Io) -> Result<(), String> {
+        let (m, fn_hz, zeta) = (io.get(M), io.get(FN), io.get(ZETA));
+        if !(m > 0.0 && m.is_finite()) {
+            return Err(format!("parameter m must be positive and finite, got {m}"));
+        }
+        if !(fn_hz > 0.0 && fn_hz.is_finite()) {
+            return Err(format!("parameter fn must be positive and finite, got {fn_hz}"));
+        }
+        if !(zeta >= 0.0 && zeta.is_finite()) {
+            return Err(format!("parameter zeta must be non-negative and finite, got {zeta}"));
+        }
+        if !io.get(KP).is_finite() {
+            return Err("parameter kp must be finite".into());
+        }
+        let substeps = io.get_integer(SUBSTEPS);
+        if !(1..=100_000).contains(&substeps) {
+            return Err(format!("parameter substeps must be in 1..=100000, got {substeps}"));
+        }
+        self.coef = Coefficients::from_parameters(m, fn_hz, zeta, io.get(KP));
+        self.substeps = substeps as u32;
+        self.y = 0.0;
+        self.v = 0.0;
+        Ok(())
+    }
+
+    fn do_step(&mut self, io: &Io, _t: f64, h: f64) -> Result<(), String> {
+        self.advance(io.get(DRIVE), io.input_derivative(DRIVE), h);
+        if self.y.is_finite() && self.v.is_finite() {
+            Ok(())
+        } else {
+            Err(format!("state became non-finite (y = {}, v = {})", self.y, self.v))
+        }
+    }
+
+    fn outputs(&self, io: &mut Io) {
+        let x = io.get(DRIVE);
+        io.set(Y, self.y);
+        io.set(V, self.v);
+        io.set(A, self.coef.acceleration(self.y, self.v, x));
+    }
+
+    fn save(&self) -> Vec<f64> {
+        vec![self.y, self.v, self.coef.m, self.coef.c, self.coef.k, self.coef.kp, self.substeps as f64]
+    }
+
+    fn restore(&mut self, s: &[f64]) -> Result<(), String> {
+        let [y, v, m, c, k, kp, n] = s else {
+            return Err(format!("Duffing state has 7 numbers, got {}", s.len()));
+        };
+        self.y = *y;
+        self.v = *v;
+        self.coef = Coefficients { m: *m, c: *c, k: *k, kp: *kp };
+        self.substeps = *n as u32;
+        Ok(())
+    }
+}
+
+#[cfg(feature = "export")]
+fmu_export::export_fmu!(Duffing);

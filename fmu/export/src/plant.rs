@@ -1,0 +1,61 @@
+//! The safe trait a plant author implements. No FMI types and no `unsafe` appear here.
+
+use crate::io::Io;
+use crate::variable::Var;
+
+/// `DefaultExperiment` of the model description.
+#[derive(Clone, Copy, Debug)]
+pub struct DefaultExperiment {
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub step_size: f64,
+    pub tolerance: f64,
+}
+
+/// Model-level facts for `modelDescription.xml` and instantiation checks.
+#[derive(Clone, Copy, Debug)]
+pub struct ModelInfo {
+    pub model_name: &'static str,
+    /// Also the name of the shared library inside the FMU (`binaries/linux64/<id>.so`).
+    pub model_identifier: &'static str,
+    pub description: &'static str,
+    pub version: &'static str,
+    pub author: &'static str,
+    pub default_experiment: DefaultExperiment,
+    /// Declared `LogCategories` (name, description). The exporter adds its own two.
+    pub log_categories: &'static [(&'static str, &'static str)],
+}
+
+/// A test-rig plant, written as plain physics.
+///
+/// The exporter owns the variable values ([`Io`]), enforces causality and the FMI state machine,
+/// and calls these methods only in legal states.
+pub trait Plant: Sized + 'static {
+    const INFO: ModelInfo;
+    /// Every variable, declared once. The declaration order is the XML order.
+    const VARIABLES: &'static [Var];
+
+    /// A plant at rest, before parameters are known.
+    fn new() -> Self;
+
+    /// Parameters are final: set up the initial state (normally at rest).
+    fn initialize(&mut self, io: &Io) -> Result<(), String>;
+
+    /// Advances the state from `t` to `t + h`. Real inputs are linear over the step:
+    /// use [`Io::input_at`] for their value at `t + tau`.
+    fn do_step(&mut self, io: &Io, t: f64, h: f64) -> Result<(), String>;
+
+    /// Writes the outputs for the current state and the current input values.
+    fn outputs(&self, io: &mut Io);
+
+    /// The complete dynamic state as numbers: used for FMU state snapshots and serialisation.
+    fn save(&self) -> Vec<f64>;
+
+    /// Restores a state produced by [`Plant::save`].
+    fn restore(&mut self, state: &[f64]) -> Result<(), String>;
+
+    /// Returns to rest (`fmi2Reset`). Parameter values are reset by the exporter.
+    fn reset(&mut self) {
+        *self = Self::new();
+    }
+}
