@@ -1,0 +1,59 @@
+//! The FMI 2.0 C types, as in `fmi2TypesPlatform.h` and `fmi2FunctionTypes.h`.
+
+use std::ffi::{c_char, c_int, c_uint, c_void};
+
+pub type Fmi2Component = *mut c_void;
+pub type Fmi2ComponentEnvironment = *mut c_void;
+pub type Fmi2FmuState = *mut c_void;
+pub type Fmi2ValueReference = c_uint;
+pub type Fmi2Real = f64;
+pub type Fmi2Integer = c_int;
+pub type Fmi2Boolean = c_int;
+pub type Fmi2String = *const c_char;
+pub type Fmi2Byte = c_char;
+
+pub const FMI2_TRUE: Fmi2Boolean = 1;
+pub const FMI2_FALSE: Fmi2Boolean = 0;
+
+/// `fmi2Status`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fmi2Status {
+    Ok = 0,
+    Warning = 1,
+    Discard = 2,
+    Error = 3,
+    Fatal = 4,
+    Pending = 5,
+}
+
+/// `fmi2Type` as passed to `fmi2Instantiate` (a C enum: an int).
+pub type Fmi2Type = c_int;
+pub const FMI2_MODEL_EXCHANGE: Fmi2Type = 0;
+pub const FMI2_CO_SIMULATION: Fmi2Type = 1;
+
+/// `fmi2StatusKind` (a C enum: an int).
+pub type Fmi2StatusKind = c_int;
+pub const FMI2_DO_STEP_STATUS: Fmi2StatusKind = 0;
+pub const FMI2_PENDING_STATUS: Fmi2StatusKind = 1;
+pub const FMI2_LAST_SUCCESSFUL_TIME: Fmi2StatusKind = 2;
+pub const FMI2_TERMINATED: Fmi2StatusKind = 3;
+
+/// The importer's printf-style logger. Called here only with the format `"%s"`.
+pub type Fmi2CallbackLogger = Option<
+    unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, c_int, Fmi2String, Fmi2String, ...),
+>;
+pub type Fmi2CallbackAllocateMemory = Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>;
+pub type Fmi2CallbackFreeMemory = Option<unsafe extern "C" fn(*mut c_void)>;
+pub type Fmi2StepFinished = Option<unsafe extern "C" fn(Fmi2ComponentEnvironment, c_int)>;
+
+/// `fmi2CallbackFunctions`.
+#[repr(C)]
+#[derive(Clone, Copy)]
+pub struct Fmi2CallbackFunctions {
+    pub logger: Fmi2CallbackLogger,
+    pub allocate_memory: Fmi2CallbackAllocateMemory,
+    pub free_memory: Fmi2CallbackFreeMemory,
+    pub step_finished: Fmi2StepFinished,
+    pub component_environment: Fmi2ComponentEnvironment,
+}

@@ -1,0 +1,378 @@
+//! One FMU instance: the plant, its variable values, the FMI 2.0 co-simulation state machine
+//! (standard section 4.2.4) and the legality rules for getting and setting variables.
+
+use crate::ffi::Fmi2Status;
+use crate::io::Io;
+use crate::logger::Logger;
+use crate::plant::Plant;
+use crate::variable::{Causality, Initial, Var, VarType, Variability};
+
+/// States of the co-simulation state machine that this FMU can be in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    Instantiated,
+    InitializationMode,
+    /// `slaveInitialized`/`stepComplete`: ready for `fmi2DoStep`.
+    StepComplete,
+    Terminated,
+    Error,
+    Fatal,
+}
+
+/// The FMI calls, for checking them against the state machine.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Call {
+    SetDebugLogging,
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    Get,
+    Set,
+    FmuState,
+    DirectionalDerivative,
+    SetInputDerivatives,
+    GetOutputDerivatives,
+    DoStep,
+    CancelStep,
+    GetStatus,
+}
+
+impl Call {
+    /// Whether the call is allowed in `phase`, per the table in FMI 2.0 section 4.2.4.
+    pub fn allowed_in(self, phase: Phase) -> bool {
+        use Phase::*;
+        match self {
+            Call::SetDebugLogging | Call::Reset | Call::FmuState => phase != Fatal,
+            Call::SetupExperiment | Call::EnterInitializationMode => phase == Instantiated,
+            Call::ExitInitializationMode => phase == InitializationMode,
+            Call::Terminate | Call::DoStep => phase == StepComplete,
+            Call::Get | Call::DirectionalDerivative => !matches!(phase, Instantiated | Fatal),
+            Call::Set | Call::SetInputDerivatives => matches!(phase, Instantiated | InitializationMode | StepComplete),
+            Call::GetOutputDerivatives => matches!(phase, StepComplete | Terminated | Error),
+            // fmi2CancelStep is legal only while an asynchronous step is pending, which never happens.
+            Call::CancelStep => false,
+            Call::GetStatus => matches!(phase, StepComplete | Terminated),
+        }
+    }
+}
+
+/// A failed call: the status to return and the message to log.
+#[derive(Debug)]
+pub struct Failure {
+    pub status: Fmi2Status,
+    pub message: String,
+}
+
+impl Failure {
+    pub fn error(message: impl Into<String>) -> Failure {
+        Failure { status: Fmi2Status::Error, message: message.into() }
+    }
+    pub fn discard(message: impl Into<String>) -> Failure {
+        Failure { status: Fmi2Status::Discard, message: message.into() }
+    }
+}
+
+pub type Outcome<T = ()> = Result<T, Failure>;
+
+/// A snapshot for `fmi2GetFMUstate`/`fmi2SetFMUstate`, also the unit of serialisation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Snapshot {
+    pub values: Vec<f64>,
+    pub derivatives: Vec<f64>,
+    pub plant: Vec<f64>,
+    pub time: f64,
+    pub phase: Phase,
+    pub dirty: bool,
+}
+
+pub struct Instance<P: Plant> {
+    pub logger: Logger,
+    pub phase: Phase,
+    plant: P,
+    io: Io,
+    time: f64,
+    stop_time: Option<f64>,
+    /// Inputs or parameters changed since the outputs were last computed.
+    dirty: bool,
+}
+
+impl<P: Plant> Instance<P> {
+    pub fn new(logger: Logger) -> Instance<P> {
+        Instance { logger, phase: Phase::Instantiated, plant: P::new(), io: Io::new(P::VARIABLES), time: 0.0, stop_time: None, dirty: true }
+    }
+
+    pub fn check(&self, call: Call, name: &str) -> Outcome {
+        if call.allowed_in(self.phase) {
+            Ok(())
+        } else {
+            Err(Failure::error(format!("{name} is not allowed in state {:?}", self.phase)))
+        }
+    }
+
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Outcome {
+        if !start.is_finite() || stop.is_some_and(|s| !(s >= start)) {
+            return Err(Failure::error(format!("invalid experiment: start {start}, stop {stop:?}")));
+        }
+        self.time = start;
+        self.stop_time = stop;
+        Ok(())
+    }
+
+    pub fn enter_initialization(&mut self) -> Outcome {
+        self.phase = Phase::InitializationMode;
+        self.dirty = true;
+        Ok(())
+    }
+
+    pub fn exit_initialization(&mut self) -> Outcome {
+        self.refresh()?;
+        self.phase = Phase::StepComplete;
+        Ok(())
+    }
+
+    pub fn terminate(&mut self) -> Outcome {
+        self.phase = Phase::Terminated;
+        Ok(())
+    }
+
+    pub fn reset(&mut self) {
+        self.plant.reset();
+        self.io = Io::new(P::VARIABLES);
+        self.time = 0.0;
+        self.stop_time = None;
+        self.dirty = true;
+        self.phase = Phase::Instantiated;
+    }
+
+    /// Brings outputs up to date; in initialization mode the plant is (re)initialized first
+    /// because parameters may have changed.
+    fn refresh(&mut self) -> Outcome {
+        if !self.dirty {
+            return Ok(());
+        }
+        if self.phase == Phase::InitializationMode {
+            self.plant.initialize(&self.io).map_err(Failure::error)?;
+        }
+        self.plant.outputs(&mut self.io);
+        self.dirty = false;
+        Ok(())
+    }
+
+    fn lookup(&self, ty: VarType, vr: u32) -> Outcome<(usize, Var)> {
+        self.io
+            .position(ty, vr)
+            .map(|p| (p, P::VARIABLES[p]))
+            .ok_or_else(|| Failure::error(format!("unknown {ty:?} value reference {vr}")))
+    }
+
+    pub fn get(&mut self, ty: VarType, vrs: &[u32], out: &mut dyn FnMut(usize, f64)) -> Outcome {
+        self.refresh()?;
+        for (i, &vr) in vrs.iter().enumerate() {
+            let (pos, _) = self.lookup(ty, vr)?;
+            out(i, self.io.value_at(pos));
+        }
+        Ok(())
+    }
+
+    /// Whether `var` may be set in the current phase (FMI 2.0 sections 2.2.7 and 4.2.4).
+    fn settable(&self, var: &Var) -> Outcome {
+        let initial_settable = matches!(var.effective_initial(), Some(Initial::Exact | Initial::Approx));
+        let ok = match (var.causality, var.variability, self.phase) {
+            (_, Variability::Constant, _) => false,
+            (Causality::Input, _, _) => true,
+            (Causality::Parameter, Variability::Tunable, _) => true,
+            (Causality::Parameter, _, Phase::Instantiated | Phase::InitializationMode) => true,
+            (Causality::Local, _, Phase::Instantiated | Phase::InitializationMode) => initial_settable,
+            _ => false,
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(Failure::error(format!(
+                "variable '{}' ({:?}, {:?}) cannot be set in state {:?}",
+                var.name, var.causality, var.variability, self.phase
+            )))
+        }
+    }
+
+    pub fn set(&mut self, ty: VarType, vrs: &[u32], value: &dyn Fn(usize) -> f64) -> Outcome {
+        // Check everything first so a rejected call changes nothing.
+        let mut targets = Vec::with_capacity(vrs.len());
+        for (i, &vr) in vrs.iter().enumerate() {
+            let (pos, var) = self.lookup(ty, vr)?;
+            self.settable(&var)?;
+            let v = value(i);
+            if !v.is_finite() {
+                return Err(Failure::error(format!("variable '{}': value {v} is not finite", var.name)));
+            }
+            targets.push((pos, v));
+        }
+        for (pos, v) in targets {
+            self.io.set_at(pos, v);
+        }
+        self.dirty = true;
+        Ok(())
+    }
+
+    pub fn set_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Outcome {
+        let mut targets = Vec::with_capacity(vrs.len());
+        for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
+            let (pos, var) = self.lookup(VarType::Real, vr)?;
+            if var.causality != Causality::Input {
+                return Err(Failure::error(format!("variable '{}' is not an input", var.name)));
+            }
+            if order != 1 {
+                return Err(Failure::error(format!("input derivative order {order} is not supported (only 1)")));
+            }
+            if !value.is_finite() {
+                return Err(Failure::error(format!("input derivative of '{}' is not finite", var.name)));
+            }
+            targets.push((pos, value));
+        }
+        for (pos, d) in targets {
+            self.io.set_derivative_at(pos, d);
+        }
+        Ok(())
+    }
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> Outcome {
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(Failure::error(format!("communication step size must be positive, got {h}")));
+        }
+        let tol = 1e-9 * self.time.abs().max(h).max(1.0);
+        if (t - self.time).abs() > tol {
+            return Err(Failure::error(format!("communication point {t} does not match the FMU time {}", self.time)));
+        }
+        if let Some(stop) = self.stop_time {
+            if t + h > stop + tol {
+                return Err(Failure::error(format!("step to {} goes past the stop time {stop}", t + h)));
+            }
+        }
+        self.plant.do_step(&self.io, t, h).map_err(|e| Failure::error(format!("step at t = {t}: {e}")))?;
+        self.io.advance_inputs(h);
+        self.time = t + h;
+        self.dirty = true;
+        Ok(())
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    pub fn snapshot(&self) -> Snapshot {
+        let (values, derivatives) = self.io.raw();
+        Snapshot {
+            values: values.to_vec(),
+            derivatives: derivatives.to_vec(),
+            plant: self.plant.save(),
+            time: self.time,
+            phase: self.phase,
+            dirty: self.dirty,
+        }
+    }
+
+    pub fn restore(&mut self, s: &Snapshot) -> Outcome {
+        if matches!(s.phase, Phase::Fatal) {
+            return Err(Failure::error("cannot restore a state taken in the fatal state"));
+        }
+        let mut io = self.io.clone();
+        if !io.load_raw(&s.values, &s.derivatives) {
+            return Err(Failure::error("FMU state does not belong to this model (variable count differs)"));
+        }
+        self.plant.restore(&s.plant).map_err(Failure::error)?;
+        self.io = io;
+        self.time = s.time;
+        self.phase = s.phase;
+        self.dirty = s.dirty;
+        Ok(())
+    }
+}
+
+const MAGIC: &[u8; 8] = b"RIGFMUS1";
+
+impl Snapshot {
+    /// Little-endian layout: magic, guid hash, phase, dirty, time, then three length-prefixed f64 arrays.
+    pub fn serialize(&self, guid_hash: u64) -> Vec<u8> {
+        let mut out = Vec::with_capacity(32 + 8 * (self.values.len() * 2 + self.plant.len() + 3));
+        out.extend_from_slice(MAGIC);
+        out.extend_from_slice(&guid_hash.to_le_bytes());
+        out.push(phase_code(self.phase));
+        out.push(self.dirty as u8);
+        out.extend_from_slice(&self.time.to_le_bytes());
+        for arr in [&self.values, &self.derivatives, &self.plant] {
+            out.extend_from_slice(&(arr.len() as u64).to_le_bytes());
+            arr.iter().for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
+        }
+        out
+    }
+
+    pub fn deserialize(bytes: &[u8], guid_hash: u64) -> Result<Snapshot, String> {
+        let mut r = Reader { bytes, at: 0 };
+        if r.take(8)? != MAGIC {
+            return Err("not a serialized state of this exporter".into());
+        }
+        if r.u64()? != guid_hash {
+            return Err("serialized state belongs to a different model (GUID differs)".into());
+        }
+        let phase = phase_from(r.take(1)?[0])?;
+        let dirty = r.take(1)?[0] != 0;
+        let time = f64::from_bits(r.u64()?);
+        let mut arrays = Vec::with_capacity(3);
+        for _ in 0..3 {
+            let n = r.u64()? as usize;
+            if n > bytes.len() / 8 {
+                return Err("serialized state is truncated".into());
+            }
+            arrays.push((0..n).map(|_| r.u64().map(f64::from_bits)).collect::<Result<Vec<_>, _>>()?);
+        }
+        if r.at != bytes.len() {
+            return Err("serialized state has trailing bytes".into());
+        }
+        let plant = arrays.pop().unwrap_or_default();
+        let derivatives = arrays.pop().unwrap_or_default();
+        let values = arrays.pop().unwrap_or_default();
+        Ok(Snapshot { values, derivatives, plant, time, phase, dirty })
+    }
+}
+
+struct Reader<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+impl Reader<'_> {
+    fn take(&mut self, n: usize) -> Result<&[u8], String> {
+        let end = self.at.checked_add(n).filter(|&e| e <= self.bytes.len()).ok_or("serialized state is truncated")?;
+        let s = &self.bytes[self.at..end];
+        self.at = end;
+        Ok(s)
+    }
+    fn u64(&mut self) -> Result<u64, String> {
+        Ok(u64::from_le_bytes(self.take(8)?.try_into().expect("8 bytes")))
+    }
+}
+
+fn phase_code(p: Phase) -> u8 {
+    match p {
+        Phase::Instantiated => 0,
+        Phase::InitializationMode => 1,
+        Phase::StepComplete => 2,
+        Phase::Terminated => 3,
+        Phase::Error => 4,
+        Phase::Fatal => 5,
+    }
+}
+
+fn phase_from(c: u8) -> Result<Phase, String> {
+    Ok(match c {
+        0 => Phase::Instantiated,
+        1 => Phase::InitializationMode,
+        2 => Phase::StepComplete,
+        3 => Phase::Terminated,
+        4 => Phase::Error,
+        5 => Phase::Fatal,
+        _ => return Err(format!("invalid state code {c}")),
+    })
+}

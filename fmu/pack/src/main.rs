@@ -1,0 +1,129 @@
+//! `fmu-pack <plant>...`: builds each plant crate under `fmu/` in release mode and writes
+//! `models/<plant>.fmu`. The `modelDescription.xml` in the archive is read from the built
+//! library itself (symbol `fmu_export_model_description`), so code and XML cannot drift apart.
+
+use std::fs::File;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::str::FromStr;
+
+use anyhow::{bail, Context, Result};
+use clap::Parser;
+
+#[derive(Parser)]
+#[command(about = "Build plant crates and package them as FMI 2.0 co-simulation FMUs")]
+struct Args {
+    /// Plant crates (directory names under fmu/); empty means every plant.
+    plants: Vec<String>,
+    /// Output directory for the .fmu files.
+    #[arg(long, default_value = "models")]
+    out: PathBuf,
+    /// Use an already built library instead of running cargo (for tests).
+    #[arg(long)]
+    no_build: bool,
+}
+
+fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").canonicalize().expect("workspace root exists")
+}
+
+/// Plant crates: directories under fmu/ with a Cargo.toml, except the tooling crates.
+fn all_plants(root: &Path) -> Result<Vec<String>> {
+    let mut plants = Vec::new();
+    for entry in std::fs::read_dir(root.join("fmu")).context("reading fmu/")? {
+        let entry = entry?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if entry.path().join("Cargo.toml").exists() && name != "export" && name != "pack" {
+            plants.push(name);
+        }
+    }
+    plants.sort();
+    Ok(plants)
+}
+
+fn model_description_from(lib_path: &Path) -> Result<String> {
+    // SAFETY: the library is one of our own plant crates, just built; loading it runs no
+    // initialisers beyond Rust's, and the symbol has the signature the exporter macro generates.
+    unsafe {
+        let lib = libloading::Library::new(lib_path).with_context(|| format!("loading {}", lib_path.display()))?;
+        let f: libloading::Symbol<unsafe extern "C" fn() -> *const std::ffi::c_char> = lib
+            .get(b"fmu_export_model_description\0")
+            .with_context(|| format!("{} does not export fmu_export_model_description: is it built with fmu_export::export_fmu!?", lib_path.display()))?;
+        let p = f();
+        if p.is_null() {
+            bail!("{}: the plant's variable declaration is invalid (the exporter refused it; run its tests for the reason)", lib_path.display());
+        }
+        Ok(std::ffi::CStr::from_ptr(p).to_str().context("model description is not UTF-8")?.to_owned())
+    }
+}
+
+fn add_dir(zip: &mut zip::ZipWriter<File>, dir: &Path, prefix: &str, opts: zip::write::SimpleFileOptions) -> Result<()> {
+    let mut entries: Vec<_> = std::fs::read_dir(dir)?.collect::<Result<_, _>>()?;
+    entries.sort_by_key(|e| e.file_name());
+    for e in entries {
+        let name = format!("{prefix}/{}", e.file_name().to_string_lossy());
+        if e.path().is_dir() {
+            add_dir(zip, &e.path(), &name, opts)?;
+        } else {
+            zip.start_file(&name, opts)?;
+            zip.write_all(&std::fs::read(e.path())?)?;
+        }
+    }
+    Ok(())
+}
+
+fn pack(root: &Path, plant: &str, out_dir: &Path, build: bool) -> Result<PathBuf> {
+    let crate_dir = root.join("fmu").join(plant);
+    if !crate_dir.join("Cargo.toml").exists() {
+        bail!("no plant crate fmu/{plant} (available: {})", all_plants(root)?.join(", "));
+    }
+    if build {
+        let status = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+            .args(["build", "--release", "--lib", "-p", plant])
+            .current_dir(root)
+            .status()
+            .context("running cargo")?;
+        if !status.success() {
+            bail!("cargo build of {plant} failed");
+        }
+    }
+    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root.join("target"));
+    let lib_path = target.join("release").join(format!("lib{}.so", plant.replace('-', "_")));
+    let xml = model_description_from(&lib_path)?;
+    let md = fmi_schema::fmi2::Fmi2ModelDescription::from_str(&xml)
+        .map_err(|e| anyhow::anyhow!("generated modelDescription.xml does not parse: {e:?}"))?;
+    let cs = md.co_simulation.as_ref().context("generated description has no CoSimulation element")?;
+    let id = &cs.model_identifier;
+
+    std::fs::create_dir_all(out_dir)?;
+    let fmu_path = out_dir.join(format!("{plant}.fmu"));
+    let tmp = out_dir.join(format!(".{plant}.fmu.tmp"));
+    let mut zip = zip::ZipWriter::new(File::create(&tmp)?);
+    let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    zip.start_file("modelDescription.xml", opts)?;
+    zip.write_all(xml.as_bytes())?;
+    zip.start_file(format!("binaries/linux64/{id}.so"), opts)?;
+    zip.write_all(&std::fs::read(&lib_path)?)?;
+    for folder in ["resources", "documentation"] {
+        let dir = crate_dir.join(folder);
+        if dir.is_dir() {
+            add_dir(&mut zip, &dir, folder, opts)?;
+        }
+    }
+    zip.finish()?;
+    std::fs::rename(&tmp, &fmu_path)?;
+    Ok(fmu_path)
+}
+
+fn main() -> Result<()> {
+    let args = Args::parse();
+    let root = workspace_root();
+    let plants = if args.plants.is_empty() { all_plants(&root)? } else { args.plants.clone() };
+    let out = if args.out.is_absolute() { args.out.clone() } else { std::env::current_dir()?.join(&args.out) };
+    for p in &plants {
+        let path = pack(&root, p, &out, !args.no_build).with_context(|| format!("packaging {p}"))?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
