@@ -1,0 +1,165 @@
+//! Exporter behaviour that does not depend on a particular plant's physics: a panicking plant,
+//! declaration rules, logging categories and the generated description.
+
+use std::ffi::CString;
+use std::ptr::{null, null_mut};
+
+use fmu_export::ffi::*;
+use fmu_export::{check_declaration, DefaultExperiment, Description, Io, ModelInfo, Plant, Var};
+
+const GAIN: Var = Var::parameter("gain", 0, 2.0).tunable();
+const U: Var = Var::input("u", 1, 0.0);
+const Y: Var = Var::output("y", 2);
+
+/// An integrator y' = gain·u that panics when u exceeds 100, to exercise catch_unwind.
+struct Fragile {
+    y: f64,
+}
+
+impl Plant for Fragile {
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "Fragile",
+        model_identifier: "fragile",
+        description: "test plant",
+        version: "1",
+        author: "tests",
+        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1, tolerance: 1e-6 },
+        log_categories: &[("logPhysics", "plant messages")],
+    };
+    const VARIABLES: &'static [Var] = &[GAIN, U, Y];
+    fn new() -> Self {
+        Fragile { y: 0.0 }
+    }
+    fn initialize(&mut self, _io: &Io) -> Result<(), String> {
+        self.y = 0.0;
+        Ok(())
+    }
+    fn do_step(&mut self, io: &Io, _t: f64, h: f64) -> Result<(), String> {
+        let u = io.get(U);
+        if u > 100.0 {
+            panic!("input too large");
+        }
+        // Exact integral of a linear input over the step.
+        self.y += io.get(GAIN) * (u * h + 0.5 * io.input_derivative(U) * h * h);
+        Ok(())
+    }
+    fn outputs(&self, io: &mut Io) {
+        io.set(Y, self.y);
+    }
+    fn save(&self) -> Vec<f64> {
+        vec![self.y]
+    }
+    fn restore(&mut self, s: &[f64]) -> Result<(), String> {
+        self.y = *s.first().ok_or("empty state")?;
+        Ok(())
+    }
+}
+
+fmu_export::export_fmu!(Fragile);
+use __fmi2_exports::*;
+
+fn instance() -> (Fmi2Component, Box<Fmi2CallbackFunctions>) {
+    let cb = Box::new(Fmi2CallbackFunctions { logger: None, allocate_memory: None, free_memory: None, step_finished: None, component_environment: null_mut() });
+    let guid = CString::new(Description::of::<Fragile>().unwrap().guid).unwrap();
+    let c = unsafe { fmi2Instantiate(c"t".as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), null(), &*cb, 0, 0) };
+    assert!(!c.is_null());
+    unsafe {
+        assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::Ok);
+        assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::Ok);
+    }
+    (c, cb)
+}
+
+#[test]
+fn a_panic_in_the_plant_becomes_fatal_and_the_instance_stays_dead() {
+    let (c, _cb) = instance();
+    let big = 1000.0;
+    unsafe {
+        assert_eq!(fmi2SetReal(c, &U.vr, 1, &big), Fmi2Status::Ok);
+        assert_eq!(fmi2DoStep(c, 0.0, 0.1, 1), Fmi2Status::Fatal);
+        // Fatal: nothing but freeing is allowed any more.
+        assert_eq!(fmi2Reset(c), Fmi2Status::Error);
+        let mut y = 0.0;
+        assert_eq!(fmi2GetReal(c, &Y.vr, 1, &mut y), Fmi2Status::Error);
+        fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn first_order_hold_input_is_linear_over_the_step() {
+    let (c, _cb) = instance();
+    let (u, du, order) = (1.0, 4.0, 1);
+    let mut y = 0.0;
+    unsafe {
+        assert_eq!(fmi2SetReal(c, &U.vr, 1, &u), Fmi2Status::Ok);
+        assert_eq!(fmi2SetRealInputDerivatives(c, &U.vr, 1, &order, &du), Fmi2Status::Ok);
+        assert_eq!(fmi2DoStep(c, 0.0, 0.5, 1), Fmi2Status::Ok);
+        assert_eq!(fmi2GetReal(c, &Y.vr, 1, &mut y), Fmi2Status::Ok);
+        // ∫0^0.5 2(1 + 4t) dt = 2(0.5 + 0.5) = 2
+        assert!((y - 2.0).abs() < 1e-12, "y = {y}");
+        // Order 2 is refused.
+        let two = 2;
+        assert_eq!(fmi2SetRealInputDerivatives(c, &U.vr, 1, &two, &du), Fmi2Status::Error);
+        fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn a_tunable_parameter_can_change_between_steps_and_variable_steps_work() {
+    let (c, _cb) = instance();
+    let (u, g) = (1.0, 10.0);
+    let mut y = 0.0;
+    unsafe {
+        assert_eq!(fmi2SetReal(c, &U.vr, 1, &u), Fmi2Status::Ok);
+        assert_eq!(fmi2DoStep(c, 0.0, 0.1, 1), Fmi2Status::Ok);
+        assert_eq!(fmi2SetReal(c, &GAIN.vr, 1, &g), Fmi2Status::Ok);
+        assert_eq!(fmi2DoStep(c, 0.1, 0.3, 1), Fmi2Status::Ok);
+        assert_eq!(fmi2GetReal(c, &Y.vr, 1, &mut y), Fmi2Status::Ok);
+        assert!((y - (0.2 + 3.0)).abs() < 1e-12, "y = {y}");
+        fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn debug_logging_accepts_declared_categories_only() {
+    let (c, _cb) = instance();
+    let good = [c"logPhysics".as_ptr(), c"logCalls".as_ptr()];
+    let bad = [c"logNonsense".as_ptr()];
+    unsafe {
+        assert_eq!(fmi2SetDebugLogging(c, 1, 2, good.as_ptr()), Fmi2Status::Ok);
+        assert_eq!(fmi2SetDebugLogging(c, 1, 0, null()), Fmi2Status::Ok);
+        assert_eq!(fmi2SetDebugLogging(c, 1, 1, bad.as_ptr()), Fmi2Status::Error);
+        fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn description_lists_structure_and_guid_tracks_the_declaration() {
+    let d = Description::of::<Fragile>().unwrap();
+    assert!(d.xml.contains(r#"<ScalarVariable name="gain" valueReference="0" description="" causality="parameter" variability="tunable" initial="exact"><Real start="2.0"/>"#));
+    assert!(d.xml.contains(r#"<Outputs>
+      <Unknown index="3"/>"#));
+    assert!(d.xml.contains(r#"<Category name="logPhysics" description="plant messages"/>"#));
+    assert!(d.xml.contains(&format!(r#"guid="{}""#, d.guid)));
+    let desc = unsafe { std::ffi::CStr::from_ptr(fmu_export_model_description()) };
+    assert_eq!(desc.to_str().unwrap(), d.xml);
+}
+
+#[test]
+fn declaration_rules_are_enforced() {
+    let mut calc_with_start = Var::output("y", 0);
+    calc_with_start.start = Some(1.0);
+    assert!(check_declaration(&[calc_with_start]).unwrap_err().contains("must not have a start"));
+    let mut input_without_start = Var::input("u", 0, 0.0);
+    input_without_start.start = None;
+    assert!(check_declaration(&[input_without_start]).unwrap_err().contains("needs a start"));
+    let mut continuous_param = Var::parameter("p", 0, 1.0);
+    continuous_param.variability = fmu_export::Variability::Continuous;
+    assert!(check_declaration(&[continuous_param]).unwrap_err().contains("not allowed"));
+    assert!(check_declaration(&[Var::parameter("p", 0, 1.0), Var::parameter("q", 0, 1.0)]).unwrap_err().contains("used twice"));
+    assert!(check_declaration(&[Var::parameter("p", 0, 1.0), Var::output("p", 1)]).unwrap_err().contains("declared twice"));
+    let mut approx_param = Var::parameter("p", 0, 1.0);
+    approx_param.initial = Some(fmu_export::Initial::Approx);
+    assert!(check_declaration(&[approx_param]).is_err());
+    assert!(check_declaration(&[GAIN, U, Y]).is_ok());
+}
