@@ -11,9 +11,9 @@ pub const ZETA: Var = Var::parameter("zeta", 2, 0.1).unit("1").describe("Damping
 pub const KP: Var = Var::parameter("kp", 3, 0.0).unit("1/m2").describe("Cubic stiffness coefficient k' (paper eq. 9)");
 pub const SUBSTEPS: Var = Var::integer_parameter("substeps", 4, 8).describe("RK4 substeps per communication step");
 pub const DRIVE: Var = Var::input("drive", 10, 0.0).unit("m").describe("Displacement-equivalent drive x");
-pub const Y: Var = Var::output("y", 20).unit("m").describe("Displacement");
-pub const V: Var = Var::output("v", 21).unit("m/s").describe("Velocity");
-pub const A: Var = Var::output("a", 22).unit("m/s2").describe("Acceleration");
+pub const Y: Var = Var::output("y", 20).depends_on(&[]).unit("m").describe("Displacement");
+pub const V: Var = Var::output("v", 21).depends_on(&[]).unit("m/s").describe("Velocity");
+pub const A: Var = Var::output("a", 22).depends_on(&["drive"]).unit("m/s2").describe("Acceleration");
 
 /// Physical coefficients derived from the parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -137,7 +137,7 @@ pub unsafe fn instantiate<P: Plant>(
     instance_name: Fmi2String,
     fmu_type: Fmi2Type,
     guid: Fmi2String,
-    _resource_location: Fmi2String,
+    resource_location: Fmi2String,
     functions: *const Fmi2CallbackFunctions,
     _visible: Fmi2Boolean,
     logging_on: Fmi2Boolean,
@@ -151,7 +151,7 @@ pub unsafe fn instantiate<P: Plant>(
         let name = unsafe { text(instance_name) }.unwrap_or_default();
         let logger = Logger::new(callbacks, &name, P::INFO.log_categories, logging_on != FMI2_FALSE);
         let fail = |msg: String| {
-            logger.error(&format!("fmi2Instantiate: {msg}"));
+            Logger::new(callbacks, &name, P::INFO.log_categories, true).error(&format!("fmi2Instantiate: {msg}"));
             std::ptr::null_mut()
         };
         if name.is_empty() {
@@ -169,7 +169,12 @@ pub unsafe fn instantiate<P: Plant>(
             Some(g) => return fail(format!("GUID mismatch: the importer passed {g}, this binary is {}", d.guid)),
             None => return fail("fmuGUID is NULL".into()),
         }
-        let comp = Box::new(Component::<P> { magic: COMPONENT_MAGIC, instance: Instance::new(logger) });
+        let resources = unsafe { text(resource_location) }.and_then(|uri| crate::resources::path_from_uri(&uri));
+        let mut instance = Instance::<P>::new(logger);
+        if let Err(e) = instance.load_resources(resources.as_deref()) {
+            return fail(format!("loading resources: {e}"));
+        }
+        let comp = Box::new(Component::<P> { magic: COMPONENT_MAGIC, instance });
         Box::into_raw(comp) as Fmi2Component
     }));
     r.unwrap_or(std::ptr::null_mut())

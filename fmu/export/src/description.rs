@@ -87,6 +87,21 @@ fn initial(i: Initial) -> &'static str {
     }
 }
 
+/// ` dependencies="i j"` (1-based indices), or nothing when the output declares none.
+fn dependencies(vars: &[Var], v: &Var) -> String {
+    match v.depends_on {
+        None => String::new(),
+        Some(names) => {
+            let idx: Vec<String> = names
+                .iter()
+                .filter_map(|n| vars.iter().position(|w| w.name == *n))
+                .map(|p| (p + 1).to_string())
+                .collect();
+            format!(r#" dependencies="{}""#, idx.join(" "))
+        }
+    }
+}
+
 fn start_text(v: &Var, start: f64) -> String {
     match v.ty {
         VarType::Real => format!("{start:?}"),
@@ -171,7 +186,7 @@ fn render<P: Plant>(guid: &str) -> String {
     if !outputs.is_empty() {
         let _ = writeln!(x, "    <Outputs>");
         for i in &outputs {
-            let _ = writeln!(x, r#"      <Unknown index="{i}"/>"#);
+            let _ = writeln!(x, r#"      <Unknown index="{i}"{}/>"#, dependencies(vars, &vars[i - 1]));
         }
         let _ = writeln!(x, "    </Outputs>");
     }

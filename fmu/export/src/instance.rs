@@ -103,6 +103,10 @@ impl<P: Plant> Instance<P> {
         Instance { logger, phase: Phase::Instantiated, plant: P::new(), io: Io::new(P::VARIABLES), time: 0.0, stop_time: None, dirty: true }
     }
 
+    pub fn load_resources(&mut self, dir: Option<&std::path::Path>) -> Result<(), String> {
+        self.plant.load_resources(dir)
+    }
+
     pub fn check(&self, call: Call, name: &str) -> Outcome {
         if call.allowed_in(self.phase) {
             Ok(())

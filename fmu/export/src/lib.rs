@@ -12,6 +12,7 @@ mod instance;
 mod io;
 mod logger;
 mod plant;
+mod resources;
 mod variable;
 
 pub use description::Description;

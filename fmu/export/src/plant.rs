@@ -38,6 +38,12 @@ pub trait Plant: Sized + 'static {
     /// A plant at rest, before parameters are known.
     fn new() -> Self;
 
+    /// Called once at `fmi2Instantiate` with the FMU's unpacked `resources/` directory (when the
+    /// importer gives one): the place to load and compile data files, once per instance.
+    fn load_resources(&mut self, _resources: Option<&std::path::Path>) -> Result<(), String> {
+        Ok(())
+    }
+
     /// Parameters are final: set up the initial state (normally at rest).
     fn initialize(&mut self, io: &Io) -> Result<(), String>;
 
@@ -54,7 +60,8 @@ pub trait Plant: Sized + 'static {
     /// Restores a state produced by [`Plant::save`].
     fn restore(&mut self, state: &[f64]) -> Result<(), String>;
 
-    /// Returns to rest (`fmi2Reset`). Parameter values are reset by the exporter.
+    /// Returns to rest (`fmi2Reset`). Parameter values are reset by the exporter. Plants that
+    /// loaded resources override this to keep them.
     fn reset(&mut self) {
         *self = Self::new();
     }

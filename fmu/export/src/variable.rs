@@ -53,11 +53,14 @@ pub struct Var {
     pub start: Option<f64>,
     pub unit: Option<&'static str>,
     pub description: &'static str,
+    /// For outputs: the names of the variables it depends on directly (`dependencies` in
+    /// `ModelStructure`). `None` means "may depend on all", as FMI 2.0 defines an absent list.
+    pub depends_on: Option<&'static [&'static str]>,
 }
 
 impl Var {
     const fn base(name: &'static str, vr: u32, ty: VarType, causality: Causality, variability: Variability) -> Var {
-        Var { name, vr, ty, causality, variability, initial: None, start: None, unit: None, description: "" }
+        Var { name, vr, ty, causality, variability, initial: None, start: None, unit: None, description: "", depends_on: None }
     }
 
     /// A fixed real parameter with a start value (`initial="exact"`).
@@ -92,6 +95,12 @@ impl Var {
     /// Makes a parameter tunable: it may then be changed between steps.
     pub const fn tunable(mut self) -> Var {
         self.variability = Variability::Tunable;
+        self
+    }
+
+    /// Declares the direct dependencies of an output (empty: it is a function of the state only).
+    pub const fn depends_on(mut self, names: &'static [&'static str]) -> Var {
+        self.depends_on = Some(names);
         self
     }
 
@@ -174,6 +183,19 @@ pub fn check_declaration(vars: &[Var]) -> Result<(), String> {
         }
         if !v.requires_start() && v.start.is_some() {
             return Err(format!("variable '{}' must not have a start value (initial is calculated)", v.name));
+        }
+        if let Some(deps) = v.depends_on {
+            if v.causality != C::Output {
+                return Err(format!("variable '{}': only outputs declare dependencies", v.name));
+            }
+            for d in deps {
+                let Some(dep) = vars.iter().find(|w| w.name == *d) else {
+                    return Err(format!("variable '{}' depends on undeclared variable '{d}'", v.name));
+                };
+                if !matches!(dep.causality, C::Input) {
+                    return Err(format!("variable '{}': dependency '{d}' must be an input (states are implicit in co-simulation)", v.name));
+                }
+            }
         }
         if v.ty == VarType::Boolean && v.unit.is_some() {
             return Err(format!("variable '{}': a Boolean has no unit", v.name));
