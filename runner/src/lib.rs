@@ -2,6 +2,9 @@
 
 pub mod error;
 pub mod native;
+pub mod plot;
+pub mod report;
+pub mod fs_util;
 pub mod system;
 
 pub use error::{Error, Result};

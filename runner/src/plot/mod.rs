@@ -1,0 +1,34 @@
+//! Plots written as SVG (plotters, no system font dependencies).
+
+pub mod convergence;
+pub mod scatter;
+pub mod time_history;
+
+use std::path::Path;
+
+use crate::error::Error;
+
+/// Line colours shared by all figures, so a strategy keeps its colour across figures.
+pub const PALETTE: [plotters::style::RGBColor; 6] = [
+    plotters::style::RGBColor(31, 119, 180),
+    plotters::style::RGBColor(214, 39, 40),
+    plotters::style::RGBColor(44, 160, 44),
+    plotters::style::RGBColor(148, 103, 189),
+    plotters::style::RGBColor(255, 127, 14),
+    plotters::style::RGBColor(23, 190, 207),
+];
+
+/// A plotting failure as the runner's error, naming the file.
+pub(crate) fn plot_error(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::io(path, std::io::Error::other(format!("SVG plot: {e}")))
+}
+
+/// Range covering all finite values, widened when flat so an axis always has extent.
+pub(crate) fn finite_range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    let (lo, hi) = values.filter(|v| v.is_finite()).fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(v), b.max(v)));
+    if lo > hi {
+        return None;
+    }
+    let pad = if hi > lo { 0.05 * (hi - lo) } else { lo.abs().max(1.0) * 0.1 };
+    Some((lo - pad, hi + pad))
+}
