@@ -1,7 +1,10 @@
 //! Drive-file iteration for servo-hydraulic test rigs on FMI 2.0 co-simulation FMUs.
 
 pub mod error;
+pub mod frf;
 pub mod native;
+pub mod plot;
+pub mod signal;
 pub mod system;
 
 pub use error::{Error, Result};

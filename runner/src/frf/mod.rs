@@ -1,0 +1,19 @@
+//! FRF measurement (H1/H2/Hv, coherence), rational smoothing and its evaluation at DFT bins.
+
+mod analytic;
+mod cross_spectra;
+mod fit;
+mod measure;
+mod rational;
+mod spectra;
+mod table;
+mod welch;
+
+pub use analytic::{first_order_hold_factor, mass_spring_damper, sampled_mass_spring_damper};
+pub use cross_spectra::CrossSpectra;
+pub use fit::{FitConfig, FitWeighting, fit_rational, fit_rational_points};
+pub use measure::{FrfConfig, FrfMode, measure};
+pub use rational::{MassSpringDamper, RationalModel, SecondOrder};
+pub use spectra::{Estimator, Frf};
+pub use table::write_csv;
+pub use welch::{WelchConfig, welch};

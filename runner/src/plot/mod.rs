@@ -1,0 +1,3 @@
+//! Plots written as SVG (plotters, no system font dependencies).
+
+pub mod frf;

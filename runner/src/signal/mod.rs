@@ -1,0 +1,32 @@
+//! Excitation signals, measurement noise and windows for rig measurements.
+
+mod band;
+mod measurement_noise;
+mod random;
+mod rng;
+mod sine;
+mod window;
+
+pub use band::Band;
+pub use measurement_noise::{MeasurementNoise, NoiseSource};
+pub use random::{PeriodicNoise, RandomSpec, Spectrum};
+pub use rng::{SignalRng, signal_rng};
+pub use sine::{Sweep, sine, swept_sine};
+pub use window::{Window, hann};
+
+/// Root-mean-square value of a record (0 for an empty one).
+pub fn rms(x: &[f64]) -> f64 {
+    if x.is_empty() {
+        return 0.0;
+    }
+    (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn rms_of_constant_and_empty() {
+        assert_eq!(super::rms(&[]), 0.0);
+        assert!((super::rms(&[-2.0, 2.0, 2.0]) - 2.0).abs() < 1e-15);
+    }
+}
