@@ -58,7 +58,10 @@ pub fn write_svg(
         .margin(10)
         .x_label_area_size(35)
         .y_label_area_size(60)
-        .build_cartesian_2d(f_range.clone().log_scale(), (lo / 1.5..hi * 1.5).log_scale())
+        .build_cartesian_2d(
+            f_range.clone().log_scale().with_key_points(decade_ticks(&f_range)),
+            (lo / 1.5..hi * 1.5).log_scale().with_key_points(decade_ticks(&(lo / 1.5..hi * 1.5))),
+        )
         .map_err(|e| plot_err(&e))?;
     chart.configure_mesh().x_desc("frequency [Hz]").y_desc("|H|").draw().map_err(|e| plot_err(&e))?;
     let styles = series_styles(smoothed.is_some(), reference.is_some());
@@ -80,7 +83,7 @@ pub fn write_svg(
         .margin(10)
         .x_label_area_size(35)
         .y_label_area_size(60)
-        .build_cartesian_2d(f_range.clone().log_scale(), (plo - 10.0)..(phi + 10.0))
+        .build_cartesian_2d(f_range.clone().log_scale().with_key_points(decade_ticks(&f_range)), (plo - 10.0)..(phi + 10.0))
         .map_err(|e| plot_err(&e))?;
     chart.configure_mesh().x_desc("frequency [Hz]").y_desc("phase [deg]").draw().map_err(|e| plot_err(&e))?;
     for (series, (label, color, dashed)) in phases.iter().zip(&styles) {
@@ -93,12 +96,22 @@ pub fn write_svg(
         .margin(10)
         .x_label_area_size(35)
         .y_label_area_size(60)
-        .build_cartesian_2d(f_range.log_scale(), 0.0..1.05)
+        .build_cartesian_2d(f_range.clone().log_scale().with_key_points(decade_ticks(&f_range)), 0.0..1.05)
         .map_err(|e| plot_err(&e))?;
     chart.configure_mesh().x_desc("frequency [Hz]").y_desc("coherence γ²").draw().map_err(|e| plot_err(&e))?;
     draw_line(&mut chart, bins.map(|l| (frf.frequency(l), coherence[l])), BLUE, false, "coherence").map_err(|e| plot_err(&e))?;
 
     root.present().map_err(|e| plot_err(&e))
+}
+
+/// 1-2-5 ticks per decade inside the range: log axes label a few readable values.
+fn decade_ticks(range: &std::ops::Range<f64>) -> Vec<f64> {
+    let first = range.start.log10().floor() as i32;
+    let last = range.end.log10().ceil() as i32;
+    (first..=last)
+        .flat_map(|e| [1.0, 2.0, 5.0].map(|m| m * 10f64.powi(e)))
+        .filter(|v| range.contains(v) || *v == range.end)
+        .collect()
 }
 
 /// (label, colour, dashed) for raw, then smoothed and analytic when present.
