@@ -4,6 +4,7 @@ mod frf_support;
 
 use frf_support::*;
 use runner::frf::{Estimator, FitConfig, FrfConfig, FrfMode, fit_rational, measure};
+use runner::signal::{Band, RandomSpec, Spectrum};
 
 #[test]
 fn periodic_h1_matches_sampled_analytic_frf_and_fit_recovers_m_c_k() {
@@ -99,4 +100,15 @@ fn measurement_is_reproducible_from_its_seeds() {
     assert_eq!(a, b);
     let c = measure(&mut rig(0.4), &FrfConfig { seed: 2, ..cfg }).unwrap();
     assert_ne!(a.sxy, c.sxy);
+}
+
+#[test]
+fn pink_excitation_measures_the_same_frf() {
+    let excitation = RandomSpec { band: Band::new(0.2, 8.0).unwrap(), rms: 0.1, spectrum: Spectrum::Pink };
+    let frf = measure(&mut rig(0.0), &FrfConfig { excitation, frames: 3, ..FrfConfig::default() }).unwrap();
+    let error = worst_relative_error(&frf, excitation.band, &frf.h1(), h_sampled);
+    println!("pink 0.2–8 Hz: worst H1 error {error:.2e}");
+    assert!(error < 0.01);
+    // The 1/f drive puts 32× less power per bin at 8 Hz (bin 256) than at 0.25 Hz (bin 8).
+    assert!((frf.sxx[8] / frf.sxx[256] - 32.0).abs() < 1e-6);
 }

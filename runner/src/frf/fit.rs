@@ -111,7 +111,7 @@ pub fn fit_rational_points(freq_hz: &[f64], h: &[Complex64], weight: &[f64], cfg
     }
     let f_max = points.iter().map(|p| p.0).fold(0.0, f64::max);
     let f_min = points.iter().map(|p| p.0).filter(|&f| f > 0.0).fold(f64::MAX, f64::min);
-    if !(f_max > 0.0) {
+    if f_max <= 0.0 {
         return Err(Error::invalid("rational fit needs at least one point above DC"));
     }
     let omega_ref = 2.0 * PI * (f_min * f_max).sqrt();

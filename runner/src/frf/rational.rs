@@ -45,7 +45,7 @@ impl RationalModel {
     /// normalised to be monic; `residual` and `iterations` describe the fit that produced it.
     pub(crate) fn from_scaled(num: Vec<f64>, den: Vec<f64>, omega_ref: f64, residual: f64, iterations: usize) -> Result<Self> {
         let lead = *den.last().ok_or_else(|| Error::invalid("rational model needs a denominator"))?;
-        if lead == 0.0 || !lead.is_finite() || num.is_empty() || !(omega_ref > 0.0) {
+        if lead == 0.0 || !lead.is_finite() || num.is_empty() || omega_ref.is_nan() || omega_ref <= 0.0 {
             return Err(Error::Numeric("rational model has a zero leading denominator coefficient".into()));
         }
         let num: Vec<f64> = num.iter().map(|b| b / lead).collect();
@@ -122,7 +122,7 @@ impl RationalModel {
     /// For a second-order denominator with a0, a1 ≥ 0 and a0 > 0: f_n = √a0/2π, ζ = a1/(2√a0).
     pub fn second_order(&self) -> Option<SecondOrder> {
         let a = self.denominator();
-        if a.len() != 3 || !(a[0] > 0.0) {
+        if a.len() != 3 || a[0].is_nan() || a[0] <= 0.0 {
             return None;
         }
         Some(SecondOrder { natural_frequency_hz: a[0].sqrt() / (2.0 * PI), damping_ratio: a[1] / (2.0 * a[0].sqrt()) })

@@ -41,7 +41,7 @@ pub fn write_svg(
         .collect();
     let curve = |h: &dyn Fn(f64) -> Complex64| grid.iter().map(|&f| (f, h(f))).collect::<Vec<_>>();
     let smoothed = model.map(|m| curve(&|f| m.eval(f)));
-    let reference = analytic.map(|a| curve(a));
+    let reference = analytic.map(curve);
     let all: Vec<&[(f64, Complex64)]> =
         [Some(raw.as_slice()), smoothed.as_deref(), reference.as_deref()].into_iter().flatten().collect();
 

@@ -31,10 +31,10 @@ impl NoiseSource {
         if !(cfg.level >= 0.0 && cfg.level.is_finite()) {
             return Err(Error::invalid(format!("noise level must be non-negative, got {}", cfg.level)));
         }
-        if let Some(r) = cfg.reference_rms {
-            if !(r > 0.0 && r.is_finite()) {
-                return Err(Error::invalid(format!("noise reference rms must be positive, got {r}")));
-            }
+        if let Some(r) = cfg.reference_rms
+            && !(r > 0.0 && r.is_finite())
+        {
+            return Err(Error::invalid(format!("noise reference rms must be positive, got {r}")));
         }
         Ok(NoiseSource { rng: signal_rng(cfg.seed), level: cfg.level, reference_rms: cfg.reference_rms })
     }
