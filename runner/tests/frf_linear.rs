@@ -49,7 +49,7 @@ fn periodic_h1_matches_sampled_analytic_frf_and_fit_recovers_m_c_k() {
     assert!(ek.abs() < 0.005 && ec.abs() < 0.005);
     assert!((p.drive_stiffness / K - 1.0).abs() < 0.005, "static gain 1: force = k·x");
     assert!((so.natural_frequency_hz - 1.0).abs() < 0.0025 && (so.damping_ratio - 0.1).abs() < 0.0005);
-    assert!(model.residual() < 0.005);
+    assert!(model.residual() < 0.005 && model.converged());
 }
 
 #[test]

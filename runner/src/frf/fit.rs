@@ -121,6 +121,7 @@ pub fn fit_rational_points(freq_hz: &[f64], h: &[Complex64], weight: &[f64], cfg
     let mut den_prev = vec![1.0; points.len()];
     let mut theta = DVector::<f64>::zeros(n_unknowns);
     let mut passes = 0;
+    let mut converged = false;
     for pass in 0..cfg.iterations.max(1) {
         passes = pass + 1;
         let mut a = DMatrix::<f64>::zeros(2 * points.len(), n_unknowns);
@@ -152,6 +153,7 @@ pub fn fit_rational_points(freq_hz: &[f64], h: &[Complex64], weight: &[f64], cfg
             den_prev[k] = denominator(&theta, nn, nd, s).norm().max(f64::MIN_POSITIVE);
         }
         if change < cfg.tolerance {
+            converged = true;
             break;
         }
     }
@@ -164,7 +166,7 @@ pub fn fit_rational_points(freq_hz: &[f64], h: &[Complex64], weight: &[f64], cfg
         misfit += wk * (hk - model.eval(f)).norm_sqr();
         total += wk * hk.norm_sqr();
     }
-    Ok(model.with_residual(if total > 0.0 { (misfit / total).sqrt() } else { 0.0 }))
+    Ok(model.with_fit_quality(if total > 0.0 { (misfit / total).sqrt() } else { 0.0 }, converged))
 }
 
 fn denominator(theta: &DVector<f64>, nn: usize, nd: usize, s: Complex64) -> Complex64 {
@@ -212,6 +214,7 @@ mod tests {
         assert!((p.c - c).abs() / c < 1e-9);
         assert!((p.drive_stiffness - k).abs() / k < 1e-9 && p.drive_damping.abs() < 1e-6);
         assert!(model.residual() < 1e-10);
+        assert!(model.converged() && model.iterations() < 10, "{} passes", model.iterations());
     }
 
     #[test]

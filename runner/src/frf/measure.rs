@@ -90,7 +90,7 @@ pub fn measure(system: &mut dyn System, cfg: &FrfConfig) -> Result<Frf> {
             let mut acc = CrossSpectra::new(cfg.frame_len, Window::Rectangular)?;
             let mut drive = vec![vec![0.0; cfg.frame_len]; n_inputs];
             for _ in 0..cfg.frames {
-                generator.fill(&mut rng, &mut drive[cfg.input]);
+                generator.fill(&mut rng, &mut drive[cfg.input])?;
                 let mut response = system.run(&drive, RunMode::Periodic { lead_in })?;
                 let y = take_channel(&mut response, cfg.output, cfg.frame_len)?;
                 if let Some(noise) = noise.as_mut() {
@@ -105,7 +105,7 @@ pub fn measure(system: &mut dyn System, cfg: &FrfConfig) -> Result<Frf> {
             let len = settle + welch_cfg.record_len(cfg.frames)?;
             let mut generator = PeriodicNoise::new(len, fs, &cfg.excitation)?;
             let mut drive = vec![vec![0.0; len]; n_inputs];
-            generator.fill(&mut rng, &mut drive[cfg.input]);
+            generator.fill(&mut rng, &mut drive[cfg.input])?;
             let mut response = system.run(&drive, RunMode::Transient)?;
             let y = &mut take_channel(&mut response, cfg.output, len)?[settle..];
             if let Some(noise) = noise.as_mut() {

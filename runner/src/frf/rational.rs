@@ -15,6 +15,7 @@ pub struct RationalModel {
     omega_ref: f64,
     residual: f64,
     iterations: usize,
+    converged: bool,
 }
 
 /// Natural frequency and damping ratio of a second-order denominator s² + a1 s + a0.
@@ -53,11 +54,12 @@ impl RationalModel {
         if num.iter().chain(&den).any(|v| !v.is_finite()) {
             return Err(Error::Numeric("rational model coefficients are not finite".into()));
         }
-        Ok(RationalModel { num, den, omega_ref, residual, iterations })
+        Ok(RationalModel { num, den, omega_ref, residual, iterations, converged: true })
     }
 
-    pub(crate) fn with_residual(mut self, residual: f64) -> Self {
+    pub(crate) fn with_fit_quality(mut self, residual: f64, converged: bool) -> Self {
         self.residual = residual;
+        self.converged = converged;
         self
     }
 
@@ -94,6 +96,11 @@ impl RationalModel {
     /// Sanathanan–Koerner iterations the fit used.
     pub fn iterations(&self) -> usize {
         self.iterations
+    }
+
+    /// Whether the iteration met its tolerance (false: stopped at the iteration limit).
+    pub fn converged(&self) -> bool {
+        self.converged
     }
 
     /// H at complex frequency s (rad/s).

@@ -109,9 +109,11 @@ impl PeriodicNoise {
     }
 
     /// Writes a new realisation into `out` (length n), drawing one phase per excited bin.
-    pub fn fill(&mut self, rng: &mut SignalRng, out: &mut [f64]) {
+    pub fn fill(&mut self, rng: &mut SignalRng, out: &mut [f64]) -> Result<()> {
         let n = self.spectrum.len();
-        assert_eq!(out.len(), n, "output length must match the generator's record length");
+        if out.len() != n {
+            return Err(Error::invalid(format!("random record buffer has {} samples, generator makes {n}", out.len())));
+        }
         self.spectrum.iter_mut().for_each(|z| *z = Complex64::default());
         for l in self.bins.clone() {
             let a = self.amplitude[l];
@@ -128,12 +130,13 @@ impl PeriodicNoise {
         for (o, z) in out.iter_mut().zip(&self.spectrum) {
             *o = z.re;
         }
+        Ok(())
     }
 
     /// A new realisation.
     pub fn generate(&mut self, rng: &mut SignalRng) -> Vec<f64> {
         let mut out = vec![0.0; self.spectrum.len()];
-        self.fill(rng, &mut out);
+        self.fill(rng, &mut out).expect("buffer has the generator's length");
         out
     }
 }
