@@ -1,10 +1,12 @@
 //! Drive-file iteration for servo-hydraulic test rigs on FMI 2.0 co-simulation FMUs.
 
 pub mod error;
+pub mod frf;
+pub mod fs_util;
 pub mod native;
 pub mod plot;
 pub mod report;
-pub mod fs_util;
+pub mod signal;
 pub mod system;
 
 pub use error::{Error, Result};

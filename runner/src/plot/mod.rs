@@ -1,6 +1,7 @@
 //! Plots written as SVG (plotters, no system font dependencies).
 
 pub mod convergence;
+pub mod frf;
 pub mod scatter;
 pub mod time_history;
 
