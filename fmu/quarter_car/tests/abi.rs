@@ -1,0 +1,208 @@
+//! The quarter-car FMU through its exported FMI 2.0 functions, called in-process as an importer would.
+
+use std::f64::consts::PI;
+
+use fmu_export::Description;
+use num_complex::Complex64;
+
+mod fmi {
+    pub use fmu_export::ffi::*;
+    pub use quarter_car::__fmi2_exports::*;
+}
+#[path = "../../testkit/importer.rs"]
+mod importer;
+use importer::{gain_error, measured_gains, sampled_frf, solve2, Importer};
+
+const FS: f64 = 64.0;
+const ROAD: u32 = 20;
+const OUTPUTS: [u32; 5] = [30, 31, 32, 33, 34]; // body_acc, travel, body_disp, wheel_disp, wheel_acc
+const M_S: f64 = 300.0;
+const M_U: f64 = 40.0;
+const K_S: f64 = 20_000.0;
+const K_T: f64 = 200_000.0;
+const C_LINEAR: f64 = 1500.0;
+
+fn instance() -> Importer {
+    Importer::new(&Description::of::<quarter_car::QuarterCar>().unwrap().guid, FS, &[ROAD])
+}
+
+/// The linear limit: symmetric damper without a knee, bump stop out of reach.
+fn linear_parameters() -> Vec<(u32, f64)> {
+    vec![(4, C_LINEAR), (5, C_LINEAR), (6, 1e9), (8, 1e9)]
+}
+
+/// RK4 substeps for the analytic comparison: with 16 the wheel-hop phase is off by ≈ 1e-6 rad
+/// (ωh = 0.07 per substep); 64 puts the integration error well below the 1e-6 bound,
+/// so the test checks the physics. `default_integration_error_is_small` covers the default.
+const FINE_SUBSTEPS: i32 = 64;
+
+/// Continuous FRF of the linear quarter car from road to [body_acc, travel, body_disp, wheel_disp,
+/// wheel_acc − k_t/m_u]: X = (K − ω²M + jωC)⁻¹ B with B = [0, k_t]ᵀ. The wheel acceleration has
+/// the direct term k_t/m_u (the tyre force); it is split off because its images sum to exactly
+/// k_t/m_u (Σ_k sinc²(u + k) = 1) while the images of a constant converge too slowly to sum.
+fn h_linear(f: f64) -> [Complex64; 5] {
+    let w = 2.0 * PI * f;
+    let jw = Complex64::new(0.0, w);
+    let a = [
+        [K_S - w * w * M_S + jw * C_LINEAR, -K_S - jw * C_LINEAR],
+        [-K_S - jw * C_LINEAR, K_S + K_T - w * w * M_U + jw * C_LINEAR],
+    ];
+    let [xs, xu] = solve2(a, [Complex64::new(0.0, 0.0), Complex64::new(K_T, 0.0)]);
+    // −ω² x_u + k_t/m_u − k_t/m_u, written so that the two large terms cancel analytically:
+    // m_u a_u = k_t (1 − x_u) − f_susp with f_susp = (k_s + jωc)(x_u − x_s).
+    let wheel_acc_rest = (-K_T * xu - (K_S + jw * C_LINEAR) * (xu - xs)) / M_U;
+    [-w * w * xs, xs - xu, xs, xu, wheel_acc_rest]
+}
+
+#[test]
+fn linear_limit_matches_analytic_frf() {
+    // Covers the body mode (≈ 1.2 Hz) and wheel hop (≈ 11.8 Hz) up to 25 Hz (fs/2 = 32 Hz).
+    let freqs = [0.2, 0.5, 0.8, 1.0, 1.25, 1.5, 2.0, 3.0, 5.0, 8.0, 10.0, 11.0, 12.0, 13.0, 16.0, 20.0, 25.0];
+    let names = ["body_acc", "travel", "body_disp", "wheel_disp", "wheel_acc"];
+    let mut worst = [(0.0f64, 0.0f64); 5];
+    for f in freqs {
+        let mut fmu = instance();
+        assert_eq!(fmu.set_integer(10, FINE_SUBSTEPS), fmi::Fmi2Status::Ok);
+        fmu.init(&linear_parameters());
+        let g = measured_gains(&mut fmu, 0, 1, &OUTPUTS, f, 60.0);
+        for (o, name) in names.iter().enumerate() {
+            let mut expected = sampled_frf(|fk| h_linear(fk)[o], f, FS, 20_000);
+            if o == 4 {
+                expected += K_T / M_U;
+            }
+            let (mag, phase) = gain_error(g[o], expected);
+            worst[o] = (worst[o].0.max(mag), worst[o].1.max(phase));
+            assert!(mag < 1e-6, "{name} at {f} Hz: |H| = {}, expected {} (rel. error {mag:e})", g[o].norm(), expected.norm());
+            assert!(phase < 1e-6, "{name} at {f} Hz: phase error {phase:e} rad");
+        }
+    }
+    for (name, (m, p)) in names.iter().zip(worst) {
+        println!("{name}: worst magnitude error {m:.2e}, worst phase error {p:.2e} rad");
+    }
+}
+
+#[test]
+fn default_integration_error_is_small() {
+    // Default 32 substeps against 512, on a rough road that works the damper knee and bump stop.
+    // The nonlinear parts (bump-stop contact stiffness, damper transitions) dominate: the linear
+    // limit of the same run is at 3e-7 with 16 substeps, the default run at 1.3e-4 with 16.
+    let run = |substeps: i32| {
+        let mut fmu = instance();
+        assert_eq!(fmu.set_integer(10, substeps), fmi::Fmi2Status::Ok);
+        fmu.init(&[]);
+        let x = |i: usize| {
+            let t = i as f64 / FS;
+            [0.04 * (2.0 * PI * 1.3 * t).sin() + 0.015 * (2.0 * PI * 7.1 * t).sin() + 0.008 * (2.0 * PI * 11.7 * t).sin()]
+        };
+        let mut compression: f64 = 0.0;
+        let mut rate: f64 = 0.0;
+        let mut prev = 0.0;
+        let out: Vec<Vec<f64>> = (0..2048)
+            .map(|i| {
+                let y = fmu.sample(&x(i), &x(i + 1), &OUTPUTS);
+                compression = compression.max(-y[1]);
+                rate = rate.max(((y[1] - prev) * FS).abs());
+                prev = y[1];
+                y
+            })
+            .collect();
+        (out, compression, rate)
+    };
+    let ((coarse, compression, rate), (fine, _, _)) = (run(32), run(512));
+    assert!(compression > 0.05 && rate > 0.25, "the run should reach the bump stop and the knee: compression {compression}, rate {rate}");
+    for (o, name) in ["body_acc", "travel", "body_disp", "wheel_disp", "wheel_acc"].iter().enumerate() {
+        let rms = |v: &mut dyn Iterator<Item = f64>| {
+            let (s, n) = v.fold((0.0, 0usize), |(s, n), a| (s + a * a, n + 1));
+            (s / n as f64).sqrt()
+        };
+        let diff = rms(&mut coarse.iter().zip(&fine).map(|(a, b)| a[o] - b[o]));
+        let scale = rms(&mut fine.iter().map(|b| b[o]));
+        println!("{name}: relative rms integration error, 32 substeps vs 512: {:.2e}", diff / scale);
+        assert!(diff / scale < 5e-5, "{name}: integration error {:e}", diff / scale);
+    }
+}
+
+#[test]
+fn constant_road_offset_settles_body_and_wheel_on_the_offset() {
+    // A 0.1 m road step from rest with the default nonlinear damper and bump stop: the step
+    // compresses the suspension into the bump stop, and without gravity the only equilibrium is
+    // both masses on the road offset (all spring forces zero).
+    let mut fmu = instance();
+    fmu.init(&[]);
+    let offset = [0.1];
+    let mut max_compression: f64 = 0.0;
+    let mut last = Vec::new();
+    for _ in 0..(60.0 * FS) as usize {
+        last = fmu.sample(&offset, &offset, &OUTPUTS);
+        max_compression = max_compression.max(-last[1]);
+    }
+    println!("max compression {max_compression:.4} m; final {last:?}");
+    assert!(max_compression > 0.05, "the step should reach the bump stop (gap 0.05 m), max compression {max_compression}");
+    assert!((last[2] - 0.1).abs() < 1e-9, "body settles at {}", last[2]);
+    assert!((last[3] - 0.1).abs() < 1e-9, "wheel settles at {}", last[3]);
+    assert!(last[1].abs() < 1e-9 && last[0].abs() < 1e-6 && last[4].abs() < 1e-6);
+}
+
+#[test]
+fn body_acceleration_is_the_suspension_force_over_the_body_mass() {
+    // body_acc depends on the state only (declared without dependencies): changing the road
+    // input between steps changes wheel_acc by k_t Δr / m_u and leaves body_acc unchanged.
+    let mut fmu = instance();
+    fmu.init(&[]);
+    let x = |i: usize| [0.03 * (0.4 * i as f64).sin()];
+    for i in 0..200 {
+        fmu.sample(&x(i), &x(i + 1), &OUTPUTS);
+    }
+    let before: Vec<f64> = OUTPUTS.iter().map(|&vr| fmu.get_real(vr)).collect();
+    assert_eq!(fmu.set_real(ROAD, 0.02), fmi::Fmi2Status::Ok);
+    let after: Vec<f64> = OUTPUTS.iter().map(|&vr| fmu.get_real(vr)).collect();
+    let road_before = x(200)[0];
+    assert_eq!(before[0], after[0]);
+    let expected = K_T * (0.02 - road_before) / M_U;
+    assert!(((after[4] - before[4]) - expected).abs() < 1e-9 * expected.abs());
+}
+
+#[test]
+fn damper_is_asymmetric_and_bump_stop_progressive() {
+    let p = <quarter_car::QuarterCar as fmu_export::Plant>::new().parameters();
+    // Piecewise-linear reference: slope c_rebound / c_bump, knee_ratio times it beyond v_knee.
+    let sharp = |v: f64| {
+        let c = if v >= 0.0 { 2000.0 } else { 1000.0 };
+        let s = v.abs();
+        c * if s <= 0.25 { s } else { 0.25 + 0.35 * (s - 0.25) }.copysign(v)
+    };
+    // Away from the rounded corners (|v| and ||v| − v_knee| at least 6 v_smooth) the smooth law
+    // is the piecewise-linear one: rebound harder than bump, blow-off beyond 0.25 m/s.
+    for v in [0.12, -0.12, 0.5, -0.5, 1.25, -1.25, 3.0] {
+        let rel = (p.damper_force(v) / sharp(v) - 1.0).abs();
+        assert!(rel < 1e-3, "damper at {v} m/s: {} N, piecewise-linear {} N", p.damper_force(v), sharp(v));
+    }
+    assert!((p.damper_force(0.12) / -p.damper_force(-0.12) - 2.0).abs() < 2e-3);
+    // It is smooth and monotone through zero and the knee.
+    let mut prev = p.damper_force(-1.0);
+    for i in 1..=2000 {
+        let f = p.damper_force(-1.0 + i as f64 * 1e-3);
+        assert!(f > prev, "damper force must increase with speed");
+        prev = f;
+    }
+    // Symmetric without a reachable knee: exactly linear.
+    let linear = quarter_car::Parameters { c_bump: 1500.0, c_rebound: 1500.0, v_knee: 1e9, ..p };
+    for v in [-2.0, -0.01, 0.0, 1e-6, 0.3, 5.0] {
+        assert!((linear.damper_force(v) - 1500.0 * v).abs() <= 1e-12 * v.abs());
+    }
+    // The bump stop is silent in rebound and before the gap, then cubic.
+    assert_eq!(p.bump_stop_force(-0.2), 0.0);
+    assert_eq!(p.bump_stop_force(0.05), 0.0);
+    assert!((p.bump_stop_force(0.07) - 2.0e8 * 0.02f64.powi(3)).abs() < 1e-6);
+}
+
+#[test]
+fn invalid_parameters_are_refused_at_initialisation() {
+    for (vr, value) in [(0, 0.0), (1, -40.0), (5, -1.0), (6, 0.0), (8, -0.01)] {
+        let mut fmu = instance();
+        assert_eq!(fmu.try_init(&[(vr, value)]), fmi::Fmi2Status::Error, "parameter {vr} = {value}");
+    }
+    let mut fmu = instance();
+    assert_eq!(fmu.set_integer(10, 0), fmi::Fmi2Status::Ok);
+    assert_eq!(fmu.try_init(&[]), fmi::Fmi2Status::Error, "substeps = 0");
+}
