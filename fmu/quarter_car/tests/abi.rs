@@ -31,10 +31,6 @@ fn linear_parameters() -> Vec<(u32, f64)> {
     vec![(4, C_LINEAR), (5, C_LINEAR), (6, 1e9), (8, 1e9)]
 }
 
-/// RK4 substeps for the analytic comparison: with 16 the wheel-hop phase is off by ≈ 1e-6 rad
-/// (ωh = 0.07 per substep); 64 puts the integration error well below the 1e-6 bound,
-/// so the test checks the physics. `default_integration_error_is_small` covers the default.
-const FINE_SUBSTEPS: i32 = 64;
 
 /// Continuous FRF of the linear quarter car from road to [body_acc, travel, body_disp, wheel_disp,
 /// wheel_acc − k_t/m_u]: X = (K − ω²M + jωC)⁻¹ B with B = [0, k_t]ᵀ. The wheel acceleration has
@@ -56,13 +52,13 @@ fn h_linear(f: f64) -> [Complex64; 5] {
 
 #[test]
 fn linear_limit_matches_analytic_frf() {
-    // Covers the body mode (≈ 1.2 Hz) and wheel hop (≈ 11.8 Hz) up to 25 Hz (fs/2 = 32 Hz).
+    // Covers the body mode (≈ 1.2 Hz) and wheel hop (≈ 11.8 Hz) up to 25 Hz (fs/2 = 32 Hz), with
+    // the default 32 substeps (16 would leave a wheel-hop phase error of 1.1e-6 rad: ωh = 0.07).
     let freqs = [0.2, 0.5, 0.8, 1.0, 1.25, 1.5, 2.0, 3.0, 5.0, 8.0, 10.0, 11.0, 12.0, 13.0, 16.0, 20.0, 25.0];
     let names = ["body_acc", "travel", "body_disp", "wheel_disp", "wheel_acc"];
     let mut worst = [(0.0f64, 0.0f64); 5];
     for f in freqs {
         let mut fmu = instance();
-        assert_eq!(fmu.set_integer(10, FINE_SUBSTEPS), fmi::Fmi2Status::Ok);
         fmu.init(&linear_parameters());
         let g = measured_gains(&mut fmu, 0, 1, &OUTPUTS, f, 60.0);
         for (o, name) in names.iter().enumerate() {
