@@ -202,3 +202,23 @@ fn invalid_parameters_are_refused_at_initialisation() {
     assert_eq!(fmu.set_integer(10, 0), fmi::Fmi2Status::Ok);
     assert_eq!(fmu.try_init(&[]), fmi::Fmi2Status::Error, "substeps = 0");
 }
+
+#[test]
+fn snapshot_restore_reproduces_the_run_bit_for_bit() {
+    let x = |i: usize| [0.05 * (0.7 * i as f64).sin() + 0.03 * (0.13 * i as f64).cos()];
+    let mut fmu = instance();
+    fmu.init(&[]);
+    for i in 0..300 {
+        fmu.sample(&x(i), &x(i + 1), &OUTPUTS);
+    }
+    let mut state: fmi::Fmi2FmuState = std::ptr::null_mut();
+    assert_eq!(unsafe { fmi::fmi2GetFMUstate(fmu.c, &mut state) }, fmi::Fmi2Status::Ok);
+    let t_snap = fmu.t;
+    let bits = |r: &[Vec<f64>]| r.iter().flatten().map(|v| v.to_bits()).collect::<Vec<_>>();
+    let first: Vec<Vec<f64>> = (300..600).map(|i| fmu.sample(&x(i), &x(i + 1), &OUTPUTS)).collect();
+    assert_eq!(unsafe { fmi::fmi2SetFMUstate(fmu.c, state) }, fmi::Fmi2Status::Ok);
+    fmu.t = t_snap;
+    let again: Vec<Vec<f64>> = (300..600).map(|i| fmu.sample(&x(i), &x(i + 1), &OUTPUTS)).collect();
+    assert_eq!(bits(&first), bits(&again));
+    assert_eq!(unsafe { fmi::fmi2FreeFMUstate(fmu.c, &mut state) }, fmi::Fmi2Status::Ok);
+}
