@@ -28,6 +28,12 @@ TOL = 1e-9
 # Parameters that make each plant's run interesting (nonlinear where it can be).
 SETTINGS = {
     "duffing": {"parameters": {"kp": 0.4}, "rms": 1.0},
+    # Road rms 2 cm: works the damper's bump/rebound asymmetry and knee, and touches the bump stop.
+    "quarter_car": {"parameters": {}, "rms": 0.02},
+    # Displacement-equivalent drive like Duffing's: z saturates, the loop is wide.
+    "bouc_wen": {"parameters": {}, "rms": 1.0},
+    # 5 cm per actuator: the cubic corner springs stiffen by several percent.
+    "two_actuator": {"parameters": {}, "rms": 0.05},
 }
 
 

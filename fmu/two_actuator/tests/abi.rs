@@ -88,9 +88,9 @@ fn linear_limit_matches_analytic_frf_matrix() {
             }
         }
     }
-    for o in 0..4 {
-        for d in 0..2 {
-            println!("{} / drive {d}: worst magnitude error {:.2e}, worst phase error {:.2e} rad", NAMES[o], worst[o][d].0, worst[o][d].1);
+    for (name, row) in NAMES.iter().zip(&worst) {
+        for (d, (mag, phase)) in row.iter().enumerate() {
+            println!("{name} / drive {d}: worst magnitude error {mag:.2e}, worst phase error {phase:.2e} rad");
         }
     }
     println!("cross-coupling |H_far| / |H_near| up to 5 Hz: {weakest_coupling:.3} .. {strongest_coupling:.3}");
