@@ -6,9 +6,9 @@
 //!
 //! The damper f_d is asymmetric: slope c_rebound for δ' > 0 and c_bump for δ' < 0, each dropping
 //! to knee_ratio times itself beyond the blow-off speed v_knee (real dampers are softer in bump
-//! than rebound and blow off at high speed); both corners are rounded over v_smooth. The bump stop f_b is zero up to a
-//! compression `bump_gap` and cubic beyond it, so its stiffness grows smoothly from zero
-//! (progressive, and C² so RK4 keeps its order across the contact). Displacements are measured
+//! than rebound and blow off at high speed); both corners are rounded over v_smooth. The bump
+//! stop f_b is zero up to a compression `bump_gap` and cubic beyond it, so its stiffness grows
+//! smoothly from zero (progressive, and C² at first contact). Displacements are measured
 //! from the static equilibrium, so gravity does not appear.
 
 use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
@@ -21,10 +21,10 @@ pub const C_REBOUND: Var = Var::parameter("c_rebound", 4, 2000.0).unit("N.s/m").
 pub const C_BUMP: Var = Var::parameter("c_bump", 5, 1000.0).unit("N.s/m").describe("Damper slope in bump (travel rate < 0) below the knee");
 pub const V_KNEE: Var = Var::parameter("v_knee", 6, 0.25).unit("m/s").describe("Blow-off speed: beyond it the damper slope drops to knee_ratio times its value");
 pub const KNEE_RATIO: Var = Var::parameter("knee_ratio", 7, 0.35).unit("1").describe("Damper slope beyond the knee relative to the slope below it");
-pub const V_SMOOTH: Var = Var::parameter("v_smooth", 11, 0.02).unit("m/s").describe("Width of the damper's smooth bump-to-rebound transition around zero speed and of its rounded knee");
 pub const BUMP_GAP: Var = Var::parameter("bump_gap", 8, 0.05).unit("m").describe("Suspension compression at which the bump stop engages");
 pub const K_BUMP: Var = Var::parameter("k_bump", 9, 2.0e8).unit("N/m3").describe("Cubic bump-stop coefficient: force k_bump (compression - bump_gap)^3 beyond the gap");
 pub const SUBSTEPS: Var = Var::integer_parameter("substeps", 10, 32).describe("RK4 substeps per communication step");
+pub const V_SMOOTH: Var = Var::parameter("v_smooth", 11, 0.02).unit("m/s").describe("Width of the damper's smooth bump-to-rebound transition around zero speed and of its rounded knee");
 pub const ROAD: Var = Var::input("road", 20, 0.0).unit("m").describe("Road or actuator displacement under the tyre");
 pub const BODY_ACC: Var = Var::output("body_acc", 30).depends_on(&[]).unit("m/s2").describe("Body (sprung mass) acceleration");
 pub const TRAVEL: Var = Var::output("travel", 31).depends_on(&[]).unit("m").describe("Suspension travel z_s - z_u (positive in rebound)");
