@@ -59,7 +59,7 @@ def describe(path):
     md = read_model_description(str(path))
     inputs = [v for v in md.modelVariables if v.causality == "input"]
     outputs = [v for v in md.modelVariables if v.causality == "output"]
-    fs = 1.0 / md.defaultExperiment.stepSize
+    fs = 1.0 / float(md.defaultExperiment.stepSize)
     state_only = set()
     for u in md.outputs:
         deps = u.dependencies
