@@ -24,6 +24,10 @@ pub enum Error {
     #[error("numerical failure: {0}")]
     Numeric(String),
 
+    /// A data file (RPC III, ...) is malformed; the message names the header key or byte offset.
+    #[error("{path}: {message}")]
+    FileFormat { path: PathBuf, message: String },
+
     #[error("{path}: {source}")]
     Io { path: PathBuf, #[source] source: std::io::Error },
 }

@@ -2,7 +2,10 @@
 
 pub mod error;
 pub mod native;
+pub mod rpc3;
 pub mod system;
+pub mod time_history;
 
 pub use error::{Error, Result};
 pub use system::{RunMode, System};
+pub use time_history::TimeHistory;
