@@ -61,10 +61,8 @@ fn decode(path: &Path, bytes: &[u8]) -> Result<(TimeHistory, FileInfo)> {
             return Err(header.key_error("FORMAT", "unknown format; expected BINARY, BINARY_IEEE_LITTLE_END or BINARY_IEEE_BIG_END"));
         }
     };
-    if let Some(file_type) = header.opt_text("FILE_TYPE") {
-        if file_type != "TIME_HISTORY" {
-            return Err(header.key_error("FILE_TYPE", "only TIME_HISTORY files (drive, response, ...) can be read"));
-        }
+    if header.opt_text("FILE_TYPE").is_some_and(|t| t != "TIME_HISTORY") {
+        return Err(header.key_error("FILE_TYPE", "only TIME_HISTORY files (drive, response, ...) can be read"));
     }
     let data_type = match header.opt_text("DATA_TYPE") {
         None => DataType::ShortInteger, // the documented default

@@ -1,0 +1,231 @@
+"""RPC III interop with the independent `rpc3-file` package (PyPI, imported as `rpc3`).
+
+Both directions:
+- files our writer makes (runner/examples/rpc3_tool.rs) read correctly with rpc3-file:
+  16-bit data within half a count of the original, with the quantisation error our writer
+  reports equal to the error rpc3-file reads back; float32 data bit-exact;
+- files rpc3-file writes read correctly with ours: 16-bit values equal to rpc3-file's own
+  integer × SCALE, float32 bit-exact.
+rpc3-file's writer always puts one frame in a group (PTS_PER_FRAME = PTS_PER_GROUP), so a
+file with several frames per group is also assembled here with numpy, following
+rpc3-file's reader, checked to read as intended with rpc3-file, then read with ours.
+
+Values cross between Python and Rust as text in shortest round-trip notation (exact).
+"""
+import os
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+import rpc3
+
+rpc3.progressbar = False
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+FULL_SCALE = 32752
+F32_EPS = 2.0**-23
+
+
+@pytest.fixture(scope="session")
+def tool():
+    """The rpc3_tool example; built in release by the test command, else built here."""
+    path = pathlib.Path(os.environ.get("RPC3_TOOL", ROOT / "target" / "release" / "examples" / "rpc3_tool"))
+    if not path.exists():
+        subprocess.run(["cargo", "build", "--release", "-q", "-p", "runner", "--example", "rpc3_tool"], cwd=ROOT, check=True)
+    return path
+
+
+def run(tool, *args, ok=True):
+    result = subprocess.run([str(tool), *map(str, args)], capture_output=True, text=True)
+    if ok:
+        assert result.returncode == 0, result.stderr
+    return result
+
+
+def write_text(path, dt, names, units, data):
+    lines = [f"dt\t{dt!r}", "\t".join(names), "\t".join(units)]
+    lines += ["\t".join(repr(float(v)) for v in row) for row in np.asarray(data).T]
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+
+def read_text(path):
+    lines = path.read_text(encoding="utf-8").splitlines()
+    dt = float(lines[0].split("\t")[1])
+    names, units = lines[1].split("\t"), lines[2].split("\t")
+    data = np.array([[float(v) for v in line.split("\t")] for line in lines[3:]]).T
+    return dt, names, units, data
+
+
+def parse_lines(stdout):
+    report, channels = {}, []
+    for line in stdout.splitlines():
+        kind, *fields = line.split("\t")
+        if kind in ("report", "info"):
+            report[fields[0]] = fields[1]
+        elif kind == "channel":
+            _, name, scale, peak, max_abs, rms = fields
+            channels.append(dict(name=name, scale=float(scale), peak=float(peak), max_abs=float(max_abs), rms=float(rms)))
+    return report, channels
+
+
+def signals(seed, n, amplitudes):
+    """Smooth random signals (sums of sines with random phases) at the given peak levels."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(n)
+    out = []
+    for a in amplitudes:
+        x = sum(np.sin(2 * np.pi * f * t + p) for f, p in zip(rng.uniform(0.001, 0.2, 8), rng.uniform(0, 2 * np.pi, 8)))
+        out.append(a * x / np.max(np.abs(x)))
+    return np.array(out)
+
+
+NAMES = ["Left vertical", "right_long", "temp"]
+UNITS = ["mm", "kN", "°C"]
+DT = 1.0 / 64.0
+
+
+@pytest.mark.parametrize(
+    "data_type, pts_per_frame, frames_per_group, n",
+    [
+        ("short-integer", 1024, 2, 5000),  # the default layout; last group partly filled
+        ("short-integer", 256, 4, 3001),  # several frames per group, odd length
+        ("short-integer", 64, 1, 640),  # length an exact number of groups
+        ("floating-point", 128, 8, 2500),
+        ("floating-point", 2048, 1, 2048),
+    ],
+)
+def test_our_file_reads_correctly_with_rpc3_file(tool, tmp_path, data_type, pts_per_frame, frames_per_group, n):
+    x = signals(1, n, [0.01, 1.0, 300.0])
+    write_text(tmp_path / "in.tsv", DT, NAMES, UNITS, x)
+    out = tmp_path / "ours.drv"
+    result = run(tool, "write", tmp_path / "in.tsv", out, "--data-type", data_type,
+                 "--pts-per-frame", pts_per_frame, "--frames-per-group", frames_per_group)
+    report, channels = parse_lines(result.stdout)
+
+    theirs, params = rpc3.read(str(out))
+    assert [c.name for c in theirs] == NAMES
+    assert [c.unit for c in theirs] == UNITS
+    assert all(c.dt == DT for c in theirs)
+    assert params["CHANNELS"] == 3
+    assert params["TIME_TYPE"] == "DRIVE"
+    assert params["PTS_PER_FRAME"] == pts_per_frame
+    assert params["PTS_PER_GROUP"] == pts_per_frame * frames_per_group
+    assert params["FRAMES"] == -(-n // pts_per_frame) == int(report["frames"])
+    assert [params[f"MAP.CHAN_{i}"] for i in (1, 2, 3)] == [1, 2, 3]
+
+    for i, (c, orig, rep) in enumerate(zip(theirs, x, channels)):
+        assert len(c.data) == n
+        back = np.asarray(c.data, dtype=np.float64)
+        if data_type == "floating-point":
+            assert np.array_equal(back, orig.astype(np.float32).astype(np.float64)), f"channel {i}"
+            continue
+        scale = float(params[f"SCALE.CHAN_{i + 1}"])
+        assert scale == rep["scale"] == np.max(np.abs(orig)) / FULL_SCALE
+        err = back - orig
+        # rpc3-file returns float32, so allow its rounding on top of half a count.
+        f32 = np.max(np.abs(orig)) * F32_EPS
+        assert np.max(np.abs(err)) <= scale / 2 + f32, f"channel {i}"
+        assert abs(np.max(np.abs(err)) - rep["max_abs"]) <= f32
+        assert abs(np.sqrt(np.mean(err**2)) - rep["rms"]) <= f32
+        # Smooth signals over ~32752 counts: uniform quantisation error, rms = scale/√12.
+        assert rep["rms"] == pytest.approx(scale / np.sqrt(12), rel=0.05)
+
+
+@pytest.mark.parametrize("datatype, pts_per_group", [(int, 2048), (int, 512), (float, 1024)])
+def test_rpc3_file_output_reads_correctly_with_ours(tool, tmp_path, datatype, pts_per_group):
+    n = 4321
+    x = signals(2, n, [2.5, 0.004, 1200.0])
+    path = tmp_path / "theirs.rsp"
+    rpc3.write(str(path), [rpc3.Channel(name=nm, unit=u, dt=DT, data=d) for nm, u, d in zip(NAMES, UNITS, x)],
+               datatype=datatype, pts_per_group=pts_per_group)
+    result = run(tool, "read", path, tmp_path / "out.tsv")
+    info, _ = parse_lines(result.stdout)
+    dt, names, units, ours = read_text(tmp_path / "out.tsv")
+    assert (dt, names, units) == (DT, NAMES, UNITS)
+    assert ours.shape == (3, n)
+    assert info["pts_per_group"] == str(pts_per_group)
+
+    theirs, params = rpc3.read(str(path))
+    for i, orig in enumerate(x):
+        if datatype is float:
+            assert info["data_type"] == "FLOATING_POINT"
+            assert np.array_equal(ours[i], orig.astype(np.float32).astype(np.float64))
+            continue
+        assert info["data_type"] == "SHORT_INTEGER"
+        scale = float(params[f"SCALE.CHAN_{i + 1}"])
+        assert float(info[f"scale.{i + 1}"]) == scale
+        # Exactly integer × SCALE, with the integers rpc3-file stored.
+        counts = np.clip(np.round(orig / scale), -FULL_SCALE, FULL_SCALE)
+        assert np.array_equal(ours[i], counts * scale)
+        assert np.max(np.abs(ours[i] - orig)) <= scale / 2 * (1 + 1e-9)
+        # And the same as rpc3-file's own reading, up to its float32 result.
+        assert np.max(np.abs(ours[i] - theirs[i].data)) <= np.max(np.abs(orig)) * F32_EPS
+
+
+def test_rpc3_file_output_without_samples_key_keeps_the_padding(tool, tmp_path):
+    """Without SAMPLES, a reader gets FRAMES × PTS_PER_FRAME points; rpc3-file pads with the last value."""
+    n = 1000
+    x = signals(3, n, [1.0])
+    path = tmp_path / "nosamples.rsp"
+    rpc3.write(str(path), [rpc3.Channel(name="a", unit="m", dt=DT, data=x[0])], datatype=float,
+               pts_per_group=256, omit_samples_param=True)
+    run(tool, "read", path, tmp_path / "out.tsv")
+    _, _, _, ours = read_text(tmp_path / "out.tsv")
+    assert ours.shape == (1, 1024)
+    assert np.array_equal(ours[0, :n], x[0].astype(np.float32))
+    assert np.all(ours[0, n:] == np.float32(x[0, -1]))
+
+
+def assemble(path, x, scales, dt, pts_per_frame, pts_per_group):
+    """A 16-bit RPC III file built from rpc3-file's reader's view of the layout: data shaped
+    (groups, channels, PTS_PER_GROUP), header records of 32 + 96 NUL-padded bytes."""
+    channels, n = x.shape
+    frames = -(-n // pts_per_frame)
+    groups = -(-frames // (pts_per_group // pts_per_frame))
+    padded = np.concatenate([x, np.repeat(x[:, -1:], groups * pts_per_group - n, axis=1)], axis=1)
+    counts = np.clip(np.round(padded / np.array(scales)[:, None]), -FULL_SCALE, FULL_SCALE).astype("<i2")
+    data = counts.reshape(channels, groups, pts_per_group).swapaxes(0, 1).tobytes()
+    params = [("FILE_TYPE", "TIME_HISTORY"), ("TIME_TYPE", "RESPONSE"), ("DATA_TYPE", "SHORT_INTEGER"),
+              ("CHANNELS", channels), ("DELTA_T", repr(dt)), ("PTS_PER_FRAME", pts_per_frame),
+              ("PTS_PER_GROUP", pts_per_group), ("FRAMES", frames), ("SAMPLES", n), ("INT_FULL_SCALE", FULL_SCALE)]
+    for i in range(channels):
+        params += [(f"DESC.CHAN_{i + 1}", f"hand {i}"), (f"UNITS.CHAN_{i + 1}", "mm"),
+                   (f"SCALE.CHAN_{i + 1}", repr(scales[i])), (f"LOWER_LIMIT.CHAN_{i + 1}", "-1.0"),
+                   (f"UPPER_LIMIT.CHAN_{i + 1}", "1.0")]
+    num = len(params) + 3
+    blocks = -(-num // 4)
+    records = [("FORMAT", "BINARY"), ("NUM_HEADER_BLOCKS", blocks), ("NUM_PARAMS", num)] + params
+    header = b"".join(k.encode().ljust(32, b"\0") + str(v).encode().ljust(96, b"\0") for k, v in records)
+    path.write_bytes(header.ljust(blocks * 512, b"\0") + data)
+    return counts[:, :n] * np.array(scales)[:, None]
+
+
+def test_hand_assembled_multi_frame_groups_read_the_same_with_both(tool, tmp_path):
+    x = signals(4, 3333, [1.0, 40.0])
+    scales = [1.0 / FULL_SCALE, 40.0 / FULL_SCALE]
+    path = tmp_path / "hand.rsp"
+    expected = assemble(path, x, scales, DT, pts_per_frame=256, pts_per_group=1024)
+    theirs, _ = rpc3.read(str(path))
+    for i in range(2):  # the assembly is what rpc3-file understands
+        assert np.max(np.abs(theirs[i].data - expected[i])) <= np.max(np.abs(x[i])) * F32_EPS
+    result = run(tool, "read", path, tmp_path / "out.tsv")
+    info, _ = parse_lines(result.stdout)
+    assert (info["pts_per_frame"], info["pts_per_group"], info["frames"]) == ("256", "1024", "14")
+    _, names, _, ours = read_text(tmp_path / "out.tsv")
+    assert names == ["hand 0", "hand 1"]
+    assert np.array_equal(ours, expected)
+
+
+def test_truncated_file_is_rejected_by_both_with_a_clear_message(tool, tmp_path):
+    x = signals(5, 3000, [1.0, 2.0])
+    write_text(tmp_path / "in.tsv", DT, ["a", "b"], ["m", "m"], x)
+    good = tmp_path / "good.rsp"
+    run(tool, "write", tmp_path / "in.tsv", good)
+    cut = tmp_path / "cut.rsp"
+    cut.write_bytes(good.read_bytes()[:-100])
+    with pytest.raises(rpc3.FileFormatError):
+        rpc3.read(str(cut))
+    result = run(tool, "read", cut, tmp_path / "out.tsv", ok=False)
+    assert result.returncode != 0
+    assert "cut.rsp" in result.stderr and "truncated data" in result.stderr
