@@ -1,8 +1,13 @@
 //! Drive-file iteration for servo-hydraulic test rigs on FMI 2.0 co-simulation FMUs.
 
 pub mod error;
+pub mod frf;
+pub mod fs_util;
 pub mod native;
+pub mod plot;
+pub mod report;
 pub mod rpc3;
+pub mod signal;
 pub mod system;
 pub mod time_history;
 
