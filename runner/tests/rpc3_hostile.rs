@@ -169,7 +169,6 @@ fn bad_time_history_keys() {
         ("SAMPLES", "SAMPLES", "1000", &["SAMPLES", "exceeds"]),
         ("SCALE.CHAN_2", "XSCALE", "1.0", &["SCALE.CHAN_2", "missing"]),
         ("SCALE.CHAN_2", "SCALE.CHAN_2", "1.0E+308", &["channel 2", "inf"]),
-        ("MAP.CHAN_1", "MAP.CHAN_1", "one", &["MAP.CHAN_1"]),
         ("UNITS.CHAN_1", "DESC.CHAN_1", "dup", &["DESC.CHAN_1", "repeats"]),
         ("UNITS.CHAN_1", "UNITS.CHAN_9", "m", &["mismatch", "UNITS.CHAN_9"]),
     ];
@@ -213,6 +212,18 @@ fn non_finite_float_data_names_channel_and_sample() {
     let at = header + (128 + 5) * 4;
     bytes[at..at + 4].copy_from_slice(&f32::NAN.to_le_bytes());
     expect_error(&f, &bytes, &["channel 2", "('b')", "sample 5", &format!("offset {at}"), "NaN"]);
+}
+
+#[test]
+fn unreadable_informational_keys_do_not_lock_the_data_away() {
+    let f = fixture(DataType::ShortInteger);
+    let odd = set_record(&set_record(&f.good, "MAP.CHAN_1", "MAP.CHAN_1", "one"), "LOWER_LIMIT.CHAN_2", "LOWER_LIMIT.CHAN_2", "N/A");
+    let expected = read_bytes(&f.path, &f.good).unwrap();
+    std::fs::write(&f.path, &odd).unwrap();
+    let (history, info) = rpc3::read_with_info(&f.path).unwrap();
+    assert_eq!(history, expected);
+    assert_eq!((info.channels[0].map, info.channels[1].map), (None, Some(2)));
+    assert_eq!(info.channels[1].lower_limit, None);
 }
 
 #[test]

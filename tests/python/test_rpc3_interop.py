@@ -22,6 +22,10 @@ import rpc3
 
 rpc3.progressbar = False
 
+# rpc3-file warns when FRAMES is not a whole number of groups; the format allows it (the last
+# group is stored padded) and the reading is checked below.
+pytestmark = pytest.mark.filterwarnings("ignore:Partially filled last group")
+
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 FULL_SCALE = 32752
 F32_EPS = 2.0**-23

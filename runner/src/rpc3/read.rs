@@ -34,6 +34,7 @@ pub struct ChannelInfo {
     /// SCALE.CHAN_n: engineering units per count for 16-bit data.
     pub scale: f64,
     /// MAP.CHAN_n: the physical channel this logical channel is mapped to.
+    /// This and the limits are `None` when absent or unreadable (they do not affect the data).
     pub map: Option<i64>,
     pub lower_limit: Option<f64>,
     pub upper_limit: Option<f64>,
@@ -51,8 +52,17 @@ pub fn read_with_info(path: impl AsRef<Path>) -> Result<(TimeHistory, FileInfo)>
     decode(path, &bytes)
 }
 
-fn decode(path: &Path, bytes: &[u8]) -> Result<(TimeHistory, FileInfo)> {
-    let header = Header::parse(path, bytes)?;
+/// The header values that decide how the data section is decoded.
+struct Description {
+    byte_order: ByteOrder,
+    data_type: DataType,
+    dt: f64,
+    layout: Layout,
+    /// Points per channel to return: SAMPLES if present, else FRAMES × PTS_PER_FRAME.
+    samples: usize,
+}
+
+fn describe(header: &Header) -> Result<Description> {
     let format = header.text("FORMAT")?;
     let byte_order = match ByteOrder::from_header_name(format) {
         Some(order) => order,
@@ -69,12 +79,11 @@ fn decode(path: &Path, bytes: &[u8]) -> Result<(TimeHistory, FileInfo)> {
         Some(name) => DataType::from_header_name(name)
             .ok_or_else(|| header.key_error("DATA_TYPE", "unknown data type; expected SHORT_INTEGER or FLOATING_POINT"))?,
     };
-
     let channels = header.usize("CHANNELS")?;
     if channels == 0 {
         return Err(header.key_error("CHANNELS", "must be at least 1"));
     }
-    check_channel_keys(&header, channels)?;
+    check_channel_keys(header, channels)?;
     let dt = header.f64("DELTA_T")?;
     if dt <= 0.0 {
         return Err(header.key_error("DELTA_T", "the sample interval must be positive"));
@@ -97,17 +106,24 @@ fn decode(path: &Path, bytes: &[u8]) -> Result<(TimeHistory, FileInfo)> {
         Some(n) => n,
         None => frame_points,
     };
+    Ok(Description { byte_order, data_type, dt, layout, samples })
+}
+
+fn decode(path: &Path, bytes: &[u8]) -> Result<(TimeHistory, FileInfo)> {
+    let header = Header::parse(path, bytes)?;
+    let Description { byte_order, data_type, dt, layout, samples } = describe(&header)?;
     check_data_size(path, &header, &layout, data_type, bytes.len())?;
 
-    let mut infos = Vec::with_capacity(channels);
-    let mut history = TimeHistory { dt, channels: Vec::with_capacity(channels) };
     let data = &bytes[header.size..];
     let size = data_type.bytes();
-    for c in 0..channels {
+    let mut history = TimeHistory { dt, channels: Vec::with_capacity(layout.channels) };
+    let mut infos = Vec::with_capacity(layout.channels);
+    for c in 0..layout.channels {
         let n = c + 1;
         let scale = match data_type {
             DataType::ShortInteger => header.f64(&format!("SCALE.CHAN_{n}"))?,
-            DataType::FloatingPoint => header.opt_f64(&format!("SCALE.CHAN_{n}"))?.unwrap_or(1.0),
+            // Float data is in engineering units; a SCALE there is informational.
+            DataType::FloatingPoint => lenient(header.opt_f64(&format!("SCALE.CHAN_{n}"))).unwrap_or(1.0),
         };
         let applied_scale = if data_type == DataType::ShortInteger { scale } else { 1.0 };
         let name = header.opt_text(&format!("DESC.CHAN_{n}")).map_or_else(|| format!("CHAN_{n}"), unquote);
@@ -128,25 +144,31 @@ fn decode(path: &Path, bytes: &[u8]) -> Result<(TimeHistory, FileInfo)> {
         history.channels.push(Channel { name, unit, data: values });
         infos.push(ChannelInfo {
             scale,
-            map: header.opt_i64(&format!("MAP.CHAN_{n}"))?,
-            lower_limit: header.opt_f64(&format!("LOWER_LIMIT.CHAN_{n}"))?,
-            upper_limit: header.opt_f64(&format!("UPPER_LIMIT.CHAN_{n}"))?,
+            map: lenient(header.opt_i64(&format!("MAP.CHAN_{n}"))),
+            lower_limit: lenient(header.opt_f64(&format!("LOWER_LIMIT.CHAN_{n}"))),
+            upper_limit: lenient(header.opt_f64(&format!("UPPER_LIMIT.CHAN_{n}"))),
         });
     }
     let info = FileInfo {
         data_type,
         byte_order,
         time_type: header.opt_text("TIME_TYPE").map(str::to_string),
-        pts_per_frame,
-        pts_per_group,
-        frames,
-        int_full_scale: header.opt_i64("INT_FULL_SCALE")?,
-        half_frames: header.opt_usize("HALF_FRAMES")?.is_some_and(|h| h != 0),
-        repeats: header.opt_usize("REPEATS")?,
+        pts_per_frame: layout.pts_per_frame,
+        pts_per_group: layout.pts_per_group,
+        frames: layout.frames,
+        int_full_scale: lenient(header.opt_i64("INT_FULL_SCALE")),
+        half_frames: lenient(header.opt_usize("HALF_FRAMES")).is_some_and(|h| h != 0),
+        repeats: lenient(header.opt_usize("REPEATS")),
         channels: infos,
         header: header.pairs(),
     };
     Ok((history, info))
+}
+
+/// Keys that do not change how the data decode (limits, map, repeats, ...) are reported
+/// when readable and otherwise ignored: a vendor's odd "N/A" must not lock the data away.
+fn lenient<T>(value: Result<Option<T>>) -> Option<T> {
+    value.ok().flatten()
 }
 
 /// Per-channel keys must not name channels beyond CHANNELS: that is a header that

@@ -8,6 +8,7 @@ use super::layout::Layout;
 use super::quantise::{ErrorStats, INT_FULL_SCALE, Quantiser};
 use super::sample::{self, ByteOrder, DataType};
 use crate::error::{Error, Result};
+use crate::fs_util::write_atomic;
 use crate::time_history::TimeHistory;
 
 /// TIME_TYPE: what the time history is for.
@@ -91,12 +92,12 @@ pub struct ChannelReport {
     pub rms_error: f64,
 }
 
-/// Writes `history` to `path` as an RPC III time-history file. Nothing is written unless
-/// the whole file could be encoded.
+/// Writes `history` to `path` as an RPC III time-history file. The file is replaced
+/// atomically, and only once the whole file could be encoded: a rig never loads a torn drive.
 pub fn write(path: impl AsRef<Path>, history: &TimeHistory, options: &WriteOptions) -> Result<WriteReport> {
     let path = path.as_ref();
     let (bytes, report) = encode(path, history, options)?;
-    std::fs::write(path, &bytes).map_err(|e| Error::io(path, e))?;
+    write_atomic(path, &bytes)?;
     Ok(report)
 }
 
