@@ -2,9 +2,15 @@
 //! time histories, read and written so drives can go to and come from rig controllers.
 //!
 //! The format, as documented by MTS and as read by the independent `rpc3-file` package:
-//! - a header of 512-byte blocks, each four 128-byte key/value records (see [`header`]);
-//! - then the data, grouped and demultiplexed (see [`layout`]), as 16-bit integers scaled
-//!   per channel by SCALE.CHAN_n, or as 32-bit floats (see [`sample`]).
+//! - a header of 512-byte blocks, each four 128-byte records of a NUL-padded 32-byte key and
+//!   96-byte value; FORMAT, NUM_HEADER_BLOCKS and NUM_PARAMS come first, in that order;
+//! - then the data: frames of PTS_PER_FRAME points, gathered into groups of PTS_PER_GROUP
+//!   points; group after group, and inside a group channel after channel (demultiplexed);
+//! - samples as 16-bit integers scaled per channel by SCALE.CHAN_n ([`DataType::ShortInteger`])
+//!   or as 32-bit floats ([`DataType::FloatingPoint`]), in the byte order FORMAT names.
+//!
+//! [`read()`] and [`write()`] are the entry points; [`write()`] returns a [`WriteReport`] with each
+//! channel's storage (quantisation) error, max abs and rms.
 //!
 //! Conventions this module fixes, where the format leaves a choice:
 //! - The last group is padded with each channel's last value (a rig playing the pad holds
