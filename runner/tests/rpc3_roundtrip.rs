@@ -93,6 +93,27 @@ fn short_integer_round_trip_is_within_half_a_count_and_report_matches() {
 }
 
 #[test]
+fn rewriting_a_read_file_does_not_degrade_it_and_output_is_deterministic() {
+    let dir = tempfile::tempdir().unwrap();
+    let (first, again, second) = (dir.path().join("1.drv"), dir.path().join("1b.drv"), dir.path().join("2.drv"));
+    let history = noise(8, 3000, &[1.0, 70.0]);
+    let opts = WriteOptions::default();
+    rpc3::write(&first, &history, &opts).unwrap();
+    rpc3::write(&again, &history, &opts).unwrap();
+    assert_eq!(std::fs::read(&first).unwrap(), std::fs::read(&again).unwrap(), "same drive, same bytes");
+    // A drive read and written again (as an iteration loop does) keeps its counts: no
+    // second quantisation error, only rounding of the rescaled peak.
+    let generation1 = rpc3::read(&first).unwrap();
+    let report = rpc3::write(&second, &generation1, &opts).unwrap();
+    let generation2 = rpc3::read(&second).unwrap();
+    for (c, (a, b)) in generation1.channels.iter().zip(&generation2.channels).enumerate() {
+        let peak = report.channels[c].peak;
+        assert!(report.channels[c].max_abs_error <= 1e-12 * peak);
+        assert!(a.data.iter().zip(&b.data).all(|(x, y)| (x - y).abs() <= 1e-12 * peak));
+    }
+}
+
+#[test]
 fn big_endian_reads_back_the_same_values_as_little_endian() {
     let dir = tempfile::tempdir().unwrap();
     let history = noise(4, 700, &[2.0, 0.5]);
