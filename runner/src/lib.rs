@@ -6,8 +6,11 @@ pub mod fs_util;
 pub mod native;
 pub mod plot;
 pub mod report;
+pub mod rpc3;
 pub mod signal;
 pub mod system;
+pub mod time_history;
 
 pub use error::{Error, Result};
 pub use system::{RunMode, System};
+pub use time_history::TimeHistory;
