@@ -1,0 +1,16 @@
+//! Drive-file iteration (paper eqs. 3–8): one engine, three Jacobian strategies.
+
+mod broyden;
+mod conventional;
+mod engine;
+mod noise;
+pub mod records;
+mod strategy;
+mod sysid;
+
+pub use broyden::Broyden;
+pub use conventional::Conventional;
+pub use engine::{IterationConfig, IterationOutcome, RunRecord, StopReason, iterate, resume};
+pub use noise::{IDENT_STREAM_BASE, MeasurementNoise, rms};
+pub use strategy::Strategy;
+pub use sysid::SystemIdentification;
