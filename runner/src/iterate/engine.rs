@@ -26,7 +26,8 @@ pub struct IterationConfig {
     pub mode: RunMode,
     /// Peak drive magnitude; the drive is clipped to ±limit before every run.
     pub drive_limit: Option<f64>,
-    /// Stop once the error has grown this many runs in a row.
+    /// Stop once the error has grown this many runs in a row. With measurement noise, runs whose
+    /// error is within 1.5× the noise floor (the error a perfect drive would show) do not count.
     pub divergence_runs: usize,
     /// Measurement noise added to each response (stream = run number).
     pub noise: Option<MeasurementNoise>,
@@ -167,6 +168,9 @@ fn load_runs(files: &RunFiles, target: &[f64], noisy: bool) -> Result<Vec<Stored
         .collect()
 }
 
+/// Growth of the measured error below this multiple of the noise floor is not counted as divergence.
+const NOISE_FLOOR_MARGIN: f64 = 1.5;
+
 struct Best {
     run: usize,
     error: f64,
@@ -178,6 +182,8 @@ struct Engine<'a> {
     system: &'a mut dyn System,
     target: &'a [f64],
     target_norm: f64,
+    /// Expected measured error of a perfect drive: noise σ √N / |y^D|.
+    noise_floor: f64,
     strategy: &'a mut dyn Strategy,
     config: &'a IterationConfig,
     band: BandLimiter,
@@ -242,6 +248,7 @@ impl<'a> Engine<'a> {
             system,
             target,
             target_norm,
+            noise_floor: config.noise.map_or(0.0, |z| z.sigma * (n as f64).sqrt() / target_norm),
             strategy,
             config,
             band,
@@ -264,7 +271,11 @@ impl<'a> Engine<'a> {
         let mut run = 0;
         for s in stored {
             run += 1;
-            if let Some(stop) = self.absorb(run, &s.drive, &s.response, s.response_true.as_deref())? {
+            let stop = self.absorb(run, &s.drive, &s.response, s.response_true.as_deref())?;
+            // The stored drive is the clipped one: samples at the limit were clipped.
+            let at_limit = self.config.drive_limit.map_or(0, |l| s.drive.iter().filter(|v| v.abs() >= l).count());
+            self.runs.last_mut().expect("absorbed").clipped_samples = at_limit;
+            if let Some(stop) = stop {
                 return self.finish(stop);
             }
             match self.next_drive(&s.drive, &s.response)? {
@@ -346,7 +357,9 @@ impl<'a> Engine<'a> {
                 write_columns(&files.best_drive(), &["drive"], &[x])?;
             }
         }
-        self.growing = if error > previous { self.growing + 1 } else { 0 };
+        // Near the noise floor the measured error only fluctuates; growth there is no divergence.
+        let above_floor = error > NOISE_FLOOR_MARGIN * self.noise_floor;
+        self.growing = if error > previous && above_floor { self.growing + 1 } else { 0 };
         Ok(if error < self.config.tolerance {
             Some(StopReason::Converged)
         } else if self.growing >= self.config.divergence_runs {
