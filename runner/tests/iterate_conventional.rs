@@ -1,0 +1,107 @@
+//! Conventional and Broyden iterations with the full-amplitude FRF (paper Figs. 3 and 4).
+//!
+//! C_h is the smoothed H1 of 10 periodic-noise frames at the operating level. The helper's
+//! rational 1/2 fit stands in for the frf module's; the lead switches to it at merge.
+//! These tests report what happens; they do not tune the study to converge (DESIGN.md note 6).
+
+mod iterate_support;
+use iterate_support::*;
+use num_complex::Complex64;
+use runner::iterate::*;
+use runner::System;
+
+struct Study {
+    kp: f64,
+    level: f64,
+    target: Vec<f64>,
+    frf: Vec<Complex64>,
+}
+
+/// The target comes from drive seed 1; the FRF frames from seeds 1000.. at the same level.
+fn study(kp: f64, level: f64) -> Study {
+    let mut sys = rig(kp);
+    let drive = band_noise(N, band(), level, 1);
+    let target = sys.run(&[drive], PERIODIC).unwrap().swap_remove(0);
+    let frf = rational_fit_bins(&measured_h1(&mut sys, level, 10, 1000));
+    Study { kp, level, target, frf }
+}
+
+fn run(st: &Study, broyden: bool, gain: f64, runs: usize, guard: Option<usize>) -> IterationOutcome {
+    let mut cfg = IterationConfig::new(band(), PERIODIC);
+    cfg.gain = gain;
+    cfg.max_runs = runs;
+    cfg.tolerance = 0.0;
+    cfg.divergence_runs = guard.unwrap_or(usize::MAX);
+    let mut sys = rig(st.kp);
+    let out = if broyden {
+        iterate(&mut sys, &st.target, &mut Broyden::new(&st.frf, N).unwrap(), &cfg).unwrap()
+    } else {
+        iterate(&mut sys, &st.target, &mut Conventional::new(&st.frf, N).unwrap(), &cfg).unwrap()
+    };
+    println!(
+        "{}  [{:?}]",
+        table(&format!("{} k'={} rms={} gain={}", out.strategy, st.kp, st.level, gain), &out.error_percent()),
+        out.stop
+    );
+    out
+}
+
+fn min_error(out: &IterationOutcome) -> f64 {
+    out.runs.iter().map(|r| r.error).fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn paper_setup_rms_1() {
+    for kp in [0.3, 0.4] {
+        let st = study(kp, 1.0);
+        for gain in [0.5, 0.2] {
+            let conventional = run(&st, false, gain, 15, None);
+            let broyden = run(&st, true, gain, 15, None);
+            if kp == 0.4 {
+                // Paper Fig. 4: neither method converges at k′ = 0.4.
+                assert!(min_error(&conventional) > 0.2 && min_error(&broyden) > 0.2);
+            }
+            for out in [&conventional, &broyden] {
+                assert!(out.runs.iter().all(|r| r.error.is_finite()));
+            }
+        }
+    }
+}
+
+#[test]
+fn divergence_guard_stops_and_returns_the_best_drive() {
+    let st = study(0.4, 1.0);
+    let out = run(&st, false, 0.5, 15, Some(3));
+    assert_eq!(out.stop, StopReason::Diverged { growing_runs: 3 });
+    assert!(out.runs.len() < 15);
+    let best = out.runs.iter().min_by(|a, b| a.error.total_cmp(&b.error)).unwrap();
+    assert_eq!(out.best_run, best.run);
+    assert!(out.best_drive.iter().all(|v| v.is_finite()));
+    // The best drive really gives the best error.
+    let y = rig(0.4).run(&[out.best_drive.clone()], PERIODIC).unwrap().swap_remove(0);
+    let e: f64 = y.iter().zip(&st.target).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
+    let norm: f64 = st.target.iter().map(|v| v * v).sum::<f64>().sqrt();
+    assert!((e / norm - best.error).abs() < 1e-12);
+}
+
+/// In this setup the paper's qualitative story (Figs. 3 and 4) appears at drive rms 0.6, not at
+/// the 1.0 that DESIGN.md's reference computation used: at 1.0 both k′ fail (see above), at 0.7
+/// both fail, at 0.5 both converge. The level matters that much.
+#[test]
+fn paper_story_appears_at_rms_0_6() {
+    let st = study(0.3, 0.6);
+    for broyden in [false, true] {
+        let out = run(&st, broyden, 0.5, 15, None);
+        assert!(out.runs[14].error < 0.01, "k' = 0.3, λ = 0.5: {}", out.runs[14].error);
+    }
+    let st = study(0.4, 0.6);
+    for broyden in [false, true] {
+        let out = run(&st, broyden, 0.5, 15, None);
+        assert!(min_error(&out) > 0.2, "k' = 0.4, λ = 0.5 converged: {}", min_error(&out));
+    }
+    let conventional = run(&st, false, 0.2, 15, None);
+    let broyden = run(&st, true, 0.2, 15, None);
+    // λ = 0.2 creeps: below its run-1 error for a while, Broyden much further than conventional.
+    assert!(min_error(&conventional) < 0.9 * conventional.runs[0].error);
+    assert!(broyden.runs[14].error < 0.1, "Broyden λ = 0.2: {}", broyden.runs[14].error);
+}

@@ -1,0 +1,102 @@
+//! Nonlinearity identification at k′ = 0.4 (paper Tables 1 and 3).
+
+mod iterate_support;
+use iterate_support::*;
+use runner::ident::*;
+use runner::iterate::MeasurementNoise;
+use runner::{RunMode, System};
+
+fn identify(
+    kp: f64,
+    x: &[f64],
+    mode: RunMode,
+    selection: RecordSelection,
+    noise: Option<MeasurementNoise>,
+    lowpass_hz: Option<f64>,
+    degree: DegreeChoice,
+) -> Nonlinearity {
+    let mut sys = rig(kp);
+    let y = averaged_response(&mut sys, x, mode, 5, noise).unwrap();
+    let options = IdentOptions { degree, selection, lowpass_hz, sample_rate: FS };
+    identify_nonlinearity(x, &y, &analytic_bins(N), &options).unwrap()
+}
+
+fn noise_5_percent() -> MeasurementNoise {
+    let t = target(&mut rig(0.4), PERIODIC, 1);
+    MeasurementNoise::relative_to(0.05, &t, 5).unwrap()
+}
+
+fn report(label: &str, nl: &Nonlinearity) {
+    let a = &nl.polynomial.coefficients;
+    let cells: Vec<String> = a.iter().map(|v| format!("{v:.4}")).collect();
+    println!("{label}: a = [{}], residual rms {:.2e}, {} samples", cells.join(", "), nl.residual_rms, nl.samples_used);
+}
+
+#[test]
+fn x_minus_c_tilde_y_vanishes_on_the_linear_rig() {
+    // Drive and response samples are aligned (DESIGN.md note 1): no loop, no offset.
+    let x = band_noise(N, band(), 1.0, 99);
+    let y = rig(0.0).run(&[x.clone()], PERIODIC).unwrap().swap_remove(0);
+    let (_, r) = linear_inverse_residual(&x, &y, &analytic_bins(N), None, FS).unwrap();
+    let worst = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(worst < 1e-4, "max |x - C̃y| = {worst}");
+}
+
+#[test]
+fn identified_cubic_without_noise_matches_k_prime() {
+    let sine = identification_sine();
+    let random = band_noise(N, band(), 1.0, 99);
+    let cases = [
+        ("sine, periodic, full record", &sine, PERIODIC, RecordSelection::Full),
+        ("sine, periodic, reduced record", &sine, PERIODIC, RecordSelection::Trim { fraction: 0.1 }),
+        ("sine, periodic, Tukey window", &sine, PERIODIC, RecordSelection::Window { taper: 0.1 }),
+        ("sine, transient, reduced record", &sine, RunMode::Transient, RecordSelection::Trim { fraction: 0.1 }),
+        ("random, periodic, full record", &random, PERIODIC, RecordSelection::Full),
+        ("random, transient, reduced record", &random, RunMode::Transient, RecordSelection::Trim { fraction: 0.1 }),
+    ];
+    for (label, x, mode, selection) in cases {
+        let nl = identify(0.4, x, mode, selection, None, None, DegreeChoice::Fixed(3));
+        report(label, &nl);
+        let a = &nl.polynomial.coefficients;
+        assert!((a[3] - 0.4).abs() < 0.03 * 0.4, "{label}: a3 = {}", a[3]);
+        assert!(a[0].abs() < 0.005 && a[2].abs() < 0.005, "{label}: a0 = {}, a2 = {}", a[0], a[2]);
+        assert!(a[1].abs() < 0.05, "{label}: a1 = {}", a[1]);
+    }
+    // A sine record from rest, full record: the start-up transient ruins the fit (paper Fig. 6
+    // outliers, much worse here because nothing is periodic) — which is why trimming exists.
+    let nl = identify(0.4, &sine, RunMode::Transient, RecordSelection::Full, None, None, DegreeChoice::Fixed(3));
+    report("sine, transient, full record", &nl);
+    assert!((nl.polynomial.coefficients[3] - 0.4).abs() > 0.05);
+}
+
+#[test]
+fn low_pass_is_needed_under_five_percent_noise() {
+    let noise = noise_5_percent();
+    for (label, x) in [("sine", identification_sine()), ("random", band_noise(N, band(), 1.0, 99))] {
+        let raw = identify(0.4, &x, PERIODIC, RecordSelection::Full, Some(noise), None, DegreeChoice::Fixed(3));
+        report(&format!("{label}, 5% noise, no low-pass"), &raw);
+        let lp = identify(0.4, &x, PERIODIC, RecordSelection::Full, Some(noise), Some(15.0), DegreeChoice::Fixed(3));
+        report(&format!("{label}, 5% noise, low-pass 15 Hz"), &lp);
+        let a = &lp.polynomial.coefficients;
+        assert!((a[3] - 0.4).abs() < 0.05 * 0.4, "{label}: a3 = {}", a[3]);
+        assert!(a[0].abs() < 0.01 && a[2].abs() < 0.01, "{label}: a0 = {}, a2 = {}", a[0], a[2]);
+        // Without the low-pass, C̃'s ω² gain turns the noise into a far worse fit (DESIGN.md note 3).
+        let raw_err = (raw.polynomial.coefficients[3] - 0.4).abs() + raw.polynomial.coefficients[1].abs();
+        let lp_err = (a[3] - 0.4).abs() + a[1].abs();
+        assert!(raw_err > 3.0 * lp_err, "raw {raw_err} vs low-passed {lp_err}");
+    }
+}
+
+#[test]
+fn bic_degree_choice() {
+    let noise = noise_5_percent();
+    let x = band_noise(N, band(), 1.0, 99);
+    let nl = identify(0.4, &x, PERIODIC, RecordSelection::Full, Some(noise), Some(15.0), DegreeChoice::Bic { max: 7 });
+    report("random, 5% noise, low-pass, BIC up to 7", &nl);
+    for s in &nl.scores {
+        println!("  degree {}: BIC {:.1}", s.degree, s.bic);
+    }
+    // Degrees 1 and 2 cannot represent the cubic; BIC must reject them.
+    assert!(nl.polynomial.degree() >= 3);
+    assert_eq!(nl.scores.len(), 7);
+}
