@@ -44,6 +44,7 @@ impl Band {
 }
 
 /// Planned FFTs of one length with their scratch buffers: plan once, run many.
+#[derive(Clone)]
 pub struct Spectral {
     n: usize,
     forward: Arc<dyn Fft<f64>>,
@@ -119,7 +120,8 @@ impl Spectral {
 }
 
 /// The circulant operator C_h of an FRF given at bins 0..=N/2 (DC included), with its inverse
-/// and transpose, optionally followed by a band-pass.
+/// and transpose.
+#[derive(Clone)]
 pub struct Circulant {
     bins: Vec<Complex64>,
     spectral: Spectral,
@@ -185,6 +187,7 @@ impl Circulant {
 }
 
 /// An ideal band-pass on records of one length: zeroes every bin outside the band.
+#[derive(Clone)]
 pub struct BandLimiter {
     mask: Vec<bool>,
     spectral: Spectral,

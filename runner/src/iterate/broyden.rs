@@ -12,6 +12,7 @@ use super::strategy::Strategy;
 use crate::circulant::Circulant;
 use crate::error::Result;
 
+#[derive(Clone)]
 pub struct Broyden {
     c_h: Circulant,
     /// H = C_h⁻¹ + Σ u_j v_jᵀ.

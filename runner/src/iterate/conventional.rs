@@ -7,6 +7,7 @@ use super::strategy::Strategy;
 use crate::circulant::Circulant;
 use crate::error::Result;
 
+#[derive(Clone)]
 pub struct Conventional {
     c_h: Circulant,
 }

@@ -11,6 +11,7 @@ use crate::circulant::Circulant;
 use crate::error::{Error, Result};
 use crate::ident::Polynomial;
 
+#[derive(Clone)]
 pub struct SystemIdentification {
     h_tilde: Circulant,
     q: Polynomial,
