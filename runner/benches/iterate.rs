@@ -66,7 +66,7 @@ fn benches(c: &mut Criterion) {
     let out = iterate(&mut rig, &target, &mut broyden, &cfg).unwrap();
     assert_eq!(broyden.rank(), 9, "{:?}", out.stop);
     let x11: Vec<f64> = out.best_drive.iter().zip(&limiter.apply(&e)).map(|(a, b)| a + 0.01 * b).collect();
-    let y11 = rig.run(&[x11.clone()], RunMode::Transient).unwrap().swap_remove(0);
+    let y11 = rig.run(std::slice::from_ref(&x11), RunMode::Transient).unwrap().swap_remove(0);
     let e11: Vec<f64> = target.iter().zip(&y11).map(|(a, b)| a - b).collect();
     group.bench_function("broyden update + step after 10 runs", |b| {
         b.iter_batched(

@@ -140,7 +140,7 @@ impl Circulant {
         let mut bins = bins.to_vec();
         // A real circulant has a real Nyquist value; a model evaluated there (e.g. with a jωc
         // term) may not be. Use its real part, so that C_h⁻¹ is exactly the inverse of C_h.
-        if n % 2 == 0 {
+        if n.is_multiple_of(2) {
             bins[n / 2].im = 0.0;
         }
         if let Some(l) = bins.iter().position(|h| !(h.re.is_finite() && h.im.is_finite()) || h.norm() == 0.0) {

@@ -2,9 +2,14 @@
 
 pub mod circulant;
 pub mod error;
+pub mod frf;
+pub mod fs_util;
 pub mod ident;
 pub mod iterate;
 pub mod native;
+pub mod plot;
+pub mod report;
+pub mod signal;
 pub mod system;
 
 pub use error::{Error, Result};

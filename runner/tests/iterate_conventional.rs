@@ -78,7 +78,7 @@ fn divergence_guard_stops_and_returns_the_best_drive() {
     assert_eq!(out.best_run, best.run);
     assert!(out.best_drive.iter().all(|v| v.is_finite()));
     // The best drive really gives the best error.
-    let y = rig(0.4).run(&[out.best_drive.clone()], PERIODIC).unwrap().swap_remove(0);
+    let y = rig(0.4).run(std::slice::from_ref(&out.best_drive), PERIODIC).unwrap().swap_remove(0);
     let e: f64 = y.iter().zip(&st.target).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
     let norm: f64 = st.target.iter().map(|v| v * v).sum::<f64>().sqrt();
     assert!((e / norm - best.error).abs() < 1e-12);

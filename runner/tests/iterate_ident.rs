@@ -36,7 +36,7 @@ fn report(label: &str, nl: &Nonlinearity) {
 fn x_minus_c_tilde_y_vanishes_on_the_linear_rig() {
     // Drive and response samples are aligned (DESIGN.md note 1): no loop, no offset.
     let x = band_noise(N, band(), 1.0, 99);
-    let y = rig(0.0).run(&[x.clone()], PERIODIC).unwrap().swap_remove(0);
+    let y = rig(0.0).run(std::slice::from_ref(&x), PERIODIC).unwrap().swap_remove(0);
     let (_, r) = linear_inverse_residual(&x, &y, &analytic_bins(N), None, FS).unwrap();
     let worst = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     assert!(worst < 1e-4, "max |x - C̃y| = {worst}");

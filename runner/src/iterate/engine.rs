@@ -238,7 +238,7 @@ impl<'a> Engine<'a> {
             return Err(Error::invalid("max runs and divergence runs must be at least 1"));
         }
         if let Some(l) = config.drive_limit
-            && !(l > 0.0)
+            && (l.is_nan() || l <= 0.0)
         {
             return Err(Error::invalid(format!("drive limit must be positive, got {l}")));
         }

@@ -67,7 +67,7 @@ pub fn measured_h1(system: &mut dyn System, rms_level: f64, frames: usize, seed:
     let mut sxx = vec![0.0; N / 2 + 1];
     for f in 0..frames {
         let x = band_noise(N, band(), rms_level, seed + f as u64);
-        let y = system.run(&[x.clone()], PERIODIC).unwrap().swap_remove(0);
+        let y = system.run(std::slice::from_ref(&x), PERIODIC).unwrap().swap_remove(0);
         let xs = spectral.half_spectrum(&x);
         let ys = spectral.half_spectrum(&y);
         for l in 0..=N / 2 {
