@@ -6,13 +6,11 @@
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use num_complex::Complex64;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, StandardNormal};
-use runner::circulant::{Band, BandLimiter};
+use runner::circulant::BandLimiter;
 use runner::ident::Polynomial;
-use runner::iterate::{Broyden, IterationConfig, Strategy, SystemIdentification, iterate, rms};
+use runner::iterate::{Broyden, IterationConfig, Strategy, SystemIdentification, iterate};
 use runner::native::NativeSystem;
+use runner::signal::{Band, PeriodicNoise, RandomSpec, signal_rng};
 use runner::{RunMode, System};
 
 const N: usize = 1 << 20;
@@ -32,19 +30,12 @@ fn analytic_bins() -> Vec<Complex64> {
         .collect()
 }
 
-fn band_noise(band: Band, seed: u64) -> Vec<f64> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let white: Vec<f64> = (0..N).map(|_| StandardNormal.sample(&mut rng)).collect();
-    let x = BandLimiter::new(band, N, FS).unwrap().apply(&white);
-    let s = 1.0 / rms(&x);
-    x.into_iter().map(|v| v * s).collect()
-}
-
 fn benches(c: &mut Criterion) {
     let band = Band::new(0.1, 5.0).unwrap();
     let h = analytic_bins();
     let mut rig = NativeSystem::<duffing::Duffing>::new(FS, &[("kp", 0.1)], &["drive"], &["y"]).unwrap();
-    let target = rig.run(&[band_noise(band, 1)], RunMode::Transient).unwrap().swap_remove(0);
+    let drive = PeriodicNoise::new(N, FS, &RandomSpec::white(0.1, 5.0, 1.0)).unwrap().generate(&mut signal_rng(1));
+    let target = rig.run(&[drive], RunMode::Transient).unwrap().swap_remove(0);
     let mut limiter = BandLimiter::new(band, N, FS).unwrap();
 
     // One sysid step: p = P (C̃ + diag q′(y)) e.

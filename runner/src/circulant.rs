@@ -11,37 +11,7 @@ use num_complex::Complex64;
 use rustfft::{Fft, FftPlanner};
 
 use crate::error::{Error, Result};
-
-/// A frequency band [lo_hz, hi_hz], inclusive at both ends.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Band {
-    pub lo_hz: f64,
-    pub hi_hz: f64,
-}
-
-impl Band {
-    pub fn new(lo_hz: f64, hi_hz: f64) -> Result<Band> {
-        if !(lo_hz >= 0.0 && hi_hz > lo_hz && hi_hz.is_finite()) {
-            return Err(Error::invalid(format!("band must satisfy 0 <= lo < hi, got {lo_hz}:{hi_hz} Hz")));
-        }
-        Ok(Band { lo_hz, hi_hz })
-    }
-
-    /// Whether bin `l` of an `n`-point DFT at sample rate `fs` lies in the band.
-    pub fn contains_bin(&self, l: usize, n: usize, fs: f64) -> bool {
-        let f = l as f64 * fs / n as f64;
-        // A relative epsilon so a band edge that falls exactly on a bin keeps that bin.
-        let eps = 1e-9 * fs / n as f64;
-        f >= self.lo_hz - eps && f <= self.hi_hz + eps
-    }
-
-    /// 0/1 bin values of the ideal band-pass for bins 0..=n/2.
-    pub fn mask(&self, n: usize, fs: f64) -> Vec<Complex64> {
-        (0..=n / 2)
-            .map(|l| if self.contains_bin(l, n, fs) { Complex64::new(1.0, 0.0) } else { Complex64::new(0.0, 0.0) })
-            .collect()
-    }
-}
+use crate::signal::Band;
 
 /// Planned FFTs of one length with their scratch buffers: plan once, run many.
 #[derive(Clone)]
@@ -195,11 +165,12 @@ pub struct BandLimiter {
 
 impl BandLimiter {
     pub fn new(band: Band, n: usize, fs: f64) -> Result<BandLimiter> {
-        let mask: Vec<bool> = (0..=n / 2).map(|l| band.contains_bin(l, n, fs)).collect();
+        // DC is kept when the band starts at 0 Hz (a low-pass), unlike `Band::bins`.
+        let mask: Vec<bool> = (0..=n / 2).map(|l| band.contains(l as f64 * fs / n as f64)).collect();
         if !mask.iter().any(|&m| m) {
             return Err(Error::invalid(format!(
-                "band {}:{} Hz contains no DFT bin of a {n}-sample record at {fs} Hz",
-                band.lo_hz, band.hi_hz
+                "band {}..{} Hz contains no DFT bin of a {n}-sample record at {fs} Hz",
+                band.lo, band.hi
             )));
         }
         Ok(BandLimiter { mask, spectral: Spectral::new(n)? })
@@ -263,6 +234,11 @@ mod tests {
         let outside = tone(10.0);
         let sum: Vec<f64> = inside.iter().zip(&outside).map(|(a, b)| a + b).collect();
         let mut bl = BandLimiter::new(Band::new(0.1, 5.0).unwrap(), n, fs).unwrap();
+        let dc: Vec<f64> = sum.iter().map(|v| v + 3.0).collect();
+        let mut lp = BandLimiter::new(Band::new(0.0, 5.0).unwrap(), n, fs).unwrap();
+        for (a, b) in lp.apply(&dc).iter().zip(&inside) {
+            assert!((a - b - 3.0).abs() < 1e-12, "a low-pass keeps DC");
+        }
         let out = bl.apply(&sum);
         for (a, b) in out.iter().zip(&inside) {
             assert!((a - b).abs() < 1e-12);

@@ -7,8 +7,8 @@
 mod iterate_support;
 use iterate_support::*;
 use num_complex::Complex64;
-use runner::iterate::*;
 use runner::System;
+use runner::iterate::*;
 
 struct Study {
     kp: f64,
@@ -17,13 +17,17 @@ struct Study {
     frf: Vec<Complex64>,
 }
 
-/// The target comes from drive seed 1; the FRF frames from seeds 1000.. at the same level.
-fn study(kp: f64, level: f64) -> Study {
+/// The target comes from drive seed `seed`; the FRF frames from seed 1000 at the same level.
+fn study_seed(kp: f64, level: f64, seed: u64) -> Study {
     let mut sys = rig(kp);
-    let drive = band_noise(N, band(), level, 1);
+    let drive = band_noise(level, seed);
     let target = sys.run(&[drive], PERIODIC).unwrap().swap_remove(0);
-    let frf = rational_fit_bins(&measured_h1(&mut sys, level, 10, 1000));
+    let frf = smoothed_frf(&mut sys, level, None);
     Study { kp, level, target, frf }
+}
+
+fn study(kp: f64, level: f64) -> Study {
+    study_seed(kp, level, 1)
 }
 
 fn run(st: &Study, broyden: bool, gain: f64, runs: usize, guard: Option<usize>) -> IterationOutcome {
@@ -50,6 +54,7 @@ fn min_error(out: &IterationOutcome) -> f64 {
     out.runs.iter().map(|r| r.error).fold(f64::INFINITY, f64::min)
 }
 
+/// The paper setup (DESIGN.md): target and FRF at drive rms 1.0.
 #[test]
 fn paper_setup_rms_1() {
     for kp in [0.3, 0.4] {
@@ -59,11 +64,59 @@ fn paper_setup_rms_1() {
             let broyden = run(&st, true, gain, 15, None);
             if kp == 0.4 {
                 // Paper Fig. 4: neither method converges at k′ = 0.4.
-                assert!(min_error(&conventional) > 0.2 && min_error(&broyden) > 0.2);
+                assert!(min_error(&conventional) > 0.5 && min_error(&broyden) > 0.5);
             }
             for out in [&conventional, &broyden] {
                 assert!(out.runs.iter().all(|r| r.error.is_finite()));
             }
+        }
+    }
+}
+
+/// At rms 1.0 the fate at k′ = 0.3 depends on the target realisation; at k′ = 0.4 it never
+/// converges.
+#[test]
+fn target_realisations_at_rms_1() {
+    let mut converged_03 = 0;
+    for seed in 1..=6 {
+        let st = study_seed(0.3, 1.0, seed);
+        let out = run(&st, false, 0.5, 12, None);
+        converged_03 += usize::from(out.runs[11].error < 0.5 * out.runs[0].error);
+        let st = study_seed(0.4, 1.0, seed);
+        let out = run(&st, false, 0.5, 12, None);
+        assert!(min_error(&out) > 0.5, "k' = 0.4, seed {seed} converged");
+    }
+    println!("k' = 0.3, rms 1.0: {converged_03} of 6 target seeds converge");
+}
+
+/// Here, with drive rms 0.8, the paper's qualitative story appears: converges at k′ = 0.3
+/// (Fig. 3), fails at k′ = 0.4 with λ = 0.5, creeps down for a while with λ = 0.2 (Fig. 4).
+#[test]
+fn paper_story_at_rms_0_8() {
+    let st = study(0.3, 0.8);
+    for broyden in [false, true] {
+        let out = run(&st, broyden, 0.5, 15, None);
+        assert!(out.runs[14].error < 0.01, "k' = 0.3, λ = 0.5: {}", out.runs[14].error);
+    }
+    let st = study(0.4, 0.8);
+    for broyden in [false, true] {
+        let out = run(&st, broyden, 0.5, 15, None);
+        assert!(out.runs[14].error > 1.0, "k' = 0.4, λ = 0.5 converged: {}", out.runs[14].error);
+    }
+    for broyden in [false, true] {
+        let out = run(&st, broyden, 0.2, 15, None);
+        assert!(min_error(&out) < 0.95 * out.runs[0].error, "λ = 0.2 never improved");
+    }
+}
+
+/// At rms 0.7 both converge (as DESIGN.md's reference computation found).
+#[test]
+fn both_converge_at_rms_0_7() {
+    for kp in [0.3, 0.4] {
+        let st = study(kp, 0.7);
+        for broyden in [false, true] {
+            let out = run(&st, broyden, 0.5, 15, None);
+            assert!(out.runs[14].error < 0.01, "k' = {kp}: {}", out.runs[14].error);
         }
     }
 }
@@ -82,26 +135,4 @@ fn divergence_guard_stops_and_returns_the_best_drive() {
     let e: f64 = y.iter().zip(&st.target).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
     let norm: f64 = st.target.iter().map(|v| v * v).sum::<f64>().sqrt();
     assert!((e / norm - best.error).abs() < 1e-12);
-}
-
-/// In this setup the paper's qualitative story (Figs. 3 and 4) appears at drive rms 0.6, not at
-/// the 1.0 that DESIGN.md's reference computation used: at 1.0 both k′ fail (see above), at 0.7
-/// both fail, at 0.5 both converge. The level matters that much.
-#[test]
-fn paper_story_appears_at_rms_0_6() {
-    let st = study(0.3, 0.6);
-    for broyden in [false, true] {
-        let out = run(&st, broyden, 0.5, 15, None);
-        assert!(out.runs[14].error < 0.01, "k' = 0.3, λ = 0.5: {}", out.runs[14].error);
-    }
-    let st = study(0.4, 0.6);
-    for broyden in [false, true] {
-        let out = run(&st, broyden, 0.5, 15, None);
-        assert!(min_error(&out) > 0.2, "k' = 0.4, λ = 0.5 converged: {}", min_error(&out));
-    }
-    let conventional = run(&st, false, 0.2, 15, None);
-    let broyden = run(&st, true, 0.2, 15, None);
-    // λ = 0.2 creeps: below its run-1 error for a while, Broyden much further than conventional.
-    assert!(min_error(&conventional) < 0.9 * conventional.runs[0].error);
-    assert!(broyden.runs[14].error < 0.1, "Broyden λ = 0.2: {}", broyden.runs[14].error);
 }

@@ -3,7 +3,7 @@
 mod iterate_support;
 use iterate_support::*;
 use runner::ident::*;
-use runner::iterate::MeasurementNoise;
+use runner::signal::{MeasurementNoise, rms};
 use runner::{RunMode, System};
 
 fn identify(
@@ -23,7 +23,7 @@ fn identify(
 
 fn noise_5_percent() -> MeasurementNoise {
     let t = target(&mut rig(0.4), PERIODIC, 1);
-    MeasurementNoise::relative_to(0.05, &t, 5).unwrap()
+    MeasurementNoise { level: 0.05, seed: 5, reference_rms: Some(rms(&t)) }
 }
 
 fn report(label: &str, nl: &Nonlinearity) {
@@ -35,7 +35,7 @@ fn report(label: &str, nl: &Nonlinearity) {
 #[test]
 fn x_minus_c_tilde_y_vanishes_on_the_linear_rig() {
     // Drive and response samples are aligned (DESIGN.md note 1): no loop, no offset.
-    let x = band_noise(N, band(), 1.0, 99);
+    let x = band_noise(1.0, 99);
     let y = rig(0.0).run(std::slice::from_ref(&x), PERIODIC).unwrap().swap_remove(0);
     let (_, r) = linear_inverse_residual(&x, &y, &analytic_bins(N), None, FS).unwrap();
     let worst = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -45,7 +45,7 @@ fn x_minus_c_tilde_y_vanishes_on_the_linear_rig() {
 #[test]
 fn identified_cubic_without_noise_matches_k_prime() {
     let sine = identification_sine();
-    let random = band_noise(N, band(), 1.0, 99);
+    let random = band_noise(1.0, 99);
     let cases = [
         ("sine, periodic, full record", &sine, PERIODIC, RecordSelection::Full),
         ("sine, periodic, reduced record", &sine, PERIODIC, RecordSelection::Trim { fraction: 0.1 }),
@@ -72,7 +72,7 @@ fn identified_cubic_without_noise_matches_k_prime() {
 #[test]
 fn low_pass_is_needed_under_five_percent_noise() {
     let noise = noise_5_percent();
-    for (label, x) in [("sine", identification_sine()), ("random", band_noise(N, band(), 1.0, 99))] {
+    for (label, x) in [("sine", identification_sine()), ("random", band_noise(1.0, 99))] {
         let raw = identify(0.4, &x, PERIODIC, RecordSelection::Full, Some(noise), None, DegreeChoice::Fixed(3));
         report(&format!("{label}, 5% noise, no low-pass"), &raw);
         let lp = identify(0.4, &x, PERIODIC, RecordSelection::Full, Some(noise), Some(15.0), DegreeChoice::Fixed(3));
@@ -90,7 +90,7 @@ fn low_pass_is_needed_under_five_percent_noise() {
 #[test]
 fn bic_degree_choice() {
     let noise = noise_5_percent();
-    let x = band_noise(N, band(), 1.0, 99);
+    let x = band_noise(1.0, 99);
     let nl = identify(0.4, &x, PERIODIC, RecordSelection::Full, Some(noise), Some(15.0), DegreeChoice::Bic { max: 7 });
     report("random, 5% noise, low-pass, BIC up to 7", &nl);
     for s in &nl.scores {

@@ -32,7 +32,7 @@ fn exact_frf_gets_run_1_within_one_percent_for_every_strategy() {
     let mut sys = rig(0.0);
     let t = target(&mut sys, PERIODIC, 1);
     let h = analytic_bins(N);
-    let x = band_noise(N, band(), 1.0, 99);
+    let x = band_noise(1.0, 99);
     let y = averaged_response(&mut sys, &x, PERIODIC, 5, None).unwrap();
     let q = identify_nonlinearity(&x, &y, &h, &IdentOptions::new(FS)).unwrap().polynomial;
     // On a linear rig the identified nonlinearity vanishes.

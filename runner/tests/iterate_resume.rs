@@ -6,6 +6,7 @@ use std::path::Path;
 use iterate_support::*;
 use runner::iterate::records::{column, read_columns, write_columns};
 use runner::iterate::*;
+use runner::signal::{MeasurementNoise, rms};
 use runner::{Error, Result, RunMode, System};
 
 /// Delegates to the rig, then fails (like a killed simulation service) or returns NaN from a run on.
@@ -32,7 +33,12 @@ impl System for Faulty {
             if self.nan {
                 return Ok(vec![vec![f64::NAN; drive[0].len()]]);
             }
-            return Err(Error::Fmu { fmu: "rig".into(), function: "fmi2DoStep".into(), time: 0.0, message: "killed".into() });
+            return Err(Error::Fmu {
+                fmu: "rig".into(),
+                function: "fmi2DoStep".into(),
+                time: 0.0,
+                message: "killed".into(),
+            });
         }
         self.inner.run(drive, mode)
     }
@@ -40,9 +46,9 @@ impl System for Faulty {
 
 fn setup() -> (Vec<f64>, Vec<num_complex::Complex64>, MeasurementNoise) {
     let t = target(&mut rig(0.3), PERIODIC, 1);
-    let noise = MeasurementNoise::relative_to(0.02, &t, 11).unwrap();
+    let noise = MeasurementNoise { level: 0.02, seed: 11, reference_rms: Some(rms(&t)) };
     // At rms 1.0 Broyden diverges here; what matters is that its growing state survives a resume.
-    (t, rational_fit_bins(&measured_h1(&mut rig(0.3), 1.0, 10, 1000)), noise)
+    (t, smoothed_frf(&mut rig(0.3), 1.0, None), noise)
 }
 
 fn config(dir: &Path, noise: MeasurementNoise, runs: usize) -> IterationConfig {
@@ -63,7 +69,8 @@ fn drive_file(dir: &Path, run: usize) -> String {
 fn resume_after_interruption_is_identical_to_an_uninterrupted_run() {
     let (t, frf, noise) = setup();
     let whole = tempfile::tempdir().unwrap();
-    let reference = iterate(&mut rig(0.3), &t, &mut Broyden::new(&frf, N).unwrap(), &config(whole.path(), noise, 8)).unwrap();
+    let reference =
+        iterate(&mut rig(0.3), &t, &mut Broyden::new(&frf, N).unwrap(), &config(whole.path(), noise, 8)).unwrap();
 
     // Killed during run 5: runs 1–4 are recorded.
     let cut = tempfile::tempdir().unwrap();
@@ -131,7 +138,8 @@ fn drive_limit_is_never_exceeded() {
     cfg.drive_limit = Some(1.5);
     cfg.out_dir = Some(dir.path().to_path_buf());
     let q = runner::ident::Polynomial::new(vec![0.0, 0.0, 0.0, 0.4]);
-    let out = iterate(&mut rig(0.4), &t, &mut SystemIdentification::new(&analytic_bins(N), q, N).unwrap(), &cfg).unwrap();
+    let out =
+        iterate(&mut rig(0.4), &t, &mut SystemIdentification::new(&analytic_bins(N), q, N).unwrap(), &cfg).unwrap();
     println!("{}", table("sysid with drive limit 1.5", &out.error_percent()));
     assert!(out.runs.iter().all(|r| r.clipped_samples > 0), "the limit should be active here");
     for r in &out.runs {
@@ -163,8 +171,13 @@ fn bad_arguments_are_named() {
     cfg.gain = -1.0;
     let err = iterate(&mut rig(0.0), &t, &mut Conventional::new(&h, N).unwrap(), &cfg).unwrap_err();
     assert!(err.to_string().contains("gain"), "{err}");
-    let err = iterate(&mut rig(0.0), &t[..1024], &mut Conventional::new(&h, N).unwrap(), &IterationConfig::new(band(), PERIODIC))
-        .unwrap_err();
+    let err = iterate(
+        &mut rig(0.0),
+        &t[..1024],
+        &mut Conventional::new(&h, N).unwrap(),
+        &IterationConfig::new(band(), PERIODIC),
+    )
+    .unwrap_err();
     assert!(err.to_string().contains("2048"), "{err}");
     assert!(Conventional::new(&h[..100], N).is_err());
 }

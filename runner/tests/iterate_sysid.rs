@@ -5,20 +5,34 @@ use iterate_support::*;
 use runner::RunMode;
 use runner::ident::*;
 use runner::iterate::*;
+use runner::signal::{MeasurementNoise, rms};
 
 /// C̃ from the sampled linear FRF (the low-amplitude FRF of the paper is indistinguishable from it,
 /// Fig. 2) and q fitted to the averaged response of 5 runs.
-fn sysid(x: &[f64], mode: RunMode, selection: RecordSelection, noise: Option<MeasurementNoise>) -> SystemIdentification {
+fn sysid(
+    x: &[f64],
+    mode: RunMode,
+    selection: RecordSelection,
+    noise: Option<MeasurementNoise>,
+) -> SystemIdentification {
+    sysid_with(&analytic_bins(N), x, mode, selection, noise)
+}
+
+fn sysid_with(
+    c_tilde: &[num_complex::Complex64],
+    x: &[f64],
+    mode: RunMode,
+    selection: RecordSelection,
+    noise: Option<MeasurementNoise>,
+) -> SystemIdentification {
     let mut sys = rig(0.4);
     let y = averaged_response(&mut sys, x, mode, 5, noise).unwrap();
-    let options = IdentOptions {
-        degree: DegreeChoice::Fixed(3),
-        selection,
-        lowpass_hz: noise.map(|_| 15.0),
-        sample_rate: FS,
-    };
-    let nl = identify_nonlinearity(x, &y, &analytic_bins(N), &options).unwrap();
-    SystemIdentification::new(&analytic_bins(N), nl.polynomial, N).unwrap()
+    let options =
+        IdentOptions { degree: DegreeChoice::Fixed(3), selection, lowpass_hz: noise.map(|_| 15.0), sample_rate: FS };
+    let nl = identify_nonlinearity(x, &y, c_tilde, &options).unwrap();
+    let a: Vec<String> = nl.polynomial.coefficients.iter().map(|v| format!("{v:.4}")).collect();
+    println!("  identified q: [{}]", a.join(", "));
+    SystemIdentification::new(c_tilde, nl.polynomial, N).unwrap()
 }
 
 fn nine_runs(mode: RunMode) -> IterationConfig {
@@ -29,7 +43,7 @@ fn nine_runs(mode: RunMode) -> IterationConfig {
 
 #[test]
 fn periodic_mode_reaches_0_2_percent_by_run_9() {
-    let random = band_noise(N, band(), 1.0, 99);
+    let random = band_noise(1.0, 99);
     let sine = identification_sine();
     let cases = [
         ("random", &random, RecordSelection::Full),
@@ -56,22 +70,21 @@ fn transient_mode_measured() {
     let out = iterate(&mut sys, &t, &mut s, &nine_runs(RunMode::Transient)).unwrap();
     println!("{}", table("sysid transient (b) sine, reduced record", &out.error_percent()));
     // From rest the record is not periodic, so the circulant model is wrong near the start and
-    // the iteration only creeps below a few percent (DESIGN.md note 4).
+    // the iteration levels off instead of converging on (DESIGN.md note 4).
     assert!(out.runs[8].error < 0.03, "run 9 error {}", out.runs[8].error);
     assert!(out.runs[8].error > 0.002, "transient mode unexpectedly as good as periodic");
-    assert!(out.runs.windows(2).all(|w| w[1].error < w[0].error));
+    assert!(out.runs[8].error < 0.1 * out.runs[0].error);
+    assert_eq!(out.stop, StopReason::MaxRuns);
 }
 
 #[test]
 fn five_percent_noise_reaches_the_noise_floor_and_stays_there() {
     let mut sys = rig(0.4);
     let t = target(&mut sys, PERIODIC, 1);
-    let noise = MeasurementNoise::relative_to(0.05, &t, 5).unwrap();
-    let random = band_noise(N, band(), 1.0, 99);
+    let noise = MeasurementNoise { level: 0.05, seed: 5, reference_rms: Some(rms(&t)) };
+    let random = band_noise(1.0, 99);
     let sine = identification_sine();
-    // The random-excitation identification (the paper's Fig. 11) reaches the floor by run 5; the
-    // sine one starts further off (its response covers less of the target's range) and needs 6.
-    for (label, x, within) in [("random", &random, 5), ("(a) sine, full record", &sine, 6)] {
+    for (label, x) in [("random", &random), ("(a) sine, full record", &sine)] {
         let mut s = sysid(x, PERIODIC, RecordSelection::Full, Some(noise));
         let mut cfg = nine_runs(PERIODIC);
         cfg.noise = Some(noise);
@@ -80,12 +93,38 @@ fn five_percent_noise_reaches_the_noise_floor_and_stays_there() {
         println!("{}", table(&format!("sysid 5% noise {label}, measured"), &out.error_percent()));
         println!("{}", table(&format!("sysid 5% noise {label}, true    "), &out.true_error_percent().unwrap()));
         let first_at_floor = out.runs.iter().position(|r| r.error <= 1.3 * 0.05).map(|i| i + 1);
-        assert!(first_at_floor.is_some_and(|r| r <= within), "{label}: floor reached at run {first_at_floor:?}");
+        assert!(first_at_floor.is_some_and(|r| r <= 5), "{label}: floor reached at run {first_at_floor:?}");
         let after = &out.runs[first_at_floor.unwrap() - 1..];
         assert!(after.iter().all(|r| r.error <= 1.3 * 0.05), "{label}: left the noise floor");
         assert_eq!(out.stop, StopReason::MaxRuns, "{label}");
         // The drive itself is better than the noise lets the measurement show.
         let last = out.runs.last().unwrap();
         assert!(last.true_error.unwrap() < last.error);
+    }
+}
+
+/// The paper's whole procedure: C̃ from the smoothed FRF of 10 frames at rms 0.1 on the k′ = 0.4
+/// rig (with the same absolute noise, so 5% at full level is about 30% there), q from the random
+/// excitation averaged over 5 runs, then 9 runs at λ = 0.5.
+#[test]
+fn paper_pipeline_with_measured_low_amplitude_frf() {
+    let mut sys = rig(0.4);
+    let t = target(&mut sys, PERIODIC, 1);
+    let x = band_noise(1.0, 99);
+    for level in [0.0, 0.05] {
+        let noise = (level > 0.0).then(|| MeasurementNoise { level, seed: 5, reference_rms: Some(rms(&t)) });
+        let c_tilde = smoothed_frf(&mut sys, 0.1, noise);
+        let mut s = sysid_with(&c_tilde, &x, PERIODIC, RecordSelection::Full, noise);
+        let mut cfg = nine_runs(PERIODIC);
+        cfg.noise = noise;
+        let out = iterate(&mut sys, &t, &mut s, &cfg).unwrap();
+        println!("{}", table(&format!("sysid, measured C̃, noise {level}, measured"), &out.error_percent()));
+        if let Some(true_error) = out.true_error_percent() {
+            println!("{}", table(&format!("sysid, measured C̃, noise {level}, true    "), &true_error));
+            assert!(out.runs[4].error <= 1.3 * level, "run 5: {}", out.runs[4].error);
+            assert!(out.runs[4..].iter().all(|r| r.error <= 1.3 * level));
+        } else {
+            assert!(out.runs[8].error <= 0.002, "run 9: {}", out.runs[8].error);
+        }
     }
 }

@@ -4,9 +4,10 @@ use num_complex::Complex64;
 
 use super::polynomial::{Polynomial, fit_polynomial};
 use super::selection::RecordSelection;
-use crate::circulant::{Band, BandLimiter, Circulant};
+use crate::circulant::{BandLimiter, Circulant};
 use crate::error::{Error, Result};
-use crate::iterate::{IDENT_STREAM_BASE, MeasurementNoise};
+use crate::iterate::{IDENT_STREAM_BASE, add_record_noise, noise_sigma};
+use crate::signal::{Band, MeasurementNoise};
 use crate::system::{RunMode, System};
 
 /// How the polynomial degree is chosen.
@@ -16,7 +17,9 @@ pub enum DegreeChoice {
     /// The degree in 1..=max with the lowest Bayesian information criterion
     /// BIC = n ln(RSS/n) + (d+1) ln n, n the (weighted) number of samples fitted.
     /// Noise-free data has no noise floor, so BIC then tends to the highest degree offered.
-    Bic { max: usize },
+    Bic {
+        max: usize,
+    },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -118,13 +121,20 @@ pub fn identify_nonlinearity(
                 }
             }
             let (_, fit) = best.expect("at least one degree tried");
-            Ok(Nonlinearity { residual_rms: rms_of(fit.weighted_rss), polynomial: fit.polynomial, samples_used, scores })
+            Ok(Nonlinearity {
+                residual_rms: rms_of(fit.weighted_rss),
+                polynomial: fit.polynomial,
+                samples_used,
+                scores,
+            })
         }
     }
 }
 
 /// Runs the same drive `repeats` times and averages the responses (the paper uses 5), adding
-/// independent measurement noise to each run when given. Single-channel systems only.
+/// independent measurement noise to each run when given. The paper's noise level is relative
+/// to the full-amplitude target: pass its rms as `reference_rms` (without it the level is
+/// relative to each clean response). Single-channel systems only.
 pub fn averaged_response(
     system: &mut dyn System,
     drive: &[f64],
@@ -146,8 +156,9 @@ pub fn averaged_response(
     let record = vec![drive.to_vec()];
     for r in 0..repeats {
         let mut y = system.run(&record, mode)?.swap_remove(0);
-        if let Some(noise) = noise {
-            noise.add_to(IDENT_STREAM_BASE + r as u64, &mut y);
+        if let Some(noise) = &noise {
+            let sigma = noise_sigma(noise, &y)?;
+            add_record_noise(sigma, noise.seed, IDENT_STREAM_BASE + r as u64, &mut y);
         }
         for (s, v) in sum.iter_mut().zip(&y) {
             *s += v;

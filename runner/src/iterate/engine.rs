@@ -6,11 +6,12 @@
 
 use std::path::PathBuf;
 
-use super::noise::MeasurementNoise;
+use super::noise::{add_record_noise, noise_sigma};
 use super::records::{RunFiles, column, read_columns, write_columns};
 use super::strategy::Strategy;
-use crate::circulant::{Band, BandLimiter};
+use crate::circulant::BandLimiter;
 use crate::error::{Error, Result};
+use crate::signal::{Band, MeasurementNoise};
 use crate::system::{RunMode, System};
 
 #[derive(Clone, Debug)]
@@ -29,7 +30,8 @@ pub struct IterationConfig {
     /// Stop once the error has grown this many runs in a row. With measurement noise, runs whose
     /// error is within 1.5× the noise floor (the error a perfect drive would show) do not count.
     pub divergence_runs: usize,
-    /// Measurement noise added to each response (stream = run number).
+    /// Measurement noise added to each response (stream = run number of `seed`). Its level is
+    /// relative to the target's rms unless `reference_rms` is given (the paper's convention).
     pub noise: Option<MeasurementNoise>,
     /// Where per-run records go; required for [`resume`].
     pub out_dir: Option<PathBuf>,
@@ -68,7 +70,9 @@ pub enum StopReason {
     Converged,
     MaxRuns,
     /// The error grew for this many consecutive runs.
-    Diverged { growing_runs: usize },
+    Diverged {
+        growing_runs: usize,
+    },
     /// A run or the next step failed numerically (non-finite response or step).
     Failed(String),
 }
@@ -182,6 +186,8 @@ struct Engine<'a> {
     system: &'a mut dyn System,
     target: &'a [f64],
     target_norm: f64,
+    /// Noise standard deviation (0 without noise).
+    noise_sigma: f64,
     /// Expected measured error of a perfect drive: noise σ √N / |y^D|.
     noise_floor: f64,
     strategy: &'a mut dyn Strategy,
@@ -242,13 +248,16 @@ impl<'a> Engine<'a> {
         {
             return Err(Error::invalid(format!("drive limit must be positive, got {l}")));
         }
+        config.band.check_nyquist(system.sample_rate())?;
         let band = BandLimiter::new(config.band, n, system.sample_rate())?;
+        let noise_sigma = config.noise.as_ref().map_or(Ok(0.0), |z| noise_sigma(z, target))?;
         let files = config.out_dir.as_deref().map(RunFiles::create).transpose()?;
         Ok(Engine {
             system,
             target,
             target_norm,
-            noise_floor: config.noise.map_or(0.0, |z| z.sigma * (n as f64).sqrt() / target_norm),
+            noise_sigma,
+            noise_floor: noise_sigma * (n as f64).sqrt() / target_norm,
             strategy,
             config,
             band,
@@ -302,7 +311,7 @@ impl<'a> Engine<'a> {
             let (y, y_true) = match self.config.noise {
                 Some(noise) => {
                     let mut y = y_true.clone();
-                    noise.add_to(run as u64, &mut y);
+                    add_record_noise(self.noise_sigma, noise.seed, run as u64, &mut y);
                     (y, Some(y_true))
                 }
                 None => (y_true, None),
@@ -384,8 +393,9 @@ impl<'a> Engine<'a> {
         let runs: Vec<f64> = std::iter::once(0.0).chain(self.runs.iter().map(|r| r.run as f64)).collect();
         let err: Vec<f64> = std::iter::once(100.0).chain(self.runs.iter().map(|r| 100.0 * r.error)).collect();
         if self.config.noise.is_some() {
-            let t: Vec<f64> =
-                std::iter::once(100.0).chain(self.runs.iter().map(|r| 100.0 * r.true_error.unwrap_or(f64::NAN))).collect();
+            let t: Vec<f64> = std::iter::once(100.0)
+                .chain(self.runs.iter().map(|r| 100.0 * r.true_error.unwrap_or(f64::NAN)))
+                .collect();
             write_columns(&files.convergence(), &["run", "error_percent", "true_error_percent"], &[&runs, &err, &t])
         } else {
             write_columns(&files.convergence(), &["run", "error_percent"], &[&runs, &err])

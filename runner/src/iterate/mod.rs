@@ -11,6 +11,6 @@ mod sysid;
 pub use broyden::Broyden;
 pub use conventional::Conventional;
 pub use engine::{IterationConfig, IterationOutcome, RunRecord, StopReason, iterate, resume};
-pub use noise::{IDENT_STREAM_BASE, MeasurementNoise, rms};
+pub use noise::{IDENT_STREAM_BASE, add_record_noise, noise_sigma};
 pub use strategy::Strategy;
 pub use sysid::SystemIdentification;

@@ -1,50 +1,41 @@
-//! Seeded measurement noise added to responses in studies (paper section 6).
+//! Seeded measurement noise per record (paper section 6), configured by
+//! [`crate::signal::MeasurementNoise`].
 //!
-//! Each record gets its own ChaCha stream derived from (seed, stream), so a resumed iteration
-//! draws exactly the noise an uninterrupted one would, without storing generator state.
+//! Each record draws from its own ChaCha stream (seed, stream), so a resumed iteration adds
+//! exactly the noise an uninterrupted one would, with no generator state to store.
 
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
-use rand_distr::StandardNormal;
+use rand_distr::{Distribution, StandardNormal};
 
 use crate::error::{Error, Result};
+use crate::signal::{MeasurementNoise, rms, signal_rng};
 
 /// Streams at or above this are used by identification runs, below it by iteration runs,
 /// so the same seed never gives two records the same noise.
 pub const IDENT_STREAM_BASE: u64 = 1 << 32;
 
-/// White Gaussian measurement noise of standard deviation `sigma` (response units).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MeasurementNoise {
-    pub sigma: f64,
-    pub seed: u64,
-}
-
-impl MeasurementNoise {
-    /// The paper's convention: the noise level is the rms of the noise over the rms of the target.
-    pub fn relative_to(level: f64, target: &[f64], seed: u64) -> Result<MeasurementNoise> {
-        if !(level >= 0.0 && level.is_finite()) {
-            return Err(Error::invalid(format!("noise level must be a non-negative number, got {level}")));
-        }
-        Ok(MeasurementNoise { sigma: level * rms(target), seed })
+/// The noise standard deviation: `level · reference_rms`, or `level · rms(reference)` when the
+/// configuration gives no absolute reference.
+pub fn noise_sigma(noise: &MeasurementNoise, reference: &[f64]) -> Result<f64> {
+    if !(noise.level >= 0.0 && noise.level.is_finite()) {
+        return Err(Error::invalid(format!("noise level must be non-negative, got {}", noise.level)));
     }
-
-    /// Adds this noise, drawn from stream `stream`, to `y`.
-    pub fn add_to(&self, stream: u64, y: &mut [f64]) {
-        let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
-        rng.set_stream(stream);
-        for v in y {
-            let z: f64 = rng.sample(StandardNormal);
-            *v += self.sigma * z;
+    match noise.reference_rms {
+        Some(r) if !(r > 0.0 && r.is_finite()) => {
+            Err(Error::invalid(format!("noise reference rms must be positive, got {r}")))
         }
+        Some(r) => Ok(noise.level * r),
+        None => Ok(noise.level * rms(reference)),
     }
 }
 
-pub fn rms(x: &[f64]) -> f64 {
-    if x.is_empty() {
-        return 0.0;
+/// Adds white Gaussian noise of standard deviation `sigma` from stream `stream` of `seed` to `y`.
+pub fn add_record_noise(sigma: f64, seed: u64, stream: u64, y: &mut [f64]) {
+    let mut rng = signal_rng(seed);
+    rng.set_stream(stream);
+    for v in y {
+        let z: f64 = StandardNormal.sample(&mut rng);
+        *v += sigma * z;
     }
-    (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt()
 }
 
 #[cfg(test)]
@@ -54,17 +45,20 @@ mod tests {
     #[test]
     fn noise_has_requested_rms_and_is_reproducible_per_stream() {
         let target: Vec<f64> = (0..20000).map(|i| (i as f64 * 0.01).sin() * 2.0).collect();
-        let noise = MeasurementNoise::relative_to(0.05, &target, 7).unwrap();
+        let cfg = MeasurementNoise { level: 0.05, seed: 7, reference_rms: None };
+        let sigma = noise_sigma(&cfg, &target).unwrap();
         let mut a = vec![0.0; 20000];
-        noise.add_to(3, &mut a);
+        add_record_noise(sigma, 7, 3, &mut a);
         let ratio = rms(&a) / rms(&target);
         assert!((ratio - 0.05).abs() < 0.002, "ratio {ratio}");
         let mut b = vec![0.0; 20000];
-        noise.add_to(3, &mut b);
+        add_record_noise(sigma, 7, 3, &mut b);
         assert_eq!(a, b);
         let mut c = vec![0.0; 20000];
-        noise.add_to(4, &mut c);
+        add_record_noise(sigma, 7, 4, &mut c);
         assert_ne!(a, c);
-        assert!(MeasurementNoise::relative_to(-1.0, &target, 0).is_err());
+        assert_eq!(noise_sigma(&MeasurementNoise { reference_rms: Some(2.0), ..cfg }, &target).unwrap(), 0.1);
+        assert!(noise_sigma(&MeasurementNoise { level: -1.0, ..cfg }, &target).is_err());
+        assert!(noise_sigma(&MeasurementNoise { reference_rms: Some(0.0), ..cfg }, &target).is_err());
     }
 }
