@@ -31,8 +31,20 @@ fn study(kp: f64, level: f64) -> Study {
 }
 
 fn run(st: &Study, broyden: bool, gain: f64, runs: usize, guard: Option<usize>) -> IterationOutcome {
+    run_with(st, broyden, gain, GainPolicy::Fixed, runs, guard)
+}
+
+fn run_with(
+    st: &Study,
+    broyden: bool,
+    gain: f64,
+    policy: GainPolicy,
+    runs: usize,
+    guard: Option<usize>,
+) -> IterationOutcome {
     let mut cfg = IterationConfig::new(band(), PERIODIC);
     cfg.gain = gain;
+    cfg.gain_policy = policy;
     cfg.max_runs = runs;
     cfg.tolerance = 0.0;
     cfg.divergence_runs = guard.unwrap_or(usize::MAX);
@@ -44,7 +56,10 @@ fn run(st: &Study, broyden: bool, gain: f64, runs: usize, guard: Option<usize>) 
     };
     println!(
         "{}  [{:?}]",
-        table(&format!("{} k'={} rms={} gain={}", out.strategy, st.kp, st.level, gain), &out.error_percent()),
+        table(
+            &format!("{} {:?} k'={} rms={} gain={}", out.strategy, policy, st.kp, st.level, gain),
+            &out.error_percent()
+        ),
         out.stop
     );
     out
@@ -135,4 +150,22 @@ fn divergence_guard_stops_and_returns_the_best_drive() {
     let e: f64 = y.iter().zip(&st.target).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
     let norm: f64 = st.target.iter().map(|v| v * v).sum::<f64>().sqrt();
     assert!((e / norm - best.error).abs() < 1e-12);
+}
+
+/// The line-search variant (a separate method, not the paper's fixed gain) on the paper setup.
+#[test]
+fn backtracking_line_search_at_rms_1() {
+    for kp in [0.3, 0.4] {
+        let st = study(kp, 1.0);
+        for broyden in [false, true] {
+            let out = run_with(&st, broyden, 0.5, GainPolicy::Backtracking { min_gain: 0.01 }, 20, None);
+            let gains: Vec<String> = out.runs.iter().map(|r| format!("{:.3}", r.gain)).collect();
+            println!("  gains: {}", gains.join(" "));
+            let fixed = run(&st, broyden, 0.5, 20, None);
+            // Rejected trials never become the base of a step, so it does no worse than fixed λ —
+            // but the direction itself is poor here, so it stalls near 100% instead of converging.
+            assert!(min_error(&out) <= min_error(&fixed));
+            assert!(min_error(&out) > 0.5);
+        }
+    }
 }

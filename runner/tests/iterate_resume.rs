@@ -92,6 +92,24 @@ fn resume_after_interruption_is_identical_to_an_uninterrupted_run() {
 }
 
 #[test]
+fn backtracking_state_survives_a_resume() {
+    let (t, frf, noise) = setup();
+    let cfg = |dir: &Path, runs| {
+        let mut c = config(dir, noise, runs);
+        c.gain_policy = GainPolicy::Backtracking { min_gain: 0.05 };
+        c
+    };
+    let whole = tempfile::tempdir().unwrap();
+    let reference = iterate(&mut rig(0.3), &t, &mut Broyden::new(&frf, N).unwrap(), &cfg(whole.path(), 8)).unwrap();
+    let cut = tempfile::tempdir().unwrap();
+    iterate(&mut rig(0.3), &t, &mut Broyden::new(&frf, N).unwrap(), &cfg(cut.path(), 4)).unwrap();
+    let resumed = resume(&mut rig(0.3), &t, &mut Broyden::new(&frf, N).unwrap(), &cfg(cut.path(), 8)).unwrap();
+    assert!(reference.runs.iter().any(|r| r.gain < 0.5 && r.gain > 0.0), "no step was rejected");
+    assert_eq!(reference.runs, resumed.runs);
+    assert_eq!(reference.best_drive, resumed.best_drive);
+}
+
+#[test]
 fn a_run_recorded_but_not_committed_is_redone_identically() {
     // kill -9 after the response file of run 3 was renamed into place but before the
     // convergence table was: the table (the commit point) still lists runs 1–2.

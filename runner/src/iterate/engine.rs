@@ -14,10 +14,23 @@ use crate::error::{Error, Result};
 use crate::signal::{Band, MeasurementNoise};
 use crate::system::{RunMode, System};
 
+/// How the gain λ is set from run to run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum GainPolicy {
+    /// λ fixed by the operator (the paper's iteration).
+    Fixed,
+    /// A backtracking line search along the strategy's direction, reported as its own method: a
+    /// run whose error is not below the best so far is rejected, and the next run steps from the
+    /// best drive again with λ halved (not below `min_gain`); after an accepted run λ doubles
+    /// back up to the configured gain. Every trial is a real run and is recorded as one.
+    Backtracking { min_gain: f64 },
+}
+
 #[derive(Clone, Debug)]
 pub struct IterationConfig {
-    /// The fixed gain λ (eq. 4).
+    /// The gain λ (eq. 4): fixed, or the largest one with [`GainPolicy::Backtracking`].
     pub gain: f64,
+    pub gain_policy: GainPolicy,
     /// The most system runs in total (a resumed iteration counts the stored ones).
     pub max_runs: usize,
     /// Stop when the measured fractional error falls below this (eq. 7); 1e-3 is 0.1%.
@@ -42,6 +55,7 @@ impl IterationConfig {
     pub fn new(band: Band, mode: RunMode) -> IterationConfig {
         IterationConfig {
             gain: 0.5,
+            gain_policy: GainPolicy::Fixed,
             max_runs: 9,
             tolerance: 1e-3,
             band,
@@ -63,6 +77,8 @@ pub struct RunRecord {
     pub true_error: Option<f64>,
     /// Drive samples clipped to the drive limit in this run.
     pub clipped_samples: usize,
+    /// The gain of the step that produced the next drive (0 after the last run).
+    pub gain: f64,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -80,6 +96,7 @@ pub enum StopReason {
 #[derive(Clone, Debug)]
 pub struct IterationOutcome {
     pub strategy: &'static str,
+    pub gain_policy: GainPolicy,
     pub runs: Vec<RunRecord>,
     pub stop: StopReason,
     /// The run with the lowest measured error, its drive and measured response.
@@ -197,6 +214,7 @@ struct Engine<'a> {
     runs: Vec<RunRecord>,
     best: Option<Best>,
     growing: usize,
+    gain: f64,
 }
 
 fn norm(x: &[f64]) -> f64 {
@@ -243,6 +261,14 @@ impl<'a> Engine<'a> {
         if config.max_runs == 0 || config.divergence_runs == 0 {
             return Err(Error::invalid("max runs and divergence runs must be at least 1"));
         }
+        if let GainPolicy::Backtracking { min_gain } = config.gain_policy
+            && !(min_gain > 0.0 && min_gain <= config.gain)
+        {
+            return Err(Error::invalid(format!(
+                "backtracking minimum gain must be in (0, gain = {}], got {min_gain}",
+                config.gain
+            )));
+        }
         if let Some(l) = config.drive_limit
             && (l.is_nan() || l <= 0.0)
         {
@@ -265,6 +291,7 @@ impl<'a> Engine<'a> {
             runs: Vec::new(),
             best: None,
             growing: 0,
+            gain: config.gain,
         })
     }
 
@@ -287,7 +314,7 @@ impl<'a> Engine<'a> {
             if let Some(stop) = stop {
                 return self.finish(stop);
             }
-            match self.next_drive(&s.drive, &s.response)? {
+            match self.step_after(run, &s.drive, &s.response)? {
                 Some(next) => x = next,
                 None => return self.finish(StopReason::Failed("non-finite drive update".into())),
             }
@@ -332,7 +359,7 @@ impl<'a> Engine<'a> {
             if run == self.config.max_runs {
                 break;
             }
-            match self.next_drive(&x, &y)? {
+            match self.step_after(run, &x, &y)? {
                 Some(next) => x = next,
                 None => return self.finish(StopReason::Failed("non-finite drive update".into())),
             }
@@ -358,7 +385,7 @@ impl<'a> Engine<'a> {
         let error = fractional_error(self.target, self.target_norm, y);
         let true_error = y_true.map(|t| fractional_error(self.target, self.target_norm, t));
         let previous = self.runs.last().map_or(1.0, |r| r.error);
-        self.runs.push(RunRecord { run, error, true_error, clipped_samples: 0 });
+        self.runs.push(RunRecord { run, error, true_error, clipped_samples: 0, gain: 0.0 });
         self.strategy.observe(x, y)?;
         if self.best.as_ref().is_none_or(|b| error < b.error) {
             self.best = Some(Best { run, error, drive: x.to_vec(), response: y.to_vec() });
@@ -378,6 +405,30 @@ impl<'a> Engine<'a> {
         })
     }
 
+    /// The next drive after run `run` (drive x, response y), or None when the step is not finite.
+    fn step_after(&mut self, run: usize, x: &[f64], y: &[f64]) -> Result<Option<Vec<f64>>> {
+        let next = match self.config.gain_policy {
+            GainPolicy::Fixed => self.next_drive(x, y)?,
+            GainPolicy::Backtracking { min_gain } => {
+                let best = self.best.as_ref().expect("a run was absorbed");
+                if best.run == run {
+                    self.gain = (2.0 * self.gain).min(self.config.gain);
+                    self.next_drive(x, y)?
+                } else {
+                    // Rejected: step again from the best drive with a shorter step. Observing the
+                    // best run again gives the strategy the Jacobian there (and Broyden one more
+                    // secant pair, rejected run → best run).
+                    self.gain = (0.5 * self.gain).max(min_gain);
+                    let (bx, by) = (best.drive.clone(), best.response.clone());
+                    self.strategy.observe(&bx, &by)?;
+                    self.next_drive(&bx, &by)?
+                }
+            }
+        };
+        self.runs.last_mut().expect("absorbed").gain = self.gain;
+        Ok(next)
+    }
+
     /// x + λ P Bₙ⁻¹ (y^D − y), or None when the step is not finite.
     fn next_drive(&mut self, x: &[f64], y: &[f64]) -> Result<Option<Vec<f64>>> {
         let e: Vec<f64> = self.target.iter().zip(y).map(|(d, v)| d - v).collect();
@@ -385,7 +436,7 @@ impl<'a> Engine<'a> {
         if p.iter().any(|v| !v.is_finite()) {
             return Ok(None);
         }
-        Ok(Some(x.iter().zip(&p).map(|(xi, pi)| xi + self.config.gain * pi).collect()))
+        Ok(Some(x.iter().zip(&p).map(|(xi, pi)| xi + self.gain * pi).collect()))
     }
 
     fn write_convergence(&self) -> Result<()> {
@@ -406,6 +457,7 @@ impl<'a> Engine<'a> {
         let best = self.best.ok_or_else(|| Error::Numeric("no run completed".into()))?;
         Ok(IterationOutcome {
             strategy: self.strategy.name(),
+            gain_policy: self.config.gain_policy,
             runs: self.runs,
             stop,
             best_run: best.run,

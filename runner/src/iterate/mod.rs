@@ -10,7 +10,7 @@ mod sysid;
 
 pub use broyden::Broyden;
 pub use conventional::Conventional;
-pub use engine::{IterationConfig, IterationOutcome, RunRecord, StopReason, iterate, resume};
+pub use engine::{GainPolicy, IterationConfig, IterationOutcome, RunRecord, StopReason, iterate, resume};
 pub use noise::{IDENT_STREAM_BASE, add_record_noise, noise_sigma};
 pub use strategy::Strategy;
 pub use sysid::SystemIdentification;
