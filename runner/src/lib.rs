@@ -1,8 +1,11 @@
 //! Drive-file iteration for servo-hydraulic test rigs on FMI 2.0 co-simulation FMUs.
 
+pub mod circulant;
 pub mod error;
 pub mod frf;
 pub mod fs_util;
+pub mod ident;
+pub mod iterate;
 pub mod native;
 pub mod plot;
 pub mod report;

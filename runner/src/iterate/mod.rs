@@ -1,0 +1,16 @@
+//! Drive-file iteration (paper eqs. 3–8): one engine, three Jacobian strategies.
+
+mod broyden;
+mod conventional;
+mod engine;
+mod noise;
+pub mod records;
+mod strategy;
+mod sysid;
+
+pub use broyden::Broyden;
+pub use conventional::Conventional;
+pub use engine::{GainPolicy, IterationConfig, IterationOutcome, RunRecord, StopReason, iterate, resume};
+pub use noise::{IDENT_STREAM_BASE, add_record_noise, noise_sigma};
+pub use strategy::Strategy;
+pub use sysid::SystemIdentification;
