@@ -1,7 +1,10 @@
 //! Drive-file iteration for servo-hydraulic test rigs on FMI 2.0 co-simulation FMUs.
 
 pub mod error;
+pub mod fmu;
 pub mod native;
+pub mod rig;
+pub mod simulate;
 pub mod system;
 
 pub use error::{Error, Result};

@@ -1,0 +1,153 @@
+//! The callbacks handed to `fmi2Instantiate`, owned by the runner.
+//!
+//! The `fmi` crate's logger reads `category` without a NULL check and panics on an unexpected
+//! status; ours is a C shim (`logger.c`) that formats the printf-style message and calls
+//! [`runner_fmu_log_message`], which tolerates NULL strings, any status, and never unwinds.
+
+use std::collections::VecDeque;
+use std::ffi::{CStr, c_char, c_int, c_void};
+use std::sync::Mutex;
+
+use super::ffi;
+
+unsafe extern "C" {
+    /// Defined in logger.c; variadic, so it can only be declared, not defined, in Rust.
+    fn runner_fmu_logger(env: ffi::ComponentEnvironment, instance: ffi::Str, status: ffi::Status, category: ffi::Str, message: ffi::Str, ...);
+    fn calloc(count: usize, size: usize) -> *mut c_void;
+    fn free(ptr: *mut c_void);
+}
+
+/// How many recent messages an instance keeps to explain a failed call.
+const RECENT: usize = 16;
+
+/// One message logged by the FMU.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LogMessage {
+    pub status: ffi::Status,
+    pub category: String,
+    pub text: String,
+}
+
+/// Where one instance's log messages go: warnings and worse are printed to stderr, and the
+/// recent ones are kept so that a failed call's error can quote what the FMU said.
+pub struct LogSink {
+    fmu: String,
+    echo: bool,
+    recent: Mutex<VecDeque<LogMessage>>,
+}
+
+impl LogSink {
+    pub fn new(fmu: &str, echo: bool) -> LogSink {
+        LogSink { fmu: fmu.to_owned(), echo, recent: Mutex::new(VecDeque::with_capacity(RECENT)) }
+    }
+
+    fn push(&self, message: LogMessage) {
+        if self.echo && message.status != ffi::OK {
+            eprintln!("FMU '{}' {} [{}]: {}", self.fmu, status_name(message.status), message.category, message.text);
+        }
+        let mut recent = self.recent.lock().unwrap_or_else(|p| p.into_inner());
+        if recent.len() == RECENT {
+            recent.pop_front();
+        }
+        recent.push_back(message);
+    }
+
+    /// Takes the messages logged since the last call.
+    pub fn drain(&self) -> Vec<LogMessage> {
+        self.recent.lock().unwrap_or_else(|p| p.into_inner()).drain(..).collect()
+    }
+}
+
+/// The name of an fmi2Status value, tolerating values outside the standard.
+pub fn status_name(status: ffi::Status) -> String {
+    match status {
+        ffi::OK => "fmi2OK".into(),
+        ffi::WARNING => "fmi2Warning".into(),
+        ffi::DISCARD => "fmi2Discard".into(),
+        ffi::ERROR => "fmi2Error".into(),
+        ffi::FATAL => "fmi2Fatal".into(),
+        ffi::PENDING => "fmi2Pending".into(),
+        other => format!("invalid status {other}"),
+    }
+}
+
+/// The callback struct for `sink`. Both must outlive the instance (the FMU may keep the pointers).
+pub fn callbacks(sink: &LogSink) -> ffi::CallbackFunctions {
+    ffi::CallbackFunctions {
+        logger: Some(runner_fmu_logger),
+        allocate_memory: Some(calloc),
+        free_memory: Some(free),
+        step_finished: None,
+        component_environment: sink as *const LogSink as *mut c_void,
+    }
+}
+
+/// Reads a C string that may be NULL or not UTF-8.
+///
+/// # Safety
+/// `ptr` is NULL or points to a NUL-terminated string.
+unsafe fn text(ptr: *const c_char, missing: &str) -> String {
+    if ptr.is_null() {
+        missing.to_owned()
+    } else {
+        // SAFETY: non-NULL and NUL-terminated per the FMI contract.
+        unsafe { CStr::from_ptr(ptr) }.to_string_lossy().into_owned()
+    }
+}
+
+/// Called by the C shim with the formatted message.
+///
+/// # Safety
+/// `env` is NULL or the `LogSink` passed as componentEnvironment; the strings are NULL or
+/// NUL-terminated.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn runner_fmu_log_message(
+    env: *mut c_void,
+    instance: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    let _ = std::panic::catch_unwind(|| {
+        // SAFETY: see the function contract.
+        let (category, text, instance) =
+            unsafe { (text(category, "(no category)"), text(message, "(no message)"), text(instance, "(no instance)")) };
+        let message = LogMessage { status, category, text };
+        if env.is_null() {
+            eprintln!("FMU instance '{instance}' {} [{}]: {}", status_name(status), message.category, message.text);
+        } else {
+            // SAFETY: the runner passes its LogSink, which outlives the instance.
+            unsafe { &*(env as *const LogSink) }.push(message);
+        }
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::ffi::CString;
+
+    #[test]
+    fn logger_formats_printf_arguments_and_tolerates_null_and_odd_status() {
+        let sink = LogSink::new("test", false);
+        let cb = callbacks(&sink);
+        let log = cb.logger.unwrap();
+        let fmt = CString::new("x = %d, y = %.2f, s = %s").unwrap();
+        let s = CString::new("hello").unwrap();
+        let cat = CString::new("logAll").unwrap();
+        // SAFETY: valid strings and matching variadic arguments.
+        unsafe {
+            log(cb.component_environment, std::ptr::null(), ffi::WARNING, cat.as_ptr(), fmt.as_ptr(), 7 as c_int, 2.5f64, s.as_ptr());
+            log(cb.component_environment, std::ptr::null(), 42, std::ptr::null(), std::ptr::null());
+            let long = CString::new("%s").unwrap();
+            let big = CString::new("z".repeat(5000)).unwrap();
+            log(cb.component_environment, std::ptr::null(), ffi::ERROR, std::ptr::null(), long.as_ptr(), big.as_ptr());
+        }
+        let got = sink.drain();
+        assert_eq!(got[0], LogMessage { status: ffi::WARNING, category: "logAll".into(), text: "x = 7, y = 2.50, s = hello".into() });
+        assert_eq!(got[1], LogMessage { status: 42, category: "(no category)".into(), text: "(no message)".into() });
+        assert_eq!(got[2].text.len(), 5000);
+        assert_eq!(status_name(42), "invalid status 42");
+        assert!(sink.drain().is_empty());
+    }
+}
