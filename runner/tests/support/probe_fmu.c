@@ -1,0 +1,169 @@
+/* A small FMI 2.0 co-simulation FMU used by the runner's tests, compiled at test time.
+ *
+ * Variables: gain (parameter, vr 0), error_step (integer parameter, vr 1), nan_step (integer
+ * parameter, vr 2), u (input, vr 10), echo = gain*u (output, vr 20, direct feedthrough),
+ * integral = integral of gain*u over time (output, vr 21), steps (output, vr 22).
+ * The integral is exact for an input that is linear over the step: with first-order hold it is
+ * the trapezoidal sum, with zero-order hold the rectangle sum. error_step = k makes the k-th
+ * fmi2DoStep (0-based) fail with fmi2Error; nan_step = k makes echo NaN from step k on.
+ * -DPROBE_OMIT_CANCEL_STEP / -DPROBE_OMIT_GET_STRING_STATUS leave functions out. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef void *fmi2Component;
+typedef void *fmi2ComponentEnvironment;
+typedef void *fmi2FMUstate;
+typedef unsigned int fmi2ValueReference;
+typedef double fmi2Real;
+typedef int fmi2Integer;
+typedef int fmi2Boolean;
+typedef char fmi2Char;
+typedef const fmi2Char *fmi2String;
+typedef char fmi2Byte;
+typedef enum { fmi2OK, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal, fmi2Pending } fmi2Status;
+typedef enum { fmi2ModelExchange, fmi2CoSimulation } fmi2Type;
+typedef enum { fmi2DoStepStatus, fmi2PendingStatus, fmi2LastSuccessfulTime, fmi2Terminated } fmi2StatusKind;
+typedef void (*fmi2CallbackLogger)(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
+typedef struct {
+    fmi2CallbackLogger logger;
+    void *(*allocateMemory)(size_t, size_t);
+    void (*freeMemory)(void *);
+    void (*stepFinished)(fmi2ComponentEnvironment, fmi2Status);
+    fmi2ComponentEnvironment componentEnvironment;
+} fmi2CallbackFunctions;
+
+#define EXPORT __attribute__((visibility("default")))
+#ifndef PROBE_GUID
+#define PROBE_GUID "{probe-0001}"
+#endif
+
+typedef struct {
+    const fmi2CallbackFunctions *cb;
+    char name[64];
+    double gain, u, du, integral, time;
+    int error_step, nan_step, steps;
+} Probe;
+
+static void defaults(Probe *p) {
+    p->gain = 1.0; p->error_step = -1; p->nan_step = -1;
+    p->u = 0.0; p->du = 0.0; p->integral = 0.0; p->time = 0.0; p->steps = 0;
+}
+
+EXPORT const char *fmi2GetTypesPlatform(void) { return "default"; }
+EXPORT const char *fmi2GetVersion(void) { return "2.0"; }
+EXPORT fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t n, const fmi2String cats[]) { return fmi2OK; }
+
+EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, fmi2String location,
+                                     const fmi2CallbackFunctions *cb, fmi2Boolean visible, fmi2Boolean logging) {
+    if (strcmp(guid, PROBE_GUID) != 0) {
+        /* NULL category, printf arguments: exercises the importer's logger */
+        cb->logger(cb->componentEnvironment, name, fmi2Error, NULL, "GUID %s does not match the binary's %s", guid, PROBE_GUID);
+        return NULL;
+    }
+    if (type != fmi2CoSimulation || location == NULL || strncmp(location, "file://", 7) != 0) {
+        cb->logger(cb->componentEnvironment, name, fmi2Error, "logStatusError", "bad type %d or resource location", (int)type);
+        return NULL;
+    }
+    Probe *p = cb->allocateMemory(1, sizeof(Probe));
+    p->cb = cb;
+    strncpy(p->name, name, sizeof p->name - 1);
+    defaults(p);
+    cb->logger(cb->componentEnvironment, name, fmi2OK, NULL, "instantiated %s", name);
+    return p;
+}
+EXPORT void fmi2FreeInstance(fmi2Component c) { Probe *p = c; if (p) p->cb->freeMemory(p); }
+EXPORT fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tol_on, fmi2Real tol, fmi2Real start, fmi2Boolean stop_on, fmi2Real stop) {
+    ((Probe *)c)->time = start; return fmi2OK;
+}
+EXPORT fmi2Status fmi2EnterInitializationMode(fmi2Component c) { return fmi2OK; }
+EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c) { return fmi2OK; }
+EXPORT fmi2Status fmi2Terminate(fmi2Component c) { return fmi2OK; }
+EXPORT fmi2Status fmi2Reset(fmi2Component c) { defaults(c); return fmi2OK; }
+
+EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real v[]) {
+    Probe *p = c;
+    for (size_t i = 0; i < n; i++) {
+        switch (vr[i]) {
+        case 0: v[i] = p->gain; break;
+        case 10: v[i] = p->u; break;
+        case 20: v[i] = (p->nan_step >= 0 && p->steps >= p->nan_step) ? NAN : p->gain * p->u; break;
+        case 21: v[i] = p->integral; break;
+        case 22: v[i] = p->steps; break;
+        default:
+            p->cb->logger(p->cb->componentEnvironment, p->name, fmi2Error, "logStatusError", "no Real vr %u", vr[i]);
+            return fmi2Error;
+        }
+    }
+    return fmi2OK;
+}
+EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Real v[]) {
+    Probe *p = c;
+    for (size_t i = 0; i < n; i++) {
+        if (vr[i] == 0) p->gain = v[i];
+        else if (vr[i] == 10) p->u = v[i];
+        else return fmi2Error;
+    }
+    return fmi2OK;
+}
+EXPORT fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Integer v[]) {
+    Probe *p = c;
+    for (size_t i = 0; i < n; i++) v[i] = vr[i] == 1 ? p->error_step : p->nan_step;
+    return fmi2OK;
+}
+EXPORT fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer v[]) {
+    Probe *p = c;
+    for (size_t i = 0; i < n; i++) {
+        if (vr[i] == 1) p->error_step = v[i];
+        else if (vr[i] == 2) p->nan_step = v[i];
+        else return fmi2Error;
+    }
+    return fmi2OK;
+}
+EXPORT fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Boolean v[]) { return fmi2Error; }
+EXPORT fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Boolean v[]) { return fmi2Error; }
+EXPORT fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2String v[]) { return fmi2Error; }
+EXPORT fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2String v[]) { return fmi2Error; }
+EXPORT fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s) { return fmi2Error; }
+EXPORT fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s) { return fmi2Error; }
+EXPORT fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s) { return fmi2Error; }
+EXPORT fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t *n) { return fmi2Error; }
+EXPORT fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byte b[], size_t n) { return fmi2Error; }
+EXPORT fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b[], size_t n, fmi2FMUstate *s) { return fmi2Error; }
+EXPORT fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference a[], size_t na,
+                                               const fmi2ValueReference b[], size_t nb, const fmi2Real dv[], fmi2Real df[]) { return fmi2Error; }
+EXPORT fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer order[], const fmi2Real v[]) {
+    Probe *p = c;
+    for (size_t i = 0; i < n; i++) {
+        if (vr[i] != 10 || order[i] != 1) return fmi2Error;
+        p->du = v[i];
+    }
+    return fmi2OK;
+}
+EXPORT fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer o[], fmi2Real v[]) { return fmi2Error; }
+EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean new_step) {
+    Probe *p = c;
+    if (p->steps == p->error_step) {
+        p->cb->logger(p->cb->componentEnvironment, p->name, fmi2Error, NULL, "injected failure at step %d (t = %g)", p->steps, t);
+        return fmi2Error;
+    }
+    if (fabs(t - p->time) > 1e-9) {
+        p->cb->logger(p->cb->componentEnvironment, p->name, fmi2Error, "logStatusError", "doStep at t = %g, expected %g", t, p->time);
+        return fmi2Error;
+    }
+    p->integral += p->gain * h * (p->u + 0.5 * p->du * h);
+    p->u += p->du * h; /* the interpolated input at the end of the step */
+    p->time = t + h;
+    p->steps++;
+    return fmi2OK;
+}
+#ifndef PROBE_OMIT_CANCEL_STEP
+EXPORT fmi2Status fmi2CancelStep(fmi2Component c) { return fmi2Error; }
+#endif
+EXPORT fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *v) { return fmi2Error; }
+EXPORT fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *v) { return fmi2Error; }
+EXPORT fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *v) { return fmi2Error; }
+EXPORT fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *v) { return fmi2Error; }
+#ifndef PROBE_OMIT_GET_STRING_STATUS
+EXPORT fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *v) { return fmi2Error; }
+#endif
