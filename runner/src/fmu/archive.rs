@@ -36,6 +36,10 @@ impl Archive {
         Ok(Archive { zip })
     }
 
+    pub fn names(&self) -> impl Iterator<Item = &str> {
+        self.zip.file_names()
+    }
+
     pub fn contains(&self, name: &str) -> bool {
         self.zip.index_for_name(name).is_some()
     }

@@ -23,12 +23,21 @@ pub struct Fmu {
     loaded: Arc<Loaded>,
 }
 
+/// What `runner info` shows: the model description and the binaries in the archive.
+pub struct Inspection {
+    pub description: ModelDescription,
+    /// Archive entries under `binaries/`.
+    pub binaries: Vec<String>,
+}
+
 /// Reads and validates the model description without extracting or loading anything.
-pub fn inspect(path: &Path) -> Result<ModelDescription> {
+pub fn inspect(path: &Path) -> Result<Inspection> {
     let import = |message: String| Error::Import { path: path.to_owned(), message };
     let mut archive = Archive::open(path).map_err(import)?;
     let xml = archive.read_text(MODEL_DESCRIPTION).map_err(import)?;
-    ModelDescription::parse(&xml).map_err(import)
+    let description = ModelDescription::parse(&xml).map_err(import)?;
+    let binaries = archive.names().filter(|n| n.starts_with("binaries/") && !n.ends_with('/')).map(str::to_owned).collect();
+    Ok(Inspection { description, binaries })
 }
 
 /// Where the shared library of a model sits in the archive for this platform.

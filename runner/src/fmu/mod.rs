@@ -14,5 +14,5 @@ mod instance;
 
 pub use binding::REQUIRED as REQUIRED_FUNCTIONS;
 pub use description::{Capabilities, Causality, DefaultExperiment, Initial, ModelDescription, Value, Variability, Variable};
-pub use import::{Fmu, binary_entry, inspect};
+pub use import::{Fmu, Inspection, binary_entry, inspect};
 pub use instance::Instance;
