@@ -18,6 +18,9 @@ use crate::error::{Error, Result};
                   2 usage error, 3 the FMU failed during simulation, 4 numerical failure."
 )]
 pub struct Cli {
+    /// Print only errors and warnings (no summary lines).
+    #[arg(long, short, global = true)]
+    pub quiet: bool,
     #[command(subcommand)]
     pub command: Command,
 }
@@ -59,7 +62,7 @@ pub enum Mode {
 pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Info { fmu } => info::run(&fmu),
-        Command::Simulate { rig, drive, out, mode, lead_in } => simulate::run(&rig, &drive, &out, mode, lead_in),
+        Command::Simulate { rig, drive, out, mode, lead_in } => simulate::run(&rig, &drive, &out, mode, lead_in, cli.quiet),
     }
 }
 

@@ -8,7 +8,7 @@ use crate::error::Result;
 use crate::simulate::FmuSystem;
 use crate::system::{RunMode, System};
 
-pub fn run(rig_path: &Path, drive_path: &Path, out_path: &Path, mode: Mode, lead_in: usize) -> Result<()> {
+pub fn run(rig_path: &Path, drive_path: &Path, out_path: &Path, mode: Mode, lead_in: usize, quiet: bool) -> Result<()> {
     let mut system = FmuSystem::from_rig_file(rig_path)?;
     let rig = system.rig().clone();
     let record = Record::read(drive_path)?;
@@ -27,6 +27,9 @@ pub fn run(rig_path: &Path, drive_path: &Path, out_path: &Path, mode: Mode, lead
     };
     out.write(out_path)?;
     let report = system.last_limit_report();
+    if quiet {
+        return Ok(());
+    }
     println!(
         "{}: {} samples at {} Hz through {} ({:?}, {:?} hold) -> {}{}",
         rig_path.display(),
