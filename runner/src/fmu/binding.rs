@@ -29,7 +29,15 @@ macro_rules! functions {
             pub fn load(path: &Path) -> Result<Functions, String> {
                 // SAFETY: loading a shared library runs its initialisers; that is the point of
                 // importing an FMU and cannot be made safe by the importer.
-                let library = unsafe { Library::new(path) }.map_err(|e| format!("cannot load {}: {e}", path.display()))?;
+                let library = unsafe { Library::new(path) }.map_err(|e| {
+                    let hint = if e.to_string().contains("undefined symbol: _Py") || e.to_string().contains("undefined symbol: Py") {
+                        " (the library expects the host to provide Python, as pythonfmu FMUs do: \
+                         run with LD_PRELOAD set to the matching libpython3.X.so)"
+                    } else {
+                        ""
+                    };
+                    format!("cannot load {}: {e}{hint}", path.display())
+                })?;
                 let mut missing: Vec<&str> = Vec::new();
                 $(
                     // SAFETY: the symbol is declared with its fmi2FunctionTypes.h signature.
