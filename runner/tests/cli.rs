@@ -89,7 +89,7 @@ fn errors_go_to_stderr_with_causes_and_exit_codes() {
 
     let missing = Path::new("/nonexistent/rig.yaml");
     let out = runner(&[&"simulate", &"--rig", &missing, &"--drive", &drive, &"--out", &out_csv]);
-    assert_fails(&out, 1, &["error: /nonexistent/rig.yaml", "caused by: No such file"]);
+    assert_fails(&out, 1, &["error: /nonexistent/rig.yaml: No such file"]);
 
     let failing = probe_rig(dir.path(), "probe.fmu", &["echo"], "parameters: { error_step: 1 }\n");
     let out = runner(&[&"simulate", &"--rig", &failing, &"--drive", &drive, &"--out", &out_csv]);

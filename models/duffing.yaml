@@ -1,0 +1,18 @@
+# The bundled rig: the Duffing oscillator of the paper (eq. 9), exported by `fmu-pack duffing`.
+# Paper setup (DESIGN.md): fs = 64 Hz, N = 2048 samples (32 s), k' = 0.4 (the paper also studies 0.3).
+fmu: duffing.fmu
+sample_rate: 64
+record_length: 2048
+# auto: first-order hold via fmi2SetRealInputDerivatives (the Duffing FMU declares
+# canInterpolateInputs); zoh only to compare with tools that hold inputs constant.
+hold: auto
+drive:
+  - name: drive
+    variable: drive
+    unit: m
+    # actuator stroke and velocity; the study's drives (rms 1.0, 0.1-5 Hz) stay well inside
+    limits: { peak: 10.0, rate: 200.0 }
+response:
+  - { name: y, variable: y, unit: m }
+parameters:
+  kp: 0.4
