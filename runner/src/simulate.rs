@@ -118,7 +118,10 @@ impl FmuSystem {
 
     /// Back to the start values and through initialisation, at t = 0.
     fn initialize(&mut self) -> Result<()> {
-        if !self.fresh {
+        if self.instance.is_fatal() {
+            // fmi2Fatal forbids fmi2Reset: replace the instance (the library stays loaded)
+            self.instance = self.fmu.instantiate(&self.fmu.description().model_identifier, true)?;
+        } else if !self.fresh {
             self.instance.reset()?;
         }
         self.fresh = false;

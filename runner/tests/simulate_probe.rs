@@ -128,6 +128,18 @@ fn fmi2_error_at_step_k_names_fmu_function_and_time() {
 }
 
 #[test]
+fn after_fmi2_fatal_the_instance_is_replaced_not_reset() {
+    let (_dir, mut sys) = system(&Xml::default(), "parameters: { error_step: 3 }\n", &["PROBE_FAIL_STATUS=fmi2Fatal"]);
+    for _ in 0..2 {
+        let err = sys.run(&[sine(1.0, 0.0)], RunMode::Transient).unwrap_err();
+        let Error::Fmu { function, message, .. } = &err else { panic!("{err}") };
+        // the probe refuses fmi2Reset after fmi2Fatal; a fresh instance fails at the same step again
+        assert_eq!(function, "fmi2DoStep", "{err}");
+        assert!(message.contains("returned fmi2Fatal"), "{message}");
+    }
+}
+
+#[test]
 fn nan_output_stops_the_run() {
     let (_dir, mut sys) = system(&Xml::default(), "parameters: { nan_step: 7 }\n", &[]);
     let err = sys.run(&[sine(1.0, 0.0)], RunMode::Transient).unwrap_err();

@@ -14,6 +14,10 @@ pub struct Instance {
     component: ffi::Component,
     fmu: String,
     time: f64,
+    /// Between fmi2ExitInitializationMode and fmi2Terminate/fmi2Reset: terminate before freeing.
+    initialized: bool,
+    /// After fmi2Fatal only fmi2FreeInstance is allowed: the instance must be replaced.
+    fatal: bool,
     // The FMU may keep pointers to these until fmi2FreeInstance: boxed so they never move.
     _callbacks: Box<ffi::CallbackFunctions>,
     sink: Box<LogSink>,
@@ -46,7 +50,7 @@ impl Instance {
         if component.is_null() {
             return Err(fail(format!("returned NULL (GUID {guid}){}", log_text(&sink))));
         }
-        Ok(Instance { loaded, component, fmu: fmu.to_owned(), time: 0.0, _callbacks: cb, sink })
+        Ok(Instance { loaded, component, fmu: fmu.to_owned(), time: 0.0, initialized: false, fatal: false, _callbacks: cb, sink })
     }
 
     /// The simulation time of the last communication point reached.
@@ -54,8 +58,13 @@ impl Instance {
         self.time
     }
 
+    /// True after the FMU returned fmi2Fatal (or an undefined status): it cannot be reset.
+    pub fn is_fatal(&self) -> bool {
+        self.fatal
+    }
+
     #[inline]
-    fn check(&self, function: &str, status: ffi::Status) -> Result<()> {
+    fn check(&mut self, function: &str, status: ffi::Status) -> Result<()> {
         match status {
             ffi::OK => Ok(()),
             ffi::WARNING => {
@@ -64,7 +73,12 @@ impl Instance {
                 eprintln!("warning: FMU '{}': {function} returned fmi2Warning at t = {} s{log}", self.fmu, self.time);
                 Ok(())
             }
-            other => Err(self.error(function, format!("returned {}{}", status_name(other), log_text(&self.sink)))),
+            other => {
+                if !(other == ffi::DISCARD || other == ffi::ERROR) {
+                    self.fatal = true;
+                }
+                Err(self.error(function, format!("returned {}{}", status_name(other), log_text(&self.sink))))
+            }
         }
     }
 
@@ -93,7 +107,9 @@ impl Instance {
     pub fn exit_initialization_mode(&mut self) -> Result<()> {
         // SAFETY: valid instance.
         let status = unsafe { (self.loaded.functions.exit_initialization_mode)(self.component) };
-        self.check("fmi2ExitInitializationMode", status)
+        self.check("fmi2ExitInitializationMode", status)?;
+        self.initialized = true;
+        Ok(())
     }
 
     /// Back to the instantiated state with start values, without unloading anything.
@@ -101,12 +117,14 @@ impl Instance {
         // SAFETY: valid instance.
         let status = unsafe { (self.loaded.functions.reset)(self.component) };
         self.time = 0.0;
+        self.initialized = false;
         self.check("fmi2Reset", status)
     }
 
     pub fn terminate(&mut self) -> Result<()> {
         // SAFETY: valid instance.
         let status = unsafe { (self.loaded.functions.terminate)(self.component) };
+        self.initialized = false;
         self.check("fmi2Terminate", status)
     }
 
@@ -166,6 +184,10 @@ impl Instance {
 
 impl Drop for Instance {
     fn drop(&mut self) {
+        if self.initialized && !self.fatal {
+            // SAFETY: valid instance; the status no longer matters.
+            unsafe { (self.loaded.functions.terminate)(self.component) };
+        }
         // SAFETY: the component came from fmi2Instantiate and is freed exactly once.
         unsafe { (self.loaded.functions.free_instance)(self.component) };
     }
@@ -173,7 +195,11 @@ impl Drop for Instance {
 
 /// The FMU's messages since the last call, as a suffix for an error or warning.
 fn log_text(sink: &LogSink) -> String {
-    let messages = sink.drain();
+    let mut messages = sink.drain();
+    // quote what went wrong; routine fmi2OK messages only if there is nothing else
+    if messages.iter().any(|m| m.status != ffi::OK) {
+        messages.retain(|m| m.status != ffi::OK);
+    }
     if messages.is_empty() {
         return String::new();
     }

@@ -6,6 +6,7 @@
  * The integral is exact for an input that is linear over the step: with first-order hold it is
  * the trapezoidal sum, with zero-order hold the rectangle sum. error_step = k makes the k-th
  * fmi2DoStep (0-based) fail with fmi2Error; nan_step = k makes echo NaN from step k on.
+ * -DPROBE_FAIL_STATUS=fmi2Fatal makes the injected failure fatal; fmi2Reset then refuses.
  * -DPROBE_OMIT_CANCEL_STEP / -DPROBE_OMIT_GET_STRING_STATUS leave functions out. */
 #include <math.h>
 #include <stdlib.h>
@@ -34,6 +35,9 @@ typedef struct {
 } fmi2CallbackFunctions;
 
 #define EXPORT __attribute__((visibility("default")))
+#ifndef PROBE_FAIL_STATUS
+#define PROBE_FAIL_STATUS fmi2Error
+#endif
 #ifndef PROBE_GUID
 #define PROBE_GUID "{probe-0001}"
 #endif
@@ -42,12 +46,12 @@ typedef struct {
     const fmi2CallbackFunctions *cb;
     char name[64];
     double gain, u, du, integral, time;
-    int error_step, nan_step, steps;
+    int error_step, nan_step, steps, fatal;
 } Probe;
 
 static void defaults(Probe *p) {
     p->gain = 1.0; p->error_step = -1; p->nan_step = -1;
-    p->u = 0.0; p->du = 0.0; p->integral = 0.0; p->time = 0.0; p->steps = 0;
+    p->u = 0.0; p->du = 0.0; p->integral = 0.0; p->time = 0.0; p->steps = 0; p->fatal = 0;
 }
 
 EXPORT const char *fmi2GetTypesPlatform(void) { return "default"; }
@@ -79,7 +83,15 @@ EXPORT fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tol_on, fmi2R
 EXPORT fmi2Status fmi2EnterInitializationMode(fmi2Component c) { return fmi2OK; }
 EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c) { return fmi2OK; }
 EXPORT fmi2Status fmi2Terminate(fmi2Component c) { return fmi2OK; }
-EXPORT fmi2Status fmi2Reset(fmi2Component c) { defaults(c); return fmi2OK; }
+EXPORT fmi2Status fmi2Reset(fmi2Component c) {
+    Probe *p = c;
+    if (p->fatal) {
+        p->cb->logger(p->cb->componentEnvironment, p->name, fmi2Error, "logStatusError", "fmi2Reset after fmi2Fatal is illegal");
+        return fmi2Error;
+    }
+    defaults(p);
+    return fmi2OK;
+}
 
 EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real v[]) {
     Probe *p = c;
@@ -144,8 +156,9 @@ EXPORT fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueR
 EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean new_step) {
     Probe *p = c;
     if (p->steps == p->error_step) {
-        p->cb->logger(p->cb->componentEnvironment, p->name, fmi2Error, NULL, "injected failure at step %d (t = %g)", p->steps, t);
-        return fmi2Error;
+        p->fatal = PROBE_FAIL_STATUS == fmi2Fatal;
+        p->cb->logger(p->cb->componentEnvironment, p->name, PROBE_FAIL_STATUS, NULL, "injected failure at step %d (t = %g)", p->steps, t);
+        return PROBE_FAIL_STATUS;
     }
     if (fabs(t - p->time) > 1e-9) {
         p->cb->logger(p->cb->componentEnvironment, p->name, fmi2Error, "logStatusError", "doStep at t = %g, expected %g", t, p->time);
