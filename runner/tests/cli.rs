@@ -31,7 +31,7 @@ fn info_prints_description_capabilities_and_variables() {
         "binaries/linux64/probe.so (present)",
         "canInterpolateInputs                    yes",
         "Default experiment: start 0 s, stop 1 s, step 0.015625 s, tolerance -",
-        "Variables (7):",
+        "Variables (8):",
     ] {
         assert!(s.contains(part), "info output lacks {part:?}:\n{s}");
     }
@@ -90,6 +90,14 @@ fn errors_go_to_stderr_with_causes_and_exit_codes() {
     let missing = Path::new("/nonexistent/rig.yaml");
     let out = runner(&[&"simulate", &"--rig", &missing, &"--drive", &drive, &"--out", &out_csv]);
     assert_fails(&out, 1, &["error: /nonexistent/rig.yaml: No such file"]);
+
+    let warning = probe_rig(dir.path(), "probe.fmu", &["echo"], "parameters: { warn_step: 1 }\n");
+    let out = runner(&[&"simulate", &"--rig", &warning, &"--drive", &drive, &"--out", &out_csv]);
+    assert!(out.status.success(), "a warning does not stop the run: {}", text(&out.stderr));
+    let err = text(&out.stderr);
+    for part in ["FMU 'probe.fmu' fmi2Warning [logStatusWarning]: step 1 was suspicious", "warning: FMU 'probe.fmu': fmi2DoStep returned fmi2Warning at t = 0.015625 s"] {
+        assert!(err.contains(part), "stderr lacks {part:?}: {err}");
+    }
 
     let failing = probe_rig(dir.path(), "probe.fmu", &["echo"], "parameters: { error_step: 1 }\n");
     let out = runner(&[&"simulate", &"--rig", &failing, &"--drive", &drive, &"--out", &out_csv]);

@@ -52,6 +52,11 @@ impl LogSink {
         recent.push_back(message);
     }
 
+    /// Whether messages of fmi2Warning and worse are printed as they arrive.
+    pub fn echoes(&self) -> bool {
+        self.echo
+    }
+
     /// Takes the messages logged since the last call.
     pub fn drain(&self) -> Vec<LogMessage> {
         self.recent.lock().unwrap_or_else(|p| p.into_inner()).drain(..).collect()

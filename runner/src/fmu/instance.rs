@@ -68,8 +68,13 @@ impl Instance {
         match status {
             ffi::OK => Ok(()),
             ffi::WARNING => {
-                // The FMU's own message (if any) was printed by the sink; say which call warned.
-                let log = log_text(&self.sink);
+                // Say which call warned; the FMU's own message was printed already if the sink echoes.
+                let log = if self.sink.echoes() {
+                    self.sink.drain();
+                    String::new()
+                } else {
+                    log_text(&self.sink)
+                };
                 eprintln!("warning: FMU '{}': {function} returned fmi2Warning at t = {} s{log}", self.fmu, self.time);
                 Ok(())
             }

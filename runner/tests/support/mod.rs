@@ -54,14 +54,15 @@ impl Xml {
     <ScalarVariable name="gain" valueReference="0" causality="parameter" variability="fixed" initial="exact"><Real start="1" unit="1"/></ScalarVariable>
     <ScalarVariable name="error_step" valueReference="1" causality="parameter" variability="fixed" initial="exact"><Integer start="-1"/></ScalarVariable>
     <ScalarVariable name="nan_step" valueReference="2" causality="parameter" variability="fixed" initial="exact"><Integer start="-1"/></ScalarVariable>
+    <ScalarVariable name="warn_step" valueReference="3" causality="parameter" variability="fixed" initial="exact"><Integer start="-1"/></ScalarVariable>
     <ScalarVariable name="u" valueReference="10" causality="input" variability="continuous"><Real start="0" unit="m"/></ScalarVariable>
     <ScalarVariable name="echo" valueReference="20" causality="output" variability="continuous"><Real unit="m"/></ScalarVariable>
     <ScalarVariable name="integral" valueReference="21" causality="output" variability="continuous"><Real unit="m.s"/></ScalarVariable>
     <ScalarVariable name="steps" valueReference="22" causality="output" variability="discrete"><Real/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
-    <Outputs><Unknown index="5"/><Unknown index="6"/><Unknown index="7"/></Outputs>
-    <InitialUnknowns><Unknown index="5"/><Unknown index="6"/><Unknown index="7"/></InitialUnknowns>
+    <Outputs><Unknown index="6"/><Unknown index="7"/><Unknown index="8"/></Outputs>
+    <InitialUnknowns><Unknown index="6"/><Unknown index="7"/><Unknown index="8"/></InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
 "#,

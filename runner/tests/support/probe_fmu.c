@@ -1,11 +1,12 @@
 /* A small FMI 2.0 co-simulation FMU used by the runner's tests, compiled at test time.
  *
  * Variables: gain (parameter, vr 0), error_step (integer parameter, vr 1), nan_step (integer
- * parameter, vr 2), u (input, vr 10), echo = gain*u (output, vr 20, direct feedthrough),
+ * parameter, vr 2), warn_step (integer parameter, vr 3), u (input, vr 10), echo = gain*u (output, vr 20, direct feedthrough),
  * integral = integral of gain*u over time (output, vr 21), steps (output, vr 22).
  * The integral is exact for an input that is linear over the step: with first-order hold it is
  * the trapezoidal sum, with zero-order hold the rectangle sum. error_step = k makes the k-th
- * fmi2DoStep (0-based) fail with fmi2Error; nan_step = k makes echo NaN from step k on.
+ * fmi2DoStep (0-based) fail with fmi2Error; nan_step = k makes echo NaN from step k on;
+ * warn_step = k makes the k-th fmi2DoStep return fmi2Warning (and still step).
  * -DPROBE_FAIL_STATUS=fmi2Fatal makes the injected failure fatal; fmi2Reset then refuses.
  * -DPROBE_OMIT_CANCEL_STEP / -DPROBE_OMIT_GET_STRING_STATUS leave functions out. */
 #include <math.h>
@@ -46,11 +47,11 @@ typedef struct {
     const fmi2CallbackFunctions *cb;
     char name[64];
     double gain, u, du, integral, time;
-    int error_step, nan_step, steps, fatal;
+    int error_step, nan_step, warn_step, steps, fatal;
 } Probe;
 
 static void defaults(Probe *p) {
-    p->gain = 1.0; p->error_step = -1; p->nan_step = -1;
+    p->gain = 1.0; p->error_step = -1; p->nan_step = -1; p->warn_step = -1;
     p->u = 0.0; p->du = 0.0; p->integral = 0.0; p->time = 0.0; p->steps = 0; p->fatal = 0;
 }
 
@@ -120,7 +121,7 @@ EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], si
 }
 EXPORT fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Integer v[]) {
     Probe *p = c;
-    for (size_t i = 0; i < n; i++) v[i] = vr[i] == 1 ? p->error_step : p->nan_step;
+    for (size_t i = 0; i < n; i++) v[i] = vr[i] == 1 ? p->error_step : vr[i] == 2 ? p->nan_step : p->warn_step;
     return fmi2OK;
 }
 EXPORT fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer v[]) {
@@ -128,6 +129,7 @@ EXPORT fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[],
     for (size_t i = 0; i < n; i++) {
         if (vr[i] == 1) p->error_step = v[i];
         else if (vr[i] == 2) p->nan_step = v[i];
+        else if (vr[i] == 3) p->warn_step = v[i];
         else return fmi2Error;
     }
     return fmi2OK;
@@ -168,6 +170,10 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
     p->u += p->du * h; /* the interpolated input at the end of the step */
     p->time = t + h;
     p->steps++;
+    if (p->steps - 1 == p->warn_step) {
+        p->cb->logger(p->cb->componentEnvironment, p->name, fmi2Warning, "logStatusWarning", "step %d was suspicious", p->steps - 1);
+        return fmi2Warning;
+    }
     return fmi2OK;
 }
 #ifndef PROBE_OMIT_CANCEL_STEP
