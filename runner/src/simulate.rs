@@ -232,3 +232,9 @@ impl System for FmuSystem {
         Ok(out)
     }
 }
+
+// Later stages may move the service to another thread (one caller at a time, as FMI 2.0 allows).
+const _: fn() = || {
+    fn assert_send<T: Send>() {}
+    assert_send::<FmuSystem>();
+};

@@ -14,10 +14,17 @@ use std::sync::Arc;
 use num_complex::Complex64;
 use rustfft::{Fft, FftPlanner};
 
+/// Forward and inverse plans for one record length.
+struct Plans {
+    n: usize,
+    forward: Arc<dyn Fft<f64>>,
+    inverse: Arc<dyn Fft<f64>>,
+}
+
 /// Plans once per record length and reuses the buffers ("plan once, run many").
 pub struct HalfSampleAdvance {
     planner: FftPlanner<f64>,
-    plans: Option<(usize, Arc<dyn Fft<f64>>, Arc<dyn Fft<f64>>)>,
+    plans: Option<Plans>,
     buffer: Vec<Complex64>,
     scratch: Vec<Complex64>,
 }
@@ -32,14 +39,14 @@ impl HalfSampleAdvance {
     /// `x` advanced by half a sample, as a periodic band-limited signal.
     pub fn apply(&mut self, x: &[f64]) -> Vec<f64> {
         let n = x.len();
-        if self.plans.as_ref().is_none_or(|p| p.0 != n) {
-            let fwd = self.planner.plan_fft_forward(n);
-            let inv = self.planner.plan_fft_inverse(n);
-            let len = fwd.get_inplace_scratch_len().max(inv.get_inplace_scratch_len());
+        if self.plans.as_ref().is_none_or(|p| p.n != n) {
+            let forward = self.planner.plan_fft_forward(n);
+            let inverse = self.planner.plan_fft_inverse(n);
+            let len = forward.get_inplace_scratch_len().max(inverse.get_inplace_scratch_len());
             self.scratch.resize(len, Complex64::default());
-            self.plans = Some((n, fwd, inv));
+            self.plans = Some(Plans { n, forward, inverse });
         }
-        let (_, fwd, inv) = self.plans.as_ref().expect("planned above");
+        let Plans { forward: fwd, inverse: inv, .. } = self.plans.as_ref().expect("planned above");
         self.buffer.clear();
         self.buffer.extend(x.iter().map(|&v| Complex64::new(v, 0.0)));
         fwd.process_with_scratch(&mut self.buffer, &mut self.scratch);
