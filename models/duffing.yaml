@@ -1,5 +1,5 @@
 # The bundled rig: the Duffing oscillator of the paper (eq. 9), exported by `fmu-pack duffing`.
-# Paper setup (DESIGN.md): fs = 64 Hz, N = 2048 samples (32 s), k' = 0.4 (the paper also studies 0.3).
+# Paper setup (DESIGN.md): fs = 64 Hz, N = 2048 samples (32 s), k' = 0.4 (also studied: 0.3).
 fmu: duffing.fmu
 sample_rate: 64
 record_length: 2048
@@ -10,7 +10,7 @@ drive:
   - name: drive
     variable: drive
     unit: m
-    # actuator stroke and velocity; the study's drives (rms 1.0, 0.1-5 Hz) stay well inside
+    # the actuator's stroke and velocity; drives in the study stay well inside (rms 1.0)
     limits: { peak: 10.0, rate: 200.0 }
 response:
   - { name: y, variable: y, unit: m }

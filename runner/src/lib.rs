@@ -4,8 +4,13 @@ pub mod cli;
 pub mod csv_io;
 pub mod error;
 pub mod fmu;
+pub mod frf;
+pub mod fs_util;
 pub mod native;
+pub mod plot;
+pub mod report;
 pub mod rig;
+pub mod signal;
 pub mod simulate;
 pub mod system;
 
