@@ -1,7 +1,10 @@
 //! Drive-file iteration for servo-hydraulic test rigs on FMI 2.0 co-simulation FMUs.
 
 pub mod circulant;
+pub mod cli;
+pub mod csv_io;
 pub mod error;
+pub mod fmu;
 pub mod frf;
 pub mod fs_util;
 pub mod ident;
@@ -10,7 +13,9 @@ pub mod native;
 pub mod plot;
 pub mod report;
 pub mod rpc3;
+pub mod rig;
 pub mod signal;
+pub mod simulate;
 pub mod system;
 pub mod time_history;
 
