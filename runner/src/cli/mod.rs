@@ -71,6 +71,6 @@ pub fn exit_code(error: &Error) -> i32 {
     match error {
         Error::Fmu { .. } => 3,
         Error::Numeric(_) => 4,
-        Error::Import { .. } | Error::Config { .. } | Error::InvalidArgument(_) | Error::Io { .. } => 1,
+        Error::Import { .. } | Error::Config { .. } | Error::FileFormat { .. } | Error::InvalidArgument(_) | Error::Io { .. } => 1,
     }
 }
