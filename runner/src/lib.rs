@@ -2,6 +2,7 @@
 
 pub mod error;
 pub mod native;
+pub mod nonlinearity;
 pub mod system;
 
 pub use error::{Error, Result};
