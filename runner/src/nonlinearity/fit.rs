@@ -160,6 +160,7 @@ fn levenberg_marquardt(model: &Model, y: &[f64], r: &[f64], options: &FitOptions
     }
     let data_cost: f64 = r.iter().map(|v| v * v).sum();
     let (mut mu, mut nu) = (None::<f64>, 2.0);
+    let mut d = vec![0.0_f64; p];
     let mut status = format!("iteration limit ({}) reached", options.max_iterations);
     let mut converged = false;
     let mut iterations = 0;
@@ -173,8 +174,12 @@ fn levenberg_marquardt(model: &Model, y: &[f64], r: &[f64], options: &FitOptions
         let e = DVector::from_column_slice(&res);
         let g = j.tr_mul(&e);
         let a = j.tr_mul(&j);
-        // Marquardt scaling: work in unit-diagonal coordinates.
-        let d: Vec<f64> = (0..p).map(|k| a[(k, k)].sqrt().max(1e-300)).collect();
+        // Marquardt scaling, with Moré's running maximum of the column norms so the scale never
+        // shrinks; a column that is zero so far (a parameter without effect yet) gets scale 1.
+        for (k, dk) in d.iter_mut().enumerate() {
+            *dk = dk.max(a[(k, k)].sqrt());
+        }
+        let d: Vec<f64> = d.iter().map(|&v| if v > 0.0 && v.is_finite() { v } else { 1.0 }).collect();
         let res_norm = cost.sqrt();
         let grad = (0..p).map(|k| (g[k] / (d[k] * res_norm)).abs()).fold(0.0, f64::max);
         if grad <= tol {
