@@ -20,6 +20,9 @@ pub struct Law {
     source: String,
 }
 
+/// Operations allowed for one evaluation of g; a restoring law needs a few dozen.
+const MAX_OPERATIONS: u64 = 100_000;
+
 /// An engine that can only compute: no `import`, no `eval`, no printing, and bounded work.
 fn sandboxed_engine() -> Engine {
     let mut engine = Engine::new();
@@ -27,8 +30,7 @@ fn sandboxed_engine() -> Engine {
     engine.disable_symbol("eval");
     engine.on_print(|_| {});
     engine.on_debug(|_, _, _| {});
-    // A single evaluation of g is a handful of operations; these bounds stop runaway scripts fast.
-    engine.set_max_operations(100_000);
+    engine.set_max_operations(MAX_OPERATIONS);
     engine.set_max_call_levels(32);
     engine.set_max_expr_depths(64, 32);
     engine.set_max_string_size(10_000);
@@ -52,6 +54,9 @@ fn located(origin: &str, source: &str, pos: Position, message: &str) -> String {
 /// A runtime error located in the script; rhai's own " (line l, position c)" suffix is dropped
 /// because the location is printed in front.
 fn runtime_error(origin: &str, source: &str, mut e: Box<rhai::EvalAltResult>) -> String {
+    if matches!(*e, rhai::EvalAltResult::ErrorTooManyOperations(..)) {
+        return format!("{origin}: `{LAW_FN}(y)` exceeded {MAX_OPERATIONS} operations (an endless loop?)");
+    }
     let pos = e.position();
     e.clear_position();
     located(origin, source, pos, &e.to_string())
@@ -144,7 +149,7 @@ mod tests {
     fn infinite_loop_is_stopped() {
         let mut law = Law::compile("fn g(y) { loop { y += 1.0; } }", "law.rhai").unwrap();
         let e = law.eval(1.0).unwrap_err();
-        assert!(e.to_lowercase().contains("too many operations"), "{e}");
+        assert!(e.starts_with("law.rhai:") && e.contains("exceeded 100000 operations"), "{e}");
     }
 
     #[test]

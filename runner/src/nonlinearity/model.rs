@@ -455,7 +455,7 @@ mod tests {
         let src = "fn params() { #{ a: 0.0 } }\nfn q(y, p) { loop { y += 1.0; } }";
         let m = Model::compile(src, "loop.rhai", &[]).unwrap();
         let e = m.q_vec(&[1.0], &[0.0]).unwrap_err().to_string();
-        assert!(e.contains("loop.rhai") && e.to_lowercase().contains("too many operations"), "{e}");
+        assert!(e.contains("loop.rhai") && e.contains("exceeded 100000 operations"), "{e}");
     }
 
     #[test]

@@ -43,6 +43,10 @@ pub fn located(origin: &Path, source: &str, pos: Position, message: &str) -> Err
 
 /// A runtime error, located; rhai's own "(line l, position c)" suffix is dropped for the prefix.
 pub fn runtime(origin: &Path, source: &str, mut e: Box<EvalAltResult>, context: &str) -> Error {
+    if matches!(*e, EvalAltResult::ErrorTooManyOperations(..)) {
+        let message = format!("{context}: exceeded {MAX_OPERATIONS} operations for one sample (an endless loop?)");
+        return Error::Config { path: origin.to_path_buf(), line: None, column: None, message };
+    }
     let pos = e.position();
     e.clear_position();
     located(origin, source, pos, &format!("{context}: {e}"))
