@@ -79,8 +79,9 @@ fn h_sampled(f: f64) -> Complex64 {
         .sum()
 }
 
-/// Residuals from a periodic record: (exact G = S X − Y/H, paper-style X − Y/H_s).
-fn residuals(x: &[f64], y: &[f64]) -> (Vec<f64>, Vec<f64>) {
+/// Residuals from a periodic record: exact G = S X − Y/H; the paper's X − Y/H_s; and that one
+/// with the hold applied, sinc²(f/fs)·(X − Y/H_s), which needs only the sampled FRF.
+fn residuals(x: &[f64], y: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let n = x.len();
     let mut planner = FftPlanner::new();
     let fwd = planner.plan_fft_forward(n);
@@ -93,17 +94,21 @@ fn residuals(x: &[f64], y: &[f64]) -> (Vec<f64>, Vec<f64>) {
     let (xs, ys) = (spectrum(x), spectrum(y));
     let mut exact = vec![Complex64::new(0.0, 0.0); n];
     let mut paper = exact.clone();
+    let mut held = exact.clone();
     for l in 0..n {
         let f = if l <= n / 2 { l as f64 } else { l as f64 - n as f64 } * FS / n as f64;
         let (h, hs) = (h_lin(f), h_sampled(f));
         exact[l] = hs / h * xs[l] - ys[l] / h;
         paper[l] = xs[l] - ys[l] / hs;
+        let u = PI * f / FS;
+        let hold = if u == 0.0 { 1.0 } else { (u.sin() / u).powi(2) };
+        held[l] = paper[l] * hold;
     }
     let back = |mut s: Vec<Complex64>| {
         inv.process(&mut s);
         s.iter().map(|c| c.re / n as f64).collect::<Vec<f64>>()
     };
-    (back(exact), back(paper))
+    (back(exact), back(paper), back(held))
 }
 
 /// Periodic band-limited random drive: equal amplitudes on every bin in [f_lo, f_hi], random
@@ -134,7 +139,7 @@ fn sci(v: &[f64]) -> String {
 /// Fits `model` to the rig's data and checks every parameter to `tol` (absolute).
 fn recover(name: &str, model: &Model, law: &str, substeps: i32, x: &[f64], truth: &[f64], tol: f64) -> Fit {
     let y = periodic_response(law, substeps, x, 2);
-    let (r, paper) = residuals(x, &y);
+    let (r, paper, held) = residuals(x, &y);
     let f = fit(model, &y, &r).unwrap();
     assert!(f.converged, "{name}: {}", f.status);
     let errors: Vec<f64> = f.theta.iter().zip(truth).map(|(a, b)| a - b).collect();
@@ -143,8 +148,15 @@ fn recover(name: &str, model: &Model, law: &str, substeps: i32, x: &[f64], truth
     let paper_fit = fit(model, &y, &paper).unwrap();
     let paper_err: Vec<f64> = paper_fit.theta.iter().zip(truth).map(|(a, b)| a - b).collect();
     println!("{name}: with r = x − Y/H_s instead (no hold correction): errors [{}]", sci(&paper_err));
+    let held_fit = fit(model, &y, &held).unwrap();
+    let held_err: Vec<f64> = held_fit.theta.iter().zip(truth).map(|(a, b)| a - b).collect();
+    println!("{name}: with r = sinc²(f/fs)·(x − Y/H_s): errors [{}]", sci(&held_err));
     for (k, e) in errors.iter().enumerate() {
         assert!(e.abs() <= tol, "{name}: {} = {}, true {} (tolerance {tol})", f.names[k], f.theta[k], truth[k]);
+    }
+    // The plant-independent hold correction leaves only the aliased images of H_s (≈1e-4 here).
+    for (k, e) in held_err.iter().enumerate() {
+        assert!(e.abs() <= 5e-4, "{name}, sinc²-corrected residual: {} off by {e:e}", f.names[k]);
     }
     f
 }
