@@ -136,3 +136,23 @@ fn bad_data_is_refused_with_a_clear_message() {
     let e = fit(&m, &[1.0, 2.0], &[0.0; 2]).unwrap_err().to_string();
     assert!(e.contains("cannot determine 4 parameters"), "{e}");
 }
+
+#[test]
+fn readme_example_dead_band_spring() {
+    // The example model of scripts/nonlinearity/README.md.
+    let src = "
+        fn params() { #{ gap: 0.1, k: 0.5 } }
+        fn q(y, p) {
+            let a = abs(y) - p.gap;
+            if a <= 0.0 { 0.0 } else if y < 0.0 { -p.k * a } else { p.k * a }
+        }
+    ";
+    let m = Model::compile(src, "dead-band.rhai", &[]).unwrap();
+    let q = |y: f64| if y.abs() <= 0.3 { 0.0 } else { 0.7 * y.signum() * (y.abs() - 0.3) };
+    let (y, r) = synthetic(q, 1024, 0.0, 9);
+    let f = fit(&m, &y, &r).unwrap();
+    assert!(f.converged, "{}", f.status);
+    println!("dead band: {} LM iterations, {}", f.iterations, f.status);
+    check("dead band", &f.theta, &[0.3, 0.7], 1e-8);
+    assert!(m.dq_vec(&[1.0], &f.theta).unwrap().numerical, "no dq: the derivative is numerical");
+}

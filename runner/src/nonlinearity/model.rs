@@ -340,6 +340,12 @@ mod tests {
     ";
 
     #[test]
+    fn a_model_can_be_shared_between_threads() {
+        fn send_sync<T: Send + Sync>() {}
+        send_sync::<Model>();
+    }
+
+    #[test]
     fn natural_order_puts_a2_before_a10() {
         assert_eq!(natural_cmp("a2", "a10"), Ordering::Less);
         assert_eq!(natural_cmp("a10", "a9"), Ordering::Greater);
