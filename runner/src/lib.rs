@@ -10,6 +10,7 @@ pub mod fs_util;
 pub mod ident;
 pub mod iterate;
 pub mod native;
+pub mod nonlinearity;
 pub mod plot;
 pub mod report;
 pub mod rpc3;
