@@ -18,6 +18,12 @@ pub struct NativeSystem<P: Plant> {
 impl<P: Plant> NativeSystem<P> {
     /// `params` overrides start values by variable name; `inputs`/`outputs` name the channels.
     pub fn new(fs: f64, params: &[(&str, f64)], inputs: &[&str], outputs: &[&str]) -> Result<Self> {
+        NativeSystem::with_plant(P::new(), fs, params, inputs, outputs)
+    }
+
+    /// Like [`NativeSystem::new`] for a plant prepared beforehand, e.g. one that loaded its
+    /// resources (a scripted restoring law); runs keep it and only [`Plant::reset`] it.
+    pub fn with_plant(plant: P, fs: f64, params: &[(&str, f64)], inputs: &[&str], outputs: &[&str]) -> Result<Self> {
         let find = |name: &str| {
             P::VARIABLES
                 .iter()
@@ -39,7 +45,7 @@ impl<P: Plant> NativeSystem<P> {
         if !(fs > 0.0 && fs.is_finite()) {
             return Err(Error::invalid(format!("sample rate must be positive, got {fs}")));
         }
-        Ok(NativeSystem { plant: P::new(), io, inputs, outputs, fs })
+        Ok(NativeSystem { plant, io, inputs, outputs, fs })
     }
 
     fn pass(&mut self, drive: &[Vec<f64>], mut out: Option<&mut [Vec<f64>]>) -> Result<()> {
@@ -85,7 +91,7 @@ impl<P: Plant> System for NativeSystem<P> {
                 self.inputs.len()
             )));
         }
-        self.plant = P::new();
+        self.plant.reset();
         self.plant.initialize(&self.io).map_err(Error::Numeric)?;
         let n = drive[0].len();
         let mut out = vec![vec![0.0; n]; self.outputs.len()];
