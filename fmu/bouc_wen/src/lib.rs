@@ -10,6 +10,7 @@
 //! a linear rig with stiffness k (α + (1 − α) A).
 
 use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
+use fmu_export::integrate::rk4;
 
 pub const M: Var = Var::parameter("m", 0, 100.0).unit("kg").describe("Moving mass");
 pub const FN: Var = Var::parameter("fn", 1, 1.0).unit("Hz").describe("sqrt(k/m)/(2 pi): the natural frequency at small amplitude when A = 1");
@@ -115,21 +116,10 @@ pub struct BoucWen {
 impl BoucWen {
     /// Advances the state by `h` with the drive linear over the step: x(τ) = x0 + dx·τ.
     pub fn advance(&mut self, x0: f64, dx: f64, h: f64) {
-        let n = self.substeps.max(1);
-        let dt = h / n as f64;
         let c = self.coef;
-        let f = |tau: f64, s: &[f64; 3]| [s[1], c.acceleration(s[0], s[1], s[2], x0 + dx * tau), c.z_rate(s[1], s[2])];
-        for i in 0..n {
-            let tau = i as f64 * dt;
-            let s = self.s;
-            let k1 = f(tau, &s);
-            let k2 = f(tau + 0.5 * dt, &axpy(&s, 0.5 * dt, &k1));
-            let k3 = f(tau + 0.5 * dt, &axpy(&s, 0.5 * dt, &k2));
-            let k4 = f(tau + dt, &axpy(&s, dt, &k3));
-            for j in 0..3 {
-                self.s[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-            }
-        }
+        rk4(&mut self.s, h, self.substeps, |tau, s| {
+            [s[1], c.acceleration(s[0], s[1], s[2], x0 + dx * tau), c.z_rate(s[1], s[2])]
+        });
     }
 
     pub fn coefficients(&self) -> Coefficients {
@@ -142,10 +132,6 @@ impl BoucWen {
     }
 }
 
-#[inline]
-fn axpy(s: &[f64; 3], a: f64, k: &[f64; 3]) -> [f64; 3] {
-    std::array::from_fn(|j| s[j] + a * k[j])
-}
 
 impl Plant for BoucWen {
     const INFO: ModelInfo = ModelInfo {

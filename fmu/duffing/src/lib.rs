@@ -4,6 +4,7 @@
 //! m = 100 kg, f_n = 1 Hz, ζ = 0.1, k' = 0 by default.
 
 use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
+use fmu_export::integrate::rk4;
 
 pub const M: Var = Var::parameter("m", 0, 100.0).unit("kg").describe("Moving mass");
 pub const FN: Var = Var::parameter("fn", 1, 1.0).unit("Hz").describe("Natural frequency of the linear system, sqrt(k/m)/(2 pi)");
@@ -49,28 +50,10 @@ pub struct Duffing {
 impl Duffing {
     /// Advances the state by `h` with the drive linear over the step: x(τ) = x0 + dx·τ.
     pub fn advance(&mut self, x0: f64, dx: f64, h: f64) {
-        let n = self.substeps.max(1);
-        let dt = h / n as f64;
         let c = self.coef;
-        let (mut y, mut v) = (self.y, self.v);
-        for s in 0..n {
-            let tau = s as f64 * dt;
-            let xa = x0 + dx * tau;
-            let xm = x0 + dx * (tau + 0.5 * dt);
-            let xb = x0 + dx * (tau + dt);
-            let k1y = v;
-            let k1v = c.acceleration(y, v, xa);
-            let k2y = v + 0.5 * dt * k1v;
-            let k2v = c.acceleration(y + 0.5 * dt * k1y, k2y, xm);
-            let k3y = v + 0.5 * dt * k2v;
-            let k3v = c.acceleration(y + 0.5 * dt * k2y, k3y, xm);
-            let k4y = v + dt * k3v;
-            let k4v = c.acceleration(y + dt * k3y, k4y, xb);
-            y += dt / 6.0 * (k1y + 2.0 * k2y + 2.0 * k3y + k4y);
-            v += dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
-        }
-        self.y = y;
-        self.v = v;
+        let mut s = [self.y, self.v];
+        rk4(&mut s, h, self.substeps, |tau, s| [s[1], c.acceleration(s[0], s[1], x0 + dx * tau)]);
+        [self.y, self.v] = s;
     }
 
     pub fn coefficients(&self) -> Coefficients {

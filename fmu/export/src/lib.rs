@@ -9,6 +9,7 @@ mod description;
 #[doc(hidden)]
 pub mod ffi;
 mod instance;
+pub mod integrate;
 mod io;
 mod logger;
 mod plant;

@@ -12,6 +12,7 @@
 //! from the static equilibrium, so gravity does not appear.
 
 use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
+use fmu_export::integrate::rk4;
 
 pub const M_S: Var = Var::parameter("m_s", 0, 300.0).unit("kg").describe("Sprung (body) mass of the corner");
 pub const M_U: Var = Var::parameter("m_u", 1, 40.0).unit("kg").describe("Unsprung (wheel) mass");
@@ -134,24 +135,11 @@ pub struct QuarterCar {
 impl QuarterCar {
     /// Advances the state by `h` with the road linear over the step: r(τ) = r0 + dr·τ.
     pub fn advance(&mut self, r0: f64, dr: f64, h: f64) {
-        let n = self.substeps.max(1);
-        let dt = h / n as f64;
         let p = self.p;
-        let f = |tau: f64, s: &[f64; 4]| {
+        rk4(&mut self.s, h, self.substeps, |tau, s| {
             let (a_s, a_u) = p.accelerations(s, r0 + dr * tau);
             [s[1], a_s, s[3], a_u]
-        };
-        for i in 0..n {
-            let tau = i as f64 * dt;
-            let s = self.s;
-            let k1 = f(tau, &s);
-            let k2 = f(tau + 0.5 * dt, &axpy(&s, 0.5 * dt, &k1));
-            let k3 = f(tau + 0.5 * dt, &axpy(&s, 0.5 * dt, &k2));
-            let k4 = f(tau + dt, &axpy(&s, dt, &k3));
-            for j in 0..4 {
-                self.s[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-            }
-        }
+        });
     }
 
     pub fn parameters(&self) -> Parameters {
@@ -164,10 +152,6 @@ impl QuarterCar {
     }
 }
 
-#[inline]
-fn axpy(s: &[f64; 4], a: f64, k: &[f64; 4]) -> [f64; 4] {
-    std::array::from_fn(|j| s[j] + a * k[j])
-}
 
 impl Plant for QuarterCar {
     const INFO: ModelInfo = ModelInfo {

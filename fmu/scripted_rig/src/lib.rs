@@ -11,6 +11,7 @@ pub mod law;
 use std::path::Path;
 
 use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
+use fmu_export::integrate::try_rk4;
 
 pub use law::Law;
 
@@ -79,31 +80,12 @@ impl ScriptedRig {
 
     /// Advances the state by `h` with the drive linear over the step: x(τ) = x0 + dx·τ.
     pub fn advance(&mut self, x0: f64, dx: f64, h: f64) -> Result<(), String> {
-        let n = self.substeps.max(1);
-        let dt = h / n as f64;
         let c = self.coef;
-        let (mut y, mut v) = (self.y, self.v);
         let law = self.law.as_mut().ok_or("no restoring law loaded")?;
-        let mut acc = |y: f64, v: f64, x: f64| -> Result<f64, String> { Ok(c.acceleration(y, law.eval(y)?, v, x)) };
-        for s in 0..n {
-            let tau = s as f64 * dt;
-            let xa = x0 + dx * tau;
-            let xm = x0 + dx * (tau + 0.5 * dt);
-            let xb = x0 + dx * (tau + dt);
-            let k1y = v;
-            let k1v = acc(y, v, xa)?;
-            let k2y = v + 0.5 * dt * k1v;
-            let k2v = acc(y + 0.5 * dt * k1y, k2y, xm)?;
-            let k3y = v + 0.5 * dt * k2v;
-            let k3v = acc(y + 0.5 * dt * k2y, k3y, xm)?;
-            let k4y = v + dt * k3v;
-            let k4v = acc(y + dt * k3y, k4y, xb)?;
-            y += dt / 6.0 * (k1y + 2.0 * k2y + 2.0 * k3y + k4y);
-            v += dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
-        }
-        self.g = law.eval(y)?;
-        self.y = y;
-        self.v = v;
+        let mut s = [self.y, self.v];
+        try_rk4::<2, String>(&mut s, h, self.substeps, |tau, s| Ok([s[1], c.acceleration(s[0], law.eval(s[0])?, s[1], x0 + dx * tau)]))?;
+        self.g = law.eval(s[0])?;
+        [self.y, self.v] = s;
         Ok(())
     }
 

@@ -12,6 +12,7 @@
 //! measured from the static equilibrium.
 
 use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
+use fmu_export::integrate::rk4;
 
 pub const MASS: Var = Var::parameter("mass", 0, 500.0).unit("kg").describe("Beam mass");
 pub const INERTIA: Var = Var::parameter("inertia", 1, 300.0).unit("kg.m2").describe("Pitch inertia about the centre of mass");
@@ -122,24 +123,11 @@ pub struct TwoActuator {
 impl TwoActuator {
     /// Advances the state by `h` with both drives linear over the step: u(τ) = u0 + du·τ.
     pub fn advance(&mut self, u0: [f64; 2], du: [f64; 2], h: f64) {
-        let n = self.substeps.max(1);
-        let dt = h / n as f64;
         let p = self.p;
-        let f = |tau: f64, s: &[f64; 4]| {
+        rk4(&mut self.s, h, self.substeps, |tau, s| {
             let (zdd, thdd) = p.accelerations(s, [u0[0] + du[0] * tau, u0[1] + du[1] * tau], du);
             [s[1], zdd, s[3], thdd]
-        };
-        for i in 0..n {
-            let tau = i as f64 * dt;
-            let s = self.s;
-            let k1 = f(tau, &s);
-            let k2 = f(tau + 0.5 * dt, &axpy(&s, 0.5 * dt, &k1));
-            let k3 = f(tau + 0.5 * dt, &axpy(&s, 0.5 * dt, &k2));
-            let k4 = f(tau + dt, &axpy(&s, dt, &k3));
-            for j in 0..4 {
-                self.s[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-            }
-        }
+        });
     }
 
     pub fn parameters(&self) -> Parameters {
@@ -152,10 +140,6 @@ impl TwoActuator {
     }
 }
 
-#[inline]
-fn axpy(s: &[f64; 4], a: f64, k: &[f64; 4]) -> [f64; 4] {
-    std::array::from_fn(|j| s[j] + a * k[j])
-}
 
 impl Plant for TwoActuator {
     const INFO: ModelInfo = ModelInfo {
