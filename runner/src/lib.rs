@@ -17,6 +17,7 @@ pub mod rpc3;
 pub mod rig;
 pub mod signal;
 pub mod simulate;
+pub mod study;
 pub mod system;
 pub mod time_history;
 

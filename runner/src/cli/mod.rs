@@ -1,7 +1,13 @@
 //! The `runner` command line: argument definitions and dispatch.
 
+mod args;
+mod convert;
+mod frf;
 mod info;
+mod iterate;
+mod progress;
 mod simulate;
+mod target;
 
 use std::path::PathBuf;
 
@@ -18,9 +24,13 @@ use crate::error::{Error, Result};
                   2 usage error, 3 the FMU failed during simulation, 4 numerical failure."
 )]
 pub struct Cli {
-    /// Print only errors and warnings (no summary lines).
+    /// Print only errors and runner warnings: no summary lines, progress bars or FMU log messages.
     #[arg(long, short, global = true)]
     pub quiet: bool,
+    /// Show FMU log messages: -v every message the FMU logs (warnings are shown without it),
+    /// -vv also instantiates with loggingOn so FMUs that trace their calls do so.
+    #[arg(long, short, global = true, action = clap::ArgAction::Count, conflicts_with = "quiet")]
+    pub verbose: u8,
     #[command(subcommand)]
     pub command: Command,
 }
@@ -50,6 +60,14 @@ pub enum Command {
         #[arg(long, default_value_t = 2)]
         lead_in: usize,
     },
+    /// Measure a rig's FRF (H1, coherence), smooth it by a rational fit, write CSV and SVG.
+    Frf(frf::FrfArgs),
+    /// Make a target response the paper's way: the rig's response to band-limited noise.
+    Target(target::TargetArgs),
+    /// Iterate a drive until the rig reproduces a target response; records, plots and a report.
+    Iterate(iterate::IterateArgs),
+    /// Convert a time history between CSV and RPC III (.drv, .rsp, .rpc, .tim), by extension.
+    Convert(convert::ConvertArgs),
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -60,9 +78,20 @@ pub enum Mode {
 
 /// Runs a parsed command; output goes to stdout.
 pub fn run(cli: Cli) -> Result<()> {
+    use crate::fmu::{LogVerbosity, set_log_verbosity};
+    set_log_verbosity(match (cli.quiet, cli.verbose) {
+        (true, _) => LogVerbosity::Quiet,
+        (false, 0) => LogVerbosity::Warnings,
+        (false, 1) => LogVerbosity::All,
+        (false, _) => LogVerbosity::Debug,
+    });
     match cli.command {
         Command::Info { fmu } => info::run(&fmu),
         Command::Simulate { rig, drive, out, mode, lead_in } => simulate::run(&rig, &drive, &out, mode, lead_in, cli.quiet),
+        Command::Frf(args) => frf::run(&args, cli.quiet),
+        Command::Target(args) => target::run(&args, cli.quiet),
+        Command::Iterate(args) => iterate::run(&args, cli.quiet),
+        Command::Convert(args) => convert::run(&args, cli.quiet),
     }
 }
 

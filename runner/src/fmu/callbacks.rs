@@ -7,6 +7,7 @@
 use std::collections::VecDeque;
 use std::ffi::{CStr, c_char, c_int, c_void};
 use std::sync::Mutex;
+use std::sync::atomic::{AtomicU8, Ordering};
 
 use super::ffi;
 
@@ -15,6 +16,37 @@ unsafe extern "C" {
     fn runner_fmu_logger(env: ffi::ComponentEnvironment, instance: ffi::Str, status: ffi::Status, category: ffi::Str, message: ffi::Str, ...);
     fn calloc(count: usize, size: usize) -> *mut c_void;
     fn free(ptr: *mut c_void);
+}
+
+/// How much of what FMUs log is printed to stderr, process-wide (the CLI's `-q` / `-v` / `-vv`).
+/// Whatever is printed, a failed call's error still quotes the FMU's recent messages.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum LogVerbosity {
+    /// Nothing is echoed.
+    Quiet = 0,
+    /// fmi2Warning and worse (the default).
+    Warnings = 1,
+    /// Every message, fmi2OK included.
+    All = 2,
+    /// Every message, and instances are created with loggingOn = true, so FMUs that trace
+    /// their calls (category `logCalls`) do so.
+    Debug = 3,
+}
+
+static VERBOSITY: AtomicU8 = AtomicU8::new(LogVerbosity::Warnings as u8);
+
+/// Sets what FMU log messages are printed from now on, for every instance.
+pub fn set_log_verbosity(verbosity: LogVerbosity) {
+    VERBOSITY.store(verbosity as u8, Ordering::Relaxed);
+}
+
+pub fn log_verbosity() -> LogVerbosity {
+    match VERBOSITY.load(Ordering::Relaxed) {
+        0 => LogVerbosity::Quiet,
+        1 => LogVerbosity::Warnings,
+        2 => LogVerbosity::All,
+        _ => LogVerbosity::Debug,
+    }
 }
 
 /// How many recent messages an instance keeps to explain a failed call.
@@ -42,7 +74,12 @@ impl LogSink {
     }
 
     fn push(&self, message: LogMessage) {
-        if self.echo && message.status != ffi::OK {
+        let shown = match log_verbosity() {
+            LogVerbosity::Quiet => false,
+            LogVerbosity::Warnings => message.status != ffi::OK,
+            LogVerbosity::All | LogVerbosity::Debug => true,
+        };
+        if self.echo && shown {
             eprintln!("FMU '{}' {} [{}]: {}", self.fmu, status_name(message.status), message.category, message.text);
         }
         let mut recent = self.recent.lock().unwrap_or_else(|p| p.into_inner());
@@ -54,7 +91,7 @@ impl LogSink {
 
     /// Whether messages of fmi2Warning and worse are printed as they arrive.
     pub fn echoes(&self) -> bool {
-        self.echo
+        self.echo && log_verbosity() >= LogVerbosity::Warnings
     }
 
     /// Takes the messages logged since the last call.

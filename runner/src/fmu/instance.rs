@@ -4,7 +4,7 @@
 use std::ffi::CString;
 use std::sync::Arc;
 
-use super::callbacks::{LogSink, callbacks, status_name};
+use super::callbacks::{LogSink, LogVerbosity, callbacks, log_verbosity, status_name};
 use super::ffi;
 use super::import::Loaded;
 use crate::error::{Error, Result};
@@ -44,7 +44,7 @@ impl Instance {
                 uri.as_ptr(),
                 &*cb,
                 ffi::FMI2_FALSE,
-                ffi::FMI2_FALSE,
+                if log_verbosity() >= LogVerbosity::Debug { ffi::FMI2_TRUE } else { ffi::FMI2_FALSE },
             )
         };
         if component.is_null() {
@@ -75,7 +75,9 @@ impl Instance {
                 } else {
                     log_text(&self.sink)
                 };
-                eprintln!("warning: FMU '{}': {function} returned fmi2Warning at t = {} s{log}", self.fmu, self.time);
+                if log_verbosity() > LogVerbosity::Quiet {
+                    eprintln!("warning: FMU '{}': {function} returned fmi2Warning at t = {} s{log}", self.fmu, self.time);
+                }
                 Ok(())
             }
             other => {

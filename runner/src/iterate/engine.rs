@@ -127,6 +127,35 @@ pub fn iterate(
     Engine::new(system, target, strategy, config)?.run(Vec::new())
 }
 
+/// [`iterate`], calling `progress` after every completed run with its record (for progress
+/// bars; the engine's results are the same with or without it).
+pub fn iterate_with_progress(
+    system: &mut dyn System,
+    target: &[f64],
+    strategy: &mut dyn Strategy,
+    config: &IterationConfig,
+    progress: &mut dyn FnMut(&RunRecord),
+) -> Result<IterationOutcome> {
+    let mut engine = Engine::new(system, target, strategy, config)?;
+    engine.progress = Some(progress);
+    engine.run(Vec::new())
+}
+
+/// [`resume`], calling `progress` after every run, replayed ones included.
+pub fn resume_with_progress(
+    system: &mut dyn System,
+    target: &[f64],
+    strategy: &mut dyn Strategy,
+    config: &IterationConfig,
+    progress: &mut dyn FnMut(&RunRecord),
+) -> Result<IterationOutcome> {
+    let mut engine = Engine::new(system, target, strategy, config)?;
+    engine.progress = Some(progress);
+    let files = engine.files.as_ref().ok_or_else(|| Error::invalid("resume needs an output directory"))?;
+    let stored = load_runs(files, target, config.noise.is_some())?;
+    engine.run(stored)
+}
+
 /// Continues an iteration from the last completed run recorded in `config.out_dir`.
 ///
 /// The strategy's state (Broyden's rank-one terms, sysid's last response) is rebuilt by
@@ -215,6 +244,7 @@ struct Engine<'a> {
     best: Option<Best>,
     growing: usize,
     gain: f64,
+    progress: Option<&'a mut dyn FnMut(&RunRecord)>,
 }
 
 fn norm(x: &[f64]) -> f64 {
@@ -292,6 +322,7 @@ impl<'a> Engine<'a> {
             best: None,
             growing: 0,
             gain: config.gain,
+            progress: None,
         })
     }
 
@@ -386,6 +417,9 @@ impl<'a> Engine<'a> {
         let true_error = y_true.map(|t| fractional_error(self.target, self.target_norm, t));
         let previous = self.runs.last().map_or(1.0, |r| r.error);
         self.runs.push(RunRecord { run, error, true_error, clipped_samples: 0, gain: 0.0 });
+        if let Some(progress) = self.progress.as_mut() {
+            progress(self.runs.last().expect("just pushed"));
+        }
         self.strategy.observe(x, y)?;
         if self.best.as_ref().is_none_or(|b| error < b.error) {
             self.best = Some(Best { run, error, drive: x.to_vec(), response: y.to_vec() });

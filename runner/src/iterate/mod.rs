@@ -10,7 +10,10 @@ mod sysid;
 
 pub use broyden::Broyden;
 pub use conventional::Conventional;
-pub use engine::{GainPolicy, IterationConfig, IterationOutcome, RunRecord, StopReason, iterate, resume};
+pub use engine::{
+    GainPolicy, IterationConfig, IterationOutcome, RunRecord, StopReason, iterate, iterate_with_progress, resume,
+    resume_with_progress,
+};
 pub use noise::{IDENT_STREAM_BASE, add_record_noise, noise_sigma};
 pub use strategy::Strategy;
 pub use sysid::SystemIdentification;

@@ -1,0 +1,124 @@
+//! `runner frf`: measure a rig's FRF, smooth it, write the table and the plot.
+
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+
+use super::args::{checked_band, parse_band, positive};
+use super::progress::spinner;
+use crate::error::{Error, Result};
+use crate::frf::{FitConfig, FrfConfig, FrfMode, fit_rational, measure, write_csv};
+use crate::plot::frf::write_svg;
+use crate::signal::{Band, MeasurementNoise, RandomSpec};
+use crate::simulate::FmuSystem;
+use crate::study::{DuffingLinear, frf_fit_rows, rig_mass, text_table};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FrfModeArg {
+    /// A new periodic realisation per frame, two lead-in periods discarded; no window.
+    Periodic,
+    /// One long random record from rest, Hann-windowed frames with 50% overlap.
+    Continuous,
+}
+
+#[derive(Debug, Args)]
+pub struct FrfArgs {
+    /// Rig YAML.
+    #[arg(long)]
+    rig: PathBuf,
+    /// Drive rms of the band-limited white excitation.
+    #[arg(long, default_value_t = 0.1)]
+    rms: f64,
+    /// Frames averaged.
+    #[arg(long, default_value_t = 10)]
+    frames: usize,
+    /// Samples per frame [default: the rig's record_length].
+    #[arg(long)]
+    frame_len: Option<usize>,
+    /// Excitation and fit band LO:HI in Hz.
+    #[arg(long, default_value = "0.1:5", value_parser = parse_band)]
+    band: Band,
+    /// Excitation seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Measurement noise on the response: noise rms / response rms.
+    #[arg(long)]
+    noise: Option<f64>,
+    /// Seed of the measurement noise (independent of the excitation's).
+    #[arg(long, default_value_t = 5)]
+    noise_seed: u64,
+    #[arg(long, value_enum, default_value_t = FrfModeArg::Periodic)]
+    mode: FrfModeArg,
+    /// FRF table to write (CSV); the plot goes beside it with extension .svg.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+pub fn run(args: &FrfArgs, quiet: bool) -> Result<()> {
+    let mut system = FmuSystem::from_rig_file(&args.rig)?;
+    let rig = system.rig().clone();
+    let band = checked_band(args.band, &rig)?;
+    positive("--rms", args.rms)?;
+    if args.frames == 0 {
+        return Err(Error::invalid("--frames must be at least 1"));
+    }
+    let frame_len = args.frame_len.unwrap_or(rig.config.record_length);
+    let mode = match args.mode {
+        FrfModeArg::Periodic => FrfMode::PeriodicRandom { lead_in: 2 },
+        FrfModeArg::Continuous => FrfMode::ContinuousRandom { overlap: 0.5, settle: frame_len },
+    };
+    let cfg = FrfConfig {
+        excitation: RandomSpec::white(band.lo, band.hi, args.rms),
+        frame_len,
+        frames: args.frames,
+        mode,
+        seed: args.seed,
+        noise: args.noise.map(|level| MeasurementNoise { level, seed: args.noise_seed, reference_rms: None }),
+        input: 0,
+        output: 0,
+    };
+    let progress = spinner(format!("measuring the FRF: {} frames of {frame_len} samples", args.frames), quiet);
+    let frf = measure(&mut system, &cfg);
+    progress.finish_and_clear();
+    let frf = frf?;
+    let model = fit_rational(&frf, &FitConfig::default())?;
+    write_csv(&args.out, &frf, Some(&model))?;
+    let svg = args.out.with_extension("svg");
+    let md = system.fmu().description();
+    let linear = DuffingLinear::of_rig(&rig, md);
+    match linear {
+        Some(lin) => write_svg(&svg, &frf, Some(&model), Some(&lin.sampled_frf(rig.config.sample_rate)))?,
+        None => write_svg(&svg, &frf, Some(&model), None)?,
+    }
+    if quiet {
+        return Ok(());
+    }
+    println!(
+        "FRF of {} ({}): H1 of {} {:?} frames of {frame_len} samples, drive rms {}, band {}–{} Hz{}",
+        rig.path.display(),
+        md.model_name,
+        args.frames,
+        args.mode,
+        args.rms,
+        band.lo,
+        band.hi,
+        args.noise.map(|n| format!(", noise {n}")).unwrap_or_default()
+    );
+    println!("wrote {} and {}", args.out.display(), svg.display());
+    let mass = rig_mass(&rig, md);
+    let (header, rows) = frf_fit_rows(&model, mass);
+    print!("{}", text_table(&header, &rows));
+    if mass.is_none() {
+        println!("(k and c need the moving mass: set parameter m in the rig)");
+    }
+    if let Some(lin) = linear {
+        println!(
+            "linear Duffing from the rig parameters: f_n = {:.5} Hz, zeta = {:.5}, k = {:.3} N/m, c = {:.3} N s/m",
+            lin.natural_frequency_hz(),
+            lin.damping_ratio(),
+            lin.k,
+            lin.c
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,215 @@
+//! The measurements each iteration method needs, and the strategy built from them.
+
+use std::str::FromStr;
+
+use num_complex::Complex64;
+
+use crate::error::{Error, Result};
+use crate::frf::{FitConfig, Frf, FrfConfig, FrfMode, RationalModel, fit_rational, measure};
+use crate::ident::{DegreeChoice, IdentOptions, Nonlinearity, RecordSelection, averaged_response, identify_nonlinearity};
+use crate::iterate::{Broyden, Conventional, Strategy, SystemIdentification};
+use crate::signal::{Band, MeasurementNoise, PeriodicNoise, RandomSpec, sine, signal_rng};
+use crate::system::{RunMode, System};
+
+/// The Jacobian strategy of an iteration (paper sections 3–5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    Conventional,
+    Broyden,
+    Sysid,
+}
+
+impl Method {
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Conventional => "conventional",
+            Method::Broyden => "broyden",
+            Method::Sysid => "sysid",
+        }
+    }
+}
+
+impl FromStr for Method {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Method> {
+        match s {
+            "conventional" => Ok(Method::Conventional),
+            "broyden" => Ok(Method::Broyden),
+            "sysid" => Ok(Method::Sysid),
+            other => Err(Error::invalid(format!("unknown iteration method '{other}' (conventional, broyden, sysid)"))),
+        }
+    }
+}
+
+/// The excitation the nonlinearity is identified from (paper section 5).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum IdentExcitation {
+    /// A sine; its frequency is moved to the nearest DFT bin of the record
+    /// ([`whole_period_frequency`]) so the record holds whole periods and has no end outliers.
+    Sine { amplitude: f64, frequency_hz: f64 },
+    /// Band-limited periodic noise over the study band.
+    Random { rms: f64, seed: u64 },
+}
+
+/// Everything [`build_strategy`] needs beyond the rig and the record length.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StudySetup {
+    pub method: Method,
+    /// The target's band: FRF excitation and fit band, and the iteration's drive band.
+    pub band: Band,
+    /// How identification runs are made (the iteration's mode).
+    pub mode: RunMode,
+    /// Drive rms of the FRF measurement: the full level for conventional and Broyden, the low
+    /// level (paper: 0.1) for sysid.
+    pub frf_rms: f64,
+    pub frf_frames: usize,
+    pub frf_seed: u64,
+    /// Measurement noise on every measured response; give `reference_rms` = the target's rms for
+    /// the paper's convention (the same absolute noise at every level).
+    pub noise: Option<MeasurementNoise>,
+    pub ident: IdentExcitation,
+    /// Identification runs averaged (paper: 5).
+    pub ident_repeats: usize,
+    pub degree: DegreeChoice,
+    pub selection: RecordSelection,
+}
+
+impl StudySetup {
+    /// The paper's procedure (DESIGN.md): 10 periodic-noise frames; for sysid the FRF at rms 0.1
+    /// and a cubic from the sine 2.0 at 1.4 Hz averaged over 5 runs, fitted on the reduced record
+    /// (10% trimmed at each end). `full_level_rms` is the drive rms the target was made with.
+    pub fn paper(method: Method, band: Band, mode: RunMode, full_level_rms: f64) -> StudySetup {
+        StudySetup {
+            method,
+            band,
+            mode,
+            frf_rms: if method == Method::Sysid { 0.1 } else { full_level_rms },
+            frf_frames: 10,
+            frf_seed: 1000,
+            noise: None,
+            ident: IdentExcitation::Sine { amplitude: 2.0, frequency_hz: 1.4 },
+            ident_repeats: 5,
+            degree: DegreeChoice::Fixed(3),
+            selection: RecordSelection::Trim { fraction: 0.1 },
+        }
+    }
+
+    /// The low-pass applied before identifying under noise (DESIGN.md note 3): the band and its
+    /// second and third harmonics, below Nyquist.
+    pub fn ident_lowpass_hz(&self, fs: f64) -> Option<f64> {
+        self.noise.map(|_| (3.0 * self.band.hi).min(0.49 * fs))
+    }
+}
+
+/// An FRF measured and smoothed, with the smoothed model at every DFT bin of the record.
+#[derive(Clone, Debug)]
+pub struct MeasuredFrf {
+    pub frf: Frf,
+    pub model: RationalModel,
+    /// The model at bins 0..=N/2 (DC included, DESIGN.md note 2).
+    pub bins: Vec<Complex64>,
+    pub rms: f64,
+}
+
+/// The identified nonlinearity with the data it came from (for the scatter figure).
+#[derive(Clone, Debug)]
+pub struct Identification {
+    pub excitation: IdentExcitation,
+    /// For a sine: the frequency actually used (whole periods in the record).
+    pub frequency_hz: Option<f64>,
+    pub drive: Vec<f64>,
+    /// The averaged response.
+    pub response: Vec<f64>,
+    pub options: IdentOptions,
+    pub nonlinearity: Nonlinearity,
+}
+
+/// A strategy and what it was built from.
+pub struct BuiltStrategy {
+    pub strategy: Box<dyn Strategy>,
+    pub frf: MeasuredFrf,
+    pub identification: Option<Identification>,
+}
+
+/// The frequency nearest `f_hz` that has a whole number of periods (at least one) in `n`
+/// samples at `fs`: a DFT bin, so the sine is periodic over the record.
+pub fn whole_period_frequency(f_hz: f64, n: usize, fs: f64) -> f64 {
+    let df = fs / n as f64;
+    (f_hz / df).round().max(1.0) * df
+}
+
+/// H1 of `frames` periodic-noise frames of `n` samples over `band` at drive rms `rms` (two
+/// lead-in periods discarded), smoothed by the rational 1/2 fit over the band.
+pub fn measure_smoothed_frf(
+    system: &mut dyn System,
+    n: usize,
+    band: Band,
+    rms: f64,
+    frames: usize,
+    seed: u64,
+    noise: Option<MeasurementNoise>,
+) -> Result<MeasuredFrf> {
+    let cfg = FrfConfig {
+        excitation: RandomSpec::white(band.lo, band.hi, rms),
+        frame_len: n,
+        frames,
+        mode: FrfMode::PeriodicRandom { lead_in: 2 },
+        seed,
+        noise,
+        ..FrfConfig::default()
+    };
+    let frf = measure(system, &cfg)?;
+    let model = fit_rational(&frf, &FitConfig::default())?;
+    let bins = model.eval_bins(n, system.sample_rate());
+    Ok(MeasuredFrf { frf, model, bins, rms })
+}
+
+/// Identifies q from the setup's excitation: `ident_repeats` runs averaged, x − C̃y fitted on the
+/// setup's record selection, low-passed first under noise.
+pub fn identify(system: &mut dyn System, c_tilde_bins: &[Complex64], n: usize, setup: &StudySetup) -> Result<Identification> {
+    let fs = system.sample_rate();
+    let (drive, frequency_hz) = match setup.ident {
+        IdentExcitation::Sine { amplitude, frequency_hz } => {
+            let f = whole_period_frequency(frequency_hz, n, fs);
+            (sine(n, fs, amplitude, f, 0.0)?, Some(f))
+        }
+        IdentExcitation::Random { rms, seed } => {
+            let spec = RandomSpec::white(setup.band.lo, setup.band.hi, rms);
+            (PeriodicNoise::new(n, fs, &spec)?.generate(&mut signal_rng(seed)), None)
+        }
+    };
+    let response = averaged_response(system, &drive, setup.mode, setup.ident_repeats, setup.noise)?;
+    let options = IdentOptions { degree: setup.degree, selection: setup.selection, lowpass_hz: setup.ident_lowpass_hz(fs), sample_rate: fs };
+    let nonlinearity = identify_nonlinearity(&drive, &response, c_tilde_bins, &options)?;
+    Ok(Identification { excitation: setup.ident, frequency_hz, drive, response, options, nonlinearity })
+}
+
+/// Measures what `setup.method` needs on `system` and builds the strategy for `n`-sample records.
+pub fn build_strategy(system: &mut dyn System, n: usize, setup: &StudySetup) -> Result<BuiltStrategy> {
+    setup.band.check_nyquist(system.sample_rate())?;
+    let frf = measure_smoothed_frf(system, n, setup.band, setup.frf_rms, setup.frf_frames, setup.frf_seed, setup.noise)?;
+    let (strategy, identification): (Box<dyn Strategy>, _) = match setup.method {
+        Method::Conventional => (Box::new(Conventional::new(&frf.bins, n)?), None),
+        Method::Broyden => (Box::new(Broyden::new(&frf.bins, n)?), None),
+        Method::Sysid => {
+            let ident = identify(system, &frf.bins, n, setup)?;
+            let s = SystemIdentification::new(&frf.bins, ident.nonlinearity.polynomial.clone(), n)?;
+            (Box::new(s), Some(ident))
+        }
+    };
+    Ok(BuiltStrategy { strategy, frf, identification })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn whole_period_frequency_is_a_bin() {
+        // N = 2048 at 64 Hz: bins are 1/32 Hz apart, 1.4 Hz lies nearest bin 45.
+        assert_eq!(whole_period_frequency(1.4, 2048, 64.0), 45.0 / 32.0);
+        assert_eq!(whole_period_frequency(0.0, 2048, 64.0), 1.0 / 32.0);
+        assert_eq!("sysid".parse::<Method>().unwrap(), Method::Sysid);
+        assert!("newton".parse::<Method>().unwrap_err().to_string().contains("'newton'"));
+    }
+}

@@ -1,0 +1,177 @@
+//! The study commands end to end on the bundled Duffing FMU (models/duffing.fmu, built by
+//! `cargo run --release -p fmu-pack -- duffing`): frf, target, iterate with its records, report
+//! and resume, and bad arguments.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use runner::iterate::records::{column, read_columns};
+
+fn fmu() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().join("models/duffing.fmu")
+}
+
+fn fmu_built() -> bool {
+    let built = fmu().exists();
+    if !built {
+        eprintln!("SKIPPED: models/duffing.fmu not built (run `cargo run --release -p fmu-pack -- duffing`)");
+    }
+    built
+}
+
+/// The paper rig (models/duffing.yaml) with cubic stiffness `kp`.
+fn rig(dir: &Path, kp: f64) -> PathBuf {
+    let path = dir.join(format!("duffing_kp{kp}.yaml"));
+    let yaml = format!(
+        "fmu: {}\nsample_rate: 64\nrecord_length: 2048\ndrive:\n  - {{ name: drive, variable: drive, unit: m, limits: {{ peak: 10.0, rate: 200.0 }} }}\nresponse:\n  - {{ name: y, variable: y, unit: m }}\nparameters:\n  kp: {kp}\n",
+        fmu().display()
+    );
+    std::fs::write(&path, yaml).unwrap();
+    path
+}
+
+fn runner(args: &[&dyn AsRef<std::ffi::OsStr>]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_runner")).args(args.iter().map(|a| a.as_ref())).output().unwrap()
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+fn succeed(out: Output) -> String {
+    assert!(out.status.success(), "exit {:?}\nstdout: {}\nstderr: {}", out.status.code(), text(&out.stdout), text(&out.stderr));
+    text(&out.stdout)
+}
+
+/// The number at the end of the table row that starts with `label`.
+fn row_value(stdout: &str, label: &str) -> f64 {
+    let line = stdout.lines().find(|l| l.starts_with(label)).unwrap_or_else(|| panic!("no row {label:?} in\n{stdout}"));
+    line.split_whitespace().last().unwrap().parse().unwrap()
+}
+
+#[test]
+fn frf_on_the_linear_rig_recovers_fn_and_zeta_and_writes_csv_and_svg() {
+    if !fmu_built() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let lin = rig(dir.path(), 0.0);
+    let csv = dir.path().join("frf.csv");
+    let stdout = succeed(runner(&[&"frf", &"--rig", &lin, &"--rms", &"0.1", &"--frames", &"10", &"--out", &csv]));
+    println!("{stdout}");
+    let (f_n, zeta, k, c) = (row_value(&stdout, "f_n [Hz]"), row_value(&stdout, "zeta"), row_value(&stdout, "k [N/m]"), row_value(&stdout, "c [N s/m]"));
+    // DESIGN.md: m = 100 kg, f_n = 1 Hz, ζ = 0.1, so k = m (2π)², c = 2ζ√(km).
+    let k_exact = 100.0 * (2.0 * std::f64::consts::PI).powi(2);
+    let c_exact = 2.0 * 0.1 * (k_exact * 100.0).sqrt();
+    for (name, got, want) in [("f_n", f_n, 1.0), ("zeta", zeta, 0.1), ("k", k, k_exact), ("c", c, c_exact)] {
+        assert!((got / want - 1.0).abs() < 0.005, "{name}: {got} vs {want}");
+    }
+    assert!(row_value(&stdout, "fit residual") < 0.01);
+    let table = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = table.lines();
+    assert_eq!(lines.next().unwrap(), "frequency_hz,raw_magnitude,raw_phase_deg,smoothed_magnitude,smoothed_phase_deg,coherence");
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), 1024);
+    // bin 32 is 1 Hz, the resonance: |H| = 1/(2ζ) = 5 (times the hold's sinc², 0.9992).
+    assert_eq!(rows[31][0], 1.0);
+    assert!((rows[31][1] - 5.0 * 0.9992).abs() < 0.01, "{:?}", rows[31]);
+    let svg = std::fs::read_to_string(dir.path().join("frf.svg")).unwrap();
+    for label in ["raw H1", "smoothed (rational fit)", "analytic |H_lin|", "coherence"] {
+        assert!(svg.contains(label), "SVG lacks {label}");
+    }
+}
+
+#[test]
+fn target_then_sysid_iteration_records_report_and_resume() {
+    if !fmu_built() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let rig04 = rig(dir.path(), 0.4);
+    let target = dir.path().join("target.csv");
+    let stdout = succeed(runner(&[&"target", &"--rig", &rig04, &"--band", &"0.1:5", &"--rms", &"1.0", &"--seed", &"1", &"--out", &target]));
+    println!("{stdout}");
+    let drive = runner::csv_io::Record::read(&dir.path().join("target.drive.csv")).unwrap();
+    assert_eq!(drive.names, ["drive"]);
+    assert!((runner::signal::rms(&drive.data[0]) - 1.0).abs() < 1e-9, "periodic noise has exact rms");
+    let t = runner::csv_io::Record::read(&target).unwrap();
+    assert_eq!((t.names.as_slice(), t.time.len()), (&["y".to_owned()][..], 2048));
+
+    let out = dir.path().join("sysid");
+    let args: Vec<&dyn AsRef<std::ffi::OsStr>> =
+        vec![&"iterate", &"--rig", &rig04, &"--target", &target, &"--method", &"sysid", &"--gain", &"0.5", &"--runs", &"9", &"--out", &out];
+    let result = runner(&args);
+    assert!(!text(&result.stderr).contains("run 1/9"), "progress bar drawn although stderr is not a terminal");
+    let stdout = succeed(result);
+    println!("{stdout}");
+    assert!(stdout.contains("45/32") || stdout.contains("1.40625 Hz used"), "sine moved to whole periods: {stdout}");
+    let a3 = row_value(&stdout, "a3");
+    assert!((a3 / 0.4 - 1.0).abs() < 0.03, "a3 = {a3}");
+
+    let conv = out.join("convergence.csv");
+    let first = std::fs::read_to_string(&conv).unwrap();
+    assert!(first.starts_with("run,error_percent\n"), "{first}");
+    let (h, mut c) = read_columns(&conv).unwrap();
+    let errors = column(&conv, &h, &mut c, "error_percent").unwrap();
+    assert_eq!(errors[0], 100.0);
+    let last = *errors.last().unwrap();
+    assert!(errors.len() <= 10 && last < 0.5, "errors {errors:?}");
+    let best = column(&out.join("best_drive.csv"), &read_columns(&out.join("best_drive.csv")).unwrap().0, &mut read_columns(&out.join("best_drive.csv")).unwrap().1, "drive").unwrap();
+    let drv = runner::rpc3::read(out.join("best_drive.drv")).unwrap();
+    assert_eq!((drv.len(), drv.dt, drv.channels[0].name.as_str(), drv.channels[0].unit.as_str()), (2048, 1.0 / 64.0, "drive", "m"));
+    let peak = best.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let step = peak / runner::rpc3::INT_FULL_SCALE as f64;
+    assert!(drv.channels[0].data.iter().zip(&best).all(|(a, b)| (a - b).abs() <= 0.5 * step * (1.0 + 1e-9)));
+
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert_eq!(html.matches("<figure").count(), 4, "convergence, FRF, nonlinearity, time history");
+    for part in [
+        "Configuration", "Versions", "Duffing", "FirstOrder", "seed 1000", "a3", "fractional error", "<svg", "x - C~ y",
+        "target against achieved", "analytic |H_lin|", "run</th><th>error %",
+    ] {
+        assert!(html.contains(part), "report lacks {part:?}");
+    }
+    for svg in ["convergence.svg", "frf.svg", "nonlinearity.svg", "time_history.svg"] {
+        assert!(out.join(svg).exists(), "{svg}");
+    }
+
+    // Interrupted after the last run's records but before its convergence row: resume redoes it.
+    let cut: Vec<&str> = first.lines().collect();
+    std::fs::write(&conv, cut[..cut.len() - 1].join("\n") + "\n").unwrap();
+    let mut resume = args.clone();
+    resume.push(&"--resume");
+    let stdout = succeed(runner(&resume));
+    assert_eq!(std::fs::read_to_string(&conv).unwrap(), first, "resumed iteration differs:\n{stdout}");
+}
+
+#[test]
+fn bad_arguments_name_the_thing_and_fail() {
+    if !fmu_built() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let lin = rig(dir.path(), 0.0);
+    let csv = dir.path().join("frf.csv");
+    let check = |out: Output, code: i32, parts: &[&str]| {
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(code), "stderr: {err}");
+        for p in parts {
+            assert!(err.contains(p), "stderr lacks {p:?}: {err}");
+        }
+    };
+    check(runner(&[&"frf", &"--rig", &lin, &"--band", &"0.1:40", &"--out", &csv]), 1, &["--band 0.1:40", "Nyquist frequency 32 Hz"]);
+    check(runner(&[&"target", &"--rig", &lin, &"--band", &"0.1:33", &"--out", &csv]), 1, &["--band 0.1:33", "Nyquist"]);
+    check(runner(&[&"frf", &"--rig", &lin, &"--band", &"5:1", &"--out", &csv]), 2, &["--band", "lo < hi"]);
+    let missing = dir.path().join("no_such_target.csv");
+    check(
+        runner(&[&"iterate", &"--rig", &lin, &"--target", &missing, &"--method", &"newton", &"--out", &dir.path()]),
+        2,
+        &["invalid value 'newton'", "--method", "conventional", "sysid"],
+    );
+    check(
+        runner(&[&"iterate", &"--rig", &lin, &"--target", &missing, &"--method", &"sysid", &"--out", &dir.path().join("o")]),
+        1,
+        &["target file", "no_such_target.csv", "does not exist"],
+    );
+    assert!(!csv.exists());
+}
