@@ -135,6 +135,10 @@ fn target_then_sysid_iteration_records_report_and_resume() {
         assert!(out.join(svg).exists(), "{svg}");
     }
 
+    if let Some(dom) = rendered_dom(&out.join("report.html")) {
+        assert!(dom.contains("data-figures=\"4\"") && dom.contains("data-figures-rendered=\"4\""), "not every figure rendered");
+    }
+
     // Interrupted after the last run's records but before its convergence row: resume redoes it.
     let cut: Vec<&str> = first.lines().collect();
     std::fs::write(&conv, cut[..cut.len() - 1].join("\n") + "\n").unwrap();
@@ -142,6 +146,58 @@ fn target_then_sysid_iteration_records_report_and_resume() {
     resume.push(&"--resume");
     let stdout = succeed(runner(&resume));
     assert_eq!(std::fs::read_to_string(&conv).unwrap(), first, "resumed iteration differs:\n{stdout}");
+}
+
+/// The report's DOM after headless Chromium ran its load handler; `None` (with a message)
+/// without a chromium on PATH (tests/report_browser.rs insists on one).
+fn rendered_dom(html: &Path) -> Option<String> {
+    let Some(browser) = ["chromium", "chromium-browser"].into_iter().find(|c| Command::new("which").arg(c).output().is_ok_and(|o| o.status.success())) else {
+        eprintln!("SKIPPED browser check: no chromium on PATH");
+        return None;
+    };
+    let profile = tempfile::tempdir().unwrap();
+    let out = Command::new(browser)
+        .args(["--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking", "--virtual-time-budget=5000", "--dump-dom"])
+        .arg(format!("--user-data-dir={}", profile.path().display()))
+        .arg(format!("file://{}", html.display()))
+        .output()
+        .unwrap();
+    Some(text(&out.stdout))
+}
+
+/// With 5% noise (of the target rms) on every measurement: random identification, the true error
+/// recorded, the measured error at the noise floor by run 5; conventional at k′ = 0.4, λ = 0.5
+/// reported as it happens (the paper's Fig. 4 says it fails to converge).
+#[test]
+fn noisy_sysid_and_conventional_runs() {
+    if !fmu_built() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let rig04 = rig(dir.path(), 0.4);
+    let target = dir.path().join("t.csv");
+    succeed(runner(&[&"target", &"--rig", &rig04, &"--seed", &"1", &"--out", &target]));
+    let out = dir.path().join("noisy");
+    let stdout = succeed(runner(&[
+        &"iterate", &"--rig", &rig04, &"--target", &target, &"--method", &"sysid", &"--noise", &"0.05", &"--ident", &"random",
+        &"--ident-record", &"full", &"--runs", &"9", &"--out", &out,
+    ]));
+    println!("{stdout}");
+    let conv = out.join("convergence.csv");
+    assert!(std::fs::read_to_string(&conv).unwrap().starts_with("run,error_percent,true_error_percent\n"));
+    let (h, mut c) = read_columns(&conv).unwrap();
+    let measured = column(&conv, &h, &mut c, "error_percent").unwrap();
+    let true_error = column(&conv, &h, &mut c, "true_error_percent").unwrap();
+    assert!(measured[5..].iter().all(|e| *e <= 1.3 * 5.0), "measured {measured:?}");
+    assert!(true_error[9] < measured[9], "true {true_error:?}");
+    assert!((row_value(&stdout, "a3") / 0.4 - 1.0).abs() < 0.05);
+
+    let out = dir.path().join("conventional");
+    let stdout = succeed(runner(&[&"iterate", &"--rig", &rig04, &"--target", &target, &"--method", &"conventional", &"--out", &out]));
+    println!("{stdout}");
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert_eq!(html.matches("<figure").count(), 3, "no nonlinearity figure without identification");
+    assert!(html.contains("t.drive.csv"), "the FRF level comes from the drive beside the target");
 }
 
 #[test]
