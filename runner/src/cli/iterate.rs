@@ -10,6 +10,7 @@ use super::progress::{RunProgress, spinner};
 use crate::error::{Error, Result};
 use crate::ident::{DegreeChoice, RecordSelection};
 use crate::iterate::{GainPolicy, IterationConfig, iterate_with_progress, resume_with_progress};
+use crate::rig::StartValue;
 use crate::rpc3::{self, WriteOptions};
 use crate::signal::{Band, MeasurementNoise, rms};
 use crate::simulate::FmuSystem;
@@ -135,6 +136,19 @@ fn full_level_rms(args: &IterateArgs, target: &[f64], drive_name: &str, rig: &cr
     Ok((rms(target), "rms of the target (no drive file beside it)".into()))
 }
 
+fn parameters_text(rig: &crate::rig::Rig) -> String {
+    let text: Vec<String> = rig
+        .config
+        .parameters
+        .iter()
+        .map(|(k, v)| match v {
+            StartValue::Number(x) => format!("{k} = {x}"),
+            StartValue::Boolean(b) => format!("{k} = {b}"),
+        })
+        .collect();
+    if text.is_empty() { "FMU start values".into() } else { text.join(", ") }
+}
+
 fn same_file(a: &Path, b: &Path) -> bool {
     matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
 }
@@ -232,7 +246,7 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
         ("FMU".to_owned(), format!("{} ({})", rig.fmu_path.display(), md.model_name)),
         ("hold".to_owned(), format!("{:?}", system.hold())),
         ("sample rate".to_owned(), format!("{fs} Hz")),
-        ("parameters".to_owned(), format!("{:?}", rig.config.parameters)),
+        ("parameters".to_owned(), parameters_text(&rig)),
         ("target".to_owned(), format!("{} ({n} samples, rms {:.4})", args.target.display(), rms(&target))),
         ("mode".to_owned(), format!("{mode:?}")),
         ("band".to_owned(), format!("{}–{} Hz", band.lo, band.hi)),
