@@ -1,0 +1,69 @@
+//! The study layer on the native Duffing plant, as the CLI and the rhai engine use it:
+//! target → build_strategy → iterate_with_progress / resume_with_progress → report.
+
+use runner::iterate::{IterationConfig, RunRecord, iterate_with_progress, resume_with_progress};
+use runner::native::NativeSystem;
+use runner::signal::Band;
+use runner::study::{IterationReport, Method, StudySetup, build_strategy, make_target, write_iteration_report};
+use runner::{RunMode, System};
+
+const FS: f64 = 64.0;
+const N: usize = 2048;
+const PERIODIC: RunMode = RunMode::Periodic { lead_in: 2 };
+
+fn rig(kp: f64) -> NativeSystem<duffing::Duffing> {
+    NativeSystem::<duffing::Duffing>::new(FS, &[("kp", kp)], &["drive"], &["y"]).unwrap()
+}
+
+#[test]
+fn sysid_study_with_progress_resume_and_report() {
+    let band = Band::new(0.1, 5.0).unwrap();
+    let mut sys = rig(0.4);
+    assert_eq!(sys.sample_rate(), FS);
+    let target = make_target(&mut sys, N, band, 1.0, 1, PERIODIC).unwrap().response.swap_remove(0);
+    let setup = StudySetup::paper(Method::Sysid, band, PERIODIC, 1.0);
+    assert_eq!(setup.frf_rms, 0.1);
+    let mut built = build_strategy(&mut sys, N, &setup).unwrap();
+    let ident = built.identification.as_ref().unwrap();
+    assert_eq!(ident.frequency_hz, Some(45.0 / 32.0), "1.4 Hz moved to bin 45: whole periods");
+    let a = &ident.nonlinearity.polynomial.coefficients;
+    assert!((a[3] / 0.4 - 1.0).abs() < 0.03 && a[0].abs() < 0.01 && a[2].abs() < 0.01, "{a:?}");
+
+    let dir = tempfile::tempdir().unwrap();
+    let mut cfg = IterationConfig::new(band, PERIODIC);
+    cfg.tolerance = 0.0;
+    cfg.out_dir = Some(dir.path().to_path_buf());
+    let mut seen: Vec<RunRecord> = Vec::new();
+    let out = iterate_with_progress(&mut sys, &target, built.strategy.as_mut(), &cfg, &mut |r| seen.push(*r)).unwrap();
+    assert_eq!(seen.iter().map(|r| (r.run, r.error)).collect::<Vec<_>>(), out.runs.iter().map(|r| (r.run, r.error)).collect::<Vec<_>>());
+    assert!(out.runs[8].error < 0.002, "run 9: {}", out.runs[8].error);
+
+    // Resume replays the 9 recorded runs through the callback and runs nothing new.
+    let mut rebuilt = build_strategy(&mut rig(0.4), N, &setup).unwrap();
+    let mut replayed = 0;
+    let again = resume_with_progress(&mut rig(0.4), &target, rebuilt.strategy.as_mut(), &cfg, &mut |_| replayed += 1).unwrap();
+    assert_eq!(replayed, 9);
+    assert_eq!(again.best_drive, out.best_drive);
+
+    let report = write_iteration_report(
+        dir.path(),
+        &IterationReport {
+            title: "native sysid",
+            configuration: vec![("rig".into(), "native Duffing k' = 0.4".into())],
+            outcome: &out,
+            target: &target,
+            sample_rate: FS,
+            frf: &built.frf,
+            identification: built.identification.as_ref(),
+            linear: None,
+            mass: Some(100.0),
+            fmu_name: "native",
+            fmu_guid: "-",
+            window_s: (0.0, 8.0),
+        },
+    )
+    .unwrap();
+    let html = std::fs::read_to_string(report).unwrap();
+    assert_eq!(html.matches("<figure").count(), 4);
+    assert!(html.contains("k [N/m]") && html.contains("a3"));
+}
