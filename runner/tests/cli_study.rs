@@ -229,5 +229,10 @@ fn bad_arguments_name_the_thing_and_fail() {
         1,
         &["target file", "no_such_target.csv", "does not exist"],
     );
+    check(
+        runner(&[&"iterate", &"--rig", &lin, &"--target", &csv, &"--method", &"sysid", &"--resume", &"--out", &dir.path().join("empty")]),
+        1,
+        &["--resume", "empty", "no convergence.csv"],
+    );
     assert!(!csv.exists());
 }

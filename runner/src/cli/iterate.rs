@@ -176,6 +176,9 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
             "target.csv"
         )));
     }
+    if args.resume && !args.out.join("convergence.csv").exists() {
+        return Err(Error::invalid(format!("--resume: {} holds no iteration records (no convergence.csv)", args.out.display())));
+    }
     let (drive_ch, response_ch) = (&rig.config.drive[0], &rig.config.response[0]);
     let record = read_record(&args.target, "target", &rig)?;
     let target = channel(&record, &args.target, &response_ch.name)?.to_vec();
