@@ -75,6 +75,10 @@ pub struct IterateArgs {
     /// Backtracking line search on the gain (a separate method from fixed λ).
     #[arg(long)]
     line_search: bool,
+    /// Stop once the error has grown this many runs in a row (near the noise floor growth does
+    /// not count).
+    #[arg(long, default_value_t = 3)]
+    divergence_runs: usize,
     /// Periodic steady state (two lead-in periods) or transient from rest.
     #[arg(long, value_enum, default_value_t = Mode::Periodic)]
     mode: Mode,
@@ -224,6 +228,7 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
     config.gain_policy = if args.line_search { GainPolicy::Backtracking { min_gain: args.gain / 16.0 } } else { GainPolicy::Fixed };
     config.max_runs = args.runs;
     config.tolerance = args.tol;
+    config.divergence_runs = args.divergence_runs;
     config.noise = noise;
     config.drive_limit = Some(drive_ch.limits.peak);
     config.out_dir = Some(args.out.clone());
@@ -255,7 +260,7 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
         ("band".to_owned(), format!("{}–{} Hz", band.lo, band.hi)),
         ("method".to_owned(), format!("{}{}", method.name(), if args.line_search { " with backtracking line search" } else { "" })),
         ("gain λ".to_owned(), args.gain.to_string()),
-        ("runs, tolerance".to_owned(), format!("{}, {}", args.runs, args.tol)),
+        ("runs, tolerance, divergence guard".to_owned(), format!("{}, {}, {} growing runs", args.runs, args.tol, args.divergence_runs)),
         ("resumed".to_owned(), args.resume.to_string()),
         ("FRF".to_owned(), format!("{} periodic frames at drive rms {} ({}), seed {}", setup.frf_frames, setup.frf_rms, if method == Method::Sysid { "low level" } else { full_rms_source.as_str() }, setup.frf_seed)),
         ("measurement noise".to_owned(), noise.map_or("none".to_owned(), |z| format!("{} of the target rms, seed {}", z.level, z.seed))),
