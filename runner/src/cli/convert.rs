@@ -12,6 +12,7 @@ use crate::time_history::{Channel, TimeHistory};
 #[derive(Debug, Args)]
 pub struct ConvertArgs {
     /// Input: .csv (time + channels, units in brackets) or RPC III (.drv, .rsp, .rpc, .tim).
+    /// RPC III keeps the sample interval, not the start time: CSV written from it starts at 0 s.
     input: PathBuf,
     /// Output, format by extension as for the input.
     output: PathBuf,
