@@ -107,8 +107,9 @@ impl Record {
             .collect()
     }
 
+    /// Writes the record atomically (temporary file, then rename).
     pub fn write(&self, path: &Path) -> Result<()> {
-        let mut writer = csv::Writer::from_path(path).map_err(|e| csv_error(path, e))?;
+        let mut writer = csv::Writer::from_writer(Vec::new());
         let mut header = vec!["time [s]".to_owned()];
         header.extend(self.names.iter().zip(&self.units).map(|(n, u)| match u {
             Some(u) => format!("{n} [{u}]"),
@@ -119,7 +120,8 @@ impl Record {
             let row = std::iter::once(*t).chain(self.data.iter().map(|c| c[i])).map(|v| format!("{v:e}"));
             writer.write_record(row).map_err(|e| csv_error(path, e))?;
         }
-        writer.flush().map_err(|e| Error::io(path, e))
+        let bytes = writer.into_inner().map_err(|e| Error::io(path, e.into_error()))?;
+        crate::fs_util::write_atomic(path, &bytes)
     }
 }
 

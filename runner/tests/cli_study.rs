@@ -236,3 +236,63 @@ fn bad_arguments_name_the_thing_and_fail() {
     );
     assert!(!csv.exists());
 }
+
+/// A real kill -9 in the middle of an iteration, then `--resume`: the finished records equal an
+/// uninterrupted run's byte for byte. Long records (2^16 samples) make each run slow enough to
+/// be caught between runs.
+#[test]
+fn kill_nine_mid_iteration_then_resume_loses_nothing() {
+    if !fmu_built() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let n = 65536;
+    let rig_path = dir.path().join("long.yaml");
+    std::fs::write(
+        &rig_path,
+        format!(
+            "fmu: {}\nsample_rate: 64\nrecord_length: {n}\ndrive:\n  - {{ name: drive, variable: drive, unit: m, limits: {{ peak: 10.0 }} }}\nresponse:\n  - {{ name: y, variable: y, unit: m }}\nparameters:\n  kp: 0.4\n",
+            fmu().display()
+        ),
+    )
+    .unwrap();
+    let target = dir.path().join("target.csv");
+    succeed(runner(&[&"target", &"--rig", &rig_path, &"--rms", &"1.0", &"--seed", &"3", &"--record-length", &n.to_string(), &"--out", &target]));
+    let iterate = |out: &Path| -> Command {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_runner"));
+        c.args(["--quiet", "iterate", "--method", "sysid", "--gain", "0.5", "--runs", "12", "--tol", "1e-12", "--noise", "0.05"])
+            .arg("--rig")
+            .arg(&rig_path)
+            .arg("--target")
+            .arg(&target)
+            .arg("--out")
+            .arg(out);
+        c
+    };
+    let reference = dir.path().join("reference");
+    assert!(iterate(&reference).output().unwrap().status.success());
+    let full = std::fs::read_to_string(reference.join("convergence.csv")).unwrap();
+    assert!(full.lines().count() >= 6, "reference ran too few runs to interrupt:\n{full}");
+
+    let killed = dir.path().join("killed");
+    let mut child = iterate(&killed).stdout(std::process::Stdio::null()).stderr(std::process::Stdio::null()).spawn().unwrap();
+    let conv = killed.join("convergence.csv");
+    let committed = |p: &Path| std::fs::read_to_string(p).map(|s| s.lines().count().saturating_sub(1)).unwrap_or(0);
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    while committed(&conv) < 3 {
+        assert!(std::time::Instant::now() < deadline, "iteration never reached run 2");
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    child.kill().unwrap(); // SIGKILL
+    let status = child.wait().unwrap();
+    assert!(!status.success(), "the iteration finished before it could be killed");
+    let at_kill = committed(&conv);
+    assert!(at_kill < full.lines().count() - 1, "killed after the last run");
+
+    let mut resume = iterate(&killed);
+    resume.arg("--resume");
+    let out = resume.output().unwrap();
+    assert!(out.status.success(), "resume failed: {}", text(&out.stderr));
+    assert_eq!(std::fs::read_to_string(&conv).unwrap(), full, "resumed after {at_kill} committed runs");
+    assert_eq!(std::fs::read(killed.join("best_drive.csv")).unwrap(), std::fs::read(reference.join("best_drive.csv")).unwrap());
+}

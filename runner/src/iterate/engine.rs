@@ -229,6 +229,8 @@ struct Best {
 }
 
 struct Engine<'a> {
+    /// Sample times of the record, the first column of every record file.
+    time: Vec<f64>,
     system: &'a mut dyn System,
     target: &'a [f64],
     target_norm: f64,
@@ -308,7 +310,9 @@ impl<'a> Engine<'a> {
         let band = BandLimiter::new(config.band, n, system.sample_rate())?;
         let noise_sigma = config.noise.as_ref().map_or(Ok(0.0), |z| noise_sigma(z, target))?;
         let files = config.out_dir.as_deref().map(RunFiles::create).transpose()?;
+        let time = (0..n).map(|i| i as f64 / system.sample_rate()).collect();
         Ok(Engine {
+            time,
             system,
             target,
             target_norm,
@@ -330,7 +334,7 @@ impl<'a> Engine<'a> {
         if stored.is_empty()
             && let Some(files) = &self.files
         {
-            write_columns(&files.target(), &["target"], &[self.target])?;
+            write_columns(&files.target(), &["time", "target"], &[&self.time, self.target])?;
             self.write_convergence()?;
         }
         let x0 = self.strategy.initial_drive(self.target)?;
@@ -375,10 +379,10 @@ impl<'a> Engine<'a> {
                 None => (y_true, None),
             };
             if let Some(files) = &self.files {
-                write_columns(&files.drive(run), &["drive"], &[&x])?;
+                write_columns(&files.drive(run), &["time", "drive"], &[&self.time, &x])?;
                 match &y_true {
-                    Some(t) => write_columns(&files.response(run), &["response", "response_true"], &[&y, t])?,
-                    None => write_columns(&files.response(run), &["response"], &[&y])?,
+                    Some(t) => write_columns(&files.response(run), &["time", "response", "response_true"], &[&self.time, &y, t])?,
+                    None => write_columns(&files.response(run), &["time", "response"], &[&self.time, &y])?,
                 }
             }
             let stop = self.absorb(run, &x, &y, y_true.as_deref())?;
@@ -424,7 +428,7 @@ impl<'a> Engine<'a> {
         if self.best.as_ref().is_none_or(|b| error < b.error) {
             self.best = Some(Best { run, error, drive: x.to_vec(), response: y.to_vec() });
             if let Some(files) = &self.files {
-                write_columns(&files.best_drive(), &["drive"], &[x])?;
+                write_columns(&files.best_drive(), &["time", "drive"], &[&self.time, x])?;
             }
         }
         // Near the noise floor the measured error only fluctuates; growth there is no divergence.

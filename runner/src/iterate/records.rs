@@ -2,6 +2,7 @@
 //!
 //! Layout of the output directory:
 //! - `target.csv`: the target y^D (checked on resume).
+//! Every record has a `time` column (seconds) first, so drive files load like any drive CSV.
 //! - `drive_NNN.csv`: the drive of run NNN (column `drive`), as applied (band-limited, clipped).
 //! - `response_NNN.csv`: the measured response (`response`) and, when noise is added, the
 //!   noise-free one (`response_true`).
@@ -14,10 +15,10 @@
 //! Numbers are written in Rust's shortest round-trip form, so records reload bit-exactly.
 
 use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
+use crate::fs_util::write_atomic;
 
 pub struct RunFiles {
     dir: PathBuf,
@@ -55,10 +56,8 @@ pub fn write_columns(path: &Path, headers: &[&str], columns: &[&[f64]]) -> Resul
     if headers.len() != columns.len() || columns.iter().any(|c| c.len() != rows) {
         return Err(Error::invalid(format!("{}: columns and headers do not match", path.display())));
     }
-    let tmp = path.with_extension("csv.tmp");
-    let write = || -> std::io::Result<()> {
-        let file = fs::File::create(&tmp)?;
-        let mut w = csv::Writer::from_writer(std::io::BufWriter::new(file));
+    let mut w = csv::Writer::from_writer(Vec::with_capacity(rows * columns.len() * 24));
+    let render = |w: &mut csv::Writer<Vec<u8>>| -> csv::Result<()> {
         w.write_record(headers)?;
         let mut row = Vec::with_capacity(columns.len());
         for i in 0..rows {
@@ -66,13 +65,12 @@ pub fn write_columns(path: &Path, headers: &[&str], columns: &[&[f64]]) -> Resul
             row.extend(columns.iter().map(|c| c[i].to_string()));
             w.write_record(&row)?;
         }
-        let mut inner = w.into_inner().map_err(|e| e.into_error())?;
-        inner.flush()?;
-        inner.get_ref().sync_all()?;
+        w.flush()?;
         Ok(())
     };
-    write().map_err(|e| Error::io(&tmp, e))?;
-    fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
+    render(&mut w).map_err(|e| Error::io(path, std::io::Error::other(e)))?;
+    let bytes = w.into_inner().map_err(|e| Error::io(path, e.into_error()))?;
+    write_atomic(path, &bytes)
 }
 
 /// Reads a numeric CSV with a header row into its headers and columns.
