@@ -15,6 +15,7 @@ pub mod plot;
 pub mod report;
 pub mod rpc3;
 pub mod rig;
+pub mod script;
 pub mod signal;
 pub mod simulate;
 pub mod system;

@@ -1,6 +1,7 @@
 //! The `runner` command line: argument definitions and dispatch.
 
 mod info;
+mod run;
 mod simulate;
 
 use std::path::PathBuf;
@@ -50,6 +51,17 @@ pub enum Command {
         #[arg(long, default_value_t = 2)]
         lead_in: usize,
     },
+    /// Run an experiment script (rhai; API in scripts/README.md).
+    Run {
+        /// The .rhai script.
+        script: PathBuf,
+        /// A constant for the script, `key=value` (integers and floats are numbers, else strings); repeatable.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Directory every file the script writes goes into (default: out/<script name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -63,6 +75,7 @@ pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Info { fmu } => info::run(&fmu),
         Command::Simulate { rig, drive, out, mode, lead_in } => simulate::run(&rig, &drive, &out, mode, lead_in, cli.quiet),
+        Command::Run { script, set, out } => run::run(&script, &set, out.as_deref(), cli.quiet),
     }
 }
 

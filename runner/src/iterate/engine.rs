@@ -327,6 +327,11 @@ impl<'a> Engine<'a> {
                 Err(Error::Numeric(msg)) if self.best.is_some() => {
                     return self.finish(StopReason::Failed(format!("run {run}: {msg}")));
                 }
+                // A drive the rig refuses (its limits cannot be met, e.g. a periodic record's
+                // wrap beyond the rate limit) ends a diverging iteration, keeping the best drive.
+                Err(Error::InvalidArgument(msg)) if self.best.is_some() => {
+                    return self.finish(StopReason::Failed(format!("run {run}: the rig refused the drive: {msg}")));
+                }
                 Err(e) => return Err(e),
             };
             if y_true.iter().any(|v| !v.is_finite()) {

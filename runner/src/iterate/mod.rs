@@ -5,6 +5,7 @@ mod conventional;
 mod engine;
 mod noise;
 pub mod records;
+mod restoring;
 mod strategy;
 mod sysid;
 
@@ -12,5 +13,6 @@ pub use broyden::Broyden;
 pub use conventional::Conventional;
 pub use engine::{GainPolicy, IterationConfig, IterationOutcome, RunRecord, StopReason, iterate, resume};
 pub use noise::{IDENT_STREAM_BASE, add_record_noise, noise_sigma};
+pub use restoring::{FittedModel, Restoring};
 pub use strategy::Strategy;
 pub use sysid::SystemIdentification;

@@ -3,18 +3,20 @@
 //!
 //! C̃ is the circulant whose DFT action is Y_l / H̃_l (eq. 15) with H̃ the low-amplitude FRF at
 //! every bin. The step is one circulant product plus a diagonal: O(N log N), no solve.
+//! q is any [`Restoring`] law: the fitted polynomial by default, or a fitted rhai model.
 
 use num_complex::Complex64;
 
+use super::restoring::Restoring;
 use super::strategy::Strategy;
 use crate::circulant::Circulant;
 use crate::error::{Error, Result};
 use crate::ident::Polynomial;
 
 #[derive(Clone)]
-pub struct SystemIdentification {
+pub struct SystemIdentification<R = Polynomial> {
     h_tilde: Circulant,
-    q: Polynomial,
+    q: R,
     response: Option<Vec<f64>>,
 }
 
@@ -32,7 +34,18 @@ impl SystemIdentification {
     }
 }
 
-impl Strategy for SystemIdentification {
+impl<R: Restoring> SystemIdentification<R> {
+    /// Like [`SystemIdentification::new`] with any restoring law (e.g. a fitted rhai model).
+    pub fn with_restoring(low_amplitude_frf_bins: &[Complex64], q: R, n: usize) -> Result<SystemIdentification<R>> {
+        Ok(SystemIdentification { h_tilde: Circulant::new(low_amplitude_frf_bins, n)?, q, response: None })
+    }
+
+    pub fn restoring(&self) -> &R {
+        &self.q
+    }
+}
+
+impl<R: Restoring> Strategy for SystemIdentification<R> {
     fn name(&self) -> &'static str {
         "sysid"
     }
@@ -41,8 +54,8 @@ impl Strategy for SystemIdentification {
     }
     fn initial_drive(&mut self, target: &[f64]) -> Result<Vec<f64>> {
         let mut x = self.h_tilde.apply_inverse(target);
-        for (xi, &y) in x.iter_mut().zip(target) {
-            *xi += self.q.eval(y);
+        for (xi, q) in x.iter_mut().zip(self.q.q(target)?) {
+            *xi += q;
         }
         Ok(x)
     }
@@ -53,8 +66,8 @@ impl Strategy for SystemIdentification {
     fn direction(&mut self, error: &[f64]) -> Result<Vec<f64>> {
         let y = self.response.as_ref().ok_or_else(|| Error::invalid("sysid direction requested before any run"))?;
         let mut p = self.h_tilde.apply_inverse(error);
-        for ((pi, &e), &yi) in p.iter_mut().zip(error).zip(y) {
-            *pi += self.q.derivative(yi) * e;
+        for ((pi, &e), dq) in p.iter_mut().zip(error).zip(self.q.dq(y)?) {
+            *pi += dq * e;
         }
         Ok(p)
     }

@@ -7,7 +7,7 @@
 
 mod fit;
 mod model;
-mod sandbox;
+pub(crate) mod sandbox;
 
 pub use fit::{fit, fit_with, Fit, FitMethod, FitOptions};
 pub use model::{Derivative, Model};

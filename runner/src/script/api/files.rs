@@ -1,0 +1,112 @@
+//! Drive, target and response files: CSV (`time` + one column per channel) or RPC III
+//! (`.drv`, `.rsp`, `.tim`, `.rpc`), chosen by extension. Writes go only into the output
+//! directory; reads are relative to the working directory.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use rhai::{Dynamic, Engine, Map};
+
+use super::call;
+use crate::csv_io::Record;
+use crate::error::{Error, Result};
+use crate::rig::nearest;
+use crate::rpc3;
+use crate::script::context::Context;
+use crate::script::types::Signal;
+use crate::time_history::{Channel, TimeHistory};
+
+enum Format {
+    Csv,
+    Rpc3,
+}
+
+fn format_of(path: &Path) -> Result<Format> {
+    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("csv") => Ok(Format::Csv),
+        Some("drv" | "rsp" | "tim" | "rpc") => Ok(Format::Rpc3),
+        _ => Err(Error::invalid(format!("{}: unknown file type; use .csv or an RPC III extension (.drv, .rsp, .tim, .rpc)", path.display()))),
+    }
+}
+
+/// Channels of a map `#{ name: signal }` in the map's (alphabetical) order, all of one length and rate.
+fn channels(function: &str, map: &Map) -> Result<(f64, Vec<(String, Signal)>)> {
+    let mut out = Vec::new();
+    for (name, value) in map {
+        let s = value.clone().try_cast::<Signal>().ok_or_else(|| Error::invalid(format!("{function}: channel '{name}' must be a Signal, got {}", value.type_name())))?;
+        out.push((name.to_string(), s));
+    }
+    let Some((_, first)) = out.first() else { return Err(Error::invalid(format!("{function}: no channels given"))) };
+    let (n, fs) = (first.data.len(), first.fs);
+    if let Some((name, s)) = out.iter().find(|(_, s)| s.data.len() != n || s.fs != fs) {
+        return Err(Error::invalid(format!("{function}: channel '{name}' has {} samples at {} Hz, the first {n} at {fs} Hz", s.data.len(), s.fs)));
+    }
+    Ok((fs, out))
+}
+
+fn write_record(ctx: &Context, file: &str, map: Map) -> Result<String> {
+    let path = ctx.out_path(file)?;
+    let format = format_of(&path)?;
+    let (fs, chans) = channels("write_record", &map)?;
+    match format {
+        Format::Csv => {
+            let n = chans[0].1.data.len();
+            let record = Record {
+                names: chans.iter().map(|(n, _)| n.clone()).collect(),
+                units: vec![None; chans.len()],
+                time: (0..n).map(|i| i as f64 / fs).collect(),
+                data: chans.iter().map(|(_, s)| s.data.to_vec()).collect(),
+            };
+            record.write(&path)?;
+        }
+        Format::Rpc3 => {
+            let history = TimeHistory::new(1.0 / fs, chans.iter().map(|(n, s)| Channel::new(n.clone(), "", s.data.to_vec())).collect())?;
+            rpc3::write(&path, &history, &rpc3::WriteOptions::default())?;
+        }
+    }
+    Ok(path.display().to_string())
+}
+
+fn read_all(file: &str) -> Result<Vec<(String, Signal)>> {
+    let path = Path::new(file);
+    match format_of(path)? {
+        Format::Csv => {
+            let record = Record::read(path)?;
+            let fs = 1.0 / (record.time[1] - record.time[0]);
+            record.check_sample_rate(path, fs)?;
+            Ok(record.names.into_iter().zip(record.data).map(|(n, d)| (n, Signal::new(d, fs, None))).collect())
+        }
+        Format::Rpc3 => {
+            let history = rpc3::read(path)?;
+            let fs = 1.0 / history.dt;
+            Ok(history.channels.into_iter().map(|c| (c.name, Signal::new(c.data, fs, None))).collect())
+        }
+    }
+}
+
+fn read_record(file: &str) -> Result<Map> {
+    Ok(read_all(file)?.into_iter().map(|(n, s)| (n.into(), Dynamic::from(s))).collect())
+}
+
+fn read_channel(file: &str, channel: &str) -> Result<Signal> {
+    let all = read_all(file)?;
+    let names: Vec<&str> = all.iter().map(|(n, _)| n.as_str()).collect();
+    match all.iter().position(|(n, _)| n == channel) {
+        Some(i) => Ok(all[i].1.clone()),
+        None => {
+            let hint = nearest(channel, names.iter().copied()).map(|n| format!("; did you mean '{n}'?")).unwrap_or_default();
+            Err(Error::invalid(format!("read_channel: {file} has no channel '{channel}' (channels: {}){hint}", names.join(", "))))
+        }
+    }
+}
+
+pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
+    let c = ctx.clone();
+    engine.register_fn("write_record", move |file: &str, map: Map| call(&c, || write_record(&c, file, map)));
+    let c = ctx.clone();
+    engine.register_fn("read_record", move |file: &str| call(&c, || read_record(file)));
+    let c = ctx.clone();
+    engine.register_fn("read_channel", move |file: &str, channel: &str| call(&c, || read_channel(file, channel)));
+    let c = ctx.clone();
+    engine.register_fn("out_path", move |file: &str| call(&c, || c.out_path(file).map(|p| p.display().to_string())));
+}

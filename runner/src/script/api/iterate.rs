@@ -1,0 +1,100 @@
+//! Strategies (conventional, Broyden, system identification) and the iteration itself, with
+//! its records in an output subdirectory.
+
+use std::sync::Arc;
+
+use rhai::{Array, Dynamic, Engine, Map};
+
+use super::{Counted, call, progress};
+use crate::error::{Error, Result};
+use crate::iterate::{Broyden, Conventional, GainPolicy, IterationConfig, StopReason, Strategy, SystemIdentification, iterate};
+use crate::script::context::Context;
+use crate::script::options::{MODE_KEYS, NOISE_KEYS, Options, keys};
+use crate::script::types::{FrfHandle, NonlinearityHandle, RigHandle, Signal, StrategyHandle};
+
+fn build(handle: &StrategyHandle, n: usize, fs: f64) -> Result<Box<dyn Strategy>> {
+    Ok(match handle {
+        StrategyHandle::Conventional(f) => Box::new(Conventional::new(&f.model.eval_bins(n, fs), n)?),
+        StrategyHandle::Broyden(f) => Box::new(Broyden::new(&f.model.eval_bins(n, fs), n)?),
+        StrategyHandle::Sysid(f, NonlinearityHandle::Polynomial(p)) => Box::new(SystemIdentification::new(&f.model.eval_bins(n, fs), p.clone(), n)?),
+        StrategyHandle::Sysid(f, NonlinearityHandle::Model(m)) => Box::new(SystemIdentification::with_restoring(&f.model.eval_bins(n, fs), m.clone(), n)?),
+    })
+}
+
+fn stop_text(stop: &StopReason) -> String {
+    match stop {
+        StopReason::Converged => "converged".into(),
+        StopReason::MaxRuns => "max runs".into(),
+        StopReason::Diverged { growing_runs } => format!("diverged ({growing_runs} growing runs)"),
+        StopReason::Failed(why) => format!("failed: {why}"),
+    }
+}
+
+fn floats(v: &[f64]) -> Dynamic {
+    v.iter().map(|&x| Dynamic::from_float(x)).collect::<Array>().into()
+}
+
+fn run(ctx: &Context, rig: &RigHandle, target: &Signal, strategy: &StrategyHandle, options: Map) -> Result<Map> {
+    let allowed = keys(&["gain", "runs", "tol", "band", "line_search", "min_gain", "drive_limit", "divergence_runs", "dir", "label"], &[&MODE_KEYS, &NOISE_KEYS]);
+    let o = Options::new("iterate", options, &allowed)?;
+    let band = match o.opt_band("band")?.or(target.band) {
+        Some(b) => b,
+        None => return Err(o.invalid("the target carries no band (it was not made from band noise): give option band: [lo, hi]")),
+    };
+    if target.fs != rig.fs {
+        return Err(o.invalid(format!("the target is sampled at {} Hz, the rig at {} Hz", target.fs, rig.fs)));
+    }
+    let mut cfg = IterationConfig::new(band, o.mode()?);
+    cfg.gain = o.positive("gain", cfg.gain)?;
+    cfg.max_runs = o.usize("runs", cfg.max_runs)?;
+    cfg.tolerance = o.f64("tol", cfg.tolerance)?;
+    cfg.divergence_runs = o.usize("divergence_runs", cfg.divergence_runs)?;
+    cfg.drive_limit = o.opt_f64("drive_limit")?;
+    if o.bool("line_search", false)? {
+        cfg.gain_policy = GainPolicy::Backtracking { min_gain: o.positive("min_gain", cfg.gain / 16.0)? };
+    } else if o.has("min_gain") {
+        return Err(o.invalid("option 'min_gain' needs line_search: true"));
+    }
+    cfg.noise = o.noise()?;
+    let dir = match o.opt_string("dir")? {
+        Some(d) => d,
+        None => ctx.next_iteration_dir(strategy.name()),
+    };
+    let out_dir = ctx.out_path(&dir)?;
+    std::fs::create_dir_all(&out_dir).map_err(|e| Error::io(&out_dir, e))?;
+    cfg.out_dir = Some(out_dir.clone());
+    let n = target.data.len();
+    let mut built = build(strategy, n, rig.fs)?;
+    let label = o.string("label", &format!("{} λ={}", strategy.name(), cfg.gain))?;
+    let outcome = {
+        let mut system = rig.system.lock().expect("not poisoned");
+        let mut counted = Counted { inner: &mut *system, bar: progress(ctx, cfg.max_runs, &format!("iterate {label}")) };
+        iterate(&mut counted, &target.data, built.as_mut(), &cfg).map_err(|e| o.invalid(e))?
+    };
+    let mut out = Map::new();
+    out.insert("strategy".into(), outcome.strategy.into());
+    out.insert("label".into(), label.into());
+    out.insert("errors".into(), floats(&outcome.error_percent()));
+    out.insert("true_errors".into(), outcome.true_error_percent().map_or(Dynamic::UNIT, |t| floats(&t)));
+    out.insert("gains".into(), floats(&outcome.runs.iter().map(|r| r.gain).collect::<Vec<_>>()));
+    out.insert("stop".into(), stop_text(&outcome.stop).into());
+    out.insert("runs".into(), (outcome.runs.len() as i64).into());
+    out.insert("best_run".into(), (outcome.best_run as i64).into());
+    out.insert("best_error".into(), outcome.error_percent()[outcome.best_run].into());
+    out.insert("best_drive".into(), Dynamic::from(Signal::new(outcome.best_drive, rig.fs, Some(band))));
+    out.insert("best_response".into(), Dynamic::from(Signal::new(outcome.best_response, rig.fs, Some(band))));
+    out.insert("dir".into(), out_dir.display().to_string().into());
+    Ok(out)
+}
+
+pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
+    engine.register_type_with_name::<StrategyHandle>("Strategy");
+    engine.register_fn("conventional", |f: FrfHandle| StrategyHandle::Conventional(f));
+    engine.register_fn("broyden", |f: FrfHandle| StrategyHandle::Broyden(f));
+    engine.register_fn("sysid", |f: FrfHandle, nl: NonlinearityHandle| StrategyHandle::Sysid(f, nl));
+    let c = ctx.clone();
+    engine.register_fn("iterate", move |r: &mut RigHandle, target: Signal, s: StrategyHandle, o: Map| call(&c, || run(&c, r, &target, &s, o)));
+    let c = ctx.clone();
+    engine.register_fn("iterate", move |r: &mut RigHandle, target: Signal, s: StrategyHandle| call(&c, || run(&c, r, &target, &s, Map::new())));
+    engine.register_fn("to_string", |s: &mut StrategyHandle| format!("Strategy({})", s.name()));
+}

@@ -1,0 +1,121 @@
+//! Excitation signals and record arithmetic: band noise, pink noise, sine, sweep.
+
+use std::sync::Arc;
+
+use rhai::{Array, Dynamic, Engine, Map};
+
+use super::call;
+use crate::error::{Error, Result};
+use crate::script::context::Context;
+use crate::script::options::{Options, number};
+use crate::script::types::{RigHandle, Signal};
+use crate::signal::{self, Band, PeriodicNoise, RandomSpec, Spectrum, Sweep};
+
+fn random(rig: &RigHandle, options: Map, function: &'static str, spectrum: Spectrum) -> Result<Signal> {
+    let o = Options::new(function, options, &["lo", "hi", "rms", "seed", "n"])?;
+    let (lo, hi) = (o.f64("lo", 0.1)?, o.f64("hi", 5.0)?);
+    let band = Band::new(lo, hi).map_err(|e| o.invalid(e))?;
+    let spec = RandomSpec { band, rms: o.f64("rms", 1.0)?, spectrum };
+    let n = o.usize("n", rig.n)?;
+    let mut generator = PeriodicNoise::new(n, rig.fs, &spec).map_err(|e| o.invalid(e))?;
+    let data = generator.generate(&mut signal::signal_rng(o.usize("seed", 1)? as u64));
+    Ok(Signal::new(data, rig.fs, Some(band)))
+}
+
+fn sine(rig: &RigHandle, options: Map) -> Result<Signal> {
+    let o = Options::new("sine", options, &["amplitude", "freq", "phase", "n"])?;
+    let n = o.usize("n", rig.n)?;
+    let freq = o.opt_f64("freq")?.ok_or_else(|| o.invalid("option 'freq' (Hz) is required"))?;
+    let data = signal::sine(n, rig.fs, o.f64("amplitude", 1.0)?, freq, o.f64("phase", 0.0)?).map_err(|e| o.invalid(e))?;
+    Ok(Signal::new(data, rig.fs, None))
+}
+
+fn sweep(rig: &RigHandle, options: Map) -> Result<Signal> {
+    let o = Options::new("sweep", options, &["amplitude", "f0", "f1", "log", "n"])?;
+    let n = o.usize("n", rig.n)?;
+    let (f0, f1) = (o.f64("f0", 0.1)?, o.f64("f1", 5.0)?);
+    let kind = if o.bool("log", false)? { Sweep::Logarithmic } else { Sweep::Linear };
+    let data = signal::swept_sine(n, rig.fs, o.f64("amplitude", 1.0)?, f0, f1, kind).map_err(|e| o.invalid(e))?;
+    let band = Band::new(f0.min(f1), f0.max(f1)).ok();
+    Ok(Signal::new(data, rig.fs, band))
+}
+
+fn from_array(values: Array, fs: f64) -> Result<Signal> {
+    if !(fs > 0.0 && fs.is_finite()) {
+        return Err(Error::invalid(format!("signal: sample rate must be positive, got {fs}")));
+    }
+    let data = values
+        .iter()
+        .enumerate()
+        .map(|(i, d)| number(d).filter(|v| v.is_finite()).ok_or_else(|| Error::invalid(format!("signal: element {i} is not a finite number ({d})"))))
+        .collect::<Result<Vec<f64>>>()?;
+    if data.is_empty() {
+        return Err(Error::invalid("signal: no samples"));
+    }
+    Ok(Signal::new(data, fs, None))
+}
+
+fn combine(a: &Signal, b: &Signal, op: &str, f: impl Fn(f64, f64) -> f64) -> Result<Signal> {
+    if a.data.len() != b.data.len() || a.fs != b.fs {
+        return Err(Error::invalid(format!(
+            "signal {op}: records differ ({} samples at {} Hz vs {} at {} Hz)",
+            a.data.len(),
+            a.fs,
+            b.data.len(),
+            b.fs
+        )));
+    }
+    Ok(Signal::new(a.data.iter().zip(b.data.iter()).map(|(x, y)| f(*x, *y)).collect(), a.fs, a.band.or(b.band)))
+}
+
+/// 100 |y^D − y| / |y^D|: the paper's fractional error in percent.
+fn error_percent(target: &Signal, y: &Signal) -> Result<f64> {
+    let d = combine(target, y, "error_percent", |a, b| a - b)?;
+    let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let t = norm(&target.data);
+    if t == 0.0 {
+        return Err(Error::invalid("error_percent: the target is identically zero"));
+    }
+    Ok(100.0 * norm(&d.data) / t)
+}
+
+pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
+    engine.register_type_with_name::<Signal>("Signal");
+    let c = ctx.clone();
+    engine.register_fn("band_noise", move |r: &mut RigHandle, o: Map| call(&c, || random(r, o, "band_noise", Spectrum::White)));
+    let c = ctx.clone();
+    engine.register_fn("pink_noise", move |r: &mut RigHandle, o: Map| call(&c, || random(r, o, "pink_noise", Spectrum::Pink)));
+    let c = ctx.clone();
+    engine.register_fn("sine", move |r: &mut RigHandle, o: Map| call(&c, || sine(r, o)));
+    let c = ctx.clone();
+    engine.register_fn("sweep", move |r: &mut RigHandle, o: Map| call(&c, || sweep(r, o)));
+    let c = ctx.clone();
+    engine.register_fn("signal", move |a: Array, fs: f64| call(&c, || from_array(a, fs)));
+    let c = ctx.clone();
+    engine.register_fn("error_percent", move |t: &mut Signal, y: Signal| call(&c, || error_percent(t, &y)));
+    let c = ctx.clone();
+    engine.register_fn("+", move |a: Signal, b: Signal| call(&c, || combine(&a, &b, "+", |x, y| x + y)));
+    let c = ctx.clone();
+    engine.register_fn("-", move |a: Signal, b: Signal| call(&c, || combine(&a, &b, "-", |x, y| x - y)));
+    engine.register_fn("*", |a: Signal, k: f64| Signal::new(a.data.iter().map(|x| x * k).collect(), a.fs, a.band));
+    engine.register_fn("*", |k: f64, a: Signal| Signal::new(a.data.iter().map(|x| x * k).collect(), a.fs, a.band));
+    engine.register_get("len", |s: &mut Signal| s.data.len() as i64);
+    engine.register_get("fs", |s: &mut Signal| s.fs);
+    engine.register_get("rms", |s: &mut Signal| signal::rms(&s.data));
+    engine.register_get("max_abs", |s: &mut Signal| s.data.iter().fold(0.0_f64, |m, v| m.max(v.abs())));
+    engine.register_get("band", |s: &mut Signal| match s.band {
+        Some(b) => Dynamic::from_array(vec![b.lo.into(), b.hi.into()]),
+        None => Dynamic::UNIT,
+    });
+    engine.register_fn("to_array", |s: &mut Signal| s.data.iter().map(|&v| Dynamic::from_float(v)).collect::<Array>());
+    let c = ctx.clone();
+    engine.register_indexer_get(move |s: &mut Signal, i: i64| {
+        call(&c, || {
+            let n = s.data.len() as i64;
+            let k = if i < 0 { n + i } else { i };
+            s.data.get(usize::try_from(k).unwrap_or(usize::MAX)).copied().ok_or_else(|| Error::invalid(format!("signal index {i} out of range (the record has {n} samples)")))
+        })
+    });
+    engine.register_fn("to_string", |s: &mut Signal| format!("Signal({} samples at {} Hz, rms {:.4})", s.data.len(), s.fs, signal::rms(&s.data)));
+    engine.register_fn("to_debug", |s: &mut Signal| format!("Signal({} samples at {} Hz, rms {:.4})", s.data.len(), s.fs, signal::rms(&s.data)));
+}

@@ -1,0 +1,43 @@
+//! Script errors as the user reads them: file, line and column, the source line and a caret.
+
+use std::path::Path;
+
+use rhai::{EvalAltResult, Position};
+
+use super::sandbox::{MAX_OPERATIONS, MAX_SCRIPT_TIME};
+use crate::error::Error;
+use crate::nonlinearity::sandbox::located;
+
+/// The innermost error of a chain through script functions, its message and position.
+fn innermost(e: EvalAltResult) -> (String, Position) {
+    match e {
+        EvalAltResult::ErrorInFunctionCall(name, _, inner, _) => {
+            let (m, p) = innermost(*inner);
+            (format!("in fn {name}: {m}"), p)
+        }
+        EvalAltResult::ErrorTooManyOperations(pos) => {
+            (format!("stopped after {MAX_OPERATIONS} operations (an endless loop?)"), pos)
+        }
+        EvalAltResult::ErrorTerminated(_, pos) => (
+            format!("stopped: the script computed for more than {} s without calling the API (an endless loop?)", MAX_SCRIPT_TIME.as_secs_f64()),
+            pos,
+        ),
+        // A host function's error: its message is the runner error's text.
+        EvalAltResult::ErrorRuntime(d, pos) => (d.to_string(), pos),
+        mut other => {
+            let pos = other.take_position();
+            (other.to_string(), pos)
+        }
+    }
+}
+
+/// A runtime error located in `source` (the script at `origin`).
+pub fn runtime(origin: &Path, source: &str, e: Box<EvalAltResult>) -> Error {
+    let (message, pos) = innermost(*e);
+    located(origin, source, pos, &message)
+}
+
+/// A syntax error located in `source`.
+pub fn syntax(origin: &Path, source: &str, e: &rhai::ParseError) -> Error {
+    located(origin, source, e.position(), &format!("syntax error: {}", e.err_type()))
+}

@@ -1,0 +1,63 @@
+//! Experiments as rhai scripts: `runner run <script.rhai> [--set key=value ...] [--out DIR]`.
+//!
+//! One engine per run, with the API registered once ([`api`]): rigs, signals, simulation, FRFs,
+//! identification, iteration, files, plots and the HTML report. Scripts run in a sandbox
+//! ([`sandbox`]): no `import`/`eval`, limits on operations, call depth and container sizes, a
+//! wall-clock guard against endless loops, and writes only inside the output directory.
+//! Errors name the file, line and column with the source line and a caret. The API is
+//! documented with an example per function in `scripts/README.md`.
+
+mod api;
+mod context;
+mod errors;
+mod options;
+mod run;
+pub mod sandbox;
+mod types;
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use rhai::Dynamic;
+
+pub use context::Context;
+pub use types::{FrfHandle, NonlinearityHandle, RigHandle, Signal, StrategyHandle};
+
+use crate::error::{Error, Result};
+
+/// A `--set key=value` setting as the script sees it: an integer, a float, else a string.
+pub fn parse_setting(text: &str) -> Result<(String, Dynamic)> {
+    let (key, value) = text.split_once('=').ok_or_else(|| Error::invalid(format!("--set '{text}': expected key=value")))?;
+    let key = key.trim();
+    let identifier = !key.is_empty() && key.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') && !key.starts_with(|c: char| c.is_ascii_digit());
+    if !identifier {
+        return Err(Error::invalid(format!("--set '{text}': '{key}' is not a valid variable name")));
+    }
+    let value = value.trim();
+    let dynamic = if let Ok(i) = value.parse::<i64>() {
+        Dynamic::from_int(i)
+    } else if let Ok(f) = value.parse::<f64>() {
+        Dynamic::from_float(f)
+    } else {
+        Dynamic::from(value.to_owned())
+    };
+    Ok((key.to_owned(), dynamic))
+}
+
+/// How a script run is set up.
+pub struct RunOptions {
+    pub settings: Vec<(String, Dynamic)>,
+    pub out_dir: PathBuf,
+    /// Progress bars (on a terminal only).
+    pub progress: bool,
+}
+
+/// Runs the experiment script at `path`, creating the output directory first.
+pub fn run_file(path: &Path, options: RunOptions) -> Result<Dynamic> {
+    std::fs::create_dir_all(&options.out_dir).map_err(|e| Error::io(&options.out_dir, e))?;
+    let script_dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new(".")).to_path_buf();
+    let ctx = Arc::new(Context::new(options.out_dir, script_dir, options.settings, options.progress));
+    let mut engine = sandbox::engine(&ctx);
+    api::register(&mut engine, &ctx);
+    run::run_in(&engine, &ctx, path)
+}

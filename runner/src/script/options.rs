@@ -1,0 +1,141 @@
+//! Option maps (`#{ rms: 0.1, seed: 3 }`) read with types checked and unknown keys refused,
+//! so a misspelt option is an error naming the function, the key and the nearest valid key.
+
+use rhai::{Dynamic, Map};
+
+use crate::error::{Error, Result};
+use crate::rig::nearest;
+use crate::signal::{Band, MeasurementNoise};
+use crate::system::RunMode;
+
+pub struct Options {
+    function: &'static str,
+    map: Map,
+}
+
+/// A number from a rhai value: floats and integers both count.
+pub fn number(d: &Dynamic) -> Option<f64> {
+    d.as_float().ok().or_else(|| d.as_int().ok().map(|i| i as f64))
+}
+
+impl Options {
+    pub fn new(function: &'static str, map: Map, allowed: &[&str]) -> Result<Options> {
+        for key in map.keys() {
+            if !allowed.contains(&key.as_str()) {
+                let hint = nearest(key, allowed.iter().copied()).map(|n| format!("; did you mean '{n}'?")).unwrap_or_default();
+                return Err(Error::invalid(format!("{function}: unknown option '{key}' (options: {}){hint}", allowed.join(", "))));
+            }
+        }
+        Ok(Options { function, map })
+    }
+
+    fn bad(&self, key: &str, want: &str, got: &Dynamic) -> Error {
+        Error::invalid(format!("{}: option '{key}' must be {want}, got {} ({got})", self.function, got.type_name()))
+    }
+
+    pub fn invalid(&self, message: impl std::fmt::Display) -> Error {
+        Error::invalid(format!("{}: {message}", self.function))
+    }
+
+    pub fn has(&self, key: &str) -> bool {
+        self.map.contains_key(key)
+    }
+
+    pub fn opt_f64(&self, key: &str) -> Result<Option<f64>> {
+        match self.map.get(key) {
+            None => Ok(None),
+            Some(d) => number(d).filter(|v| v.is_finite()).map(Some).ok_or_else(|| self.bad(key, "a finite number", d)),
+        }
+    }
+
+    pub fn f64(&self, key: &str, default: f64) -> Result<f64> {
+        Ok(self.opt_f64(key)?.unwrap_or(default))
+    }
+
+    /// A number that must be > 0.
+    pub fn positive(&self, key: &str, default: f64) -> Result<f64> {
+        let v = self.f64(key, default)?;
+        if v <= 0.0 {
+            return Err(self.invalid(format!("option '{key}' must be positive, got {v}")));
+        }
+        Ok(v)
+    }
+
+    pub fn usize(&self, key: &str, default: usize) -> Result<usize> {
+        match self.map.get(key) {
+            None => Ok(default),
+            Some(d) => match d.as_int() {
+                Ok(i) if i >= 0 => Ok(i as usize),
+                _ => Err(self.bad(key, "a non-negative integer", d)),
+            },
+        }
+    }
+
+    pub fn bool(&self, key: &str, default: bool) -> Result<bool> {
+        match self.map.get(key) {
+            None => Ok(default),
+            Some(d) => d.as_bool().map_err(|_| self.bad(key, "true or false", d)),
+        }
+    }
+
+    pub fn opt_string(&self, key: &str) -> Result<Option<String>> {
+        match self.map.get(key) {
+            None => Ok(None),
+            Some(d) if d.is_string() => Ok(Some(d.clone().into_string().expect("is a string"))),
+            Some(d) => Err(self.bad(key, "a string", d)),
+        }
+    }
+
+    pub fn string(&self, key: &str, default: &str) -> Result<String> {
+        Ok(self.opt_string(key)?.unwrap_or_else(|| default.to_owned()))
+    }
+
+    pub fn get(&self, key: &str) -> Option<&Dynamic> {
+        self.map.get(key)
+    }
+
+    /// `band: [lo, hi]` in Hz.
+    pub fn opt_band(&self, key: &str) -> Result<Option<Band>> {
+        let Some(d) = self.map.get(key) else { return Ok(None) };
+        let pair = d.clone().into_array().ok().filter(|a| a.len() == 2).and_then(|a| Some((number(&a[0])?, number(&a[1])?)));
+        let (lo, hi) = pair.ok_or_else(|| self.bad(key, "an array [lo, hi] of two numbers in Hz", d))?;
+        Band::new(lo, hi).map(Some).map_err(|e| self.invalid(e))
+    }
+
+    /// `mode: "periodic" | "transient"` with `lead_in` (periodic repetitions discarded, default 2).
+    pub fn mode(&self) -> Result<RunMode> {
+        let lead_in = self.usize("lead_in", 2)?;
+        match self.string("mode", "periodic")?.as_str() {
+            "periodic" => Ok(RunMode::Periodic { lead_in }),
+            "transient" => Ok(RunMode::Transient),
+            other => Err(self.invalid(format!("option 'mode' must be \"periodic\" or \"transient\", got \"{other}\""))),
+        }
+    }
+
+    /// `noise` (level, noise rms over reference rms), `noise_ref` (absolute reference rms;
+    /// default: each record's own rms) and `noise_seed` (default 5). Level 0 means no noise.
+    pub fn noise(&self) -> Result<Option<MeasurementNoise>> {
+        let level = self.f64("noise", 0.0)?;
+        if level < 0.0 {
+            return Err(self.invalid(format!("option 'noise' must be non-negative, got {level}")));
+        }
+        let reference_rms = self.opt_f64("noise_ref")?;
+        if let Some(r) = reference_rms
+            && r <= 0.0
+        {
+            return Err(self.invalid(format!("option 'noise_ref' must be positive, got {r}")));
+        }
+        let seed = self.usize("noise_seed", 5)? as u64;
+        Ok((level > 0.0).then_some(MeasurementNoise { level, seed, reference_rms }))
+    }
+}
+
+/// The option names [`Options::noise`] reads.
+pub const NOISE_KEYS: [&str; 3] = ["noise", "noise_ref", "noise_seed"];
+/// The option names [`Options::mode`] reads.
+pub const MODE_KEYS: [&str; 2] = ["mode", "lead_in"];
+
+/// `keys` followed by groups of shared keys, for [`Options::new`].
+pub fn keys(own: &[&'static str], groups: &[&[&'static str]]) -> Vec<&'static str> {
+    own.iter().copied().chain(groups.iter().flat_map(|g| g.iter().copied())).collect()
+}

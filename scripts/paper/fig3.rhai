@@ -1,0 +1,32 @@
+// Fig. 3: conventional and Broyden iterations at k' = 0.3, λ = 0.5, no noise.
+// C_h is the smoothed FRF measured at the operating level (rms 1.0, 10 frames). The study is
+// not tuned to make them converge (DESIGN.md note 6); runs continue past growing errors.
+
+let r = rig("models/duffing.yaml", #{ kp: 0.3 });
+let target = simulate(r, band_noise(r, #{ lo: 0.1, hi: 5.0, rms: 1.0, seed: 1 }));
+let full = measure_frf(r, #{ rms: 1.0, frames: 10, seed: 1000 });
+let options = #{ gain: 0.5, runs: 12, tol: 0.0, divergence_runs: 100 };
+
+heading("Fig. 3: conventional and Broyden, k' = 0.3, λ = 0.5, no noise");
+let series = [];
+for s in [["conventional", conventional(full.frf)], ["broyden", broyden(full.frf)]] {
+    let o = options;
+    o.label = `${s[0]} λ=0.5`;
+    o.dir = `fig3/${s[0]}`;
+    let out = iterate(r, target, s[1], o);
+    series.push(out);
+    print(`${out.label}: stop ${out.stop}, best ${fmt(out.best_error, 2)}% at run ${out.best_run}`);
+}
+let rows = [];
+for s in series {
+    let row = [s.label];
+    for e in s.errors { row.push(fmt(e, 2)); }
+    while row.len() < 14 { row.push("-"); }
+    rows.push(row);
+}
+let header = ["runs"];
+for i in 0..=12 { header.push(`${i}`); }
+table("Fig. 3 data: % error per run, k' = 0.3, λ = 0.5 (paper: both converge)", header, rows);
+plot_convergence("fig3.svg", "Fig. 3: k' = 0.3, gain 0.5, no noise", series);
+figure("Fig. 3: fractional error against run, conventional and Broyden, k' = 0.3, λ = 0.5", "fig3.svg");
+series
