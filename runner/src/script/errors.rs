@@ -4,7 +4,7 @@ use std::path::Path;
 
 use rhai::{EvalAltResult, Position};
 
-use super::sandbox::{MAX_OPERATIONS, MAX_SCRIPT_TIME};
+use super::sandbox::{MAX_CALL_LEVELS, MAX_OPERATIONS, MAX_SCRIPT_TIME};
 use crate::error::Error;
 use crate::nonlinearity::sandbox::located;
 
@@ -20,6 +20,11 @@ fn innermost(e: EvalAltResult) -> (String, Position) {
         }
         EvalAltResult::ErrorTerminated(_, pos) => (
             format!("stopped: the script computed for more than {} s without calling the API (an endless loop?)", MAX_SCRIPT_TIME.as_secs_f64()),
+            pos,
+        ),
+        EvalAltResult::ErrorStackOverflow(pos) => (format!("too many nested function calls (at most {MAX_CALL_LEVELS})"), pos),
+        EvalAltResult::ErrorModuleNotFound(name, pos) => (
+            format!("cannot import '{name}': import is disabled in the sandbox; run a sibling script with run_script(\"name.rhai\")"),
             pos,
         ),
         // A host function's error: its message is the runner error's text.

@@ -33,8 +33,11 @@ impl Options {
         Error::invalid(format!("{}: option '{key}' must be {want}, got {} ({got})", self.function, got.type_name()))
     }
 
+    /// An error prefixed with the function's name (an inner "invalid argument: " is dropped).
     pub fn invalid(&self, message: impl std::fmt::Display) -> Error {
-        Error::invalid(format!("{}: {message}", self.function))
+        let text = message.to_string();
+        let text = text.strip_prefix("invalid argument: ").unwrap_or(&text);
+        Error::invalid(format!("{}: {text}", self.function))
     }
 
     pub fn has(&self, key: &str) -> bool {

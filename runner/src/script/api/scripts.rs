@@ -22,7 +22,8 @@ fn run_script(ncx: &NativeCallContext, ctx: &Arc<Context>, name: &str) -> Script
     if ctx.stack.lock().expect("not poisoned").contains(&path) {
         return Err(script_error(Error::invalid(format!("run_script: {} is already running (recursion)", path.display()))));
     }
-    let r = run_in(ncx.engine(), ctx, &path).map_err(|e| script_error(Error::invalid(format!("run_script(\"{name}\") failed:\n{e}"))));
+    let r = run_in(ncx.engine(), ctx, &path)
+        .map_err(|e| Box::new(rhai::EvalAltResult::ErrorRuntime(format!("run_script(\"{name}\") failed:\n{e}").into(), rhai::Position::NONE)));
     ctx.api_returned();
     r
 }
