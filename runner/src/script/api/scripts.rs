@@ -13,7 +13,7 @@ use crate::script::run::run_in;
 
 fn run_script(ncx: &NativeCallContext, ctx: &Arc<Context>, name: &str) -> ScriptResult<Dynamic> {
     let p = Path::new(name);
-    let plain = p.components().all(|c| matches!(c, Component::Normal(_))) && name.ends_with(".rhai");
+    let plain = matches!(p.components().collect::<Vec<_>>()[..], [Component::Normal(_)]) && name.ends_with(".rhai");
     if !plain {
         let e = Error::invalid(format!("run_script: '{name}' must name a .rhai script in {} (no directories, no '..')", ctx.script_dir.display()));
         return Err(script_error(e));
