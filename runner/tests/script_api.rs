@@ -157,3 +157,27 @@ fn a_model_script_drives_the_sysid_strategy() {
     let e = floats(&m, "errors");
     assert!(e[6] < 0.5, "run 6 with the degree-5 model script: {e:?}");
 }
+
+#[test]
+fn a_diverging_iteration_that_the_rig_refuses_stops_with_its_best_drive() {
+    if !fmu_built() {
+        return;
+    }
+    // Broyden at k' = 0.4, λ = 0.5 (paper Fig. 4) grows until the drive hits the rig's peak
+    // limit at the record's end, and the periodic wrap then exceeds the rate limit.
+    let run = run_src(
+        "let r = rig(RIG, #{ kp: 0.4 });
+         let t = simulate(r, band_noise(r, #{ rms: 1.0, seed: 1 }));
+         let full = measure_frf(r, #{ rms: 1.0, seed: 1000 });
+         let out = iterate(r, t, broyden(full.frf), #{ gain: 0.5, runs: 15, tol: 0.0, divergence_runs: 100 });
+         out.check = error_percent(t, simulate(r, out.best_drive));
+         out",
+    );
+    let m = run.ok();
+    let stop = m["stop"].clone().into_string().unwrap();
+    assert!(stop.starts_with("failed: run ") && stop.contains("the rig refused the drive") && stop.contains("rate limit"), "{stop}");
+    let errors = floats(&m, "errors");
+    assert!(errors.len() < 16, "stopped early");
+    assert!(errors[1..].iter().all(|e| *e > 100.0), "Broyden never gets below the zero drive here: {errors:?}");
+    assert!((float(&m, "check") - float(&m, "best_error")).abs() < 1e-9);
+}

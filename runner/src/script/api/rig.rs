@@ -5,7 +5,7 @@ use std::sync::{Arc, Mutex};
 
 use rhai::{Dynamic, Engine, Map};
 
-use super::{Counted, call, progress};
+use super::call;
 use crate::error::{Error, Result};
 use crate::rig::{Rig, StartValue, nearest};
 use crate::script::context::Context;
@@ -85,16 +85,15 @@ fn drive_records(rig: &RigHandle, drive: &Dynamic) -> Result<(Vec<Vec<f64>>, Sig
     Ok((records, first))
 }
 
-fn simulate(ctx: &Context, rig: &RigHandle, drive: Dynamic, options: Map) -> Result<Dynamic> {
+fn simulate(rig: &RigHandle, drive: Dynamic, options: Map) -> Result<Dynamic> {
     let o = Options::new("simulate", options, &MODE_KEYS)?;
     let mode = o.mode()?;
     let (records, first) = drive_records(rig, &drive)?;
     if first.fs != rig.fs {
         return Err(Error::invalid(format!("simulate: the drive is sampled at {} Hz, rig {} at {} Hz", first.fs, rig.path, rig.fs)));
     }
-    let mut system = rig.system.lock().expect("not poisoned");
-    let mut counted = Counted { inner: &mut *system, bar: progress(ctx, 1, "simulate") };
-    let responses = counted.run(&records, mode)?;
+    // One run is quick: no progress bar.
+    let responses = rig.system.lock().expect("not poisoned").run(&records, mode)?;
     let signals: Vec<Signal> = responses.into_iter().map(|y| Signal::new(y, rig.fs, first.band)).collect();
     if signals.len() == 1 {
         return Ok(Dynamic::from(signals.into_iter().next().expect("one")));
@@ -109,9 +108,9 @@ pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
     let c = ctx.clone();
     engine.register_fn("rig", move |path: &str, overrides: Map| call(&c, || load(&c, path, overrides)));
     let c = ctx.clone();
-    engine.register_fn("simulate", move |r: &mut RigHandle, drive: Dynamic| call(&c, || simulate(&c, r, drive, Map::new())));
+    engine.register_fn("simulate", move |r: &mut RigHandle, drive: Dynamic| call(&c, || simulate(r, drive, Map::new())));
     let c = ctx.clone();
-    engine.register_fn("simulate", move |r: &mut RigHandle, drive: Dynamic, o: Map| call(&c, || simulate(&c, r, drive, o)));
+    engine.register_fn("simulate", move |r: &mut RigHandle, drive: Dynamic, o: Map| call(&c, || simulate(r, drive, o)));
     engine.register_get("fs", |r: &mut RigHandle| r.fs);
     engine.register_get("n", |r: &mut RigHandle| r.n as i64);
     engine.register_get("path", |r: &mut RigHandle| r.path.clone());
