@@ -37,8 +37,8 @@ fn innermost(e: EvalAltResult) -> (String, Position) {
 }
 
 /// A runtime error located in `source` (the script at `origin`).
-pub fn runtime(origin: &Path, source: &str, e: Box<EvalAltResult>) -> Error {
-    let (message, pos) = innermost(*e);
+pub fn runtime(origin: &Path, source: &str, e: EvalAltResult) -> Error {
+    let (message, pos) = innermost(e);
     located(origin, source, pos, &message)
 }
 
