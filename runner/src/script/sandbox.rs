@@ -10,7 +10,7 @@ use rhai::{Dynamic, Engine};
 use super::context::Context;
 use crate::nonlinearity::sandbox;
 
-/// Operations a whole experiment script may take (host calls count as one each).
+/// Operations a whole experiment script may take (an API call costs a few, whatever it does).
 pub const MAX_OPERATIONS: u64 = 200_000_000;
 /// Longest stretch of pure script computation between two API calls.
 pub const MAX_SCRIPT_TIME: Duration = Duration::from_millis(500);
