@@ -6,6 +6,7 @@ mod frf;
 mod info;
 mod iterate;
 mod progress;
+mod run;
 mod simulate;
 mod target;
 
@@ -68,6 +69,17 @@ pub enum Command {
     Iterate(iterate::IterateArgs),
     /// Convert a time history between CSV and RPC III (.drv, .rsp, .rpc, .tim), by extension.
     Convert(convert::ConvertArgs),
+    /// Run an experiment script (rhai; API in scripts/README.md).
+    Run {
+        /// The .rhai script.
+        script: PathBuf,
+        /// A constant for the script, `key=value` (integers and floats are numbers, else strings); repeatable.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Directory every file the script writes goes into (default: out/<script name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -92,6 +104,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Target(args) => target::run(&args, cli.quiet),
         Command::Iterate(args) => iterate::run(&args, cli.quiet),
         Command::Convert(args) => convert::run(&args, cli.quiet),
+        Command::Run { script, set, out } => run::run(&script, &set, out.as_deref(), cli.quiet),
     }
 }
 

@@ -5,6 +5,7 @@ mod conventional;
 mod engine;
 mod noise;
 pub mod records;
+mod restoring;
 mod strategy;
 mod sysid;
 
@@ -15,5 +16,6 @@ pub use engine::{
     resume_with_progress,
 };
 pub use noise::{IDENT_STREAM_BASE, add_record_noise, noise_sigma};
+pub use restoring::{FittedModel, Restoring};
 pub use strategy::Strategy;
 pub use sysid::SystemIdentification;
