@@ -40,6 +40,8 @@ pub struct FmuSystem {
     fresh: bool,
     half_sample: HalfSampleAdvance,
     last_limits: LimitReport,
+    /// Runs whose drive had to be clipped, for rate-limited warnings.
+    clipped_runs: usize,
     // per-step buffers, allocated once
     x: Vec<f64>,
     dx: Vec<f64>,
@@ -92,6 +94,7 @@ impl FmuSystem {
             fresh: true,
             half_sample: HalfSampleAdvance::default(),
             last_limits: LimitReport::default(),
+            clipped_runs: 0,
             x: vec![0.0; nx],
             dx: vec![0.0; nx],
             y: vec![0.0; ny],
@@ -209,13 +212,20 @@ impl System for FmuSystem {
         let periodic = matches!(mode, RunMode::Periodic { .. });
         let limited = enforce_limits(to_limit, &self.resolved.limits, &name_refs, self.sample_rate(), periodic)?;
         if limited.report.any() {
-            eprintln!(
-                "warning: rig '{}': drive limits clipped samples (per channel {}: peak {:?}, rate {:?})",
-                self.rig.path.display(),
-                names.join(", "),
-                limited.report.peak_clipped,
-                limited.report.rate_clipped
-            );
+            self.clipped_runs += 1;
+            // Every clipped run is in `last_limit_report()` (and the iteration records); the
+            // terminal gets the first one and then every tenfold count, not a line per run.
+            let shown = matches!(self.clipped_runs, 1 | 10 | 100 | 1000 | 10_000);
+            if shown && crate::fmu::log_verbosity() > crate::fmu::LogVerbosity::Quiet {
+                eprintln!(
+                    "warning: rig '{}': drive limits clipped samples in {} run(s) so far; this run per channel {}: peak {:?}, rate {:?}",
+                    self.rig.path.display(),
+                    self.clipped_runs,
+                    names.join(", "),
+                    limited.report.peak_clipped,
+                    limited.report.rate_clipped
+                );
+            }
         }
         self.last_limits = limited.report;
         self.initialize()?;
