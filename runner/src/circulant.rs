@@ -87,6 +87,36 @@ impl Spectral {
         self.forward.process_with_scratch(&mut self.buffer, &mut self.scratch);
         self.buffer[..=self.n / 2].to_vec()
     }
+
+    /// Writes the DFT bins 0..=N/2 of the real record `x` into `out` (no allocation).
+    pub fn half_spectrum_into(&mut self, x: &[f64], out: &mut [Complex64]) {
+        assert!(x.len() == self.n && out.len() == self.n / 2 + 1, "record or spectrum length differs from the plan");
+        for (b, &v) in self.buffer.iter_mut().zip(x) {
+            *b = Complex64::new(v, 0.0);
+        }
+        self.forward.process_with_scratch(&mut self.buffer, &mut self.scratch);
+        out.copy_from_slice(&self.buffer[..=self.n / 2]);
+    }
+
+    /// The real record whose bins 0..=N/2 are `half` (unnormalised, as [`Spectral::half_spectrum`]
+    /// returns them); the upper half follows by conjugate symmetry, imaginary parts at DC and
+    /// Nyquist are dropped.
+    pub fn real_from_half_spectrum(&mut self, half: &[Complex64], out: &mut [f64]) {
+        let n = self.n;
+        assert!(half.len() == n / 2 + 1 && out.len() == n, "record or spectrum length differs from the plan");
+        for l in 0..=n / 2 {
+            let z = if l == 0 || 2 * l == n { Complex64::new(half[l].re, 0.0) } else { half[l] };
+            self.buffer[l] = z;
+            if l != 0 && 2 * l != n {
+                self.buffer[n - l] = z.conj();
+            }
+        }
+        self.inverse.process_with_scratch(&mut self.buffer, &mut self.scratch);
+        let scale = 1.0 / n as f64;
+        for (o, b) in out.iter_mut().zip(&self.buffer) {
+            *o = b.re * scale;
+        }
+    }
 }
 
 /// The circulant operator C_h of an FRF given at bins 0..=N/2 (DC included), with its inverse
