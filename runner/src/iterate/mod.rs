@@ -3,6 +3,7 @@
 mod broyden;
 mod conventional;
 mod engine;
+pub mod mimo;
 mod noise;
 pub mod records;
 mod strategy;
