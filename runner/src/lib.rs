@@ -10,6 +10,7 @@ pub mod frf;
 pub mod fs_util;
 pub mod ident;
 pub mod iterate;
+pub mod longrecord;
 pub mod native;
 pub mod nonlinearity;
 pub mod plot;
