@@ -1,0 +1,70 @@
+//! How far the SISO system-identification iteration gets on the Bouc–Wen rig, whose hysteresis
+//! (a restoring force with memory) no static polynomial q(y) captures. Paper setup otherwise:
+//! 64 Hz, 2048 samples, 0.1–5 Hz, periodic steady state, λ = 0.5, 9 runs, C̃ from the low-level
+//! FRF (rational 1/2), q a cubic fitted to 5 averaged runs at the target level.
+//!
+//! Measured (error % after run 9, sysid / conventional): drive rms 0.1: 0.14 / 0.034;
+//! 0.3: 1.18 / 0.23; 1.0: 6.89 / 0.92.
+
+use runner::frf::{FitConfig, FrfConfig, FrfMode, fit_rational, measure};
+use runner::ident::{DegreeChoice, IdentOptions, RecordSelection, averaged_response, identify_nonlinearity};
+use runner::iterate::{Conventional, IterationConfig, SystemIdentification, iterate};
+use runner::native::NativeSystem;
+use runner::signal::{Band, PeriodicNoise, RandomSpec, signal_rng};
+use runner::{RunMode, System};
+
+const FS: f64 = 64.0;
+const N: usize = 2048;
+const PERIODIC: RunMode = RunMode::Periodic { lead_in: 2 };
+
+fn rig() -> NativeSystem<bouc_wen::BoucWen> {
+    NativeSystem::new(FS, &[], &["drive"], &["y"]).unwrap()
+}
+
+fn noise(rms: f64, seed: u64) -> Vec<f64> {
+    PeriodicNoise::new(N, FS, &RandomSpec::white(0.1, 5.0, rms)).unwrap().generate(&mut signal_rng(seed))
+}
+
+fn smoothed(sys: &mut dyn System, rms: f64) -> Vec<num_complex::Complex64> {
+    let cfg = FrfConfig { excitation: RandomSpec::white(0.1, 5.0, rms), mode: FrfMode::PeriodicRandom { lead_in: 2 }, seed: 1000, ..FrfConfig::default() };
+    fit_rational(&measure(sys, &cfg).unwrap(), &FitConfig::default()).unwrap().eval_bins(N, FS)
+}
+
+fn table(label: &str, percent: &[f64]) -> String {
+    let cells: Vec<String> = percent.iter().map(|e| format!("{e:.3}")).collect();
+    format!("{label}: {}", cells.join(" "))
+}
+
+#[test]
+fn sysid_on_the_hysteretic_rig_is_measured() {
+    let mut cfg = IterationConfig::new(Band::new(0.1, 5.0).unwrap(), PERIODIC);
+    cfg.tolerance = 0.0;
+    cfg.divergence_runs = 9;
+    let mut finals = Vec::new();
+    for level in [0.1, 0.3, 1.0] {
+        let mut sys = rig();
+        let t = sys.run(&[noise(level, 1)], PERIODIC).unwrap().swap_remove(0);
+        let low = smoothed(&mut sys, 0.1 * level);
+        let x = noise(level, 99);
+        let y = averaged_response(&mut sys, &x, PERIODIC, 5, None).unwrap();
+        let opts = IdentOptions { degree: DegreeChoice::Fixed(3), selection: RecordSelection::Full, lowpass_hz: None, sample_rate: FS };
+        let nl = identify_nonlinearity(&x, &y, &low, &opts).unwrap();
+        println!("level {level}: q = {:?}, residual rms {:.3e} (drive rms {level})", nl.polynomial.coefficients, nl.residual_rms);
+        let mut s = SystemIdentification::new(&low, nl.polynomial, N).unwrap();
+        let out = iterate(&mut sys, &t, &mut s, &cfg).unwrap();
+        println!("{}", table(&format!("  sysid        level {level}"), &out.error_percent()));
+        let full = smoothed(&mut sys, level);
+        let mut c = Conventional::new(&full, N).unwrap();
+        let conv = iterate(&mut sys, &t, &mut c, &cfg).unwrap();
+        println!("{}", table(&format!("  conventional level {level}"), &conv.error_percent()));
+        let (sysid9, conv9) = (out.runs[8].error, conv.runs[8].error);
+        // Sysid still converges (the linear part and the cubic's softening are right), but
+        // slower than conventional with the full-level FRF: the hysteretic damping is in the
+        // full-level equivalent linearisation and missing from C̃ + q(y).
+        assert!(sysid9 < 0.1 && sysid9 < 0.2 * out.runs[0].error, "level {level}: sysid run 9 {sysid9}");
+        assert!(conv9 < 0.01, "level {level}: conventional run 9 {conv9}");
+        finals.push((level, sysid9, conv9));
+    }
+    println!("(level, sysid run 9, conventional run 9): {finals:?}");
+    assert!(finals.iter().all(|&(_, s, c)| s > c), "measured: sysid behind conventional at every level");
+}
