@@ -104,8 +104,8 @@ impl Spectral {
     pub fn real_from_half_spectrum(&mut self, half: &[Complex64], out: &mut [f64]) {
         let n = self.n;
         assert!(half.len() == n / 2 + 1 && out.len() == n, "record or spectrum length differs from the plan");
-        for l in 0..=n / 2 {
-            let z = if l == 0 || 2 * l == n { Complex64::new(half[l].re, 0.0) } else { half[l] };
+        for (l, &h) in half.iter().enumerate() {
+            let z = if l == 0 || 2 * l == n { Complex64::new(h.re, 0.0) } else { h };
             self.buffer[l] = z;
             if l != 0 && 2 * l != n {
                 self.buffer[n - l] = z.conj();

@@ -27,8 +27,8 @@ fn study(outputs: &[&str], level: f64) -> Vec<(String, Vec<f64>)> {
     rows.push(("broyden".to_string(), iterate_mimo(&mut sys, &t, &mut broyden, &cfg).unwrap().error_percent()));
     let mut sysid_s = sysid(&mut sys, s, &low, Coupling::Full);
     let out = iterate_mimo(&mut sys, &t, &mut sysid_s, &cfg).unwrap();
-    for c in 0..outputs.len() {
-        println!("{}", table(&format!("  sysid {}", outputs[c]), &out.channel_error_percent(c)));
+    for (c, name) in outputs.iter().enumerate() {
+        println!("{}", table(&format!("  sysid {name}"), &out.channel_error_percent(c)));
     }
     rows.push(("sysid".to_string(), out.error_percent()));
     let mut sysid_full = sysid(&mut sys, s, &full, Coupling::Full);

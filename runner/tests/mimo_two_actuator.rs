@@ -94,3 +94,42 @@ fn linear_rig_error_halves_per_run() {
         assert!((ratio - 0.5).abs() < 0.02, "run {}: ratio {ratio}", w[1].run);
     }
 }
+
+/// With 5% measurement noise on both responses (relative to each target channel's rms) sysid
+/// reaches the noise floor within a few runs and stays there; the noise-free error is lower.
+#[test]
+fn sysid_under_five_percent_noise_reaches_the_noise_floor() {
+    let s = Setup { level: 0.03, ..TWO_ACTUATOR };
+    let mut sys = two_actuator(20.0);
+    let t = target(&mut sys, s, 1);
+    let low = smoothed(&mut sys, s, 0.1 * s.level, 3, 4);
+    let mut strategy = sysid(&mut sys, s, &low, Coupling::Full);
+    let mut cfg = nine_runs(s);
+    cfg.noise = Some(runner::signal::MeasurementNoise { level: 0.05, seed: 5, reference_rms: None });
+    let out = iterate_mimo(&mut sys, &t, &mut strategy, &cfg).unwrap();
+    println!("{}", table("sysid 5% noise, measured", &out.error_percent()));
+    let true_error: Vec<f64> = std::iter::once(100.0).chain(out.runs.iter().map(|r| 100.0 * r.true_error.unwrap())).collect();
+    println!("{}", table("sysid 5% noise, true    ", &true_error));
+    let at_floor = out.runs.iter().position(|r| r.error < 1.3 * 0.05).expect("reaches the floor");
+    assert!(at_floor < 5, "floor reached at run {}", at_floor + 1);
+    assert!(out.runs[at_floor..].iter().all(|r| r.error < 1.3 * 0.05));
+    assert!(out.runs[8].true_error.unwrap() < out.runs[8].error);
+}
+
+/// Shape mismatches are errors naming the shapes, not panics.
+#[test]
+fn mismatched_shapes_are_errors() {
+    let s = TWO_ACTUATOR;
+    let mut sys = two_actuator(0.0);
+    let t = target(&mut sys, s, 1);
+    let h = smoothed(&mut sys, s, s.level, 3, 4);
+    let mut conv = MimoConventional::new(&h, s.n, PseudoInverse::default()).unwrap();
+    let err = iterate_mimo(&mut sys, &t[..1], &mut conv, &nine_runs(s)).unwrap_err().to_string();
+    assert!(err.contains("2 channels"), "{err}");
+    let mut one = quarter_car(&["travel"]);
+    let err = iterate_mimo(&mut one, &t[..1], &mut conv, &nine_runs(s)).unwrap_err().to_string();
+    assert!(err.contains("2 × 2") && err.contains("1 × 1"), "{err}");
+    let mut zero = t.clone();
+    zero[1].iter_mut().for_each(|v| *v = 0.0);
+    assert!(iterate_mimo(&mut sys, &zero, &mut conv, &nine_runs(s)).unwrap_err().to_string().contains("channel 1"));
+}
