@@ -25,14 +25,15 @@ fn study(outputs: &[&str], level: f64) -> Vec<(String, Vec<f64>)> {
     rows.push(("conventional".to_string(), iterate_mimo(&mut sys, &t, &mut conv, &cfg).unwrap().error_percent()));
     let mut broyden = MimoBroyden::new(&full, s.n, PseudoInverse::default()).unwrap();
     rows.push(("broyden".to_string(), iterate_mimo(&mut sys, &t, &mut broyden, &cfg).unwrap().error_percent()));
+    let g = frf_matrix(&mut sys, s, s.level).inverse_estimate_bins(1e-6);
+    let mut direct = MimoConventional::from_inverse_bins(&g, s.n).unwrap();
+    rows.push(("conventional, inverse FRF x on y".to_string(), iterate_mimo(&mut sys, &t, &mut direct, &cfg).unwrap().error_percent()));
     let mut sysid_s = sysid(&mut sys, s, &low, Coupling::Full);
     let out = iterate_mimo(&mut sys, &t, &mut sysid_s, &cfg).unwrap();
     for (c, name) in outputs.iter().enumerate() {
         println!("{}", table(&format!("  sysid {name}"), &out.channel_error_percent(c)));
     }
     rows.push(("sysid".to_string(), out.error_percent()));
-    let mut sysid_full = sysid(&mut sys, s, &full, Coupling::Full);
-    rows.push(("sysid, C̃ from the full-level FRF".to_string(), iterate_mimo(&mut sys, &t, &mut sysid_full, &cfg).unwrap().error_percent()));
     for (label, e) in &rows {
         println!("{}", table(&format!("{outputs:?} level {level} {label}"), e));
     }
@@ -55,5 +56,7 @@ fn travel_only() {
 fn body_acceleration_and_travel_in_least_squares() {
     let rows = study(&["body_acc", "travel"], 0.005);
     assert!(run9(&rows, "conventional") < 1.0 && run9(&rows, "broyden") < 0.5);
-    study(&["body_acc", "travel"], 0.01);
+    let rows = study(&["body_acc", "travel"], 0.01);
+    assert!(run9(&rows, "conventional, inverse FRF x on y") < 0.2, "{rows:?}");
+    assert!(run9(&rows, "conventional") > 10.0, "measured: C_h⁺ stalls at 10 mm");
 }

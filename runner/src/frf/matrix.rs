@@ -43,8 +43,8 @@ pub struct FrfMatrix {
     pub sxx: Vec<DMatrix<Complex64>>,
     /// ⟨Y Xᴴ⟩ per bin.
     pub syx: Vec<DMatrix<Complex64>>,
-    /// ⟨|Y_i|²⟩ per bin and output.
-    pub syy: Vec<Vec<f64>>,
+    /// ⟨Y Yᴴ⟩ per bin.
+    pub syy: Vec<DMatrix<Complex64>>,
 }
 
 /// Measures the FRF matrix of every output against every input.
@@ -70,7 +70,7 @@ pub fn measure_matrix(system: &mut dyn System, cfg: &FrfMatrixConfig) -> Result<
     let bins = n / 2 + 1;
     let mut sxx = vec![DMatrix::<Complex64>::zeros(n_in, n_in); bins];
     let mut syx = vec![DMatrix::<Complex64>::zeros(n_out, n_in); bins];
-    let mut syy = vec![vec![0.0; n_out]; bins];
+    let mut syy = vec![DMatrix::<Complex64>::zeros(n_out, n_out); bins];
     let mut drive = vec![vec![0.0; n]; n_in];
     for _ in 0..cfg.frames {
         for (d, rng) in drive.iter_mut().zip(rngs.iter_mut()) {
@@ -97,13 +97,14 @@ pub fn measure_matrix(system: &mut dyn System, cfg: &FrfMatrixConfig) -> Result<
                 for j in 0..n_in {
                     syx[l][(i, j)] += y[i][l] * x[j][l].conj();
                 }
-                syy[l][i] += y[i][l].norm_sqr();
+                for j in 0..n_out {
+                    syy[l][(i, j)] += y[i][l] * y[j][l].conj();
+                }
             }
         }
     }
     let m = cfg.frames as f64;
-    sxx.iter_mut().chain(syx.iter_mut()).for_each(|s| s.unscale_mut(m));
-    syy.iter_mut().flatten().for_each(|s| *s /= m);
+    sxx.iter_mut().chain(syx.iter_mut()).chain(syy.iter_mut()).for_each(|s| s.unscale_mut(m));
     Ok(FrfMatrix { fs, frame_len: n, frames: cfg.frames, band: cfg.excitation.band, sxx, syx, syy })
 }
 
@@ -138,7 +139,7 @@ impl FrfMatrix {
     pub fn multiple_coherence(&self, output: usize, l: usize) -> f64 {
         let Some(h) = self.h1_at(l) else { return 0.0 };
         let explained = (&h * self.syx[l].adjoint())[(output, output)].re;
-        let total = self.syy[l][output];
+        let total = self.syy[l][(output, output)].re;
         if total > 0.0 { (explained / total).clamp(0.0, 1.0) } else { 0.0 }
     }
 
@@ -148,6 +149,24 @@ impl FrfMatrix {
         let s = h.svd(false, false).singular_values;
         let (max, min) = (s.max(), s.min());
         if min > 0.0 { max / min } else { f64::INFINITY }
+    }
+
+    /// The inverse FRF estimated directly by regressing the drive on the response:
+    /// G(l) = Sxy Syy⁺ (n_in × n_out) at the excited bins, zero elsewhere (the iteration
+    /// band-limits every drive update, so only in-band bins act), with Syy inverted by the
+    /// truncated SVD of `relative_cutoff`. For a rig whose inverse is linear in the measured
+    /// responses even though the rig is not (the quarter car seen through body acceleration and
+    /// travel), this is the exact inverse where C_h⁺ is only the least-squares one.
+    pub fn inverse_estimate_bins(&self, relative_cutoff: f64) -> Vec<DMatrix<Complex64>> {
+        (0..self.sxx.len())
+            .map(|l| {
+                if !self.band_bins().contains(&l) {
+                    return DMatrix::zeros(self.n_inputs(), self.n_outputs());
+                }
+                let (syy_pinv, _, _) = crate::circulant_block::truncated_pseudo_inverse(&self.syy[l], relative_cutoff);
+                self.syx[l].adjoint() * syy_pinv
+            })
+            .collect()
     }
 
     /// Fits every entry H_ij over the band with `cfg` (orders, iterations), weighting each bin by

@@ -21,6 +21,12 @@ impl MimoConventional {
         Ok(MimoConventional { inverse: inverted.operator, warnings: inverted.warnings })
     }
 
+    /// From an inverse model given directly (n_in × n_out per bin, e.g.
+    /// [`crate::frf::FrfMatrix::inverse_estimate_bins`]): B⁻¹ is that operator.
+    pub fn from_inverse_bins(inverse_bins: &[DMatrix<Complex64>], n: usize) -> Result<MimoConventional> {
+        Ok(MimoConventional { inverse: BlockCirculant::new(inverse_bins, n)?, warnings: Vec::new() })
+    }
+
     /// Bins the pseudo-inverse regularised or warned about.
     pub fn warnings(&self) -> &[IllConditionedBin] {
         &self.warnings
