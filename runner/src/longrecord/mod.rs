@@ -1,11 +1,13 @@
 //! Long records (10⁵–10⁶ samples per channel): the sysid step on the whole record with one long
 //! FFT per channel, or frame by frame with tapered frames cross-faded back together.
 //!
-//! Measured (benches/longrecord.rs, 307,200 samples × 2 channels): both take milliseconds and
-//! tens of MB, so the whole-record FFT is the default — it is the exact circulant model the
-//! iteration assumes, while overlap-add only approximates it (the frames' circular wrap-around;
-//! see tests/mimo_longrecord.rs for the measured difference). Overlap-add stays available for
-//! records that do not fit in memory or must stream.
+//! Measured (benches/longrecord.rs, 307,200 samples × 2 channels, two-actuator rig, on a shared
+//! 2-core machine): one sysid update takes 44–61 ms with the whole-record FFT and 62–64 ms
+//! frame by frame (8192-sample frames); building C̃ (153,601 per-bin SVDs) 0.24–0.29 s, fitting q
+//! 0.3 s; the bench process peaks at 250 MiB. The whole-record FFT is the choice: it is as fast,
+//! simpler, and exactly the circulant model the iteration assumes, while overlap-add
+//! approximates it (relative step difference 2.5e-5–1e-4, tests/mimo_longrecord.rs). Overlap-add
+//! stays for records that must stream or do not fit in memory.
 
 mod overlap_add;
 mod strategy;
