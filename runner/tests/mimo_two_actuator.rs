@@ -133,3 +133,32 @@ fn mismatched_shapes_are_errors() {
     zero[1].iter_mut().for_each(|v| *v = 0.0);
     assert!(iterate_mimo(&mut sys, &zero, &mut conv, &nine_runs(s)).unwrap_err().to_string().contains("channel 1"));
 }
+
+/// At drive rms 0.04 m the static q(y) hurts: conventional (C_h⁺ of the full-level FRF) still
+/// converges, sysid diverges. The springs stiffen with the corner *deflection* u − (z ± aθ), which
+/// near the modes is not a function of the responses at the same instant, so a cubic in y fits
+/// a blurred curve whose q′ misleads the Jacobian. Measured (error %, runs 0–9):
+/// conventional 100 41.6 27.1 18.8 12.2 6.2 2.8 1.25 0.60 0.31; sysid 100 69.3 59.9 56.0 61.0
+/// 71.7 117.7 491 (stopped, diverged); the direct inverse estimate G = Sxy Syy⁺ 0.235 at run 9.
+/// At 0.05 m all of them diverge at λ = 0.5 (conventional at λ = 0.2 hovers near 50%).
+#[test]
+fn static_response_nonlinearity_fails_where_conventional_still_converges() {
+    let s = Setup { level: 0.04, ..TWO_ACTUATOR };
+    let mut sys = two_actuator(20.0);
+    let t = target(&mut sys, s, 1);
+    let full = smoothed(&mut sys, s, s.level, 3, 4);
+    let low = smoothed(&mut sys, s, 0.1 * s.level, 3, 4);
+    let cfg = nine_runs(s);
+    let mut conv = MimoConventional::new(&full, s.n, PseudoInverse::default()).unwrap();
+    let conv_out = iterate_mimo(&mut sys, &t, &mut conv, &cfg).unwrap();
+    println!("{}", table("0.04 conventional", &conv_out.error_percent()));
+    let mut strategy = sysid(&mut sys, s, &low, Coupling::Full);
+    let sysid_out = iterate_mimo(&mut sys, &t, &mut strategy, &cfg).unwrap();
+    println!("{}", table("0.04 sysid       ", &sysid_out.error_percent()));
+    let g = frf_matrix(&mut sys, s, s.level).inverse_estimate_bins(1e-6);
+    let mut direct = MimoConventional::from_inverse_bins(&g, s.n).unwrap();
+    let direct_out = iterate_mimo(&mut sys, &t, &mut direct, &cfg).unwrap();
+    println!("{}", table("0.04 inverse x on y", &direct_out.error_percent()));
+    assert!(conv_out.runs[8].error < 0.01 && direct_out.runs[8].error < 0.01);
+    assert!(sysid_out.runs.last().unwrap().error > 0.3, "measured: sysid diverges at 0.04 m");
+}
