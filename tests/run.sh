@@ -8,4 +8,12 @@ bash tests/setup.sh --python
 cargo build --release --workspace --all-targets
 cargo run --release -q -p fmu-pack
 cargo test --release --workspace
+# The plants' C-ABI tests need the exported fmi2* functions: feature `export`, which is off by
+# default so that several plants can be linked into one test binary.
+for dir in fmu/*/; do
+  plant=$(basename "$dir")
+  if [ -f "$dir/Cargo.toml" ] && [ -f "$dir/tests/abi.rs" ]; then
+    cargo test --release -q -p "$plant" --features export --test abi
+  fi
+done
 .venv/bin/python -m pytest tests/python -q -p no:cacheprovider

@@ -80,7 +80,7 @@ fn pack(root: &Path, plant: &str, out_dir: &Path, build: bool) -> Result<PathBuf
     }
     if build {
         let status = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
-            .args(["build", "--release", "--lib", "-p", plant])
+            .args(["build", "--release", "--lib", "-p", plant, "--features", "export"])
             .current_dir(root)
             .status()
             .context("running cargo")?;
