@@ -81,7 +81,12 @@ impl Importer {
         let s = unsafe { fmi2SetRealInputDerivatives(self.c, self.inputs.as_ptr(), n, order.as_ptr(), der.as_ptr()) };
         assert_eq!(s, Fmi2Status::Ok);
         let y = outputs.iter().map(|&vr| self.get_real(vr)).collect();
-        assert_eq!(unsafe { fmi2DoStep(self.c, self.t, 1.0 / self.fs, 1) }, Fmi2Status::Ok, "fmi2DoStep at t = {}", self.t);
+        assert_eq!(
+            unsafe { fmi2DoStep(self.c, self.t, 1.0 / self.fs, 1) },
+            Fmi2Status::Ok,
+            "fmi2DoStep at t = {}",
+            self.t
+        );
         self.t += 1.0 / self.fs;
         y
     }
@@ -112,10 +117,18 @@ pub fn sampled_frf(h: impl Fn(f64) -> Complex64, f: f64, fs: f64, images: i32) -
 /// to each output: settle `settle_s` seconds, then correlate over a whole number of periods that
 /// spans a whole number of samples. y = Re(G e^{jωt}) relative to x = sin ωt gives G = (s, c)·2/N
 /// with s = Σ y sin, c = Σ y cos.
-pub fn measured_gains(fmu: &mut Importer, drive: usize, n_inputs: usize, outputs: &[u32], f: f64, settle_s: f64) -> Vec<Complex64> {
+pub fn measured_gains(
+    fmu: &mut Importer,
+    drive: usize,
+    n_inputs: usize,
+    outputs: &[u32],
+    f: f64,
+    settle_s: f64,
+) -> Vec<Complex64> {
     let fs = fmu.fs;
     let per = fs / f;
-    let periods = (1..=1000).find(|p| ((*p as f64) * per - ((*p as f64) * per).round()).abs() < 1e-9).expect("f/fs is rational");
+    let periods =
+        (1..=1000).find(|p| ((*p as f64) * per - ((*p as f64) * per).round()).abs() < 1e-9).expect("f/fs is rational");
     let nw = (periods as f64 * per).round() as usize;
     let settle = ((settle_s * fs) as usize).div_ceil(nw) * nw;
     let x = |i: usize| {

@@ -32,7 +32,8 @@ fn peak_memory_mib() -> f64 {
 }
 
 fn noise(n: usize, rms: f64, seed: u64, band: Band) -> Record {
-    let mut g = PeriodicNoise::new(n, FS, &RandomSpec { band, rms, spectrum: runner::signal::Spectrum::White }).unwrap();
+    let mut g =
+        PeriodicNoise::new(n, FS, &RandomSpec { band, rms, spectrum: runner::signal::Spectrum::White }).unwrap();
     (0..2)
         .map(|c| {
             let mut rng = signal_rng(seed);
@@ -50,7 +51,9 @@ fn update(s: &mut LongRecordSysid, band: &mut BandLimiter, x: &Record, y: &Recor
 
 fn benches(c: &mut Criterion) {
     let band = Band::new(0.1, 20.0).unwrap();
-    let mut rig = NativeSystem::<two_actuator::TwoActuator>::new(FS, &[], &["drive_front", "drive_rear"], &["y_front", "y_rear"]).unwrap();
+    let mut rig =
+        NativeSystem::<two_actuator::TwoActuator>::new(FS, &[], &["drive_front", "drive_rear"], &["y_front", "y_rear"])
+            .unwrap();
     let frf_cfg = FrfMatrixConfig {
         excitation: RandomSpec { band, rms: 0.001, spectrum: runner::signal::Spectrum::White },
         frame_len: 4096,
@@ -59,17 +62,41 @@ fn benches(c: &mut Criterion) {
         seed: 1000,
         noise: None,
     };
-    let model = measure_matrix(&mut rig, &frf_cfg).unwrap().fit_rational(&FitConfig { num_order: 3, den_order: 4, ..FitConfig::default() }).unwrap();
+    let model = measure_matrix(&mut rig, &frf_cfg)
+        .unwrap()
+        .fit_rational(&FitConfig { num_order: 3, den_order: 4, ..FitConfig::default() })
+        .unwrap();
     let periodic = RunMode::Periodic { lead_in: 1 };
     let t = rig.run(&noise(N, 0.01, 1, band), periodic).unwrap();
     let x_id = noise(N, 0.01, 99, band);
     let y_id = rig.run(&x_id, periodic).unwrap();
-    let opts = IdentOptions { degree: DegreeChoice::Fixed(3), selection: RecordSelection::Full, lowpass_hz: None, sample_rate: FS };
-    let build_c_tilde = || BlockCirculant::new(&model.eval_bins(N, FS), N).unwrap().pseudo_inverse(PseudoInverse::default()).unwrap().operator;
+    let opts = IdentOptions {
+        degree: DegreeChoice::Fixed(3),
+        selection: RecordSelection::Full,
+        lowpass_hz: None,
+        sample_rate: FS,
+    };
+    let build_c_tilde = || {
+        BlockCirculant::new(&model.eval_bins(N, FS), N)
+            .unwrap()
+            .pseudo_inverse(PseudoInverse::default())
+            .unwrap()
+            .operator
+    };
     let mut c_tilde = build_c_tilde();
     let q = identify_response_nonlinearity(&x_id, &y_id, &mut c_tilde, &opts, Coupling::Full).unwrap();
-    let mut whole = LongRecordSysid::new(&model, q.clone(), N, FS, LongRecordMethod::WholeRecord, PseudoInverse::default()).unwrap();
-    let mut framed = LongRecordSysid::new(&model, q.clone(), N, FS, LongRecordMethod::Framed { frame_len: FRAME }, PseudoInverse::default()).unwrap();
+    let mut whole =
+        LongRecordSysid::new(&model, q.clone(), N, FS, LongRecordMethod::WholeRecord, PseudoInverse::default())
+            .unwrap();
+    let mut framed = LongRecordSysid::new(
+        &model,
+        q.clone(),
+        N,
+        FS,
+        LongRecordMethod::Framed { frame_len: FRAME },
+        PseudoInverse::default(),
+    )
+    .unwrap();
     let x0 = whole.initial_drive(&t).unwrap();
     let y0 = rig.run(&x0, periodic).unwrap();
     whole.observe(&x0, &y0).unwrap();
@@ -79,8 +106,12 @@ fn benches(c: &mut Criterion) {
 
     let mut group = c.benchmark_group("10 min at 512 Hz, 2 channels");
     group.sample_size(10);
-    group.bench_function("sysid update, whole-record FFT", |b| b.iter(|| update(&mut whole, &mut limiter, &x0, &y0, &t)));
-    group.bench_function("sysid update, overlap-add 8192", |b| b.iter(|| update(&mut framed, &mut limiter, &x0, &y0, &t)));
+    group.bench_function("sysid update, whole-record FFT", |b| {
+        b.iter(|| update(&mut whole, &mut limiter, &x0, &y0, &t))
+    });
+    group.bench_function("sysid update, overlap-add 8192", |b| {
+        b.iter(|| update(&mut framed, &mut limiter, &x0, &y0, &t))
+    });
     group.bench_function("build C̃ (153,601 bins, SVD pseudo-inverse)", |b| b.iter(build_c_tilde));
     group.bench_function("fit q (additive cubic, whole record)", |b| {
         b.iter(|| identify_response_nonlinearity(&x_id, &y_id, &mut c_tilde, &opts, Coupling::Full).unwrap())

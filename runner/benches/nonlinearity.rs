@@ -3,8 +3,8 @@
 
 use std::path::PathBuf;
 
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use runner::nonlinearity::{fit, Model};
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use runner::nonlinearity::{Model, fit};
 
 const N: usize = 4096;
 
@@ -19,7 +19,11 @@ fn record() -> Vec<f64> {
 fn models() -> Vec<(&'static str, Model, Vec<f64>)> {
     vec![
         ("cubic (q)", Model::load(shipped("cubic"), &[]).unwrap(), vec![0.02, -0.05, 0.03, 0.4]),
-        ("polynomial 5 (basis)", Model::load(shipped("polynomial"), &[("degree", 5_i64.into())]).unwrap(), vec![0.01, 0.2, -0.03, 0.3, 0.02, -0.005]),
+        (
+            "polynomial 5 (basis)",
+            Model::load(shipped("polynomial"), &[("degree", 5_i64.into())]).unwrap(),
+            vec![0.01, 0.2, -0.03, 0.3, 0.02, -0.005],
+        ),
         ("bilinear (q)", Model::load(shipped("bilinear"), &[]).unwrap(), vec![0.1, 0.8, 0.7]),
         ("tanh (q)", Model::load(shipped("tanh"), &[]).unwrap(), vec![0.3, 0.6]),
     ]
@@ -43,8 +47,12 @@ fn evaluate(c: &mut Criterion) {
     )
     .unwrap();
     let tanh = Model::load(shipped("tanh"), &[]).unwrap();
-    g.bench_with_input(BenchmarkId::from_parameter("tanh, analytic dq"), &y, |b, y| b.iter(|| tanh.dq_vec(y, &[0.3, 0.6]).unwrap()));
-    g.bench_with_input(BenchmarkId::from_parameter("tanh, central difference"), &y, |b, y| b.iter(|| numeric.dq_vec(y, &[0.3, 0.6]).unwrap()));
+    g.bench_with_input(BenchmarkId::from_parameter("tanh, analytic dq"), &y, |b, y| {
+        b.iter(|| tanh.dq_vec(y, &[0.3, 0.6]).unwrap())
+    });
+    g.bench_with_input(BenchmarkId::from_parameter("tanh, central difference"), &y, |b, y| {
+        b.iter(|| numeric.dq_vec(y, &[0.3, 0.6]).unwrap())
+    });
     g.finish();
 }
 
@@ -65,13 +73,19 @@ fn call_overhead(c: &mut Criterion) {
     g.bench_function("fn id(y)", |b| {
         b.iter(|| {
             let mut scope = Scope::new();
-            y.iter().map(|v| engine.call_fn_with_options::<f64>(options(), &mut scope, &ast, "id", (*v,)).unwrap()).sum::<f64>()
+            y.iter()
+                .map(|v| engine.call_fn_with_options::<f64>(options(), &mut scope, &ast, "id", (*v,)).unwrap())
+                .sum::<f64>()
         })
     });
     g.bench_function("fn id_p(y, p), p a 4-entry map", |b| {
         b.iter(|| {
             let mut scope = Scope::new();
-            y.iter().map(|v| engine.call_fn_with_options::<f64>(options(), &mut scope, &ast, "id_p", (*v, p.clone())).unwrap()).sum::<f64>()
+            y.iter()
+                .map(|v| {
+                    engine.call_fn_with_options::<f64>(options(), &mut scope, &ast, "id_p", (*v, p.clone())).unwrap()
+                })
+                .sum::<f64>()
         })
     });
     g.finish();

@@ -35,7 +35,9 @@ fn bench(c: &mut Criterion) {
     let rig = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/duffing.yaml");
     if Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/duffing.fmu").exists() {
         let mut fmu = FmuSystem::from_rig_file(&rig).expect("models/duffing.yaml loads");
-        group.bench_function("a_runner_fmu", |b| b.iter(|| black_box(fmu.run(black_box(&x), RunMode::Transient).unwrap())));
+        group.bench_function("a_runner_fmu", |b| {
+            b.iter(|| black_box(fmu.run(black_box(&x), RunMode::Transient).unwrap()))
+        });
     } else {
         eprintln!("models/duffing.fmu not built: skipping (a); run `cargo run --release -p fmu-pack -- duffing`");
     }

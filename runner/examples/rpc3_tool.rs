@@ -88,7 +88,15 @@ fn run(cli: Cli) -> Result<()> {
             println!("report\tpadded_points\t{}", report.padded_points);
             println!("report\tbytes\t{}", report.bytes);
             for (i, c) in report.channels.iter().enumerate() {
-                println!("channel\t{}\t{}\t{:?}\t{:?}\t{:?}\t{:?}", i + 1, c.name, c.scale, c.peak, c.max_abs_error, c.rms_error);
+                println!(
+                    "channel\t{}\t{}\t{:?}\t{:?}\t{:?}\t{:?}",
+                    i + 1,
+                    c.name,
+                    c.scale,
+                    c.peak,
+                    c.max_abs_error,
+                    c.rms_error
+                );
             }
             Ok(())
         }
@@ -112,7 +120,12 @@ fn run(cli: Cli) -> Result<()> {
 
 fn read_text(path: &Path) -> Result<TimeHistory> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    let bad = |line: usize, msg: &str| Error::Config { path: path.to_path_buf(), line: Some(line), column: None, message: msg.into() };
+    let bad = |line: usize, msg: &str| Error::Config {
+        path: path.to_path_buf(),
+        line: Some(line),
+        column: None,
+        message: msg.into(),
+    };
     let mut lines = text.lines();
     let dt = lines
         .next()

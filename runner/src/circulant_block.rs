@@ -221,7 +221,11 @@ mod tests {
         (0..=n / 2)
             .map(|l| {
                 let t = l as f64;
-                DMatrix::from_row_slice(2, 2, &[c(2.0 + 0.1 * t, 0.3 * t), c(0.5, -0.1 * t), c(-0.4 * t, 0.2), c(1.5, 0.05 * t)])
+                DMatrix::from_row_slice(
+                    2,
+                    2,
+                    &[c(2.0 + 0.1 * t, 0.3 * t), c(0.5, -0.1 * t), c(-0.4 * t, 0.2), c(1.5, 0.05 * t)],
+                )
             })
             .collect()
     }
@@ -258,7 +262,9 @@ mod tests {
             assert!((a - b).abs() < 1e-10);
         }
         let a = vec![record(n, 0.2, 0.5), record(n, 1.3, 0.2)];
-        let dot = |p: &[Vec<f64>], q: &[Vec<f64>]| -> f64 { p.iter().flatten().zip(q.iter().flatten()).map(|(u, v)| u * v).sum() };
+        let dot = |p: &[Vec<f64>], q: &[Vec<f64>]| -> f64 {
+            p.iter().flatten().zip(q.iter().flatten()).map(|(u, v)| u * v).sum()
+        };
         let lhs = dot(&h.apply_transpose(&a), &x);
         let rhs = dot(&a, &h.apply(&x));
         assert!((lhs - rhs).abs() < 1e-10 * lhs.abs().max(1.0));
@@ -269,7 +275,9 @@ mod tests {
     /// below 10⁻⁵ keeps it and inverts exactly.
     #[test]
     fn cutoff_truncates_an_ill_conditioned_bin_and_warns() {
-        let rot = |a: f64| DMatrix::from_row_slice(2, 2, &[c(a.cos(), 0.0), c(-a.sin(), 0.0), c(a.sin(), 0.0), c(a.cos(), 0.0)]);
+        let rot = |a: f64| {
+            DMatrix::from_row_slice(2, 2, &[c(a.cos(), 0.0), c(-a.sin(), 0.0), c(a.sin(), 0.0), c(a.cos(), 0.0)])
+        };
         let sigma = DMatrix::from_row_slice(2, 2, &[c(1.0, 0.0), c(0.0, 0.0), c(0.0, 0.0), c(1e-5, 0.0)]);
         let bad = rot(0.3) * sigma * rot(-1.1).adjoint();
         let (pinv, condition, rank) = truncated_pseudo_inverse(&bad, 1e-3);
@@ -290,7 +298,12 @@ mod tests {
         let inv = BlockCirculant::new(&bins, n).unwrap().pseudo_inverse(PseudoInverse::default()).unwrap();
         assert_eq!(inv.warnings.len(), 1);
         assert_eq!((inv.warnings[0].bin, inv.warnings[0].rank), (2, 1));
-        assert!(BlockCirculant::new(&bins, n).unwrap().pseudo_inverse(PseudoInverse { relative_cutoff: 0.0, ..PseudoInverse::default() }).is_err());
+        assert!(
+            BlockCirculant::new(&bins, n)
+                .unwrap()
+                .pseudo_inverse(PseudoInverse { relative_cutoff: 0.0, ..PseudoInverse::default() })
+                .is_err()
+        );
     }
 
     /// A 2 × 1 operator (one drive, two responses): the pseudo-inverse is the least-squares

@@ -41,7 +41,11 @@ impl Record {
         let header = reader.headers().map_err(|e| csv_error(path, e))?.clone();
         let cells: Vec<(String, Option<String>)> = header.iter().map(split_header).collect();
         if cells.first().map(|c| c.0.as_str()) != Some("time") {
-            return Err(config_error(path, Some(1), format!("the first column must be 'time', found '{}'", header.get(0).unwrap_or(""))));
+            return Err(config_error(
+                path,
+                Some(1),
+                format!("the first column must be 'time', found '{}'", header.get(0).unwrap_or("")),
+            ));
         }
         if cells.len() < 2 {
             return Err(config_error(path, Some(1), "no channel columns after 'time'".into()));
@@ -93,15 +97,25 @@ impl Record {
     pub fn columns(&self, path: &Path, channels: &[&str]) -> Result<Vec<Vec<f64>>> {
         for name in &self.names {
             if !channels.contains(&name.as_str()) {
-                let hint = nearest(name, channels.iter().copied()).map(|n| format!("; did you mean '{n}'?")).unwrap_or_default();
-                return Err(config_error(path, Some(1), format!("column '{name}' is not a drive channel of the rig ({}){hint}", channels.join(", "))));
+                let hint = nearest(name, channels.iter().copied())
+                    .map(|n| format!("; did you mean '{n}'?"))
+                    .unwrap_or_default();
+                return Err(config_error(
+                    path,
+                    Some(1),
+                    format!("column '{name}' is not a drive channel of the rig ({}){hint}", channels.join(", ")),
+                ));
             }
         }
         channels
             .iter()
             .map(|ch| {
                 self.names.iter().position(|n| n == ch).map(|i| self.data[i].clone()).ok_or_else(|| {
-                    config_error(path, Some(1), format!("no column for drive channel '{ch}' (columns: {})", self.names.join(", ")))
+                    config_error(
+                        path,
+                        Some(1),
+                        format!("no column for drive channel '{ch}' (columns: {})", self.names.join(", ")),
+                    )
                 })
             })
             .collect()

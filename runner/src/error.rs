@@ -29,7 +29,11 @@ pub enum Error {
     FileFormat { path: PathBuf, message: String },
 
     #[error("{path}: {source}")]
-    Io { path: PathBuf, #[source] source: std::io::Error },
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
 }
 
 fn location(line: Option<usize>, column: Option<usize>) -> String {

@@ -141,7 +141,13 @@ impl FmuSystem {
     }
 
     /// One pass over the record starting at sample index `k0`; `out` receives the responses.
-    fn pass(&mut self, drive: &[Vec<f64>], wrap_slope: &[f64], k0: usize, mut out: Option<&mut [Vec<f64>]>) -> Result<()> {
+    fn pass(
+        &mut self,
+        drive: &[Vec<f64>],
+        wrap_slope: &[f64],
+        k0: usize,
+        mut out: Option<&mut [Vec<f64>]>,
+    ) -> Result<()> {
         let n = drive[0].len();
         let fs = self.rig.config.sample_rate;
         let h = 1.0 / fs;

@@ -47,7 +47,10 @@ impl TimeHistory {
     /// equal channel lengths and finite samples. Errors name the channel and sample.
     pub fn validate(&self) -> Result<()> {
         if !(self.dt.is_finite() && self.dt > 0.0) {
-            return Err(Error::invalid(format!("time history: sample interval dt = {} must be positive and finite", self.dt)));
+            return Err(Error::invalid(format!(
+                "time history: sample interval dt = {} must be positive and finite",
+                self.dt
+            )));
         }
         let Some(first) = self.channels.first() else {
             return Err(Error::invalid("time history has no channels"));
@@ -79,10 +82,12 @@ mod tests {
 
     #[test]
     fn validate_names_the_offending_channel() {
-        let ok = TimeHistory::new(0.5, vec![Channel::new("a", "m", vec![1.0, 2.0]), Channel::new("b", "N", vec![3.0, 4.0])]);
+        let ok =
+            TimeHistory::new(0.5, vec![Channel::new("a", "m", vec![1.0, 2.0]), Channel::new("b", "N", vec![3.0, 4.0])]);
         assert_eq!(ok.unwrap().len(), 2);
 
-        let uneven = TimeHistory::new(0.5, vec![Channel::new("a", "m", vec![1.0, 2.0]), Channel::new("b", "N", vec![3.0])]);
+        let uneven =
+            TimeHistory::new(0.5, vec![Channel::new("a", "m", vec![1.0, 2.0]), Channel::new("b", "N", vec![3.0])]);
         assert!(uneven.unwrap_err().to_string().contains("'b' has 1 samples"));
 
         let nan = TimeHistory::new(0.5, vec![Channel::new("a", "m", vec![1.0, f64::NAN])]);

@@ -26,7 +26,12 @@ fn noise(rms: f64, seed: u64) -> Vec<f64> {
 }
 
 fn smoothed(sys: &mut dyn System, rms: f64) -> Vec<num_complex::Complex64> {
-    let cfg = FrfConfig { excitation: RandomSpec::white(0.1, 5.0, rms), mode: FrfMode::PeriodicRandom { lead_in: 2 }, seed: 1000, ..FrfConfig::default() };
+    let cfg = FrfConfig {
+        excitation: RandomSpec::white(0.1, 5.0, rms),
+        mode: FrfMode::PeriodicRandom { lead_in: 2 },
+        seed: 1000,
+        ..FrfConfig::default()
+    };
     fit_rational(&measure(sys, &cfg).unwrap(), &FitConfig::default()).unwrap().eval_bins(N, FS)
 }
 
@@ -47,9 +52,17 @@ fn sysid_on_the_hysteretic_rig_is_measured() {
         let low = smoothed(&mut sys, 0.1 * level);
         let x = noise(level, 99);
         let y = averaged_response(&mut sys, &x, PERIODIC, 5, None).unwrap();
-        let opts = IdentOptions { degree: DegreeChoice::Fixed(3), selection: RecordSelection::Full, lowpass_hz: None, sample_rate: FS };
+        let opts = IdentOptions {
+            degree: DegreeChoice::Fixed(3),
+            selection: RecordSelection::Full,
+            lowpass_hz: None,
+            sample_rate: FS,
+        };
         let nl = identify_nonlinearity(&x, &y, &low, &opts).unwrap();
-        println!("level {level}: q = {:?}, residual rms {:.3e} (drive rms {level})", nl.polynomial.coefficients, nl.residual_rms);
+        println!(
+            "level {level}: q = {:?}, residual rms {:.3e} (drive rms {level})",
+            nl.polynomial.coefficients, nl.residual_rms
+        );
         let mut s = SystemIdentification::new(&low, nl.polynomial, N).unwrap();
         let out = iterate(&mut sys, &t, &mut s, &cfg).unwrap();
         println!("{}", table(&format!("  sysid        level {level}"), &out.error_percent()));

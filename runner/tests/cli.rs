@@ -61,7 +61,19 @@ fn simulate_writes_the_response_csv() {
         assert_eq!(rec.data[1][i], i as f64);
     }
     // periodic mode with one lead-in period: the step counter shows the discarded period
-    let out = runner(&[&"simulate", &"--rig", &rig, &"--drive", &drive, &"--out", &out_csv, &"--mode", &"periodic", &"--lead-in", &"1"]);
+    let out = runner(&[
+        &"simulate",
+        &"--rig",
+        &rig,
+        &"--drive",
+        &drive,
+        &"--out",
+        &out_csv,
+        &"--mode",
+        &"periodic",
+        &"--lead-in",
+        &"1",
+    ]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     assert_eq!(Record::read(&out_csv).unwrap().data[1][0], 16.0);
 }
@@ -95,7 +107,10 @@ fn errors_go_to_stderr_with_causes_and_exit_codes() {
     let out = runner(&[&"simulate", &"--rig", &warning, &"--drive", &drive, &"--out", &out_csv]);
     assert!(out.status.success(), "a warning does not stop the run: {}", text(&out.stderr));
     let err = text(&out.stderr);
-    for part in ["FMU 'probe.fmu' fmi2Warning [logStatusWarning]: step 1 was suspicious", "warning: FMU 'probe.fmu': fmi2DoStep returned fmi2Warning at t = 0.015625 s"] {
+    for part in [
+        "FMU 'probe.fmu' fmi2Warning [logStatusWarning]: step 1 was suspicious",
+        "warning: FMU 'probe.fmu': fmi2DoStep returned fmi2Warning at t = 0.015625 s",
+    ] {
         assert!(err.contains(part), "stderr lacks {part:?}: {err}");
     }
 

@@ -20,7 +20,12 @@ fn record() -> Record {
     let time: Vec<f64> = (0..n).map(|i| i as f64 / 64.0).collect();
     let a = time.iter().map(|t| 2.5 * (1.3 * t).sin() + 0.3 * (7.1 * t).cos()).collect();
     let b = time.iter().map(|t| -400.0 * (0.2 * t).sin()).collect();
-    Record { names: vec!["drive".into(), "force".into()], units: vec![Some("m".into()), Some("kN".into())], time, data: vec![a, b] }
+    Record {
+        names: vec!["drive".into(), "force".into()],
+        units: vec![Some("m".into()), Some("kN".into())],
+        time,
+        data: vec![a, b],
+    }
 }
 
 #[test]

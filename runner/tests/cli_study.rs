@@ -39,7 +39,13 @@ fn text(bytes: &[u8]) -> String {
 }
 
 fn succeed(out: Output) -> String {
-    assert!(out.status.success(), "exit {:?}\nstdout: {}\nstderr: {}", out.status.code(), text(&out.stdout), text(&out.stderr));
+    assert!(
+        out.status.success(),
+        "exit {:?}\nstdout: {}\nstderr: {}",
+        out.status.code(),
+        text(&out.stdout),
+        text(&out.stderr)
+    );
     text(&out.stdout)
 }
 
@@ -59,7 +65,12 @@ fn frf_on_the_linear_rig_recovers_fn_and_zeta_and_writes_csv_and_svg() {
     let csv = dir.path().join("frf.csv");
     let stdout = succeed(runner(&[&"frf", &"--rig", &lin, &"--rms", &"0.1", &"--frames", &"10", &"--out", &csv]));
     println!("{stdout}");
-    let (f_n, zeta, k, c) = (row_value(&stdout, "f_n [Hz]"), row_value(&stdout, "zeta"), row_value(&stdout, "k [N/m]"), row_value(&stdout, "c [N s/m]"));
+    let (f_n, zeta, k, c) = (
+        row_value(&stdout, "f_n [Hz]"),
+        row_value(&stdout, "zeta"),
+        row_value(&stdout, "k [N/m]"),
+        row_value(&stdout, "c [N s/m]"),
+    );
     // DESIGN.md: m = 100 kg, f_n = 1 Hz, ζ = 0.1, so k = m (2π)², c = 2ζ√(km).
     let k_exact = 100.0 * (2.0 * std::f64::consts::PI).powi(2);
     let c_exact = 2.0 * 0.1 * (k_exact * 100.0).sqrt();
@@ -69,7 +80,10 @@ fn frf_on_the_linear_rig_recovers_fn_and_zeta_and_writes_csv_and_svg() {
     assert!(row_value(&stdout, "fit residual") < 0.01);
     let table = std::fs::read_to_string(&csv).unwrap();
     let mut lines = table.lines();
-    assert_eq!(lines.next().unwrap(), "frequency_hz,raw_magnitude,raw_phase_deg,smoothed_magnitude,smoothed_phase_deg,coherence");
+    assert_eq!(
+        lines.next().unwrap(),
+        "frequency_hz,raw_magnitude,raw_phase_deg,smoothed_magnitude,smoothed_phase_deg,coherence"
+    );
     let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
     assert_eq!(rows.len(), 1024);
     // bin 32 is 1 Hz, the resonance: |H| = 1/(2ζ) = 5 (times the hold's sinc², 0.9992).
@@ -89,7 +103,9 @@ fn target_then_sysid_iteration_records_report_and_resume() {
     let dir = tempfile::tempdir().unwrap();
     let rig04 = rig(dir.path(), 0.4);
     let target = dir.path().join("target.csv");
-    let stdout = succeed(runner(&[&"target", &"--rig", &rig04, &"--band", &"0.1:5", &"--rms", &"1.0", &"--seed", &"1", &"--out", &target]));
+    let stdout = succeed(runner(&[
+        &"target", &"--rig", &rig04, &"--band", &"0.1:5", &"--rms", &"1.0", &"--seed", &"1", &"--out", &target,
+    ]));
     println!("{stdout}");
     let drive = runner::csv_io::Record::read(&dir.path().join("target.drive.csv")).unwrap();
     assert_eq!(drive.names, ["drive"]);
@@ -98,8 +114,21 @@ fn target_then_sysid_iteration_records_report_and_resume() {
     assert_eq!((t.names.as_slice(), t.time.len()), (&["y".to_owned()][..], 2048));
 
     let out = dir.path().join("sysid");
-    let args: Vec<&dyn AsRef<std::ffi::OsStr>> =
-        vec![&"iterate", &"--rig", &rig04, &"--target", &target, &"--method", &"sysid", &"--gain", &"0.5", &"--runs", &"9", &"--out", &out];
+    let args: Vec<&dyn AsRef<std::ffi::OsStr>> = vec![
+        &"iterate",
+        &"--rig",
+        &rig04,
+        &"--target",
+        &target,
+        &"--method",
+        &"sysid",
+        &"--gain",
+        &"0.5",
+        &"--runs",
+        &"9",
+        &"--out",
+        &out,
+    ];
     let result = runner(&args);
     assert!(!text(&result.stderr).contains("run 1/9"), "progress bar drawn although stderr is not a terminal");
     let stdout = succeed(result);
@@ -116,9 +145,18 @@ fn target_then_sysid_iteration_records_report_and_resume() {
     assert_eq!(errors[0], 100.0);
     let last = *errors.last().unwrap();
     assert!(errors.len() <= 10 && last < 0.5, "errors {errors:?}");
-    let best = column(&out.join("best_drive.csv"), &read_columns(&out.join("best_drive.csv")).unwrap().0, &mut read_columns(&out.join("best_drive.csv")).unwrap().1, "drive").unwrap();
+    let best = column(
+        &out.join("best_drive.csv"),
+        &read_columns(&out.join("best_drive.csv")).unwrap().0,
+        &mut read_columns(&out.join("best_drive.csv")).unwrap().1,
+        "drive",
+    )
+    .unwrap();
     let drv = runner::rpc3::read(out.join("best_drive.drv")).unwrap();
-    assert_eq!((drv.len(), drv.dt, drv.channels[0].name.as_str(), drv.channels[0].unit.as_str()), (2048, 1.0 / 64.0, "drive", "m"));
+    assert_eq!(
+        (drv.len(), drv.dt, drv.channels[0].name.as_str(), drv.channels[0].unit.as_str()),
+        (2048, 1.0 / 64.0, "drive", "m")
+    );
     let peak = best.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let step = peak / runner::rpc3::INT_FULL_SCALE as f64;
     assert!(drv.channels[0].data.iter().zip(&best).all(|(a, b)| (a - b).abs() <= 0.5 * step * (1.0 + 1e-9)));
@@ -126,8 +164,18 @@ fn target_then_sysid_iteration_records_report_and_resume() {
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert_eq!(html.matches("<figure").count(), 4, "convergence, FRF, nonlinearity, time history");
     for part in [
-        "Configuration", "Versions", "Duffing", "FirstOrder", "seed 1000", "a3", "fractional error", "<svg", "x - C~ y",
-        "target against achieved", "analytic |H_lin|", "run</th><th>error %",
+        "Configuration",
+        "Versions",
+        "Duffing",
+        "FirstOrder",
+        "seed 1000",
+        "a3",
+        "fractional error",
+        "<svg",
+        "x - C~ y",
+        "target against achieved",
+        "analytic |H_lin|",
+        "run</th><th>error %",
     ] {
         assert!(html.contains(part), "report lacks {part:?}");
     }
@@ -136,7 +184,10 @@ fn target_then_sysid_iteration_records_report_and_resume() {
     }
 
     if let Some(dom) = rendered_dom(&out.join("report.html")) {
-        assert!(dom.contains("data-figures=\"4\"") && dom.contains("data-figures-rendered=\"4\""), "not every figure rendered");
+        assert!(
+            dom.contains("data-figures=\"4\"") && dom.contains("data-figures-rendered=\"4\""),
+            "not every figure rendered"
+        );
     }
 
     // Interrupted after the last run's records but before its convergence row: resume redoes it.
@@ -151,13 +202,24 @@ fn target_then_sysid_iteration_records_report_and_resume() {
 /// The report's DOM after headless Chromium ran its load handler; `None` (with a message)
 /// without a chromium on PATH (tests/report_browser.rs insists on one).
 fn rendered_dom(html: &Path) -> Option<String> {
-    let Some(browser) = ["chromium", "chromium-browser"].into_iter().find(|c| Command::new("which").arg(c).output().is_ok_and(|o| o.status.success())) else {
+    let Some(browser) = ["chromium", "chromium-browser"]
+        .into_iter()
+        .find(|c| Command::new("which").arg(c).output().is_ok_and(|o| o.status.success()))
+    else {
         eprintln!("SKIPPED browser check: no chromium on PATH");
         return None;
     };
     let profile = tempfile::tempdir().unwrap();
     let out = Command::new(browser)
-        .args(["--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking", "--virtual-time-budget=5000", "--dump-dom"])
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--virtual-time-budget=5000",
+            "--dump-dom",
+        ])
         .arg(format!("--user-data-dir={}", profile.path().display()))
         .arg(format!("file://{}", html.display()))
         .output()
@@ -179,8 +241,23 @@ fn noisy_sysid_and_conventional_runs() {
     succeed(runner(&[&"target", &"--rig", &rig04, &"--seed", &"1", &"--out", &target]));
     let out = dir.path().join("noisy");
     let stdout = succeed(runner(&[
-        &"iterate", &"--rig", &rig04, &"--target", &target, &"--method", &"sysid", &"--noise", &"0.05", &"--ident", &"random",
-        &"--ident-record", &"full", &"--runs", &"9", &"--out", &out,
+        &"iterate",
+        &"--rig",
+        &rig04,
+        &"--target",
+        &target,
+        &"--method",
+        &"sysid",
+        &"--noise",
+        &"0.05",
+        &"--ident",
+        &"random",
+        &"--ident-record",
+        &"full",
+        &"--runs",
+        &"9",
+        &"--out",
+        &out,
     ]));
     println!("{stdout}");
     let conv = out.join("convergence.csv");
@@ -193,7 +270,17 @@ fn noisy_sysid_and_conventional_runs() {
     assert!((row_value(&stdout, "a3") / 0.4 - 1.0).abs() < 0.05);
 
     let out = dir.path().join("conventional");
-    let stdout = succeed(runner(&[&"iterate", &"--rig", &rig04, &"--target", &target, &"--method", &"conventional", &"--out", &out]));
+    let stdout = succeed(runner(&[
+        &"iterate",
+        &"--rig",
+        &rig04,
+        &"--target",
+        &target,
+        &"--method",
+        &"conventional",
+        &"--out",
+        &out,
+    ]));
     println!("{stdout}");
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert_eq!(html.matches("<figure").count(), 3, "no nonlinearity figure without identification");
@@ -215,7 +302,11 @@ fn bad_arguments_name_the_thing_and_fail() {
             assert!(err.contains(p), "stderr lacks {p:?}: {err}");
         }
     };
-    check(runner(&[&"frf", &"--rig", &lin, &"--band", &"0.1:40", &"--out", &csv]), 1, &["--band 0.1:40", "Nyquist frequency 32 Hz"]);
+    check(
+        runner(&[&"frf", &"--rig", &lin, &"--band", &"0.1:40", &"--out", &csv]),
+        1,
+        &["--band 0.1:40", "Nyquist frequency 32 Hz"],
+    );
     check(runner(&[&"target", &"--rig", &lin, &"--band", &"0.1:33", &"--out", &csv]), 1, &["--band 0.1:33", "Nyquist"]);
     check(runner(&[&"frf", &"--rig", &lin, &"--band", &"5:1", &"--out", &csv]), 2, &["--band", "lo < hi"]);
     let missing = dir.path().join("no_such_target.csv");
@@ -225,12 +316,33 @@ fn bad_arguments_name_the_thing_and_fail() {
         &["invalid value 'newton'", "--method", "conventional", "sysid"],
     );
     check(
-        runner(&[&"iterate", &"--rig", &lin, &"--target", &missing, &"--method", &"sysid", &"--out", &dir.path().join("o")]),
+        runner(&[
+            &"iterate",
+            &"--rig",
+            &lin,
+            &"--target",
+            &missing,
+            &"--method",
+            &"sysid",
+            &"--out",
+            &dir.path().join("o"),
+        ]),
         1,
         &["target file", "no_such_target.csv", "does not exist"],
     );
     check(
-        runner(&[&"iterate", &"--rig", &lin, &"--target", &csv, &"--method", &"sysid", &"--resume", &"--out", &dir.path().join("empty")]),
+        runner(&[
+            &"iterate",
+            &"--rig",
+            &lin,
+            &"--target",
+            &csv,
+            &"--method",
+            &"sysid",
+            &"--resume",
+            &"--out",
+            &dir.path().join("empty"),
+        ]),
         1,
         &["--resume", "empty", "no convergence.csv"],
     );
@@ -257,16 +369,31 @@ fn kill_nine_mid_iteration_then_resume_loses_nothing() {
     )
     .unwrap();
     let target = dir.path().join("target.csv");
-    succeed(runner(&[&"target", &"--rig", &rig_path, &"--rms", &"1.0", &"--seed", &"3", &"--record-length", &n.to_string(), &"--out", &target]));
+    succeed(runner(&[
+        &"target",
+        &"--rig",
+        &rig_path,
+        &"--rms",
+        &"1.0",
+        &"--seed",
+        &"3",
+        &"--record-length",
+        &n.to_string(),
+        &"--out",
+        &target,
+    ]));
     let iterate = |out: &Path| -> Command {
         let mut c = Command::new(env!("CARGO_BIN_EXE_runner"));
-        c.args(["--quiet", "iterate", "--method", "sysid", "--gain", "0.5", "--runs", "12", "--tol", "1e-12", "--noise", "0.05"])
-            .arg("--rig")
-            .arg(&rig_path)
-            .arg("--target")
-            .arg(&target)
-            .arg("--out")
-            .arg(out);
+        c.args([
+            "--quiet", "iterate", "--method", "sysid", "--gain", "0.5", "--runs", "12", "--tol", "1e-12", "--noise",
+            "0.05",
+        ])
+        .arg("--rig")
+        .arg(&rig_path)
+        .arg("--target")
+        .arg(&target)
+        .arg("--out")
+        .arg(out);
         c
     };
     let reference = dir.path().join("reference");
@@ -275,7 +402,8 @@ fn kill_nine_mid_iteration_then_resume_loses_nothing() {
     assert!(full.lines().count() >= 6, "reference ran too few runs to interrupt:\n{full}");
 
     let killed = dir.path().join("killed");
-    let mut child = iterate(&killed).stdout(std::process::Stdio::null()).stderr(std::process::Stdio::null()).spawn().unwrap();
+    let mut child =
+        iterate(&killed).stdout(std::process::Stdio::null()).stderr(std::process::Stdio::null()).spawn().unwrap();
     let conv = killed.join("convergence.csv");
     let committed = |p: &Path| std::fs::read_to_string(p).map(|s| s.lines().count().saturating_sub(1)).unwrap_or(0);
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
@@ -294,5 +422,8 @@ fn kill_nine_mid_iteration_then_resume_loses_nothing() {
     let out = resume.output().unwrap();
     assert!(out.status.success(), "resume failed: {}", text(&out.stderr));
     assert_eq!(std::fs::read_to_string(&conv).unwrap(), full, "resumed after {at_kill} committed runs");
-    assert_eq!(std::fs::read(killed.join("best_drive.csv")).unwrap(), std::fs::read(reference.join("best_drive.csv")).unwrap());
+    assert_eq!(
+        std::fs::read(killed.join("best_drive.csv")).unwrap(),
+        std::fs::read(reference.join("best_drive.csv")).unwrap()
+    );
 }

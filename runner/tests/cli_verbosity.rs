@@ -25,14 +25,30 @@ fn verbose_shows_every_fmu_message_quiet_none_default_warnings() {
     let run = |flag: Option<&str>| {
         let mut cmd = Command::new(env!("CARGO_BIN_EXE_runner"));
         cmd.args(flag);
-        stderr_of(cmd.arg("simulate").arg("--rig").arg(&rig).arg("--drive").arg(&drive).arg("--out").arg(&out).output().unwrap())
+        stderr_of(
+            cmd.arg("simulate")
+                .arg("--rig")
+                .arg(&rig)
+                .arg("--drive")
+                .arg(&drive)
+                .arg("--out")
+                .arg(&out)
+                .output()
+                .unwrap(),
+        )
     };
     let default = run(None);
     assert!(default.contains("step 3 was suspicious") && !default.contains("instantiated"), "{default}");
     let verbose = run(Some("-v"));
-    assert!(verbose.contains("fmi2OK") && verbose.contains("instantiated") && verbose.contains("step 3 was suspicious"), "{verbose}");
+    assert!(
+        verbose.contains("fmi2OK") && verbose.contains("instantiated") && verbose.contains("step 3 was suspicious"),
+        "{verbose}"
+    );
     let quiet = run(Some("-q"));
-    assert!(!quiet.contains("suspicious") && !quiet.contains("instantiated") && !quiet.contains("fmi2Warning"), "{quiet}");
+    assert!(
+        !quiet.contains("suspicious") && !quiet.contains("instantiated") && !quiet.contains("fmi2Warning"),
+        "{quiet}"
+    );
     let both = Command::new(env!("CARGO_BIN_EXE_runner")).args(["-q", "-v", "info", "x.fmu"]).output().unwrap();
     assert_eq!(both.status.code(), Some(2));
 }

@@ -29,7 +29,10 @@ fn drive(n: usize, fs: f64) -> Vec<f64> {
     (0..n)
         .map(|i| {
             let t = i as f64 / fs;
-            bins.iter().enumerate().map(|(j, &b)| 0.45 * (2.0 * PI * b as f64 * fs / n as f64 * t + 1.3 * j as f64).sin()).sum()
+            bins.iter()
+                .enumerate()
+                .map(|(j, &b)| 0.45 * (2.0 * PI * b as f64 * fs / n as f64 * t + 1.3 * j as f64).sin())
+                .sum()
         })
         .collect()
 }
@@ -86,7 +89,8 @@ fn linear_rig_matches_the_sampled_analytic_frf() {
             s.iter().enumerate().map(|(i, v)| Complex64::from_polar(*v, -2.0 * PI * (bin * i) as f64 / n as f64)).sum()
         };
         let measured = dft(&y) / dft(&x);
-        let expected: Complex64 = (-4i32..=4).map(|a| h(f + a as f64 * fs) * sinc((f + a as f64 * fs) / fs).powi(2)).sum();
+        let expected: Complex64 =
+            (-4i32..=4).map(|a| h(f + a as f64 * fs) * sinc((f + a as f64 * fs) / fs).powi(2)).sum();
         let rel = (measured - expected).norm() / expected.norm();
         assert!(rel < 1e-5, "{f} Hz: measured {measured}, expected {expected} (relative error {rel:e})");
     }

@@ -40,12 +40,14 @@ fn negative_rms_empty_band_and_bad_channels() {
     let msg = message(&FrfConfig { excitation: RandomSpec::white(5.0, 1.0, 0.1), ..FrfConfig::default() });
     assert!(msg.contains("0 <= lo < hi"), "{msg}");
     // 64 samples at 64 Hz resolve 1 Hz: no bin between 0.1 and 0.5 Hz.
-    let msg = message(&FrfConfig { frame_len: 64, excitation: RandomSpec::white(0.1, 0.5, 0.1), ..FrfConfig::default() });
+    let msg =
+        message(&FrfConfig { frame_len: 64, excitation: RandomSpec::white(0.1, 0.5, 0.1), ..FrfConfig::default() });
     assert!(msg.contains("contains no DFT bin at resolution 1 Hz"), "{msg}");
     let msg = message(&FrfConfig { output: 3, ..FrfConfig::default() });
     assert!(msg.contains("response channel 3 does not exist"), "{msg}");
     let msg = message(&FrfConfig { input: 1, ..FrfConfig::default() });
     assert!(msg.contains("drive channel 1 does not exist"), "{msg}");
-    let msg = message(&FrfConfig { mode: FrfMode::ContinuousRandom { overlap: 1.5, settle: 0 }, ..FrfConfig::default() });
+    let msg =
+        message(&FrfConfig { mode: FrfMode::ContinuousRandom { overlap: 1.5, settle: 0 }, ..FrfConfig::default() });
     assert!(msg.contains("overlap"), "{msg}");
 }

@@ -82,9 +82,15 @@ fn continuous_welch_mode_is_close_but_leakage_biased_at_resonance() {
     let frf = measure(&mut rig(0.0), &cfg).unwrap();
     let h1 = frf.h1();
     let near = worst_relative_error(&frf, band(0.7, 1.3), &h1, h_sampled);
-    let away = worst_relative_error(&frf, band(0.1, 0.7), &h1, h_sampled)
-        .max(worst_relative_error(&frf, band(1.3, 5.0), &h1, h_sampled));
-    println!("linear continuous (Hann, 50%, N = 8192, 10 frames): worst H1 error near resonance {near:.4}, elsewhere {away:.4}");
+    let away = worst_relative_error(&frf, band(0.1, 0.7), &h1, h_sampled).max(worst_relative_error(
+        &frf,
+        band(1.3, 5.0),
+        &h1,
+        h_sampled,
+    ));
+    println!(
+        "linear continuous (Hann, 50%, N = 8192, 10 frames): worst H1 error near resonance {near:.4}, elsewhere {away:.4}"
+    );
     assert!(near < 0.03 && away < 0.01);
     let model = fit_rational(&frf, &FitConfig::default()).unwrap();
     let p = model.mass_spring_damper(M).unwrap();

@@ -46,7 +46,9 @@ fn low_amplitude_fit_is_close_to_h_lin_and_coherence_drops_where_it_should() {
     let (resonance, _) = coherence_stats(&frf, band(0.8, 1.2));
     let (top, top_min) = coherence_stats(&frf, band(4.0, 5.0));
     let (outside, _) = coherence_stats(&frf, band(6.0, 32.0));
-    println!("  coherence mean: 0.1–2 Hz {low:.4}, 0.8–1.2 Hz {resonance:.4}, 4–5 Hz {top:.4} (min {top_min:.4}), 6–32 Hz {outside:.4}");
+    println!(
+        "  coherence mean: 0.1–2 Hz {low:.4}, 0.8–1.2 Hz {resonance:.4}, 4–5 Hz {top:.4} (min {top_min:.4}), 6–32 Hz {outside:.4}"
+    );
     assert!(low > 0.98 && resonance > 0.99);
     assert!(top < 0.95 && top < low - 0.05);
     assert!(outside < 0.2, "out of band only noise: coherence ≈ 1/M = 0.1, got {outside}");

@@ -18,12 +18,14 @@ fn svg_has_raw_smoothed_and_analytic_series_and_csv_has_every_bin() {
     write_svg(&svg_path, &frf, Some(&model), Some(analytic)).unwrap();
     let svg = std::fs::read_to_string(&svg_path).unwrap();
     assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
-    for text in [RAW_LABEL, SMOOTHED_LABEL, ANALYTIC_LABEL, "FRF magnitude", "FRF phase", "coherence", "frequency [Hz]"] {
+    for text in [RAW_LABEL, SMOOTHED_LABEL, ANALYTIC_LABEL, "FRF magnitude", "FRF phase", "coherence", "frequency [Hz]"]
+    {
         assert!(svg.contains(&text.replace('&', "&amp;")), "SVG lacks '{text}'");
     }
     // Raw H1 is one solid blue polyline per panel (magnitude, phase; coherence too); the
     // smoothed (red) and analytic (black) curves are dashed: many short segments, in two panels.
-    let strokes = |color: &str, width: u32| svg.matches(&format!("stroke=\"{color}\" stroke-width=\"{width}\"")).count();
+    let strokes =
+        |color: &str, width: u32| svg.matches(&format!("stroke=\"{color}\" stroke-width=\"{width}\"")).count();
     assert_eq!(strokes("#0000FF", 1), 3, "raw magnitude, raw phase, coherence");
     assert!(strokes("#FF0000", 2) > 50, "smoothed dashes: {}", strokes("#FF0000", 2));
     assert!(strokes("#000000", 2) > 50, "analytic dashes: {}", strokes("#000000", 2));

@@ -83,7 +83,12 @@ fn no_linux64_binary() {
 #[test]
 fn library_missing_functions_lists_all_of_them() {
     let dir = tempfile::tempdir().unwrap();
-    let path = probe_fmu(dir.path(), "partial.fmu", &Xml::default(), &["PROBE_OMIT_CANCEL_STEP", "PROBE_OMIT_GET_STRING_STATUS"]);
+    let path = probe_fmu(
+        dir.path(),
+        "partial.fmu",
+        &Xml::default(),
+        &["PROBE_OMIT_CANCEL_STEP", "PROBE_OMIT_GET_STRING_STATUS"],
+    );
     let message = open_error(&path);
     assert_contains(&message, &["partial.fmu", "2 of the 34", "fmi2CancelStep", "fmi2GetStringStatus"]);
     assert!(!message.contains("fmi2DoStep"), "{message}");
@@ -95,7 +100,10 @@ fn library_that_is_not_a_library() {
     let path = dir.path().join("garbage.fmu");
     write_zip(
         &path,
-        &[("modelDescription.xml", Xml::default().render().into_bytes()), ("binaries/linux64/probe.so", b"not ELF".to_vec())],
+        &[
+            ("modelDescription.xml", Xml::default().render().into_bytes()),
+            ("binaries/linux64/probe.so", b"not ELF".to_vec()),
+        ],
     );
     assert_contains(&open_error(&path), &["garbage.fmu", "cannot load", "probe.so"]);
 }
@@ -110,7 +118,16 @@ fn guid_mismatch_fails_at_instantiate_with_the_fmu_log() {
         Err(e) => e.to_string(),
     };
     // the FMU logs with a NULL category and printf arguments; our logger formats it
-    assert_contains(&message, &["guid.fmu", "fmi2Instantiate", "returned NULL", "GUID {someone-else} does not match the binary's {probe-0001}", "(no category)"]);
+    assert_contains(
+        &message,
+        &[
+            "guid.fmu",
+            "fmi2Instantiate",
+            "returned NULL",
+            "GUID {someone-else} does not match the binary's {probe-0001}",
+            "(no category)",
+        ],
+    );
 }
 
 /// Entries that escape the extraction directory are refused before anything is written:
@@ -119,7 +136,8 @@ fn guid_mismatch_fails_at_instantiate_with_the_fmu_log() {
 fn path_traversal_and_absolute_entries_are_refused_before_extraction() {
     let dir = tempfile::tempdir().unwrap();
     let canary = format!("runner-canary-{}", std::process::id());
-    let good = [("modelDescription.xml", Xml::default().render().into_bytes()), ("binaries/linux64/probe.so", vec![1u8; 4])];
+    let good =
+        [("modelDescription.xml", Xml::default().render().into_bytes()), ("binaries/linux64/probe.so", vec![1u8; 4])];
     let cases = [
         (format!("../../../../../../tmp/{canary}-dotdot"), "climbs out"),
         (format!("/tmp/{canary}-abs"), "absolute path"),

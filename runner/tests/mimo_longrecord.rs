@@ -3,12 +3,12 @@
 
 mod mimo_support;
 use mimo_support::*;
+use runner::System;
 use runner::circulant_block::{BlockCirculant, PseudoInverse};
 use runner::frf::FitConfig;
 use runner::ident::{DegreeChoice, IdentOptions, RecordSelection};
 use runner::iterate::mimo::*;
 use runner::longrecord::{LongRecordMethod, LongRecordSysid};
-use runner::System;
 
 fn rel_diff(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
     let d: f64 = a.iter().flatten().zip(b.iter().flatten()).map(|(x, y)| (x - y) * (x - y)).sum();
@@ -27,8 +27,17 @@ fn overlap_add_matches_the_whole_record() {
     let t = target(&mut sys, s, 1);
     let x = drive_noise(s, 2, s.level, 99);
     let y = averaged_response_mimo(&mut sys, &x, PERIODIC, 1, None).unwrap();
-    let mut c_tilde = BlockCirculant::new(&model.eval_bins(s.n, s.fs), s.n).unwrap().pseudo_inverse(PseudoInverse::default()).unwrap().operator;
-    let opts = IdentOptions { degree: DegreeChoice::Fixed(3), selection: RecordSelection::Full, lowpass_hz: None, sample_rate: s.fs };
+    let mut c_tilde = BlockCirculant::new(&model.eval_bins(s.n, s.fs), s.n)
+        .unwrap()
+        .pseudo_inverse(PseudoInverse::default())
+        .unwrap()
+        .operator;
+    let opts = IdentOptions {
+        degree: DegreeChoice::Fixed(3),
+        selection: RecordSelection::Full,
+        lowpass_hz: None,
+        sample_rate: s.fs,
+    };
     let q = identify_response_nonlinearity(&x, &y, &mut c_tilde, &opts, Coupling::Full).unwrap();
     let make = |method| LongRecordSysid::new(&model, q.clone(), s.n, s.fs, method, PseudoInverse::default()).unwrap();
 

@@ -27,7 +27,10 @@ fn study(outputs: &[&str], level: f64) -> Vec<(String, Vec<f64>)> {
     rows.push(("broyden".to_string(), iterate_mimo(&mut sys, &t, &mut broyden, &cfg).unwrap().error_percent()));
     let g = frf_matrix(&mut sys, s, s.level).inverse_estimate_bins(1e-6);
     let mut direct = MimoConventional::from_inverse_bins(&g, s.n).unwrap();
-    rows.push(("conventional, inverse FRF x on y".to_string(), iterate_mimo(&mut sys, &t, &mut direct, &cfg).unwrap().error_percent()));
+    rows.push((
+        "conventional, inverse FRF x on y".to_string(),
+        iterate_mimo(&mut sys, &t, &mut direct, &cfg).unwrap().error_percent(),
+    ));
     let mut sysid_s = sysid(&mut sys, s, &low, Coupling::Full);
     let out = iterate_mimo(&mut sys, &t, &mut sysid_s, &cfg).unwrap();
     for (c, name) in outputs.iter().enumerate() {

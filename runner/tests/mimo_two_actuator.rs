@@ -27,7 +27,9 @@ fn frf_matrix_of_the_linear_rig_matches_the_analytic_matrix() {
         cond_min = cond_min.min(frf.condition(l));
         cond_max = cond_max.max(frf.condition(l));
     }
-    println!("worst relative matrix error {worst:.2e}, lowest multiple coherence {worst_coh:.9}, condition {cond_min:.2}..{cond_max:.2}");
+    println!(
+        "worst relative matrix error {worst:.2e}, lowest multiple coherence {worst_coh:.9}, condition {cond_min:.2}..{cond_max:.2}"
+    );
     assert!(worst < 1e-4, "H1 vs analytic: {worst:e}");
     assert!(worst_coh > 1.0 - 1e-9);
     assert!(cond_min > 1.05 && cond_max < 100.0, "condition {cond_min}..{cond_max}");
@@ -108,7 +110,8 @@ fn sysid_under_five_percent_noise_reaches_the_noise_floor() {
     cfg.noise = Some(runner::signal::MeasurementNoise { level: 0.05, seed: 5, reference_rms: None });
     let out = iterate_mimo(&mut sys, &t, &mut strategy, &cfg).unwrap();
     println!("{}", table("sysid 5% noise, measured", &out.error_percent()));
-    let true_error: Vec<f64> = std::iter::once(100.0).chain(out.runs.iter().map(|r| 100.0 * r.true_error.unwrap())).collect();
+    let true_error: Vec<f64> =
+        std::iter::once(100.0).chain(out.runs.iter().map(|r| 100.0 * r.true_error.unwrap())).collect();
     println!("{}", table("sysid 5% noise, true    ", &true_error));
     let at_floor = out.runs.iter().position(|r| r.error < 1.3 * 0.05).expect("reaches the floor");
     assert!(at_floor < 5, "floor reached at run {}", at_floor + 1);

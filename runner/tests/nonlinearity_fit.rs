@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal, Uniform};
-use runner::nonlinearity::{fit, fit_with, FitMethod, FitOptions, Model};
+use runner::nonlinearity::{FitMethod, FitOptions, Model, fit, fit_with};
 
 fn shipped(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scripts/nonlinearity").join(format!("{name}.rhai"))
@@ -78,7 +78,13 @@ fn bilinear_recovers_breakpoint_and_stiffnesses() {
     let m = Model::load(shipped("bilinear"), &[]).unwrap();
     assert_eq!(m.parameter_names(), ["k1", "k2", "y0"]);
     let truth = [0.1, 0.8, 0.7];
-    let q = |y: f64| if y.abs() <= truth[2] { truth[0] * y } else { y.signum() * (truth[0] * truth[2] + truth[1] * (y.abs() - truth[2])) };
+    let q = |y: f64| {
+        if y.abs() <= truth[2] {
+            truth[0] * y
+        } else {
+            y.signum() * (truth[0] * truth[2] + truth[1] * (y.abs() - truth[2]))
+        }
+    };
     let (y, r) = synthetic(q, 2048, 0.0, 4);
     let f = fit(&m, &y, &r).unwrap();
     assert_eq!(f.method, FitMethod::LevenbergMarquardt);

@@ -16,9 +16,9 @@ use fmu_export::{Io, Plant, Var};
 use num_complex::Complex64;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use runner::nonlinearity::{fit, Fit, Model};
+use runner::nonlinearity::{Fit, Model, fit};
 use rustfft::FftPlanner;
-use scripted_rig::{ScriptedRig, DRIVE, FN, M, SUBSTEPS, Y, ZETA};
+use scripted_rig::{DRIVE, FN, M, SUBSTEPS, ScriptedRig, Y, ZETA};
 
 const FS: f64 = 64.0;
 const N: usize = 2048;
@@ -144,7 +144,12 @@ fn recover(name: &str, model: &Model, law: &str, substeps: i32, x: &[f64], truth
     assert!(f.converged, "{name}: {}", f.status);
     let errors: Vec<f64> = f.theta.iter().zip(truth).map(|(a, b)| a - b).collect();
     let ymax = y.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    println!("{name}: |y|max {ymax:.3}, fitted {:?}, errors [{}], residual rms {:.2e}", f.theta, sci(&errors), f.residual_rms);
+    println!(
+        "{name}: |y|max {ymax:.3}, fitted {:?}, errors [{}], residual rms {:.2e}",
+        f.theta,
+        sci(&errors),
+        f.residual_rms
+    );
     let paper_fit = fit(model, &y, &paper).unwrap();
     let paper_err: Vec<f64> = paper_fit.theta.iter().zip(truth).map(|(a, b)| a - b).collect();
     println!("{name}: with r = x − Y/H_s instead (no hold correction): errors [{}]", sci(&paper_err));

@@ -24,7 +24,12 @@ fn python() -> Option<PathBuf> {
 
 fn run(cmd: &mut Command) {
     let out = cmd.output().unwrap();
-    assert!(out.status.success(), "{cmd:?} failed:\n{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{cmd:?} failed:\n{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 /// pythonfmu binaries do not link libpython: they expect the host process to provide Python's
@@ -37,15 +42,23 @@ fn preload_libpython(python: &Path) {
         .unwrap();
     let lib = String::from_utf8(out.stdout).unwrap().trim().to_owned();
     // SAFETY: loading the interpreter library runs no code until pythonfmu's binary calls it.
-    let handle = unsafe { libloading::os::unix::Library::open(Some(&lib), libloading::os::unix::RTLD_NOW | libloading::os::unix::RTLD_GLOBAL) }
-        .unwrap_or_else(|e| panic!("cannot load {lib} for the pythonfmu FMU: {e}"));
+    let handle = unsafe {
+        libloading::os::unix::Library::open(
+            Some(&lib),
+            libloading::os::unix::RTLD_NOW | libloading::os::unix::RTLD_GLOBAL,
+        )
+    }
+    .unwrap_or_else(|e| panic!("cannot load {lib} for the pythonfmu FMU: {e}"));
     std::mem::forget(handle); // Python stays loaded for the life of the test process
 }
 
 #[test]
 fn pythonfmu_oscillator_matches_numpy_reference() {
     let Some(python) = python() else {
-        eprintln!("SKIPPED pythonfmu_oscillator_matches_numpy_reference: no venv at {}/.venv (run `bash tests/setup.sh --python`)", root().display());
+        eprintln!(
+            "SKIPPED pythonfmu_oscillator_matches_numpy_reference: no venv at {}/.venv (run `bash tests/setup.sh --python`)",
+            root().display()
+        );
         return;
     };
     preload_libpython(&python);
@@ -59,7 +72,11 @@ fn pythonfmu_oscillator_matches_numpy_reference() {
     // bin frequencies (3, 7, 13 cycles per record), so the record is periodic
     let force: Vec<f64> = t
         .iter()
-        .map(|&t| 0.9 * (2.0 * PI * 0.3 * t).sin() + 0.7 * (2.0 * PI * 0.7 * t + 1.0).sin() + 0.5 * (2.0 * PI * 1.3 * t + 2.0).sin())
+        .map(|&t| {
+            0.9 * (2.0 * PI * 0.3 * t).sin()
+                + 0.7 * (2.0 * PI * 0.7 * t + 1.0).sin()
+                + 0.5 * (2.0 * PI * 1.3 * t + 2.0).sin()
+        })
         .collect();
     let drive_csv = dir.path().join("drive.csv");
     Record { names: vec!["force".into()], units: vec![Some("N".into())], time: t.clone(), data: vec![force.clone()] }
@@ -85,7 +102,12 @@ fn pythonfmu_oscillator_matches_numpy_reference() {
 
         let ref_csv = dir.path().join(format!("reference_{hold}.csv"));
         let mut cmd = Command::new(&python);
-        cmd.arg(root().join("tests/python/oscillator_reference.py")).arg("--drive").arg(&drive_csv).arg("--out").arg(&ref_csv).args(["--hold", hold]);
+        cmd.arg(root().join("tests/python/oscillator_reference.py"))
+            .arg("--drive")
+            .arg(&drive_csv)
+            .arg("--out")
+            .arg(&ref_csv)
+            .args(["--hold", hold]);
         for p in &params {
             cmd.args(["--param", p]);
         }

@@ -118,7 +118,8 @@ fn random_corruption_never_panics() {
             let mut bytes = f.good.clone();
             for _ in 0..rng.random_range(1..6) {
                 // Mostly the header, where the interpretation lives.
-                let at = if rng.random_bool(0.8) { rng.random_range(0..header) } else { rng.random_range(0..bytes.len()) };
+                let at =
+                    if rng.random_bool(0.8) { rng.random_range(0..header) } else { rng.random_range(0..bytes.len()) };
                 bytes[at] = rng.random();
             }
             match read_bytes(&f.path, &bytes) {
@@ -137,14 +138,22 @@ fn random_corruption_never_panics() {
 #[test]
 fn bad_fixed_records() {
     let f = fixture(DataType::ShortInteger);
-    expect_error(&f, &set_record(&f.good, "FORMAT", "FORMAT", "BINARY_VAX"), &["FORMAT", "BINARY_VAX", "offset 0", "unknown format"]);
+    expect_error(
+        &f,
+        &set_record(&f.good, "FORMAT", "FORMAT", "BINARY_VAX"),
+        &["FORMAT", "BINARY_VAX", "offset 0", "unknown format"],
+    );
     expect_error(&f, &set_record(&f.good, "FORMAT", "FORMAT", "ASCII"), &["FORMAT", "ASCII"]);
     expect_error(&f, &set_record(&f.good, "FORMAT", "FROMAT", "BINARY"), &["must be FORMAT", "FROMAT"]);
     expect_error(&f, &set_record(&f.good, "NUM_PARAMS", "NUM_PARAMS", "4000"), &["NUM_PARAMS", "offset 256"]);
     expect_error(&f, &set_record(&f.good, "NUM_PARAMS", "NUM_PARAMS", "many"), &["NUM_PARAMS", "integer"]);
     expect_error(&f, &set_record(&f.good, "NUM_HEADER_BLOCKS", "NUM_HEADER_BLOCKS", "0"), &["NUM_HEADER_BLOCKS"]);
     // A huge block count must be refused from the file size, not by trying to allocate it.
-    expect_error(&f, &set_record(&f.good, "NUM_HEADER_BLOCKS", "NUM_HEADER_BLOCKS", "99999999999999999"), &["NUM_HEADER_BLOCKS", "truncated header"]);
+    expect_error(
+        &f,
+        &set_record(&f.good, "NUM_HEADER_BLOCKS", "NUM_HEADER_BLOCKS", "99999999999999999"),
+        &["NUM_HEADER_BLOCKS", "truncated header"],
+    );
     expect_error(&f, &set_record(&f.good, "NUM_HEADER_BLOCKS", "NUM_HEADER_BLOCKS", "-3"), &["NUM_HEADER_BLOCKS"]);
 }
 
@@ -217,7 +226,12 @@ fn non_finite_float_data_names_channel_and_sample() {
 #[test]
 fn unreadable_informational_keys_do_not_lock_the_data_away() {
     let f = fixture(DataType::ShortInteger);
-    let odd = set_record(&set_record(&f.good, "MAP.CHAN_1", "MAP.CHAN_1", "one"), "LOWER_LIMIT.CHAN_2", "LOWER_LIMIT.CHAN_2", "N/A");
+    let odd = set_record(
+        &set_record(&f.good, "MAP.CHAN_1", "MAP.CHAN_1", "one"),
+        "LOWER_LIMIT.CHAN_2",
+        "LOWER_LIMIT.CHAN_2",
+        "N/A",
+    );
     let expected = read_bytes(&f.path, &f.good).unwrap();
     std::fs::write(&f.path, &odd).unwrap();
     let (history, info) = rpc3::read_with_info(&f.path).unwrap();

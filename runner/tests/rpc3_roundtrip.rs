@@ -19,7 +19,9 @@ fn noise(seed: u64, samples: usize, amplitudes: &[f64]) -> TimeHistory {
     let channels = amplitudes
         .iter()
         .enumerate()
-        .map(|(i, &a)| Channel::new(format!("ch {i}"), "mm", (0..samples).map(|_| a * rng.random_range(-1.0..1.0)).collect()))
+        .map(|(i, &a)| {
+            Channel::new(format!("ch {i}"), "mm", (0..samples).map(|_| a * rng.random_range(-1.0..1.0)).collect())
+        })
         .collect();
     TimeHistory::new(1.0 / 64.0, channels).unwrap()
 }
@@ -168,13 +170,18 @@ fn header_carries_the_documented_keys() {
     let path = dir.path().join("keys.drv");
     let history = TimeHistory::new(
         1.0 / 64.0,
-        vec![Channel::new("Left vertical", "mm", vec![-2.0, 1.0, 0.5]), Channel::new("right", "°C", vec![4.0, 0.0, -1.0])],
+        vec![
+            Channel::new("Left vertical", "mm", vec![-2.0, 1.0, 0.5]),
+            Channel::new("right", "°C", vec![4.0, 0.0, -1.0]),
+        ],
     )
     .unwrap();
     let opts = WriteOptions { map: Some(vec![7, 3]), ..options(DataType::ShortInteger, 256, 8) };
     rpc3::write(&path, &history, &opts).unwrap();
     let (back, info) = rpc3::read_with_info(&path).unwrap();
-    let get = |key: &str| info.header.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str()).unwrap_or_else(|| panic!("{key}"));
+    let get = |key: &str| {
+        info.header.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str()).unwrap_or_else(|| panic!("{key}"))
+    };
     assert_eq!(info.header[0].0, "FORMAT");
     assert_eq!(info.header[1].0, "NUM_HEADER_BLOCKS");
     assert_eq!(info.header[2].0, "NUM_PARAMS");

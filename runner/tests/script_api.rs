@@ -8,7 +8,8 @@ fn linear_rig_frf_has_the_analytic_natural_frequency_damping_and_stiffness() {
     if !fmu_built() {
         return;
     }
-    let run = run_src("let r = rig(RIG, #{ kp: 0.0 });\nmeasure_frf(r, #{ rms: 0.1, frames: 10, seed: 1000, mass: 100.0 })");
+    let run =
+        run_src("let r = rig(RIG, #{ kp: 0.0 });\nmeasure_frf(r, #{ rms: 0.1, frames: 10, seed: 1000, mass: 100.0 })");
     let m = run.ok();
     let (f_n, zeta, k) = (float(&m, "f_n"), float(&m, "zeta"), float(&m, "k"));
     // m = 100 kg, f_n = 1 Hz, ζ = 0.1: k = m (2π)² ≈ 3947.84 N/m (DESIGN.md). The fit sees the
@@ -175,7 +176,10 @@ fn a_diverging_iteration_that_the_rig_refuses_stops_with_its_best_drive() {
     );
     let m = run.ok();
     let stop = m["stop"].clone().into_string().unwrap();
-    assert!(stop.starts_with("failed: run ") && stop.contains("the rig refused the drive") && stop.contains("rate limit"), "{stop}");
+    assert!(
+        stop.starts_with("failed: run ") && stop.contains("the rig refused the drive") && stop.contains("rate limit"),
+        "{stop}"
+    );
     let errors = floats(&m, "errors");
     assert!(errors.len() < 16, "stopped early");
     assert!(errors[1..].iter().all(|e| *e > 100.0), "Broyden never gets below the zero drive here: {errors:?}");

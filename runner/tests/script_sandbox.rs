@@ -24,7 +24,9 @@ fn writes_outside_the_output_directory_are_refused() {
         assert!(e.contains("test.rhai:2:1"), "{e}");
         assert!(!run.dir.path().join("escape.csv").exists());
     }
-    let run = run_src("let s = signal([1.0, 2.0], 64.0);\nplot_convergence(\"../c.svg\", \"t\", [#{ label: \"a\", errors: [100.0, 50.0] }]);");
+    let run = run_src(
+        "let s = signal([1.0, 2.0], 64.0);\nplot_convergence(\"../c.svg\", \"t\", [#{ label: \"a\", errors: [100.0, 50.0] }]);",
+    );
     assert!(run.error().contains("is not a path inside the output directory"));
     // Inside is fine, subdirectories are created.
     let run = run_src("let s = signal([1.0, 2.0, 3.0], 64.0);\nwrite_record(\"a/b/s.csv\", #{ s: s })");
@@ -98,14 +100,24 @@ fn nested_scripts_share_settings_and_report_and_errors_name_both_files() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("child.rhai"), "heading(\"child\");\n#{ got: level * 2 }").unwrap();
     std::fs::write(dir.path().join("broken.rhai"), "let a = 1;\nlet b = a.missing;\n").unwrap();
-    std::fs::write(dir.path().join("main.rhai"), "let c = run_script(\"child.rhai\");\nwrite_report(\"r\");\nc").unwrap();
+    std::fs::write(dir.path().join("main.rhai"), "let c = run_script(\"child.rhai\");\nwrite_report(\"r\");\nc")
+        .unwrap();
     let settings = vec![runner::script::parse_setting("level=21").unwrap()];
     let out = dir.path().join("out");
-    let v = runner::script::run_file(&dir.path().join("main.rhai"), runner::script::RunOptions { settings, out_dir: out.clone(), progress: false }).unwrap();
+    let v = runner::script::run_file(
+        &dir.path().join("main.rhai"),
+        runner::script::RunOptions { settings, out_dir: out.clone(), progress: false },
+    )
+    .unwrap();
     assert_eq!(v.try_cast::<rhai::Map>().unwrap()["got"].as_int().unwrap(), 42);
     assert!(std::fs::read_to_string(out.join("report.html")).unwrap().contains("<h2>child</h2>"));
     std::fs::write(dir.path().join("main.rhai"), "\nrun_script(\"broken.rhai\");").unwrap();
-    let e = runner::script::run_file(&dir.path().join("main.rhai"), runner::script::RunOptions { settings: vec![], out_dir: out, progress: false }).unwrap_err().to_string();
+    let e = runner::script::run_file(
+        &dir.path().join("main.rhai"),
+        runner::script::RunOptions { settings: vec![], out_dir: out, progress: false },
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("main.rhai:2:1") && e.contains("broken.rhai:2:") && e.contains("a.missing"), "{e}");
 }
 

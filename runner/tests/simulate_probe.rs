@@ -94,7 +94,11 @@ fn non_interpolating_fmu_gets_half_sample_compensation() {
     let x = sine(3.0, 0.4);
     let out = sys.run(&[x], RunMode::Transient).unwrap();
     // the FMU is sent x(t_i + h/2): the held value is the drive at the middle of the step
-    close(&out[0], &(0..N).map(|i| (2.0 * PI * 3.0 * (i as f64 + 0.5) / N as f64 + 0.4).sin()).collect::<Vec<_>>(), 1e-12);
+    close(
+        &out[0],
+        &(0..N).map(|i| (2.0 * PI * 3.0 * (i as f64 + 0.5) / N as f64 + 0.4).sin()).collect::<Vec<_>>(),
+        1e-12,
+    );
     // so the rectangle sum is the midpoint rule: for a sine each step contributes
     // h·sin(ω(t_j + h/2) + φ) = r · (exact step integral), r = (ωh/2)/sin(ωh/2), with no lag
     let w = 2.0 * PI * 3.0;
@@ -172,10 +176,15 @@ fn unknown_variables_list_candidates_and_suggest() {
     let dir = tempfile::tempdir().unwrap();
     probe_fmu(dir.path(), "probe.fmu", &Xml::default(), &[]);
     let err = FmuSystem::from_rig_file(&probe_rig(dir.path(), "probe.fmu", &["ecko"], "")).err().unwrap().to_string();
-    for part in ["probe.fmu.yaml", "response channel 'ecko'", "does not exist", "echo, integral, steps", "did you mean 'echo'?"] {
+    for part in
+        ["probe.fmu.yaml", "response channel 'ecko'", "does not exist", "echo, integral, steps", "did you mean 'echo'?"]
+    {
         assert!(err.contains(part), "{err} lacks {part}");
     }
-    let err = FmuSystem::from_rig_file(&probe_rig(dir.path(), "probe.fmu", &["echo"], "parameters: { gian: 2 }\n")).err().unwrap().to_string();
+    let err = FmuSystem::from_rig_file(&probe_rig(dir.path(), "probe.fmu", &["echo"], "parameters: { gian: 2 }\n"))
+        .err()
+        .unwrap()
+        .to_string();
     assert!(err.contains("parameter 'gian'") && err.contains("did you mean 'gain'?"), "{err}");
     let err = FmuSystem::from_rig_file(&probe_rig(dir.path(), "probe.fmu", &["u"], "")).err().unwrap().to_string();
     assert!(err.contains("is a input Real variable, not a Real output"), "{err}");

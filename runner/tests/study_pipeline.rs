@@ -35,13 +35,17 @@ fn sysid_study_with_progress_resume_and_report() {
     cfg.out_dir = Some(dir.path().to_path_buf());
     let mut seen: Vec<RunRecord> = Vec::new();
     let out = iterate_with_progress(&mut sys, &target, built.strategy.as_mut(), &cfg, &mut |r| seen.push(*r)).unwrap();
-    assert_eq!(seen.iter().map(|r| (r.run, r.error)).collect::<Vec<_>>(), out.runs.iter().map(|r| (r.run, r.error)).collect::<Vec<_>>());
+    assert_eq!(
+        seen.iter().map(|r| (r.run, r.error)).collect::<Vec<_>>(),
+        out.runs.iter().map(|r| (r.run, r.error)).collect::<Vec<_>>()
+    );
     assert!(out.runs[8].error < 0.002, "run 9: {}", out.runs[8].error);
 
     // Resume replays the 9 recorded runs through the callback and runs nothing new.
     let mut rebuilt = build_strategy(&mut rig(0.4), N, &setup).unwrap();
     let mut replayed = 0;
-    let again = resume_with_progress(&mut rig(0.4), &target, rebuilt.strategy.as_mut(), &cfg, &mut |_| replayed += 1).unwrap();
+    let again =
+        resume_with_progress(&mut rig(0.4), &target, rebuilt.strategy.as_mut(), &cfg, &mut |_| replayed += 1).unwrap();
     assert_eq!(replayed, 9);
     assert_eq!(again.best_drive, out.best_drive);
 

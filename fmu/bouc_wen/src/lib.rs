@@ -9,24 +9,34 @@
 //! stiffness is k, so the low-level FRF equals the linear Duffing's. β = γ = 0 makes z = A y:
 //! a linear rig with stiffness k (α + (1 − α) A).
 
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
 use fmu_export::integrate::rk4;
+use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
 
 pub const M: Var = Var::parameter("m", 0, 100.0).unit("kg").describe("Moving mass");
-pub const FN: Var = Var::parameter("fn", 1, 1.0).unit("Hz").describe("sqrt(k/m)/(2 pi): the natural frequency at small amplitude when A = 1");
+pub const FN: Var = Var::parameter("fn", 1, 1.0)
+    .unit("Hz")
+    .describe("sqrt(k/m)/(2 pi): the natural frequency at small amplitude when A = 1");
 pub const ZETA: Var = Var::parameter("zeta", 2, 0.1).unit("1").describe("Viscous damping ratio, c = 2 zeta sqrt(k m)");
-pub const ALPHA: Var = Var::parameter("alpha", 3, 0.2).unit("1").describe("Elastic fraction of k; the rest (1 - alpha) k acts through the hysteretic variable z");
+pub const ALPHA: Var = Var::parameter("alpha", 3, 0.2)
+    .unit("1")
+    .describe("Elastic fraction of k; the rest (1 - alpha) k acts through the hysteretic variable z");
 pub const A_BW: Var = Var::parameter("A", 4, 1.0).unit("1").describe("Bouc-Wen A: initial slope dz/dy");
-pub const BETA: Var = Var::parameter("beta", 5, 0.5).describe("Bouc-Wen beta, in 1/m^n: with gamma sets the loop shape and the ultimate z (A/(beta+gamma))^(1/n)");
+pub const BETA: Var = Var::parameter("beta", 5, 0.5)
+    .describe("Bouc-Wen beta, in 1/m^n: with gamma sets the loop shape and the ultimate z (A/(beta+gamma))^(1/n)");
 pub const GAMMA: Var = Var::parameter("gamma", 6, 0.5).describe("Bouc-Wen gamma, in 1/m^n (|gamma| <= beta)");
-pub const N_BW: Var = Var::parameter("n", 7, 1.0).unit("1").describe("Bouc-Wen exponent n >= 1: larger is a sharper elastic-plastic transition");
+pub const N_BW: Var = Var::parameter("n", 7, 1.0)
+    .unit("1")
+    .describe("Bouc-Wen exponent n >= 1: larger is a sharper elastic-plastic transition");
 pub const SUBSTEPS: Var = Var::integer_parameter("substeps", 8, 8).describe("RK4 substeps per communication step");
 pub const DRIVE: Var = Var::input("drive", 20, 0.0).unit("m").describe("Displacement-equivalent drive x");
 pub const Y: Var = Var::output("y", 30).depends_on(&[]).unit("m").describe("Displacement");
 pub const V: Var = Var::output("v", 31).depends_on(&[]).unit("m/s").describe("Velocity");
 pub const A: Var = Var::output("a", 32).depends_on(&["drive"]).unit("m/s2").describe("Acceleration");
 pub const Z: Var = Var::output("z", 33).depends_on(&[]).unit("m").describe("Bouc-Wen hysteretic displacement z");
-pub const FORCE: Var = Var::output("restoring_force", 34).depends_on(&[]).unit("N").describe("Restoring force alpha k y + (1 - alpha) k z");
+pub const FORCE: Var = Var::output("restoring_force", 34)
+    .depends_on(&[])
+    .unit("N")
+    .describe("Restoring force alpha k y + (1 - alpha) k z");
 
 /// Physical coefficients derived from the parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -74,7 +84,9 @@ impl Coefficients {
         }
         // β ≥ |γ| keeps z bounded and the loop dissipative (the usual admissible range).
         if beta < 0.0 || gamma.abs() > beta {
-            return Err(format!("parameters beta and gamma must satisfy beta >= |gamma|, got beta = {beta}, gamma = {gamma}"));
+            return Err(format!(
+                "parameters beta and gamma must satisfy beta >= |gamma|, got beta = {beta}, gamma = {gamma}"
+            ));
         }
         if !(1.0..=100.0).contains(&n) {
             return Err(format!("parameter n must be in [1, 100], got {n}"));
@@ -132,7 +144,6 @@ impl BoucWen {
     }
 }
 
-
 impl Plant for BoucWen {
     const INFO: ModelInfo = ModelInfo {
         model_name: "BoucWen",
@@ -140,14 +151,29 @@ impl Plant for BoucWen {
         description: "Single-degree-of-freedom rig with a Bouc-Wen hysteretic restoring force, m y'' + c y' + alpha k y + (1 - alpha) k z = k x",
         version: env!("CARGO_PKG_VERSION"),
         author: "rig-iteration project",
-        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 32.0, step_size: 1.0 / 64.0, tolerance: 1e-8 },
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 32.0,
+            step_size: 1.0 / 64.0,
+            tolerance: 1e-8,
+        },
         log_categories: &[],
     };
-    const VARIABLES: &'static [Var] = &[M, FN, ZETA, ALPHA, A_BW, BETA, GAMMA, N_BW, SUBSTEPS, DRIVE, Y, V, A, Z, FORCE];
+    const VARIABLES: &'static [Var] =
+        &[M, FN, ZETA, ALPHA, A_BW, BETA, GAMMA, N_BW, SUBSTEPS, DRIVE, Y, V, A, Z, FORCE];
 
     fn new() -> Self {
         let k = 100.0 * (2.0 * std::f64::consts::PI).powi(2);
-        let coef = Coefficients { m: 100.0, c: 0.2 * (k * 100.0f64).sqrt(), k, alpha: 0.2, a: 1.0, beta: 0.5, gamma: 0.5, n: 1.0 };
+        let coef = Coefficients {
+            m: 100.0,
+            c: 0.2 * (k * 100.0f64).sqrt(),
+            k,
+            alpha: 0.2,
+            a: 1.0,
+            beta: 0.5,
+            gamma: 0.5,
+            n: 1.0,
+        };
         BoucWen { coef, substeps: 8, s: [0.0; 3] }
     }
 

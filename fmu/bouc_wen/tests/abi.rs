@@ -13,7 +13,7 @@ mod fmi {
 #[path = "../../testkit/importer.rs"]
 mod importer;
 use fmi::*;
-use importer::{gain_error, measured_gains, sampled_frf, Importer};
+use importer::{Importer, gain_error, measured_gains, sampled_frf};
 
 const FS: f64 = 64.0;
 const DRIVE: u32 = 20;
@@ -68,7 +68,12 @@ fn linear_limit_matches_analytic_frf() {
             }
             let (mag, phase) = gain_error(g[o], expected);
             worst[o] = (worst[o].0.max(mag), worst[o].1.max(phase));
-            assert!(mag < 1e-6, "{name} at {f} Hz: |H| = {}, expected {} (rel. error {mag:e})", g[o].norm(), expected.norm());
+            assert!(
+                mag < 1e-6,
+                "{name} at {f} Hz: |H| = {}, expected {} (rel. error {mag:e})",
+                g[o].norm(),
+                expected.norm()
+            );
             assert!(phase < 1e-6, "{name} at {f} Hz: phase error {phase:e} rad");
         }
     }
@@ -119,7 +124,10 @@ fn hysteresis_loop_area_is_the_dissipated_energy_per_cycle() {
     let cyc = steady_cycle(0.2, 1.5, 4096.0, 10);
     let (k, c, alpha) = (k(), c(), 0.2);
     let n = cyc.y.len();
-    assert!((cyc.y[n - 1] - cyc.y[0]).abs() < 1e-9 && (cyc.z[n - 1] - cyc.z[0]).abs() < 1e-9, "the loop must be closed (periodic)");
+    assert!(
+        (cyc.y[n - 1] - cyc.y[0]).abs() < 1e-9 && (cyc.z[n - 1] - cyc.z[0]).abs() < 1e-9,
+        "the loop must be closed (periodic)"
+    );
     let reversals = (1..n).filter(|&i| cyc.v[i - 1].signum() != cyc.v[i].signum()).count();
     assert_eq!(reversals, 2, "y must move monotonically between its extremes");
 
@@ -130,7 +138,9 @@ fn hysteresis_loop_area_is_the_dissipated_energy_per_cycle() {
     let hysteretic = (1.0 - alpha) * k * trapezoid(&cyc.z, &cyc.v, cyc.h);
     let stored = |i: usize| 0.5 * M * cyc.v[i].powi(2) + 0.5 * alpha * k * cyc.y[i].powi(2);
     let balance = work_in - viscous - hysteretic - (stored(n - 1) - stored(0));
-    println!("per cycle: input {work_in:.6} J, viscous {viscous:.6} J, hysteretic {hysteretic:.6} J, residual {balance:.3e} J");
+    println!(
+        "per cycle: input {work_in:.6} J, viscous {viscous:.6} J, hysteretic {hysteretic:.6} J, residual {balance:.3e} J"
+    );
     assert!(hysteretic > 0.5 * work_in, "the hysteretic spring should dissipate most of the work here");
     assert!(balance.abs() < 1e-6 * work_in, "energy balance residual {balance:e} J of {work_in} J");
 
@@ -149,7 +159,9 @@ fn hysteresis_loop_area_is_the_dissipated_energy_per_cycle() {
     let area = 2.0 * (2.0 * y0 - 2.0 * z0 - 0.5 * z0 * z0);
     let z_max = cyc.z.iter().cloned().fold(f64::MIN, f64::max);
     let measured = hysteretic / ((1.0 - alpha) * k);
-    println!("Y0 = {y0:.6} m, Z0 = {z0:.8} (measured {z_max:.8}), loop area {measured:.8} m², closed form {area:.8} m²");
+    println!(
+        "Y0 = {y0:.6} m, Z0 = {z0:.8} (measured {z_max:.8}), loop area {measured:.8} m², closed form {area:.8} m²"
+    );
     assert!((z_max - z0).abs() < 1e-6, "peak z {z_max}, closed form {z0}");
     assert!((measured / area - 1.0).abs() < 1e-5, "loop area {measured}, closed form {area}");
 }
@@ -218,7 +230,8 @@ fn default_integration_error_is_small() {
         let mut fmu = instance(FS);
         assert_eq!(fmu.set_integer(SUBSTEPS, substeps), Status::Ok);
         fmu.init(&[]);
-        let x = |i: usize| [2.0 * (2.0 * PI * 0.9 * i as f64 / FS).sin() + 0.5 * (2.0 * PI * 4.7 * i as f64 / FS).sin()];
+        let x =
+            |i: usize| [2.0 * (2.0 * PI * 0.9 * i as f64 / FS).sin() + 0.5 * (2.0 * PI * 4.7 * i as f64 / FS).sin()];
         (0..2048).map(|i| fmu.sample(&x(i), &x(i + 1), &OUTPUTS)).collect::<Vec<_>>()
     };
     let (coarse, fine) = (run(8), run(256));

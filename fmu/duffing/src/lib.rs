@@ -3,11 +3,12 @@
 //! The drive x is displacement-equivalent (static gain 1). Parameters follow DESIGN.md:
 //! m = 100 kg, f_n = 1 Hz, ζ = 0.1, k' = 0 by default.
 
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
 use fmu_export::integrate::rk4;
+use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
 
 pub const M: Var = Var::parameter("m", 0, 100.0).unit("kg").describe("Moving mass");
-pub const FN: Var = Var::parameter("fn", 1, 1.0).unit("Hz").describe("Natural frequency of the linear system, sqrt(k/m)/(2 pi)");
+pub const FN: Var =
+    Var::parameter("fn", 1, 1.0).unit("Hz").describe("Natural frequency of the linear system, sqrt(k/m)/(2 pi)");
 pub const ZETA: Var = Var::parameter("zeta", 2, 0.1).unit("1").describe("Damping ratio of the linear system");
 pub const KP: Var = Var::parameter("kp", 3, 0.0).unit("1/m2").describe("Cubic stiffness coefficient k' (paper eq. 9)");
 pub const SUBSTEPS: Var = Var::integer_parameter("substeps", 4, 8).describe("RK4 substeps per communication step");
@@ -76,7 +77,12 @@ impl Plant for Duffing {
         description: "Single-degree-of-freedom Duffing oscillator test rig, m y'' + c y' + k y (1 + k' y^2) = k x",
         version: env!("CARGO_PKG_VERSION"),
         author: "rig-iteration project",
-        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 32.0, step_size: 1.0 / 64.0, tolerance: 1e-8 },
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 32.0,
+            step_size: 1.0 / 64.0,
+            tolerance: 1e-8,
+        },
         log_categories: &[],
     };
     const VARIABLES: &'static [Var] = &[M, FN, ZETA, KP, SUBSTEPS, DRIVE, Y, V, A];

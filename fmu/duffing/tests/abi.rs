@@ -5,8 +5,8 @@ use std::ffi::CString;
 use std::ptr::{null, null_mut};
 
 use duffing::__fmi2_exports::*;
-use fmu_export::ffi::*;
 use fmu_export::Description;
+use fmu_export::ffi::*;
 
 const FS: f64 = 64.0;
 const Y: u32 = 20;
@@ -297,7 +297,10 @@ fn illegal_calls_return_error_and_do_not_crash() {
 #[test]
 fn instantiate_checks_guid_and_type() {
     assert!(Fmu::try_instantiate(FMI2_MODEL_EXCHANGE, &guid()).is_none());
-    assert!(Fmu::try_instantiate(FMI2_CO_SIMULATION, &CString::new("{00000000-0000-0000-0000-000000000000}").unwrap()).is_none());
+    assert!(
+        Fmu::try_instantiate(FMI2_CO_SIMULATION, &CString::new("{00000000-0000-0000-0000-000000000000}").unwrap())
+            .is_none()
+    );
     assert!(Fmu::try_instantiate(FMI2_CO_SIMULATION, &guid()).is_some());
 }
 
@@ -343,14 +346,40 @@ fn exports_exactly_the_fmi2_functions() {
     let mut syms: Vec<&str> = text.lines().filter_map(|l| l.split_whitespace().nth(2)).collect();
     syms.sort();
     let expected = [
-        "fmi2CancelStep", "fmi2DeSerializeFMUstate", "fmi2DoStep", "fmi2EnterInitializationMode",
-        "fmi2ExitInitializationMode", "fmi2FreeFMUstate", "fmi2FreeInstance", "fmi2GetBoolean",
-        "fmi2GetBooleanStatus", "fmi2GetDirectionalDerivative", "fmi2GetFMUstate", "fmi2GetInteger",
-        "fmi2GetIntegerStatus", "fmi2GetReal", "fmi2GetRealOutputDerivatives", "fmi2GetRealStatus",
-        "fmi2GetStatus", "fmi2GetString", "fmi2GetStringStatus", "fmi2GetTypesPlatform", "fmi2GetVersion",
-        "fmi2Instantiate", "fmi2Reset", "fmi2SerializeFMUstate", "fmi2SerializedFMUstateSize",
-        "fmi2SetBoolean", "fmi2SetDebugLogging", "fmi2SetFMUstate", "fmi2SetInteger", "fmi2SetReal",
-        "fmi2SetRealInputDerivatives", "fmi2SetString", "fmi2SetupExperiment", "fmi2Terminate",
+        "fmi2CancelStep",
+        "fmi2DeSerializeFMUstate",
+        "fmi2DoStep",
+        "fmi2EnterInitializationMode",
+        "fmi2ExitInitializationMode",
+        "fmi2FreeFMUstate",
+        "fmi2FreeInstance",
+        "fmi2GetBoolean",
+        "fmi2GetBooleanStatus",
+        "fmi2GetDirectionalDerivative",
+        "fmi2GetFMUstate",
+        "fmi2GetInteger",
+        "fmi2GetIntegerStatus",
+        "fmi2GetReal",
+        "fmi2GetRealOutputDerivatives",
+        "fmi2GetRealStatus",
+        "fmi2GetStatus",
+        "fmi2GetString",
+        "fmi2GetStringStatus",
+        "fmi2GetTypesPlatform",
+        "fmi2GetVersion",
+        "fmi2Instantiate",
+        "fmi2Reset",
+        "fmi2SerializeFMUstate",
+        "fmi2SerializedFMUstateSize",
+        "fmi2SetBoolean",
+        "fmi2SetDebugLogging",
+        "fmi2SetFMUstate",
+        "fmi2SetInteger",
+        "fmi2SetReal",
+        "fmi2SetRealInputDerivatives",
+        "fmi2SetString",
+        "fmi2SetupExperiment",
+        "fmi2Terminate",
         "fmu_export_model_description",
     ];
     assert_eq!(expected.iter().filter(|s| s.starts_with("fmi2")).count(), 34);

@@ -4,8 +4,8 @@
 //! (a panic becomes `fmi2Fatal` and never unwinds into the importer), checks the call against
 //! the state machine, and logs failures through the importer's callback.
 
-use std::ffi::{c_char, CStr};
-use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::ffi::{CStr, c_char};
+use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use crate::description::Description;
 use crate::ffi::*;
@@ -33,7 +33,10 @@ struct StateBox {
 pub type Described = Result<Description, String>;
 
 fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
-    p.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| p.downcast_ref::<String>().cloned()).unwrap_or_else(|| "unknown panic".into())
+    p.downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| p.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into())
 }
 
 /// # Safety
@@ -51,7 +54,12 @@ unsafe fn component<'a, P: Plant>(c: Fmi2Component) -> Option<&'a mut Component<
 ///
 /// # Safety
 /// As for [`component`]; `body` must only dereference pointers that the caller has checked.
-unsafe fn call<P: Plant>(c: Fmi2Component, name: &str, kind: Call, body: impl FnOnce(&mut Instance<P>) -> Outcome) -> Fmi2Status {
+unsafe fn call<P: Plant>(
+    c: Fmi2Component,
+    name: &str,
+    kind: Call,
+    body: impl FnOnce(&mut Instance<P>) -> Outcome,
+) -> Fmi2Status {
     let Some(comp) = (unsafe { component::<P>(c) }) else { return Fmi2Status::Error };
     let inst = &mut comp.instance;
     let result = catch_unwind(AssertUnwindSafe(|| {
@@ -162,7 +170,9 @@ pub unsafe fn instantiate<P: Plant>(
             Err(e) => return fail(format!("the plant's variable declaration is invalid: {e}")),
         };
         if fmu_type != FMI2_CO_SIMULATION {
-            return fail(format!("this FMU supports only co-simulation (fmi2CoSimulation = 1), got fmuType {fmu_type}"));
+            return fail(format!(
+                "this FMU supports only co-simulation (fmi2CoSimulation = 1), got fmuType {fmu_type}"
+            ));
         }
         match unsafe { text(guid) } {
             Some(g) if g == d.guid => {}
@@ -194,7 +204,12 @@ pub unsafe fn free_instance<P: Plant>(c: Fmi2Component) {
     }));
 }
 
-pub unsafe fn set_debug_logging<P: Plant>(c: Fmi2Component, on: Fmi2Boolean, n: usize, categories: *const Fmi2String) -> Fmi2Status {
+pub unsafe fn set_debug_logging<P: Plant>(
+    c: Fmi2Component,
+    on: Fmi2Boolean,
+    n: usize,
+    categories: *const Fmi2String,
+) -> Fmi2Status {
     unsafe {
         call::<P>(c, "fmi2SetDebugLogging", Call::SetDebugLogging, |inst| {
             let cats = slice(categories, n, "categories")?;
@@ -207,7 +222,14 @@ pub unsafe fn set_debug_logging<P: Plant>(c: Fmi2Component, on: Fmi2Boolean, n: 
     }
 }
 
-pub unsafe fn setup_experiment<P: Plant>(c: Fmi2Component, _tol_defined: Fmi2Boolean, _tol: f64, start: f64, stop_defined: Fmi2Boolean, stop: f64) -> Fmi2Status {
+pub unsafe fn setup_experiment<P: Plant>(
+    c: Fmi2Component,
+    _tol_defined: Fmi2Boolean,
+    _tol: f64,
+    start: f64,
+    stop_defined: Fmi2Boolean,
+    stop: f64,
+) -> Fmi2Status {
     unsafe {
         call::<P>(c, "fmi2SetupExperiment", Call::SetupExperiment, |inst| {
             inst.setup_experiment(start, (stop_defined != FMI2_FALSE).then_some(stop))
@@ -236,7 +258,15 @@ pub unsafe fn reset<P: Plant>(c: Fmi2Component) -> Fmi2Status {
     }
 }
 
-unsafe fn get<P: Plant, T>(c: Fmi2Component, name: &str, ty: VarType, vr: *const u32, n: usize, out: *mut T, conv: fn(f64) -> T) -> Fmi2Status {
+unsafe fn get<P: Plant, T>(
+    c: Fmi2Component,
+    name: &str,
+    ty: VarType,
+    vr: *const u32,
+    n: usize,
+    out: *mut T,
+    conv: fn(f64) -> T,
+) -> Fmi2Status {
     unsafe {
         call::<P>(c, name, Call::Get, |inst| {
             let vrs = slice(vr, n, "vr")?;
@@ -246,7 +276,15 @@ unsafe fn get<P: Plant, T>(c: Fmi2Component, name: &str, ty: VarType, vr: *const
     }
 }
 
-unsafe fn set<P: Plant, T: Copy>(c: Fmi2Component, name: &str, ty: VarType, vr: *const u32, n: usize, values: *const T, conv: fn(T) -> f64) -> Fmi2Status {
+unsafe fn set<P: Plant, T: Copy>(
+    c: Fmi2Component,
+    name: &str,
+    ty: VarType,
+    vr: *const u32,
+    n: usize,
+    values: *const T,
+    conv: fn(T) -> f64,
+) -> Fmi2Status {
     unsafe {
         call::<P>(c, name, Call::Set, |inst| {
             let vrs = slice(vr, n, "vr")?;
@@ -272,7 +310,9 @@ pub unsafe fn set_integer<P: Plant>(c: Fmi2Component, vr: *const u32, n: usize, 
     unsafe { set::<P, Fmi2Integer>(c, "fmi2SetInteger", VarType::Integer, vr, n, v, |x| x as f64) }
 }
 pub unsafe fn set_boolean<P: Plant>(c: Fmi2Component, vr: *const u32, n: usize, v: *const Fmi2Boolean) -> Fmi2Status {
-    unsafe { set::<P, Fmi2Boolean>(c, "fmi2SetBoolean", VarType::Boolean, vr, n, v, |x| (x != FMI2_FALSE) as i32 as f64) }
+    unsafe {
+        set::<P, Fmi2Boolean>(c, "fmi2SetBoolean", VarType::Boolean, vr, n, v, |x| (x != FMI2_FALSE) as i32 as f64)
+    }
 }
 
 /// Plants declare no String variables, so every value reference is unknown.
@@ -285,7 +325,9 @@ pub unsafe fn set_string<P: Plant>(c: Fmi2Component, vr: *const u32, n: usize, _
 unsafe fn no_strings(vr: *const u32, n: usize) -> Outcome {
     match unsafe { slice(vr, n, "vr") }?.first() {
         None => Ok(()),
-        Some(vr) => Err(Failure::error(format!("unknown String value reference {vr} (this model has no String variables)"))),
+        Some(vr) => {
+            Err(Failure::error(format!("unknown String value reference {vr} (this model has no String variables)")))
+        }
     }
 }
 
@@ -337,7 +379,12 @@ pub unsafe fn free_fmu_state<P: Plant>(c: Fmi2Component, state: *mut Fmi2FmuStat
     }
 }
 
-pub unsafe fn serialized_fmu_state_size<P: Plant>(d: &Described, c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
+pub unsafe fn serialized_fmu_state_size<P: Plant>(
+    d: &Described,
+    c: Fmi2Component,
+    state: Fmi2FmuState,
+    size: *mut usize,
+) -> Fmi2Status {
     unsafe {
         call::<P>(c, "fmi2SerializedFMUstateSize", Call::FmuState, |_| {
             let hash = guid_hash(d)?;
@@ -348,12 +395,21 @@ pub unsafe fn serialized_fmu_state_size<P: Plant>(d: &Described, c: Fmi2Componen
     }
 }
 
-pub unsafe fn serialize_fmu_state<P: Plant>(d: &Described, c: Fmi2Component, state: Fmi2FmuState, bytes: *mut Fmi2Byte, size: usize) -> Fmi2Status {
+pub unsafe fn serialize_fmu_state<P: Plant>(
+    d: &Described,
+    c: Fmi2Component,
+    state: Fmi2FmuState,
+    bytes: *mut Fmi2Byte,
+    size: usize,
+) -> Fmi2Status {
     unsafe {
         call::<P>(c, "fmi2SerializeFMUstate", Call::FmuState, |_| {
             let data = state_box(state)?.snapshot.serialize(guid_hash(d)?);
             if size < data.len() {
-                return Err(Failure::error(format!("buffer of {size} bytes is too small for the state ({} bytes)", data.len())));
+                return Err(Failure::error(format!(
+                    "buffer of {size} bytes is too small for the state ({} bytes)",
+                    data.len()
+                )));
             }
             let out = slice_mut(bytes as *mut u8, data.len(), "serializedState")?;
             out.copy_from_slice(&data);
@@ -362,7 +418,13 @@ pub unsafe fn serialize_fmu_state<P: Plant>(d: &Described, c: Fmi2Component, sta
     }
 }
 
-pub unsafe fn de_serialize_fmu_state<P: Plant>(d: &Described, c: Fmi2Component, bytes: *const Fmi2Byte, size: usize, state: *mut Fmi2FmuState) -> Fmi2Status {
+pub unsafe fn de_serialize_fmu_state<P: Plant>(
+    d: &Described,
+    c: Fmi2Component,
+    bytes: *const Fmi2Byte,
+    size: usize,
+    state: *mut Fmi2FmuState,
+) -> Fmi2Status {
     unsafe {
         call::<P>(c, "fmi2DeSerializeFMUstate", Call::FmuState, |_| {
             if state.is_null() {
@@ -395,7 +457,13 @@ pub unsafe fn get_directional_derivative<P: Plant>(c: Fmi2Component) -> Fmi2Stat
     }
 }
 
-pub unsafe fn set_real_input_derivatives<P: Plant>(c: Fmi2Component, vr: *const u32, n: usize, order: *const Fmi2Integer, value: *const f64) -> Fmi2Status {
+pub unsafe fn set_real_input_derivatives<P: Plant>(
+    c: Fmi2Component,
+    vr: *const u32,
+    n: usize,
+    order: *const Fmi2Integer,
+    value: *const f64,
+) -> Fmi2Status {
     unsafe {
         call::<P>(c, "fmi2SetRealInputDerivatives", Call::SetInputDerivatives, |inst| {
             inst.set_input_derivatives(slice(vr, n, "vr")?, slice(order, n, "order")?, slice(value, n, "value")?)
@@ -421,7 +489,13 @@ pub unsafe fn cancel_step<P: Plant>(c: Fmi2Component) -> Fmi2Status {
 
 /// The status functions: only `fmi2LastSuccessfulTime` and `fmi2Terminated` have values,
 /// since steps are never asynchronous; other kinds return `fmi2Discard` as the standard says.
-pub unsafe fn get_status<P: Plant, T>(c: Fmi2Component, name: &str, kind: Fmi2StatusKind, value: *mut T, read: fn(&Instance<P>, Fmi2StatusKind) -> Option<T>) -> Fmi2Status {
+pub unsafe fn get_status<P: Plant, T>(
+    c: Fmi2Component,
+    name: &str,
+    kind: Fmi2StatusKind,
+    value: *mut T,
+    read: fn(&Instance<P>, Fmi2StatusKind) -> Option<T>,
+) -> Fmi2Status {
     unsafe {
         call::<P>(c, name, Call::GetStatus, |inst| {
             let out = slice_mut(value, 1, "value")?;
@@ -447,4 +521,3 @@ pub fn boolean_status<P: Plant>(_: &Instance<P>, kind: Fmi2StatusKind) -> Option
 pub fn no_status<P: Plant, T>(_: &Instance<P>, _: Fmi2StatusKind) -> Option<T> {
     None
 }
-

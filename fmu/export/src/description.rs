@@ -6,7 +6,7 @@ use std::fmt::Write;
 
 use crate::logger::STANDARD_CATEGORIES;
 use crate::plant::Plant;
-use crate::variable::{check_declaration, Causality, Initial, Var, VarType, Variability};
+use crate::variable::{Causality, Initial, Var, VarType, Variability, check_declaration};
 
 /// The model description text and its GUID.
 pub struct Description {
@@ -24,7 +24,8 @@ impl Description {
     pub fn of<P: Plant>() -> Result<Description, String> {
         check_declaration(P::VARIABLES)?;
         let body = render::<P>(GUID_PLACEHOLDER);
-        let (hi, lo) = (fnv1a64(body.as_bytes(), 0xcbf2_9ce4_8422_2325), fnv1a64(body.as_bytes(), 0x8422_2325_cbf2_9ce4));
+        let (hi, lo) =
+            (fnv1a64(body.as_bytes(), 0xcbf2_9ce4_8422_2325), fnv1a64(body.as_bytes(), 0x8422_2325_cbf2_9ce4));
         let guid = format!(
             "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
             hi >> 32,
@@ -34,7 +35,8 @@ impl Description {
             lo & 0xffff_ffff_ffff
         );
         let xml = body.replace(GUID_PLACEHOLDER, &guid);
-        let xml_c = std::ffi::CString::new(xml.clone()).map_err(|_| "model description contains a NUL byte".to_string())?;
+        let xml_c =
+            std::ffi::CString::new(xml.clone()).map_err(|_| "model description contains a NUL byte".to_string())?;
         Ok(Description { xml, xml_c, guid, guid_hash: hi ^ lo.rotate_left(17) })
     }
 }

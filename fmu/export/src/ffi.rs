@@ -40,9 +40,8 @@ pub const FMI2_LAST_SUCCESSFUL_TIME: Fmi2StatusKind = 2;
 pub const FMI2_TERMINATED: Fmi2StatusKind = 3;
 
 /// The importer's printf-style logger. Called here only with the format `"%s"`.
-pub type Fmi2CallbackLogger = Option<
-    unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, c_int, Fmi2String, Fmi2String, ...),
->;
+pub type Fmi2CallbackLogger =
+    Option<unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, c_int, Fmi2String, Fmi2String, ...)>;
 pub type Fmi2CallbackAllocateMemory = Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>;
 pub type Fmi2CallbackFreeMemory = Option<unsafe extern "C" fn(*mut c_void)>;
 pub type Fmi2StepFinished = Option<unsafe extern "C" fn(Fmi2ComponentEnvironment, c_int)>;

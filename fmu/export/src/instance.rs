@@ -100,7 +100,15 @@ pub struct Instance<P: Plant> {
 
 impl<P: Plant> Instance<P> {
     pub fn new(logger: Logger) -> Instance<P> {
-        Instance { logger, phase: Phase::Instantiated, plant: P::new(), io: Io::new(P::VARIABLES), time: 0.0, stop_time: None, dirty: true }
+        Instance {
+            logger,
+            phase: Phase::Instantiated,
+            plant: P::new(),
+            io: Io::new(P::VARIABLES),
+            time: 0.0,
+            stop_time: None,
+            dirty: true,
+        }
     }
 
     pub fn load_resources(&mut self, dir: Option<&std::path::Path>) -> Result<(), String> {

@@ -13,11 +13,7 @@ pub struct Io {
 impl Io {
     /// Storage holding every variable's start value (0 where there is none).
     pub fn new(vars: &'static [Var]) -> Io {
-        Io {
-            vars,
-            values: vars.iter().map(|v| v.start.unwrap_or(0.0)).collect(),
-            derivatives: vec![0.0; vars.len()],
-        }
+        Io { vars, values: vars.iter().map(|v| v.start.unwrap_or(0.0)).collect(), derivatives: vec![0.0; vars.len()] }
     }
 
     pub fn vars(&self) -> &'static [Var] {

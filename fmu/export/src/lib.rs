@@ -19,7 +19,7 @@ mod variable;
 pub use description::Description;
 pub use io::Io;
 pub use plant::{DefaultExperiment, ModelInfo, Plant};
-pub use variable::{check_declaration, Causality, Initial, Var, VarType, Variability};
+pub use variable::{Causality, Initial, Var, VarType, Variability, check_declaration};
 
 /// Name of the extra exported symbol that returns `modelDescription.xml` (NUL-terminated,
 /// or NULL if the declaration is invalid). The packaging tool reads the XML through it, so the
@@ -35,9 +35,9 @@ macro_rules! export_fmu {
         #[doc(hidden)]
         pub mod __fmi2_exports {
             use super::*;
+            use std::ffi::c_char;
             use $crate::abi;
             use $crate::ffi::*;
-            use std::ffi::c_char;
             type P = $plant;
 
             fn described() -> &'static abi::Described {
@@ -61,11 +61,24 @@ macro_rules! export_fmu {
                 abi::version()
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetDebugLogging(c: Fmi2Component, on: Fmi2Boolean, n: usize, cats: *const Fmi2String) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetDebugLogging(
+                c: Fmi2Component,
+                on: Fmi2Boolean,
+                n: usize,
+                cats: *const Fmi2String,
+            ) -> Fmi2Status {
                 unsafe { abi::set_debug_logging::<P>(c, on, n, cats) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2Instantiate(name: Fmi2String, ty: Fmi2Type, guid: Fmi2String, res: Fmi2String, f: *const Fmi2CallbackFunctions, visible: Fmi2Boolean, logging: Fmi2Boolean) -> Fmi2Component {
+            pub unsafe extern "C" fn fmi2Instantiate(
+                name: Fmi2String,
+                ty: Fmi2Type,
+                guid: Fmi2String,
+                res: Fmi2String,
+                f: *const Fmi2CallbackFunctions,
+                visible: Fmi2Boolean,
+                logging: Fmi2Boolean,
+            ) -> Fmi2Component {
                 unsafe { abi::instantiate::<P>(described(), name, ty, guid, res, f, visible, logging) }
             }
             #[unsafe(no_mangle)]
@@ -73,7 +86,14 @@ macro_rules! export_fmu {
                 unsafe { abi::free_instance::<P>(c) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetupExperiment(c: Fmi2Component, tol_def: Fmi2Boolean, tol: Fmi2Real, start: Fmi2Real, stop_def: Fmi2Boolean, stop: Fmi2Real) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetupExperiment(
+                c: Fmi2Component,
+                tol_def: Fmi2Boolean,
+                tol: Fmi2Real,
+                start: Fmi2Real,
+                stop_def: Fmi2Boolean,
+                stop: Fmi2Real,
+            ) -> Fmi2Status {
                 unsafe { abi::setup_experiment::<P>(c, tol_def, tol, start, stop_def, stop) }
             }
             #[unsafe(no_mangle)]
@@ -93,35 +113,75 @@ macro_rules! export_fmu {
                 unsafe { abi::reset::<P>(c) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut Fmi2Real) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetReal(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut Fmi2Real,
+            ) -> Fmi2Status {
                 unsafe { abi::get_real::<P>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut Fmi2Integer) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetInteger(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut Fmi2Integer,
+            ) -> Fmi2Status {
                 unsafe { abi::get_integer::<P>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut Fmi2Boolean) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetBoolean(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut Fmi2Boolean,
+            ) -> Fmi2Status {
                 unsafe { abi::get_boolean::<P>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetString(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut Fmi2String) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetString(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut Fmi2String,
+            ) -> Fmi2Status {
                 unsafe { abi::get_string::<P>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const Fmi2Real) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetReal(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const Fmi2Real,
+            ) -> Fmi2Status {
                 unsafe { abi::set_real::<P>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const Fmi2Integer) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetInteger(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const Fmi2Integer,
+            ) -> Fmi2Status {
                 unsafe { abi::set_integer::<P>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const Fmi2Boolean) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetBoolean(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const Fmi2Boolean,
+            ) -> Fmi2Status {
                 unsafe { abi::set_boolean::<P>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetString(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const Fmi2String) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetString(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const Fmi2String,
+            ) -> Fmi2Status {
                 unsafe { abi::set_string::<P>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
@@ -137,31 +197,70 @@ macro_rules! export_fmu {
                 unsafe { abi::free_fmu_state::<P>(c, s) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: Fmi2Component, s: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+                c: Fmi2Component,
+                s: Fmi2FmuState,
+                size: *mut usize,
+            ) -> Fmi2Status {
                 unsafe { abi::serialized_fmu_state_size::<P>(described(), c, s, size) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SerializeFMUstate(c: Fmi2Component, s: Fmi2FmuState, bytes: *mut Fmi2Byte, size: usize) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(
+                c: Fmi2Component,
+                s: Fmi2FmuState,
+                bytes: *mut Fmi2Byte,
+                size: usize,
+            ) -> Fmi2Status {
                 unsafe { abi::serialize_fmu_state::<P>(described(), c, s, bytes, size) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: Fmi2Component, bytes: *const Fmi2Byte, size: usize, s: *mut Fmi2FmuState) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+                c: Fmi2Component,
+                bytes: *const Fmi2Byte,
+                size: usize,
+                s: *mut Fmi2FmuState,
+            ) -> Fmi2Status {
                 unsafe { abi::de_serialize_fmu_state::<P>(described(), c, bytes, size, s) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(c: Fmi2Component, _u: *const Fmi2ValueReference, _nu: usize, _k: *const Fmi2ValueReference, _nk: usize, _dk: *const Fmi2Real, _du: *mut Fmi2Real) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+                c: Fmi2Component,
+                _u: *const Fmi2ValueReference,
+                _nu: usize,
+                _k: *const Fmi2ValueReference,
+                _nk: usize,
+                _dk: *const Fmi2Real,
+                _du: *mut Fmi2Real,
+            ) -> Fmi2Status {
                 unsafe { abi::get_directional_derivative::<P>(c) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, order: *const Fmi2Integer, v: *const Fmi2Real) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                order: *const Fmi2Integer,
+                v: *const Fmi2Real,
+            ) -> Fmi2Status {
                 unsafe { abi::set_real_input_derivatives::<P>(c, vr, n, order, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: Fmi2Component, _vr: *const Fmi2ValueReference, _n: usize, _order: *const Fmi2Integer, _v: *mut Fmi2Real) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+                c: Fmi2Component,
+                _vr: *const Fmi2ValueReference,
+                _n: usize,
+                _order: *const Fmi2Integer,
+                _v: *mut Fmi2Real,
+            ) -> Fmi2Status {
                 unsafe { abi::get_real_output_derivatives::<P>(c) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2DoStep(c: Fmi2Component, t: Fmi2Real, h: Fmi2Real, no_prior: Fmi2Boolean) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2DoStep(
+                c: Fmi2Component,
+                t: Fmi2Real,
+                h: Fmi2Real,
+                no_prior: Fmi2Boolean,
+            ) -> Fmi2Status {
                 unsafe { abi::do_step::<P>(c, t, h, no_prior) }
             }
             #[unsafe(no_mangle)]
@@ -169,24 +268,48 @@ macro_rules! export_fmu {
                 unsafe { abi::cancel_step::<P>(c) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2Status) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetStatus(
+                c: Fmi2Component,
+                k: Fmi2StatusKind,
+                v: *mut Fmi2Status,
+            ) -> Fmi2Status {
                 unsafe { abi::get_status::<P, Fmi2Status>(c, "fmi2GetStatus", k, v, abi::no_status::<P, Fmi2Status>) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetRealStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2Real) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetRealStatus(
+                c: Fmi2Component,
+                k: Fmi2StatusKind,
+                v: *mut Fmi2Real,
+            ) -> Fmi2Status {
                 unsafe { abi::get_status::<P, Fmi2Real>(c, "fmi2GetRealStatus", k, v, abi::real_status::<P>) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2Integer) -> Fmi2Status {
-                unsafe { abi::get_status::<P, Fmi2Integer>(c, "fmi2GetIntegerStatus", k, v, abi::no_status::<P, Fmi2Integer>) }
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+                c: Fmi2Component,
+                k: Fmi2StatusKind,
+                v: *mut Fmi2Integer,
+            ) -> Fmi2Status {
+                unsafe {
+                    abi::get_status::<P, Fmi2Integer>(c, "fmi2GetIntegerStatus", k, v, abi::no_status::<P, Fmi2Integer>)
+                }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2Boolean) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(
+                c: Fmi2Component,
+                k: Fmi2StatusKind,
+                v: *mut Fmi2Boolean,
+            ) -> Fmi2Status {
                 unsafe { abi::get_status::<P, Fmi2Boolean>(c, "fmi2GetBooleanStatus", k, v, abi::boolean_status::<P>) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetStringStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2String) -> Fmi2Status {
-                unsafe { abi::get_status::<P, Fmi2String>(c, "fmi2GetStringStatus", k, v, abi::no_status::<P, Fmi2String>) }
+            pub unsafe extern "C" fn fmi2GetStringStatus(
+                c: Fmi2Component,
+                k: Fmi2StatusKind,
+                v: *mut Fmi2String,
+            ) -> Fmi2Status {
+                unsafe {
+                    abi::get_status::<P, Fmi2String>(c, "fmi2GetStringStatus", k, v, abi::no_status::<P, Fmi2String>)
+                }
             }
         }
     };

@@ -21,7 +21,12 @@ pub struct Logger {
 
 impl Logger {
     /// Warnings and errors are on by default; `logCalls` follows `loggingOn`.
-    pub fn new(callbacks: Fmi2CallbackFunctions, instance_name: &str, plant_categories: &[(&'static str, &'static str)], logging_on: bool) -> Logger {
+    pub fn new(
+        callbacks: Fmi2CallbackFunctions,
+        instance_name: &str,
+        plant_categories: &[(&'static str, &'static str)],
+        logging_on: bool,
+    ) -> Logger {
         let categories: Vec<&'static str> =
             STANDARD_CATEGORIES.iter().chain(plant_categories).map(|(n, _)| *n).collect();
         let enabled = categories.iter().map(|c| *c != "logCalls" || logging_on).collect();
@@ -35,11 +40,10 @@ impl Logger {
             return Ok(());
         }
         for name in categories {
-            let i = self
-                .categories
-                .iter()
-                .position(|c| c == name)
-                .ok_or_else(|| format!("unknown log category '{name}' (declared: {})", self.categories.join(", ")))?;
+            let i =
+                self.categories.iter().position(|c| c == name).ok_or_else(|| {
+                    format!("unknown log category '{name}' (declared: {})", self.categories.join(", "))
+                })?;
             self.enabled[i] = on;
         }
         Ok(())

@@ -60,7 +60,18 @@ pub struct Var {
 
 impl Var {
     const fn base(name: &'static str, vr: u32, ty: VarType, causality: Causality, variability: Variability) -> Var {
-        Var { name, vr, ty, causality, variability, initial: None, start: None, unit: None, description: "", depends_on: None }
+        Var {
+            name,
+            vr,
+            ty,
+            causality,
+            variability,
+            initial: None,
+            start: None,
+            unit: None,
+            description: "",
+            depends_on: None,
+        }
     }
 
     /// A fixed real parameter with a start value (`initial="exact"`).
@@ -130,8 +141,7 @@ impl Var {
 
     /// FMI 2.0 requires a start value exactly when `initial` is exact/approx or the variable is an input.
     pub fn requires_start(&self) -> bool {
-        self.causality == Causality::Input
-            || matches!(self.effective_initial(), Some(Initial::Exact | Initial::Approx))
+        self.causality == Causality::Input || matches!(self.effective_initial(), Some(Initial::Exact | Initial::Approx))
     }
 }
 
@@ -161,7 +171,10 @@ pub fn check_declaration(vars: &[Var]) -> Result<(), String> {
             _ => false,
         };
         if !ok {
-            return Err(format!("variable '{}': causality {:?} with variability {:?} is not allowed", v.name, v.causality, v.variability));
+            return Err(format!(
+                "variable '{}': causality {:?} with variability {:?} is not allowed",
+                v.name, v.causality, v.variability
+            ));
         }
         if v.variability == V::Continuous && v.ty != VarType::Real {
             return Err(format!("variable '{}': only Real variables can be continuous", v.name));
@@ -175,7 +188,10 @@ pub fn check_declaration(vars: &[Var]) -> Result<(), String> {
                 (C::Output | C::Local, _) => &[Initial::Exact, Initial::Approx, Initial::Calculated],
             };
             if !allowed.contains(&init) {
-                return Err(format!("variable '{}': initial {:?} is not allowed for causality {:?}", v.name, init, v.causality));
+                return Err(format!(
+                    "variable '{}': initial {:?} is not allowed for causality {:?}",
+                    v.name, init, v.causality
+                ));
             }
         }
         if v.requires_start() && v.start.is_none() {
@@ -193,7 +209,10 @@ pub fn check_declaration(vars: &[Var]) -> Result<(), String> {
                     return Err(format!("variable '{}' depends on undeclared variable '{d}'", v.name));
                 };
                 if !matches!(dep.causality, C::Input) {
-                    return Err(format!("variable '{}': dependency '{d}' must be an input (states are implicit in co-simulation)", v.name));
+                    return Err(format!(
+                        "variable '{}': dependency '{d}' must be an input (states are implicit in co-simulation)",
+                        v.name
+                    ));
                 }
             }
         }

@@ -5,7 +5,7 @@ use std::ffi::CString;
 use std::ptr::{null, null_mut};
 
 use fmu_export::ffi::*;
-use fmu_export::{check_declaration, DefaultExperiment, Description, Io, ModelInfo, Plant, Var};
+use fmu_export::{DefaultExperiment, Description, Io, ModelInfo, Plant, Var, check_declaration};
 
 const GAIN: Var = Var::parameter("gain", 0, 2.0).tunable();
 const U: Var = Var::input("u", 1, 0.0);
@@ -59,7 +59,13 @@ fmu_export::export_fmu!(Fragile);
 use __fmi2_exports::*;
 
 fn instance() -> (Fmi2Component, Box<Fmi2CallbackFunctions>) {
-    let cb = Box::new(Fmi2CallbackFunctions { logger: None, allocate_memory: None, free_memory: None, step_finished: None, component_environment: null_mut() });
+    let cb = Box::new(Fmi2CallbackFunctions {
+        logger: None,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: null_mut(),
+    });
     let guid = CString::new(Description::of::<Fragile>().unwrap().guid).unwrap();
     let c = unsafe { fmi2Instantiate(c"t".as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), null(), &*cb, 0, 0) };
     assert!(!c.is_null());
@@ -137,8 +143,10 @@ fn debug_logging_accepts_declared_categories_only() {
 fn description_lists_structure_and_guid_tracks_the_declaration() {
     let d = Description::of::<Fragile>().unwrap();
     assert!(d.xml.contains(r#"<ScalarVariable name="gain" valueReference="0" description="" causality="parameter" variability="tunable" initial="exact"><Real start="2.0"/>"#));
-    assert!(d.xml.contains(r#"<Outputs>
-      <Unknown index="3"/>"#));
+    assert!(d.xml.contains(
+        r#"<Outputs>
+      <Unknown index="3"/>"#
+    ));
     assert!(d.xml.contains(r#"<Category name="logPhysics" description="plant messages"/>"#));
     assert!(d.xml.contains(&format!(r#"guid="{}""#, d.guid)));
     let desc = unsafe { std::ffi::CStr::from_ptr(fmu_export_model_description()) };
@@ -156,8 +164,14 @@ fn declaration_rules_are_enforced() {
     let mut continuous_param = Var::parameter("p", 0, 1.0);
     continuous_param.variability = fmu_export::Variability::Continuous;
     assert!(check_declaration(&[continuous_param]).unwrap_err().contains("not allowed"));
-    assert!(check_declaration(&[Var::parameter("p", 0, 1.0), Var::parameter("q", 0, 1.0)]).unwrap_err().contains("used twice"));
-    assert!(check_declaration(&[Var::parameter("p", 0, 1.0), Var::output("p", 1)]).unwrap_err().contains("declared twice"));
+    assert!(
+        check_declaration(&[Var::parameter("p", 0, 1.0), Var::parameter("q", 0, 1.0)])
+            .unwrap_err()
+            .contains("used twice")
+    );
+    assert!(
+        check_declaration(&[Var::parameter("p", 0, 1.0), Var::output("p", 1)]).unwrap_err().contains("declared twice")
+    );
     let mut approx_param = Var::parameter("p", 0, 1.0);
     approx_param.initial = Some(fmu_export::Initial::Approx);
     assert!(check_declaration(&[approx_param]).is_err());

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::str::FromStr;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result, bail};
 use clap::Parser;
 
 #[derive(Parser)]
@@ -47,18 +47,30 @@ fn model_description_from(lib_path: &Path) -> Result<String> {
     // initialisers beyond Rust's, and the symbol has the signature the exporter macro generates.
     unsafe {
         let lib = libloading::Library::new(lib_path).with_context(|| format!("loading {}", lib_path.display()))?;
-        let f: libloading::Symbol<unsafe extern "C" fn() -> *const std::ffi::c_char> = lib
-            .get(b"fmu_export_model_description\0")
-            .with_context(|| format!("{} does not export fmu_export_model_description: is it built with fmu_export::export_fmu!?", lib_path.display()))?;
+        let f: libloading::Symbol<unsafe extern "C" fn() -> *const std::ffi::c_char> =
+            lib.get(b"fmu_export_model_description\0").with_context(|| {
+                format!(
+                    "{} does not export fmu_export_model_description: is it built with fmu_export::export_fmu!?",
+                    lib_path.display()
+                )
+            })?;
         let p = f();
         if p.is_null() {
-            bail!("{}: the plant's variable declaration is invalid (the exporter refused it; run its tests for the reason)", lib_path.display());
+            bail!(
+                "{}: the plant's variable declaration is invalid (the exporter refused it; run its tests for the reason)",
+                lib_path.display()
+            );
         }
         Ok(std::ffi::CStr::from_ptr(p).to_str().context("model description is not UTF-8")?.to_owned())
     }
 }
 
-fn add_dir(zip: &mut zip::ZipWriter<File>, dir: &Path, prefix: &str, opts: zip::write::SimpleFileOptions) -> Result<()> {
+fn add_dir(
+    zip: &mut zip::ZipWriter<File>,
+    dir: &Path,
+    prefix: &str,
+    opts: zip::write::SimpleFileOptions,
+) -> Result<()> {
     let mut entries: Vec<_> = std::fs::read_dir(dir)?.collect::<Result<_, _>>()?;
     entries.sort_by_key(|e| e.file_name());
     for e in entries {

@@ -11,27 +11,46 @@
 //! smoothly from zero (progressive, and C² at first contact). Displacements are measured
 //! from the static equilibrium, so gravity does not appear.
 
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
 use fmu_export::integrate::rk4;
+use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
 
 pub const M_S: Var = Var::parameter("m_s", 0, 300.0).unit("kg").describe("Sprung (body) mass of the corner");
 pub const M_U: Var = Var::parameter("m_u", 1, 40.0).unit("kg").describe("Unsprung (wheel) mass");
 pub const K_S: Var = Var::parameter("k_s", 2, 20_000.0).unit("N/m").describe("Suspension spring stiffness");
 pub const K_T: Var = Var::parameter("k_t", 3, 200_000.0).unit("N/m").describe("Tyre radial stiffness");
-pub const C_REBOUND: Var = Var::parameter("c_rebound", 4, 2000.0).unit("N.s/m").describe("Damper slope in rebound (travel rate > 0) below the knee");
-pub const C_BUMP: Var = Var::parameter("c_bump", 5, 1000.0).unit("N.s/m").describe("Damper slope in bump (travel rate < 0) below the knee");
-pub const V_KNEE: Var = Var::parameter("v_knee", 6, 0.25).unit("m/s").describe("Blow-off speed: beyond it the damper slope drops to knee_ratio times its value");
-pub const KNEE_RATIO: Var = Var::parameter("knee_ratio", 7, 0.35).unit("1").describe("Damper slope beyond the knee relative to the slope below it");
-pub const BUMP_GAP: Var = Var::parameter("bump_gap", 8, 0.05).unit("m").describe("Suspension compression at which the bump stop engages");
-pub const K_BUMP: Var = Var::parameter("k_bump", 9, 2.0e8).unit("N/m3").describe("Cubic bump-stop coefficient: force k_bump (compression - bump_gap)^3 beyond the gap");
+pub const C_REBOUND: Var = Var::parameter("c_rebound", 4, 2000.0)
+    .unit("N.s/m")
+    .describe("Damper slope in rebound (travel rate > 0) below the knee");
+pub const C_BUMP: Var =
+    Var::parameter("c_bump", 5, 1000.0).unit("N.s/m").describe("Damper slope in bump (travel rate < 0) below the knee");
+pub const V_KNEE: Var = Var::parameter("v_knee", 6, 0.25)
+    .unit("m/s")
+    .describe("Blow-off speed: beyond it the damper slope drops to knee_ratio times its value");
+pub const KNEE_RATIO: Var = Var::parameter("knee_ratio", 7, 0.35)
+    .unit("1")
+    .describe("Damper slope beyond the knee relative to the slope below it");
+pub const BUMP_GAP: Var =
+    Var::parameter("bump_gap", 8, 0.05).unit("m").describe("Suspension compression at which the bump stop engages");
+pub const K_BUMP: Var = Var::parameter("k_bump", 9, 2.0e8)
+    .unit("N/m3")
+    .describe("Cubic bump-stop coefficient: force k_bump (compression - bump_gap)^3 beyond the gap");
 pub const SUBSTEPS: Var = Var::integer_parameter("substeps", 10, 32).describe("RK4 substeps per communication step");
-pub const V_SMOOTH: Var = Var::parameter("v_smooth", 11, 0.02).unit("m/s").describe("Width of the damper's smooth bump-to-rebound transition around zero speed and of its rounded knee");
+pub const V_SMOOTH: Var = Var::parameter("v_smooth", 11, 0.02)
+    .unit("m/s")
+    .describe("Width of the damper's smooth bump-to-rebound transition around zero speed and of its rounded knee");
 pub const ROAD: Var = Var::input("road", 20, 0.0).unit("m").describe("Road or actuator displacement under the tyre");
-pub const BODY_ACC: Var = Var::output("body_acc", 30).depends_on(&[]).unit("m/s2").describe("Body (sprung mass) acceleration");
-pub const TRAVEL: Var = Var::output("travel", 31).depends_on(&[]).unit("m").describe("Suspension travel z_s - z_u (positive in rebound)");
-pub const BODY_DISP: Var = Var::output("body_disp", 32).depends_on(&[]).unit("m").describe("Body displacement from static equilibrium");
-pub const WHEEL_DISP: Var = Var::output("wheel_disp", 33).depends_on(&[]).unit("m").describe("Wheel displacement from static equilibrium");
-pub const WHEEL_ACC: Var = Var::output("wheel_acc", 34).depends_on(&["road"]).unit("m/s2").describe("Wheel (unsprung mass) acceleration; the tyre force makes it depend on road directly");
+pub const BODY_ACC: Var =
+    Var::output("body_acc", 30).depends_on(&[]).unit("m/s2").describe("Body (sprung mass) acceleration");
+pub const TRAVEL: Var =
+    Var::output("travel", 31).depends_on(&[]).unit("m").describe("Suspension travel z_s - z_u (positive in rebound)");
+pub const BODY_DISP: Var =
+    Var::output("body_disp", 32).depends_on(&[]).unit("m").describe("Body displacement from static equilibrium");
+pub const WHEEL_DISP: Var =
+    Var::output("wheel_disp", 33).depends_on(&[]).unit("m").describe("Wheel displacement from static equilibrium");
+pub const WHEEL_ACC: Var = Var::output("wheel_acc", 34)
+    .depends_on(&["road"])
+    .unit("m/s2")
+    .describe("Wheel (unsprung mass) acceleration; the tyre force makes it depend on road directly");
 
 /// Physical parameters, in the order of their value references.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -49,7 +68,8 @@ pub struct Parameters {
     pub v_smooth: f64,
 }
 
-const REAL_PARAMETERS: [Var; 11] = [M_S, M_U, K_S, K_T, C_REBOUND, C_BUMP, V_KNEE, KNEE_RATIO, BUMP_GAP, K_BUMP, V_SMOOTH];
+const REAL_PARAMETERS: [Var; 11] =
+    [M_S, M_U, K_S, K_T, C_REBOUND, C_BUMP, V_KNEE, KNEE_RATIO, BUMP_GAP, K_BUMP, V_SMOOTH];
 
 impl Parameters {
     fn to_array(self) -> [f64; 11] {
@@ -71,12 +91,25 @@ impl Parameters {
             }
         }
         let p = Parameters::from_array(p);
-        for (name, x) in [("m_s", p.m_s), ("m_u", p.m_u), ("k_s", p.k_s), ("k_t", p.k_t), ("v_knee", p.v_knee), ("v_smooth", p.v_smooth)] {
+        for (name, x) in [
+            ("m_s", p.m_s),
+            ("m_u", p.m_u),
+            ("k_s", p.k_s),
+            ("k_t", p.k_t),
+            ("v_knee", p.v_knee),
+            ("v_smooth", p.v_smooth),
+        ] {
             if x <= 0.0 {
                 return Err(format!("parameter {name} must be positive, got {x}"));
             }
         }
-        for (name, x) in [("c_rebound", p.c_rebound), ("c_bump", p.c_bump), ("knee_ratio", p.knee_ratio), ("bump_gap", p.bump_gap), ("k_bump", p.k_bump)] {
+        for (name, x) in [
+            ("c_rebound", p.c_rebound),
+            ("c_bump", p.c_bump),
+            ("knee_ratio", p.knee_ratio),
+            ("bump_gap", p.bump_gap),
+            ("k_bump", p.k_bump),
+        ] {
             if x < 0.0 {
                 return Err(format!("parameter {name} must be non-negative, got {x}"));
             }
@@ -152,7 +185,6 @@ impl QuarterCar {
     }
 }
 
-
 impl Plant for QuarterCar {
     const INFO: ModelInfo = ModelInfo {
         model_name: "QuarterCar",
@@ -160,11 +192,18 @@ impl Plant for QuarterCar {
         description: "Quarter-car base-excitation rig: body and wheel masses, tyre driven by road displacement, asymmetric blow-off damper, progressive cubic bump stop",
         version: env!("CARGO_PKG_VERSION"),
         author: "rig-iteration project",
-        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 32.0, step_size: 1.0 / 64.0, tolerance: 1e-8 },
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 32.0,
+            step_size: 1.0 / 64.0,
+            tolerance: 1e-8,
+        },
         log_categories: &[],
     };
-    const VARIABLES: &'static [Var] =
-        &[M_S, M_U, K_S, K_T, C_REBOUND, C_BUMP, V_KNEE, KNEE_RATIO, BUMP_GAP, K_BUMP, SUBSTEPS, V_SMOOTH, ROAD, BODY_ACC, TRAVEL, BODY_DISP, WHEEL_DISP, WHEEL_ACC];
+    const VARIABLES: &'static [Var] = &[
+        M_S, M_U, K_S, K_T, C_REBOUND, C_BUMP, V_KNEE, KNEE_RATIO, BUMP_GAP, K_BUMP, SUBSTEPS, V_SMOOTH, ROAD,
+        BODY_ACC, TRAVEL, BODY_DISP, WHEEL_DISP, WHEEL_ACC,
+    ];
 
     fn new() -> Self {
         QuarterCar {

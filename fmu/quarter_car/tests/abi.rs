@@ -11,7 +11,7 @@ mod fmi {
 }
 #[path = "../../testkit/importer.rs"]
 mod importer;
-use importer::{gain_error, measured_gains, sampled_frf, solve2, Importer};
+use importer::{Importer, gain_error, measured_gains, sampled_frf, solve2};
 
 const FS: f64 = 64.0;
 const ROAD: u32 = 20;
@@ -30,7 +30,6 @@ fn instance() -> Importer {
 fn linear_parameters() -> Vec<(u32, f64)> {
     vec![(4, C_LINEAR), (5, C_LINEAR), (6, 1e9), (8, 1e9)]
 }
-
 
 /// Continuous FRF of the linear quarter car from road to [body_acc, travel, body_disp, wheel_disp,
 /// wheel_acc − k_t/m_u]: X = (K − ω²M + jωC)⁻¹ B with B = [0, k_t]ᵀ. The wheel acceleration has
@@ -68,7 +67,12 @@ fn linear_limit_matches_analytic_frf() {
             }
             let (mag, phase) = gain_error(g[o], expected);
             worst[o] = (worst[o].0.max(mag), worst[o].1.max(phase));
-            assert!(mag < 1e-6, "{name} at {f} Hz: |H| = {}, expected {} (rel. error {mag:e})", g[o].norm(), expected.norm());
+            assert!(
+                mag < 1e-6,
+                "{name} at {f} Hz: |H| = {}, expected {} (rel. error {mag:e})",
+                g[o].norm(),
+                expected.norm()
+            );
             assert!(phase < 1e-6, "{name} at {f} Hz: phase error {phase:e} rad");
         }
     }
@@ -88,7 +92,9 @@ fn default_integration_error_is_small() {
         fmu.init(&[]);
         let x = |i: usize| {
             let t = i as f64 / FS;
-            [0.04 * (2.0 * PI * 1.3 * t).sin() + 0.015 * (2.0 * PI * 7.1 * t).sin() + 0.008 * (2.0 * PI * 11.7 * t).sin()]
+            [0.04 * (2.0 * PI * 1.3 * t).sin()
+                + 0.015 * (2.0 * PI * 7.1 * t).sin()
+                + 0.008 * (2.0 * PI * 11.7 * t).sin()]
         };
         let mut compression: f64 = 0.0;
         let mut rate: f64 = 0.0;
@@ -105,7 +111,10 @@ fn default_integration_error_is_small() {
         (out, compression, rate)
     };
     let ((coarse, compression, rate), (fine, _, _)) = (run(32), run(512));
-    assert!(compression > 0.05 && rate > 0.25, "the run should reach the bump stop and the knee: compression {compression}, rate {rate}");
+    assert!(
+        compression > 0.05 && rate > 0.25,
+        "the run should reach the bump stop and the knee: compression {compression}, rate {rate}"
+    );
     for (o, name) in ["body_acc", "travel", "body_disp", "wheel_disp", "wheel_acc"].iter().enumerate() {
         let rms = |v: &mut dyn Iterator<Item = f64>| {
             let (s, n) = v.fold((0.0, 0usize), |(s, n), a| (s + a * a, n + 1));
@@ -133,7 +142,10 @@ fn constant_road_offset_settles_body_and_wheel_on_the_offset() {
         max_compression = max_compression.max(-last[1]);
     }
     println!("max compression {max_compression:.4} m; final {last:?}");
-    assert!(max_compression > 0.05, "the step should reach the bump stop (gap 0.05 m), max compression {max_compression}");
+    assert!(
+        max_compression > 0.05,
+        "the step should reach the bump stop (gap 0.05 m), max compression {max_compression}"
+    );
     assert!((last[2] - 0.1).abs() < 1e-9, "body settles at {}", last[2]);
     assert!((last[3] - 0.1).abs() < 1e-9, "wheel settles at {}", last[3]);
     assert!(last[1].abs() < 1e-9 && last[0].abs() < 1e-6 && last[4].abs() < 1e-6);

@@ -19,11 +19,17 @@ fn road_work_equals_stored_plus_dissipated_energy() {
     let mut car = QuarterCar::new();
     car.initialize(&io).unwrap();
     let p = car.parameters();
-    let road = |t: f64| 0.05 * (2.0 * PI * 1.3 * t).sin() + 0.02 * (2.0 * PI * 9.0 * t).sin() + 0.03 * (2.0 * PI * 0.4 * t).sin();
+    let road = |t: f64| {
+        0.05 * (2.0 * PI * 1.3 * t).sin() + 0.02 * (2.0 * PI * 9.0 * t).sin() + 0.03 * (2.0 * PI * 0.4 * t).sin()
+    };
     let stored = |s: [f64; 4], r: f64| {
         let travel = s[0] - s[2];
         let e = (-travel - p.bump_gap).max(0.0);
-        0.5 * p.m_s * s[1] * s[1] + 0.5 * p.m_u * s[3] * s[3] + 0.5 * p.k_s * travel * travel + 0.5 * p.k_t * (r - s[2]).powi(2) + 0.25 * p.k_bump * e.powi(4)
+        0.5 * p.m_s * s[1] * s[1]
+            + 0.5 * p.m_u * s[3] * s[3]
+            + 0.5 * p.k_s * travel * travel
+            + 0.5 * p.k_t * (r - s[2]).powi(2)
+            + 0.25 * p.k_bump * e.powi(4)
     };
     let dissipation = |s: [f64; 4]| p.damper_force(s[1] - s[3]) * (s[1] - s[3]);
     let (mut work, mut dissipated) = (0.0, 0.0);
@@ -48,7 +54,10 @@ fn road_work_equals_stored_plus_dissipated_energy() {
         "road work {work:.6} J, stored {:.6} J, dissipated {dissipated:.6} J, residual {residual:.3e} J; max compression {max_compression:.4} m, max travel rate {max_rate:.3} m/s",
         e1 - e0
     );
-    assert!(max_compression > p.bump_gap + 0.01 && max_rate > p.v_knee, "the run must work the bump stop and the damper knee");
+    assert!(
+        max_compression > p.bump_gap + 0.01 && max_rate > p.v_knee,
+        "the run must work the bump stop and the damper knee"
+    );
     assert!(dissipated > 0.0);
     assert!(residual.abs() < 2e-6 * work, "energy residual {residual:e} J of {work} J");
 }

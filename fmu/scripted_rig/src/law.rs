@@ -4,7 +4,7 @@
 //! displacement units (the rig adds k·g(y) to the linear spring force k·y). The plant's generic
 //! parameters are visible inside `g` as the constants `p1`, `p2`, `p3`, `p4`.
 
-use rhai::{CallFnOptions, Dynamic, Engine, Position, Scope, AST};
+use rhai::{AST, CallFnOptions, Dynamic, Engine, Position, Scope};
 
 /// Name of the function the script must define.
 pub const LAW_FN: &str = "g";

@@ -10,13 +10,14 @@ pub mod law;
 
 use std::path::Path;
 
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
 use fmu_export::integrate::try_rk4;
+use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
 
 pub use law::Law;
 
 pub const M: Var = Var::parameter("m", 0, 100.0).unit("kg").describe("Moving mass");
-pub const FN: Var = Var::parameter("fn", 1, 1.0).unit("Hz").describe("Natural frequency of the linear part, sqrt(k/m)/(2 pi)");
+pub const FN: Var =
+    Var::parameter("fn", 1, 1.0).unit("Hz").describe("Natural frequency of the linear part, sqrt(k/m)/(2 pi)");
 pub const ZETA: Var = Var::parameter("zeta", 2, 0.1).unit("1").describe("Damping ratio of the linear part");
 pub const SUBSTEPS: Var = Var::integer_parameter("substeps", 3, 8).describe("RK4 substeps per communication step");
 pub const P1: Var = Var::parameter("p1", 5, 0.0).describe("Generic parameter p1 of the restoring script");
@@ -83,7 +84,9 @@ impl ScriptedRig {
         let c = self.coef;
         let law = self.law.as_mut().ok_or("no restoring law loaded")?;
         let mut s = [self.y, self.v];
-        try_rk4::<2, String>(&mut s, h, self.substeps, |tau, s| Ok([s[1], c.acceleration(s[0], law.eval(s[0])?, s[1], x0 + dx * tau)]))?;
+        try_rk4::<2, String>(&mut s, h, self.substeps, |tau, s| {
+            Ok([s[1], c.acceleration(s[0], law.eval(s[0])?, s[1], x0 + dx * tau)])
+        })?;
         self.g = law.eval(s[0])?;
         [self.y, self.v] = s;
         Ok(())
@@ -113,7 +116,12 @@ impl Plant for ScriptedRig {
         description: "SDOF test rig m y'' + c y' + k (y + g(y)) = k x, restoring law g(y) from resources/restoring.rhai",
         version: env!("CARGO_PKG_VERSION"),
         author: "rig-iteration project",
-        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 32.0, step_size: 1.0 / 64.0, tolerance: 1e-8 },
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 32.0,
+            step_size: 1.0 / 64.0,
+            tolerance: 1e-8,
+        },
         log_categories: &[],
     };
     const VARIABLES: &'static [Var] = &[M, FN, ZETA, SUBSTEPS, P1, P2, P3, P4, DRIVE, Y, V, A];

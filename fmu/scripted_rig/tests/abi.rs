@@ -57,7 +57,8 @@ impl Fmu {
         let name = CString::new("test").unwrap();
         let uri = resources.map(|p| CString::new(format!("file://{}", p.display())).unwrap());
         let uri_ptr = uri.as_ref().map_or(null(), |u| u.as_ptr());
-        let c = unsafe { fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, guid().as_ptr(), uri_ptr, &*callbacks, 0, 0) };
+        let c =
+            unsafe { fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, guid().as_ptr(), uri_ptr, &*callbacks, 0, 0) };
         (!c.is_null()).then_some(Fmu { c, t: 0.0, _name: name, _callbacks: callbacks })
     }
 
@@ -267,7 +268,11 @@ fn script_runtime_errors_are_fmi_errors_not_panics() {
 #[test]
 fn reset_keeps_the_law_and_snapshots_restore_exactly() {
     let mut fmu = Fmu::instantiate(&shipped_resources());
-    let run = |fmu: &mut Fmu| (0..300).map(|i| fmu.sample((0.1 * i as f64).sin() * 2.0, (0.1 * (i + 1) as f64).sin() * 2.0)).collect::<Vec<_>>();
+    let run = |fmu: &mut Fmu| {
+        (0..300)
+            .map(|i| fmu.sample((0.1 * i as f64).sin() * 2.0, (0.1 * (i + 1) as f64).sin() * 2.0))
+            .collect::<Vec<_>>()
+    };
     fmu.init(&[(P4, 0.4)]);
     let first = run(&mut fmu);
     assert_eq!(unsafe { fmi2Reset(fmu.c) }, Fmi2Status::Ok);

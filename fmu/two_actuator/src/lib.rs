@@ -11,30 +11,52 @@
 //! (linear kinematics); the nonlinearity is in the springs. No gravity: displacements are
 //! measured from the static equilibrium.
 
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
 use fmu_export::integrate::rk4;
+use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
 
 pub const MASS: Var = Var::parameter("mass", 0, 500.0).unit("kg").describe("Beam mass");
-pub const INERTIA: Var = Var::parameter("inertia", 1, 300.0).unit("kg.m2").describe("Pitch inertia about the centre of mass");
-pub const A_FRONT: Var = Var::parameter("a", 2, 1.2).unit("m").describe("Distance from the centre of mass forward to the front actuator");
-pub const B_REAR: Var = Var::parameter("b", 3, 1.5).unit("m").describe("Distance from the centre of mass back to the rear actuator");
-pub const K_FRONT: Var = Var::parameter("k_front", 4, 40_000.0).unit("N/m").describe("Linear stiffness of the front corner spring");
-pub const K_REAR: Var = Var::parameter("k_rear", 5, 50_000.0).unit("N/m").describe("Linear stiffness of the rear corner spring");
-pub const KP_FRONT: Var = Var::parameter("kp_front", 6, 20.0).unit("1/m2").describe("Cubic coefficient of the front spring: force k_front d (1 + kp_front d^2)");
-pub const KP_REAR: Var = Var::parameter("kp_rear", 7, 20.0).unit("1/m2").describe("Cubic coefficient of the rear spring: force k_rear d (1 + kp_rear d^2)");
-pub const C_FRONT: Var = Var::parameter("c_front", 8, 1000.0).unit("N.s/m").describe("Front corner damper on the deflection rate");
-pub const C_REAR: Var = Var::parameter("c_rear", 9, 1200.0).unit("N.s/m").describe("Rear corner damper on the deflection rate");
-pub const P_FRONT: Var = Var::parameter("p_front", 10, 1.6).unit("m").describe("Distance from the centre of mass forward to the front measurement point");
-pub const P_REAR: Var = Var::parameter("p_rear", 11, 1.9).unit("m").describe("Distance from the centre of mass back to the rear measurement point");
+pub const INERTIA: Var =
+    Var::parameter("inertia", 1, 300.0).unit("kg.m2").describe("Pitch inertia about the centre of mass");
+pub const A_FRONT: Var =
+    Var::parameter("a", 2, 1.2).unit("m").describe("Distance from the centre of mass forward to the front actuator");
+pub const B_REAR: Var =
+    Var::parameter("b", 3, 1.5).unit("m").describe("Distance from the centre of mass back to the rear actuator");
+pub const K_FRONT: Var =
+    Var::parameter("k_front", 4, 40_000.0).unit("N/m").describe("Linear stiffness of the front corner spring");
+pub const K_REAR: Var =
+    Var::parameter("k_rear", 5, 50_000.0).unit("N/m").describe("Linear stiffness of the rear corner spring");
+pub const KP_FRONT: Var = Var::parameter("kp_front", 6, 20.0)
+    .unit("1/m2")
+    .describe("Cubic coefficient of the front spring: force k_front d (1 + kp_front d^2)");
+pub const KP_REAR: Var = Var::parameter("kp_rear", 7, 20.0)
+    .unit("1/m2")
+    .describe("Cubic coefficient of the rear spring: force k_rear d (1 + kp_rear d^2)");
+pub const C_FRONT: Var =
+    Var::parameter("c_front", 8, 1000.0).unit("N.s/m").describe("Front corner damper on the deflection rate");
+pub const C_REAR: Var =
+    Var::parameter("c_rear", 9, 1200.0).unit("N.s/m").describe("Rear corner damper on the deflection rate");
+pub const P_FRONT: Var = Var::parameter("p_front", 10, 1.6)
+    .unit("m")
+    .describe("Distance from the centre of mass forward to the front measurement point");
+pub const P_REAR: Var = Var::parameter("p_rear", 11, 1.9)
+    .unit("m")
+    .describe("Distance from the centre of mass back to the rear measurement point");
 pub const SUBSTEPS: Var = Var::integer_parameter("substeps", 12, 8).describe("RK4 substeps per communication step");
 pub const DRIVE_FRONT: Var = Var::input("drive_front", 20, 0.0).unit("m").describe("Front actuator displacement");
 pub const DRIVE_REAR: Var = Var::input("drive_rear", 21, 0.0).unit("m").describe("Rear actuator displacement");
-pub const Y_FRONT: Var = Var::output("y_front", 30).depends_on(&[]).unit("m").describe("Vertical displacement at the front measurement point, z + p_front theta");
-pub const Y_REAR: Var = Var::output("y_rear", 31).depends_on(&[]).unit("m").describe("Vertical displacement at the rear measurement point, z - p_rear theta");
+pub const Y_FRONT: Var = Var::output("y_front", 30)
+    .depends_on(&[])
+    .unit("m")
+    .describe("Vertical displacement at the front measurement point, z + p_front theta");
+pub const Y_REAR: Var = Var::output("y_rear", 31)
+    .depends_on(&[])
+    .unit("m")
+    .describe("Vertical displacement at the rear measurement point, z - p_rear theta");
 pub const HEAVE: Var = Var::output("heave", 32).depends_on(&[]).unit("m").describe("Heave of the centre of mass");
 pub const PITCH: Var = Var::output("pitch", 33).depends_on(&[]).unit("rad").describe("Pitch angle, nose up");
 
-const REAL_PARAMETERS: [Var; 12] = [MASS, INERTIA, A_FRONT, B_REAR, K_FRONT, K_REAR, KP_FRONT, KP_REAR, C_FRONT, C_REAR, P_FRONT, P_REAR];
+const REAL_PARAMETERS: [Var; 12] =
+    [MASS, INERTIA, A_FRONT, B_REAR, K_FRONT, K_REAR, KP_FRONT, KP_REAR, C_FRONT, C_REAR, P_FRONT, P_REAR];
 
 /// Physical parameters, in the order of their value references.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -55,7 +77,8 @@ pub struct Parameters {
 
 impl Parameters {
     fn to_array(self) -> [f64; 12] {
-        let Parameters { mass, inertia, a, b, k_front, k_rear, kp_front, kp_rear, c_front, c_rear, p_front, p_rear } = self;
+        let Parameters { mass, inertia, a, b, k_front, k_rear, kp_front, kp_rear, c_front, c_rear, p_front, p_rear } =
+            self;
         [mass, inertia, a, b, k_front, k_rear, kp_front, kp_rear, c_front, c_rear, p_front, p_rear]
     }
 
@@ -79,7 +102,14 @@ impl Parameters {
             }
         }
         // Hardening springs only: a softening cubic loses all stiffness at |d| = 1/sqrt(-k').
-        for (name, x) in [("a", p.a), ("b", p.b), ("kp_front", p.kp_front), ("kp_rear", p.kp_rear), ("c_front", p.c_front), ("c_rear", p.c_rear)] {
+        for (name, x) in [
+            ("a", p.a),
+            ("b", p.b),
+            ("kp_front", p.kp_front),
+            ("kp_rear", p.kp_rear),
+            ("c_front", p.c_front),
+            ("c_rear", p.c_rear),
+        ] {
             if x < 0.0 {
                 return Err(format!("parameter {name} must be non-negative, got {x}"));
             }
@@ -140,7 +170,6 @@ impl TwoActuator {
     }
 }
 
-
 impl Plant for TwoActuator {
     const INFO: ModelInfo = ModelInfo {
         model_name: "TwoActuator",
@@ -148,12 +177,34 @@ impl Plant for TwoActuator {
         description: "Rigid beam (heave and pitch) on two actuators through corner springs with cubic terms and dampers; responses at two points",
         version: env!("CARGO_PKG_VERSION"),
         author: "rig-iteration project",
-        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 32.0, step_size: 1.0 / 64.0, tolerance: 1e-8 },
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 32.0,
+            step_size: 1.0 / 64.0,
+            tolerance: 1e-8,
+        },
         log_categories: &[],
     };
     const VARIABLES: &'static [Var] = &[
-        MASS, INERTIA, A_FRONT, B_REAR, K_FRONT, K_REAR, KP_FRONT, KP_REAR, C_FRONT, C_REAR, P_FRONT, P_REAR, SUBSTEPS,
-        DRIVE_FRONT, DRIVE_REAR, Y_FRONT, Y_REAR, HEAVE, PITCH,
+        MASS,
+        INERTIA,
+        A_FRONT,
+        B_REAR,
+        K_FRONT,
+        K_REAR,
+        KP_FRONT,
+        KP_REAR,
+        C_FRONT,
+        C_REAR,
+        P_FRONT,
+        P_REAR,
+        SUBSTEPS,
+        DRIVE_FRONT,
+        DRIVE_REAR,
+        Y_FRONT,
+        Y_REAR,
+        HEAVE,
+        PITCH,
     ];
 
     fn new() -> Self {

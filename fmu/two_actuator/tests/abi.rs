@@ -13,7 +13,7 @@ mod fmi {
 #[path = "../../testkit/importer.rs"]
 mod importer;
 use fmi::*;
-use importer::{gain_error, measured_gains, sampled_frf, solve2, Importer};
+use importer::{Importer, gain_error, measured_gains, sampled_frf, solve2};
 
 const FS: f64 = 64.0;
 const DRIVES: [u32; 2] = [20, 21]; // drive_front, drive_rear
@@ -49,7 +49,8 @@ fn h_linear(f: f64) -> [[Complex64; 2]; 4] {
     let w = 2.0 * PI * f;
     let jw = Complex64::new(0.0, w);
     let (zf, zr) = (K_F + jw * C_F, K_R + jw * C_R);
-    let dyn_stiffness = [[zf + zr - w * w * MASS, A * zf - B * zr], [A * zf - B * zr, A * A * zf + B * B * zr - w * w * INERTIA]];
+    let dyn_stiffness =
+        [[zf + zr - w * w * MASS, A * zf - B * zr], [A * zf - B * zr, A * A * zf + B * B * zr - w * w * INERTIA]];
     let columns = [solve2(dyn_stiffness, [zf, A * zf]), solve2(dyn_stiffness, [zr, -B * zr])];
     let mut h = [[Complex64::new(0.0, 0.0); 2]; 4];
     for (j, [z, th]) in columns.into_iter().enumerate() {
@@ -77,7 +78,13 @@ fn linear_limit_matches_analytic_frf_matrix() {
                 let (mag, phase) = gain_error(g[o], expected);
                 let w = &mut worst[o][drive];
                 *w = (w.0.max(mag), w.1.max(phase));
-                assert!(mag < 1e-6, "{} from drive {drive} at {f} Hz: |H| = {}, expected {} (rel. error {mag:e})", NAMES[o], g[o].norm(), expected.norm());
+                assert!(
+                    mag < 1e-6,
+                    "{} from drive {drive} at {f} Hz: |H| = {}, expected {} (rel. error {mag:e})",
+                    NAMES[o],
+                    g[o].norm(),
+                    expected.norm()
+                );
                 assert!(phase < 1e-6, "{} from drive {drive} at {f} Hz: phase error {phase:e} rad", NAMES[o]);
             }
             // Cross-coupling: the far measurement point moves by a sizeable fraction of the near one.
@@ -94,7 +101,10 @@ fn linear_limit_matches_analytic_frf_matrix() {
         }
     }
     println!("cross-coupling |H_far| / |H_near| up to 5 Hz: {weakest_coupling:.3} .. {strongest_coupling:.3}");
-    assert!(weakest_coupling > 0.02 && strongest_coupling > 0.3, "the channels should be coupled at every frequency, strongly at some");
+    assert!(
+        weakest_coupling > 0.02 && strongest_coupling > 0.3,
+        "the channels should be coupled at every frequency, strongly at some"
+    );
 }
 
 #[test]
@@ -181,7 +191,15 @@ fn snapshot_restore_reproduces_the_run_bit_for_bit() {
 #[test]
 fn invalid_parameters_are_refused_at_initialisation() {
     // mass = 0, inertia < 0, a < 0, k_rear = 0, softening kp_front, c_rear < 0, a = b = 0.
-    for params in [vec![(0, 0.0)], vec![(1, -1.0)], vec![(2, -0.1)], vec![(5, 0.0)], vec![(6, -1.0)], vec![(9, -5.0)], vec![(2, 0.0), (3, 0.0)]] {
+    for params in [
+        vec![(0, 0.0)],
+        vec![(1, -1.0)],
+        vec![(2, -0.1)],
+        vec![(5, 0.0)],
+        vec![(6, -1.0)],
+        vec![(9, -5.0)],
+        vec![(2, 0.0), (3, 0.0)],
+    ] {
         let mut fmu = instance();
         assert_eq!(fmu.try_init(&params), Status::Error, "parameters {params:?}");
     }

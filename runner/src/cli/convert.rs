@@ -44,7 +44,12 @@ fn read_csv(path: &Path) -> Result<TimeHistory> {
     let record = Record::read(path)?;
     let dt = record.time[1] - record.time[0];
     if !(dt > 0.0 && dt.is_finite()) {
-        return Err(Error::Config { path: path.to_owned(), line: Some(3), column: None, message: format!("time must increase, got a step of {dt} s") });
+        return Err(Error::Config {
+            path: path.to_owned(),
+            line: Some(3),
+            column: None,
+            message: format!("time must increase, got a step of {dt} s"),
+        });
     }
     record.check_sample_rate(path, 1.0 / dt)?;
     let channels = record
@@ -95,12 +100,24 @@ pub fn run(args: &ConvertArgs, quiet: bool) -> Result<()> {
             let data_type = if args.float { DataType::FloatingPoint } else { DataType::ShortInteger };
             let report = rpc3::write(&args.output, &history, &WriteOptions { data_type, ..WriteOptions::default() })?;
             if !quiet {
-                println!("{summary}, {} ({} frames, {} groups, {} points padded)", data_type.header_name(), report.frames, report.groups, report.padded_points);
+                println!(
+                    "{summary}, {} ({} frames, {} groups, {} points padded)",
+                    data_type.header_name(),
+                    report.frames,
+                    report.groups,
+                    report.padded_points
+                );
                 println!("quantisation (stored − given):");
-                println!("{:<16} {:>12} {:>12} {:>12} {:>12} {:>10}", "channel", "scale", "peak", "max error", "rms error", "max/peak");
+                println!(
+                    "{:<16} {:>12} {:>12} {:>12} {:>12} {:>10}",
+                    "channel", "scale", "peak", "max error", "rms error", "max/peak"
+                );
                 for c in &report.channels {
                     let relative = if c.peak > 0.0 { c.max_abs_error / c.peak } else { 0.0 };
-                    println!("{:<16} {:>12.4e} {:>12.4e} {:>12.3e} {:>12.3e} {:>10.2e}", c.name, c.scale, c.peak, c.max_abs_error, c.rms_error, relative);
+                    println!(
+                        "{:<16} {:>12.4e} {:>12.4e} {:>12.3e} {:>12.3e} {:>10.2e}",
+                        c.name, c.scale, c.peak, c.max_abs_error, c.rms_error, relative
+                    );
                 }
             }
         }

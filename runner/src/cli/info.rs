@@ -16,7 +16,8 @@ fn yes(b: bool) -> &'static str {
 }
 
 fn opt(v: Option<f64>, unit: &str) -> String {
-    let number = |v: f64| if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e6) { format!("{v:e}") } else { format!("{v}") };
+    let number =
+        |v: f64| if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e6) { format!("{v:e}") } else { format!("{v}") };
     v.map(|v| format!("{}{unit}", number(v))).unwrap_or_else(|| "-".into())
 }
 

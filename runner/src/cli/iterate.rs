@@ -128,7 +128,12 @@ pub struct IterateArgs {
 }
 
 /// The full-level FRF rms: given, else the drive's beside the target, else the target's.
-fn full_level_rms(args: &IterateArgs, target: &[f64], drive_name: &str, rig: &crate::rig::Rig) -> Result<(f64, String)> {
+fn full_level_rms(
+    args: &IterateArgs,
+    target: &[f64],
+    drive_name: &str,
+    rig: &crate::rig::Rig,
+) -> Result<(f64, String)> {
     if let Some(r) = args.frf_rms {
         return Ok((positive("--frf-rms", r)?, "--frf-rms".into()));
     }
@@ -181,7 +186,10 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
         )));
     }
     if args.resume && !args.out.join("convergence.csv").exists() {
-        return Err(Error::invalid(format!("--resume: {} holds no iteration records (no convergence.csv)", args.out.display())));
+        return Err(Error::invalid(format!(
+            "--resume: {} holds no iteration records (no convergence.csv)",
+            args.out.display()
+        )));
     }
     let (drive_ch, response_ch) = (&rig.config.drive[0], &rig.config.response[0]);
     let record = read_record(&args.target, "target", &rig)?;
@@ -198,7 +206,8 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
         MethodArg::Sysid => Method::Sysid,
     };
     let (full_rms, full_rms_source) = full_level_rms(args, &target, &drive_ch.name, &rig)?;
-    let noise = args.noise.map(|level| MeasurementNoise { level, seed: args.noise_seed, reference_rms: Some(rms(&target)) });
+    let noise =
+        args.noise.map(|level| MeasurementNoise { level, seed: args.noise_seed, reference_rms: Some(rms(&target)) });
     let mut setup = StudySetup::paper(method, band, mode, full_rms);
     if method == Method::Sysid {
         setup.frf_rms = positive("--sysid-frf-rms", args.sysid_frf_rms)?;
@@ -217,7 +226,11 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
         RecordArg::Reduced => RecordSelection::Trim { fraction: 0.1 },
     };
 
-    let what = if method == Method::Sysid { "measuring the low-amplitude FRF and identifying the nonlinearity" } else { "measuring the FRF" };
+    let what = if method == Method::Sysid {
+        "measuring the low-amplitude FRF and identifying the nonlinearity"
+    } else {
+        "measuring the FRF"
+    };
     let progress = spinner(what, quiet);
     let built = build_strategy(&mut system, n, &setup);
     progress.finish_and_clear();
@@ -225,7 +238,8 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
 
     let mut config = IterationConfig::new(band, mode);
     config.gain = args.gain;
-    config.gain_policy = if args.line_search { GainPolicy::Backtracking { min_gain: args.gain / 16.0 } } else { GainPolicy::Fixed };
+    config.gain_policy =
+        if args.line_search { GainPolicy::Backtracking { min_gain: args.gain / 16.0 } } else { GainPolicy::Fixed };
     config.max_runs = args.runs;
     config.tolerance = args.tol;
     config.divergence_runs = args.divergence_runs;
@@ -243,7 +257,10 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
     let outcome = outcome?;
 
     let drv = args.out.join("best_drive.drv");
-    let history = TimeHistory::new(1.0 / fs, vec![Channel::new(&drive_ch.name, drive_ch.unit.clone().unwrap_or_default(), outcome.best_drive.clone())])?;
+    let history = TimeHistory::new(
+        1.0 / fs,
+        vec![Channel::new(&drive_ch.name, drive_ch.unit.clone().unwrap_or_default(), outcome.best_drive.clone())],
+    )?;
     let written = rpc3::write(&drv, &history, &WriteOptions::default())?;
 
     let md = system.fmu().description();
@@ -258,17 +275,42 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
         ("target".to_owned(), format!("{} ({n} samples, rms {:.4})", args.target.display(), rms(&target))),
         ("mode".to_owned(), format!("{mode:?}")),
         ("band".to_owned(), format!("{}–{} Hz", band.lo, band.hi)),
-        ("method".to_owned(), format!("{}{}", method.name(), if args.line_search { " with backtracking line search" } else { "" })),
+        (
+            "method".to_owned(),
+            format!("{}{}", method.name(), if args.line_search { " with backtracking line search" } else { "" }),
+        ),
         ("gain λ".to_owned(), args.gain.to_string()),
-        ("runs, tolerance, divergence guard".to_owned(), format!("{}, {}, {} growing runs", args.runs, args.tol, args.divergence_runs)),
+        (
+            "runs, tolerance, divergence guard".to_owned(),
+            format!("{}, {}, {} growing runs", args.runs, args.tol, args.divergence_runs),
+        ),
         ("resumed".to_owned(), args.resume.to_string()),
-        ("FRF".to_owned(), format!("{} periodic frames at drive rms {} ({}), seed {}", setup.frf_frames, setup.frf_rms, if method == Method::Sysid { "low level" } else { full_rms_source.as_str() }, setup.frf_seed)),
-        ("measurement noise".to_owned(), noise.map_or("none".to_owned(), |z| format!("{} of the target rms, seed {}", z.level, z.seed))),
+        (
+            "FRF".to_owned(),
+            format!(
+                "{} periodic frames at drive rms {} ({}), seed {}",
+                setup.frf_frames,
+                setup.frf_rms,
+                if method == Method::Sysid { "low level" } else { full_rms_source.as_str() },
+                setup.frf_seed
+            ),
+        ),
+        (
+            "measurement noise".to_owned(),
+            noise.map_or("none".to_owned(), |z| format!("{} of the target rms, seed {}", z.level, z.seed)),
+        ),
     ];
     if let Some(id) = ident {
-        configuration.push(("identification".to_owned(), format!("{:?}, {} runs averaged, {:?}, degree {:?}", id.excitation, setup.ident_repeats, id.options.selection, setup.degree)));
+        configuration.push((
+            "identification".to_owned(),
+            format!(
+                "{:?}, {} runs averaged, {:?}, degree {:?}",
+                id.excitation, setup.ident_repeats, id.options.selection, setup.degree
+            ),
+        ));
         if let Some(f) = id.frequency_hz {
-            configuration.push(("identification sine frequency".to_owned(), format!("{f} Hz (whole periods in {n} samples)")));
+            configuration
+                .push(("identification sine frequency".to_owned(), format!("{f} Hz (whole periods in {n} samples)")));
         }
     }
     let report = write_iteration_report(
@@ -293,7 +335,10 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
     }
     if let Some(id) = ident {
         if let Some(f) = id.frequency_hz {
-            println!("identification sine: {} Hz asked, {f} Hz used (whole periods in {n} samples)", args.ident_frequency);
+            println!(
+                "identification sine: {} Hz asked, {f} Hz used (whole periods in {n} samples)",
+                args.ident_frequency
+            );
         }
         println!("identified nonlinearity q(y) (paper Tables 1, 3):");
         let (h, rows) = coefficient_rows(&id.nonlinearity);
@@ -302,7 +347,12 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
     println!("convergence ({}, λ = {}, {:?}):", outcome.strategy, args.gain, mode);
     let (h, rows) = convergence_rows(&outcome);
     print!("{}", text_table(&h, &rows));
-    println!("stopped: {:?}; best run {} at {:.4}%", outcome.stop, outcome.best_run, 100.0 * outcome.runs[outcome.best_run - 1].error);
+    println!(
+        "stopped: {:?}; best run {} at {:.4}%",
+        outcome.stop,
+        outcome.best_run,
+        100.0 * outcome.runs[outcome.best_run - 1].error
+    );
     let ch = &written.channels[0];
     println!(
         "best drive -> {} (16-bit, scale {:.4e}, quantisation max {:.3e}, rms {:.3e} {})",

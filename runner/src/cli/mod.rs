@@ -99,7 +99,9 @@ pub fn run(cli: Cli) -> Result<()> {
     });
     match cli.command {
         Command::Info { fmu } => info::run(&fmu),
-        Command::Simulate { rig, drive, out, mode, lead_in } => simulate::run(&rig, &drive, &out, mode, lead_in, cli.quiet),
+        Command::Simulate { rig, drive, out, mode, lead_in } => {
+            simulate::run(&rig, &drive, &out, mode, lead_in, cli.quiet)
+        }
         Command::Frf(args) => frf::run(&args, cli.quiet),
         Command::Target(args) => target::run(&args, cli.quiet),
         Command::Iterate(args) => iterate::run(&args, cli.quiet),
@@ -113,6 +115,10 @@ pub fn exit_code(error: &Error) -> i32 {
     match error {
         Error::Fmu { .. } => 3,
         Error::Numeric(_) => 4,
-        Error::Import { .. } | Error::Config { .. } | Error::FileFormat { .. } | Error::InvalidArgument(_) | Error::Io { .. } => 1,
+        Error::Import { .. }
+        | Error::Config { .. }
+        | Error::FileFormat { .. }
+        | Error::InvalidArgument(_)
+        | Error::Io { .. } => 1,
     }
 }

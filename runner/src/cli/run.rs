@@ -18,7 +18,12 @@ pub fn run(script: &Path, set: &[String], out: Option<&Path>, quiet: bool) -> Re
     // The script's final value is not output: scripts print what they report.
     let _value = run_file(script, RunOptions { settings, out_dir: out_dir.clone(), progress: !quiet })?;
     if !quiet {
-        eprintln!("{}: done in {:.1} s, output in {}", script.display(), started.elapsed().as_secs_f64(), out_dir.display());
+        eprintln!(
+            "{}: done in {:.1} s, output in {}",
+            script.display(),
+            started.elapsed().as_secs_f64(),
+            out_dir.display()
+        );
     }
     Ok(())
 }

@@ -39,7 +39,11 @@ pub fn run(rig_path: &Path, drive_path: &Path, out_path: &Path, mode: Mode, lead
         mode,
         system.hold(),
         out_path.display(),
-        if report.any() { format!("; limits clipped peak {:?}, rate {:?} samples", report.peak_clipped, report.rate_clipped) } else { String::new() }
+        if report.any() {
+            format!("; limits clipped peak {:?}, rate {:?} samples", report.peak_clipped, report.rate_clipped)
+        } else {
+            String::new()
+        }
     );
     Ok(())
 }

@@ -75,7 +75,9 @@ pub fn run(args: &TargetArgs, quiet: bool) -> Result<()> {
     response.write(&args.out)?;
     drive.write(&drive_path)?;
     if !quiet {
-        let rms_of = |r: &Record| r.names.iter().zip(&r.data).map(|(n, d)| format!("{n} {:.4}", rms(d))).collect::<Vec<_>>().join(", ");
+        let rms_of = |r: &Record| {
+            r.names.iter().zip(&r.data).map(|(n, d)| format!("{n} {:.4}", rms(d))).collect::<Vec<_>>().join(", ")
+        };
         println!(
             "target: {n} samples at {fs} Hz, {:?}, drive band {}–{} Hz rms {} seed {} through {}",
             args.mode,

@@ -13,7 +13,14 @@ use super::ffi;
 
 unsafe extern "C" {
     /// Defined in logger.c; variadic, so it can only be declared, not defined, in Rust.
-    fn runner_fmu_logger(env: ffi::ComponentEnvironment, instance: ffi::Str, status: ffi::Status, category: ffi::Str, message: ffi::Str, ...);
+    fn runner_fmu_logger(
+        env: ffi::ComponentEnvironment,
+        instance: ffi::Str,
+        status: ffi::Status,
+        category: ffi::Str,
+        message: ffi::Str,
+        ...
+    );
     fn calloc(count: usize, size: usize) -> *mut c_void;
     fn free(ptr: *mut c_void);
 }
@@ -152,8 +159,9 @@ pub unsafe extern "C" fn runner_fmu_log_message(
 ) {
     let _ = std::panic::catch_unwind(|| {
         // SAFETY: see the function contract.
-        let (category, text, instance) =
-            unsafe { (text(category, "(no category)"), text(message, "(no message)"), text(instance, "(no instance)")) };
+        let (category, text, instance) = unsafe {
+            (text(category, "(no category)"), text(message, "(no message)"), text(instance, "(no instance)"))
+        };
         let message = LogMessage { status, category, text };
         if env.is_null() {
             eprintln!("FMU instance '{instance}' {} [{}]: {}", status_name(status), message.category, message.text);
@@ -179,14 +187,26 @@ mod tests {
         let cat = CString::new("logAll").unwrap();
         // SAFETY: valid strings and matching variadic arguments.
         unsafe {
-            log(cb.component_environment, std::ptr::null(), ffi::WARNING, cat.as_ptr(), fmt.as_ptr(), 7 as c_int, 2.5f64, s.as_ptr());
+            log(
+                cb.component_environment,
+                std::ptr::null(),
+                ffi::WARNING,
+                cat.as_ptr(),
+                fmt.as_ptr(),
+                7 as c_int,
+                2.5f64,
+                s.as_ptr(),
+            );
             log(cb.component_environment, std::ptr::null(), 42, std::ptr::null(), std::ptr::null());
             let long = CString::new("%s").unwrap();
             let big = CString::new("z".repeat(5000)).unwrap();
             log(cb.component_environment, std::ptr::null(), ffi::ERROR, std::ptr::null(), long.as_ptr(), big.as_ptr());
         }
         let got = sink.drain();
-        assert_eq!(got[0], LogMessage { status: ffi::WARNING, category: "logAll".into(), text: "x = 7, y = 2.50, s = hello".into() });
+        assert_eq!(
+            got[0],
+            LogMessage { status: ffi::WARNING, category: "logAll".into(), text: "x = 7, y = 2.50, s = hello".into() }
+        );
         assert_eq!(got[1], LogMessage { status: 42, category: "(no category)".into(), text: "(no message)".into() });
         assert_eq!(got[2].text.len(), 5000);
         assert_eq!(status_name(42), "invalid status 42");

@@ -99,13 +99,10 @@ pub struct ModelDescription {
 impl ModelDescription {
     /// Parses and checks: fmiVersion 2.0, a CoSimulation element, a usable model identifier.
     pub fn parse(xml: &str) -> Result<ModelDescription, String> {
-        let min: MinModelDescription =
-            fmi::schema::deserialize(xml).map_err(|e| format!("modelDescription.xml is not a valid FMI model description: {e}"))?;
+        let min: MinModelDescription = fmi::schema::deserialize(xml)
+            .map_err(|e| format!("modelDescription.xml is not a valid FMI model description: {e}"))?;
         if min.fmi_version.trim() != "2.0" {
-            return Err(format!(
-                "fmiVersion is \"{}\"; the runner imports FMI 2.0 only",
-                min.fmi_version
-            ));
+            return Err(format!("fmiVersion is \"{}\"; the runner imports FMI 2.0 only", min.fmi_version));
         }
         let md = Fmi2ModelDescription::from_str(xml)
             .map_err(|e| format!("modelDescription.xml does not follow the FMI 2.0 schema: {e}"))?;
@@ -136,7 +133,9 @@ impl ModelDescription {
             .collect();
         let capabilities = Capabilities {
             needs_execution_tool: cs.needs_execution_tool.unwrap_or(false),
-            can_handle_variable_communication_step_size: cs.can_handle_variable_communication_step_size.unwrap_or(false),
+            can_handle_variable_communication_step_size: cs
+                .can_handle_variable_communication_step_size
+                .unwrap_or(false),
             can_interpolate_inputs: cs.can_interpolate_inputs.unwrap_or(false),
             max_output_derivative_order: cs.max_output_derivative_order.unwrap_or(0),
             can_run_asynchronously: cs.can_run_asynchronuously.unwrap_or(false),
@@ -207,12 +206,7 @@ fn units(xml: &str) -> Result<Vec<Option<String>>, String> {
     Ok(vars
         .children()
         .filter(|n| n.has_tag_name("ScalarVariable"))
-        .map(|sv| {
-            sv.children()
-                .find(|n| n.has_tag_name("Real"))
-                .and_then(|r| r.attribute("unit"))
-                .map(str::to_owned)
-        })
+        .map(|sv| sv.children().find(|n| n.has_tag_name("Real")).and_then(|r| r.attribute("unit")).map(str::to_owned))
         .collect())
 }
 
@@ -250,7 +244,10 @@ mod tests {
     fn rejects_other_versions_and_model_exchange_only() {
         let v3 = XML.replace("fmiVersion=\"2.0\"", "fmiVersion=\"3.0\"");
         assert!(ModelDescription::parse(&v3).unwrap_err().contains("fmiVersion is \"3.0\""));
-        let me = XML.replace("<CoSimulation modelIdentifier=\"m_1\" canInterpolateInputs=\"true\"/>", "<ModelExchange modelIdentifier=\"m_1\"/>");
+        let me = XML.replace(
+            "<CoSimulation modelIdentifier=\"m_1\" canInterpolateInputs=\"true\"/>",
+            "<ModelExchange modelIdentifier=\"m_1\"/>",
+        );
         assert!(ModelDescription::parse(&me).unwrap_err().contains("Model Exchange only"));
     }
 }

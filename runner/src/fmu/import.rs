@@ -36,7 +36,8 @@ pub fn inspect(path: &Path) -> Result<Inspection> {
     let mut archive = Archive::open(path).map_err(import)?;
     let xml = archive.read_text(MODEL_DESCRIPTION).map_err(import)?;
     let description = ModelDescription::parse(&xml).map_err(import)?;
-    let binaries = archive.names().filter(|n| n.starts_with("binaries/") && !n.ends_with('/')).map(str::to_owned).collect();
+    let binaries =
+        archive.names().filter(|n| n.starts_with("binaries/") && !n.ends_with('/')).map(str::to_owned).collect();
     Ok(Inspection { description, binaries })
 }
 
@@ -55,7 +56,9 @@ impl Fmu {
         let description = ModelDescription::parse(&xml).map_err(import)?;
         let binary = binary_entry(&description.model_identifier);
         if !archive.contains(&binary) {
-            return Err(import(format!("no {binary} in the archive: the FMU has no binary for this platform (linux64)")));
+            return Err(import(format!(
+                "no {binary} in the archive: the FMU has no binary for this platform (linux64)"
+            )));
         }
         let dir = tempfile::Builder::new()
             .prefix("runner-fmu-")
@@ -80,7 +83,10 @@ impl Fmu {
 
     /// The name used in messages: the file name of the archive.
     pub fn name(&self) -> String {
-        self.path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| self.path.display().to_string())
+        self.path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| self.path.display().to_string())
     }
 
     /// A new co-simulation instance; `echo_log` prints the FMU's warnings and errors to stderr.

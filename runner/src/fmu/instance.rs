@@ -28,8 +28,19 @@ pub struct Instance {
 unsafe impl Send for Instance {}
 
 impl Instance {
-    pub(super) fn new(loaded: Arc<Loaded>, fmu: &str, instance_name: &str, guid: &str, echo_log: bool) -> Result<Instance> {
-        let fail = |message: String| Error::Fmu { fmu: fmu.to_owned(), function: "fmi2Instantiate".into(), time: 0.0, message };
+    pub(super) fn new(
+        loaded: Arc<Loaded>,
+        fmu: &str,
+        instance_name: &str,
+        guid: &str,
+        echo_log: bool,
+    ) -> Result<Instance> {
+        let fail = |message: String| Error::Fmu {
+            fmu: fmu.to_owned(),
+            function: "fmi2Instantiate".into(),
+            time: 0.0,
+            message,
+        };
         let c = |s: &str| CString::new(s).map_err(|_| fail(format!("string {s:?} contains a NUL byte")));
         let (name, guid_c, uri) = (c(instance_name)?, c(guid)?, c(&loaded.resource_uri)?);
         let sink = Box::new(LogSink::new(fmu, echo_log));
@@ -50,7 +61,16 @@ impl Instance {
         if component.is_null() {
             return Err(fail(format!("returned NULL (GUID {guid}){}", log_text(&sink))));
         }
-        Ok(Instance { loaded, component, fmu: fmu.to_owned(), time: 0.0, initialized: false, fatal: false, _callbacks: cb, sink })
+        Ok(Instance {
+            loaded,
+            component,
+            fmu: fmu.to_owned(),
+            time: 0.0,
+            initialized: false,
+            fatal: false,
+            _callbacks: cb,
+            sink,
+        })
     }
 
     /// The simulation time of the last communication point reached.
@@ -76,7 +96,10 @@ impl Instance {
                     log_text(&self.sink)
                 };
                 if log_verbosity() > LogVerbosity::Quiet {
-                    eprintln!("warning: FMU '{}': {function} returned fmi2Warning at t = {} s{log}", self.fmu, self.time);
+                    eprintln!(
+                        "warning: FMU '{}': {function} returned fmi2Warning at t = {} s{log}",
+                        self.fmu, self.time
+                    );
                 }
                 Ok(())
             }
@@ -139,7 +162,8 @@ impl Instance {
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
         assert_eq!(vrs.len(), values.len());
         // SAFETY: both slices have vrs.len() elements.
-        let status = unsafe { (self.loaded.functions.set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
+        let status =
+            unsafe { (self.loaded.functions.set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
         self.check("fmi2SetReal", status)
     }
 
@@ -147,22 +171,26 @@ impl Instance {
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<()> {
         assert_eq!(vrs.len(), values.len());
         // SAFETY: both slices have vrs.len() elements.
-        let status = unsafe { (self.loaded.functions.get_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
+        let status =
+            unsafe { (self.loaded.functions.get_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
         self.check("fmi2GetReal", status)
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<()> {
         assert_eq!(vrs.len(), values.len());
         // SAFETY: both slices have vrs.len() elements.
-        let status = unsafe { (self.loaded.functions.set_integer)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
+        let status =
+            unsafe { (self.loaded.functions.set_integer)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
         self.check("fmi2SetInteger", status)
     }
 
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<()> {
         assert_eq!(vrs.len(), values.len());
-        let values: Vec<ffi::Boolean> = values.iter().map(|&b| if b { ffi::FMI2_TRUE } else { ffi::FMI2_FALSE }).collect();
+        let values: Vec<ffi::Boolean> =
+            values.iter().map(|&b| if b { ffi::FMI2_TRUE } else { ffi::FMI2_FALSE }).collect();
         // SAFETY: both slices have vrs.len() elements.
-        let status = unsafe { (self.loaded.functions.set_boolean)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
+        let status =
+            unsafe { (self.loaded.functions.set_boolean)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
         self.check("fmi2SetBoolean", status)
     }
 
@@ -172,7 +200,13 @@ impl Instance {
         assert!(vrs.len() == values.len() && vrs.len() == orders.len());
         // SAFETY: all slices have vrs.len() elements.
         let status = unsafe {
-            (self.loaded.functions.set_real_input_derivatives)(self.component, vrs.as_ptr(), vrs.len(), orders.as_ptr(), values.as_ptr())
+            (self.loaded.functions.set_real_input_derivatives)(
+                self.component,
+                vrs.as_ptr(),
+                vrs.len(),
+                orders.as_ptr(),
+                values.as_ptr(),
+            )
         };
         self.check("fmi2SetRealInputDerivatives", status)
     }
@@ -210,6 +244,7 @@ fn log_text(sink: &LogSink) -> String {
     if messages.is_empty() {
         return String::new();
     }
-    let lines: Vec<String> = messages.iter().map(|m| format!("[{} {}] {}", status_name(m.status), m.category, m.text)).collect();
+    let lines: Vec<String> =
+        messages.iter().map(|m| format!("[{} {}] {}", status_name(m.status), m.category, m.text)).collect();
     format!("; FMU log: {}", lines.join(" | "))
 }

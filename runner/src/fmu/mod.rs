@@ -14,6 +14,8 @@ mod instance;
 
 pub use binding::REQUIRED as REQUIRED_FUNCTIONS;
 pub use callbacks::{LogVerbosity, log_verbosity, set_log_verbosity};
-pub use description::{Capabilities, Causality, DefaultExperiment, Initial, ModelDescription, Value, Variability, Variable};
+pub use description::{
+    Capabilities, Causality, DefaultExperiment, Initial, ModelDescription, Value, Variability, Variable,
+};
 pub use import::{Fmu, Inspection, binary_entry, inspect};
 pub use instance::Instance;

@@ -95,7 +95,7 @@ impl CrossSpectra {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::signal::{RandomSpec, PeriodicNoise, signal_rng};
+    use crate::signal::{PeriodicNoise, RandomSpec, signal_rng};
 
     /// y = circular convolution of x with a short impulse response: H is its DFT exactly.
     #[test]

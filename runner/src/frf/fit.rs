@@ -96,7 +96,9 @@ pub fn fit_rational_points(freq_hz: &[f64], h: &[Complex64], weight: &[f64], cfg
         return Err(Error::invalid(format!("rational fit weights must be non-negative and finite, got {w}")));
     }
     let points: Vec<(f64, Complex64, f64)> = (0..h.len())
-        .filter(|&i| h[i].re.is_finite() && h[i].im.is_finite() && freq_hz[i].is_finite() && freq_hz[i] >= 0.0 && weight[i] > 0.0)
+        .filter(|&i| {
+            h[i].re.is_finite() && h[i].im.is_finite() && freq_hz[i].is_finite() && freq_hz[i] >= 0.0 && weight[i] > 0.0
+        })
         .map(|i| (freq_hz[i], h[i], weight[i]))
         .collect();
     let n_unknowns = cfg.num_order + 1 + cfg.den_order;
@@ -224,7 +226,8 @@ mod tests {
         let f: Vec<f64> = (1..400).map(|l| l as f64 * 0.025).collect();
         let hv: Vec<Complex64> = f.iter().map(|&f| h(f)).collect();
         let w = vec![1.0; f.len()];
-        let good = fit_rational_points(&f, &hv, &w, &FitConfig { num_order: 2, den_order: 4, ..Default::default() }).unwrap();
+        let good =
+            fit_rational_points(&f, &hv, &w, &FitConfig { num_order: 2, den_order: 4, ..Default::default() }).unwrap();
         let poor = fit_rational_points(&f, &hv, &w, &FitConfig::default()).unwrap();
         assert!(good.residual() < 1e-8, "{}", good.residual());
         assert!(poor.residual() > 1e-2, "{}", poor.residual());

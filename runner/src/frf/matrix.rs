@@ -78,7 +78,9 @@ pub fn measure_matrix(system: &mut dyn System, cfg: &FrfMatrixConfig) -> Result<
         }
         let mut response = system.run(&drive, RunMode::Periodic { lead_in: cfg.lead_in })?;
         if response.len() != n_out || response.iter().any(|y| y.len() != n) {
-            return Err(Error::Numeric(format!("system returned a response that is not {n_out} channels of {n} samples")));
+            return Err(Error::Numeric(format!(
+                "system returned a response that is not {n_out} channels of {n} samples"
+            )));
         }
         if let Some(noise) = noise.as_mut() {
             response.iter_mut().for_each(|y| {
@@ -177,8 +179,11 @@ impl FrfMatrix {
         let h: Vec<Option<DMatrix<Complex64>>> = bins.iter().map(|&l| self.h1_at(l)).collect();
         let mut models = Vec::with_capacity(self.n_outputs() * self.n_inputs());
         for i in 0..self.n_outputs() {
-            let weights: Vec<f64> =
-                bins.iter().zip(&h).map(|(&l, h)| if h.is_some() { self.multiple_coherence(i, l) } else { 0.0 }).collect();
+            let weights: Vec<f64> = bins
+                .iter()
+                .zip(&h)
+                .map(|(&l, h)| if h.is_some() { self.multiple_coherence(i, l) } else { 0.0 })
+                .collect();
             for j in 0..self.n_inputs() {
                 let values: Vec<Complex64> =
                     h.iter().map(|h| h.as_ref().map_or(Complex64::new(f64::NAN, 0.0), |h| h[(i, j)])).collect();

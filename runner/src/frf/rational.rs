@@ -44,7 +44,13 @@ pub struct MassSpringDamper {
 impl RationalModel {
     /// From coefficients in ascending powers of the scaled variable s/ω_ref. The denominator is
     /// normalised to be monic; `residual` and `iterations` describe the fit that produced it.
-    pub(crate) fn from_scaled(num: Vec<f64>, den: Vec<f64>, omega_ref: f64, residual: f64, iterations: usize) -> Result<Self> {
+    pub(crate) fn from_scaled(
+        num: Vec<f64>,
+        den: Vec<f64>,
+        omega_ref: f64,
+        residual: f64,
+        iterations: usize,
+    ) -> Result<Self> {
         let lead = *den.last().ok_or_else(|| Error::invalid("rational model needs a denominator"))?;
         if lead == 0.0 || !lead.is_finite() || num.is_empty() || omega_ref.is_nan() || omega_ref <= 0.0 {
             return Err(Error::Numeric("rational model has a zero leading denominator coefficient".into()));
@@ -168,7 +174,8 @@ mod tests {
         // k/(m s² + c s + k) with m = 100, c = 125.66, k = 3947.84 → monic form.
         let (m, c, k) = (100.0, 125.66, 3947.84);
         let plain = RationalModel::from_coefficients(&[k / m], &[k / m, c / m, 1.0]).unwrap();
-        let scaled = RationalModel::from_scaled(vec![k / m / 4.0], vec![k / m / 4.0, c / m / 2.0, 1.0], 2.0, 0.0, 0).unwrap();
+        let scaled =
+            RationalModel::from_scaled(vec![k / m / 4.0], vec![k / m / 4.0, c / m / 2.0, 1.0], 2.0, 0.0, 0).unwrap();
         for f in [0.0, 0.3, 1.0, 7.0] {
             let w = 2.0 * PI * f;
             let exact = Complex64::new(k, 0.0) / Complex64::new(k - m * w * w, c * w);

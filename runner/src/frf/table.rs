@@ -55,7 +55,10 @@ mod tests {
         write_csv(&path, &frf, Some(&model)).unwrap();
         let text = std::fs::read_to_string(&path).unwrap();
         let lines: Vec<&str> = text.lines().collect();
-        assert_eq!(lines[0], "frequency_hz,raw_magnitude,raw_phase_deg,smoothed_magnitude,smoothed_phase_deg,coherence");
+        assert_eq!(
+            lines[0],
+            "frequency_hz,raw_magnitude,raw_phase_deg,smoothed_magnitude,smoothed_phase_deg,coherence"
+        );
         assert_eq!(lines.len(), 1 + n / 2);
         let first: Vec<f64> = lines[1].split(',').map(|v| v.parse().unwrap()).collect();
         assert_eq!(&first[..3], &[1.0, 2.0, -90.0]);
@@ -63,7 +66,9 @@ mod tests {
         assert!((first[3] - expected.norm()).abs() < 1e-12);
         assert_eq!(first[5], 1.0);
         write_csv(&path, &frf, None).unwrap();
-        assert!(std::fs::read_to_string(&path).unwrap().starts_with("frequency_hz,raw_magnitude,raw_phase_deg,coherence\n"));
+        assert!(
+            std::fs::read_to_string(&path).unwrap().starts_with("frequency_hz,raw_magnitude,raw_phase_deg,coherence\n")
+        );
         let err = write_csv(&dir.path().join("missing/frf.csv"), &frf, None).unwrap_err().to_string();
         assert!(err.contains("missing/frf.csv"), "{err}");
     }

@@ -386,7 +386,11 @@ impl<'a> Engine<'a> {
             if let Some(files) = &self.files {
                 write_columns(&files.drive(run), &["time", "drive"], &[&self.time, &x])?;
                 match &y_true {
-                    Some(t) => write_columns(&files.response(run), &["time", "response", "response_true"], &[&self.time, &y, t])?,
+                    Some(t) => write_columns(
+                        &files.response(run),
+                        &["time", "response", "response_true"],
+                        &[&self.time, &y, t],
+                    )?,
                     None => write_columns(&files.response(run), &["time", "response"], &[&self.time, &y])?,
                 }
             }

@@ -75,7 +75,13 @@ mod tests {
         for ((a, b), yi) in p.dq(&y).unwrap().iter().zip(m.dq(&y).unwrap()).zip(y) {
             assert!((a - b).abs() < 1e-7 && (a - p.derivative(yi)).abs() < 1e-15, "q'({yi}): {a} vs {b}");
         }
-        assert!(FittedModel::new(model.clone(), vec![0.0; 3]).err().unwrap().to_string().contains("needs 4 finite parameters"));
+        assert!(
+            FittedModel::new(model.clone(), vec![0.0; 3])
+                .err()
+                .unwrap()
+                .to_string()
+                .contains("needs 4 finite parameters")
+        );
         assert!(FittedModel::new(model, vec![0.0, f64::NAN, 0.0, 0.0]).is_err());
     }
 }

@@ -1,7 +1,7 @@
 //! Frame-by-frame application of a linear operator to a long record by weighted overlap-add.
 
-use crate::iterate::mimo::Record;
 use crate::error::{Error, Result};
+use crate::iterate::mimo::Record;
 use crate::signal::hann;
 
 /// Frames of `frame_len` samples at a hop of half a frame, each multiplied by a periodic Hann
@@ -20,7 +20,9 @@ impl OverlapAdd {
     /// `frame_len` must be even and at least 4.
     pub fn new(frame_len: usize) -> Result<OverlapAdd> {
         if frame_len < 4 || !frame_len.is_multiple_of(2) {
-            return Err(Error::invalid(format!("overlap-add frame length must be even and at least 4, got {frame_len}")));
+            return Err(Error::invalid(format!(
+                "overlap-add frame length must be even and at least 4, got {frame_len}"
+            )));
         }
         Ok(OverlapAdd { window: hann(frame_len), hop: frame_len / 2 })
     }

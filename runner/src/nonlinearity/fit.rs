@@ -75,11 +75,7 @@ pub fn fit_with(model: &Model, y: &[f64], r: &[f64], options: &FitOptions) -> Re
         let (which, at) = if i < y.len() { ("y", i) } else { ("r", i - y.len()) };
         return Err(Error::invalid(format!("fit: {which}[{at}] is not finite")));
     }
-    if model.is_linear_in_parameters() {
-        linear(model, y, r)
-    } else {
-        levenberg_marquardt(model, y, r, options)
-    }
+    if model.is_linear_in_parameters() { linear(model, y, r) } else { levenberg_marquardt(model, y, r, options) }
 }
 
 fn rms(v: &[f64]) -> f64 {
@@ -96,7 +92,11 @@ fn linear(model: &Model, y: &[f64], r: &[f64]) -> Result<Fit> {
     // Scale columns to unit norm: powers of y differ by orders of magnitude.
     let scale: Vec<f64> = a.column_iter().map(|c| c.norm()).collect();
     if let Some(k) = scale.iter().position(|s| !s.is_finite()) {
-        return Err(Error::Numeric(format!("{}: basis function of '{}' is not finite over the data", model.origin().display(), names[k])));
+        return Err(Error::Numeric(format!(
+            "{}: basis function of '{}' is not finite over the data",
+            model.origin().display(),
+            names[k]
+        )));
     }
     for (k, s) in scale.iter().enumerate() {
         if *s > 0.0 {
@@ -115,9 +115,23 @@ fn linear(model: &Model, y: &[f64], r: &[f64]) -> Result<Fit> {
     let (converged, status) = if rank == names.len() {
         (true, format!("linear least squares, condition number of the scaled basis {cond:.3e}"))
     } else {
-        (false, format!("rank-deficient basis ({rank} of {} parameters determined by the data): minimum-norm solution", names.len()))
+        (
+            false,
+            format!(
+                "rank-deficient basis ({rank} of {} parameters determined by the data): minimum-norm solution",
+                names.len()
+            ),
+        )
     };
-    Ok(Fit { names, theta, residual_rms: rms(&res), converged, method: FitMethod::LinearLeastSquares, iterations: 1, status })
+    Ok(Fit {
+        names,
+        theta,
+        residual_rms: rms(&res),
+        converged,
+        method: FitMethod::LinearLeastSquares,
+        iterations: 1,
+        status,
+    })
 }
 
 /// Central-difference Jacobian ∂q(y_i; θ)/∂θ_k, N × P.
@@ -145,7 +159,11 @@ fn levenberg_marquardt(model: &Model, y: &[f64], r: &[f64], options: &FitOptions
     let p = names.len();
     let mut theta = match &options.initial {
         Some(t) if t.len() != p => {
-            return Err(Error::invalid(format!("fit: initial θ has {} values, the model has {p} ({})", t.len(), names.join(", "))));
+            return Err(Error::invalid(format!(
+                "fit: initial θ has {} values, the model has {p} ({})",
+                t.len(),
+                names.join(", ")
+            )));
         }
         Some(t) => t.clone(),
         None => model.initial().to_vec(),
@@ -156,7 +174,10 @@ fn levenberg_marquardt(model: &Model, y: &[f64], r: &[f64], options: &FitOptions
     let mut res = residual(model, y, r, &theta)?;
     let mut cost: f64 = res.iter().map(|v| v * v).sum();
     if !cost.is_finite() {
-        return Err(Error::Numeric(format!("{}: q is not finite at the initial parameters {theta:?}", model.origin().display())));
+        return Err(Error::Numeric(format!(
+            "{}: q is not finite at the initial parameters {theta:?}",
+            model.origin().display()
+        )));
     }
     let data_cost: f64 = r.iter().map(|v| v * v).sum();
     let (mut mu, mut nu) = (None::<f64>, 2.0);
@@ -235,5 +256,13 @@ fn levenberg_marquardt(model: &Model, y: &[f64], r: &[f64], options: &FitOptions
             nu *= 2.0;
         }
     }
-    Ok(Fit { names, theta, residual_rms: (cost / y.len() as f64).sqrt(), converged, method: FitMethod::LevenbergMarquardt, iterations, status })
+    Ok(Fit {
+        names,
+        theta,
+        residual_rms: (cost / y.len() as f64).sqrt(),
+        converged,
+        method: FitMethod::LevenbergMarquardt,
+        iterations,
+        status,
+    })
 }

@@ -9,7 +9,6 @@ mod fit;
 mod model;
 pub(crate) mod sandbox;
 
-pub use fit::{fit, fit_with, Fit, FitMethod, FitOptions};
+pub use fit::{Fit, FitMethod, FitOptions, fit, fit_with};
 pub use model::{Derivative, Model};
 pub use sandbox::MAX_OPERATIONS;
-

@@ -15,7 +15,7 @@ use std::cmp::Ordering;
 use std::path::{Path, PathBuf};
 
 use nalgebra::DMatrix;
-use rhai::{CallFnOptions, Dynamic, Engine, FuncArgs, Map, Scope, AST};
+use rhai::{AST, CallFnOptions, Dynamic, Engine, FuncArgs, Map, Scope};
 
 use super::sandbox;
 use crate::error::{Error, Result};
@@ -107,11 +107,17 @@ impl Model {
         };
         let bad = |message: String| Error::Config { path: origin.clone(), line: None, column: None, message };
         if !defines("params", 0)? {
-            return Err(bad("a nonlinearity model must define `fn params()` returning a map of parameter names to initial values".into()));
+            return Err(bad(
+                "a nonlinearity model must define `fn params()` returning a map of parameter names to initial values"
+                    .into(),
+            ));
         }
-        let (has_basis, has_dbasis, has_q, has_dq) = (defines("basis", 1)?, defines("dbasis", 1)?, defines("q", 2)?, defines("dq", 2)?);
+        let (has_basis, has_dbasis, has_q, has_dq) =
+            (defines("basis", 1)?, defines("dbasis", 1)?, defines("q", 2)?, defines("dq", 2)?);
         if !has_basis && !has_q {
-            return Err(bad("a nonlinearity model must define `fn basis(y)` (linear in its parameters) or `fn q(y, p)`".into()));
+            return Err(bad(
+                "a nonlinearity model must define `fn basis(y)` (linear in its parameters) or `fn q(y, p)`".into(),
+            ));
         }
         if has_dbasis && !has_basis {
             return Err(bad("`fn dbasis(y)` needs `fn basis(y)`".into()));
@@ -121,7 +127,10 @@ impl Model {
         }
         let mut scope = Scope::new();
         for (name, value) in constants {
-            if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') || name.starts_with(|c: char| c.is_ascii_digit()) {
+            if name.is_empty()
+                || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+                || name.starts_with(|c: char| c.is_ascii_digit())
+            {
                 return Err(Error::invalid(format!("model constant name '{name}' is not an identifier")));
             }
             scope.push_constant_dynamic(name.to_string(), value.clone());
@@ -165,10 +174,9 @@ impl Model {
 
     fn read_params(&mut self) -> Result<()> {
         let mut scope = self.constants.clone();
-        let map = self
-            .call(&mut scope, "params", ())?
-            .try_cast::<Map>()
-            .ok_or_else(|| self.error("`fn params()` must return a map of parameter names to initial values, like #{ a0: 0.0 }".into()))?;
+        let map = self.call(&mut scope, "params", ())?.try_cast::<Map>().ok_or_else(|| {
+            self.error("`fn params()` must return a map of parameter names to initial values, like #{ a0: 0.0 }".into())
+        })?;
         if map.is_empty() {
             return Err(self.error("`fn params()` returned no parameters".into()));
         }
@@ -240,7 +248,8 @@ impl Model {
     /// θ as the map the script sees as `p`. Each sample gets its own copy (not a shared value),
     /// so a script that assigns to `p` cannot change θ for the samples after it.
     fn parameter_map(&self, theta: &[f64]) -> Dynamic {
-        let map: Map = self.names.iter().zip(theta).map(|(n, t)| (n.as_str().into(), Dynamic::from_float(*t))).collect();
+        let map: Map =
+            self.names.iter().zip(theta).map(|(n, t)| (n.as_str().into(), Dynamic::from_float(*t))).collect();
         Dynamic::from_map(map)
     }
 
@@ -268,7 +277,11 @@ impl Model {
                 .into_array()
                 .map_err(|t| self.error(format!("`fn {name}(y)` must return an array, got {t}")))?;
             if arr.len() != n {
-                return Err(self.error(format!("`fn {name}(y)` returned {} values at y = {yi}; the model has {n} parameters ({})", arr.len(), self.names.join(", "))));
+                return Err(self.error(format!(
+                    "`fn {name}(y)` returned {} values at y = {yi}; the model has {n} parameters ({})",
+                    arr.len(),
+                    self.names.join(", ")
+                )));
             }
             for (r, d) in row.iter_mut().zip(&arr) {
                 *r = self.number(d, &format!("an element of `{name}(y)`"))?;
@@ -313,14 +326,18 @@ impl Model {
         let plus: Vec<f64> = y.iter().zip(&h).map(|(v, h)| v + h).collect();
         let minus: Vec<f64> = y.iter().zip(&h).map(|(v, h)| v - h).collect();
         let (qp, qm) = (self.q_vec(&plus, theta)?, self.q_vec(&minus, theta)?);
-        let values = qp.iter().zip(&qm).zip(plus.iter().zip(&minus)).map(|((a, b), (p, m))| (a - b) / (p - m)).collect();
+        let values =
+            qp.iter().zip(&qm).zip(plus.iter().zip(&minus)).map(|((a, b), (p, m))| (a - b) / (p - m)).collect();
         Ok(Derivative { values, numerical: true })
     }
 
     /// The N × P matrix of basis values (row i: basis(y_i)). Only for models linear in θ.
     pub fn basis_matrix(&self, y: &[f64]) -> Result<DMatrix<f64>> {
         if !self.has_basis {
-            return Err(Error::invalid(format!("model {} defines no `fn basis(y)`: it is not linear in its parameters", self.origin.display())));
+            return Err(Error::invalid(format!(
+                "model {} defines no `fn basis(y)`: it is not linear in its parameters",
+                self.origin.display()
+            )));
         }
         let mut a = DMatrix::zeros(y.len(), self.names.len());
         self.map_basis("basis", y, |i, row| a.row_mut(i).copy_from_slice(row))?;
@@ -330,7 +347,7 @@ impl Model {
 
 #[cfg(test)]
 mod tests {
-    use super::{natural_cmp, Model};
+    use super::{Model, natural_cmp};
     use crate::error::Error;
     use std::cmp::Ordering;
 

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::{plot_error, PALETTE};
+use super::{PALETTE, plot_error};
 use crate::error::{Error, Result};
 
 /// One strategy's curve: errors in percent for runs 0, 1, 2, ...
@@ -39,15 +39,27 @@ pub fn write_svg(path: &Path, title: &str, series: &[ConvergenceSeries]) -> Resu
         .map_err(|e| plot_error(path, e))?;
     for (i, s) in series.iter().enumerate() {
         let color = PALETTE[i % PALETTE.len()];
-        let points: Vec<(f64, f64)> =
-            s.error_percent.iter().enumerate().filter(|(_, e)| e.is_finite() && **e > 0.0).map(|(r, e)| (r as f64, *e)).collect();
+        let points: Vec<(f64, f64)> = s
+            .error_percent
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| e.is_finite() && **e > 0.0)
+            .map(|(r, e)| (r as f64, *e))
+            .collect();
         chart
             .draw_series(LineSeries::new(points.clone(), color.stroke_width(2)))
             .map_err(|e| plot_error(path, e))?
             .label(s.label)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
-        chart.draw_series(points.into_iter().map(|p| Circle::new(p, 3, color.filled()))).map_err(|e| plot_error(path, e))?;
+        chart
+            .draw_series(points.into_iter().map(|p| Circle::new(p, 3, color.filled())))
+            .map_err(|e| plot_error(path, e))?;
     }
-    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(|e| plot_error(path, e))?;
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| plot_error(path, e))?;
     root.present().map_err(|e| plot_error(path, e))
 }

@@ -66,7 +66,8 @@ pub fn write_svg(
     chart.configure_mesh().x_desc("frequency [Hz]").y_desc("|H|").draw().map_err(|e| plot_err(&e))?;
     let styles = series_styles(smoothed.is_some(), reference.is_some());
     for (series, (label, color, dashed)) in all.iter().zip(&styles) {
-        draw_line(&mut chart, series.iter().map(|p| (p.0, p.1.norm())), *color, *dashed, label).map_err(|e| plot_err(&e))?;
+        draw_line(&mut chart, series.iter().map(|p| (p.0, p.1.norm())), *color, *dashed, label)
+            .map_err(|e| plot_err(&e))?;
     }
     chart
         .configure_series_labels()
@@ -77,13 +78,21 @@ pub fn write_svg(
 
     // Phase, unwrapped, log frequency.
     let phases: Vec<Vec<(f64, f64)>> = all.iter().map(|s| unwrapped_phase_deg(s)).collect();
-    let (plo, phi) = phases.iter().flatten().map(|p| p.1).filter(|v| v.is_finite()).fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(v), b.max(v)));
+    let (plo, phi) = phases
+        .iter()
+        .flatten()
+        .map(|p| p.1)
+        .filter(|v| v.is_finite())
+        .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(v), b.max(v)));
     let mut chart = ChartBuilder::on(&middle)
         .caption("FRF phase", ("sans-serif", 16))
         .margin(10)
         .x_label_area_size(35)
         .y_label_area_size(60)
-        .build_cartesian_2d(f_range.clone().log_scale().with_key_points(decade_ticks(&f_range)), (plo - 10.0)..(phi + 10.0))
+        .build_cartesian_2d(
+            f_range.clone().log_scale().with_key_points(decade_ticks(&f_range)),
+            (plo - 10.0)..(phi + 10.0),
+        )
         .map_err(|e| plot_err(&e))?;
     chart.configure_mesh().x_desc("frequency [Hz]").y_desc("phase [deg]").draw().map_err(|e| plot_err(&e))?;
     for (series, (label, color, dashed)) in phases.iter().zip(&styles) {
@@ -99,7 +108,8 @@ pub fn write_svg(
         .build_cartesian_2d(f_range.clone().log_scale().with_key_points(decade_ticks(&f_range)), 0.0..1.05)
         .map_err(|e| plot_err(&e))?;
     chart.configure_mesh().x_desc("frequency [Hz]").y_desc("coherence γ²").draw().map_err(|e| plot_err(&e))?;
-    draw_line(&mut chart, bins.map(|l| (frf.frequency(l), coherence[l])), BLUE, false, "coherence").map_err(|e| plot_err(&e))?;
+    draw_line(&mut chart, bins.map(|l| (frf.frequency(l), coherence[l])), BLUE, false, "coherence")
+        .map_err(|e| plot_err(&e))?;
 
     root.present().map_err(|e| plot_err(&e))
 }
@@ -145,7 +155,8 @@ where
         chart.draw_series(LineSeries::new(points, style))
     }
     .map_err(|e| e.to_string())?;
-    anno.label(label.to_string()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+    anno.label(label.to_string())
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
     Ok(())
 }
 

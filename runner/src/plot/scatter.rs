@@ -5,7 +5,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::{finite_range, plot_error, PALETTE};
+use super::{PALETTE, finite_range, plot_error};
 use crate::error::{Error, Result};
 
 /// A set of (y, x − C̃y) points.
@@ -16,15 +16,26 @@ pub struct ScatterSet<'a> {
 }
 
 /// `fitted` maps y to the fitted q(y); it is drawn over the span of the data.
-pub fn write_svg(path: &Path, title: &str, sets: &[ScatterSet], fitted: Option<(&str, &dyn Fn(f64) -> f64)>) -> Result<()> {
+pub fn write_svg(
+    path: &Path,
+    title: &str,
+    sets: &[ScatterSet],
+    fitted: Option<(&str, &dyn Fn(f64) -> f64)>,
+) -> Result<()> {
     if sets.iter().all(|s| s.y.is_empty()) {
         return Err(Error::invalid("nonlinearity plot: no points"));
     }
     if let Some(s) = sets.iter().find(|s| s.y.len() != s.residual.len()) {
-        return Err(Error::invalid(format!("nonlinearity plot: set '{}' has {} y values and {} residuals", s.label, s.y.len(), s.residual.len())));
+        return Err(Error::invalid(format!(
+            "nonlinearity plot: set '{}' has {} y values and {} residuals",
+            s.label,
+            s.y.len(),
+            s.residual.len()
+        )));
     }
     let (x0, x1) = finite_range(sets.iter().flat_map(|s| s.y.iter().copied())).expect("non-empty");
-    let curve: Option<Vec<(f64, f64)>> = fitted.map(|(_, q)| (0..=200).map(|i| x0 + (x1 - x0) * i as f64 / 200.0).map(|y| (y, q(y))).collect());
+    let curve: Option<Vec<(f64, f64)>> =
+        fitted.map(|(_, q)| (0..=200).map(|i| x0 + (x1 - x0) * i as f64 / 200.0).map(|y| (y, q(y))).collect());
     let ys = sets.iter().flat_map(|s| s.residual.iter().copied()).chain(curve.iter().flatten().map(|p| p.1));
     let (y0, y1) = finite_range(ys).ok_or_else(|| Error::invalid("nonlinearity plot: no finite residual"))?;
     let root = SVGBackend::new(path, (800, 600)).into_drawing_area();
@@ -40,7 +51,12 @@ pub fn write_svg(path: &Path, title: &str, sets: &[ScatterSet], fitted: Option<(
     for (i, s) in sets.iter().enumerate() {
         let color = PALETTE[(i + 1) % PALETTE.len()];
         chart
-            .draw_series(s.y.iter().zip(s.residual).filter(|(a, b)| a.is_finite() && b.is_finite()).map(|(a, b)| Circle::new((*a, *b), 2, color.mix(0.6).filled())))
+            .draw_series(
+                s.y.iter()
+                    .zip(s.residual)
+                    .filter(|(a, b)| a.is_finite() && b.is_finite())
+                    .map(|(a, b)| Circle::new((*a, *b), 2, color.mix(0.6).filled())),
+            )
             .map_err(|e| plot_error(path, e))?
             .label(s.label)
             .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.filled()));
@@ -52,6 +68,11 @@ pub fn write_svg(path: &Path, title: &str, sets: &[ScatterSet], fitted: Option<(
             .label(label)
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
     }
-    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(|e| plot_error(path, e))?;
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| plot_error(path, e))?;
     root.present().map_err(|e| plot_error(path, e))
 }

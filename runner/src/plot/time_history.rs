@@ -5,7 +5,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::{finite_range, plot_error, PALETTE};
+use super::{PALETTE, finite_range, plot_error};
 use crate::error::{Error, Result};
 
 pub struct Trace<'a> {
@@ -16,7 +16,14 @@ pub struct Trace<'a> {
 
 /// `responses` go in the upper panel, `drives` in the lower one; samples at `fs`, drawn over
 /// `[t0, t1)` seconds.
-pub fn write_svg(path: &Path, title: &str, fs: f64, window: (f64, f64), responses: &[Trace], drives: &[Trace]) -> Result<()> {
+pub fn write_svg(
+    path: &Path,
+    title: &str,
+    fs: f64,
+    window: (f64, f64),
+    responses: &[Trace],
+    drives: &[Trace],
+) -> Result<()> {
     let (t0, t1) = window;
     if !(fs > 0.0 && t1 > t0 && t0 >= 0.0) {
         return Err(Error::invalid(format!("time-history plot: bad window {t0}..{t1} s at {fs} Hz")));
@@ -24,18 +31,24 @@ pub fn write_svg(path: &Path, title: &str, fs: f64, window: (f64, f64), response
     let i0 = (t0 * fs).floor() as usize;
     let root = SVGBackend::new(path, (900, 700)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
-    let panels: Vec<(&str, &[Trace])> = [("response", responses), ("drive", drives)].into_iter().filter(|(_, t)| !t.is_empty()).collect();
+    let panels: Vec<(&str, &[Trace])> =
+        [("response", responses), ("drive", drives)].into_iter().filter(|(_, t)| !t.is_empty()).collect();
     if panels.is_empty() {
         return Err(Error::invalid("time-history plot: nothing to draw"));
     }
-    let areas = root.titled(title, ("sans-serif", 20)).map_err(|e| plot_error(path, e))?.split_evenly((panels.len(), 1));
+    let areas =
+        root.titled(title, ("sans-serif", 20)).map_err(|e| plot_error(path, e))?.split_evenly((panels.len(), 1));
     for ((name, traces), area) in panels.iter().zip(&areas) {
         let i1 = traces.iter().map(|t| t.data.len()).max().unwrap_or(0).min((t1 * fs).ceil() as usize);
         if i1 <= i0 {
-            return Err(Error::invalid(format!("time-history plot: the window starts after the end of the {name} records")));
+            return Err(Error::invalid(format!(
+                "time-history plot: the window starts after the end of the {name} records"
+            )));
         }
-        let (y0, y1) = finite_range(traces.iter().flat_map(|t| t.data[i0.min(t.data.len())..i1.min(t.data.len())].iter().copied()))
-            .ok_or_else(|| Error::invalid(format!("time-history plot: no finite {name} sample in the window")))?;
+        let (y0, y1) = finite_range(
+            traces.iter().flat_map(|t| t.data[i0.min(t.data.len())..i1.min(t.data.len())].iter().copied()),
+        )
+        .ok_or_else(|| Error::invalid(format!("time-history plot: no finite {name} sample in the window")))?;
         let mut chart = ChartBuilder::on(area)
             .margin(10)
             .x_label_area_size(35)
@@ -49,14 +62,20 @@ pub fn write_svg(path: &Path, title: &str, fs: f64, window: (f64, f64), response
             let pts: Vec<(f64, f64)> = (i0..i1.min(t.data.len())).map(|i| (i as f64 / fs, t.data[i])).collect();
             let series = if t.dashed {
                 // Dashes: draw every other short segment.
-                let segs: Vec<PathElement<(f64, f64)>> = pts.windows(2).step_by(2).map(|w| PathElement::new(vec![w[0], w[1]], style)).collect();
+                let segs: Vec<PathElement<(f64, f64)>> =
+                    pts.windows(2).step_by(2).map(|w| PathElement::new(vec![w[0], w[1]], style)).collect();
                 chart.draw_series(segs).map_err(|e| plot_error(path, e))?
             } else {
                 chart.draw_series(LineSeries::new(pts, style)).map_err(|e| plot_error(path, e))?
             };
             series.label(t.label).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
         }
-        chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(|e| plot_error(path, e))?;
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| plot_error(path, e))?;
     }
     root.present().map_err(|e| plot_error(path, e))
 }

@@ -16,9 +16,16 @@ pub enum Block {
     Paragraph(String),
     /// A two-column table of settings (configuration, versions, seeds).
     KeyValues(Vec<(String, String)>),
-    Table { caption: String, header: Vec<String>, rows: Vec<Vec<String>> },
+    Table {
+        caption: String,
+        header: Vec<String>,
+        rows: Vec<Vec<String>>,
+    },
     /// An SVG figure, inlined.
-    Figure { caption: String, svg: String },
+    Figure {
+        caption: String,
+        svg: String,
+    },
 }
 
 #[derive(Clone, Debug)]
@@ -92,7 +99,13 @@ impl Report {
                     let _ = writeln!(h, "</table>");
                 }
                 Block::Figure { caption, svg } => {
-                    let _ = writeln!(h, "<figure id=\"fig{}\">{}<figcaption>{}</figcaption></figure>", i, strip_prolog(svg), esc(caption));
+                    let _ = writeln!(
+                        h,
+                        "<figure id=\"fig{}\">{}<figcaption>{}</figcaption></figure>",
+                        i,
+                        strip_prolog(svg),
+                        esc(caption)
+                    );
                 }
             }
         }
@@ -140,8 +153,15 @@ mod tests {
         let mut r = Report::new("Study <1>");
         r.push(Block::Paragraph("a & b".into()))
             .push(Block::KeyValues(vec![("seed".into(), "7".into())]))
-            .push(Block::Table { caption: "errors".into(), header: vec!["run".into(), "error %".into()], rows: vec![vec!["0".into(), "100".into()]] })
-            .push(Block::Figure { caption: "fig".into(), svg: "<?xml version=\"1.0\"?>\n<svg width=\"10\"></svg>".into() });
+            .push(Block::Table {
+                caption: "errors".into(),
+                header: vec!["run".into(), "error %".into()],
+                rows: vec![vec!["0".into(), "100".into()]],
+            })
+            .push(Block::Figure {
+                caption: "fig".into(),
+                svg: "<?xml version=\"1.0\"?>\n<svg width=\"10\"></svg>".into(),
+            });
         r.versions("Duffing", "{abc}");
         let html = r.render();
         assert!(html.contains("<h1>Study &lt;1&gt;</h1>"));

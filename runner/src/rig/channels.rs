@@ -42,7 +42,9 @@ impl ResolvedRig {
                 Some(v) if v.causality == causality && matches!(v.value, Value::Real(_)) => Ok(v),
                 found => {
                     let problem = match found {
-                        Some(v) => format!("is a {} {} variable, not a Real {causality}", v.causality, v.value.type_name()),
+                        Some(v) => {
+                            format!("is a {} {} variable, not a Real {causality}", v.causality, v.value.type_name())
+                        }
                         None => "does not exist".into(),
                     };
                     let hint = nearest(variable, candidates.iter().copied())
@@ -56,14 +58,24 @@ impl ResolvedRig {
                 }
             }
         };
-        let drive = rig.config.drive.iter().map(|c| find("drive", &c.name, &c.variable, Causality::Input)).collect::<Result<Vec<_>>>()?;
-        let response =
-            rig.config.response.iter().map(|c| find("response", &c.name, &c.variable, Causality::Output)).collect::<Result<Vec<_>>>()?;
+        let drive = rig
+            .config
+            .drive
+            .iter()
+            .map(|c| find("drive", &c.name, &c.variable, Causality::Input))
+            .collect::<Result<Vec<_>>>()?;
+        let response = rig
+            .config
+            .response
+            .iter()
+            .map(|c| find("response", &c.name, &c.variable, Causality::Output))
+            .collect::<Result<Vec<_>>>()?;
         let mut starts = Vec::new();
         for (name, value) in &rig.config.parameters {
             let Some(var) = md.variable(name).filter(|v| v.causality == Causality::Parameter) else {
                 let params: Vec<&str> = md.with_causality(Causality::Parameter).map(|v| v.name.as_str()).collect();
-                let hint = nearest(name, params.iter().copied()).map(|n| format!("; did you mean '{n}'?")).unwrap_or_default();
+                let hint =
+                    nearest(name, params.iter().copied()).map(|n| format!("; did you mean '{n}'?")).unwrap_or_default();
                 return Err(fail(format!(
                     "parameter '{name}' is not a parameter of {fmu}. Its parameters are: {}{hint}",
                     if params.is_empty() { "(none)".to_owned() } else { params.join(", ") }
@@ -72,10 +84,15 @@ impl ResolvedRig {
             let vr = var.value_reference;
             let start = match (&var.value, *value) {
                 (Value::Real(_), StartValue::Number(x)) => Start::Real(vr, x),
-                (Value::Integer(_), StartValue::Number(x)) if x.fract() == 0.0 && x.abs() <= i32::MAX as f64 => Start::Integer(vr, x as i32),
+                (Value::Integer(_), StartValue::Number(x)) if x.fract() == 0.0 && x.abs() <= i32::MAX as f64 => {
+                    Start::Integer(vr, x as i32)
+                }
                 (Value::Boolean(_), StartValue::Boolean(b)) => Start::Boolean(vr, b),
                 (ty, v) => {
-                    return Err(fail(format!("parameter '{name}' is {} in the FMU; {v:?} does not fit", ty.type_name())));
+                    return Err(fail(format!(
+                        "parameter '{name}' is {} in the FMU; {v:?} does not fit",
+                        ty.type_name()
+                    )));
                 }
             };
             starts.push(start);

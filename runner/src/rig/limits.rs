@@ -35,7 +35,13 @@ pub struct Limited {
 }
 
 /// Applies `limits` (one per channel) to `drive` sampled at `fs`; `names` are for messages.
-pub fn enforce_limits(drive: &[Vec<f64>], limits: &[Limits], names: &[&str], fs: f64, periodic: bool) -> Result<Limited> {
+pub fn enforce_limits(
+    drive: &[Vec<f64>],
+    limits: &[Limits],
+    names: &[&str],
+    fs: f64,
+    periodic: bool,
+) -> Result<Limited> {
     let mut report = LimitReport { peak_clipped: vec![0; drive.len()], rate_clipped: vec![0; drive.len()] };
     let mut out = Vec::with_capacity(drive.len());
     let mut wrap_slope = Vec::with_capacity(drive.len());

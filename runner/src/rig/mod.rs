@@ -138,7 +138,12 @@ impl Rig {
         if config.drive.is_empty() || config.response.is_empty() {
             return Err(invalid("a rig needs at least one drive and one response channel".into()));
         }
-        let mut names: Vec<&str> = config.drive.iter().map(|c| c.name.as_str()).chain(config.response.iter().map(|c| c.name.as_str())).collect();
+        let mut names: Vec<&str> = config
+            .drive
+            .iter()
+            .map(|c| c.name.as_str())
+            .chain(config.response.iter().map(|c| c.name.as_str()))
+            .collect();
         names.sort_unstable();
         if let Some(w) = names.windows(2).find(|w| w[0] == w[1]) {
             return Err(invalid(format!("channel name '{}' is used twice", w[0])));
@@ -190,7 +195,8 @@ mod tests {
 
     #[test]
     fn unknown_key_has_line_and_column() {
-        let (line, column, message) = config_error(&YAML.replace("record_length: 2048", "record_length: 2048\nsampel_rate: 3"));
+        let (line, column, message) =
+            config_error(&YAML.replace("record_length: 2048", "record_length: 2048\nsampel_rate: 3"));
         assert_eq!((line, column), (Some(4), Some(1)));
         assert!(message.contains("unknown field `sampel_rate`"), "{message}");
     }
@@ -201,7 +207,9 @@ mod tests {
         assert_eq!(line, Some(5));
         assert!(column.is_some());
         assert!(message.contains("invalid type"), "{message}");
-        let (line, _, message) = config_error(&YAML.replace("hold: auto\n", "").replace("record_length: 2048\n", "record_length: 2048\nhold: cubic\n"));
+        let (line, _, message) = config_error(
+            &YAML.replace("hold: auto\n", "").replace("record_length: 2048\n", "record_length: 2048\nhold: cubic\n"),
+        );
         assert_eq!(line, Some(4));
         assert!(message.contains("unknown variant `cubic`"), "{message}");
     }

@@ -66,12 +66,12 @@ impl Header {
         if blocks == 0 {
             return Err(header.key_error("NUM_HEADER_BLOCKS", "must be at least 1"));
         }
-        let size = blocks
-            .checked_mul(BLOCK_BYTES)
-            .filter(|&size| size <= bytes.len())
-            .ok_or_else(|| {
-                header.key_error("NUM_HEADER_BLOCKS", &format!("truncated header: {blocks} blocks of 512 bytes, file has {} bytes", bytes.len()))
-            })?;
+        let size = blocks.checked_mul(BLOCK_BYTES).filter(|&size| size <= bytes.len()).ok_or_else(|| {
+            header.key_error(
+                "NUM_HEADER_BLOCKS",
+                &format!("truncated header: {blocks} blocks of 512 bytes, file has {} bytes", bytes.len()),
+            )
+        })?;
         if num_params < FIXED_KEYS.len() || num_params > blocks * RECORDS_PER_BLOCK {
             return Err(header.key_error(
                 "NUM_PARAMS",
@@ -93,7 +93,10 @@ impl Header {
         if let Some(&first) = self.index.get(&record.key) {
             return Err(format_error(
                 &self.path,
-                format!("bad header: key {} at offset {} repeats the one at offset {}", record.key, record.offset, self.records[first].offset),
+                format!(
+                    "bad header: key {} at offset {} repeats the one at offset {}",
+                    record.key, record.offset, self.records[first].offset
+                ),
             ));
         }
         self.index.insert(record.key.clone(), self.records.len());
@@ -117,7 +120,9 @@ impl Header {
     /// An error about `key`, naming the file, the key, its value and offset when present.
     pub fn key_error(&self, key: &str, message: &str) -> Error {
         match self.record(key) {
-            Some(r) => format_error(&self.path, format!("header key {key} = '{}' (offset {}): {message}", r.value, r.offset)),
+            Some(r) => {
+                format_error(&self.path, format!("header key {key} = '{}' (offset {}): {message}", r.value, r.offset))
+            }
             None => format_error(&self.path, format!("header key {key}: {message}")),
         }
     }
@@ -176,7 +181,10 @@ fn decode_record(path: &Path, bytes: &[u8], offset: usize) -> Result<Record> {
     let raw = &bytes[offset..offset + RECORD_BYTES];
     let key = decode_field(&raw[..KEY_BYTES]);
     if !key.bytes().all(|b| b.is_ascii_graphic()) {
-        return Err(format_error(path, format!("bad header: record at offset {offset} has a key that is not ASCII text: {key:?}")));
+        return Err(format_error(
+            path,
+            format!("bad header: record at offset {offset} has a key that is not ASCII text: {key:?}"),
+        ));
     }
     Ok(Record { key, value: decode_field(&raw[KEY_BYTES..]), offset })
 }
@@ -208,13 +216,15 @@ pub(crate) fn encode(path: &Path, format: &str, records: &[(String, String)]) ->
 
 /// Latin-1, NUL padded, always leaving room for the terminating NUL C readers expect.
 fn encode_field(path: &Path, key: &str, what: &str, text: &str, width: usize) -> Result<Vec<u8>> {
-    let mut field: Vec<u8> = text
-        .chars()
-        .map(|c| u8::try_from(u32::from(c)).ok().filter(|&b| b != 0))
-        .collect::<Option<_>>()
-        .ok_or_else(|| format_error(path, format!("header key {key}: {what} '{text}' has characters outside Latin-1")))?;
+    let mut field: Vec<u8> =
+        text.chars().map(|c| u8::try_from(u32::from(c)).ok().filter(|&b| b != 0)).collect::<Option<_>>().ok_or_else(
+            || format_error(path, format!("header key {key}: {what} '{text}' has characters outside Latin-1")),
+        )?;
     if field.len() >= width {
-        return Err(format_error(path, format!("header key {key}: {what} '{text}' is {} bytes; at most {} fit", field.len(), width - 1)));
+        return Err(format_error(
+            path,
+            format!("header key {key}: {what} '{text}' is {} bytes; at most {} fit", field.len(), width - 1),
+        ));
     }
     field.resize(width, 0);
     Ok(field)
@@ -291,9 +301,13 @@ mod tests {
     fn value_too_long_or_not_latin1_is_an_error() {
         let path = Path::new("h.rsp");
         let long = "x".repeat(96);
-        assert!(encode(path, "BINARY", &records(&[("DESC.CHAN_1", &long)])).unwrap_err().to_string().contains("at most 95"));
+        assert!(
+            encode(path, "BINARY", &records(&[("DESC.CHAN_1", &long)])).unwrap_err().to_string().contains("at most 95")
+        );
         assert!(encode(path, "BINARY", &records(&[("DESC.CHAN_1", &"x".repeat(95))])).is_ok());
         assert!(encode(path, "BINARY", &records(&[("UNITS.CHAN_1", "°C")])).is_ok());
-        assert!(encode(path, "BINARY", &records(&[("UNITS.CHAN_1", "kΩ")])).unwrap_err().to_string().contains("Latin-1"));
+        assert!(
+            encode(path, "BINARY", &records(&[("UNITS.CHAN_1", "kΩ")])).unwrap_err().to_string().contains("Latin-1")
+        );
     }
 }

@@ -69,11 +69,29 @@ mod tests {
         assert_eq!(layout.stored_points(), Some(8));
         assert_eq!(layout.data_bytes(2), Some(32));
         // Group 0: ch0 points 0..4, then ch1 points 0..4; group 1: ch0 4..8, ch1 4..8.
-        let order: Vec<(usize, usize)> =
-            (0..16).map(|i| (0..2).flat_map(|c| (0..8).map(move |p| (c, p))).find(|&(c, p)| layout.index(c, p) == i).unwrap()).collect();
+        let order: Vec<(usize, usize)> = (0..16)
+            .map(|i| (0..2).flat_map(|c| (0..8).map(move |p| (c, p))).find(|&(c, p)| layout.index(c, p) == i).unwrap())
+            .collect();
         assert_eq!(
             order,
-            [(0, 0), (0, 1), (0, 2), (0, 3), (1, 0), (1, 1), (1, 2), (1, 3), (0, 4), (0, 5), (0, 6), (0, 7), (1, 4), (1, 5), (1, 6), (1, 7)]
+            [
+                (0, 0),
+                (0, 1),
+                (0, 2),
+                (0, 3),
+                (1, 0),
+                (1, 1),
+                (1, 2),
+                (1, 3),
+                (0, 4),
+                (0, 5),
+                (0, 6),
+                (0, 7),
+                (1, 4),
+                (1, 5),
+                (1, 6),
+                (1, 7)
+            ]
         );
     }
 

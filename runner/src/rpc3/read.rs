@@ -68,7 +68,10 @@ fn describe(header: &Header) -> Result<Description> {
         Some(order) => order,
         None if format == "ASCII" => return Err(header.key_error("FORMAT", "ASCII data is not supported, only binary")),
         None => {
-            return Err(header.key_error("FORMAT", "unknown format; expected BINARY, BINARY_IEEE_LITTLE_END or BINARY_IEEE_BIG_END"));
+            return Err(header.key_error(
+                "FORMAT",
+                "unknown format; expected BINARY, BINARY_IEEE_LITTLE_END or BINARY_IEEE_BIG_END",
+            ));
         }
     };
     if header.opt_text("FILE_TYPE").is_some_and(|t| t != "TIME_HISTORY") {
@@ -76,8 +79,9 @@ fn describe(header: &Header) -> Result<Description> {
     }
     let data_type = match header.opt_text("DATA_TYPE") {
         None => DataType::ShortInteger, // the documented default
-        Some(name) => DataType::from_header_name(name)
-            .ok_or_else(|| header.key_error("DATA_TYPE", "unknown data type; expected SHORT_INTEGER or FLOATING_POINT"))?,
+        Some(name) => DataType::from_header_name(name).ok_or_else(|| {
+            header.key_error("DATA_TYPE", "unknown data type; expected SHORT_INTEGER or FLOATING_POINT")
+        })?,
     };
     let channels = header.usize("CHANNELS")?;
     if channels == 0 {
@@ -94,11 +98,13 @@ fn describe(header: &Header) -> Result<Description> {
     }
     let pts_per_group = header.usize("PTS_PER_GROUP")?;
     if pts_per_group == 0 || pts_per_group % pts_per_frame != 0 {
-        return Err(header.key_error("PTS_PER_GROUP", &format!("must be a positive multiple of PTS_PER_FRAME = {pts_per_frame}")));
+        return Err(header
+            .key_error("PTS_PER_GROUP", &format!("must be a positive multiple of PTS_PER_FRAME = {pts_per_frame}")));
     }
     let frames = header.usize("FRAMES")?;
     let layout = Layout { channels, pts_per_frame, pts_per_group, frames };
-    let frame_points = layout.frame_points().ok_or_else(|| header.key_error("FRAMES", "FRAMES × PTS_PER_FRAME overflows"))?;
+    let frame_points =
+        layout.frame_points().ok_or_else(|| header.key_error("FRAMES", "FRAMES × PTS_PER_FRAME overflows"))?;
     let samples = match header.opt_usize("SAMPLES")? {
         Some(n) if n > frame_points => {
             return Err(header.key_error("SAMPLES", &format!("exceeds FRAMES × PTS_PER_FRAME = {frame_points}")));

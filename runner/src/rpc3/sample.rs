@@ -62,8 +62,12 @@ pub(crate) fn decode(bytes: &[u8], data_type: DataType, order: ByteOrder) -> f64
     match (data_type, order) {
         (DataType::ShortInteger, ByteOrder::Little) => f64::from(i16::from_le_bytes([bytes[0], bytes[1]])),
         (DataType::ShortInteger, ByteOrder::Big) => f64::from(i16::from_be_bytes([bytes[0], bytes[1]])),
-        (DataType::FloatingPoint, ByteOrder::Little) => f64::from(f32::from_le_bytes([bytes[0], bytes[1], bytes[2], bytes[3]])),
-        (DataType::FloatingPoint, ByteOrder::Big) => f64::from(f32::from_be_bytes([bytes[0], bytes[1], bytes[2], bytes[3]])),
+        (DataType::FloatingPoint, ByteOrder::Little) => {
+            f64::from(f32::from_le_bytes([bytes[0], bytes[1], bytes[2], bytes[3]]))
+        }
+        (DataType::FloatingPoint, ByteOrder::Big) => {
+            f64::from(f32::from_be_bytes([bytes[0], bytes[1], bytes[2], bytes[3]]))
+        }
     }
 }
 

@@ -128,7 +128,8 @@ fn encode(path: &Path, history: &TimeHistory, options: &WriteOptions) -> Result<
     };
     let time_type = options.time_type.unwrap_or_else(|| TimeType::for_path(path));
 
-    let peaks: Vec<f64> = history.channels.iter().map(|c| c.data.iter().fold(0.0, |m: f64, x| m.max(x.abs()))).collect();
+    let peaks: Vec<f64> =
+        history.channels.iter().map(|c| c.data.iter().fold(0.0, |m: f64, x| m.max(x.abs()))).collect();
     // format_real round-trips exactly, so readers decode with the very scale used here.
     let quantisers: Vec<Quantiser> = peaks.iter().map(|&peak| Quantiser::for_peak(options.data_type, peak)).collect();
 
@@ -156,7 +157,8 @@ fn encode(path: &Path, history: &TimeHistory, options: &WriteOptions) -> Result<
     .collect();
     for (c, (channel, q)) in history.channels.iter().zip(&quantisers).enumerate() {
         let n = c + 1;
-        let (lo, hi) = channel.data.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| (lo.min(x), hi.max(x)));
+        let (lo, hi) =
+            channel.data.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| (lo.min(x), hi.max(x)));
         for (key, value) in [
             ("DESC", channel.name.clone()),
             ("UNITS", channel.unit.clone()),

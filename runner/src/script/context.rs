@@ -29,7 +29,12 @@ pub struct Context {
 }
 
 impl Context {
-    pub fn new(out_dir: PathBuf, script_dir: PathBuf, settings: Vec<(String, rhai::Dynamic)>, progress: bool) -> Context {
+    pub fn new(
+        out_dir: PathBuf,
+        script_dir: PathBuf,
+        settings: Vec<(String, rhai::Dynamic)>,
+        progress: bool,
+    ) -> Context {
         Context {
             out_dir,
             script_dir,

@@ -19,12 +19,19 @@ fn innermost(e: EvalAltResult) -> (String, Position) {
             (format!("stopped after {MAX_OPERATIONS} operations (an endless loop?)"), pos)
         }
         EvalAltResult::ErrorTerminated(_, pos) => (
-            format!("stopped: the script computed for more than {} s without calling the API (an endless loop?)", MAX_SCRIPT_TIME.as_secs_f64()),
+            format!(
+                "stopped: the script computed for more than {} s without calling the API (an endless loop?)",
+                MAX_SCRIPT_TIME.as_secs_f64()
+            ),
             pos,
         ),
-        EvalAltResult::ErrorStackOverflow(pos) => (format!("too many nested function calls (at most {MAX_CALL_LEVELS})"), pos),
+        EvalAltResult::ErrorStackOverflow(pos) => {
+            (format!("too many nested function calls (at most {MAX_CALL_LEVELS})"), pos)
+        }
         EvalAltResult::ErrorModuleNotFound(name, pos) => (
-            format!("cannot import '{name}': import is disabled in the sandbox; run a sibling script with run_script(\"name.rhai\")"),
+            format!(
+                "cannot import '{name}': import is disabled in the sandbox; run a sibling script with run_script(\"name.rhai\")"
+            ),
             pos,
         ),
         // A host function's error: its message is the runner error's text.

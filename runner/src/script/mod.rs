@@ -27,9 +27,12 @@ use crate::error::{Error, Result};
 
 /// A `--set key=value` setting as the script sees it: an integer, a float, else a string.
 pub fn parse_setting(text: &str) -> Result<(String, Dynamic)> {
-    let (key, value) = text.split_once('=').ok_or_else(|| Error::invalid(format!("--set '{text}': expected key=value")))?;
+    let (key, value) =
+        text.split_once('=').ok_or_else(|| Error::invalid(format!("--set '{text}': expected key=value")))?;
     let key = key.trim();
-    let identifier = !key.is_empty() && key.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') && !key.starts_with(|c: char| c.is_ascii_digit());
+    let identifier = !key.is_empty()
+        && key.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+        && !key.starts_with(|c: char| c.is_ascii_digit());
     if !identifier {
         return Err(Error::invalid(format!("--set '{text}': '{key}' is not a valid variable name")));
     }

@@ -22,8 +22,12 @@ impl Options {
     pub fn new(function: &'static str, map: Map, allowed: &[&str]) -> Result<Options> {
         for key in map.keys() {
             if !allowed.contains(&key.as_str()) {
-                let hint = nearest(key, allowed.iter().copied()).map(|n| format!("; did you mean '{n}'?")).unwrap_or_default();
-                return Err(Error::invalid(format!("{function}: unknown option '{key}' (options: {}){hint}", allowed.join(", "))));
+                let hint =
+                    nearest(key, allowed.iter().copied()).map(|n| format!("; did you mean '{n}'?")).unwrap_or_default();
+                return Err(Error::invalid(format!(
+                    "{function}: unknown option '{key}' (options: {}){hint}",
+                    allowed.join(", ")
+                )));
             }
         }
         Ok(Options { function, map })
@@ -100,7 +104,8 @@ impl Options {
     /// `band: [lo, hi]` in Hz.
     pub fn opt_band(&self, key: &str) -> Result<Option<Band>> {
         let Some(d) = self.map.get(key) else { return Ok(None) };
-        let pair = d.clone().into_array().ok().filter(|a| a.len() == 2).and_then(|a| Some((number(&a[0])?, number(&a[1])?)));
+        let pair =
+            d.clone().into_array().ok().filter(|a| a.len() == 2).and_then(|a| Some((number(&a[0])?, number(&a[1])?)));
         let (lo, hi) = pair.ok_or_else(|| self.bad(key, "an array [lo, hi] of two numbers in Hz", d))?;
         Band::new(lo, hi).map(Some).map_err(|e| self.invalid(e))
     }

@@ -5,8 +5,8 @@ use std::sync::{Arc, Mutex};
 use crate::frf::{Frf, RationalModel};
 use crate::ident::Polynomial;
 use crate::iterate::{FittedModel, Restoring};
-use crate::simulate::FmuSystem;
 use crate::signal::Band;
+use crate::simulate::FmuSystem;
 
 /// A sampled record: one channel at `fs`, with the band it was made in when known (a target
 /// inherits its drive's band, which the iteration then limits every drive update to).

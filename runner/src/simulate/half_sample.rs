@@ -52,7 +52,11 @@ impl HalfSampleAdvance {
         fwd.process_with_scratch(&mut self.buffer, &mut self.scratch);
         for (k, value) in self.buffer.iter_mut().enumerate() {
             let signed = if 2 * k < n { k as f64 } else { k as f64 - n as f64 };
-            *value *= if 2 * k == n { Complex64::default() } else { Complex64::from_polar(1.0 / n as f64, PI * signed / n as f64) };
+            *value *= if 2 * k == n {
+                Complex64::default()
+            } else {
+                Complex64::from_polar(1.0 / n as f64, PI * signed / n as f64)
+            };
         }
         inv.process_with_scratch(&mut self.buffer, &mut self.scratch);
         self.buffer.iter().map(|c| c.re).collect()

@@ -87,7 +87,10 @@ pub fn write_iteration_report(dir: &Path, r: &IterationReport) -> Result<PathBuf
         }
         None => frf_plot::write_svg(&path, &r.frf.frf, Some(&r.frf.model), None)?,
     }
-    report.figure_from_file("Raw H1, smoothed and (bundled Duffing) analytic FRF with coherence (paper Figs. 2, 5).", &path)?;
+    report.figure_from_file(
+        "Raw H1, smoothed and (bundled Duffing) analytic FRF with coherence (paper Figs. 2, 5).",
+        &path,
+    )?;
 
     if let Some(ident) = r.identification {
         report.push(Block::Heading("Identified nonlinearity".into()));
@@ -95,7 +98,9 @@ pub fn write_iteration_report(dir: &Path, r: &IterationReport) -> Result<PathBuf
             (super::IdentExcitation::Sine { amplitude, frequency_hz }, Some(f)) => {
                 format!("sine {amplitude} at {f} Hz (asked {frequency_hz} Hz, moved to whole periods in the record)")
             }
-            (super::IdentExcitation::Random { rms, seed }, _) => format!("band-limited periodic noise rms {rms}, seed {seed}"),
+            (super::IdentExcitation::Random { rms, seed }, _) => {
+                format!("band-limited periodic noise rms {rms}, seed {seed}")
+            }
             (e, _) => format!("{e:?}"),
         };
         report.push(Block::Paragraph(format!(
@@ -103,8 +108,17 @@ pub fn write_iteration_report(dir: &Path, r: &IterationReport) -> Result<PathBuf
             ident.options.selection,
             ident.options.lowpass_hz.map_or("none".to_owned(), |f| format!("{f} Hz"))
         )));
-        report.push(table("coefficients of q(y) = a0 + a1 y + a2 y² + a3 y³ + ... (paper Tables 1, 3)", coefficient_rows(&ident.nonlinearity)));
-        let (y, residual) = crate::ident::linear_inverse_residual(&ident.drive, &ident.response, &r.frf.bins, ident.options.lowpass_hz, r.sample_rate)?;
+        report.push(table(
+            "coefficients of q(y) = a0 + a1 y + a2 y² + a3 y³ + ... (paper Tables 1, 3)",
+            coefficient_rows(&ident.nonlinearity),
+        ));
+        let (y, residual) = crate::ident::linear_inverse_residual(
+            &ident.drive,
+            &ident.response,
+            &r.frf.bins,
+            ident.options.lowpass_hz,
+            r.sample_rate,
+        )?;
         let w = ident.options.selection.weights(y.len())?;
         let pick = |keep: bool| -> (Vec<f64>, Vec<f64>) {
             y.iter().zip(&residual).zip(&w).filter(|(_, wi)| (**wi > 0.0) == keep).map(|((a, b), _)| (*a, *b)).unzip()
@@ -118,7 +132,8 @@ pub fn write_iteration_report(dir: &Path, r: &IterationReport) -> Result<PathBuf
         let q = &ident.nonlinearity.polynomial;
         let path = dir.join(NONLINEARITY_SVG);
         scatter::write_svg(&path, "x - C~ y against y", &sets, Some(("fitted q(y)", &|v| q.eval(v))))?;
-        report.figure_from_file("Nonlinearity: x − C̃y against y with the fitted curve (paper Figs. 6–8, 10).", &path)?;
+        report
+            .figure_from_file("Nonlinearity: x − C̃y against y with the fitted curve (paper Figs. 6–8, 10).", &path)?;
     }
 
     report.push(Block::Heading("Time histories".into()));
@@ -131,10 +146,19 @@ pub fn write_iteration_report(dir: &Path, r: &IterationReport) -> Result<PathBuf
         "target against achieved response, and drive",
         r.sample_rate,
         window,
-        &[Trace { label: "target", data: r.target, dashed: false }, Trace { label: &achieved, data: &out.best_response, dashed: true }],
+        &[
+            Trace { label: "target", data: r.target, dashed: false },
+            Trace { label: &achieved, data: &out.best_response, dashed: true },
+        ],
         &[Trace { label: "drive", data: &out.best_drive, dashed: false }],
     )?;
-    report.figure_from_file(format!("Target and best achieved response, and the best drive, {:.1}–{:.1} s (paper Figs. 1, 12).", window.0, window.1), &path)?;
+    report.figure_from_file(
+        format!(
+            "Target and best achieved response, and the best drive, {:.1}–{:.1} s (paper Figs. 1, 12).",
+            window.0, window.1
+        ),
+        &path,
+    )?;
 
     report.versions(r.fmu_name, r.fmu_guid);
     report.write(dir)

@@ -6,9 +6,11 @@ use num_complex::Complex64;
 
 use crate::error::{Error, Result};
 use crate::frf::{FitConfig, Frf, FrfConfig, FrfMode, RationalModel, fit_rational, measure};
-use crate::ident::{DegreeChoice, IdentOptions, Nonlinearity, RecordSelection, averaged_response, identify_nonlinearity};
+use crate::ident::{
+    DegreeChoice, IdentOptions, Nonlinearity, RecordSelection, averaged_response, identify_nonlinearity,
+};
 use crate::iterate::{Broyden, Conventional, Strategy, SystemIdentification};
-use crate::signal::{Band, MeasurementNoise, PeriodicNoise, RandomSpec, sine, signal_rng};
+use crate::signal::{Band, MeasurementNoise, PeriodicNoise, RandomSpec, signal_rng, sine};
 use crate::system::{RunMode, System};
 
 /// The Jacobian strategy of an iteration (paper sections 3–5).
@@ -166,7 +168,12 @@ pub fn measure_smoothed_frf(
 
 /// Identifies q from the setup's excitation: `ident_repeats` runs averaged, x − C̃y fitted on the
 /// setup's record selection, low-passed first under noise.
-pub fn identify(system: &mut dyn System, c_tilde_bins: &[Complex64], n: usize, setup: &StudySetup) -> Result<Identification> {
+pub fn identify(
+    system: &mut dyn System,
+    c_tilde_bins: &[Complex64],
+    n: usize,
+    setup: &StudySetup,
+) -> Result<Identification> {
     let fs = system.sample_rate();
     let (drive, frequency_hz) = match setup.ident {
         IdentExcitation::Sine { amplitude, frequency_hz } => {
@@ -179,7 +186,12 @@ pub fn identify(system: &mut dyn System, c_tilde_bins: &[Complex64], n: usize, s
         }
     };
     let response = averaged_response(system, &drive, setup.mode, setup.ident_repeats, setup.noise)?;
-    let options = IdentOptions { degree: setup.degree, selection: setup.selection, lowpass_hz: setup.ident_lowpass_hz(fs), sample_rate: fs };
+    let options = IdentOptions {
+        degree: setup.degree,
+        selection: setup.selection,
+        lowpass_hz: setup.ident_lowpass_hz(fs),
+        sample_rate: fs,
+    };
     let nonlinearity = identify_nonlinearity(&drive, &response, c_tilde_bins, &options)?;
     Ok(Identification { excitation: setup.ident, frequency_hz, drive, response, options, nonlinearity })
 }
@@ -187,7 +199,8 @@ pub fn identify(system: &mut dyn System, c_tilde_bins: &[Complex64], n: usize, s
 /// Measures what `setup.method` needs on `system` and builds the strategy for `n`-sample records.
 pub fn build_strategy(system: &mut dyn System, n: usize, setup: &StudySetup) -> Result<BuiltStrategy> {
     setup.band.check_nyquist(system.sample_rate())?;
-    let frf = measure_smoothed_frf(system, n, setup.band, setup.frf_rms, setup.frf_frames, setup.frf_seed, setup.noise)?;
+    let frf =
+        measure_smoothed_frf(system, n, setup.band, setup.frf_rms, setup.frf_frames, setup.frf_seed, setup.noise)?;
     let (strategy, identification): (Box<dyn Strategy>, _) = match setup.method {
         Method::Conventional => (Box::new(Conventional::new(&frf.bins, n)?), None),
         Method::Broyden => (Box::new(Broyden::new(&frf.bins, n)?), None),

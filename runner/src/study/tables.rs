@@ -64,7 +64,10 @@ pub fn frf_fit_rows(model: &RationalModel, mass: Option<f64>) -> Rows {
     }
     rows.push(vec!["static gain".into(), format!("{:.5}", model.static_gain())]);
     rows.push(vec!["fit residual".into(), format!("{:.3e}", model.residual())]);
-    rows.push(vec!["fit passes".into(), format!("{}{}", model.iterations(), if model.converged() { "" } else { " (not converged)" })]);
+    rows.push(vec![
+        "fit passes".into(),
+        format!("{}{}", model.iterations(), if model.converged() { "" } else { " (not converged)" }),
+    ]);
     (header, rows)
 }
 
@@ -102,7 +105,10 @@ mod tests {
 
     #[test]
     fn text_table_aligns_columns() {
-        let t = text_table(&["run".into(), "error %".into()], &[vec!["0".into(), "100.0000".into()], vec!["10".into(), "0.1".into()]]);
+        let t = text_table(
+            &["run".into(), "error %".into()],
+            &[vec!["0".into(), "100.0000".into()], vec!["10".into(), "0.1".into()]],
+        );
         assert_eq!(t, "run   error %\n0    100.0000\n10        0.1\n");
     }
 }

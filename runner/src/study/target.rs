@@ -16,7 +16,14 @@ pub struct Target {
 /// Drives every input channel with its own realisation of white periodic noise over `band` at
 /// drive rms `rms` (channel after channel from one generator seeded `seed`) and returns the
 /// response in `mode`. The noise is exactly periodic over `n` samples.
-pub fn make_target(system: &mut dyn System, n: usize, band: Band, rms: f64, seed: u64, mode: RunMode) -> Result<Target> {
+pub fn make_target(
+    system: &mut dyn System,
+    n: usize,
+    band: Band,
+    rms: f64,
+    seed: u64,
+    mode: RunMode,
+) -> Result<Target> {
     if !(rms > 0.0 && rms.is_finite()) {
         return Err(Error::invalid(format!("target drive rms must be positive, got {rms}")));
     }

@@ -30,7 +30,13 @@ pub struct Setup {
 pub const TWO_ACTUATOR: Setup = Setup { fs: 64.0, n: 2048, band: Band { lo: 0.1, hi: 6.0 }, level: 0.05 };
 
 pub fn two_actuator(kp: f64) -> NativeSystem<two_actuator::TwoActuator> {
-    NativeSystem::new(64.0, &[("kp_front", kp), ("kp_rear", kp)], &["drive_front", "drive_rear"], &["y_front", "y_rear"]).unwrap()
+    NativeSystem::new(
+        64.0,
+        &[("kp_front", kp), ("kp_rear", kp)],
+        &["drive_front", "drive_rear"],
+        &["y_front", "y_rear"],
+    )
+    .unwrap()
 }
 
 /// Quarter car: 128 Hz, 4096 samples, road 0.5–15 Hz (body mode ≈ 1.2 Hz, wheel hop ≈ 12 Hz).
@@ -42,7 +48,9 @@ pub fn quarter_car(outputs: &[&str]) -> NativeSystem<quarter_car::QuarterCar> {
 
 /// Independent periodic-noise realisations per channel (stream = channel of `seed`).
 pub fn drive_noise(s: Setup, channels: usize, rms: f64, seed: u64) -> Vec<Vec<f64>> {
-    let mut g = PeriodicNoise::new(s.n, s.fs, &RandomSpec { band: s.band, rms, spectrum: runner::signal::Spectrum::White }).unwrap();
+    let mut g =
+        PeriodicNoise::new(s.n, s.fs, &RandomSpec { band: s.band, rms, spectrum: runner::signal::Spectrum::White })
+            .unwrap();
     (0..channels)
         .map(|c| {
             let mut rng = signal_rng(seed);
@@ -88,14 +96,31 @@ pub fn inverse(bins: &[DMatrix<Complex64>], n: usize) -> BlockCirculant {
 
 /// Sysid: C̃ = pinv of the low-level FRF matrix, q fitted to 5 averaged runs of random drive at
 /// the target level.
-pub fn sysid(sys: &mut dyn System, s: Setup, low: &[DMatrix<Complex64>], coupling: Coupling) -> MimoSystemIdentification {
+pub fn sysid(
+    sys: &mut dyn System,
+    s: Setup,
+    low: &[DMatrix<Complex64>],
+    coupling: Coupling,
+) -> MimoSystemIdentification {
     let mut c_tilde = inverse(low, s.n);
     let x = drive_noise(s, sys.n_inputs(), s.level, 99);
     let y = averaged_response_mimo(sys, &x, PERIODIC, 5, None).unwrap();
-    let opts = IdentOptions { degree: DegreeChoice::Fixed(3), selection: RecordSelection::Full, lowpass_hz: None, sample_rate: s.fs };
+    let opts = IdentOptions {
+        degree: DegreeChoice::Fixed(3),
+        selection: RecordSelection::Full,
+        lowpass_hz: None,
+        sample_rate: s.fs,
+    };
     let q = identify_response_nonlinearity(&x, &y, &mut c_tilde, &opts, coupling).unwrap();
     for (i, row) in q.terms.iter().enumerate() {
-        let cells: Vec<String> = row.iter().map(|p| p.as_ref().map_or("-".into(), |p| format!("{:.4e}", p.coefficients.iter().map(|a| a.abs()).fold(0.0, f64::max)))).collect();
+        let cells: Vec<String> = row
+            .iter()
+            .map(|p| {
+                p.as_ref().map_or("-".into(), |p| {
+                    format!("{:.4e}", p.coefficients.iter().map(|a| a.abs()).fold(0.0, f64::max))
+                })
+            })
+            .collect();
         println!("  q drive {i}: max |coef| per response {:?}, residual rms {:.3e}", cells, q.residual_rms[i]);
     }
     MimoSystemIdentification::new(c_tilde, q).unwrap()
@@ -120,9 +145,17 @@ pub fn two_actuator_linear(f: f64) -> DMatrix<Complex64> {
     let w = 2.0 * PI * f;
     let jw = Complex64::new(0.0, w);
     let (zf, zr) = (kf + jw * cf, kr + jw * cr);
-    let k = DMatrix::from_row_slice(2, 2, &[zf + zr - w * w * m, a * zf - b * zr, a * zf - b * zr, a * a * zf + b * b * zr - w * w * j]);
+    let k = DMatrix::from_row_slice(
+        2,
+        2,
+        &[zf + zr - w * w * m, a * zf - b * zr, a * zf - b * zr, a * a * zf + b * b * zr - w * w * j],
+    );
     let bmat = DMatrix::from_row_slice(2, 2, &[zf, zr, a * zf, -b * zr]);
-    let t = DMatrix::from_row_slice(2, 2, &[Complex64::new(1.0, 0.0), Complex64::new(pf, 0.0), Complex64::new(1.0, 0.0), Complex64::new(-pr, 0.0)]);
+    let t = DMatrix::from_row_slice(
+        2,
+        2,
+        &[Complex64::new(1.0, 0.0), Complex64::new(pf, 0.0), Complex64::new(1.0, 0.0), Complex64::new(-pr, 0.0)],
+    );
     t * k.try_inverse().unwrap() * bmat
 }
 

@@ -62,9 +62,19 @@ pub fn run_src(source: &str) -> Run {
 }
 
 pub fn float(m: &Map, key: &str) -> f64 {
-    m.get(key).unwrap_or_else(|| panic!("no '{key}' in {m:?}")).as_float().unwrap_or_else(|_| panic!("'{key}' is not a float"))
+    m.get(key)
+        .unwrap_or_else(|| panic!("no '{key}' in {m:?}"))
+        .as_float()
+        .unwrap_or_else(|_| panic!("'{key}' is not a float"))
 }
 
 pub fn floats(m: &Map, key: &str) -> Vec<f64> {
-    m.get(key).unwrap_or_else(|| panic!("no '{key}'")).clone().into_array().unwrap().iter().map(|d| d.as_float().unwrap()).collect()
+    m.get(key)
+        .unwrap_or_else(|| panic!("no '{key}'"))
+        .clone()
+        .into_array()
+        .unwrap()
+        .iter()
+        .map(|d| d.as_float().unwrap())
+        .collect()
 }

@@ -40,7 +40,10 @@ impl Default for Xml {
 impl Xml {
     pub fn render(&self) -> String {
         let cs = if self.co_simulation {
-            format!(r#"<CoSimulation modelIdentifier="probe" canInterpolateInputs="{}" canHandleVariableCommunicationStepSize="true"/>"#, self.can_interpolate)
+            format!(
+                r#"<CoSimulation modelIdentifier="probe" canInterpolateInputs="{}" canHandleVariableCommunicationStepSize="true"/>"#,
+                self.can_interpolate
+            )
         } else {
             String::new()
         };

@@ -135,16 +135,22 @@ mod tests {
         let bins: Vec<DMatrix<Complex64>> = (0..=n / 2)
             .map(|l| {
                 let t = l as f64;
-                DMatrix::from_row_slice(2, 2, &[
-                    Complex64::new(1.0 + 0.1 * t, 0.05 * t),
-                    Complex64::new(0.3, 0.0),
-                    Complex64::new(-0.2, 0.1),
-                    Complex64::new(0.8, -0.02 * t),
-                ])
+                DMatrix::from_row_slice(
+                    2,
+                    2,
+                    &[
+                        Complex64::new(1.0 + 0.1 * t, 0.05 * t),
+                        Complex64::new(0.3, 0.0),
+                        Complex64::new(-0.2, 0.1),
+                        Complex64::new(0.8, -0.02 * t),
+                    ],
+                )
             })
             .collect();
         let mut b = MimoBroyden::new(&bins, n, PseudoInverse::default()).unwrap();
-        let rec = |f: f64, s: f64| -> Record { (0..2).map(|c| (0..n).map(|i| s * ((c + 1) as f64 * f * i as f64).sin()).collect()).collect() };
+        let rec = |f: f64, s: f64| -> Record {
+            (0..2).map(|c| (0..n).map(|i| s * ((c + 1) as f64 * f * i as f64).sin()).collect()).collect()
+        };
         let (x0, y0, x1, y1) = (rec(0.7, 1.0), rec(0.3, 1.0), rec(0.9, 0.5), rec(0.4, 0.7));
         b.observe(&x0, &y0).unwrap();
         b.observe(&x1, &y1).unwrap();

@@ -102,7 +102,9 @@ pub fn iterate_mimo(
         Some(z) => target.iter().map(|t| noise_sigma(z, t)).collect::<Result<_>>()?,
         None => vec![0.0; n_out],
     };
-    let floor = (sigmas.iter().zip(&norms).map(|(s, t)| (s * (n as f64).sqrt() / t).powi(2)).sum::<f64>() / n_out as f64).sqrt();
+    let floor = (sigmas.iter().zip(&norms).map(|(s, t)| (s * (n as f64).sqrt() / t).powi(2)).sum::<f64>()
+        / n_out as f64)
+        .sqrt();
 
     let mut x: Record = strategy.initial_drive(target)?.iter().map(|c| band.apply(c)).collect();
     let mut runs: Vec<MimoRunRecord> = Vec::new();
@@ -125,9 +127,13 @@ pub fn iterate_mimo(
         }
         let y_true = match system.run(&x, config.mode) {
             Ok(y) if y.iter().flatten().all(|v| v.is_finite()) => y,
-            Ok(_) if best.is_some() => return finish(runs, StopReason::Failed(format!("run {run}: non-finite response")), best),
+            Ok(_) if best.is_some() => {
+                return finish(runs, StopReason::Failed(format!("run {run}: non-finite response")), best);
+            }
             Ok(_) => return Err(Error::Numeric(format!("run {run}: the system returned a non-finite response"))),
-            Err(Error::Numeric(msg)) if best.is_some() => return finish(runs, StopReason::Failed(format!("run {run}: {msg}")), best),
+            Err(Error::Numeric(msg)) if best.is_some() => {
+                return finish(runs, StopReason::Failed(format!("run {run}: {msg}")), best);
+            }
             Err(e) => return Err(e),
         };
         let (y, true_error) = match &config.noise {

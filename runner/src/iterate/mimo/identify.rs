@@ -141,11 +141,20 @@ pub fn identify_response_nonlinearity(
 
 /// Weighted least squares of r ≈ a0 + Σ_j Σ_{k=1..d} a_jk y_j^k, each y_j scaled to [-1, 1],
 /// solved by SVD. The constant goes to the first channel's polynomial.
-fn fit_additive(y: &[Vec<f64>], channels: &[usize], r: &[f64], w: &[f64], degree: usize) -> Result<(Vec<(usize, Polynomial)>, f64)> {
+fn fit_additive(
+    y: &[Vec<f64>],
+    channels: &[usize],
+    r: &[f64],
+    w: &[f64],
+    degree: usize,
+) -> Result<(Vec<(usize, Polynomial)>, f64)> {
     let used: Vec<usize> = (0..r.len()).filter(|&i| w[i] > 0.0).collect();
     let cols = 1 + channels.len() * degree;
     if used.len() <= cols {
-        return Err(Error::invalid(format!("an additive fit of {cols} coefficients needs more samples, got {}", used.len())));
+        return Err(Error::invalid(format!(
+            "an additive fit of {cols} coefficients needs more samples, got {}",
+            used.len()
+        )));
     }
     let scales: Vec<f64> = channels.iter().map(|&j| used.iter().map(|&i| y[j][i].abs()).fold(0.0, f64::max)).collect();
     if let Some(k) = scales.iter().position(|&s| !(s > 0.0 && s.is_finite())) {
@@ -162,7 +171,11 @@ fn fit_additive(y: &[Vec<f64>], channels: &[usize], r: &[f64], w: &[f64], degree
         w[i].sqrt() * value
     });
     let b = DVector::from_iterator(used.len(), used.iter().map(|&i| w[i].sqrt() * r[i]));
-    let c = a.clone().svd(true, true).solve(&b, 1e-12).map_err(|e| Error::Numeric(format!("nonlinearity least squares: {e}")))?;
+    let c = a
+        .clone()
+        .svd(true, true)
+        .solve(&b, 1e-12)
+        .map_err(|e| Error::Numeric(format!("nonlinearity least squares: {e}")))?;
     let rss = (&a * &c - &b).norm_squared();
     let polys = channels
         .iter()
@@ -237,7 +250,10 @@ mod tests {
             .collect();
         let opts = IdentOptions { selection: RecordSelection::Full, ..IdentOptions::new(64.0) };
         let q = identify_response_nonlinearity(&x, &y, &mut c, &opts, Coupling::Full).unwrap();
-        let expect = [[vec![0.1, 0.0, 0.0, 0.4], vec![0.0, 0.0, -0.2, 0.0]], [vec![0.0, 0.05, 0.0, 0.0], vec![0.0, 0.0, 0.0, 0.3]]];
+        let expect = [
+            [vec![0.1, 0.0, 0.0, 0.4], vec![0.0, 0.0, -0.2, 0.0]],
+            [vec![0.0, 0.05, 0.0, 0.0], vec![0.0, 0.0, 0.0, 0.3]],
+        ];
         for i in 0..2 {
             for j in 0..2 {
                 let got = &q.terms[i][j].as_ref().unwrap().coefficients;

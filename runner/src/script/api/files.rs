@@ -25,7 +25,10 @@ fn format_of(path: &Path) -> Result<Format> {
     match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
         Some("csv") => Ok(Format::Csv),
         Some("drv" | "rsp" | "tim" | "rpc") => Ok(Format::Rpc3),
-        _ => Err(Error::invalid(format!("{}: unknown file type; use .csv or an RPC III extension (.drv, .rsp, .tim, .rpc)", path.display()))),
+        _ => Err(Error::invalid(format!(
+            "{}: unknown file type; use .csv or an RPC III extension (.drv, .rsp, .tim, .rpc)",
+            path.display()
+        ))),
     }
 }
 
@@ -33,13 +36,19 @@ fn format_of(path: &Path) -> Result<Format> {
 fn channels(function: &str, map: &Map) -> Result<(f64, Vec<(String, Signal)>)> {
     let mut out = Vec::new();
     for (name, value) in map {
-        let s = value.clone().try_cast::<Signal>().ok_or_else(|| Error::invalid(format!("{function}: channel '{name}' must be a Signal, got {}", value.type_name())))?;
+        let s = value.clone().try_cast::<Signal>().ok_or_else(|| {
+            Error::invalid(format!("{function}: channel '{name}' must be a Signal, got {}", value.type_name()))
+        })?;
         out.push((name.to_string(), s));
     }
     let Some((_, first)) = out.first() else { return Err(Error::invalid(format!("{function}: no channels given"))) };
     let (n, fs) = (first.data.len(), first.fs);
     if let Some((name, s)) = out.iter().find(|(_, s)| s.data.len() != n || s.fs != fs) {
-        return Err(Error::invalid(format!("{function}: channel '{name}' has {} samples at {} Hz, the first {n} at {fs} Hz", s.data.len(), s.fs)));
+        return Err(Error::invalid(format!(
+            "{function}: channel '{name}' has {} samples at {} Hz, the first {n} at {fs} Hz",
+            s.data.len(),
+            s.fs
+        )));
     }
     Ok((fs, out))
 }
@@ -60,7 +69,10 @@ fn write_record(ctx: &Context, file: &str, map: Map) -> Result<String> {
             record.write(&path)?;
         }
         Format::Rpc3 => {
-            let history = TimeHistory::new(1.0 / fs, chans.iter().map(|(n, s)| Channel::new(n.clone(), "", s.data.to_vec())).collect())?;
+            let history = TimeHistory::new(
+                1.0 / fs,
+                chans.iter().map(|(n, s)| Channel::new(n.clone(), "", s.data.to_vec())).collect(),
+            )?;
             rpc3::write(&path, &history, &rpc3::WriteOptions::default())?;
         }
     }
@@ -94,8 +106,12 @@ fn read_channel(file: &str, channel: &str) -> Result<Signal> {
     match all.iter().position(|(n, _)| n == channel) {
         Some(i) => Ok(all[i].1.clone()),
         None => {
-            let hint = nearest(channel, names.iter().copied()).map(|n| format!("; did you mean '{n}'?")).unwrap_or_default();
-            Err(Error::invalid(format!("read_channel: {file} has no channel '{channel}' (channels: {}){hint}", names.join(", "))))
+            let hint =
+                nearest(channel, names.iter().copied()).map(|n| format!("; did you mean '{n}'?")).unwrap_or_default();
+            Err(Error::invalid(format!(
+                "read_channel: {file} has no channel '{channel}' (channels: {}){hint}",
+                names.join(", ")
+            )))
         }
     }
 }

@@ -13,10 +13,14 @@ use crate::script::types::{FrfHandle, RigHandle};
 use crate::signal::{Band, RandomSpec, Spectrum};
 
 fn measure_frf(ctx: &Context, rig: &RigHandle, options: Map) -> Result<Map> {
-    let allowed = keys(&["rms", "lo", "hi", "pink", "frames", "n", "lead_in", "seed", "num_order", "den_order", "mass"], &[&NOISE_KEYS]);
+    let allowed = keys(
+        &["rms", "lo", "hi", "pink", "frames", "n", "lead_in", "seed", "num_order", "den_order", "mass"],
+        &[&NOISE_KEYS],
+    );
     let o = Options::new("measure_frf", options, &allowed)?;
     let defaults = FrfConfig::default();
-    let band = Band::new(o.f64("lo", defaults.excitation.band.lo)?, o.f64("hi", defaults.excitation.band.hi)?).map_err(|e| o.invalid(e))?;
+    let band = Band::new(o.f64("lo", defaults.excitation.band.lo)?, o.f64("hi", defaults.excitation.band.hi)?)
+        .map_err(|e| o.invalid(e))?;
     band.check_nyquist(rig.fs).map_err(|e| o.invalid(e))?;
     let spectrum = if o.bool("pink", false)? { Spectrum::Pink } else { Spectrum::White };
     let cfg = FrfConfig {
@@ -29,7 +33,8 @@ fn measure_frf(ctx: &Context, rig: &RigHandle, options: Map) -> Result<Map> {
         input: 0,
         output: 0,
     };
-    let fit = FitConfig { num_order: o.usize("num_order", 1)?, den_order: o.usize("den_order", 2)?, ..FitConfig::default() };
+    let fit =
+        FitConfig { num_order: o.usize("num_order", 1)?, den_order: o.usize("den_order", 2)?, ..FitConfig::default() };
     let mass = o.opt_f64("mass")?;
     let mut system = rig.system.lock().expect("not poisoned");
     let raw = {
@@ -49,8 +54,14 @@ fn measure_frf(ctx: &Context, rig: &RigHandle, options: Map) -> Result<Map> {
     out.insert("residual".into(), model.residual().into());
     out.insert("converged".into(), model.converged().into());
     out.insert("coherence_min".into(), coherence_min.into());
-    out.insert("numerator".into(), model.numerator().into_iter().map(Dynamic::from_float).collect::<rhai::Array>().into());
-    out.insert("denominator".into(), model.denominator().into_iter().map(Dynamic::from_float).collect::<rhai::Array>().into());
+    out.insert(
+        "numerator".into(),
+        model.numerator().into_iter().map(Dynamic::from_float).collect::<rhai::Array>().into(),
+    );
+    out.insert(
+        "denominator".into(),
+        model.denominator().into_iter().map(Dynamic::from_float).collect::<rhai::Array>().into(),
+    );
     if let Some(m) = mass {
         let p = model.mass_spring_damper(m).map_err(|e| o.invalid(e))?;
         out.insert("m".into(), p.m.into());
@@ -74,6 +85,22 @@ pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
         m.insert("phase_deg".into(), h.arg().to_degrees().into());
         m
     });
-    engine.register_fn("to_string", |f: &mut FrfHandle| format!("Frf({} frames of {} samples, smoothed {}/{})", f.raw.frames, f.raw.frame_len, f.model.numerator_order(), f.model.denominator_order()));
-    engine.register_fn("to_debug", |f: &mut FrfHandle| format!("Frf({} frames of {} samples, smoothed {}/{})", f.raw.frames, f.raw.frame_len, f.model.numerator_order(), f.model.denominator_order()));
+    engine.register_fn("to_string", |f: &mut FrfHandle| {
+        format!(
+            "Frf({} frames of {} samples, smoothed {}/{})",
+            f.raw.frames,
+            f.raw.frame_len,
+            f.model.numerator_order(),
+            f.model.denominator_order()
+        )
+    });
+    engine.register_fn("to_debug", |f: &mut FrfHandle| {
+        format!(
+            "Frf({} frames of {} samples, smoothed {}/{})",
+            f.raw.frames,
+            f.raw.frame_len,
+            f.model.numerator_order(),
+            f.model.denominator_order()
+        )
+    });
 }

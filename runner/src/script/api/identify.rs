@@ -8,7 +8,9 @@ use rhai::{Array, Dynamic, Engine, Map};
 
 use super::{Counted, call, progress};
 use crate::error::{Error, Result};
-use crate::ident::{DegreeChoice, IdentOptions, RecordSelection, averaged_response, identify_nonlinearity, linear_inverse_residual};
+use crate::ident::{
+    DegreeChoice, IdentOptions, RecordSelection, averaged_response, identify_nonlinearity, linear_inverse_residual,
+};
 use crate::iterate::FittedModel;
 use crate::nonlinearity::{self, FitMethod, Model};
 use crate::script::context::Context;
@@ -19,7 +21,11 @@ use crate::script::types::{FrfHandle, NonlinearityHandle, RigHandle, Signal};
 pub const MODEL_DIR: &str = "scripts/nonlinearity";
 
 fn model_path(name: &str) -> PathBuf {
-    if name.ends_with(".rhai") || name.contains('/') { PathBuf::from(name) } else { Path::new(MODEL_DIR).join(format!("{name}.rhai")) }
+    if name.ends_with(".rhai") || name.contains('/') {
+        PathBuf::from(name)
+    } else {
+        Path::new(MODEL_DIR).join(format!("{name}.rhai"))
+    }
 }
 
 fn floats(v: &[f64]) -> Dynamic {
@@ -32,7 +38,9 @@ fn selection(o: &Options) -> Result<RecordSelection> {
         "full" => Ok(RecordSelection::Full),
         "reduced" => Ok(RecordSelection::Trim { fraction }),
         "window" => Ok(RecordSelection::Window { taper: fraction }),
-        other => Err(o.invalid(format!("option 'record' must be \"full\", \"reduced\" or \"window\", got \"{other}\""))),
+        other => {
+            Err(o.invalid(format!("option 'record' must be \"full\", \"reduced\" or \"window\", got \"{other}\"")))
+        }
     }
 }
 
@@ -85,7 +93,8 @@ fn identify(ctx: &Context, rig: &RigHandle, linear: &FrfHandle, x: &Signal, opti
                 return Err(o.invalid("a model script is fitted to the full or the reduced record, not a window"));
             }
             let path = model_path(&name);
-            let constants: Vec<(&str, Dynamic)> = if o.has("degree") { vec![("degree", (degree as i64).into())] } else { Vec::new() };
+            let constants: Vec<(&str, Dynamic)> =
+                if o.has("degree") { vec![("degree", (degree as i64).into())] } else { Vec::new() };
             let model = Arc::new(Model::load(&path, &constants)?);
             let (yk, rk): (Vec<f64>, Vec<f64>) = kept.iter().map(|&i| (ys[i], rs[i])).unzip();
             let fit = nonlinearity::fit(&model, &yk, &rk)?;
@@ -115,7 +124,9 @@ fn q_at(nl: &NonlinearityHandle, y: f64) -> Result<f64> {
 pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
     engine.register_type_with_name::<NonlinearityHandle>("Nonlinearity");
     let c = ctx.clone();
-    engine.register_fn("identify", move |r: &mut RigHandle, linear: FrfHandle, x: Signal, o: Map| call(&c, || identify(&c, r, &linear, &x, o)));
+    engine.register_fn("identify", move |r: &mut RigHandle, linear: FrfHandle, x: Signal, o: Map| {
+        call(&c, || identify(&c, r, &linear, &x, o))
+    });
     let c = ctx.clone();
     engine.register_fn("q", move |nl: &mut NonlinearityHandle, y: f64| call(&c, || q_at(nl, y)));
     engine.register_fn("to_string", |nl: &mut NonlinearityHandle| match nl {

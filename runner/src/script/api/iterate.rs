@@ -7,7 +7,9 @@ use rhai::{Array, Dynamic, Engine, Map};
 
 use super::{Counted, call, progress};
 use crate::error::{Error, Result};
-use crate::iterate::{Broyden, Conventional, GainPolicy, IterationConfig, StopReason, Strategy, SystemIdentification, iterate};
+use crate::iterate::{
+    Broyden, Conventional, GainPolicy, IterationConfig, StopReason, Strategy, SystemIdentification, iterate,
+};
 use crate::script::context::Context;
 use crate::script::options::{MODE_KEYS, NOISE_KEYS, Options, keys};
 use crate::script::types::{FrfHandle, NonlinearityHandle, RigHandle, Signal, StrategyHandle};
@@ -16,8 +18,12 @@ fn build(handle: &StrategyHandle, n: usize, fs: f64) -> Result<Box<dyn Strategy>
     Ok(match handle {
         StrategyHandle::Conventional(f) => Box::new(Conventional::new(&f.model.eval_bins(n, fs), n)?),
         StrategyHandle::Broyden(f) => Box::new(Broyden::new(&f.model.eval_bins(n, fs), n)?),
-        StrategyHandle::Sysid(f, NonlinearityHandle::Polynomial(p)) => Box::new(SystemIdentification::new(&f.model.eval_bins(n, fs), p.clone(), n)?),
-        StrategyHandle::Sysid(f, NonlinearityHandle::Model(m)) => Box::new(SystemIdentification::with_restoring(&f.model.eval_bins(n, fs), m.clone(), n)?),
+        StrategyHandle::Sysid(f, NonlinearityHandle::Polynomial(p)) => {
+            Box::new(SystemIdentification::new(&f.model.eval_bins(n, fs), p.clone(), n)?)
+        }
+        StrategyHandle::Sysid(f, NonlinearityHandle::Model(m)) => {
+            Box::new(SystemIdentification::with_restoring(&f.model.eval_bins(n, fs), m.clone(), n)?)
+        }
     })
 }
 
@@ -35,11 +41,18 @@ fn floats(v: &[f64]) -> Dynamic {
 }
 
 fn run(ctx: &Context, rig: &RigHandle, target: &Signal, strategy: &StrategyHandle, options: Map) -> Result<Map> {
-    let allowed = keys(&["gain", "runs", "tol", "band", "line_search", "min_gain", "drive_limit", "divergence_runs", "dir", "label"], &[&MODE_KEYS, &NOISE_KEYS]);
+    let allowed = keys(
+        &["gain", "runs", "tol", "band", "line_search", "min_gain", "drive_limit", "divergence_runs", "dir", "label"],
+        &[&MODE_KEYS, &NOISE_KEYS],
+    );
     let o = Options::new("iterate", options, &allowed)?;
     let band = match o.opt_band("band")?.or(target.band) {
         Some(b) => b,
-        None => return Err(o.invalid("the target carries no band (it was not made from band noise): give option band: [lo, hi]")),
+        None => {
+            return Err(
+                o.invalid("the target carries no band (it was not made from band noise): give option band: [lo, hi]")
+            );
+        }
     };
     if target.fs != rig.fs {
         return Err(o.invalid(format!("the target is sampled at {} Hz, the rig at {} Hz", target.fs, rig.fs)));
@@ -68,7 +81,8 @@ fn run(ctx: &Context, rig: &RigHandle, target: &Signal, strategy: &StrategyHandl
     let label = o.string("label", &format!("{} λ={}", strategy.name(), cfg.gain))?;
     let outcome = {
         let mut system = rig.system.lock().expect("not poisoned");
-        let mut counted = Counted { inner: &mut *system, bar: progress(ctx, cfg.max_runs, &format!("iterate {label}")) };
+        let mut counted =
+            Counted { inner: &mut *system, bar: progress(ctx, cfg.max_runs, &format!("iterate {label}")) };
         iterate(&mut counted, &target.data, built.as_mut(), &cfg).map_err(|e| o.invalid(e))?
     };
     let mut out = Map::new();
@@ -93,8 +107,12 @@ pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
     engine.register_fn("broyden", |f: FrfHandle| StrategyHandle::Broyden(f));
     engine.register_fn("sysid", |f: FrfHandle, nl: NonlinearityHandle| StrategyHandle::Sysid(f, nl));
     let c = ctx.clone();
-    engine.register_fn("iterate", move |r: &mut RigHandle, target: Signal, s: StrategyHandle, o: Map| call(&c, || run(&c, r, &target, &s, o)));
+    engine.register_fn("iterate", move |r: &mut RigHandle, target: Signal, s: StrategyHandle, o: Map| {
+        call(&c, || run(&c, r, &target, &s, o))
+    });
     let c = ctx.clone();
-    engine.register_fn("iterate", move |r: &mut RigHandle, target: Signal, s: StrategyHandle| call(&c, || run(&c, r, &target, &s, Map::new())));
+    engine.register_fn("iterate", move |r: &mut RigHandle, target: Signal, s: StrategyHandle| {
+        call(&c, || run(&c, r, &target, &s, Map::new()))
+    });
     engine.register_fn("to_string", |s: &mut StrategyHandle| format!("Strategy({})", s.name()));
 }

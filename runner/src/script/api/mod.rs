@@ -54,7 +54,11 @@ pub fn progress(ctx: &Context, len: usize, what: &str) -> ProgressBar {
         return ProgressBar::hidden();
     }
     let bar = ProgressBar::new(len as u64);
-    bar.set_style(ProgressStyle::with_template("{msg:30} [{bar:30}] {pos}/{len} runs {elapsed}").expect("valid template").progress_chars("=> "));
+    bar.set_style(
+        ProgressStyle::with_template("{msg:30} [{bar:30}] {pos}/{len} runs {elapsed}")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
     bar.set_message(what.to_owned());
     bar
 }

@@ -14,7 +14,9 @@ use crate::script::types::{FrfHandle, NonlinearityHandle, Signal};
 
 fn field<T: Clone + 'static>(function: &str, map: &Map, key: &str, what: &str) -> Result<T> {
     let v = map.get(key).ok_or_else(|| Error::invalid(format!("{function}: entry lacks '{key}' ({what})")))?;
-    v.clone().try_cast::<T>().ok_or_else(|| Error::invalid(format!("{function}: '{key}' must be {what}, got {}", v.type_name())))
+    v.clone()
+        .try_cast::<T>()
+        .ok_or_else(|| Error::invalid(format!("{function}: '{key}' must be {what}, got {}", v.type_name())))
 }
 
 fn numbers(function: &str, a: &Array) -> Result<Vec<f64>> {
@@ -26,12 +28,19 @@ fn convergence(ctx: &Context, file: &str, title: &str, series: Array) -> Result<
     let path = ctx.out_path(file)?;
     let mut data = Vec::new();
     for s in &series {
-        let m = s.clone().try_cast::<Map>().ok_or_else(|| Error::invalid(format!("plot_convergence: each series must be a map with label and errors, got {}", s.type_name())))?;
+        let m = s.clone().try_cast::<Map>().ok_or_else(|| {
+            Error::invalid(format!(
+                "plot_convergence: each series must be a map with label and errors, got {}",
+                s.type_name()
+            ))
+        })?;
         let label: String = field::<rhai::ImmutableString>("plot_convergence", &m, "label", "a string")?.to_string();
-        let errors = numbers("plot_convergence", &field::<Array>("plot_convergence", &m, "errors", "an array of percentages")?)?;
+        let errors =
+            numbers("plot_convergence", &field::<Array>("plot_convergence", &m, "errors", "an array of percentages")?)?;
         data.push((label, errors));
     }
-    let views: Vec<plot::convergence::ConvergenceSeries> = data.iter().map(|(l, e)| plot::convergence::ConvergenceSeries { label: l, error_percent: e }).collect();
+    let views: Vec<plot::convergence::ConvergenceSeries> =
+        data.iter().map(|(l, e)| plot::convergence::ConvergenceSeries { label: l, error_percent: e }).collect();
     plot::convergence::write_svg(&path, title, &views)?;
     Ok(path.display().to_string())
 }
@@ -56,10 +65,17 @@ fn scatter(ctx: &Context, file: &str, title: &str, ident: Map) -> Result<String>
 
 fn traces(function: &str, list: Option<&Dynamic>) -> Result<Vec<(String, Signal, bool)>> {
     let Some(list) = list else { return Ok(Vec::new()) };
-    let a = list.clone().into_array().map_err(|t| Error::invalid(format!("{function}: traces must be an array of #{{label, signal, dashed}} maps, got {t}")))?;
+    let a = list.clone().into_array().map_err(|t| {
+        Error::invalid(format!("{function}: traces must be an array of #{{label, signal, dashed}} maps, got {t}"))
+    })?;
     a.iter()
         .map(|d| {
-            let m = d.clone().try_cast::<Map>().ok_or_else(|| Error::invalid(format!("{function}: a trace must be a map #{{label, signal, dashed}}, got {}", d.type_name())))?;
+            let m = d.clone().try_cast::<Map>().ok_or_else(|| {
+                Error::invalid(format!(
+                    "{function}: a trace must be a map #{{label, signal, dashed}}, got {}",
+                    d.type_name()
+                ))
+            })?;
             let label = field::<rhai::ImmutableString>(function, &m, "label", "a string")?.to_string();
             let signal = field::<Signal>(function, &m, "signal", "a Signal")?;
             let dashed = m.get("dashed").map(|v| v.as_bool().unwrap_or(false)).unwrap_or(false);
@@ -87,11 +103,16 @@ fn time_history(ctx: &Context, file: &str, title: &str, options: Map) -> Result<
 
 pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
     let c = ctx.clone();
-    engine.register_fn("plot_convergence", move |file: &str, title: &str, series: Array| call(&c, || convergence(&c, file, title, series)));
+    engine.register_fn("plot_convergence", move |file: &str, title: &str, series: Array| {
+        call(&c, || convergence(&c, file, title, series))
+    });
     let c = ctx.clone();
     engine.register_fn("plot_frf", move |file: &str, f: FrfHandle| call(&c, || frf(&c, file, &f)));
     let c = ctx.clone();
-    engine.register_fn("plot_scatter", move |file: &str, title: &str, ident: Map| call(&c, || scatter(&c, file, title, ident)));
+    engine.register_fn("plot_scatter", move |file: &str, title: &str, ident: Map| {
+        call(&c, || scatter(&c, file, title, ident))
+    });
     let c = ctx.clone();
-    engine.register_fn("plot_time", move |file: &str, title: &str, o: Map| call(&c, || time_history(&c, file, title, o)));
+    engine
+        .register_fn("plot_time", move |file: &str, title: &str, o: Map| call(&c, || time_history(&c, file, title, o)));
 }

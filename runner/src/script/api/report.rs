@@ -22,7 +22,10 @@ fn cell(d: &Dynamic) -> String {
 }
 
 fn row(function: &str, d: &Dynamic) -> Result<Vec<String>> {
-    let a = d.clone().into_array().map_err(|t| Error::invalid(format!("{function}: each row must be an array of cells, got {t}")))?;
+    let a = d
+        .clone()
+        .into_array()
+        .map_err(|t| Error::invalid(format!("{function}: each row must be an array of cells, got {t}")))?;
     Ok(a.iter().map(cell).collect())
 }
 
@@ -31,7 +34,11 @@ fn table(ctx: &Context, caption: &str, header: Array, rows: Array) -> Result<()>
     let header: Vec<String> = header.iter().map(cell).collect();
     let rows: Vec<Vec<String>> = rows.iter().map(|r| row("table", r)).collect::<Result<_>>()?;
     if let Some(r) = rows.iter().find(|r| r.len() != header.len()) {
-        return Err(Error::invalid(format!("table '{caption}': a row has {} cells, the header {}", r.len(), header.len())));
+        return Err(Error::invalid(format!(
+            "table '{caption}': a row has {} cells, the header {}",
+            r.len(),
+            header.len()
+        )));
     }
     let mut width: Vec<usize> = header.iter().map(|h| h.chars().count()).collect();
     for r in &rows {
@@ -39,7 +46,15 @@ fn table(ctx: &Context, caption: &str, header: Array, rows: Array) -> Result<()>
             *w = (*w).max(c.chars().count());
         }
     }
-    let line = |cells: &[String]| cells.iter().zip(&width).enumerate().map(|(i, (c, w))| if i == 0 { format!("{c:<w$}") } else { format!("{c:>w$}") }).collect::<Vec<_>>().join("  ");
+    let line = |cells: &[String]| {
+        cells
+            .iter()
+            .zip(&width)
+            .enumerate()
+            .map(|(i, (c, w))| if i == 0 { format!("{c:<w$}") } else { format!("{c:>w$}") })
+            .collect::<Vec<_>>()
+            .join("  ")
+    };
     println!("\n{caption}");
     println!("{}", line(&header));
     for r in &rows {
@@ -90,7 +105,9 @@ pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
         c.api_returned();
     });
     let c = ctx.clone();
-    engine.register_fn("table", move |caption: &str, header: Array, rows: Array| call(&c, || table(&c, caption, header, rows)));
+    engine.register_fn("table", move |caption: &str, header: Array, rows: Array| {
+        call(&c, || table(&c, caption, header, rows))
+    });
     let c = ctx.clone();
     engine.register_fn("figure", move |caption: &str, file: &str| call(&c, || figure(&c, caption, file)));
     let c = ctx.clone();

@@ -21,7 +21,10 @@ fn load(ctx: &Context, path: &str, overrides: Map) -> Result<RigHandle> {
             StartValue::Boolean(b)
         } else {
             let x = number(&value).filter(|v| v.is_finite()).ok_or_else(|| {
-                Error::invalid(format!("rig {path}: parameter '{name}' must be a number or a boolean, got {} ({value})", value.type_name()))
+                Error::invalid(format!(
+                    "rig {path}: parameter '{name}' must be a number or a boolean, got {} ({value})",
+                    value.type_name()
+                ))
             })?;
             StartValue::Number(x)
         };
@@ -60,18 +63,32 @@ fn drive_records(rig: &RigHandle, drive: &Dynamic) -> Result<(Vec<Vec<f64>>, Sig
         }
         return Ok((vec![s.data.to_vec()], s));
     }
-    let map = drive.clone().try_cast::<Map>().ok_or_else(|| Error::invalid(format!("simulate: the drive must be a Signal or a map of Signals, got {}", drive.type_name())))?;
+    let map = drive.clone().try_cast::<Map>().ok_or_else(|| {
+        Error::invalid(format!("simulate: the drive must be a Signal or a map of Signals, got {}", drive.type_name()))
+    })?;
     let mut first: Option<Signal> = None;
     for (name, value) in &map {
         if !rig.drives.iter().any(|d| d == name.as_str()) {
-            let hint = nearest(name, rig.drives.iter().map(String::as_str)).map(|n| format!("; did you mean '{n}'?")).unwrap_or_default();
-            return Err(Error::invalid(format!("simulate: '{name}' is not a drive channel of rig {} ({}){hint}", rig.path, rig.drives.join(", "))));
+            let hint = nearest(name, rig.drives.iter().map(String::as_str))
+                .map(|n| format!("; did you mean '{n}'?"))
+                .unwrap_or_default();
+            return Err(Error::invalid(format!(
+                "simulate: '{name}' is not a drive channel of rig {} ({}){hint}",
+                rig.path,
+                rig.drives.join(", ")
+            )));
         }
-        let s = value.clone().try_cast::<Signal>().ok_or_else(|| Error::invalid(format!("simulate: drive channel '{name}' must be a Signal, got {}", value.type_name())))?;
+        let s = value.clone().try_cast::<Signal>().ok_or_else(|| {
+            Error::invalid(format!("simulate: drive channel '{name}' must be a Signal, got {}", value.type_name()))
+        })?;
         if let Some(f) = &first
             && f.data.len() != s.data.len()
         {
-            return Err(Error::invalid(format!("simulate: drive channels have different lengths ({} and {})", f.data.len(), s.data.len())));
+            return Err(Error::invalid(format!(
+                "simulate: drive channels have different lengths ({} and {})",
+                f.data.len(),
+                s.data.len()
+            )));
         }
         first.get_or_insert(s);
     }
@@ -80,7 +97,11 @@ fn drive_records(rig: &RigHandle, drive: &Dynamic) -> Result<(Vec<Vec<f64>>, Sig
     let records = rig
         .drives
         .iter()
-        .map(|d| map.get(d.as_str()).and_then(|v| v.clone().try_cast::<Signal>()).map_or_else(|| vec![0.0; n], |s| s.data.to_vec()))
+        .map(|d| {
+            map.get(d.as_str())
+                .and_then(|v| v.clone().try_cast::<Signal>())
+                .map_or_else(|| vec![0.0; n], |s| s.data.to_vec())
+        })
         .collect();
     Ok((records, first))
 }
@@ -90,7 +111,10 @@ fn simulate(rig: &RigHandle, drive: Dynamic, options: Map) -> Result<Dynamic> {
     let mode = o.mode()?;
     let (records, first) = drive_records(rig, &drive)?;
     if first.fs != rig.fs {
-        return Err(Error::invalid(format!("simulate: the drive is sampled at {} Hz, rig {} at {} Hz", first.fs, rig.path, rig.fs)));
+        return Err(Error::invalid(format!(
+            "simulate: the drive is sampled at {} Hz, rig {} at {} Hz",
+            first.fs, rig.path, rig.fs
+        )));
     }
     // One run is quick: no progress bar.
     let responses = rig.system.lock().expect("not poisoned").run(&records, mode)?;
@@ -98,7 +122,9 @@ fn simulate(rig: &RigHandle, drive: Dynamic, options: Map) -> Result<Dynamic> {
     if signals.len() == 1 {
         return Ok(Dynamic::from(signals.into_iter().next().expect("one")));
     }
-    Ok(Dynamic::from_map(rig.responses.iter().zip(signals).map(|(n, s)| (n.as_str().into(), Dynamic::from(s))).collect()))
+    Ok(Dynamic::from_map(
+        rig.responses.iter().zip(signals).map(|(n, s)| (n.as_str().into(), Dynamic::from(s))).collect(),
+    ))
 }
 
 pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
@@ -108,14 +134,19 @@ pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
     let c = ctx.clone();
     engine.register_fn("rig", move |path: &str, overrides: Map| call(&c, || load(&c, path, overrides)));
     let c = ctx.clone();
-    engine.register_fn("simulate", move |r: &mut RigHandle, drive: Dynamic| call(&c, || simulate(r, drive, Map::new())));
+    engine
+        .register_fn("simulate", move |r: &mut RigHandle, drive: Dynamic| call(&c, || simulate(r, drive, Map::new())));
     let c = ctx.clone();
     engine.register_fn("simulate", move |r: &mut RigHandle, drive: Dynamic, o: Map| call(&c, || simulate(r, drive, o)));
     engine.register_get("fs", |r: &mut RigHandle| r.fs);
     engine.register_get("n", |r: &mut RigHandle| r.n as i64);
     engine.register_get("path", |r: &mut RigHandle| r.path.clone());
-    engine.register_get("drives", |r: &mut RigHandle| r.drives.iter().map(|d| Dynamic::from(d.clone())).collect::<rhai::Array>());
-    engine.register_get("responses", |r: &mut RigHandle| r.responses.iter().map(|d| Dynamic::from(d.clone())).collect::<rhai::Array>());
+    engine.register_get("drives", |r: &mut RigHandle| {
+        r.drives.iter().map(|d| Dynamic::from(d.clone())).collect::<rhai::Array>()
+    });
+    engine.register_get("responses", |r: &mut RigHandle| {
+        r.responses.iter().map(|d| Dynamic::from(d.clone())).collect::<rhai::Array>()
+    });
     engine.register_fn("to_string", |r: &mut RigHandle| format!("Rig({}, {} Hz, {} samples)", r.path, r.fs, r.n));
     engine.register_fn("to_debug", |r: &mut RigHandle| format!("Rig({}, {} Hz, {} samples)", r.path, r.fs, r.n));
 }

@@ -15,15 +15,25 @@ fn run_script(ncx: &NativeCallContext, ctx: &Arc<Context>, name: &str) -> Script
     let p = Path::new(name);
     let plain = matches!(p.components().collect::<Vec<_>>()[..], [Component::Normal(_)]) && name.ends_with(".rhai");
     if !plain {
-        let e = Error::invalid(format!("run_script: '{name}' must name a .rhai script in {} (no directories, no '..')", ctx.script_dir.display()));
+        let e = Error::invalid(format!(
+            "run_script: '{name}' must name a .rhai script in {} (no directories, no '..')",
+            ctx.script_dir.display()
+        ));
         return Err(script_error(e));
     }
     let path = ctx.script_dir.join(p);
     if ctx.stack.lock().expect("not poisoned").contains(&path) {
-        return Err(script_error(Error::invalid(format!("run_script: {} is already running (recursion)", path.display()))));
+        return Err(script_error(Error::invalid(format!(
+            "run_script: {} is already running (recursion)",
+            path.display()
+        ))));
     }
-    let r = run_in(ncx.engine(), ctx, &path)
-        .map_err(|e| Box::new(rhai::EvalAltResult::ErrorRuntime(format!("run_script(\"{name}\") failed:\n{e}").into(), rhai::Position::NONE)));
+    let r = run_in(ncx.engine(), ctx, &path).map_err(|e| {
+        Box::new(rhai::EvalAltResult::ErrorRuntime(
+            format!("run_script(\"{name}\") failed:\n{e}").into(),
+            rhai::Position::NONE,
+        ))
+    });
     ctx.api_returned();
     r
 }

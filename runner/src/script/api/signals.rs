@@ -26,7 +26,8 @@ fn sine(rig: &RigHandle, options: Map) -> Result<Signal> {
     let o = Options::new("sine", options, &["amplitude", "freq", "phase", "n"])?;
     let n = o.usize("n", rig.n)?;
     let freq = o.opt_f64("freq")?.ok_or_else(|| o.invalid("option 'freq' (Hz) is required"))?;
-    let data = signal::sine(n, rig.fs, o.f64("amplitude", 1.0)?, freq, o.f64("phase", 0.0)?).map_err(|e| o.invalid(e))?;
+    let data =
+        signal::sine(n, rig.fs, o.f64("amplitude", 1.0)?, freq, o.f64("phase", 0.0)?).map_err(|e| o.invalid(e))?;
     Ok(Signal::new(data, rig.fs, None))
 }
 
@@ -47,7 +48,11 @@ fn from_array(values: Array, fs: f64) -> Result<Signal> {
     let data = values
         .iter()
         .enumerate()
-        .map(|(i, d)| number(d).filter(|v| v.is_finite()).ok_or_else(|| Error::invalid(format!("signal: element {i} is not a finite number ({d})"))))
+        .map(|(i, d)| {
+            number(d)
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| Error::invalid(format!("signal: element {i} is not a finite number ({d})")))
+        })
         .collect::<Result<Vec<f64>>>()?;
     if data.is_empty() {
         return Err(Error::invalid("signal: no samples"));
@@ -82,9 +87,13 @@ fn error_percent(target: &Signal, y: &Signal) -> Result<f64> {
 pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
     engine.register_type_with_name::<Signal>("Signal");
     let c = ctx.clone();
-    engine.register_fn("band_noise", move |r: &mut RigHandle, o: Map| call(&c, || random(r, o, "band_noise", Spectrum::White)));
+    engine.register_fn("band_noise", move |r: &mut RigHandle, o: Map| {
+        call(&c, || random(r, o, "band_noise", Spectrum::White))
+    });
     let c = ctx.clone();
-    engine.register_fn("pink_noise", move |r: &mut RigHandle, o: Map| call(&c, || random(r, o, "pink_noise", Spectrum::Pink)));
+    engine.register_fn("pink_noise", move |r: &mut RigHandle, o: Map| {
+        call(&c, || random(r, o, "pink_noise", Spectrum::Pink))
+    });
     let c = ctx.clone();
     engine.register_fn("sine", move |r: &mut RigHandle, o: Map| call(&c, || sine(r, o)));
     let c = ctx.clone();
@@ -113,9 +122,16 @@ pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
         call(&c, || {
             let n = s.data.len() as i64;
             let k = if i < 0 { n + i } else { i };
-            s.data.get(usize::try_from(k).unwrap_or(usize::MAX)).copied().ok_or_else(|| Error::invalid(format!("signal index {i} out of range (the record has {n} samples)")))
+            s.data
+                .get(usize::try_from(k).unwrap_or(usize::MAX))
+                .copied()
+                .ok_or_else(|| Error::invalid(format!("signal index {i} out of range (the record has {n} samples)")))
         })
     });
-    engine.register_fn("to_string", |s: &mut Signal| format!("Signal({} samples at {} Hz, rms {:.4})", s.data.len(), s.fs, signal::rms(&s.data)));
-    engine.register_fn("to_debug", |s: &mut Signal| format!("Signal({} samples at {} Hz, rms {:.4})", s.data.len(), s.fs, signal::rms(&s.data)));
+    engine.register_fn("to_string", |s: &mut Signal| {
+        format!("Signal({} samples at {} Hz, rms {:.4})", s.data.len(), s.fs, signal::rms(&s.data))
+    });
+    engine.register_fn("to_debug", |s: &mut Signal| {
+        format!("Signal({} samples at {} Hz, rms {:.4})", s.data.len(), s.fs, signal::rms(&s.data))
+    });
 }
