@@ -1,4 +1,8 @@
 //! `runner iterate`: measure what the method needs, iterate, write records, plots and a report.
+//! Rigs with one drive and one response take the SISO path here; others the MIMO path in
+//! [`mimo`].
+
+mod mimo;
 
 use std::path::{Path, PathBuf};
 
@@ -29,6 +33,8 @@ pub enum MethodArg {
     Broyden,
     /// Low-amplitude C̃ plus the identified polynomial nonlinearity (paper section 5).
     Sysid,
+    /// Rigs with several channels only: the inverse FRF estimated directly, G = Sxy Syy⁺.
+    Inverse,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -49,10 +55,10 @@ pub enum RecordArg {
 
 #[derive(Debug, Args)]
 pub struct IterateArgs {
-    /// Rig YAML (one drive, one response channel).
+    /// Rig YAML (one drive and one response channel: SISO; several: MIMO).
     #[arg(long)]
     rig: PathBuf,
-    /// Target CSV (time + the rig's response channel), e.g. from `runner target`.
+    /// Target CSV (time + the rig's response channels), e.g. from `runner target`.
     #[arg(long)]
     target: PathBuf,
     #[arg(long, value_enum)]
@@ -92,11 +98,17 @@ pub struct IterateArgs {
     /// target (<stem>.drive.csv), else the target's rms]; sysid always uses --sysid-frf-rms.
     #[arg(long)]
     frf_rms: Option<f64>,
-    /// The low-amplitude FRF level of sysid.
-    #[arg(long, default_value_t = 0.1)]
-    sysid_frf_rms: f64,
+    /// The low-amplitude FRF level of sysid [default: 0.1; MIMO: 0.1 × the full level].
+    #[arg(long)]
+    sysid_frf_rms: Option<f64>,
     #[arg(long, default_value_t = 10)]
     frf_frames: usize,
+    /// MIMO: numerator order of the rational fit smoothing every FRF-matrix entry.
+    #[arg(long, default_value_t = 3)]
+    fit_num: usize,
+    /// MIMO: denominator order of that fit.
+    #[arg(long, default_value_t = 4)]
+    fit_den: usize,
     #[arg(long, default_value_t = 1000)]
     frf_seed: u64,
     /// Identification excitation for sysid.
@@ -106,8 +118,10 @@ pub struct IterateArgs {
     ident_amplitude: f64,
     #[arg(long, default_value_t = 1.4)]
     ident_frequency: f64,
-    #[arg(long, default_value_t = 1.0)]
-    ident_rms: f64,
+    /// Identification noise rms [default: 1.0; MIMO (always random, per drive channel): the
+    /// full level].
+    #[arg(long)]
+    ident_rms: Option<f64>,
     #[arg(long, default_value_t = 99)]
     ident_seed: u64,
     /// Identification runs averaged.
@@ -171,12 +185,7 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
         return Err(Error::invalid("--runs must be at least 1"));
     }
     if rig.config.drive.len() != 1 || rig.config.response.len() != 1 {
-        return Err(Error::invalid(format!(
-            "iterate supports rigs with one drive and one response channel; {} has {} and {}",
-            rig.path.display(),
-            rig.config.drive.len(),
-            rig.config.response.len()
-        )));
+        return mimo::run(args, system, band, quiet);
     }
     if same_file(&args.target, &args.out.join("target.csv")) {
         return Err(Error::invalid(format!(
@@ -204,20 +213,27 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
         MethodArg::Conventional => Method::Conventional,
         MethodArg::Broyden => Method::Broyden,
         MethodArg::Sysid => Method::Sysid,
+        MethodArg::Inverse => {
+            return Err(Error::invalid(format!(
+                "--method inverse is for rigs with several channels; {} has one drive and one response \
+                 (use conventional, broyden or sysid)",
+                rig.path.display()
+            )));
+        }
     };
     let (full_rms, full_rms_source) = full_level_rms(args, &target, &drive_ch.name, &rig)?;
     let noise =
         args.noise.map(|level| MeasurementNoise { level, seed: args.noise_seed, reference_rms: Some(rms(&target)) });
     let mut setup = StudySetup::paper(method, band, mode, full_rms);
     if method == Method::Sysid {
-        setup.frf_rms = positive("--sysid-frf-rms", args.sysid_frf_rms)?;
+        setup.frf_rms = positive("--sysid-frf-rms", args.sysid_frf_rms.unwrap_or(0.1))?;
     }
     setup.frf_frames = args.frf_frames;
     setup.frf_seed = args.frf_seed;
     setup.noise = noise;
     setup.ident = match args.ident {
         IdentArg::Sine => IdentExcitation::Sine { amplitude: args.ident_amplitude, frequency_hz: args.ident_frequency },
-        IdentArg::Random => IdentExcitation::Random { rms: args.ident_rms, seed: args.ident_seed },
+        IdentArg::Random => IdentExcitation::Random { rms: args.ident_rms.unwrap_or(1.0), seed: args.ident_seed },
     };
     setup.ident_repeats = args.ident_repeats;
     setup.degree = args.degree;

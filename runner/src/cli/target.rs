@@ -11,7 +11,7 @@ use crate::csv_io::Record;
 use crate::error::{Error, Result};
 use crate::signal::{Band, rms};
 use crate::simulate::FmuSystem;
-use crate::study::make_target;
+use crate::study::{make_target, make_target_per_channel};
 use crate::system::RunMode;
 
 #[derive(Debug, Args)]
@@ -25,7 +25,7 @@ pub struct TargetArgs {
     /// Drive rms ("a standard deviation of unity" in the paper).
     #[arg(long, default_value_t = 1.0)]
     rms: f64,
-    /// Seed of the drive noise.
+    /// Seed of the drive noise; on a rig with several channels drive channel c uses seed + c.
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Periodic steady state (two lead-in periods) or transient from rest.
@@ -54,7 +54,12 @@ pub fn run(args: &TargetArgs, quiet: bool) -> Result<()> {
         Mode::Transient => RunMode::Transient,
     };
     let progress = spinner("running the target drive", quiet);
-    let target = make_target(&mut system, n, band, args.rms, args.seed, mode);
+    let siso = rig.config.drive.len() == 1 && rig.config.response.len() == 1;
+    let target = if siso {
+        make_target(&mut system, n, band, args.rms, args.seed, mode)
+    } else {
+        make_target_per_channel(&mut system, n, band, args.rms, args.seed, mode)
+    };
     progress.finish_and_clear();
     let target = target?;
     let fs = rig.config.sample_rate;

@@ -10,16 +10,24 @@
 //!    [`convergence_rows`] and [`coefficient_rows`] for tables printed elsewhere
 //!    ([`text_table`] renders them for a terminal).
 //!
+//! Rigs with several drive or response channels use the MIMO counterparts in `mimo`
+//! ([`make_target_per_channel`], [`build_mimo_strategy`], [`write_mimo_report`]).
+//!
 //! [`DuffingLinear`] gives the analytic |H_lin| and the known mass when the rig's FMU is the
 //! bundled Duffing oscillator.
 
 mod duffing;
+mod mimo;
 mod report;
 mod setup;
 mod tables;
 mod target;
 
 pub use duffing::{DuffingLinear, rig_mass};
+pub use mimo::{
+    BuiltMimoStrategy, MimoMethod, MimoReport, MimoSetup, build_mimo_strategy, make_target_per_channel,
+    measure_frf_matrix, mimo_convergence_rows, write_frf_matrix_csv, write_mimo_convergence_csv, write_mimo_report,
+};
 pub use report::{IterationReport, write_iteration_report};
 pub use setup::{
     BuiltStrategy, IdentExcitation, Identification, MeasuredFrf, Method, StudySetup, build_strategy, identify,

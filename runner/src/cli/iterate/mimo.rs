@@ -1,0 +1,225 @@
+//! `runner iterate` on a rig with several drive or response channels: the FRF matrix, a MIMO
+//! strategy, `iterate_mimo`, and convergence.csv, best_drive.{csv,drv} and report.html.
+
+use super::super::Mode;
+use super::super::args::{beside, positive, read_record};
+use super::super::progress::spinner;
+use super::{IterateArgs, MethodArg, parameters_text};
+use crate::circulant_block::PseudoInverse;
+use crate::csv_io::Record;
+use crate::error::{Error, Result};
+use crate::iterate::IterationConfig;
+use crate::iterate::mimo::iterate_mimo;
+use crate::rpc3::{self, WriteOptions};
+use crate::signal::{Band, MeasurementNoise, rms};
+use crate::simulate::FmuSystem;
+use crate::study::{
+    MimoMethod, MimoReport, MimoSetup, build_mimo_strategy, mimo_convergence_rows, text_table,
+    write_mimo_convergence_csv, write_mimo_report,
+};
+use crate::system::RunMode;
+use crate::time_history::{Channel, TimeHistory};
+
+/// Rms over every sample of every channel.
+fn pooled_rms(channels: &[Vec<f64>]) -> f64 {
+    let (sum, count) = channels.iter().flatten().fold((0.0, 0usize), |(s, c), v| (s + v * v, c + 1));
+    if count == 0 { 0.0 } else { (sum / count as f64).sqrt() }
+}
+
+pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: bool) -> Result<()> {
+    let rig = system.rig().clone();
+    let what = |flag: &str| {
+        Error::invalid(format!(
+            "{flag} is not supported yet on rigs with several channels ({} has {} drive and {} response channels)",
+            rig.path.display(),
+            rig.config.drive.len(),
+            rig.config.response.len()
+        ))
+    };
+    if args.resume {
+        return Err(what("--resume"));
+    }
+    if args.line_search {
+        return Err(what("--line-search"));
+    }
+    let method = match args.method {
+        MethodArg::Conventional => MimoMethod::Conventional,
+        MethodArg::Broyden => MimoMethod::Broyden,
+        MethodArg::Sysid => MimoMethod::Sysid,
+        MethodArg::Inverse => MimoMethod::Inverse,
+    };
+    let response_names: Vec<String> = rig.config.response.iter().map(|c| c.name.clone()).collect();
+    let drive_names: Vec<String> = rig.config.drive.iter().map(|c| c.name.clone()).collect();
+    let record = read_record(&args.target, "target", &rig)?;
+    let names: Vec<&str> = response_names.iter().map(String::as_str).collect();
+    let target = record.columns(&args.target, &names)?;
+    let n = target[0].len();
+    let fs = rig.config.sample_rate;
+    let mode = match args.mode {
+        Mode::Periodic => RunMode::Periodic { lead_in: 2 },
+        Mode::Transient => RunMode::Transient,
+    };
+    let (full_rms, full_rms_source) = match args.frf_rms {
+        Some(r) => (positive("--frf-rms", r)?, "--frf-rms".to_owned()),
+        None => {
+            let drive_path = beside(&args.target, ".drive.csv");
+            if !drive_path.exists() {
+                return Err(Error::invalid(format!(
+                    "no drive file {} beside the target: give --frf-rms (the drive rms per channel)",
+                    drive_path.display()
+                )));
+            }
+            let drive = read_record(&drive_path, "target drive", &rig)?;
+            let names: Vec<&str> = drive_names.iter().map(String::as_str).collect();
+            (pooled_rms(&drive.columns(&drive_path, &names)?), format!("rms of {}", drive_path.display()))
+        }
+    };
+    let frf_rms = match method {
+        MimoMethod::Sysid => positive("--sysid-frf-rms", args.sysid_frf_rms.unwrap_or(0.1 * full_rms))?,
+        _ => full_rms,
+    };
+    let degree = match args.degree {
+        crate::ident::DegreeChoice::Fixed(d) => d,
+        crate::ident::DegreeChoice::Bic { .. } => {
+            return Err(Error::invalid("--degree auto is not supported on rigs with several channels; give a degree"));
+        }
+    };
+    let noise = args.noise.map(|level| MeasurementNoise { level, seed: args.noise_seed, reference_rms: None });
+    let setup = MimoSetup {
+        method,
+        band,
+        mode,
+        frf_rms,
+        frf_frames: args.frf_frames,
+        frf_seed: args.frf_seed,
+        fit_orders: (args.fit_num, args.fit_den),
+        noise,
+        ident_rms: positive("--ident-rms", args.ident_rms.unwrap_or(full_rms))?,
+        ident_seed: args.ident_seed,
+        ident_repeats: args.ident_repeats,
+        degree,
+        pseudo_inverse: PseudoInverse::default(),
+    };
+    let progress = spinner(format!("measuring the {} × {} FRF matrix", response_names.len(), drive_names.len()), quiet);
+    let built = build_mimo_strategy(&mut system, n, &setup);
+    progress.finish_and_clear();
+    let mut built = built?;
+
+    let mut config = IterationConfig::new(band, mode);
+    config.gain = args.gain;
+    config.max_runs = args.runs;
+    config.tolerance = args.tol;
+    config.divergence_runs = args.divergence_runs;
+    config.noise = noise;
+    config.drive_limit = rig.config.drive.iter().map(|c| c.limits.peak).reduce(f64::min);
+    let progress = spinner(format!("iterating: at most {} runs", args.runs), quiet);
+    let outcome = iterate_mimo(&mut system, &target, built.strategy.as_mut(), &config);
+    progress.finish_and_clear();
+    let outcome = outcome?;
+
+    std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
+    write_mimo_convergence_csv(&args.out.join("convergence.csv"), &outcome)?;
+    let units: Vec<Option<String>> = rig.config.drive.iter().map(|c| c.unit.clone()).collect();
+    let drive_csv = args.out.join("best_drive.csv");
+    Record {
+        names: drive_names.clone(),
+        units: units.clone(),
+        time: (0..n).map(|i| i as f64 / fs).collect(),
+        data: outcome.best_drive.clone(),
+    }
+    .write(&drive_csv)?;
+    let drv = args.out.join("best_drive.drv");
+    let channels = drive_names
+        .iter()
+        .zip(&units)
+        .zip(&outcome.best_drive)
+        .map(|((name, unit), data)| Channel::new(name, unit.clone().unwrap_or_default(), data.clone()))
+        .collect();
+    rpc3::write(&drv, &TimeHistory::new(1.0 / fs, channels)?, &WriteOptions::default())?;
+
+    let md = system.fmu().description();
+    let configuration = vec![
+        ("rig".to_owned(), rig.path.display().to_string()),
+        ("FMU".to_owned(), format!("{} ({})", rig.fmu_path.display(), md.model_name)),
+        ("hold".to_owned(), format!("{:?}", system.hold())),
+        ("sample rate".to_owned(), format!("{fs} Hz")),
+        ("parameters".to_owned(), parameters_text(&rig)),
+        ("drive channels".to_owned(), drive_names.join(", ")),
+        ("response channels".to_owned(), response_names.join(", ")),
+        ("target".to_owned(), format!("{} ({n} samples, rms {:.4e})", args.target.display(), pooled_rms(&target))),
+        ("mode".to_owned(), format!("{mode:?}")),
+        ("band".to_owned(), format!("{}–{} Hz", band.lo, band.hi)),
+        ("method".to_owned(), format!("MIMO {}", method.name())),
+        ("gain λ".to_owned(), args.gain.to_string()),
+        (
+            "runs, tolerance, divergence guard".to_owned(),
+            format!("{}, {}, {} growing runs", args.runs, args.tol, args.divergence_runs),
+        ),
+        (
+            "FRF matrix".to_owned(),
+            format!(
+                "{} periodic frames at drive rms {frf_rms:.4e} per channel ({}), seed {} (input c: stream c); \
+                 rational {}/{} fit per entry; pseudo-inverse cutoff 1e-3 σ_max; {} ill-conditioned bins",
+                setup.frf_frames,
+                if method == MimoMethod::Sysid { "low level" } else { full_rms_source.as_str() },
+                setup.frf_seed,
+                setup.fit_orders.0,
+                setup.fit_orders.1,
+                built.ill_conditioned_bins
+            ),
+        ),
+        (
+            "measurement noise".to_owned(),
+            noise.map_or("none".to_owned(), |z| format!("{} of each target channel's rms, seed {}", z.level, z.seed)),
+        ),
+    ];
+    let mut configuration = configuration;
+    if method == MimoMethod::Sysid {
+        configuration.push((
+            "identification".to_owned(),
+            format!(
+                "periodic noise rms {:.4e} per drive (seed {} + channel), {} runs averaged, cubic-style degree {}, \
+                 full coupling",
+                setup.ident_rms, setup.ident_seed, setup.ident_repeats, degree
+            ),
+        ));
+    }
+    let report = write_mimo_report(
+        &args.out,
+        &MimoReport {
+            title: &format!("MIMO drive iteration: {} on {}", method.name(), rig.path.display()),
+            configuration,
+            outcome: &outcome,
+            response_names: &response_names,
+            fmu_name: &md.model_name,
+            fmu_guid: &md.guid,
+        },
+    )?;
+    if quiet {
+        return Ok(());
+    }
+    if built.ill_conditioned_bins > 0 {
+        eprintln!("warning: the pseudo-inverse regularised {} ill-conditioned bins", built.ill_conditioned_bins);
+    }
+    println!(
+        "convergence (MIMO {}, {} × {}, λ = {}, {:?}):",
+        outcome.strategy,
+        response_names.len(),
+        drive_names.len(),
+        args.gain,
+        mode
+    );
+    let (h, rows) = mimo_convergence_rows(&outcome, &response_names);
+    print!("{}", text_table(&h, &rows));
+    println!(
+        "stopped: {:?}; best run {} at {:.4}%",
+        outcome.stop,
+        outcome.best_run,
+        100.0 * outcome.runs[outcome.best_run - 1].error
+    );
+    let drive_rms: Vec<String> =
+        drive_names.iter().zip(&outcome.best_drive).map(|(n, d)| format!("{n} {:.4e}", rms(d))).collect();
+    println!("best drive rms: {} -> {} and {}", drive_rms.join(", "), drive_csv.display(), drv.display());
+    println!("records -> {}; report -> {}", args.out.display(), report.display());
+    Ok(())
+}
