@@ -11,7 +11,7 @@ use crate::frf::{FitConfig, FrfConfig, FrfMode, fit_rational, measure, write_csv
 use crate::plot::frf::write_svg;
 use crate::signal::{Band, MeasurementNoise, RandomSpec};
 use crate::simulate::FmuSystem;
-use crate::study::{DuffingLinear, frf_fit_rows, rig_mass, text_table};
+use crate::study::{DuffingLinear, frf_fit_rows, measure_frf_matrix, rig_mass, text_table, write_frf_matrix_csv};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum FrfModeArg {
@@ -49,7 +49,9 @@ pub struct FrfArgs {
     noise_seed: u64,
     #[arg(long, value_enum, default_value_t = FrfModeArg::Periodic)]
     mode: FrfModeArg,
-    /// FRF table to write (CSV); the plot goes beside it with extension .svg.
+    /// FRF table to write (CSV); the plot goes beside it with extension .svg. On a rig with
+    /// several channels: the FRF matrix table (|H| and phase per entry, multiple coherence per
+    /// output, condition number), no plot.
     #[arg(long)]
     out: PathBuf,
 }
@@ -63,6 +65,9 @@ pub fn run(args: &FrfArgs, quiet: bool) -> Result<()> {
         return Err(Error::invalid("--frames must be at least 1"));
     }
     let frame_len = args.frame_len.unwrap_or(rig.config.record_length);
+    if rig.config.drive.len() != 1 || rig.config.response.len() != 1 {
+        return run_matrix(args, &mut system, band, frame_len, quiet);
+    }
     let mode = match args.mode {
         FrfModeArg::Periodic => FrfMode::PeriodicRandom { lead_in: 2 },
         FrfModeArg::Continuous => FrfMode::ContinuousRandom { overlap: 0.5, settle: frame_len },
@@ -120,5 +125,61 @@ pub fn run(args: &FrfArgs, quiet: bool) -> Result<()> {
             lin.c
         );
     }
+    Ok(())
+}
+
+/// The FRF matrix of a rig with several channels: every drive excited at once with its own
+/// periodic-noise stream, H1 = Syx Sxx⁻¹ per bin.
+fn run_matrix(args: &FrfArgs, system: &mut FmuSystem, band: Band, frame_len: usize, quiet: bool) -> Result<()> {
+    let rig = system.rig().clone();
+    if args.mode != FrfModeArg::Periodic {
+        return Err(Error::invalid(format!(
+            "--mode continuous is not supported on rigs with several channels ({} has {} drive and {} response \
+             channels); use --mode periodic",
+            rig.path.display(),
+            rig.config.drive.len(),
+            rig.config.response.len()
+        )));
+    }
+    let inputs: Vec<String> = rig.config.drive.iter().map(|c| c.name.clone()).collect();
+    let outputs: Vec<String> = rig.config.response.iter().map(|c| c.name.clone()).collect();
+    if args.frames < inputs.len() {
+        return Err(Error::invalid(format!(
+            "--frames {}: an FRF matrix of {} drive channels needs at least {} frames",
+            args.frames,
+            inputs.len(),
+            inputs.len()
+        )));
+    }
+    let noise = args.noise.map(|level| MeasurementNoise { level, seed: args.noise_seed, reference_rms: None });
+    let progress = spinner(format!("measuring the FRF matrix: {} frames of {frame_len} samples", args.frames), quiet);
+    let frf = measure_frf_matrix(system, frame_len, band, args.rms, args.frames, args.seed, noise);
+    progress.finish_and_clear();
+    let frf = frf?;
+    write_frf_matrix_csv(&args.out, &frf, &inputs, &outputs)?;
+    if quiet {
+        return Ok(());
+    }
+    let bins: Vec<usize> = frf.band_bins().collect();
+    let conditions: Vec<f64> = bins.iter().map(|&l| frf.condition(l)).collect();
+    let (lo, hi) = conditions.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &c| (a.min(c), b.max(c)));
+    println!(
+        "FRF matrix of {} ({} outputs × {} inputs): H1 of {} periodic frames of {frame_len} samples, drive rms {} \
+         per channel, band {}–{} Hz{}",
+        rig.path.display(),
+        outputs.len(),
+        inputs.len(),
+        args.frames,
+        args.rms,
+        band.lo,
+        band.hi,
+        args.noise.map(|n| format!(", noise {n}")).unwrap_or_default()
+    );
+    for (o, name) in outputs.iter().enumerate() {
+        let worst = bins.iter().map(|&l| frf.multiple_coherence(o, l)).fold(1.0, f64::min);
+        println!("lowest multiple coherence of {name}: {worst:.6}");
+    }
+    println!("condition number over the band: {lo:.3}..{hi:.3}");
+    println!("wrote {}", args.out.display());
     Ok(())
 }
