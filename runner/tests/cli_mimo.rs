@@ -1,0 +1,283 @@
+//! The study commands on rigs with several channels, end to end on the bundled two-actuator FMU
+//! (models/two_actuator.fmu, built by `cargo run --release -p fmu-pack -- two_actuator`) and
+//! the quarter car (models/quarter_car.fmu): target, iterate with its files, frf's matrix
+//! table, and bad arguments.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use runner::csv_io::Record;
+use runner::signal::{PeriodicNoise, RandomSpec, rms, signal_rng};
+
+fn models() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().join("models")
+}
+
+fn built(plant: &str) -> bool {
+    let ok = models().join(format!("{plant}.fmu")).exists();
+    if !ok {
+        eprintln!("SKIPPED: models/{plant}.fmu not built (run `cargo run --release -p fmu-pack -- {plant}`)");
+    }
+    ok
+}
+
+fn runner(args: &[&dyn AsRef<std::ffi::OsStr>]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_runner")).args(args.iter().map(|a| a.as_ref())).output().unwrap()
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+fn succeed(out: Output) -> String {
+    assert!(
+        out.status.success(),
+        "exit {:?}\nstdout: {}\nstderr: {}",
+        out.status.code(),
+        text(&out.stdout),
+        text(&out.stderr)
+    );
+    text(&out.stdout)
+}
+
+/// Exit code 1 and the stderr text.
+fn fail(out: Output) -> String {
+    assert_eq!(out.status.code(), Some(1), "stdout: {}\nstderr: {}", text(&out.stdout), text(&out.stderr));
+    text(&out.stderr)
+}
+
+/// Rms over channels of the channel fractional errors |y^D − y| / |y^D| (the MIMO error).
+fn mimo_error(target: &[Vec<f64>], y: &[Vec<f64>]) -> f64 {
+    let per: Vec<f64> = target
+        .iter()
+        .zip(y)
+        .map(|(t, y)| {
+            let e: f64 = t.iter().zip(y).map(|(a, b)| (a - b) * (a - b)).sum();
+            (e / t.iter().map(|v| v * v).sum::<f64>()).sqrt()
+        })
+        .collect();
+    (per.iter().map(|e| e * e).sum::<f64>() / per.len() as f64).sqrt()
+}
+
+/// `runner target` drives channel c with the periodic noise of seed + c; `runner iterate
+/// --method conventional` converges below 1% by run 9 at drive rms 0.03 m and writes
+/// convergence.csv, the best drive as CSV and RPC III with both channels, and the report; the
+/// best drive CSV, simulated again, reproduces the reported best error.
+#[test]
+fn target_then_conventional_iteration_on_the_two_actuator_rig() {
+    if !built("two_actuator") {
+        return;
+    }
+    let rig = models().join("two_actuator.yaml");
+    let dir = tempfile::tempdir().unwrap();
+    let target = dir.path().join("target.csv");
+    succeed(runner(&[
+        &"target", &"--rig", &rig, &"--band", &"0.1:6", &"--rms", &"0.03", &"--seed", &"7", &"--out", &target,
+    ]));
+    let drive = Record::read(&dir.path().join("target.drive.csv")).unwrap();
+    assert_eq!(drive.names, ["drive_front", "drive_rear"]);
+    let mut generator = PeriodicNoise::new(2048, 64.0, &RandomSpec::white(0.1, 6.0, 0.03)).unwrap();
+    for (c, d) in drive.data.iter().enumerate() {
+        let expected = generator.generate(&mut signal_rng(7 + c as u64));
+        let worst = d.iter().zip(&expected).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(worst < 1e-15, "channel {c}: drive differs from seed 7 + {c} by {worst}");
+        assert!((rms(d) - 0.03).abs() < 1e-9);
+    }
+    let t = Record::read(&target).unwrap();
+    assert_eq!(t.names, ["y_front", "y_rear"]);
+    assert_eq!(t.units, [Some("m".to_owned()), Some("m".to_owned())]);
+
+    let out = dir.path().join("it");
+    let stdout = succeed(runner(&[
+        &"iterate",
+        &"--rig",
+        &rig,
+        &"--target",
+        &target,
+        &"--band",
+        &"0.1:6",
+        &"--method",
+        &"conventional",
+        &"--tol",
+        &"0",
+        &"--out",
+        &out,
+    ]));
+    println!("{stdout}");
+    assert!(stdout.contains("y_front %") && stdout.contains("y_rear %"), "{stdout}");
+    let convergence = std::fs::read_to_string(out.join("convergence.csv")).unwrap();
+    let mut lines = convergence.lines();
+    assert_eq!(lines.next(), Some("run,error_percent"));
+    let errors: Vec<f64> = lines.map(|l| l.split(',').nth(1).unwrap().parse().unwrap()).collect();
+    assert_eq!(errors.len(), 10, "{convergence}");
+    assert_eq!(errors[0], 100.0);
+    assert!(errors[9] < 1.0, "run 9: {}%", errors[9]);
+    assert!(errors.windows(2).all(|w| w[1] < w[0]), "not monotone: {errors:?}");
+
+    let best = Record::read(&out.join("best_drive.csv")).unwrap();
+    assert_eq!(best.names, ["drive_front", "drive_rear"]);
+    assert_eq!(best.units, [Some("m".to_owned()), Some("m".to_owned())]);
+    assert_eq!(best.time.len(), 2048);
+    let drv = runner::rpc3::read(out.join("best_drive.drv")).unwrap();
+    assert_eq!(drv.channels.len(), 2);
+    assert_eq!(drv.channels[1].name, "drive_rear");
+    assert!((drv.dt - 1.0 / 64.0).abs() < 1e-12);
+    for (ch, csv) in drv.channels.iter().zip(&best.data) {
+        let peak = csv.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let worst = ch.data.iter().zip(csv).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(worst < peak / 30_000.0, "{}: 16-bit quantisation {worst} of peak {peak}", ch.name);
+    }
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(html.contains("<svg") && html.contains("Convergence") && html.contains("y_rear"));
+    assert!(out.join("convergence.svg").exists());
+
+    let replay = dir.path().join("replay.csv");
+    succeed(runner(&[
+        &"simulate",
+        &"--rig",
+        &rig,
+        &"--drive",
+        &out.join("best_drive.csv"),
+        &"--mode",
+        &"periodic",
+        &"--out",
+        &replay,
+    ]));
+    let y = Record::read(&replay).unwrap();
+    let best_percent = errors[1..].iter().copied().fold(f64::MAX, f64::min);
+    let again = 100.0 * mimo_error(&t.data, &y.data);
+    assert!(
+        (again - best_percent).abs() < 1e-6 * best_percent.max(1e-3),
+        "replayed {again}% vs reported {best_percent}%"
+    );
+}
+
+/// `runner frf` on the two-actuator rig writes the FRF matrix table: four entries, coherence per
+/// output, condition number; on the near-linear rig (rms 0.003 m) the coherence is near 1 and
+/// the lowest bin matches the rigid-beam kinematics.
+#[test]
+fn frf_writes_the_matrix_table() {
+    if !built("two_actuator") {
+        return;
+    }
+    let rig = models().join("two_actuator.yaml");
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("frf.csv");
+    let stdout = succeed(runner(&[&"frf", &"--rig", &rig, &"--band", &"0.1:6", &"--rms", &"0.003", &"--out", &csv]));
+    println!("{stdout}");
+    let table = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = table.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "frequency [Hz],|H y_front/drive_front|,phase y_front/drive_front [deg],|H y_front/drive_rear|,\
+         phase y_front/drive_rear [deg],|H y_rear/drive_front|,phase y_rear/drive_front [deg],\
+         |H y_rear/drive_rear|,phase y_rear/drive_rear [deg],coherence y_front,coherence y_rear,condition"
+    );
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    assert!(rows.len() > 150, "{} rows", rows.len());
+    for r in &rows {
+        assert_eq!(r.len(), 12);
+        assert!(r[0] >= 0.1 && r[0] <= 6.0);
+        assert!(r[9] > 0.99 && r[10] > 0.99, "coherence at {} Hz: {} {}", r[0], r[9], r[10]);
+        assert!(r[11] >= 1.0 && r[11] < 100.0, "condition at {} Hz: {}", r[0], r[11]);
+    }
+    // Near DC the beam follows the actuators rigidly: z + aθ = u_f, z − bθ = u_r, so
+    // y_front = z + p_f θ = ((b + p_f) u_f + (a − p_f) u_r) / (a + b) and y_rear likewise, with
+    // a = 1.2, b = 1.5, p_f = 1.6, p_r = 1.9: diagonal 3.1/2.7, off-diagonal −0.4/2.7.
+    let first = &rows[0];
+    let (diag, off) = (3.1 / 2.7, 0.4 / 2.7);
+    for (gain, phase, expected, expected_phase) in
+        [(1, 2, diag, 0.0), (3, 4, off, 180.0), (5, 6, off, 180.0), (7, 8, diag, 0.0)]
+    {
+        let g: f64 = first[gain];
+        // within 1% of the diagonal gain (the 2 Hz mode adds ~(0.125/2)² at the first bin)
+        assert!((g - expected).abs() < 0.01 * diag, "entry {gain} at {} Hz: {g} vs {expected}", first[0]);
+        assert!((first[phase].abs() - expected_phase).abs() < 1.0, "phase {}: {}", phase, first[phase]);
+    }
+}
+
+/// Multi-channel arguments the MIMO path cannot honour, and `--method inverse` on a SISO rig,
+/// are clear errors naming the argument and the rig.
+#[test]
+fn bad_arguments_name_the_argument() {
+    if !built("two_actuator") || !built("quarter_car") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let one = dir.path().join("travel_only.yaml");
+    std::fs::write(
+        &one,
+        format!(
+            "fmu: {}\nsample_rate: 128\nrecord_length: 1024\ndrive:\n  - {{ name: road, variable: road, unit: m, limits: {{ peak: 0.1 }} }}\nresponse:\n  - {{ name: travel, variable: travel, unit: m }}\n",
+            models().join("quarter_car.fmu").display()
+        ),
+    )
+    .unwrap();
+    let target = dir.path().join("t.csv");
+    succeed(runner(&[&"target", &"--rig", &one, &"--band", &"0.5:15", &"--rms", &"0.005", &"--out", &target]));
+    let err = fail(runner(&[
+        &"iterate",
+        &"--rig",
+        &one,
+        &"--target",
+        &target,
+        &"--band",
+        &"0.5:15",
+        &"--method",
+        &"inverse",
+        &"--out",
+        &dir.path().join("o"),
+    ]));
+    assert!(err.contains("--method inverse") && err.contains("travel_only.yaml"), "{err}");
+
+    let rig = models().join("two_actuator.yaml");
+    let t2 = dir.path().join("t2.csv");
+    succeed(runner(&[&"target", &"--rig", &rig, &"--band", &"0.1:6", &"--rms", &"0.03", &"--out", &t2]));
+    let out = dir.path().join("o2");
+    for (flag, extra) in [
+        ("--resume", &["--resume"][..]),
+        ("--line-search", &["--line-search"]),
+        ("--degree auto", &["--degree", "auto"]),
+    ] {
+        let mut args: Vec<&dyn AsRef<std::ffi::OsStr>> = vec![
+            &"iterate",
+            &"--rig",
+            &rig,
+            &"--target",
+            &t2,
+            &"--band",
+            &"0.1:6",
+            &"--method",
+            &"sysid",
+            &"--out",
+            &out,
+        ];
+        args.extend(extra.iter().map(|a| a as &dyn AsRef<std::ffi::OsStr>));
+        let err = fail(runner(&args));
+        assert!(err.contains(flag), "{flag}: {err}");
+    }
+    let err = fail(runner(&[
+        &"frf",
+        &"--rig",
+        &rig,
+        &"--band",
+        &"0.1:6",
+        &"--mode",
+        &"continuous",
+        &"--out",
+        &dir.path().join("f.csv"),
+    ]));
+    assert!(err.contains("--mode continuous") && err.contains("two_actuator.yaml"), "{err}");
+    let err = fail(runner(&[
+        &"frf",
+        &"--rig",
+        &rig,
+        &"--band",
+        &"0.1:6",
+        &"--frames",
+        &"1",
+        &"--out",
+        &dir.path().join("f.csv"),
+    ]));
+    assert!(err.contains("--frames 1"), "{err}");
+}
