@@ -80,6 +80,11 @@ impl FromStr for MimoMethod {
     }
 }
 
+/// Relative singular-value cutoff of the Syy pseudo-inverse in G = Sxy Syy⁺: far below the
+/// C_h⁺ cutoff, because with fewer inputs than outputs Syy is nearly rank-deficient and its small
+/// singular values carry the nonlinear part G must see (the MIMO tests' value).
+pub const INVERSE_ESTIMATE_CUTOFF: f64 = 1e-6;
+
 /// Everything [`build_mimo_strategy`] needs beyond the rig and the record length.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MimoSetup {
@@ -154,7 +159,7 @@ pub fn build_mimo_strategy(system: &mut dyn System, n: usize, setup: &MimoSetup)
             (Box::new(s), w)
         }
         MimoMethod::Inverse => {
-            let g = frf.inverse_estimate_bins(setup.pseudo_inverse.relative_cutoff);
+            let g = frf.inverse_estimate_bins(INVERSE_ESTIMATE_CUTOFF);
             (Box::new(MimoConventional::from_inverse_bins(&g, n)?), 0)
         }
         MimoMethod::Sysid => {

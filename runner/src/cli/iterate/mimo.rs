@@ -159,7 +159,7 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
             "FRF matrix".to_owned(),
             format!(
                 "{} periodic frames at drive rms {frf_rms:.4e} per channel ({}), seed {} (input c: stream c); \
-                 rational {}/{} fit per entry; pseudo-inverse cutoff 1e-3 σ_max; {} ill-conditioned bins",
+                 rational {}/{} fit per entry; pseudo-inverse cutoff 1e-3 σ_max (G = Sxy Syy⁺: 1e-6); {} ill-conditioned bins",
                 setup.frf_frames,
                 if method == MimoMethod::Sysid { "low level" } else { full_rms_source.as_str() },
                 setup.frf_seed,
