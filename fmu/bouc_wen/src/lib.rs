@@ -179,11 +179,8 @@ impl Plant for BoucWen {
 
     fn initialize(&mut self, io: &Io) -> Result<(), String> {
         self.coef = Coefficients::read(io)?;
-        let substeps = io.get_integer(SUBSTEPS);
-        if !(1..=100_000).contains(&substeps) {
-            return Err(format!("parameter substeps must be in 1..=100000, got {substeps}"));
-        }
-        self.substeps = substeps as u32;
+        let substeps = fmu_export::integrate::substeps(io, SUBSTEPS)?;
+        self.substeps = substeps;
         self.s = [0.0; 3];
         Ok(())
     }

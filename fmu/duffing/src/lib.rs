@@ -105,12 +105,9 @@ impl Plant for Duffing {
         if !io.get(KP).is_finite() {
             return Err("parameter kp must be finite".into());
         }
-        let substeps = io.get_integer(SUBSTEPS);
-        if !(1..=100_000).contains(&substeps) {
-            return Err(format!("parameter substeps must be in 1..=100000, got {substeps}"));
-        }
+        let substeps = fmu_export::integrate::substeps(io, SUBSTEPS)?;
         self.coef = Coefficients::from_parameters(m, fn_hz, zeta, io.get(KP));
-        self.substeps = substeps as u32;
+        self.substeps = substeps;
         self.y = 0.0;
         self.v = 0.0;
         Ok(())

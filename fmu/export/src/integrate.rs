@@ -4,6 +4,19 @@
 
 use std::convert::Infallible;
 
+/// The largest substep count a plant accepts: beyond it a step would take seconds.
+pub const MAX_SUBSTEPS: i32 = 100_000;
+
+/// The integer `substeps` parameter every plant declares, checked (1..=MAX_SUBSTEPS).
+pub fn substeps(io: &crate::Io, var: crate::Var) -> Result<u32, String> {
+    let n = io.get_integer(var);
+    if (1..=MAX_SUBSTEPS).contains(&n) {
+        Ok(n as u32)
+    } else {
+        Err(format!("parameter {} must be in 1..={MAX_SUBSTEPS}, got {n}", var.name))
+    }
+}
+
 /// Advances `state` by `h` in `substeps` RK4 steps; `f(tau, x)` is dx/dt at `tau` into the step.
 pub fn rk4<const N: usize>(state: &mut [f64; N], h: f64, substeps: u32, mut f: impl FnMut(f64, &[f64; N]) -> [f64; N]) {
     let _ = try_rk4::<N, Infallible>(state, h, substeps, |t, x| Ok(f(t, x)));

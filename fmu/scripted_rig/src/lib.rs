@@ -154,16 +154,13 @@ impl Plant for ScriptedRig {
         if !(zeta >= 0.0 && zeta.is_finite()) {
             return Err(format!("parameter zeta must be non-negative and finite, got {zeta}"));
         }
-        let substeps = io.get_integer(SUBSTEPS);
-        if !(1..=100_000).contains(&substeps) {
-            return Err(format!("parameter substeps must be in 1..=100000, got {substeps}"));
-        }
+        let substeps = fmu_export::integrate::substeps(io, SUBSTEPS)?;
         let params = [io.get(P1), io.get(P2), io.get(P3), io.get(P4)];
         if let Some(i) = params.iter().position(|p| !p.is_finite()) {
             return Err(format!("parameter p{} must be finite", i + 1));
         }
         self.coef = Coefficients::from_parameters(m, fn_hz, zeta);
-        self.substeps = substeps as u32;
+        self.substeps = substeps;
         self.params = params;
         let law = self.law()?;
         law.set_parameters(params);
