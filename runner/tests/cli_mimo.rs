@@ -107,7 +107,7 @@ fn target_then_conventional_iteration_on_the_two_actuator_rig() {
     assert!(stdout.contains("y_front %") && stdout.contains("y_rear %"), "{stdout}");
     let convergence = std::fs::read_to_string(out.join("convergence.csv")).unwrap();
     let mut lines = convergence.lines();
-    assert_eq!(lines.next(), Some("run,error_percent"));
+    assert_eq!(lines.next(), Some("run,error_percent,y_front_error_percent,y_rear_error_percent"));
     let errors: Vec<f64> = lines.map(|l| l.split(',').nth(1).unwrap().parse().unwrap()).collect();
     assert_eq!(errors.len(), 10, "{convergence}");
     assert_eq!(errors[0], 100.0);
@@ -234,11 +234,7 @@ fn bad_arguments_name_the_argument() {
     let t2 = dir.path().join("t2.csv");
     succeed(runner(&[&"target", &"--rig", &rig, &"--band", &"0.1:6", &"--rms", &"0.03", &"--out", &t2]));
     let out = dir.path().join("o2");
-    for (flag, extra) in [
-        ("--resume", &["--resume"][..]),
-        ("--line-search", &["--line-search"]),
-        ("--degree auto", &["--degree", "auto"]),
-    ] {
+    for (flag, extra) in [("--degree auto", &["--degree", "auto"][..])] {
         let mut args: Vec<&dyn AsRef<std::ffi::OsStr>> = vec![
             &"iterate",
             &"--rig",
@@ -321,4 +317,58 @@ fn broyden_on_the_quarter_car_rig() {
     assert!(run9 < 0.5, "run 9: {run9}%");
     assert_eq!(runner::rpc3::read(out.join("best_drive.drv")).unwrap().channels.len(), 1);
     assert_eq!(Record::read(&out.join("best_drive.csv")).unwrap().names, ["road"]);
+}
+
+/// Resume and line search on a multichannel rig: an iteration stopped after 4 runs and resumed
+/// to 9 writes the same records as 9 runs at once (Broyden's state is rebuilt from the records);
+/// `--line-search` runs and says so in the report.
+#[test]
+fn resume_and_line_search_on_the_two_actuator_rig() {
+    if !built("two_actuator") {
+        return;
+    }
+    let rig = models().join("two_actuator.yaml");
+    let dir = tempfile::tempdir().unwrap();
+    let target = dir.path().join("target.csv");
+    succeed(runner(&[&"target", &"--rig", &rig, &"--band", &"0.1:6", &"--rms", &"0.03", &"--out", &target]));
+    let iterate = |out: &std::path::Path, runs: &str, extra: &[&str]| {
+        let mut args: Vec<&dyn AsRef<std::ffi::OsStr>> = vec![
+            &"iterate",
+            &"--rig",
+            &rig,
+            &"--target",
+            &target,
+            &"--band",
+            &"0.1:6",
+            &"--method",
+            &"broyden",
+            &"--tol",
+            &"0",
+            &"--runs",
+        ];
+        args.push(&runs);
+        args.push(&"--out");
+        args.push(&out);
+        args.extend(extra.iter().map(|a| a as &dyn AsRef<std::ffi::OsStr>));
+        succeed(runner(&args))
+    };
+    let (whole, cut) = (dir.path().join("whole"), dir.path().join("cut"));
+    iterate(&whole, "9", &[]);
+    iterate(&cut, "4", &[]);
+    assert!(!cut.join("drive_005.csv").exists());
+    iterate(&cut, "9", &["--resume"]);
+    let read = |d: &std::path::Path, f: &str| std::fs::read_to_string(d.join(f)).unwrap();
+    for file in ["convergence.csv", "drive_009.csv", "response_009.csv", "best_drive.csv"] {
+        assert_eq!(read(&whole, file), read(&cut, file), "{file}");
+    }
+    assert!(read(&cut, "drive_001.csv").starts_with("time,drive_front [m],drive_rear [m]\n"));
+    assert!(read(&cut, "report.html").contains("resumed"));
+
+    let searched = dir.path().join("search");
+    let stdout = iterate(&searched, "9", &["--line-search"]);
+    println!("{stdout}");
+    let convergence = read(&searched, "convergence.csv");
+    let run9: f64 = convergence.lines().nth(10).unwrap().split(',').nth(1).unwrap().parse().unwrap();
+    assert!(run9 < 1.0, "line search, run 9: {run9}%");
+    assert!(read(&searched, "report.html").contains("backtracking line search"));
 }

@@ -184,9 +184,6 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
     if args.runs == 0 {
         return Err(Error::invalid("--runs must be at least 1"));
     }
-    if rig.config.drive.len() != 1 || rig.config.response.len() != 1 {
-        return mimo::run(args, system, band, quiet);
-    }
     if same_file(&args.target, &args.out.join("target.csv")) {
         return Err(Error::invalid(format!(
             "--target {} is the record {} writes into --out; copy it elsewhere first",
@@ -199,6 +196,9 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
             "--resume: {} holds no iteration records (no convergence.csv)",
             args.out.display()
         )));
+    }
+    if rig.config.drive.len() != 1 || rig.config.response.len() != 1 {
+        return mimo::run(args, system, band, quiet);
     }
     let (drive_ch, response_ch) = (&rig.config.drive[0], &rig.config.response[0]);
     let record = read_record(&args.target, "target", &rig)?;

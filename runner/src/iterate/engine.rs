@@ -1,14 +1,21 @@
-//! The one iteration loop (paper eqs. 4–8) shared by every strategy.
+//! The one iteration loop (paper eqs. 4–8) shared by every strategy, on records of any number of
+//! channels (`record[channel][sample]`); one channel is the paper's iteration.
 //!
-//! Run n applies x⁽ⁿ⁻¹⁾ (run 1 applies x⁽⁰⁾), measures y⁽ⁿ⁾ and its error |y^D − y|/|y^D|;
-//! the next drive is x⁽ⁿ⁾ = x⁽ⁿ⁻¹⁾ + λ P p with p = Bₙ⁻¹(y^D − y⁽ⁿ⁾) and P the band-pass to the
-//! target band (DESIGN.md note 2). Run 0 is the zero drive: zero response, error 100%.
+//! Run n applies x⁽ⁿ⁻¹⁾ (run 1 applies x⁽⁰⁾), measures y⁽ⁿ⁾ and its error; the next drive is
+//! x⁽ⁿ⁾ = x⁽ⁿ⁻¹⁾ + λ P p with p = Bₙ⁻¹(y^D − y⁽ⁿ⁾) on the stacked vector of all channels and P the
+//! band-pass to the target band (DESIGN.md note 2). Run 0 is the zero drive: zero response,
+//! error 100%.
+//!
+//! The error of a run is the rms over response channels of the channel fractional errors,
+//! √(mean_c (|y^D_c − y_c| / |y^D_c|)²), so channels in different units (m/s² and m) count alike;
+//! for one channel it is eq. 7. The drive limit applies to every drive channel. Measurement noise
+//! on response channel c of run n uses stream n + c·2²⁰ (channel 0: stream n).
 
 use std::path::PathBuf;
 
+use super::mimo::{MimoStrategy, Record};
 use super::noise::{add_record_noise, noise_sigma};
-use super::records::{RunFiles, column, read_columns, write_columns};
-use super::strategy::Strategy;
+use super::records::{ChannelNames, Column, RecordColumns, RunFiles, column, read_columns, write_columns};
 use crate::circulant::BandLimiter;
 use crate::error::{Error, Result};
 use crate::signal::{Band, MeasurementNoise};
@@ -38,7 +45,7 @@ pub struct IterationConfig {
     /// The target band; the drive and every update are limited to it.
     pub band: Band,
     pub mode: RunMode,
-    /// Peak drive magnitude; the drive is clipped to ±limit before every run.
+    /// Peak drive magnitude; every drive channel is clipped to ±limit before every run.
     pub drive_limit: Option<f64>,
     /// Stop once the error has grown this many runs in a row. With measurement noise, runs whose
     /// error is within 1.5× the noise floor (the error a perfect drive would show) do not count.
@@ -46,8 +53,11 @@ pub struct IterationConfig {
     /// Measurement noise added to each response (stream = run number of `seed`). Its level is
     /// relative to the target's rms unless `reference_rms` is given (the paper's convention).
     pub noise: Option<MeasurementNoise>,
-    /// Where per-run records go; required for [`resume`].
+    /// Where per-run records go; required for resuming.
     pub out_dir: Option<PathBuf>,
+    /// Column names of the records. Without them one channel is `drive`/`response`/`target` and
+    /// channel c of several is `drive_c`/`response_c`.
+    pub channel_names: Option<ChannelNames>,
 }
 
 impl IterationConfig {
@@ -64,21 +74,9 @@ impl IterationConfig {
             divergence_runs: 3,
             noise: None,
             out_dir: None,
+            channel_names: None,
         }
     }
-}
-
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RunRecord {
-    pub run: usize,
-    /// |y^D − y| / |y^D| of the measured response.
-    pub error: f64,
-    /// The same for the noise-free response, when noise is added.
-    pub true_error: Option<f64>,
-    /// Drive samples clipped to the drive limit in this run.
-    pub clipped_samples: usize,
-    /// The gain of the step that produced the next drive (0 after the last run).
-    pub gain: f64,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -93,97 +91,137 @@ pub enum StopReason {
     Failed(String),
 }
 
+#[derive(Clone, Debug, PartialEq)]
+pub struct MimoRunRecord {
+    pub run: usize,
+    /// Rms over response channels of the channel fractional errors (eq. 7 for one channel).
+    pub error: f64,
+    pub channel_errors: Vec<f64>,
+    /// The same for the noise-free response, when noise is added.
+    pub true_error: Option<f64>,
+    /// Drive samples (over all channels) clipped to the drive limit in this run.
+    pub clipped_samples: usize,
+    /// The gain of the step that produced the next drive (0 after the last run).
+    pub gain: f64,
+}
+
 #[derive(Clone, Debug)]
-pub struct IterationOutcome {
+pub struct MimoOutcome {
     pub strategy: &'static str,
     pub gain_policy: GainPolicy,
-    pub runs: Vec<RunRecord>,
+    pub runs: Vec<MimoRunRecord>,
     pub stop: StopReason,
     /// The run with the lowest measured error, its drive and measured response.
     pub best_run: usize,
-    pub best_drive: Vec<f64>,
-    pub best_response: Vec<f64>,
+    pub best_drive: Record,
+    pub best_response: Record,
 }
 
-impl IterationOutcome {
-    /// Error in percent per run, starting with run 0 = 100% (the paper's tables).
+impl MimoOutcome {
+    /// Error in percent per run, run 0 = 100% (the paper's tables).
     pub fn error_percent(&self) -> Vec<f64> {
         std::iter::once(100.0).chain(self.runs.iter().map(|r| 100.0 * r.error)).collect()
     }
-
+    /// One channel's error in percent per run, run 0 = 100%.
+    pub fn channel_error_percent(&self, channel: usize) -> Vec<f64> {
+        std::iter::once(100.0).chain(self.runs.iter().map(|r| 100.0 * r.channel_errors[channel])).collect()
+    }
+    /// The noise-free error in percent per run (run 0 = 100%), when noise was added.
     pub fn true_error_percent(&self) -> Option<Vec<f64>> {
         let t: Option<Vec<f64>> = self.runs.iter().map(|r| r.true_error.map(|e| 100.0 * e)).collect();
         t.map(|t| std::iter::once(100.0).chain(t).collect())
     }
 }
 
-/// Iterates from x⁽⁰⁾. Any records already in `out_dir` are overwritten.
-pub fn iterate(
+/// Iterates from x⁽⁰⁾. Any records already in `config.out_dir` are overwritten.
+pub fn iterate_mimo(
     system: &mut dyn System,
-    target: &[f64],
-    strategy: &mut dyn Strategy,
+    target: &[Vec<f64>],
+    strategy: &mut dyn MimoStrategy,
     config: &IterationConfig,
-) -> Result<IterationOutcome> {
-    Engine::new(system, target, strategy, config)?.run(Vec::new())
-}
-
-/// [`iterate`], calling `progress` after every completed run with its record (for progress
-/// bars; the engine's results are the same with or without it).
-pub fn iterate_with_progress(
-    system: &mut dyn System,
-    target: &[f64],
-    strategy: &mut dyn Strategy,
-    config: &IterationConfig,
-    progress: &mut dyn FnMut(&RunRecord),
-) -> Result<IterationOutcome> {
-    let mut engine = Engine::new(system, target, strategy, config)?;
-    engine.progress = Some(progress);
-    engine.run(Vec::new())
-}
-
-/// [`resume`], calling `progress` after every run, replayed ones included.
-pub fn resume_with_progress(
-    system: &mut dyn System,
-    target: &[f64],
-    strategy: &mut dyn Strategy,
-    config: &IterationConfig,
-    progress: &mut dyn FnMut(&RunRecord),
-) -> Result<IterationOutcome> {
-    let mut engine = Engine::new(system, target, strategy, config)?;
-    engine.progress = Some(progress);
-    let files = engine.files.as_ref().ok_or_else(|| Error::invalid("resume needs an output directory"))?;
-    let stored = load_runs(files, target, config.noise.is_some())?;
-    engine.run(stored)
+) -> Result<MimoOutcome> {
+    Executor::new(system, target, strategy, config)?.run()
 }
 
 /// Continues an iteration from the last completed run recorded in `config.out_dir`.
-///
-/// The strategy's state (Broyden's rank-one terms, sysid's last response) is rebuilt by
-/// replaying the stored drives and responses through [`Strategy::observe`]: the records are
-/// exact, so the resumed iteration is bit-identical to an uninterrupted one.
-pub fn resume(
+pub fn resume_mimo(
     system: &mut dyn System,
-    target: &[f64],
-    strategy: &mut dyn Strategy,
+    target: &[Vec<f64>],
+    strategy: &mut dyn MimoStrategy,
     config: &IterationConfig,
-) -> Result<IterationOutcome> {
-    let engine = Engine::new(system, target, strategy, config)?;
-    let files = engine.files.as_ref().ok_or_else(|| Error::invalid("resume needs an output directory"))?;
-    let stored = load_runs(files, target, config.noise.is_some())?;
-    engine.run(stored)
+) -> Result<MimoOutcome> {
+    Executor::new(system, target, strategy, config)?.resume()
+}
+
+/// The iteration of one strategy on one system towards one target: checked once by
+/// [`Executor::new`], then [`Executor::run`] from x⁽⁰⁾ or [`Executor::resume`] from the records.
+pub struct Executor<'a> {
+    engine: Engine<'a>,
+}
+
+impl<'a> Executor<'a> {
+    pub fn new(
+        system: &'a mut dyn System,
+        target: &'a [Vec<f64>],
+        strategy: &'a mut dyn MimoStrategy,
+        config: &'a IterationConfig,
+    ) -> Result<Executor<'a>> {
+        Ok(Executor { engine: Engine::new(system, target, strategy, config)? })
+    }
+
+    /// Calls `progress` after every completed run with its record, replayed ones included (for
+    /// progress bars; results are the same with or without it).
+    pub fn with_progress(mut self, progress: &'a mut dyn FnMut(&MimoRunRecord)) -> Executor<'a> {
+        self.engine.progress = Some(progress);
+        self
+    }
+
+    /// Iterates from x⁽⁰⁾, overwriting any records in the output directory.
+    pub fn run(self) -> Result<MimoOutcome> {
+        self.engine.run(Vec::new())
+    }
+
+    /// Continues from the last completed run recorded in the output directory.
+    ///
+    /// The strategy's state (Broyden's rank-one terms, sysid's last response) is rebuilt by
+    /// replaying the stored drives and responses through `observe`: the records are exact, so
+    /// the resumed iteration is bit-identical to an uninterrupted one.
+    pub fn resume(self) -> Result<MimoOutcome> {
+        let files = self.engine.files.as_ref().ok_or_else(|| Error::invalid("resume needs an output directory"))?;
+        let stored = load_runs(files, &self.engine.columns, self.engine.target, self.engine.config.noise.is_some())?;
+        self.engine.run(stored)
+    }
 }
 
 struct StoredRun {
-    drive: Vec<f64>,
-    response: Vec<f64>,
-    response_true: Option<Vec<f64>>,
+    drive: Record,
+    response: Record,
+    response_true: Option<Record>,
 }
 
-fn load_runs(files: &RunFiles, target: &[f64], noisy: bool) -> Result<Vec<StoredRun>> {
+fn read_record(path: &std::path::Path, names: &[Column], len: usize, what: &str, run: usize) -> Result<Record> {
+    let (h, mut c) = read_columns(path)?;
+    let record: Record = names.iter().map(|col| column(path, &h, &mut c, &col.name)).collect::<Result<_>>()?;
+    if let Some(bad) = record.iter().find(|r| r.len() != len) {
+        return Err(Error::invalid(format!(
+            "resume: run {run} {what} {} has {} samples, the target {len}",
+            path.display(),
+            bad.len()
+        )));
+    }
+    Ok(record)
+}
+
+fn load_runs(files: &RunFiles, columns: &RecordColumns, target: &[Vec<f64>], noisy: bool) -> Result<Vec<StoredRun>> {
     let path = files.target();
     let (h, mut c) = read_columns(&path)?;
-    if column(&path, &h, &mut c, "target")? != target {
-        return Err(Error::invalid(format!("resume: the target differs from the one recorded in {}", path.display())));
+    for (col, t) in columns.target.iter().zip(target) {
+        if column(&path, &h, &mut c, &col.name)? != *t {
+            return Err(Error::invalid(format!(
+                "resume: the target differs from the one recorded in {}",
+                path.display()
+            )));
+        }
     }
     let path = files.convergence();
     let (h, mut c) = read_columns(&path)?;
@@ -196,23 +234,16 @@ fn load_runs(files: &RunFiles, target: &[f64], noisy: bool) -> Result<Vec<Stored
             if noisy { "with" } else { "without" }
         )));
     }
+    let len = target[0].len();
     (1..=completed)
         .map(|run| {
-            let dpath = files.drive(run);
-            let (h, mut c) = read_columns(&dpath)?;
-            let drive = column(&dpath, &h, &mut c, "drive")?;
-            let rpath = files.response(run);
-            let (h, mut c) = read_columns(&rpath)?;
-            let response = column(&rpath, &h, &mut c, "response")?;
-            let response_true = if noisy { Some(column(&rpath, &h, &mut c, "response_true")?) } else { None };
-            if drive.len() != target.len() || response.len() != target.len() {
-                return Err(Error::invalid(format!(
-                    "resume: run {run} records have {} and {} samples, the target {}",
-                    drive.len(),
-                    response.len(),
-                    target.len()
-                )));
-            }
+            let drive = read_record(&files.drive(run), &columns.drive, len, "drive", run)?;
+            let response = read_record(&files.response(run), &columns.response, len, "response", run)?;
+            let response_true = if noisy {
+                Some(read_record(&files.response(run), &columns.response_true, len, "response", run)?)
+            } else {
+                None
+            };
             Ok(StoredRun { drive, response, response_true })
         })
         .collect()
@@ -224,68 +255,86 @@ const NOISE_FLOOR_MARGIN: f64 = 1.5;
 struct Best {
     run: usize,
     error: f64,
-    drive: Vec<f64>,
-    response: Vec<f64>,
+    drive: Record,
+    response: Record,
 }
 
 struct Engine<'a> {
     /// Sample times of the record, the first column of every record file.
     time: Vec<f64>,
     system: &'a mut dyn System,
-    target: &'a [f64],
-    target_norm: f64,
-    /// Noise standard deviation (0 without noise).
-    noise_sigma: f64,
-    /// Expected measured error of a perfect drive: noise σ √N / |y^D|.
+    target: &'a [Vec<f64>],
+    target_norms: Vec<f64>,
+    /// Noise standard deviation per response channel (0 without noise).
+    noise_sigmas: Vec<f64>,
+    /// Expected measured error of a perfect drive: rms over channels of σ_c √N / |y^D_c|.
     noise_floor: f64,
-    strategy: &'a mut dyn Strategy,
+    strategy: &'a mut dyn MimoStrategy,
     config: &'a IterationConfig,
     band: BandLimiter,
+    columns: RecordColumns,
     files: Option<RunFiles>,
-    runs: Vec<RunRecord>,
+    runs: Vec<MimoRunRecord>,
     best: Option<Best>,
     growing: usize,
     gain: f64,
-    progress: Option<&'a mut dyn FnMut(&RunRecord)>,
+    progress: Option<&'a mut dyn FnMut(&MimoRunRecord)>,
 }
 
 fn norm(x: &[f64]) -> f64 {
     x.iter().map(|v| v * v).sum::<f64>().sqrt()
 }
 
-fn fractional_error(target: &[f64], target_norm: f64, y: &[f64]) -> f64 {
-    let e2: f64 = target.iter().zip(y).map(|(d, v)| (d - v) * (d - v)).sum();
-    e2.sqrt() / target_norm
+/// The total error (rms over channels) and the channel fractional errors of response `y`.
+fn channel_errors(target: &[Vec<f64>], norms: &[f64], y: &[Vec<f64>]) -> (f64, Vec<f64>) {
+    let per: Vec<f64> = target
+        .iter()
+        .zip(y)
+        .zip(norms)
+        .map(|((t, y), n)| t.iter().zip(y).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt() / n)
+        .collect();
+    let total = (per.iter().map(|e| e * e).sum::<f64>() / per.len() as f64).sqrt();
+    (total, per)
+}
+
+/// "the target" for one channel, "target channel c" for several.
+fn channel_label(c: usize, n: usize) -> String {
+    if n == 1 { "the target".into() } else { format!("target channel {c}") }
 }
 
 impl<'a> Engine<'a> {
     fn new(
         system: &'a mut dyn System,
-        target: &'a [f64],
-        strategy: &'a mut dyn Strategy,
+        target: &'a [Vec<f64>],
+        strategy: &'a mut dyn MimoStrategy,
         config: &'a IterationConfig,
     ) -> Result<Engine<'a>> {
-        if system.n_inputs() != 1 || system.n_outputs() != 1 {
+        let (n_in, n_out) = (system.n_inputs(), system.n_outputs());
+        if strategy.n_inputs() != n_in || strategy.n_outputs() != n_out {
             return Err(Error::invalid(format!(
-                "iteration supports one drive and one response channel, the system has {} and {}",
-                system.n_inputs(),
-                system.n_outputs()
-            )));
-        }
-        let n = target.len();
-        if strategy.record_len() != n {
-            return Err(Error::invalid(format!(
-                "the {} strategy was built for {} samples, the target has {n}",
+                "the {} strategy is {} × {} (outputs × inputs), the system {n_out} × {n_in}",
                 strategy.name(),
-                strategy.record_len()
+                strategy.n_outputs(),
+                strategy.n_inputs()
             )));
         }
-        if target.iter().any(|v| !v.is_finite()) {
-            return Err(Error::invalid("the target contains non-finite samples"));
+        let n = strategy.record_len();
+        if target.len() != n_out {
+            return Err(Error::invalid(format!("the target must have {n_out} channels, it has {}", target.len())));
         }
-        let target_norm = norm(target);
-        if target_norm == 0.0 {
-            return Err(Error::invalid("the target is identically zero"));
+        if let Some(t) = target.iter().find(|t| t.len() != n) {
+            return Err(Error::invalid(format!(
+                "the {} strategy was built for {n} samples, the target has {}",
+                strategy.name(),
+                t.len()
+            )));
+        }
+        if let Some(c) = target.iter().position(|t| t.iter().any(|v| !v.is_finite())) {
+            return Err(Error::invalid(format!("{} contains non-finite samples", channel_label(c, n_out))));
+        }
+        let target_norms: Vec<f64> = target.iter().map(|t| norm(t)).collect();
+        if let Some(c) = target_norms.iter().position(|&v| v == 0.0) {
+            return Err(Error::invalid(format!("{} is identically zero", channel_label(c, n_out))));
         }
         if !(config.gain > 0.0 && config.gain.is_finite()) {
             return Err(Error::invalid(format!("gain must be positive, got {}", config.gain)));
@@ -308,19 +357,28 @@ impl<'a> Engine<'a> {
         }
         config.band.check_nyquist(system.sample_rate())?;
         let band = BandLimiter::new(config.band, n, system.sample_rate())?;
-        let noise_sigma = config.noise.as_ref().map_or(Ok(0.0), |z| noise_sigma(z, target))?;
+        let noise_sigmas: Vec<f64> = match &config.noise {
+            Some(z) => target.iter().map(|t| noise_sigma(z, t)).collect::<Result<_>>()?,
+            None => vec![0.0; n_out],
+        };
+        let noise_floor =
+            (noise_sigmas.iter().zip(&target_norms).map(|(s, t)| (s * (n as f64).sqrt() / t).powi(2)).sum::<f64>()
+                / n_out as f64)
+                .sqrt();
+        let columns = RecordColumns::new(n_in, n_out, config.channel_names.as_ref())?;
         let files = config.out_dir.as_deref().map(RunFiles::create).transpose()?;
         let time = (0..n).map(|i| i as f64 / system.sample_rate()).collect();
         Ok(Engine {
             time,
             system,
             target,
-            target_norm,
-            noise_sigma,
-            noise_floor: noise_sigma * (n as f64).sqrt() / target_norm,
+            target_norms,
+            noise_sigmas,
+            noise_floor,
             strategy,
             config,
             band,
+            columns,
             files,
             runs: Vec::new(),
             best: None,
@@ -330,22 +388,28 @@ impl<'a> Engine<'a> {
         })
     }
 
-    fn run(mut self, stored: Vec<StoredRun>) -> Result<IterationOutcome> {
+    fn band_limited(&mut self, record: &[Vec<f64>]) -> Record {
+        record.iter().map(|c| self.band.apply(c)).collect()
+    }
+
+    fn run(mut self, stored: Vec<StoredRun>) -> Result<MimoOutcome> {
         if stored.is_empty()
             && let Some(files) = &self.files
         {
-            write_columns(&files.target(), &["time", "target"], &[&self.time, self.target])?;
+            self.write_record(&files.target(), &self.columns.target, self.target, None)?;
             self.write_convergence()?;
         }
         let x0 = self.strategy.initial_drive(self.target)?;
-        let mut x = self.band.apply(&x0);
+        let mut x = self.band_limited(&x0);
         let mut run = 0;
         for s in stored {
             run += 1;
             let stop = self.absorb(run, &s.drive, &s.response, s.response_true.as_deref())?;
             // The stored drive is the clipped one: samples at the limit were clipped.
-            let at_limit = self.config.drive_limit.map_or(0, |l| s.drive.iter().filter(|v| v.abs() >= l).count());
+            let at_limit =
+                self.config.drive_limit.map_or(0, |l| s.drive.iter().flatten().filter(|v| v.abs() >= l).count());
             self.runs.last_mut().expect("absorbed").clipped_samples = at_limit;
+            self.report_progress();
             if let Some(stop) = stop {
                 return self.finish(stop);
             }
@@ -357,8 +421,8 @@ impl<'a> Engine<'a> {
         while run < self.config.max_runs {
             run += 1;
             let clipped = self.clip(&mut x);
-            let y_true = match self.system.run(std::slice::from_ref(&x), self.config.mode) {
-                Ok(mut y) => y.swap_remove(0),
+            let y_true = match self.system.run(&x, self.config.mode) {
+                Ok(y) => y,
                 Err(Error::Numeric(msg)) if self.best.is_some() => {
                     return self.finish(StopReason::Failed(format!("run {run}: {msg}")));
                 }
@@ -369,7 +433,7 @@ impl<'a> Engine<'a> {
                 }
                 Err(e) => return Err(e),
             };
-            if y_true.iter().any(|v| !v.is_finite()) {
+            if y_true.iter().flatten().any(|v| !v.is_finite()) {
                 if self.best.is_some() {
                     return self.finish(StopReason::Failed(format!("run {run}: non-finite response")));
                 }
@@ -378,25 +442,22 @@ impl<'a> Engine<'a> {
             let (y, y_true) = match self.config.noise {
                 Some(noise) => {
                     let mut y = y_true.clone();
-                    add_record_noise(self.noise_sigma, noise.seed, run as u64, &mut y);
+                    for (c, yc) in y.iter_mut().enumerate() {
+                        add_record_noise(self.noise_sigmas[c], noise.seed, run as u64 + ((c as u64) << 20), yc);
+                    }
                     (y, Some(y_true))
                 }
                 None => (y_true, None),
             };
             if let Some(files) = &self.files {
-                write_columns(&files.drive(run), &["time", "drive"], &[&self.time, &x])?;
-                match &y_true {
-                    Some(t) => write_columns(
-                        &files.response(run),
-                        &["time", "response", "response_true"],
-                        &[&self.time, &y, t],
-                    )?,
-                    None => write_columns(&files.response(run), &["time", "response"], &[&self.time, &y])?,
-                }
+                self.write_record(&files.drive(run), &self.columns.drive, &x, None)?;
+                let truth = y_true.as_deref().map(|t| (self.columns.response_true.as_slice(), t));
+                self.write_record(&files.response(run), &self.columns.response, &y, truth)?;
             }
             let stop = self.absorb(run, &x, &y, y_true.as_deref())?;
             self.runs.last_mut().expect("absorbed").clipped_samples = clipped;
             self.write_convergence()?;
+            self.report_progress();
             if let Some(stop) = stop {
                 return self.finish(stop);
             }
@@ -411,11 +472,17 @@ impl<'a> Engine<'a> {
         self.finish(StopReason::MaxRuns)
     }
 
-    /// Clips the drive to the limit, returning how many samples were clipped.
-    fn clip(&self, x: &mut [f64]) -> usize {
+    fn report_progress(&mut self) {
+        if let (Some(progress), Some(last)) = (self.progress.as_mut(), self.runs.last()) {
+            progress(last);
+        }
+    }
+
+    /// Clips every drive channel to the limit, returning how many samples were clipped.
+    fn clip(&self, x: &mut [Vec<f64>]) -> usize {
         let Some(limit) = self.config.drive_limit else { return 0 };
         let mut clipped = 0;
-        for v in x.iter_mut() {
+        for v in x.iter_mut().flatten() {
             if v.abs() > limit {
                 *v = v.signum() * limit;
                 clipped += 1;
@@ -425,19 +492,22 @@ impl<'a> Engine<'a> {
     }
 
     /// Records a completed run, lets the strategy learn from it and decides whether to stop.
-    fn absorb(&mut self, run: usize, x: &[f64], y: &[f64], y_true: Option<&[f64]>) -> Result<Option<StopReason>> {
-        let error = fractional_error(self.target, self.target_norm, y);
-        let true_error = y_true.map(|t| fractional_error(self.target, self.target_norm, t));
+    fn absorb(
+        &mut self,
+        run: usize,
+        x: &[Vec<f64>],
+        y: &[Vec<f64>],
+        y_true: Option<&[Vec<f64>]>,
+    ) -> Result<Option<StopReason>> {
+        let (error, channel_errors) = channel_errors(self.target, &self.target_norms, y);
+        let true_error = y_true.map(|t| self::channel_errors(self.target, &self.target_norms, t).0);
         let previous = self.runs.last().map_or(1.0, |r| r.error);
-        self.runs.push(RunRecord { run, error, true_error, clipped_samples: 0, gain: 0.0 });
-        if let Some(progress) = self.progress.as_mut() {
-            progress(self.runs.last().expect("just pushed"));
-        }
+        self.runs.push(MimoRunRecord { run, error, channel_errors, true_error, clipped_samples: 0, gain: 0.0 });
         self.strategy.observe(x, y)?;
         if self.best.as_ref().is_none_or(|b| error < b.error) {
             self.best = Some(Best { run, error, drive: x.to_vec(), response: y.to_vec() });
             if let Some(files) = &self.files {
-                write_columns(&files.best_drive(), &["time", "drive"], &[&self.time, x])?;
+                self.write_record(&files.best_drive(), &self.columns.drive, x, None)?;
             }
         }
         // Near the noise floor the measured error only fluctuates; growth there is no divergence.
@@ -453,7 +523,7 @@ impl<'a> Engine<'a> {
     }
 
     /// The next drive after run `run` (drive x, response y), or None when the step is not finite.
-    fn step_after(&mut self, run: usize, x: &[f64], y: &[f64]) -> Result<Option<Vec<f64>>> {
+    fn step_after(&mut self, run: usize, x: &[Vec<f64>], y: &[Vec<f64>]) -> Result<Option<Record>> {
         let next = match self.config.gain_policy {
             GainPolicy::Fixed => self.next_drive(x, y)?,
             GainPolicy::Backtracking { min_gain } => {
@@ -477,32 +547,65 @@ impl<'a> Engine<'a> {
     }
 
     /// x + λ P Bₙ⁻¹ (y^D − y), or None when the step is not finite.
-    fn next_drive(&mut self, x: &[f64], y: &[f64]) -> Result<Option<Vec<f64>>> {
-        let e: Vec<f64> = self.target.iter().zip(y).map(|(d, v)| d - v).collect();
-        let p = self.band.apply(&self.strategy.direction(&e)?);
-        if p.iter().any(|v| !v.is_finite()) {
+    fn next_drive(&mut self, x: &[Vec<f64>], y: &[Vec<f64>]) -> Result<Option<Record>> {
+        let e: Record = self.target.iter().zip(y).map(|(d, v)| d.iter().zip(v).map(|(a, b)| a - b).collect()).collect();
+        let direction = self.strategy.direction(&e)?;
+        let p = self.band_limited(&direction);
+        if p.iter().flatten().any(|v| !v.is_finite()) {
             return Ok(None);
         }
-        Ok(Some(x.iter().zip(&p).map(|(xi, pi)| xi + self.gain * pi).collect()))
+        Ok(Some(
+            x.iter().zip(&p).map(|(xc, pc)| xc.iter().zip(pc).map(|(xi, pi)| xi + self.gain * pi).collect()).collect(),
+        ))
     }
 
+    /// Writes `time` + one column per channel (+ the noise-free channels) atomically.
+    fn write_record(
+        &self,
+        path: &std::path::Path,
+        names: &[Column],
+        record: &[Vec<f64>],
+        truth: Option<(&[Column], &[Vec<f64>])>,
+    ) -> Result<()> {
+        let mut headers: Vec<String> = vec!["time".into()];
+        let mut columns: Vec<&[f64]> = vec![&self.time];
+        headers.extend(names.iter().map(Column::header));
+        columns.extend(record.iter().map(Vec::as_slice));
+        if let Some((names, record)) = truth {
+            headers.extend(names.iter().map(Column::header));
+            columns.extend(record.iter().map(Vec::as_slice));
+        }
+        let headers: Vec<&str> = headers.iter().map(String::as_str).collect();
+        write_columns(path, &headers, &columns)
+    }
+
+    /// `run,error_percent[,true_error_percent][,<response>_error_percent...]`, run 0 = 100%.
     fn write_convergence(&self) -> Result<()> {
         let Some(files) = &self.files else { return Ok(()) };
-        let runs: Vec<f64> = std::iter::once(0.0).chain(self.runs.iter().map(|r| r.run as f64)).collect();
-        let err: Vec<f64> = std::iter::once(100.0).chain(self.runs.iter().map(|r| 100.0 * r.error)).collect();
+        let percent = |f: &dyn Fn(&MimoRunRecord) -> f64| -> Vec<f64> {
+            std::iter::once(100.0).chain(self.runs.iter().map(|r| 100.0 * f(r))).collect()
+        };
+        let mut headers = vec!["run".to_owned(), "error_percent".to_owned()];
+        let mut columns =
+            vec![std::iter::once(0.0).chain(self.runs.iter().map(|r| r.run as f64)).collect(), percent(&|r| r.error)];
         if self.config.noise.is_some() {
-            let t: Vec<f64> = std::iter::once(100.0)
-                .chain(self.runs.iter().map(|r| 100.0 * r.true_error.unwrap_or(f64::NAN)))
-                .collect();
-            write_columns(&files.convergence(), &["run", "error_percent", "true_error_percent"], &[&runs, &err, &t])
-        } else {
-            write_columns(&files.convergence(), &["run", "error_percent"], &[&runs, &err])
+            headers.push("true_error_percent".into());
+            columns.push(percent(&|r| r.true_error.unwrap_or(f64::NAN)));
         }
+        if self.target.len() > 1 {
+            for (c, col) in self.columns.response.iter().enumerate() {
+                headers.push(format!("{}_error_percent", col.name));
+                columns.push(percent(&|r| r.channel_errors[c]));
+            }
+        }
+        let headers: Vec<&str> = headers.iter().map(String::as_str).collect();
+        let columns: Vec<&[f64]> = columns.iter().map(Vec::as_slice).collect();
+        write_columns(&files.convergence(), &headers, &columns)
     }
 
-    fn finish(self, stop: StopReason) -> Result<IterationOutcome> {
+    fn finish(self, stop: StopReason) -> Result<MimoOutcome> {
         let best = self.best.ok_or_else(|| Error::Numeric("no run completed".into()))?;
-        Ok(IterationOutcome {
+        Ok(MimoOutcome {
             strategy: self.strategy.name(),
             gain_policy: self.config.gain_policy,
             runs: self.runs,

@@ -1,4 +1,5 @@
-//! Drive-file iteration (paper eqs. 3–8): one engine, three Jacobian strategies.
+//! Drive-file iteration (paper eqs. 3–8): one engine on records of any number of channels,
+//! three Jacobian strategies; [`iterate`] and [`resume`] are its single-channel front.
 
 mod broyden;
 mod conventional;
@@ -7,16 +8,16 @@ pub mod mimo;
 mod noise;
 pub mod records;
 mod restoring;
+mod single_channel;
 mod strategy;
 mod sysid;
 
 pub use broyden::Broyden;
 pub use conventional::Conventional;
-pub use engine::{
-    GainPolicy, IterationConfig, IterationOutcome, RunRecord, StopReason, iterate, iterate_with_progress, resume,
-    resume_with_progress,
-};
+pub use engine::{Executor, GainPolicy, IterationConfig, StopReason};
 pub use noise::{IDENT_STREAM_BASE, add_record_noise, noise_sigma};
+pub use records::{ChannelNames, Column};
 pub use restoring::{FittedModel, Restoring};
+pub use single_channel::{IterationOutcome, RunRecord, iterate, iterate_with_progress, resume, resume_with_progress};
 pub use strategy::Strategy;
 pub use sysid::SystemIdentification;

@@ -1,13 +1,13 @@
 //! Per-run records of an iteration on disk, written so a kill -9 never leaves a torn file.
 //!
-//! Layout of the output directory:
-//! - `target.csv`: the target y^D (checked on resume).
+//! Layout of the output directory (column names: see [`RecordColumns`]):
 //! Every record has a `time` column (seconds) first, so drive files load like any drive CSV.
-//! - `drive_NNN.csv`: the drive of run NNN (column `drive`), as applied (band-limited, clipped).
-//! - `response_NNN.csv`: the measured response (`response`) and, when noise is added, the
-//!   noise-free one (`response_true`).
-//! - `convergence.csv`: `run,error_percent[,true_error_percent]`; run 0 is the zero drive,
-//!   whose response is zero, so its error is 100% (the paper's tables start so).
+//! - `target.csv`: the target y^D (checked on resume).
+//! - `drive_NNN.csv`: the drive of run NNN, as applied (band-limited, clipped).
+//! - `response_NNN.csv`: the measured response and, when noise is added, the noise-free one.
+//! - `convergence.csv`: `run,error_percent[,true_error_percent]`, and with several response
+//!   channels `<channel>_error_percent` each; run 0 is the zero drive, whose response is zero, so
+//!   its error is 100% (the paper's tables start so).
 //! - `best_drive.csv`: the drive with the lowest measured error so far.
 //!
 //! Every file is written to a temporary name in the same directory and renamed into place.
@@ -17,8 +17,108 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 
+use crate::csv_io::split_header;
 use crate::error::{Error, Result};
 use crate::fs_util::write_atomic;
+
+/// One channel column of a record: its name and unit, written `name [unit]` as drive CSVs are.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Column {
+    pub name: String,
+    pub unit: Option<String>,
+}
+
+impl Column {
+    pub fn new(name: impl Into<String>, unit: Option<&str>) -> Column {
+        Column { name: name.into(), unit: unit.map(str::to_owned) }
+    }
+    fn plain(name: String) -> Column {
+        Column { name, unit: None }
+    }
+    /// The header cell: `name [unit]`, or the name alone.
+    pub fn header(&self) -> String {
+        match &self.unit {
+            Some(u) => format!("{} [{u}]", self.name),
+            None => self.name.clone(),
+        }
+    }
+}
+
+/// The rig's drive and response channels, named in the record files.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ChannelNames {
+    pub drives: Vec<Column>,
+    pub responses: Vec<Column>,
+}
+
+/// Columns of the record files.
+///
+/// One unnamed channel keeps the paper's single-channel layout (`drive`, `response`,
+/// `response_true`, `target`). Named channels, or several, use the channel names: drives for the
+/// drive files, responses for the response and target files, `<response>_true` for the
+/// noise-free response; unnamed channel c of several is `drive_c` / `response_c`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RecordColumns {
+    pub drive: Vec<Column>,
+    pub response: Vec<Column>,
+    pub response_true: Vec<Column>,
+    pub target: Vec<Column>,
+}
+
+impl RecordColumns {
+    pub fn new(n_inputs: usize, n_outputs: usize, names: Option<&ChannelNames>) -> Result<RecordColumns> {
+        let numbered = |base: &str, n: usize| -> Vec<Column> {
+            if n == 1 {
+                vec![Column::plain(base.to_owned())]
+            } else {
+                (0..n).map(|c| Column::plain(format!("{base}_{c}"))).collect()
+            }
+        };
+        let truth = |responses: &[Column]| -> Vec<Column> {
+            responses.iter().map(|r| Column { name: format!("{}_true", r.name), unit: r.unit.clone() }).collect()
+        };
+        let Some(names) = names else {
+            let response = numbered("response", n_outputs);
+            let target = if n_outputs == 1 { vec![Column::plain("target".to_owned())] } else { response.clone() };
+            return Ok(RecordColumns {
+                drive: numbered("drive", n_inputs),
+                response_true: truth(&response),
+                response,
+                target,
+            });
+        };
+        if names.drives.len() != n_inputs || names.responses.len() != n_outputs {
+            return Err(Error::invalid(format!(
+                "record column names: {} drive and {} response names for a system with {n_inputs} and {n_outputs}",
+                names.drives.len(),
+                names.responses.len()
+            )));
+        }
+        let response_true = truth(&names.responses);
+        for group in [&names.drives, &names.responses] {
+            let mut all: Vec<&str> = group.iter().map(|c| c.name.as_str()).collect();
+            if group == &names.responses {
+                all.extend(response_true.iter().map(|c| c.name.as_str()));
+            }
+            for (i, name) in all.iter().enumerate() {
+                let bad =
+                    name.is_empty() || *name == "time" || name.contains(['[', ']', ',']) || all[..i].contains(name);
+                if bad {
+                    return Err(Error::invalid(format!(
+                        "record column names: '{name}' is empty, 'time', contains [ ] or a comma, or is used twice ({})",
+                        all.join(", ")
+                    )));
+                }
+            }
+        }
+        Ok(RecordColumns {
+            drive: names.drives.clone(),
+            response: names.responses.clone(),
+            response_true,
+            target: names.responses.clone(),
+        })
+    }
+}
 
 pub struct RunFiles {
     dir: PathBuf,
@@ -93,9 +193,9 @@ pub fn read_columns(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>)> {
     Ok((headers, columns))
 }
 
-/// The column named `name` of a file read by [`read_columns`].
+/// The column named `name` (with or without a `[unit]`) of a file read by [`read_columns`].
 pub fn column(path: &Path, headers: &[String], columns: &mut [Vec<f64>], name: &str) -> Result<Vec<f64>> {
-    let i = headers.iter().position(|h| h == name).ok_or_else(|| Error::Config {
+    let i = headers.iter().position(|h| split_header(h).0 == name).ok_or_else(|| Error::Config {
         path: path.to_path_buf(),
         line: Some(1),
         column: None,
@@ -127,7 +227,36 @@ mod tests {
         assert_eq!(column(&path, &h, &mut c, "a").unwrap(), a);
         assert_eq!(column(&path, &h, &mut c, "b").unwrap(), b);
         assert!(column(&path, &h, &mut c, "zz").is_err());
+        write_columns(&path, &["time", "y [m]"], &[&a, &b]).unwrap();
+        let (h, mut c) = read_columns(&path).unwrap();
+        assert_eq!(column(&path, &h, &mut c, "y").unwrap(), b, "a unit in the header is not part of the name");
         assert!(!path.with_extension("csv.tmp").exists());
+    }
+
+    #[test]
+    fn column_names_keep_the_single_channel_layout_and_name_several() {
+        let headers = |c: &[Column]| -> Vec<String> { c.iter().map(Column::header).collect() };
+        let one = RecordColumns::new(1, 1, None).unwrap();
+        assert_eq!(headers(&one.drive), ["drive"]);
+        assert_eq!(headers(&one.response), ["response"]);
+        assert_eq!(headers(&one.response_true), ["response_true"]);
+        assert_eq!(headers(&one.target), ["target"]);
+        let two = RecordColumns::new(2, 2, None).unwrap();
+        assert_eq!(headers(&two.drive), ["drive_0", "drive_1"]);
+        assert_eq!(headers(&two.target), ["response_0", "response_1"]);
+        let names = ChannelNames {
+            drives: vec![Column::new("front", Some("m"))],
+            responses: vec![Column::new("acc", Some("m/s2")), Column::new("travel", None)],
+        };
+        let named = RecordColumns::new(1, 2, Some(&names)).unwrap();
+        assert_eq!(headers(&named.response_true), ["acc_true [m/s2]", "travel_true"]);
+        assert_eq!(headers(&named.drive), ["front [m]"]);
+        assert!(RecordColumns::new(2, 2, Some(&names)).unwrap_err().to_string().contains("1 drive"));
+        let plain = |n: &[&str]| n.iter().map(|n| Column::new(*n, None)).collect::<Vec<_>>();
+        let clash = ChannelNames { drives: plain(&["x"]), responses: plain(&["a", "a_true"]) };
+        assert!(RecordColumns::new(1, 2, Some(&clash)).unwrap_err().to_string().contains("a_true"));
+        let time = ChannelNames { drives: plain(&["time"]), responses: plain(&["a"]) };
+        assert!(RecordColumns::new(1, 1, Some(&time)).is_err());
     }
 
     #[test]

@@ -1,4 +1,5 @@
-//! The one interface the iteration engine drives: how a method models the rig's Jacobian.
+//! How a method models the rig's Jacobian on one channel (the paper's case); the engine drives it
+//! through its multichannel form, [`crate::iterate::mimo::MimoStrategy`].
 
 use crate::error::Result;
 

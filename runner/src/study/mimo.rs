@@ -200,15 +200,6 @@ pub fn mimo_convergence_rows(outcome: &MimoOutcome, response_names: &[String]) -
     (header, rows)
 }
 
-/// `convergence.csv`: `run,error_percent` (run 0 = 100%), as the SISO iteration writes it.
-pub fn write_mimo_convergence_csv(path: &Path, outcome: &MimoOutcome) -> Result<()> {
-    let mut text = String::from("run,error_percent\n");
-    for (run, e) in outcome.error_percent().iter().enumerate() {
-        text.push_str(&format!("{run},{e}\n"));
-    }
-    crate::fs_util::write_atomic(path, text.as_bytes())
-}
-
 /// What the MIMO report shows.
 pub struct MimoReport<'a> {
     pub title: &'a str,

@@ -26,8 +26,7 @@ mod target;
 pub use duffing::{DuffingLinear, rig_mass};
 pub use mimo::{
     BuiltMimoStrategy, INVERSE_ESTIMATE_CUTOFF, MimoMethod, MimoReport, MimoSetup, build_mimo_strategy,
-    make_target_per_channel, measure_frf_matrix, mimo_convergence_rows, write_frf_matrix_csv,
-    write_mimo_convergence_csv, write_mimo_report,
+    make_target_per_channel, measure_frf_matrix, mimo_convergence_rows, write_frf_matrix_csv, write_mimo_report,
 };
 pub use report::{IterationReport, write_iteration_report};
 pub use setup::{

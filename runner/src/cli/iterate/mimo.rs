@@ -1,21 +1,20 @@
 //! `runner iterate` on a rig with several drive or response channels: the FRF matrix, a MIMO
-//! strategy, `iterate_mimo`, and convergence.csv, best_drive.{csv,drv} and report.html.
+//! strategy, the iteration (records, resume, line search as on one channel), best_drive.drv
+//! and report.html.
 
 use super::super::Mode;
 use super::super::args::{beside, positive, read_record};
-use super::super::progress::spinner;
+use super::super::progress::{RunProgress, spinner};
 use super::{IterateArgs, MethodArg, parameters_text};
 use crate::circulant_block::PseudoInverse;
-use crate::csv_io::Record;
 use crate::error::{Error, Result};
-use crate::iterate::IterationConfig;
-use crate::iterate::mimo::iterate_mimo;
+use crate::iterate::mimo::MimoRunRecord;
+use crate::iterate::{ChannelNames, Column, Executor, GainPolicy, IterationConfig, RunRecord};
 use crate::rpc3::{self, WriteOptions};
 use crate::signal::{Band, MeasurementNoise, rms};
 use crate::simulate::FmuSystem;
 use crate::study::{
-    MimoMethod, MimoReport, MimoSetup, build_mimo_strategy, mimo_convergence_rows, text_table,
-    write_mimo_convergence_csv, write_mimo_report,
+    MimoMethod, MimoReport, MimoSetup, build_mimo_strategy, mimo_convergence_rows, text_table, write_mimo_report,
 };
 use crate::system::RunMode;
 use crate::time_history::{Channel, TimeHistory};
@@ -28,20 +27,6 @@ fn pooled_rms(channels: &[Vec<f64>]) -> f64 {
 
 pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: bool) -> Result<()> {
     let rig = system.rig().clone();
-    let what = |flag: &str| {
-        Error::invalid(format!(
-            "{flag} is not supported yet on rigs with several channels ({} has {} drive and {} response channels)",
-            rig.path.display(),
-            rig.config.drive.len(),
-            rig.config.response.len()
-        ))
-    };
-    if args.resume {
-        return Err(what("--resume"));
-    }
-    if args.line_search {
-        return Err(what("--line-search"));
-    }
     let method = match args.method {
         MethodArg::Conventional => MimoMethod::Conventional,
         MethodArg::Broyden => MimoMethod::Broyden,
@@ -111,29 +96,30 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
     config.tolerance = args.tol;
     config.divergence_runs = args.divergence_runs;
     config.noise = noise;
+    config.gain_policy =
+        if args.line_search { GainPolicy::Backtracking { min_gain: args.gain / 16.0 } } else { GainPolicy::Fixed };
     config.drive_limit = rig.config.drive.iter().map(|c| c.limits.peak).reduce(f64::min);
-    let progress = spinner(format!("iterating: at most {} runs", args.runs), quiet);
-    let outcome = iterate_mimo(&mut system, &target, built.strategy.as_mut(), &config);
-    progress.finish_and_clear();
+    config.out_dir = Some(args.out.clone());
+    config.channel_names = Some(ChannelNames {
+        drives: rig.config.drive.iter().map(|c| Column::new(&c.name, c.unit.as_deref())).collect(),
+        responses: rig.config.response.iter().map(|c| Column::new(&c.name, c.unit.as_deref())).collect(),
+    });
+    let bar = RunProgress::new(args.runs, quiet);
+    let mut on_run = |r: &MimoRunRecord| bar.update(&RunRecord::from(r));
+    let executor = Executor::new(&mut system, &target, built.strategy.as_mut(), &config)?.with_progress(&mut on_run);
+    let outcome = if args.resume { executor.resume() } else { executor.run() };
+    bar.finish();
     let outcome = outcome?;
 
-    std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
-    write_mimo_convergence_csv(&args.out.join("convergence.csv"), &outcome)?;
-    let units: Vec<Option<String>> = rig.config.drive.iter().map(|c| c.unit.clone()).collect();
+    // The engine wrote convergence.csv, the run records and best_drive.csv (with units).
     let drive_csv = args.out.join("best_drive.csv");
-    Record {
-        names: drive_names.clone(),
-        units: units.clone(),
-        time: (0..n).map(|i| i as f64 / fs).collect(),
-        data: outcome.best_drive.clone(),
-    }
-    .write(&drive_csv)?;
     let drv = args.out.join("best_drive.drv");
-    let channels = drive_names
+    let channels = rig
+        .config
+        .drive
         .iter()
-        .zip(&units)
         .zip(&outcome.best_drive)
-        .map(|((name, unit), data)| Channel::new(name, unit.clone().unwrap_or_default(), data.clone()))
+        .map(|(c, data)| Channel::new(&c.name, c.unit.clone().unwrap_or_default(), data.clone()))
         .collect();
     rpc3::write(&drv, &TimeHistory::new(1.0 / fs, channels)?, &WriteOptions::default())?;
 
@@ -149,7 +135,11 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
         ("target".to_owned(), format!("{} ({n} samples, rms {:.4e})", args.target.display(), pooled_rms(&target))),
         ("mode".to_owned(), format!("{mode:?}")),
         ("band".to_owned(), format!("{}–{} Hz", band.lo, band.hi)),
-        ("method".to_owned(), format!("MIMO {}", method.name())),
+        (
+            "method".to_owned(),
+            format!("MIMO {}{}", method.name(), if args.line_search { " with backtracking line search" } else { "" }),
+        ),
+        ("resumed".to_owned(), args.resume.to_string()),
         ("gain λ".to_owned(), args.gain.to_string()),
         (
             "runs, tolerance, divergence guard".to_owned(),

@@ -1,21 +1,19 @@
 //! MIMO drive-file iteration: the engine and the three Jacobian strategies on stacked,
 //! channel-major records (`record[channel][sample]`).
 //!
-//! The SISO engine in [`crate::iterate`] is unchanged; these types mirror it for several
-//! channels. The block-circulant C_h ([`crate::circulant_block`]) replaces the circulant, the
-//! per-bin pseudo-inverse replaces 1/H, and sysid's nonlinearity becomes a set of static
+//! The engine is the one in [`crate::iterate`] (re-exported here). The block-circulant C_h
+//! ([`crate::circulant_block`]) replaces the circulant, the per-bin pseudo-inverse replaces 1/H, and sysid's nonlinearity becomes a set of static
 //! polynomials of the response channels (see [`ResponseNonlinearity`]).
 
 mod broyden;
 mod conventional;
-mod engine;
 mod identify;
 mod strategy;
 mod sysid;
 
+pub use super::engine::{MimoOutcome, MimoRunRecord, iterate_mimo, resume_mimo};
 pub use broyden::MimoBroyden;
 pub use conventional::MimoConventional;
-pub use engine::{MimoOutcome, MimoRunRecord, iterate_mimo};
 pub use identify::{Coupling, ResponseNonlinearity, averaged_response_mimo, identify_response_nonlinearity};
 pub use strategy::{MimoStrategy, Record};
 pub use sysid::MimoSystemIdentification;

@@ -1,4 +1,5 @@
-//! The interface the MIMO engine drives, as [`crate::iterate::Strategy`] for several channels.
+//! The interface the engine drives: a Jacobian strategy on stacked records of any number of
+//! channels. [`crate::iterate::Strategy`] is its one-channel form, adapted to it by the engine.
 
 use crate::error::Result;
 
