@@ -10,7 +10,7 @@ mod half_sample;
 
 use std::path::Path;
 
-pub use half_sample::HalfSampleAdvance;
+pub use half_sample::{HalfSampleAdvance, advance_transient};
 
 use crate::error::{Error, Result};
 use crate::fmu::{Fmu, Instance};
@@ -22,7 +22,8 @@ use crate::system::{RunMode, System};
 pub enum AppliedHold {
     /// fmi2SetRealInputDerivatives with order 1 at every step.
     FirstOrder,
-    /// Inputs held constant, drive advanced by half a sample (FFT) to keep x_i and y_i aligned.
+    /// Inputs held constant, drive advanced by half a sample (FFT for periodic records, Lagrange
+    /// interpolation for transient ones) to keep x_i and y_i aligned.
     ZeroOrderCompensated,
     /// Inputs held constant, uncompensated (explicit `hold: zoh`).
     ZeroOrder,
@@ -75,7 +76,7 @@ impl FmuSystem {
             }
             (Hold::Auto, false) => {
                 eprintln!(
-                    "warning: FMU '{}' cannot interpolate inputs; using a zero-order hold with the drive advanced by half a sample (FFT) to keep drive and response aligned",
+                    "warning: FMU '{}' cannot interpolate inputs; using a zero-order hold with the drive advanced by half a sample to keep drive and response aligned",
                     fmu.name()
                 );
                 AppliedHold::ZeroOrderCompensated
@@ -207,15 +208,20 @@ impl System for FmuSystem {
                 names.join(", ")
             )));
         }
+        let periodic = matches!(mode, RunMode::Periodic { .. });
         let compensated: Vec<Vec<f64>>;
-        let to_limit = if self.hold == AppliedHold::ZeroOrderCompensated {
-            compensated = drive.iter().map(|d| self.half_sample.apply(d)).collect();
-            &compensated
-        } else {
-            drive
+        let to_limit = match (self.hold, periodic) {
+            (AppliedHold::ZeroOrderCompensated, true) => {
+                compensated = drive.iter().map(|d| self.half_sample.apply(d)).collect();
+                &compensated
+            }
+            (AppliedHold::ZeroOrderCompensated, false) => {
+                compensated = drive.iter().map(|d| advance_transient(d)).collect();
+                &compensated
+            }
+            _ => drive,
         };
         let name_refs: Vec<&str> = names.iter().map(String::as_str).collect();
-        let periodic = matches!(mode, RunMode::Periodic { .. });
         let limited = enforce_limits(to_limit, &self.resolved.limits, &name_refs, self.sample_rate(), periodic)?;
         if limited.report.any() {
             self.clipped_runs += 1;

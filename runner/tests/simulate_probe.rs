@@ -92,13 +92,14 @@ fn non_interpolating_fmu_gets_half_sample_compensation() {
     let (_dir, mut sys) = system(&xml, "", &[]);
     assert_eq!(sys.hold(), AppliedHold::ZeroOrderCompensated);
     let x = sine(3.0, 0.4);
+    let midpoint: Vec<f64> = (0..N).map(|i| (2.0 * PI * 3.0 * (i as f64 + 0.5) / N as f64 + 0.4).sin()).collect();
+    // the FMU is sent x(t_i + h/2): the held value is the drive at the middle of the step. A
+    // periodic record is shifted exactly (FFT); a transient one by 8-point Lagrange interpolation,
+    // which assumes nothing past the record's ends.
+    let periodic = sys.run(std::slice::from_ref(&x), RunMode::Periodic { lead_in: 1 }).unwrap();
+    close(&periodic[0], &midpoint, 1e-12);
     let out = sys.run(&[x], RunMode::Transient).unwrap();
-    // the FMU is sent x(t_i + h/2): the held value is the drive at the middle of the step
-    close(
-        &out[0],
-        &(0..N).map(|i| (2.0 * PI * 3.0 * (i as f64 + 0.5) / N as f64 + 0.4).sin()).collect::<Vec<_>>(),
-        1e-12,
-    );
+    close(&out[0], &midpoint, 2e-5);
     // so the rectangle sum is the midpoint rule: for a sine each step contributes
     // h·sin(ω(t_j + h/2) + φ) = r · (exact step integral), r = (ωh/2)/sin(ωh/2), with no lag
     let w = 2.0 * PI * 3.0;
@@ -106,7 +107,7 @@ fn non_interpolating_fmu_gets_half_sample_compensation() {
     for (i, got) in out[1].iter().enumerate() {
         let t = i as f64 / FS;
         let exact = (0.4f64.cos() - (w * t + 0.4).cos()) / w;
-        assert!((got - r * exact).abs() < 1e-12, "sample {i}: {got} vs {}", r * exact);
+        assert!((got - r * exact).abs() < 2e-6, "sample {i}: {got} vs {}", r * exact);
     }
 }
 

@@ -2,8 +2,9 @@
 integrated with RK4 at 256 substeps per sample (the FMU uses 16), no FMI involved.
 
 The drive is held constant over each sample interval, as the runner does for an FMU that cannot
-interpolate inputs. With --hold auto the held value is the drive advanced by half a sample,
-computed here with numpy's real FFT (X_k * exp(j*pi*k/N), Nyquist bin zeroed).
+interpolate inputs. With --hold auto the held value is the drive advanced by half a sample: for
+the transient (from rest) run this reference models, the degree-7 polynomial through 8 samples
+around t_i + h/2 (moved inside the record at its ends), fitted here with numpy's polyfit.
 
 Usage: oscillator_reference.py --drive in.csv --out out.csv --hold zoh|auto [--param name=value ...]
 """
@@ -15,14 +16,16 @@ import numpy as np
 DEFAULTS = {"mass": 2.0, "damping": 1.5, "drag": 0.3, "stiffness": 80.0, "hardening": 1.0}
 
 
-def half_sample_advance(x):
+def half_sample_advance(x, points=8):
     n = len(x)
-    spectrum = np.fft.rfft(x)
-    k = np.arange(len(spectrum))
-    spectrum = spectrum * np.exp(1j * np.pi * k / n)
-    if n % 2 == 0:
-        spectrum[-1] = 0.0
-    return np.fft.irfft(spectrum, n)
+    points = min(points, n)
+    out = np.empty(n)
+    for i in range(n):
+        start = min(max(i + 1 - points // 2, 0), n - points)
+        nodes = np.arange(points, dtype=float)
+        coef = np.polynomial.polynomial.polyfit(nodes, x[start : start + points], points - 1)
+        out[i] = np.polynomial.polynomial.polyval(i - start + 0.5, coef)
+    return out
 
 
 def simulate(force, fs, p, substeps=256):
