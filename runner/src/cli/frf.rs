@@ -6,12 +6,16 @@ use clap::{Args, ValueEnum};
 
 use super::args::{checked_band, parse_band, positive};
 use super::progress::spinner;
+use crate::circulant_block::PseudoInverse;
 use crate::error::{Error, Result};
 use crate::frf::{FitConfig, FrfConfig, FrfMode, fit_rational, measure, write_csv};
 use crate::plot::frf::write_svg;
 use crate::signal::{Band, MeasurementNoise, RandomSpec};
 use crate::simulate::FmuSystem;
-use crate::study::{DuffingLinear, frf_fit_rows, measure_frf_matrix, rig_mass, text_table, write_frf_matrix_csv};
+use crate::study::{
+    DuffingLinear, MimoChannel, frf_fit_rows, ill_conditioned_raw_bins, measure_frf_matrix, rig_mass, text_table,
+    write_frf_matrix_csv, write_frf_matrix_svg,
+};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum FrfModeArg {
@@ -49,9 +53,16 @@ pub struct FrfArgs {
     noise_seed: u64,
     #[arg(long, value_enum, default_value_t = FrfModeArg::Periodic)]
     mode: FrfModeArg,
+    /// Several channels: numerator order of the rational fit of every FRF-matrix entry (plot).
+    #[arg(long, default_value_t = 3)]
+    fit_num: usize,
+    /// Several channels: denominator order of that fit.
+    #[arg(long, default_value_t = 4)]
+    fit_den: usize,
     /// FRF table to write (CSV); the plot goes beside it with extension .svg. On a rig with
     /// several channels: the FRF matrix table (|H| and phase per entry, multiple coherence per
-    /// output, condition number), no plot.
+    /// output, condition number) and the FRF-matrix figure (|H_ij| raw and fitted per entry,
+    /// coherence, condition number, bins the pseudo-inverse would regularise marked).
     #[arg(long)]
     out: PathBuf,
 }
@@ -157,6 +168,15 @@ fn run_matrix(args: &FrfArgs, system: &mut FmuSystem, band: Band, frame_len: usi
     progress.finish_and_clear();
     let frf = frf?;
     write_frf_matrix_csv(&args.out, &frf, &inputs, &outputs)?;
+    let fit =
+        frf.fit_rational(&FitConfig { num_order: args.fit_num, den_order: args.fit_den, ..FitConfig::default() })?;
+    let marked = ill_conditioned_raw_bins(&frf, PseudoInverse::default());
+    let drives: Vec<MimoChannel> =
+        rig.config.drive.iter().map(|c| MimoChannel { name: &c.name, unit: c.unit.as_deref() }).collect();
+    let responses: Vec<MimoChannel> =
+        rig.config.response.iter().map(|c| MimoChannel { name: &c.name, unit: c.unit.as_deref() }).collect();
+    let svg = args.out.with_extension("svg");
+    write_frf_matrix_svg(&svg, &frf, Some(&fit), &drives, &responses, &marked)?;
     if quiet {
         return Ok(());
     }
@@ -179,7 +199,11 @@ fn run_matrix(args: &FrfArgs, system: &mut FmuSystem, band: Band, frame_len: usi
         let worst = bins.iter().map(|&l| frf.multiple_coherence(o, l)).fold(1.0, f64::min);
         println!("lowest multiple coherence of {name}: {worst:.6}");
     }
-    println!("condition number over the band: {lo:.3}..{hi:.3}");
-    println!("wrote {}", args.out.display());
+    println!(
+        "condition number over the band: {lo:.3}..{hi:.3}; {} bins the pseudo-inverse (cutoff 1e-3 σ_max, warning \
+         from 100) would regularise or warn about",
+        marked.len()
+    );
+    println!("wrote {} and {}", args.out.display(), svg.display());
     Ok(())
 }

@@ -111,25 +111,28 @@ pub struct IterateArgs {
     fit_den: usize,
     #[arg(long, default_value_t = 1000)]
     frf_seed: u64,
-    /// Identification excitation for sysid.
-    #[arg(long, value_enum, default_value_t = IdentArg::Sine)]
-    ident: IdentArg,
-    #[arg(long, default_value_t = 2.0)]
-    ident_amplitude: f64,
-    #[arg(long, default_value_t = 1.4)]
-    ident_frequency: f64,
-    /// Identification noise rms [default: 1.0; MIMO (always random, per drive channel): the
-    /// full level].
+    /// Identification excitation for sysid [default: sine; MIMO: random]. On a rig with several
+    /// drives, sine drives every channel at the same frequency, channel c at phase c·180°/drives.
+    #[arg(long, value_enum)]
+    ident: Option<IdentArg>,
+    /// Sine amplitude [default: 2.0; MIMO: √2 × the full level, the target drive's rms].
+    #[arg(long)]
+    ident_amplitude: Option<f64>,
+    /// Sine frequency in Hz, moved to whole periods in the record [default: 1.4].
+    #[arg(long)]
+    ident_frequency: Option<f64>,
+    /// Identification noise rms [default: 1.0; MIMO (per drive channel): the full level].
     #[arg(long)]
     ident_rms: Option<f64>,
+    /// Seed of the identification noise (MIMO: drive c uses seed + c).
     #[arg(long, default_value_t = 99)]
     ident_seed: u64,
     /// Identification runs averaged.
     #[arg(long, default_value_t = 5)]
     ident_repeats: usize,
-    /// Samples the nonlinearity is fitted on.
-    #[arg(long, value_enum, default_value_t = RecordArg::Reduced)]
-    ident_record: RecordArg,
+    /// Samples the nonlinearity is fitted on [default: reduced; MIMO: full].
+    #[arg(long, value_enum)]
+    ident_record: Option<RecordArg>,
     /// Polynomial degree of q, or `auto` (lowest BIC up to 7).
     #[arg(long, default_value = "3", value_parser = parse_degree)]
     degree: DegreeChoice,
@@ -231,13 +234,16 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
     setup.frf_frames = args.frf_frames;
     setup.frf_seed = args.frf_seed;
     setup.noise = noise;
-    setup.ident = match args.ident {
-        IdentArg::Sine => IdentExcitation::Sine { amplitude: args.ident_amplitude, frequency_hz: args.ident_frequency },
+    setup.ident = match args.ident.unwrap_or(IdentArg::Sine) {
+        IdentArg::Sine => IdentExcitation::Sine {
+            amplitude: args.ident_amplitude.unwrap_or(2.0),
+            frequency_hz: args.ident_frequency.unwrap_or(1.4),
+        },
         IdentArg::Random => IdentExcitation::Random { rms: args.ident_rms.unwrap_or(1.0), seed: args.ident_seed },
     };
     setup.ident_repeats = args.ident_repeats;
     setup.degree = args.degree;
-    setup.selection = match args.ident_record {
+    setup.selection = match args.ident_record.unwrap_or(RecordArg::Reduced) {
         RecordArg::Full => RecordSelection::Full,
         RecordArg::Reduced => RecordSelection::Trim { fraction: 0.1 },
     };
@@ -353,7 +359,7 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
         if let Some(f) = id.frequency_hz {
             println!(
                 "identification sine: {} Hz asked, {f} Hz used (whole periods in {n} samples)",
-                args.ident_frequency
+                args.ident_frequency.unwrap_or(1.4)
             );
         }
         println!("identified nonlinearity q(y) (paper Tables 1, 3):");

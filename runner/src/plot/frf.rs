@@ -115,7 +115,7 @@ pub fn write_svg(
 }
 
 /// 1-2-5 ticks per decade inside the range: log axes label a few readable values.
-fn decade_ticks(range: &std::ops::Range<f64>) -> Vec<f64> {
+pub(super) fn decade_ticks(range: &std::ops::Range<f64>) -> Vec<f64> {
     let first = range.start.log10().floor() as i32;
     let last = range.end.log10().ceil() as i32;
     (first..=last)
@@ -137,7 +137,7 @@ fn series_styles(smoothed: bool, analytic: bool) -> Vec<(&'static str, RGBColor,
 }
 
 /// Draws a labelled line, dashed or solid; non-finite points are dropped.
-fn draw_line<'a, CT>(
+pub(super) fn draw_line<'a, CT>(
     chart: &mut ChartContext<'a, SVGBackend<'a>, CT>,
     points: impl Iterator<Item = (f64, f64)>,
     color: RGBColor,

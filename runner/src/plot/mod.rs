@@ -2,6 +2,7 @@
 
 pub mod convergence;
 pub mod frf;
+pub mod frf_matrix;
 pub mod scatter;
 pub mod time_history;
 

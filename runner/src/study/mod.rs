@@ -25,9 +25,10 @@ mod target;
 
 pub use duffing::{DuffingLinear, rig_mass};
 pub use mimo::{
-    BuiltMimoStrategy, INVERSE_ESTIMATE_CUTOFF, MimoMethod, MimoReport, MimoSetup, build_mimo_strategy,
-    make_target_per_channel, measure_frf_matrix, mimo_convergence_rows, write_frf_matrix_csv,
-    write_mimo_convergence_csv, write_mimo_report,
+    BuiltMimoStrategy, INVERSE_ESTIMATE_CUTOFF, MimoChannel, MimoIdentification, MimoMethod, MimoReport, MimoSetup,
+    build_mimo_strategy, ill_conditioned_raw_bins, make_target_per_channel, measure_frf_matrix, mimo_coefficient_rows,
+    mimo_convergence_rows, mimo_ident_drive, write_frf_matrix_csv, write_frf_matrix_svg, write_mimo_convergence_csv,
+    write_mimo_report,
 };
 pub use report::{IterationReport, write_iteration_report};
 pub use setup::{

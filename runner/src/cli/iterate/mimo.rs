@@ -4,18 +4,19 @@
 use super::super::Mode;
 use super::super::args::{beside, positive, read_record};
 use super::super::progress::spinner;
-use super::{IterateArgs, MethodArg, parameters_text};
+use super::{IdentArg, IterateArgs, MethodArg, RecordArg, parameters_text};
 use crate::circulant_block::PseudoInverse;
 use crate::csv_io::Record;
 use crate::error::{Error, Result};
+use crate::ident::RecordSelection;
 use crate::iterate::IterationConfig;
 use crate::iterate::mimo::iterate_mimo;
 use crate::rpc3::{self, WriteOptions};
 use crate::signal::{Band, MeasurementNoise, rms};
 use crate::simulate::FmuSystem;
 use crate::study::{
-    MimoMethod, MimoReport, MimoSetup, build_mimo_strategy, mimo_convergence_rows, text_table,
-    write_mimo_convergence_csv, write_mimo_report,
+    IdentExcitation, MimoChannel, MimoMethod, MimoReport, MimoSetup, build_mimo_strategy, mimo_coefficient_rows,
+    mimo_convergence_rows, text_table, write_mimo_convergence_csv, write_mimo_report,
 };
 use crate::system::RunMode;
 use crate::time_history::{Channel, TimeHistory};
@@ -24,6 +25,38 @@ use crate::time_history::{Channel, TimeHistory};
 fn pooled_rms(channels: &[Vec<f64>]) -> f64 {
     let (sum, count) = channels.iter().flatten().fold((0.0, 0usize), |(s, c), v| (s + v * v, c + 1));
     if count == 0 { 0.0 } else { (sum / count as f64).sqrt() }
+}
+
+/// The identification drive from the `--ident*` options: random by default (per-channel noise
+/// at the full level), a sine (amplitude √2 × the full level, so its rms is the target drive's)
+/// with `--ident sine`. An option the chosen excitation would ignore is an error naming it.
+fn ident_excitation(args: &IterateArgs, full_rms: f64) -> Result<IdentExcitation> {
+    let unused = |flag: &str, kind: &str| {
+        Error::invalid(format!("{flag} does not apply to a {kind} identification on a rig with several channels"))
+    };
+    match args.ident.unwrap_or(IdentArg::Random) {
+        IdentArg::Random => {
+            if args.ident_amplitude.is_some() {
+                return Err(unused("--ident-amplitude", "random (--ident random, the MIMO default)"));
+            }
+            if args.ident_frequency.is_some() {
+                return Err(unused("--ident-frequency", "random (--ident random, the MIMO default)"));
+            }
+            Ok(IdentExcitation::Random {
+                rms: positive("--ident-rms", args.ident_rms.unwrap_or(full_rms))?,
+                seed: args.ident_seed,
+            })
+        }
+        IdentArg::Sine => {
+            if args.ident_rms.is_some() {
+                return Err(unused("--ident-rms", "sine (--ident sine)"));
+            }
+            Ok(IdentExcitation::Sine {
+                amplitude: positive("--ident-amplitude", args.ident_amplitude.unwrap_or(2f64.sqrt() * full_rms))?,
+                frequency_hz: positive("--ident-frequency", args.ident_frequency.unwrap_or(1.4))?,
+            })
+        }
+    }
 }
 
 pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: bool) -> Result<()> {
@@ -84,6 +117,7 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
             return Err(Error::invalid("--degree auto is not supported on rigs with several channels; give a degree"));
         }
     };
+    let ident = ident_excitation(args, full_rms)?;
     let noise = args.noise.map(|level| MeasurementNoise { level, seed: args.noise_seed, reference_rms: None });
     let setup = MimoSetup {
         method,
@@ -94,9 +128,12 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
         frf_seed: args.frf_seed,
         fit_orders: (args.fit_num, args.fit_den),
         noise,
-        ident_rms: positive("--ident-rms", args.ident_rms.unwrap_or(full_rms))?,
-        ident_seed: args.ident_seed,
+        ident,
         ident_repeats: args.ident_repeats,
+        ident_selection: match args.ident_record.unwrap_or(RecordArg::Full) {
+            RecordArg::Full => RecordSelection::Full,
+            RecordArg::Reduced => RecordSelection::Trim { fraction: 0.1 },
+        },
         degree,
         pseudo_inverse: PseudoInverse::default(),
     };
@@ -165,7 +202,7 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
                 setup.frf_seed,
                 setup.fit_orders.0,
                 setup.fit_orders.1,
-                built.ill_conditioned_bins
+                built.ill_conditioned.len()
             ),
         ),
         (
@@ -174,23 +211,51 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
         ),
     ];
     let mut configuration = configuration;
-    if method == MimoMethod::Sysid {
+    if let Some(id) = &built.identification {
+        let excitation = match (id.excitation, id.frequency_hz) {
+            (IdentExcitation::Sine { amplitude, frequency_hz }, Some(f)) => format!(
+                "sine amplitude {amplitude:.4e} at {f} Hz (asked {frequency_hz} Hz) on every drive, drive c at phase \
+                 c·180°/{}",
+                drive_names.len()
+            ),
+            (IdentExcitation::Random { rms, seed }, _) => {
+                format!("periodic noise rms {rms:.4e} per drive (seed {seed} + channel)")
+            }
+            (e, _) => format!("{e:?}"),
+        };
         configuration.push((
             "identification".to_owned(),
             format!(
-                "periodic noise rms {:.4e} per drive (seed {} + channel), {} runs averaged, cubic-style degree {}, \
-                 full coupling",
-                setup.ident_rms, setup.ident_seed, setup.ident_repeats, degree
+                "{excitation}, {} runs averaged, {:?}, polynomial degree {degree} per response, full coupling",
+                setup.ident_repeats, id.selection
             ),
         ));
     }
+    let drives: Vec<MimoChannel> =
+        rig.config.drive.iter().map(|c| MimoChannel { name: &c.name, unit: c.unit.as_deref() }).collect();
+    let responses: Vec<MimoChannel> =
+        rig.config.response.iter().map(|c| MimoChannel { name: &c.name, unit: c.unit.as_deref() }).collect();
+    let frf_description = format!(
+        "{} periodic frames at drive rms {frf_rms:.4e} per channel{}",
+        setup.frf_frames,
+        if method == MimoMethod::Sysid { ", the low level" } else { "" }
+    );
     let report = write_mimo_report(
         &args.out,
         &MimoReport {
             title: &format!("MIMO drive iteration: {} on {}", method.name(), rig.path.display()),
             configuration,
             outcome: &outcome,
-            response_names: &response_names,
+            drives: &drives,
+            responses: &responses,
+            target: &target,
+            sample_rate: fs,
+            window_s: args.window,
+            frf: &built.frf,
+            frf_description: &frf_description,
+            fit: built.fit.as_ref(),
+            ill_conditioned: &built.ill_conditioned,
+            identification: built.identification.as_ref(),
             fmu_name: &md.model_name,
             fmu_guid: &md.guid,
         },
@@ -198,8 +263,16 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
     if quiet {
         return Ok(());
     }
-    if built.ill_conditioned_bins > 0 {
-        eprintln!("warning: the pseudo-inverse regularised {} ill-conditioned bins", built.ill_conditioned_bins);
+    if !built.ill_conditioned.is_empty() {
+        eprintln!("warning: the pseudo-inverse regularised {} ill-conditioned bins", built.ill_conditioned.len());
+    }
+    if let Some(id) = &built.identification {
+        if let Some(f) = id.frequency_hz {
+            println!("identification sine at {f} Hz (whole periods in {n} samples)");
+        }
+        println!("identified nonlinearity q_ij(y_j):");
+        let (h, rows) = mimo_coefficient_rows(&id.nonlinearity, &drive_names, &response_names);
+        print!("{}", text_table(&h, &rows));
     }
     println!(
         "convergence (MIMO {}, {} × {}, λ = {}, {:?}):",
