@@ -196,6 +196,92 @@ fn frf_writes_the_matrix_table() {
     }
 }
 
+/// An SVG file as a parser reads it: the root is `<svg>` with a size and drawn content.
+fn assert_valid_svg(path: &Path) -> String {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let doc = roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{}: not XML: {e}", path.display()));
+    let root = doc.root_element();
+    assert_eq!(root.tag_name().name(), "svg", "{}", path.display());
+    for attr in ["width", "height"] {
+        let v: f64 = root.attribute(attr).and_then(|v| v.parse().ok()).unwrap_or(0.0);
+        assert!(v > 100.0, "{}: {attr} {v}", path.display());
+    }
+    let drawn = root.descendants().filter(|n| matches!(n.tag_name().name(), "polyline" | "path" | "line")).count();
+    assert!(drawn > 10, "{}: {drawn} drawn elements", path.display());
+    text
+}
+
+/// `runner frf` on a rig with several channels writes the FRF-matrix figure beside the table:
+/// one panel per entry with raw H1 and the rational fit, the units in the axis labels.
+#[test]
+fn frf_writes_the_matrix_figure() {
+    if !built("two_actuator") {
+        return;
+    }
+    let rig = models().join("two_actuator.yaml");
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("frf.csv");
+    let stdout = succeed(runner(&[&"frf", &"--rig", &rig, &"--band", &"0.1:6", &"--rms", &"0.03", &"--out", &csv]));
+    assert!(stdout.contains("frf.svg"), "{stdout}");
+    let svg = assert_valid_svg(&dir.path().join("frf.svg"));
+    for text in ["y_front / drive_front", "y_rear / drive_rear", "raw H1", "rational fit", "|H| [m/m]", "condition"] {
+        assert!(svg.contains(text), "frf.svg lacks {text:?}");
+    }
+}
+
+/// `--method sysid --ident sine` on the two-actuator FMU: the identification is the sine at
+/// 1.4 Hz moved to 45/32 Hz on both drives, the q coefficients are printed and in the report,
+/// and the report carries every figure (convergence, FRF matrix, target against achieved per
+/// response channel, the best drives) inlined, each also written as a valid SVG file.
+#[test]
+fn sysid_with_a_sine_identification_and_every_report_figure() {
+    if !built("two_actuator") {
+        return;
+    }
+    let rig = models().join("two_actuator.yaml");
+    let dir = tempfile::tempdir().unwrap();
+    let target = dir.path().join("target.csv");
+    succeed(runner(&[&"target", &"--rig", &rig, &"--band", &"0.1:6", &"--rms", &"0.03", &"--out", &target]));
+    let out = dir.path().join("it");
+    let stdout = succeed(runner(&[
+        &"iterate",
+        &"--rig",
+        &rig,
+        &"--target",
+        &target,
+        &"--band",
+        &"0.1:6",
+        &"--method",
+        &"sysid",
+        &"--ident",
+        &"sine",
+        &"--tol",
+        &"0",
+        &"--out",
+        &out,
+    ]));
+    println!("{stdout}");
+    assert!(stdout.contains("identification sine at 1.40625 Hz"), "{stdout}");
+    assert!(stdout.contains("drive_front") && stdout.contains("a3"), "{stdout}");
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(html.contains("Identified nonlinearity") && html.contains("sine amplitude 4.2426e-2 at 1.40625 Hz"));
+    let figures = [
+        "convergence.svg",
+        "frf.svg",
+        "time_history_0_y_front.svg",
+        "time_history_1_y_rear.svg",
+        "time_history_drives.svg",
+    ];
+    for f in figures {
+        assert_valid_svg(&out.join(f));
+    }
+    assert_eq!(html.matches("<figure").count(), figures.len(), "figures inlined in report.html");
+    assert!(html.contains("0.0–8.0 s of the 32.0 s record"), "time-history caption names the window");
+    let convergence = std::fs::read_to_string(out.join("convergence.csv")).unwrap();
+    let run9: f64 = convergence.lines().nth(10).unwrap().split(',').nth(1).unwrap().parse().unwrap();
+    println!("sine identification: run 9 at {run9}%");
+}
+
 /// Multi-channel arguments the MIMO path cannot honour, and `--method inverse` on a SISO rig,
 /// are clear errors naming the argument and the rig.
 #[test]
@@ -238,6 +324,9 @@ fn bad_arguments_name_the_argument() {
         ("--resume", &["--resume"][..]),
         ("--line-search", &["--line-search"]),
         ("--degree auto", &["--degree", "auto"]),
+        ("--ident-rms", &["--ident", "sine", "--ident-rms", "0.02"]),
+        ("--ident-amplitude", &["--ident-amplitude", "0.04"]),
+        ("--ident-frequency", &["--ident", "random", "--ident-frequency", "2"]),
     ] {
         let mut args: Vec<&dyn AsRef<std::ffi::OsStr>> = vec![
             &"iterate",

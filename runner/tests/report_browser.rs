@@ -91,3 +91,76 @@ fn report_renders_in_a_real_browser_with_every_figure() {
     assert!(dom.contains("data-figures-rendered=\"3\""), "not every figure rendered");
     assert!(dom.contains("<h1>browser check</h1>"));
 }
+
+/// The MIMO report of the two-actuator rig (in-process plant, sysid with a sine identification
+/// so the report holds every section): convergence, the FRF matrix, target against achieved per
+/// response channel and the best drives all render with a non-empty box.
+#[test]
+fn mimo_report_renders_every_figure() {
+    use runner::circulant_block::PseudoInverse;
+    use runner::ident::RecordSelection;
+    use runner::iterate::IterationConfig;
+    use runner::iterate::mimo::iterate_mimo;
+    use runner::native::NativeSystem;
+    use runner::signal::Band;
+    use runner::study::{
+        IdentExcitation, MimoChannel, MimoMethod, MimoReport, MimoSetup, build_mimo_strategy, make_target_per_channel,
+    };
+    use runner::system::RunMode;
+
+    let mut sys = NativeSystem::<two_actuator::TwoActuator>::new(
+        64.0,
+        &[("kp_front", 20.0), ("kp_rear", 20.0)],
+        &["drive_front", "drive_rear"],
+        &["y_front", "y_rear"],
+    )
+    .unwrap();
+    let (band, mode) = (Band { lo: 0.1, hi: 6.0 }, RunMode::Periodic { lead_in: 2 });
+    let target = make_target_per_channel(&mut sys, 2048, band, 0.03, 1, mode).unwrap();
+    let setup = MimoSetup {
+        method: MimoMethod::Sysid,
+        band,
+        mode,
+        frf_rms: 0.003,
+        frf_frames: 10,
+        frf_seed: 1000,
+        fit_orders: (3, 4),
+        noise: None,
+        ident: IdentExcitation::Sine { amplitude: 0.042, frequency_hz: 1.4 },
+        ident_repeats: 1,
+        ident_selection: RecordSelection::Full,
+        degree: 3,
+        pseudo_inverse: PseudoInverse::default(),
+    };
+    let mut built = build_mimo_strategy(&mut sys, 2048, &setup).unwrap();
+    let mut config = IterationConfig::new(band, mode);
+    config.max_runs = 3;
+    let outcome = iterate_mimo(&mut sys, &target.response, built.strategy.as_mut(), &config).unwrap();
+    let channel = |name| MimoChannel { name, unit: Some("m") };
+    let dir = tempfile::tempdir().unwrap();
+    let html = runner::study::write_mimo_report(
+        dir.path(),
+        &MimoReport {
+            title: "MIMO browser check",
+            configuration: vec![("rig".into(), "two_actuator (native)".into())],
+            outcome: &outcome,
+            drives: &[channel("drive_front"), channel("drive_rear")],
+            responses: &[channel("y_front"), channel("y_rear")],
+            target: &target.response,
+            sample_rate: 64.0,
+            window_s: (0.0, 8.0),
+            frf: &built.frf,
+            frf_description: "10 frames at rms 0.003",
+            fit: built.fit.as_ref(),
+            ill_conditioned: &built.ill_conditioned,
+            identification: built.identification.as_ref(),
+            fmu_name: "TwoActuator",
+            fmu_guid: "{native}",
+        },
+    )
+    .unwrap();
+    let dom = rendered_dom(&html);
+    assert!(dom.contains("data-figures=\"5\""), "figures not counted: {}", &dom[..dom.len().min(400)]);
+    assert!(dom.contains("data-figures-rendered=\"5\""), "not every figure rendered");
+    assert!(dom.contains("Identified nonlinearity") && dom.contains("FRF matrix"));
+}
