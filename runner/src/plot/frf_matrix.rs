@@ -48,10 +48,18 @@ fn ratio_unit(out: Option<&str>, input: Option<&str>) -> String {
     }
 }
 
-/// Log-axis ticks: 1-2-5 per decade, or (for a range narrower than that gives two of) three
-/// values spaced evenly in log and rounded to two significant digits.
+/// Log-axis ticks: 1-2-5 per decade over up to three decades, powers of ten (at most about
+/// six) over more, and for a range too narrow for two of those three values spaced evenly in
+/// log, rounded to two significant digits.
 fn log_ticks(range: &std::ops::Range<f64>) -> Vec<f64> {
-    let ticks = decade_ticks(range);
+    let decades = (range.end / range.start).log10();
+    let ticks = if decades > 3.0 {
+        let step = (decades / 6.0).ceil() as i32;
+        let (first, last) = (range.start.log10().ceil() as i32, range.end.log10().floor() as i32);
+        (first..=last).filter(|e| e.rem_euclid(step) == 0).map(|e| 10f64.powi(e)).collect()
+    } else {
+        decade_ticks(range)
+    };
     if ticks.len() >= 2 {
         return ticks;
     }
@@ -166,7 +174,9 @@ pub fn write_svg(path: &Path, frf: &FrfMatrix, p: &FrfMatrixPlot) -> Result<()> 
         .map_err(|e| plot_error(path, e))?;
 
     let condition: Vec<(f64, f64)> = bins.iter().map(|&l| (frf.frequency(l), frf.condition(l))).collect();
+    // Headroom above the curve for the legend, so it never hides a marked bin.
     let c_range = log_range(condition.iter().map(|c| c.1));
+    let c_range = c_range.start..c_range.end * 8.0;
     let mut chart = ChartBuilder::on(&right)
         .caption("condition number σ_max/σ_min of H1", ("sans-serif", 15))
         .margin(8)
@@ -231,5 +241,8 @@ mod tests {
         assert_eq!(t.len(), 3);
         assert!(t.iter().all(|v| (1.02..1.3).contains(v)), "{t:?}");
         assert_eq!(log_ticks(&(0.5..30.0)), vec![0.5, 1.0, 2.0, 5.0, 10.0, 20.0]);
+        let wide = log_ticks(&(3e-6..5.0));
+        assert_eq!(wide.len(), 3, "{wide:?}");
+        assert!(wide.iter().zip([1e-4, 1e-2, 1.0]).all(|(a, b)| (a / b - 1.0).abs() < 1e-12), "{wide:?}");
     }
 }
