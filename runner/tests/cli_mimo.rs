@@ -325,6 +325,7 @@ fn bad_arguments_name_the_argument() {
         ("--line-search", &["--line-search"]),
         ("--degree auto", &["--degree", "auto"]),
         ("--ident-rms", &["--ident", "sine", "--ident-rms", "0.02"]),
+        ("--ident-seed", &["--ident", "sine", "--ident-seed", "3"]),
         ("--ident-amplitude", &["--ident-amplitude", "0.04"]),
         ("--ident-frequency", &["--ident", "random", "--ident-frequency", "2"]),
     ] {

@@ -115,7 +115,8 @@ pub struct IterateArgs {
     /// drives, sine drives every channel at the same frequency, channel c at phase c·180°/drives.
     #[arg(long, value_enum)]
     ident: Option<IdentArg>,
-    /// Sine amplitude [default: 2.0; MIMO: √2 × the full level, the target drive's rms].
+    /// Sine amplitude [default: 2.0; MIMO: √2 × the full level, so the sine's rms is the target
+    /// drive's].
     #[arg(long)]
     ident_amplitude: Option<f64>,
     /// Sine frequency in Hz, moved to whole periods in the record [default: 1.4].
@@ -124,9 +125,9 @@ pub struct IterateArgs {
     /// Identification noise rms [default: 1.0; MIMO (per drive channel): the full level].
     #[arg(long)]
     ident_rms: Option<f64>,
-    /// Seed of the identification noise (MIMO: drive c uses seed + c).
-    #[arg(long, default_value_t = 99)]
-    ident_seed: u64,
+    /// Seed of the identification noise [default: 99] (MIMO: drive c uses seed + c).
+    #[arg(long)]
+    ident_seed: Option<u64>,
     /// Identification runs averaged.
     #[arg(long, default_value_t = 5)]
     ident_repeats: usize,
@@ -239,7 +240,9 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
             amplitude: args.ident_amplitude.unwrap_or(2.0),
             frequency_hz: args.ident_frequency.unwrap_or(1.4),
         },
-        IdentArg::Random => IdentExcitation::Random { rms: args.ident_rms.unwrap_or(1.0), seed: args.ident_seed },
+        IdentArg::Random => {
+            IdentExcitation::Random { rms: args.ident_rms.unwrap_or(1.0), seed: args.ident_seed.unwrap_or(99) }
+        }
     };
     setup.ident_repeats = args.ident_repeats;
     setup.degree = args.degree;

@@ -44,12 +44,15 @@ fn ident_excitation(args: &IterateArgs, full_rms: f64) -> Result<IdentExcitation
             }
             Ok(IdentExcitation::Random {
                 rms: positive("--ident-rms", args.ident_rms.unwrap_or(full_rms))?,
-                seed: args.ident_seed,
+                seed: args.ident_seed.unwrap_or(99),
             })
         }
         IdentArg::Sine => {
             if args.ident_rms.is_some() {
                 return Err(unused("--ident-rms", "sine (--ident sine)"));
+            }
+            if args.ident_seed.is_some() {
+                return Err(unused("--ident-seed", "sine (--ident sine)"));
             }
             Ok(IdentExcitation::Sine {
                 amplitude: positive("--ident-amplitude", args.ident_amplitude.unwrap_or(2f64.sqrt() * full_rms))?,
