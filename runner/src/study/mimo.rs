@@ -382,10 +382,12 @@ pub fn write_mimo_report(dir: &Path, r: &MimoReport) -> Result<PathBuf> {
     report.figure_from_file(
         format!(
             "|H_ij| of every output/input entry, raw H1{} ({}); multiple coherence per output and the \
-             condition number per bin, {} bins the pseudo-inverse regularised or warned about marked in red.",
+             condition number per bin; the pseudo-inverse regularised or warned about {} bins, the {} in the \
+             band marked in red.",
             if r.fit.is_some() { " and the rational fit the strategy inverts" } else { "" },
             r.frf_description,
-            marked.len()
+            marked.len(),
+            marked.iter().filter(|l| r.frf.band_bins().contains(l)).count()
         ),
         &path,
     )?;
