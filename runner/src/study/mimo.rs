@@ -135,7 +135,7 @@ pub struct MimoIdentification {
 /// The identification drive of every input channel, with the sine frequency used. Random:
 /// channel c is the periodic noise of `seed + c`. Sine: every channel at the same frequency
 /// (moved to whole periods in the record, so a static q sees y'' = −ω² y), channel c at phase
-/// c·π/n_inputs: two drives in quadrature, so the responses are not proportional and the
+/// c·π/n_inputs (two drives: in quadrature), so the responses are not proportional and the
 /// additive fit can tell the channels apart.
 pub fn mimo_ident_drive(
     excitation: IdentExcitation,
