@@ -7,6 +7,7 @@
 //! fmi2SetupExperiment. Drive limits are enforced here (see `rig::limits`): clipped and reported.
 
 mod half_sample;
+mod hold_transfer;
 
 use std::path::Path;
 

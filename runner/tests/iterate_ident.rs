@@ -100,3 +100,40 @@ fn bic_degree_choice() {
     assert!(nl.polynomial.degree() >= 3);
     assert_eq!(nl.scores.len(), 7);
 }
+
+/// The hold biases eq. 18: the plant receives the held drive, whose baseband is S·x (S = sinc²
+/// for the first-order hold), so the exact relation is S·x − C y = k′y³ with C the continuous-time
+/// linear part. With C̃ from the sampled FRF (H·S) and the bare x, as above, the residual is
+/// S⁻¹k′y³: a3 and a1 come out biased.
+#[test]
+fn hold_correction_removes_the_identification_bias() {
+    use runner::simulate::AppliedHold;
+    let opts = |selection| IdentOptions { degree: DegreeChoice::Fixed(3), selection, lowpass_hz: None, sample_rate: FS };
+    let measured = smoothed_frf(&mut rig(0.4), 0.1, None);
+    let cases = [
+        ("sine, full record", identification_sine(), RecordSelection::Full),
+        ("sine, reduced record", identification_sine(), RecordSelection::Trim { fraction: 0.1 }),
+        ("random, full record", band_noise(1.0, 99), RecordSelection::Full),
+    ];
+    for (label, x, selection) in cases {
+        let y = averaged_response(&mut rig(0.4), &x, PERIODIC, 5, None).unwrap();
+        let held = held_drive(&x, AppliedHold::FirstOrder, FS).unwrap();
+        let before = identify_nonlinearity(&x, &y, &analytic_bins(N), &opts(selection)).unwrap();
+        let after = identify_nonlinearity(&held, &y, &continuous_bins(N), &opts(selection)).unwrap();
+        report(&format!("{label}, sampled C̃, x"), &before);
+        report(&format!("{label}, continuous C, S·x"), &after);
+        let (b, a) = (&before.polynomial.coefficients, &after.polynomial.coefficients);
+        assert!((a[3] - 0.4).abs() < 1e-4 && a[1].abs() < 1e-4, "{label}: a = {a:?}");
+        assert!(a[0].abs() < 1e-4 && a[2].abs() < 1e-4, "{label}: a = {a:?}");
+        assert!((a[3] - 0.4).abs() < 0.05 * (b[3] - 0.4).abs() && a[1].abs() < 0.05 * b[1].abs(), "{label}");
+        // The paper study's C̃ is the rational 1/2 fit of the rms-0.1 FRF: a continuous-time model
+        // (its orders cannot follow S), so there only S·x changes, and little: its own bias (the
+        // rig's stiffening at rms 0.1, a1 ≈ −3k′σ²) dominates.
+        let fit_x = identify_nonlinearity(&x, &y, &measured, &opts(selection)).unwrap();
+        let fit_held = identify_nonlinearity(&held, &y, &measured, &opts(selection)).unwrap();
+        report(&format!("{label}, rational fit, x"), &fit_x);
+        report(&format!("{label}, rational fit, S·x"), &fit_held);
+        let (f, g) = (&fit_x.polynomial.coefficients, &fit_held.polynomial.coefficients);
+        assert!((f[3] - g[3]).abs() < 5e-4 && (f[1] - g[1]).abs() < 2e-3, "{label}: {f:?} vs {g:?}");
+    }
+}

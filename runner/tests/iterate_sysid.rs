@@ -128,3 +128,40 @@ fn paper_pipeline_with_measured_low_amplitude_frf() {
         }
     }
 }
+
+/// With the hold modelled (q fitted to S·x − Cy, iteration model x = S⁻¹(Cy + q(y)), C the
+/// continuous-time linear part), the sysid model of the Duffing rig is exact up to the fit: run 1
+/// is already within 1e-5 with the analytic C, and the rational fit of the rms-0.1 FRF gains too.
+#[test]
+fn hold_aware_sysid() {
+    use runner::simulate::AppliedHold;
+    let sine = identification_sine();
+    let measured = smoothed_frf(&mut rig(0.4), 0.1, None);
+    let mut sys = rig(0.4);
+    let t = target(&mut sys, PERIODIC, 1);
+    let y = averaged_response(&mut sys, &sine, PERIODIC, 5, None).unwrap();
+    let held = held_drive(&sine, AppliedHold::FirstOrder, FS).unwrap();
+    let selection = RecordSelection::Trim { fraction: 0.1 };
+    let options = IdentOptions { degree: DegreeChoice::Fixed(3), selection, lowpass_hz: None, sample_rate: FS };
+    let mut run9 = Vec::new();
+    for (label, c, hold) in [
+        ("sampled analytic C̃, no hold", analytic_bins(N), false),
+        ("continuous analytic C, hold", continuous_bins(N), true),
+        ("rational fit, no hold", measured.clone(), false),
+        ("rational fit, hold", measured.clone(), true),
+    ] {
+        let x = if hold { &held } else { &sine };
+        let q = identify_nonlinearity(x, &y, &c, &options).unwrap().polynomial;
+        let mut s = SystemIdentification::new(&c, q, N).unwrap();
+        if hold {
+            s = s.with_hold(AppliedHold::FirstOrder, FS).unwrap();
+        }
+        let out = iterate(&mut sys, &t, &mut s, &nine_runs(PERIODIC)).unwrap();
+        println!("{}", table(&format!("sysid periodic (b) sine, {label}"), &out.error_percent()));
+        run9.push((out.runs[0].error, out.runs[8].error));
+    }
+    assert!(run9[1].0 < 1e-5 && run9[1].1 < 1e-7, "exact model: {:?}", run9[1]);
+    assert!(run9[1].0 < 0.01 * run9[0].0);
+    // The rational fit: better at run 1 and run 9 with the hold than without.
+    assert!(run9[3].0 < 0.8 * run9[2].0 && run9[3].1 < run9[2].1, "{:?} vs {:?}", run9[3], run9[2]);
+}

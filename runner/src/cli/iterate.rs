@@ -236,6 +236,7 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
         IdentArg::Random => IdentExcitation::Random { rms: args.ident_rms.unwrap_or(1.0), seed: args.ident_seed },
     };
     setup.ident_repeats = args.ident_repeats;
+    setup.hold = Some(system.hold());
     setup.degree = args.degree;
     setup.selection = match args.ident_record {
         RecordArg::Full => RecordSelection::Full,

@@ -8,6 +8,7 @@ use crate::circulant::{BandLimiter, Circulant};
 use crate::error::{Error, Result};
 use crate::iterate::{IDENT_STREAM_BASE, add_record_noise, noise_sigma};
 use crate::signal::{Band, MeasurementNoise};
+use crate::simulate::AppliedHold;
 use crate::system::{RunMode, System};
 
 /// How the polynomial degree is chosen.
@@ -80,6 +81,15 @@ pub fn linear_inverse_residual(
     let cy = c_tilde.apply_inverse(&y);
     let r = x.iter().zip(&cy).map(|(a, b)| a - b).collect();
     Ok((y, r))
+}
+
+/// The drive as the continuous-time plant receives it: `x` filtered by the hold's transfer S
+/// (sinc² for the first-order hold). Pass this as the drive of [`identify_nonlinearity`] when
+/// C̃ is a continuous-time model, such as the rational fit (whose 1/2 orders cannot represent
+/// the hold, so it recovers H, not H·S): then S·x − C̃y = q(y) exactly on the Duffing rig,
+/// whereas x − C̃y carries (1 − S)·x.
+pub fn held_drive(x: &[f64], hold: AppliedHold, sample_rate: f64) -> Result<Vec<f64>> {
+    Ok(Circulant::new(&hold.bins(x.len(), sample_rate), x.len())?.apply(x))
 }
 
 /// Fits q(y) to x − C̃y (eq. 18), `c_tilde_bins` being the low-amplitude FRF at bins 0..=N/2.

@@ -113,7 +113,7 @@ pub fn write_iteration_report(dir: &Path, r: &IterationReport) -> Result<PathBuf
             coefficient_rows(&ident.nonlinearity),
         ));
         let (y, residual) = crate::ident::linear_inverse_residual(
-            &ident.drive,
+            &ident.fitted_drive()?,
             &ident.response,
             &r.frf.bins,
             ident.options.lowpass_hz,

@@ -7,10 +7,11 @@ use num_complex::Complex64;
 use crate::error::{Error, Result};
 use crate::frf::{FitConfig, Frf, FrfConfig, FrfMode, RationalModel, fit_rational, measure};
 use crate::ident::{
-    DegreeChoice, IdentOptions, Nonlinearity, RecordSelection, averaged_response, identify_nonlinearity,
+    DegreeChoice, IdentOptions, Nonlinearity, RecordSelection, averaged_response, held_drive, identify_nonlinearity,
 };
 use crate::iterate::{Broyden, Conventional, Strategy, SystemIdentification};
 use crate::signal::{Band, MeasurementNoise, PeriodicNoise, RandomSpec, signal_rng, sine};
+use crate::simulate::AppliedHold;
 use crate::system::{RunMode, System};
 
 /// The Jacobian strategy of an iteration (paper sections 3–5).
@@ -74,6 +75,9 @@ pub struct StudySetup {
     pub ident_repeats: usize,
     pub degree: DegreeChoice,
     pub selection: RecordSelection,
+    /// The rig's hold, when known: sysid then fits q to S·x − C̃y and models x = S⁻¹(C̃y + q(y))
+    /// (C̃ the rational fit, a continuous-time model; see `ident::held_drive`). `None` uses x.
+    pub hold: Option<AppliedHold>,
 }
 
 impl StudySetup {
@@ -93,6 +97,7 @@ impl StudySetup {
             ident_repeats: 5,
             degree: DegreeChoice::Fixed(3),
             selection: RecordSelection::Trim { fraction: 0.1 },
+            hold: None,
         }
     }
 
@@ -123,7 +128,23 @@ pub struct Identification {
     /// The averaged response.
     pub response: Vec<f64>,
     pub options: IdentOptions,
+    /// The hold the fit accounted for: q was fitted against S·drive.
+    pub hold: Option<AppliedHold>,
     pub nonlinearity: Nonlinearity,
+}
+
+impl Identification {
+    /// The drive the fit used: the held drive S·x with a hold, else x.
+    pub fn fitted_drive(&self) -> Result<Vec<f64>> {
+        fitted_drive(&self.drive, self.hold, self.options.sample_rate)
+    }
+}
+
+fn fitted_drive(drive: &[f64], hold: Option<AppliedHold>, fs: f64) -> Result<Vec<f64>> {
+    match hold {
+        Some(hold) => held_drive(drive, hold, fs),
+        None => Ok(drive.to_vec()),
+    }
 }
 
 /// A strategy and what it was built from.
@@ -192,8 +213,9 @@ pub fn identify(
         lowpass_hz: setup.ident_lowpass_hz(fs),
         sample_rate: fs,
     };
-    let nonlinearity = identify_nonlinearity(&drive, &response, c_tilde_bins, &options)?;
-    Ok(Identification { excitation: setup.ident, frequency_hz, drive, response, options, nonlinearity })
+    let fitted = fitted_drive(&drive, setup.hold, fs)?;
+    let nonlinearity = identify_nonlinearity(&fitted, &response, c_tilde_bins, &options)?;
+    Ok(Identification { excitation: setup.ident, frequency_hz, drive, response, options, hold: setup.hold, nonlinearity })
 }
 
 /// Measures what `setup.method` needs on `system` and builds the strategy for `n`-sample records.
@@ -206,7 +228,10 @@ pub fn build_strategy(system: &mut dyn System, n: usize, setup: &StudySetup) -> 
         Method::Broyden => (Box::new(Broyden::new(&frf.bins, n)?), None),
         Method::Sysid => {
             let ident = identify(system, &frf.bins, n, setup)?;
-            let s = SystemIdentification::new(&frf.bins, ident.nonlinearity.polynomial.clone(), n)?;
+            let mut s = SystemIdentification::new(&frf.bins, ident.nonlinearity.polynomial.clone(), n)?;
+            if let Some(hold) = setup.hold {
+                s = s.with_hold(hold, system.sample_rate())?;
+            }
             (Box::new(s), Some(ident))
         }
     };

@@ -33,6 +33,13 @@ pub fn analytic_bins(n: usize) -> Vec<Complex64> {
     (0..=n / 2).map(|l| h(l as f64 * FS / n as f64)).collect()
 }
 
+/// The continuous-time linear Duffing FRF H_lin(ω) at bins 0..=N/2 (paper eq. 16, no hold):
+/// the linear part of the inverse model when the drive is the held one (`ident::held_drive`).
+pub fn continuous_bins(n: usize) -> Vec<Complex64> {
+    let c = duffing::Coefficients::from_parameters(100.0, 1.0, 0.1, 0.0);
+    (0..=n / 2).map(|l| runner::frf::mass_spring_damper(c.m, c.c, c.k, l as f64 * FS / n as f64)).collect()
+}
+
 /// Target y^D: the rig's response to band-limited noise 0.1–5 Hz at `rms_level` (DESIGN.md: 1.0).
 pub fn target_at(system: &mut dyn System, mode: RunMode, rms_level: f64, seed: u64) -> Vec<f64> {
     system.run(&[band_noise(rms_level, seed)], mode).unwrap().swap_remove(0)
