@@ -108,7 +108,8 @@ fn bic_degree_choice() {
 #[test]
 fn hold_correction_removes_the_identification_bias() {
     use runner::simulate::AppliedHold;
-    let opts = |selection| IdentOptions { degree: DegreeChoice::Fixed(3), selection, lowpass_hz: None, sample_rate: FS };
+    let opts =
+        |selection| IdentOptions { degree: DegreeChoice::Fixed(3), selection, lowpass_hz: None, sample_rate: FS };
     let measured = smoothed_frf(&mut rig(0.4), 0.1, None);
     let cases = [
         ("sine, full record", identification_sine(), RecordSelection::Full),

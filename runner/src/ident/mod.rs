@@ -5,8 +5,8 @@ mod polynomial;
 mod selection;
 
 pub use identify::{
-    DegreeChoice, DegreeScore, IdentOptions, Nonlinearity, averaged_response, held_drive,
-    identify_nonlinearity, linear_inverse_residual,
+    DegreeChoice, DegreeScore, IdentOptions, Nonlinearity, averaged_response, held_drive, identify_nonlinearity,
+    linear_inverse_residual,
 };
 pub use polynomial::{Polynomial, PolynomialFit, fit_polynomial};
 pub use selection::RecordSelection;

@@ -215,7 +215,15 @@ pub fn identify(
     };
     let fitted = fitted_drive(&drive, setup.hold, fs)?;
     let nonlinearity = identify_nonlinearity(&fitted, &response, c_tilde_bins, &options)?;
-    Ok(Identification { excitation: setup.ident, frequency_hz, drive, response, options, hold: setup.hold, nonlinearity })
+    Ok(Identification {
+        excitation: setup.ident,
+        frequency_hz,
+        drive,
+        response,
+        options,
+        hold: setup.hold,
+        nonlinearity,
+    })
 }
 
 /// Measures what `setup.method` needs on `system` and builds the strategy for `n`-sample records.
