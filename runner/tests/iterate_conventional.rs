@@ -104,8 +104,10 @@ fn target_realisations_at_rms_1() {
     println!("k' = 0.3, rms 1.0: {converged_03} of 6 target seeds converge");
 }
 
-/// Here, with drive rms 0.8, the paper's qualitative story appears: converges at k′ = 0.3
-/// (Fig. 3), fails at k′ = 0.4 with λ = 0.5, creeps down for a while with λ = 0.2 (Fig. 4).
+/// Here, with drive rms 0.8 and target seed 1, the paper's qualitative story appears: converges
+/// at k′ = 0.3 (Fig. 3), fails at k′ = 0.4 with λ = 0.5, creeps down for a while with λ = 0.2
+/// (Fig. 4). Seed 1 is lucky: over 20 target seeds only 4 (k′ = 0.3) and 2 (k′ = 0.4) converge at
+/// this level (tests/fig3_experiment.rs, `fig3_level_sweep`).
 #[test]
 fn paper_story_at_rms_0_8() {
     let st = study(0.3, 0.8);
@@ -124,7 +126,8 @@ fn paper_story_at_rms_0_8() {
     }
 }
 
-/// At rms 0.7 both converge (as DESIGN.md's reference computation found).
+/// At rms 0.7 both converge for target seed 1 (as DESIGN.md's reference computation found; over
+/// 20 target seeds 5 and 4 do).
 #[test]
 fn both_converge_at_rms_0_7() {
     for kp in [0.3, 0.4] {
