@@ -30,6 +30,8 @@ struct Cfg {
     weighting: FitWeighting,
     /// Sanathanan–Koerner passes; 1 = plain Levy (MATLAB invfreqs without iteration).
     passes: usize,
+    /// Upper edge of the FRF excitation (and fit) band, Hz.
+    hi: f64,
 }
 
 const BASE: Cfg = Cfg {
@@ -43,12 +45,13 @@ const BASE: Cfg = Cfg {
     seed: 1000,
     weighting: FitWeighting::Coherence,
     passes: 30,
+    hi: 5.0,
 };
 
 fn frf_bins(kp: f64, c: &Cfg) -> (Vec<Complex64>, String) {
     let mut sys = rig(kp);
     let cfg = FrfConfig {
-        excitation: RandomSpec::white(0.1, 5.0, c.rms),
+        excitation: RandomSpec::white(0.1, c.hi, c.rms),
         frame_len: c.frame_len,
         frames: c.frames,
         mode: c.mode,
@@ -141,6 +144,9 @@ fn cfgs() -> Vec<Cfg> {
             estimator: Estimator::H2,
             ..BASE
         },
+        Cfg { name: "band 0.1-10 rms 1", hi: 10.0, ..BASE },
+        Cfg { name: "band 0.1-10 same PSD", hi: 10.0, rms: (9.9f64 / 4.9).sqrt(), ..BASE },
+        Cfg { name: "band 0.1-16 same PSD", hi: 16.0, rms: (15.9f64 / 4.9).sqrt(), ..BASE },
         Cfg { name: "level 0.1", rms: 0.1, ..BASE },
         Cfg { name: "level 0.5", rms: 0.5, ..BASE },
         Cfg { name: "level 0.7", rms: 0.7, ..BASE },
