@@ -56,6 +56,13 @@ impl Default for FitConfig {
 
 /// Fits the FRF over the configured band.
 pub fn fit_rational(frf: &Frf, cfg: &FitConfig) -> Result<RationalModel> {
+    fit_rational_divided(frf, cfg, |_| Complex64::new(1.0, 0.0))
+}
+
+/// Fits H/S over the configured band, the FRF with a known factor S(f) (Hz) removed. With S the
+/// rig's hold (`AppliedHold::transfer`) the model is the continuous-time plant, which a
+/// low-order fit cannot otherwise tell from a hold that acts like a delay (the plain zero-order hold).
+pub fn fit_rational_divided(frf: &Frf, cfg: &FitConfig, divisor: impl Fn(f64) -> Complex64) -> Result<RationalModel> {
     let band = match cfg.band.or(frf.band) {
         Some(b) => {
             b.check_nyquist(frf.fs)?;
@@ -67,7 +74,7 @@ pub fn fit_rational(frf: &Frf, cfg: &FitConfig) -> Result<RationalModel> {
     let h = frf.estimate(cfg.estimator);
     let coherence = frf.coherence();
     let freq: Vec<f64> = bins.clone().map(|l| frf.frequency(l)).collect();
-    let values: Vec<Complex64> = bins.clone().map(|l| h[l]).collect();
+    let values: Vec<Complex64> = bins.clone().map(|l| h[l] / divisor(frf.frequency(l))).collect();
     let weights: Vec<f64> = match cfg.weighting {
         FitWeighting::Uniform => vec![1.0; freq.len()],
         FitWeighting::Coherence => bins.map(|l| coherence[l]).collect(),

@@ -12,7 +12,7 @@ mod welch;
 
 pub use analytic::{first_order_hold_factor, mass_spring_damper, sampled_mass_spring_damper};
 pub use cross_spectra::CrossSpectra;
-pub use fit::{FitConfig, FitWeighting, fit_rational, fit_rational_points};
+pub use fit::{FitConfig, FitWeighting, fit_rational, fit_rational_divided, fit_rational_points};
 pub use matrix::{FrfMatrix, FrfMatrixConfig, RationalMatrix, measure_matrix};
 pub use measure::{FrfConfig, FrfMode, measure};
 pub use rational::{MassSpringDamper, RationalModel, SecondOrder};

@@ -5,7 +5,7 @@ use std::str::FromStr;
 use num_complex::Complex64;
 
 use crate::error::{Error, Result};
-use crate::frf::{FitConfig, Frf, FrfConfig, FrfMode, RationalModel, fit_rational, measure};
+use crate::frf::{FitConfig, Frf, FrfConfig, FrfMode, RationalModel, fit_rational_divided, measure};
 use crate::ident::{
     DegreeChoice, IdentOptions, Nonlinearity, RecordSelection, averaged_response, held_drive, identify_nonlinearity,
 };
@@ -75,8 +75,9 @@ pub struct StudySetup {
     pub ident_repeats: usize,
     pub degree: DegreeChoice,
     pub selection: RecordSelection,
-    /// The rig's hold, when known: sysid then fits q to S·x − C̃y and models x = S⁻¹(C̃y + q(y))
-    /// (C̃ the rational fit, a continuous-time model; see `ident::held_drive`). `None` uses x.
+    /// The rig's hold, when known: sysid then fits the FRF without it (H1/S, the continuous-time
+    /// plant), q to S·x − C̃y, and models x = S⁻¹(C̃y + q(y)) (see `ident::held_drive`). `None`:
+    /// the fit of H1 and the bare x, as before (right only when the hold is negligible).
     pub hold: Option<AppliedHold>,
 }
 
@@ -162,7 +163,9 @@ pub fn whole_period_frequency(f_hz: f64, n: usize, fs: f64) -> f64 {
 }
 
 /// H1 of `frames` periodic-noise frames of `n` samples over `band` at drive rms `rms` (two
-/// lead-in periods discarded), smoothed by the rational 1/2 fit over the band.
+/// lead-in periods discarded), smoothed by the rational 1/2 fit over the band. With a `hold`
+/// the fit is of H1/S: the continuous-time plant without the hold.
+#[allow(clippy::too_many_arguments)]
 pub fn measure_smoothed_frf(
     system: &mut dyn System,
     n: usize,
@@ -171,6 +174,7 @@ pub fn measure_smoothed_frf(
     frames: usize,
     seed: u64,
     noise: Option<MeasurementNoise>,
+    hold: Option<AppliedHold>,
 ) -> Result<MeasuredFrf> {
     let cfg = FrfConfig {
         excitation: RandomSpec::white(band.lo, band.hi, rms),
@@ -182,8 +186,12 @@ pub fn measure_smoothed_frf(
         ..FrfConfig::default()
     };
     let frf = measure(system, &cfg)?;
-    let model = fit_rational(&frf, &FitConfig::default())?;
-    let bins = model.eval_bins(n, system.sample_rate());
+    let fs = system.sample_rate();
+    let model = fit_rational_divided(&frf, &FitConfig::default(), |f| match hold {
+        Some(hold) => hold.transfer(f, fs),
+        None => Complex64::new(1.0, 0.0),
+    })?;
+    let bins = model.eval_bins(n, fs);
     Ok(MeasuredFrf { frf, model, bins, rms })
 }
 
@@ -229,8 +237,18 @@ pub fn identify(
 /// Measures what `setup.method` needs on `system` and builds the strategy for `n`-sample records.
 pub fn build_strategy(system: &mut dyn System, n: usize, setup: &StudySetup) -> Result<BuiltStrategy> {
     setup.band.check_nyquist(system.sample_rate())?;
-    let frf =
-        measure_smoothed_frf(system, n, setup.band, setup.frf_rms, setup.frf_frames, setup.frf_seed, setup.noise)?;
+    // Only sysid's model is continuous-time (x = S⁻¹(C̃y + q(y))); C_h is the sampled FRF.
+    let fit_hold = setup.hold.filter(|_| setup.method == Method::Sysid);
+    let frf = measure_smoothed_frf(
+        system,
+        n,
+        setup.band,
+        setup.frf_rms,
+        setup.frf_frames,
+        setup.frf_seed,
+        setup.noise,
+        fit_hold,
+    )?;
     let (strategy, identification): (Box<dyn Strategy>, _) = match setup.method {
         Method::Conventional => (Box::new(Conventional::new(&frf.bins, n)?), None),
         Method::Broyden => (Box::new(Broyden::new(&frf.bins, n)?), None),
