@@ -245,6 +245,7 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
         }
     };
     setup.ident_repeats = args.ident_repeats;
+    setup.hold = Some(system.hold());
     setup.degree = args.degree;
     setup.selection = match args.ident_record.unwrap_or(RecordArg::Reduced) {
         RecordArg::Full => RecordSelection::Full,
