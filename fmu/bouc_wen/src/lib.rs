@@ -9,8 +9,8 @@
 //! stiffness is k, so the low-level FRF equals the linear Duffing's. β = γ = 0 makes z = A y:
 //! a linear rig with stiffness k (α + (1 − α) A).
 
-use fmu_export::integrate::rk4;
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
+use fmu_export::integrate::{finite_state, rk4};
+use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var, snapshot};
 
 pub const M: Var = Var::parameter("m", 0, 100.0).unit("kg").describe("Moving mass");
 pub const FN: Var = Var::parameter("fn", 1, 1.0)
@@ -187,11 +187,7 @@ impl Plant for BoucWen {
 
     fn do_step(&mut self, io: &Io, _t: f64, h: f64) -> Result<(), String> {
         self.advance(io.get(DRIVE), io.input_derivative(DRIVE), h);
-        if self.s.iter().all(|x| x.is_finite()) {
-            Ok(())
-        } else {
-            Err(format!("state became non-finite (y, v, z = {:?})", self.s))
-        }
+        finite_state("y, v, z", &self.s)
     }
 
     fn outputs(&self, io: &mut Io) {
@@ -204,19 +200,12 @@ impl Plant for BoucWen {
     }
 
     fn save(&self) -> Vec<f64> {
-        let mut v = self.s.to_vec();
-        v.extend(self.coef.to_array());
-        v.push(self.substeps as f64);
-        v
+        snapshot::save(&self.s, &self.coef.to_array(), self.substeps)
     }
 
     fn restore(&mut self, v: &[f64]) -> Result<(), String> {
-        if v.len() != 12 {
-            return Err(format!("BoucWen state has 12 numbers, got {}", v.len()));
-        }
-        self.s.copy_from_slice(&v[..3]);
-        self.coef = Coefficients::from_array(v[3..11].try_into().expect("length checked"));
-        self.substeps = v[11] as u32;
+        let (s, coef, substeps) = snapshot::restore(Self::INFO.model_name, v)?;
+        (self.s, self.coef, self.substeps) = (s, Coefficients::from_array(coef), substeps);
         Ok(())
     }
 }

@@ -3,8 +3,8 @@
 //! The drive x is displacement-equivalent (static gain 1). Parameters follow DESIGN.md:
 //! m = 100 kg, f_n = 1 Hz, ζ = 0.1, k' = 0 by default.
 
-use fmu_export::integrate::rk4;
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
+use fmu_export::integrate::{finite_state, rk4};
+use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var, snapshot};
 
 pub const M: Var = Var::parameter("m", 0, 100.0).unit("kg").describe("Moving mass");
 pub const FN: Var =
@@ -115,11 +115,7 @@ impl Plant for Duffing {
 
     fn do_step(&mut self, io: &Io, _t: f64, h: f64) -> Result<(), String> {
         self.advance(io.get(DRIVE), io.input_derivative(DRIVE), h);
-        if self.y.is_finite() && self.v.is_finite() {
-            Ok(())
-        } else {
-            Err(format!("state became non-finite (y = {}, v = {})", self.y, self.v))
-        }
+        finite_state("y, v", &[self.y, self.v])
     }
 
     fn outputs(&self, io: &mut Io) {
@@ -130,17 +126,15 @@ impl Plant for Duffing {
     }
 
     fn save(&self) -> Vec<f64> {
-        vec![self.y, self.v, self.coef.m, self.coef.c, self.coef.k, self.coef.kp, self.substeps as f64]
+        let Coefficients { m, c, k, kp } = self.coef;
+        snapshot::save(&[self.y, self.v], &[m, c, k, kp], self.substeps)
     }
 
     fn restore(&mut self, s: &[f64]) -> Result<(), String> {
-        let [y, v, m, c, k, kp, n] = s else {
-            return Err(format!("Duffing state has 7 numbers, got {}", s.len()));
-        };
-        self.y = *y;
-        self.v = *v;
-        self.coef = Coefficients { m: *m, c: *c, k: *k, kp: *kp };
-        self.substeps = *n as u32;
+        let ([y, v], [m, c, k, kp], substeps) = snapshot::restore(Self::INFO.model_name, s)?;
+        (self.y, self.v) = (y, v);
+        self.coef = Coefficients { m, c, k, kp };
+        self.substeps = substeps;
         Ok(())
     }
 }

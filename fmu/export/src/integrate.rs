@@ -17,6 +17,16 @@ pub fn substeps(io: &crate::Io, var: crate::Var) -> Result<u32, String> {
     }
 }
 
+/// Checks a plant's state after a step: a diverged integration is an error naming the state
+/// variables (`names`, in the order of `state`) rather than NaN outputs.
+pub fn finite_state(names: &str, state: &[f64]) -> Result<(), String> {
+    if state.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(format!("state became non-finite ({names} = {state:?})"))
+    }
+}
+
 /// Advances `state` by `h` in `substeps` RK4 steps; `f(tau, x)` is dx/dt at `tau` into the step.
 pub fn rk4<const N: usize>(state: &mut [f64; N], h: f64, substeps: u32, mut f: impl FnMut(f64, &[f64; N]) -> [f64; N]) {
     let _ = try_rk4::<N, Infallible>(state, h, substeps, |t, x| Ok(f(t, x)));
@@ -65,6 +75,13 @@ mod tests {
         assert!(e1 < 1e-6);
         let order = (e1 / e2).log2();
         assert!((order - 4.0).abs() < 0.2, "observed order {order}");
+    }
+
+    #[test]
+    fn finite_state_names_the_variables() {
+        assert_eq!(finite_state("y, v", &[1.0, -2.0]), Ok(()));
+        assert_eq!(finite_state("y, v", &[1.0, f64::NAN]).unwrap_err(), "state became non-finite (y, v = [1.0, NaN])");
+        assert!(finite_state("y", &[f64::INFINITY]).is_err());
     }
 
     #[test]

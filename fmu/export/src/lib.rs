@@ -14,6 +14,7 @@ mod io;
 mod logger;
 mod plant;
 mod resources;
+pub mod snapshot;
 mod variable;
 
 pub use description::Description;

@@ -11,8 +11,8 @@
 //! smoothly from zero (progressive, and C² at first contact). Displacements are measured
 //! from the static equilibrium, so gravity does not appear.
 
-use fmu_export::integrate::rk4;
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
+use fmu_export::integrate::{finite_state, rk4};
+use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var, snapshot};
 
 pub const M_S: Var = Var::parameter("m_s", 0, 300.0).unit("kg").describe("Sprung (body) mass of the corner");
 pub const M_U: Var = Var::parameter("m_u", 1, 40.0).unit("kg").describe("Unsprung (wheel) mass");
@@ -223,11 +223,7 @@ impl Plant for QuarterCar {
 
     fn do_step(&mut self, io: &Io, _t: f64, h: f64) -> Result<(), String> {
         self.advance(io.get(ROAD), io.input_derivative(ROAD), h);
-        if self.s.iter().all(|x| x.is_finite()) {
-            Ok(())
-        } else {
-            Err(format!("state became non-finite (z_s, v_s, z_u, v_u = {:?})", self.s))
-        }
+        finite_state("z_s, v_s, z_u, v_u", &self.s)
     }
 
     fn outputs(&self, io: &mut Io) {
@@ -240,19 +236,12 @@ impl Plant for QuarterCar {
     }
 
     fn save(&self) -> Vec<f64> {
-        let mut v = self.s.to_vec();
-        v.extend(self.p.to_array());
-        v.push(self.substeps as f64);
-        v
+        snapshot::save(&self.s, &self.p.to_array(), self.substeps)
     }
 
     fn restore(&mut self, v: &[f64]) -> Result<(), String> {
-        if v.len() != 16 {
-            return Err(format!("QuarterCar state has 16 numbers, got {}", v.len()));
-        }
-        self.s.copy_from_slice(&v[..4]);
-        self.p = Parameters::from_array(v[4..15].try_into().expect("length checked"));
-        self.substeps = v[15] as u32;
+        let (s, p, substeps) = snapshot::restore(Self::INFO.model_name, v)?;
+        (self.s, self.p, self.substeps) = (s, Parameters::from_array(p), substeps);
         Ok(())
     }
 }

@@ -10,8 +10,8 @@ pub mod law;
 
 use std::path::Path;
 
-use fmu_export::integrate::try_rk4;
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
+use fmu_export::integrate::{finite_state, try_rk4};
+use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var, snapshot};
 
 pub use law::Law;
 
@@ -177,11 +177,7 @@ impl Plant for ScriptedRig {
 
     fn do_step(&mut self, io: &Io, _t: f64, h: f64) -> Result<(), String> {
         self.advance(io.get(DRIVE), io.input_derivative(DRIVE), h)?;
-        if self.y.is_finite() && self.v.is_finite() && self.g.is_finite() {
-            Ok(())
-        } else {
-            Err(format!("state became non-finite (y = {}, v = {}, g(y) = {})", self.y, self.v, self.g))
-        }
+        finite_state("y, v, g(y)", &[self.y, self.v, self.g])
     }
 
     fn outputs(&self, io: &mut Io) {
@@ -192,22 +188,19 @@ impl Plant for ScriptedRig {
     }
 
     fn save(&self) -> Vec<f64> {
+        let Coefficients { m, c, k } = self.coef;
         let [p1, p2, p3, p4] = self.params;
-        vec![self.y, self.v, self.g, self.coef.m, self.coef.c, self.coef.k, self.substeps as f64, p1, p2, p3, p4]
+        snapshot::save(&[self.y, self.v, self.g], &[m, c, k, p1, p2, p3, p4], self.substeps)
     }
 
     fn restore(&mut self, s: &[f64]) -> Result<(), String> {
-        let [y, v, g, m, c, k, n, p1, p2, p3, p4] = s else {
-            return Err(format!("ScriptedRig state has 11 numbers, got {}", s.len()));
-        };
-        let params = [*p1, *p2, *p3, *p4];
+        let ([y, v, g], [m, c, k, p1, p2, p3, p4], substeps) = snapshot::restore(Self::INFO.model_name, s)?;
+        let params = [p1, p2, p3, p4];
         self.law()?.set_parameters(params);
         self.params = params;
-        self.y = *y;
-        self.v = *v;
-        self.g = *g;
-        self.coef = Coefficients { m: *m, c: *c, k: *k };
-        self.substeps = *n as u32;
+        (self.y, self.v, self.g) = (y, v, g);
+        self.coef = Coefficients { m, c, k };
+        self.substeps = substeps;
         Ok(())
     }
 

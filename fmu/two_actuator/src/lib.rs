@@ -11,8 +11,8 @@
 //! (linear kinematics); the nonlinearity is in the springs. No gravity: displacements are
 //! measured from the static equilibrium.
 
-use fmu_export::integrate::rk4;
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
+use fmu_export::integrate::{finite_state, rk4};
+use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var, snapshot};
 
 pub const MASS: Var = Var::parameter("mass", 0, 500.0).unit("kg").describe("Beam mass");
 pub const INERTIA: Var =
@@ -227,11 +227,7 @@ impl Plant for TwoActuator {
         let u0 = [io.get(DRIVE_FRONT), io.get(DRIVE_REAR)];
         let du = [io.input_derivative(DRIVE_FRONT), io.input_derivative(DRIVE_REAR)];
         self.advance(u0, du, h);
-        if self.s.iter().all(|x| x.is_finite()) {
-            Ok(())
-        } else {
-            Err(format!("state became non-finite (z, z', theta, theta' = {:?})", self.s))
-        }
+        finite_state("z, z', theta, theta'", &self.s)
     }
 
     fn outputs(&self, io: &mut Io) {
@@ -243,19 +239,12 @@ impl Plant for TwoActuator {
     }
 
     fn save(&self) -> Vec<f64> {
-        let mut v = self.s.to_vec();
-        v.extend(self.p.to_array());
-        v.push(self.substeps as f64);
-        v
+        snapshot::save(&self.s, &self.p.to_array(), self.substeps)
     }
 
     fn restore(&mut self, v: &[f64]) -> Result<(), String> {
-        if v.len() != 17 {
-            return Err(format!("TwoActuator state has 17 numbers, got {}", v.len()));
-        }
-        self.s.copy_from_slice(&v[..4]);
-        self.p = Parameters::from_array(v[4..16].try_into().expect("length checked"));
-        self.substeps = v[16] as u32;
+        let (s, p, substeps) = snapshot::restore(Self::INFO.model_name, v)?;
+        (self.s, self.p, self.substeps) = (s, Parameters::from_array(p), substeps);
         Ok(())
     }
 }
