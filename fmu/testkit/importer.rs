@@ -7,8 +7,10 @@
 
 use std::f64::consts::PI;
 use std::ffi::CString;
+use std::path::Path;
 use std::ptr::{null, null_mut};
 
+use fmu_export::{Description, Plant};
 use num_complex::Complex64;
 
 use super::fmi::*;
@@ -23,9 +25,26 @@ pub struct Importer {
     _callbacks: Box<Fmi2CallbackFunctions>,
 }
 
+/// The GUID the exporter gives plant `P`.
+pub fn guid<P: Plant>() -> String {
+    Description::of::<P>().expect("the plant's declaration is valid").guid
+}
+
 impl Importer {
+    /// Instantiates a co-simulation instance of plant `P` with the given sample rate and input
+    /// channels, without a resource location.
+    pub fn of<P: Plant>(fs: f64, inputs: &[u32]) -> Importer {
+        Importer::new(&guid::<P>(), fs, inputs)
+    }
+
     /// Instantiates a co-simulation instance with the given GUID, sample rate and input channels.
     pub fn new(guid: &str, fs: f64, inputs: &[u32]) -> Importer {
+        Importer::try_new(guid, FMI2_CO_SIMULATION, None, fs, inputs).expect("instantiation failed")
+    }
+
+    /// Instantiates with any FMU type and an optional `resources/` directory (passed as a
+    /// `file://` URI); `None` where the exporter refuses the instance.
+    pub fn try_new(guid: &str, ty: Fmi2Type, resources: Option<&Path>, fs: f64, inputs: &[u32]) -> Option<Importer> {
         let callbacks = Box::new(Fmi2CallbackFunctions {
             logger: None,
             allocate_memory: None,
@@ -35,9 +54,10 @@ impl Importer {
         });
         let name = CString::new("test").unwrap();
         let guid = CString::new(guid).unwrap();
-        let c = unsafe { fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), null(), &*callbacks, 0, 0) };
-        assert!(!c.is_null(), "instantiation failed");
-        Importer { c, t: 0.0, fs, inputs: inputs.to_vec(), _name: name, _callbacks: callbacks }
+        let uri = resources.map(|p| CString::new(format!("file://{}", p.display())).unwrap());
+        let uri = uri.as_ref().map_or(null(), |u| u.as_ptr());
+        let c = unsafe { fmi2Instantiate(name.as_ptr(), ty, guid.as_ptr(), uri, &*callbacks, 0, 0) };
+        (!c.is_null()).then(|| Importer { c, t: 0.0, fs, inputs: inputs.to_vec(), _name: name, _callbacks: callbacks })
     }
 
     pub fn set_real(&mut self, vr: u32, v: f64) -> Fmi2Status {
@@ -49,9 +69,16 @@ impl Importer {
     }
 
     pub fn get_real(&mut self, vr: u32) -> f64 {
-        let mut v = f64::NAN;
-        assert_eq!(unsafe { fmi2GetReal(self.c, &vr, 1, &mut v) }, Fmi2Status::Ok, "fmi2GetReal({vr})");
+        let (status, v) = self.try_get_real(vr);
+        assert_eq!(status, Fmi2Status::Ok, "fmi2GetReal({vr})");
         v
+    }
+
+    /// `fmi2GetReal` of one variable, for tests of calls the exporter must refuse.
+    pub fn try_get_real(&mut self, vr: u32) -> (Fmi2Status, f64) {
+        let mut v = f64::NAN;
+        let status = unsafe { fmi2GetReal(self.c, &vr, 1, &mut v) };
+        (status, v)
     }
 
     /// Sets real parameters, then runs initialisation; returns the status of leaving it.
@@ -89,6 +116,11 @@ impl Importer {
         );
         self.t += 1.0 / self.fs;
         y
+    }
+
+    /// [`Importer::sample`] for a single-input plant, reading one output.
+    pub fn sample1(&mut self, x: f64, x_next: f64, output: u32) -> f64 {
+        self.sample(&[x], &[x_next], &[output])[0]
     }
 }
 

@@ -1,12 +1,20 @@
 //! The Duffing FMU through its exported FMI 2.0 functions, called in-process as an importer would.
 
 use std::f64::consts::PI;
-use std::ffi::CString;
+use std::path::PathBuf;
+use std::process::Command;
 use std::ptr::{null, null_mut};
 
-use duffing::__fmi2_exports::*;
-use fmu_export::Description;
-use fmu_export::ffi::*;
+use num_complex::Complex64;
+
+mod fmi {
+    pub use duffing::__fmi2_exports::*;
+    pub use fmu_export::ffi::*;
+}
+#[path = "../../testkit/importer.rs"]
+mod importer;
+use fmi::*;
+use importer::{Importer, gain_error, guid, measured_gains, sampled_frf};
 
 const FS: f64 = 64.0;
 const Y: u32 = 20;
@@ -16,125 +24,25 @@ const DRIVE: u32 = 10;
 const KP: u32 = 3;
 const SUBSTEPS: u32 = 4;
 
-fn guid() -> CString {
-    CString::new(Description::of::<duffing::Duffing>().unwrap().guid).unwrap()
+/// An instance with the logger NULL (the fmpy harness exercises logging).
+fn instance() -> Importer {
+    Importer::of::<duffing::Duffing>(FS, &[DRIVE])
 }
 
-/// A minimal importer-side instance; the logger is NULL (the fmpy harness exercises logging).
-struct Fmu {
-    c: Fmi2Component,
-    t: f64,
-    _name: CString,
-    _callbacks: Box<Fmi2CallbackFunctions>,
-}
-
-impl Fmu {
-    fn instantiate() -> Fmu {
-        Fmu::try_instantiate(FMI2_CO_SIMULATION, &guid()).expect("instantiates")
-    }
-
-    fn try_instantiate(ty: Fmi2Type, guid: &CString) -> Option<Fmu> {
-        let callbacks = Box::new(Fmi2CallbackFunctions {
-            logger: None,
-            allocate_memory: None,
-            free_memory: None,
-            step_finished: None,
-            component_environment: null_mut(),
-        });
-        let name = CString::new("test").unwrap();
-        let c = unsafe { fmi2Instantiate(name.as_ptr(), ty, guid.as_ptr(), null(), &*callbacks, 0, 0) };
-        (!c.is_null()).then_some(Fmu { c, t: 0.0, _name: name, _callbacks: callbacks })
-    }
-
-    fn set_real(&mut self, vr: u32, v: f64) -> Fmi2Status {
-        unsafe { fmi2SetReal(self.c, &vr, 1, &v) }
-    }
-
-    fn get_real(&mut self, vr: u32) -> (Fmi2Status, f64) {
-        let mut v = f64::NAN;
-        let s = unsafe { fmi2GetReal(self.c, &vr, 1, &mut v) };
-        (s, v)
-    }
-
-    fn init(&mut self, params: &[(u32, f64)]) {
-        for &(vr, v) in params {
-            assert_eq!(self.set_real(vr, v), Fmi2Status::Ok);
-        }
-        unsafe {
-            assert_eq!(fmi2SetupExperiment(self.c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::Ok);
-            assert_eq!(fmi2EnterInitializationMode(self.c), Fmi2Status::Ok);
-            assert_eq!(fmi2ExitInitializationMode(self.c), Fmi2Status::Ok);
-        }
-        self.t = 0.0;
-    }
-
-    /// The runner's sample alignment: set x_i with slope to x_{i+1}, read y_i, step.
-    fn sample(&mut self, x: f64, x_next: f64) -> f64 {
-        assert_eq!(self.set_real(DRIVE, x), Fmi2Status::Ok);
-        let der = (x_next - x) * FS;
-        let order = 1;
-        assert_eq!(unsafe { fmi2SetRealInputDerivatives(self.c, &DRIVE, 1, &order, &der) }, Fmi2Status::Ok);
-        let (s, y) = self.get_real(Y);
-        assert_eq!(s, Fmi2Status::Ok);
-        assert_eq!(unsafe { fmi2DoStep(self.c, self.t, 1.0 / FS, 1) }, Fmi2Status::Ok);
-        self.t += 1.0 / FS;
-        y
-    }
-}
-
-impl Drop for Fmu {
-    fn drop(&mut self) {
-        unsafe { fmi2FreeInstance(self.c) }
-    }
-}
-
-/// Linear Duffing FRF k/(k − mω² + jcω) (magnitude and phase as a complex pair).
-fn h_lin(f: f64) -> (f64, f64) {
+/// Linear Duffing FRF k/(k − mω² + jcω) at a signed frequency.
+fn h_lin(f: f64) -> Complex64 {
     let m = 100.0;
     let k = m * (2.0 * PI).powi(2);
     let c = 2.0 * 0.1 * (k * m).sqrt();
     let w = 2.0 * PI * f;
-    let (re, im) = (k - m * w * w, c * w);
-    let d = re * re + im * im;
-    (k * re / d, -k * im / d)
+    k / Complex64::new(k - m * w * w, c * w)
 }
 
-/// Exact transfer of the sampled system with first-order-hold (triangle) reconstruction:
-/// Σ_k H(f + k fs) · sinc²((f + k fs)/fs), the k ≠ 0 terms being the aliased images.
-fn h_sampled(f: f64) -> (f64, f64) {
-    let (mut re, mut im) = (0.0, 0.0);
-    for k in -200i32..=200 {
-        let fk = f + k as f64 * FS;
-        let u = PI * fk / FS;
-        let w = if u == 0.0 { 1.0 } else { (u.sin() / u).powi(2) };
-        let (hr, hi) = h_lin(fk.abs());
-        let hi = if fk < 0.0 { -hi } else { hi };
-        re += w * hr;
-        im += w * hi;
-    }
-    (re, im)
-}
-
-/// Steady-state complex gain at f from a sine run: settle, then correlate over whole periods.
-fn measured_gain(f: f64) -> (f64, f64) {
-    let mut fmu = Fmu::instantiate();
+/// Steady-state complex gain at f from a sine run: settle 60 s, then correlate over whole periods.
+fn measured_gain(f: f64) -> Complex64 {
+    let mut fmu = instance();
     fmu.init(&[]);
-    let per = FS / f;
-    let periods = (1..=400).find(|p| ((*p as f64) * per - ((*p as f64) * per).round()).abs() < 1e-9).unwrap();
-    let nw = (periods as f64 * per).round() as usize;
-    let settle = ((60.0 * FS) as usize).div_ceil(nw) * nw;
-    let x = |i: usize| (2.0 * PI * f * i as f64 / FS).sin();
-    let (mut sr, mut si) = (0.0, 0.0);
-    for i in 0..settle + nw {
-        let y = fmu.sample(x(i), x(i + 1));
-        if i >= settle {
-            let ph = 2.0 * PI * f * i as f64 / FS;
-            sr += y * ph.sin();
-            si += y * ph.cos();
-        }
-    }
-    // y = |H| sin(ωt + φ): correlations give |H| cos φ and |H| sin φ.
-    (2.0 * sr / nw as f64, 2.0 * si / nw as f64)
+    measured_gains(&mut fmu, 0, 1, &[Y], f, 60.0)[0]
 }
 
 #[test]
@@ -143,16 +51,15 @@ fn linear_sine_response_matches_analytic_frf() {
     let mut worst_sampled: f64 = 0.0;
     let mut worst_bare: f64 = 0.0;
     for f in freqs {
-        let (mr, mi) = measured_gain(f);
-        let mag = mr.hypot(mi);
-        let (er, ei) = h_sampled(f);
-        let (br, bi) = h_lin(f);
-        let rel = (mag / er.hypot(ei) - 1.0).abs();
-        let phase_err = (mi.atan2(mr) - ei.atan2(er)).abs();
+        let measured = measured_gain(f);
+        let mag = measured.norm();
+        // The images of the sampled system, summed to ±200 fs.
+        let expected = sampled_frf(h_lin, f, FS, 200);
+        let (rel, phase_err) = gain_error(measured, expected);
         worst_sampled = worst_sampled.max(rel);
-        worst_bare = worst_bare.max((mag / br.hypot(bi) - 1.0).abs());
+        worst_bare = worst_bare.max(gain_error(measured, h_lin(f)).0);
         // The issue asks for 0.1%; the integrator is far better, so hold it to 1e-6.
-        assert!(rel < 1e-6, "f = {f} Hz: |H| = {mag}, expected {} (rel. error {rel:e})", er.hypot(ei));
+        assert!(rel < 1e-6, "f = {f} Hz: |H| = {mag}, expected {} (rel. error {rel:e})", expected.norm());
         assert!(phase_err < 1e-6, "f = {f} Hz: phase error {phase_err} rad");
     }
     println!("worst magnitude error vs sampled analytic FRF: {worst_sampled:e}; vs bare H_lin: {worst_bare:e}");
@@ -162,11 +69,11 @@ fn linear_sine_response_matches_analytic_frf() {
 fn integration_error_is_far_below_the_study() {
     // RK4 with the default 8 substeps against 256 substeps, for a strongly nonlinear run.
     let run = |substeps: i32| {
-        let mut fmu = Fmu::instantiate();
-        unsafe { assert_eq!(fmi2SetInteger(fmu.c, &SUBSTEPS, 1, &substeps), Fmi2Status::Ok) };
+        let mut fmu = instance();
+        assert_eq!(fmu.set_integer(SUBSTEPS, substeps), Fmi2Status::Ok);
         fmu.init(&[(KP, 0.4)]);
         let x = |i: usize| 2.0 * (2.0 * PI * 1.4 * i as f64 / FS).sin() + 0.5 * (2.0 * PI * 4.7 * i as f64 / FS).sin();
-        (0..2048).map(|i| fmu.sample(x(i), x(i + 1))).collect::<Vec<_>>()
+        (0..2048).map(|i| fmu.sample1(x(i), x(i + 1), Y)).collect::<Vec<_>>()
     };
     let (coarse, fine) = (run(8), run(256));
     let rms = |v: &[f64]| (v.iter().map(|a| a * a).sum::<f64>() / v.len() as f64).sqrt();
@@ -179,20 +86,20 @@ fn integration_error_is_far_below_the_study() {
 #[test]
 fn snapshot_restore_reproduces_the_run_bit_for_bit() {
     let x = |i: usize| (0.7 * i as f64).sin() + 0.3 * (0.13 * i as f64).cos();
-    let mut fmu = Fmu::instantiate();
+    let mut fmu = instance();
     fmu.init(&[(KP, 0.4)]);
     for i in 0..500 {
-        fmu.sample(x(i), x(i + 1));
+        fmu.sample1(x(i), x(i + 1), Y);
     }
     let mut state: Fmi2FmuState = null_mut();
     assert_eq!(unsafe { fmi2GetFMUstate(fmu.c, &mut state) }, Fmi2Status::Ok);
     let t_snap = fmu.t;
-    let first: Vec<f64> = (500..1000).map(|i| fmu.sample(x(i), x(i + 1))).collect();
+    let first: Vec<f64> = (500..1000).map(|i| fmu.sample1(x(i), x(i + 1), Y)).collect();
 
     // Restore in place.
     assert_eq!(unsafe { fmi2SetFMUstate(fmu.c, state) }, Fmi2Status::Ok);
     fmu.t = t_snap;
-    let again: Vec<f64> = (500..1000).map(|i| fmu.sample(x(i), x(i + 1))).collect();
+    let again: Vec<f64> = (500..1000).map(|i| fmu.sample1(x(i), x(i + 1), Y)).collect();
     assert!(first.iter().zip(&again).all(|(a, b)| a.to_bits() == b.to_bits()));
 
     // Serialize, deserialize into a fresh instance, and continue there.
@@ -200,12 +107,12 @@ fn snapshot_restore_reproduces_the_run_bit_for_bit() {
     assert_eq!(unsafe { fmi2SerializedFMUstateSize(fmu.c, state, &mut size) }, Fmi2Status::Ok);
     let mut bytes = vec![0 as Fmi2Byte; size];
     assert_eq!(unsafe { fmi2SerializeFMUstate(fmu.c, state, bytes.as_mut_ptr(), size) }, Fmi2Status::Ok);
-    let mut other = Fmu::instantiate();
+    let mut other = instance();
     let mut state2: Fmi2FmuState = null_mut();
     assert_eq!(unsafe { fmi2DeSerializeFMUstate(other.c, bytes.as_ptr(), size, &mut state2) }, Fmi2Status::Ok);
     assert_eq!(unsafe { fmi2SetFMUstate(other.c, state2) }, Fmi2Status::Ok);
     other.t = t_snap;
-    let moved: Vec<f64> = (500..1000).map(|i| other.sample(x(i), x(i + 1))).collect();
+    let moved: Vec<f64> = (500..1000).map(|i| other.sample1(x(i), x(i + 1), Y)).collect();
     assert!(first.iter().zip(&moved).all(|(a, b)| a.to_bits() == b.to_bits()));
 
     // A truncated buffer is refused.
@@ -214,7 +121,7 @@ fn snapshot_restore_reproduces_the_run_bit_for_bit() {
     unsafe {
         assert_eq!(fmi2FreeFMUstate(fmu.c, &mut state), Fmi2Status::Ok);
         assert!(state.is_null());
-        let mut other2 = Fmu::instantiate();
+        let mut other2 = instance();
         assert_eq!(fmi2FreeFMUstate(other2.c, &mut state2), Fmi2Status::Ok);
         other2.t = 0.0;
     }
@@ -225,20 +132,20 @@ fn two_instances_do_not_interfere() {
     let xa = |i: usize| (0.3 * i as f64).sin();
     let xb = |i: usize| 2.0 * (0.05 * i as f64).cos();
     let alone = |x: &dyn Fn(usize) -> f64, kp: f64| {
-        let mut f = Fmu::instantiate();
+        let mut f = instance();
         f.init(&[(KP, kp)]);
-        (0..800).map(|i| f.sample(x(i), x(i + 1))).collect::<Vec<_>>()
+        (0..800).map(|i| f.sample1(x(i), x(i + 1), Y)).collect::<Vec<_>>()
     };
     let (ra, rb) = (alone(&xa, 0.0), alone(&xb, 0.4));
-    let mut a = Fmu::instantiate();
-    let mut b = Fmu::instantiate();
+    let mut a = instance();
+    let mut b = instance();
     a.init(&[(KP, 0.0)]);
     b.init(&[(KP, 0.4)]);
     let mut ia = Vec::new();
     let mut ib = Vec::new();
     for i in 0..800 {
-        ia.push(a.sample(xa(i), xa(i + 1)));
-        ib.push(b.sample(xb(i), xb(i + 1)));
+        ia.push(a.sample1(xa(i), xa(i + 1), Y));
+        ib.push(b.sample1(xb(i), xb(i + 1), Y));
     }
     assert_eq!(ia, ra);
     assert_eq!(ib, rb);
@@ -247,17 +154,17 @@ fn two_instances_do_not_interfere() {
 
 #[test]
 fn illegal_calls_return_error_and_do_not_crash() {
-    let mut fmu = Fmu::instantiate();
+    let mut fmu = instance();
     // Step before initialisation.
     assert_eq!(unsafe { fmi2DoStep(fmu.c, 0.0, 0.01, 1) }, Fmi2Status::Error);
     // The error state allows reset, which returns to instantiated.
     assert_eq!(unsafe { fmi2Reset(fmu.c) }, Fmi2Status::Ok);
     // Reading outputs before initialisation is illegal.
-    assert_eq!(fmu.get_real(Y).0, Fmi2Status::Error);
+    assert_eq!(fmu.try_get_real(Y).0, Fmi2Status::Error);
     unsafe { fmi2Reset(fmu.c) };
     fmu.init(&[]);
     // Unknown value reference, wrong type, setting an output, setting a fixed parameter after init.
-    assert_eq!(fmu.get_real(999).0, Fmi2Status::Error);
+    assert_eq!(fmu.try_get_real(999).0, Fmi2Status::Error);
     unsafe { fmi2Reset(fmu.c) };
     fmu.init(&[]);
     let mut i = 0;
@@ -287,8 +194,8 @@ fn illegal_calls_return_error_and_do_not_crash() {
     // After all that the instance still works from reset.
     unsafe { fmi2Reset(fmu.c) };
     fmu.init(&[]);
-    fmu.sample(1.0, 1.0);
-    assert!(fmu.get_real(Y).1 > 0.0);
+    fmu.sample1(1.0, 1.0, Y);
+    assert!(fmu.get_real(Y) > 0.0);
     // Terminated: no more steps.
     assert_eq!(unsafe { fmi2Terminate(fmu.c) }, Fmi2Status::Ok);
     assert_eq!(unsafe { fmi2DoStep(fmu.c, fmu.t, 0.01, 1) }, Fmi2Status::Error);
@@ -296,23 +203,22 @@ fn illegal_calls_return_error_and_do_not_crash() {
 
 #[test]
 fn instantiate_checks_guid_and_type() {
-    assert!(Fmu::try_instantiate(FMI2_MODEL_EXCHANGE, &guid()).is_none());
-    assert!(
-        Fmu::try_instantiate(FMI2_CO_SIMULATION, &CString::new("{00000000-0000-0000-0000-000000000000}").unwrap())
-            .is_none()
-    );
-    assert!(Fmu::try_instantiate(FMI2_CO_SIMULATION, &guid()).is_some());
+    let try_new = |ty, guid: &str| Importer::try_new(guid, ty, None, FS, &[DRIVE]);
+    let guid = guid::<duffing::Duffing>();
+    assert!(try_new(FMI2_MODEL_EXCHANGE, &guid).is_none());
+    assert!(try_new(FMI2_CO_SIMULATION, "{00000000-0000-0000-0000-000000000000}").is_none());
+    assert!(try_new(FMI2_CO_SIMULATION, &guid).is_some());
 }
 
 #[test]
 fn acceleration_has_direct_feedthrough_and_obeys_the_equation() {
-    let mut fmu = Fmu::instantiate();
+    let mut fmu = instance();
     fmu.init(&[(KP, 0.4)]);
     for i in 0..100 {
-        fmu.sample((0.2 * i as f64).sin(), (0.2 * (i + 1) as f64).sin());
+        fmu.sample1((0.2 * i as f64).sin(), (0.2 * (i + 1) as f64).sin(), Y);
     }
     assert_eq!(fmu.set_real(DRIVE, 0.8), Fmi2Status::Ok);
-    let (y, v, a) = (fmu.get_real(Y).1, fmu.get_real(V).1, fmu.get_real(A).1);
+    let (y, v, a) = (fmu.get_real(Y), fmu.get_real(V), fmu.get_real(A));
     let k = 100.0 * (2.0 * PI).powi(2);
     let c = 2.0 * 0.1 * (k * 100.0f64).sqrt();
     let expected = (k * (0.8 - y * (1.0 + 0.4 * y * y)) - c * v) / 100.0;
@@ -321,9 +227,9 @@ fn acceleration_has_direct_feedthrough_and_obeys_the_equation() {
 
 #[test]
 fn status_functions() {
-    let mut fmu = Fmu::instantiate();
+    let mut fmu = instance();
     fmu.init(&[]);
-    fmu.sample(0.0, 0.0);
+    fmu.sample1(0.0, 0.0, Y);
     let mut t = 0.0;
     assert_eq!(unsafe { fmi2GetRealStatus(fmu.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) }, Fmi2Status::Ok);
     assert_eq!(t, 1.0 / FS);
@@ -337,9 +243,7 @@ fn status_functions() {
 
 #[test]
 fn exports_exactly_the_fmi2_functions() {
-    // The cdylib sits next to the test binary's deps/ directory.
-    let exe = std::env::current_exe().unwrap();
-    let lib = exe.parent().unwrap().parent().unwrap().join("libduffing.so");
+    let lib = export_library();
     let out = std::process::Command::new("nm").args(["-D", "--defined-only"]).arg(&lib).output().expect("nm runs");
     assert!(out.status.success(), "nm failed on {}", lib.display());
     let text = String::from_utf8_lossy(&out.stdout);
@@ -384,4 +288,25 @@ fn exports_exactly_the_fmi2_functions() {
     ];
     assert_eq!(expected.iter().filter(|s| s.starts_with("fmi2")).count(), 34);
     assert_eq!(syms, expected, "exported symbols of {}", lib.display());
+}
+
+/// The cdylib as `fmu-pack` builds it (`--features export`), in a target directory of its own.
+///
+/// Not `target/release/libduffing.so`: cargo names a cdylib without a hash, so a build without
+/// the feature (`cargo test -p duffing`) overwrites that file while the export build still counts
+/// as fresh, and `nm` would read the library without the FMI functions. In a directory where
+/// duffing is only ever built with the feature, the file is always the export build.
+fn export_library() -> PathBuf {
+    // The test binary is <target>/<profile>/deps/abi-<hash>.
+    let exe = std::env::current_exe().unwrap();
+    let target = exe.ancestors().nth(3).expect("test binary lies in <target>/<profile>/deps").join("abi-export");
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let status = Command::new(cargo)
+        .args(["build", "--release", "--lib", "-p", "duffing", "--features", "export", "--target-dir"])
+        .arg(&target)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .status()
+        .expect("cargo runs");
+    assert!(status.success(), "cargo build of the export library into {} failed", target.display());
+    target.join("release").join("libduffing.so")
 }

@@ -2,14 +2,21 @@
 //! would, with the resource location pointing at a `resources/` directory.
 
 use std::f64::consts::PI;
-use std::ffi::CString;
 use std::path::{Path, PathBuf};
-use std::ptr::{null, null_mut};
+use std::ptr::null_mut;
 
-use fmu_export::ffi::*;
-use fmu_export::{Description, Plant};
-use scripted_rig::__fmi2_exports::*;
+use fmu_export::Plant;
+use num_complex::Complex64;
 use scripted_rig::ScriptedRig;
+
+mod fmi {
+    pub use fmu_export::ffi::*;
+    pub use scripted_rig::__fmi2_exports::*;
+}
+#[path = "../../testkit/importer.rs"]
+mod importer;
+use fmi::*;
+use importer::{Importer, gain_error, guid, measured_gains, sampled_frf};
 
 const FS: f64 = 64.0;
 const SUBSTEPS: u32 = 3;
@@ -33,131 +40,32 @@ fn resources_with(law: &str) -> tempfile::TempDir {
     dir
 }
 
-fn guid() -> CString {
-    CString::new(Description::of::<ScriptedRig>().unwrap().guid).unwrap()
+/// An instance with the given resource location (or none); the logger is NULL (the fmpy harness
+/// exercises logging).
+fn try_instance(resources: Option<&Path>) -> Option<Importer> {
+    Importer::try_new(&guid::<ScriptedRig>(), FMI2_CO_SIMULATION, resources, FS, &[DRIVE])
 }
 
-/// A minimal importer-side instance; the logger is NULL (the fmpy harness exercises logging).
-struct Fmu {
-    c: Fmi2Component,
-    t: f64,
-    _name: CString,
-    _callbacks: Box<Fmi2CallbackFunctions>,
-}
-
-impl Fmu {
-    fn try_instantiate(resources: Option<&Path>) -> Option<Fmu> {
-        let callbacks = Box::new(Fmi2CallbackFunctions {
-            logger: None,
-            allocate_memory: None,
-            free_memory: None,
-            step_finished: None,
-            component_environment: null_mut(),
-        });
-        let name = CString::new("test").unwrap();
-        let uri = resources.map(|p| CString::new(format!("file://{}", p.display())).unwrap());
-        let uri_ptr = uri.as_ref().map_or(null(), |u| u.as_ptr());
-        let c =
-            unsafe { fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, guid().as_ptr(), uri_ptr, &*callbacks, 0, 0) };
-        (!c.is_null()).then_some(Fmu { c, t: 0.0, _name: name, _callbacks: callbacks })
-    }
-
-    fn instantiate(resources: &Path) -> Fmu {
-        Fmu::try_instantiate(Some(resources)).expect("instantiates")
-    }
-
-    fn set_real(&mut self, vr: u32, v: f64) -> Fmi2Status {
-        unsafe { fmi2SetReal(self.c, &vr, 1, &v) }
-    }
-
-    fn get_real(&mut self, vr: u32) -> f64 {
-        let mut v = f64::NAN;
-        assert_eq!(unsafe { fmi2GetReal(self.c, &vr, 1, &mut v) }, Fmi2Status::Ok);
-        v
-    }
-
-    fn try_init(&mut self, params: &[(u32, f64)]) -> Fmi2Status {
-        for &(vr, v) in params {
-            assert_eq!(self.set_real(vr, v), Fmi2Status::Ok);
-        }
-        self.t = 0.0;
-        unsafe {
-            assert_eq!(fmi2SetupExperiment(self.c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::Ok);
-            assert_eq!(fmi2EnterInitializationMode(self.c), Fmi2Status::Ok);
-            fmi2ExitInitializationMode(self.c)
-        }
-    }
-
-    fn init(&mut self, params: &[(u32, f64)]) {
-        assert_eq!(self.try_init(params), Fmi2Status::Ok);
-    }
-
-    /// The runner's sample alignment: set x_i with slope to x_{i+1}, read y_i, step.
-    fn sample(&mut self, x: f64, x_next: f64) -> f64 {
-        assert_eq!(self.set_real(DRIVE, x), Fmi2Status::Ok);
-        let der = (x_next - x) * FS;
-        let order = 1;
-        assert_eq!(unsafe { fmi2SetRealInputDerivatives(self.c, &DRIVE, 1, &order, &der) }, Fmi2Status::Ok);
-        let y = self.get_real(Y);
-        assert_eq!(unsafe { fmi2DoStep(self.c, self.t, 1.0 / FS, 1) }, Fmi2Status::Ok);
-        self.t += 1.0 / FS;
-        y
-    }
-}
-
-impl Drop for Fmu {
-    fn drop(&mut self) {
-        unsafe { fmi2FreeInstance(self.c) }
-    }
+fn instance(resources: &Path) -> Importer {
+    try_instance(Some(resources)).expect("instantiates")
 }
 
 const K: f64 = 100.0 * (2.0 * PI) * (2.0 * PI);
 
-/// Linear FRF k/(k − mω² + jcω) as (re, im), at signed frequency f.
-fn h_lin(f: f64) -> (f64, f64) {
+/// Linear FRF k/(k − mω² + jcω) at signed frequency f.
+fn h_lin(f: f64) -> Complex64 {
     let m = 100.0;
     let c = 2.0 * 0.1 * (K * m).sqrt();
     let w = 2.0 * PI * f;
-    let (re, im) = (K - m * w * w, c * w);
-    let d = re * re + im * im;
-    (K * re / d, -K * im / d)
-}
-
-/// Transfer of the sampled system with first-order-hold (triangle) reconstruction:
-/// Σ_k H(f + k fs) · sinc²((f + k fs)/fs), the k ≠ 0 terms being the aliased images.
-fn h_sampled(f: f64) -> (f64, f64) {
-    let (mut re, mut im) = (0.0, 0.0);
-    for k in -200i32..=200 {
-        let fk = f + k as f64 * FS;
-        let u = PI * fk / FS;
-        let w = if u == 0.0 { 1.0 } else { (u.sin() / u).powi(2) };
-        let (hr, hi) = h_lin(fk);
-        re += w * hr;
-        im += w * hi;
-    }
-    (re, im)
+    K / Complex64::new(K - m * w * w, c * w)
 }
 
 /// Steady-state complex gain at f from a sine run: settle, then correlate over whole periods.
-fn measured_gain(resources: &Path, f: f64) -> (f64, f64) {
-    let mut fmu = Fmu::instantiate(resources);
+fn measured_gain(resources: &Path, f: f64) -> Complex64 {
+    let mut fmu = instance(resources);
     fmu.init(&[]);
-    let per = FS / f;
-    let periods = (1..=400).find(|p| ((*p as f64) * per - ((*p as f64) * per).round()).abs() < 1e-9).unwrap();
-    let nw = (periods as f64 * per).round() as usize;
     // ζω_n = 0.63/s: 40 s of settling leaves e^-25 of the start transient.
-    let settle = ((40.0 * FS) as usize).div_ceil(nw) * nw;
-    let x = |i: usize| (2.0 * PI * f * i as f64 / FS).sin();
-    let (mut sr, mut si) = (0.0, 0.0);
-    for i in 0..settle + nw {
-        let y = fmu.sample(x(i), x(i + 1));
-        if i >= settle {
-            let ph = 2.0 * PI * f * i as f64 / FS;
-            sr += y * ph.sin();
-            si += y * ph.cos();
-        }
-    }
-    (2.0 * sr / nw as f64, 2.0 * si / nw as f64)
+    measured_gains(&mut fmu, 0, 1, &[Y], f, 40.0)[0]
 }
 
 #[test]
@@ -166,10 +74,8 @@ fn linear_limit_matches_the_analytic_frf_with_hold() {
     let res = resources_with("fn g(y) { 0 }");
     let mut worst: f64 = 0.0;
     for f in [0.1, 0.5, 0.9, 1.0, 1.25, 2.0, 5.0, 8.0] {
-        let (mr, mi) = measured_gain(res.path(), f);
-        let (er, ei) = h_sampled(f);
-        let rel = (mr.hypot(mi) / er.hypot(ei) - 1.0).abs();
-        let phase = (mi.atan2(mr) - ei.atan2(er)).abs();
+        // The images of the sampled system, summed to ±200 fs.
+        let (rel, phase) = gain_error(measured_gain(res.path(), f), sampled_frf(h_lin, f, FS, 200));
         worst = worst.max(rel);
         // Same bound as the Duffing FMU: RK4 with 8 substeps is far better than 0.1%.
         assert!(rel < 1e-6, "f = {f} Hz: relative magnitude error {rel:e}");
@@ -193,11 +99,11 @@ fn static_root(x: f64, p: [f64; 4]) -> f64 {
 fn constant_drive_settles_at_the_static_deflection() {
     let p = [0.05, 0.1, 0.02, 0.4];
     for x in [1.5, -0.8] {
-        let mut fmu = Fmu::instantiate(&shipped_resources());
+        let mut fmu = instance(&shipped_resources());
         fmu.init(&[(P1, p[0]), (P2, p[1]), (P3, p[2]), (P4, p[3])]);
         let mut y = 0.0;
         for _ in 0..(50.0 * FS) as usize {
-            y = fmu.sample(x, x);
+            y = fmu.sample1(x, x, Y);
         }
         let expected = static_root(x, p);
         assert!((y - expected).abs() < 1e-9, "x = {x}: y = {y}, static solution {expected}");
@@ -208,10 +114,10 @@ fn constant_drive_settles_at_the_static_deflection() {
 
 #[test]
 fn acceleration_output_uses_the_script() {
-    let mut fmu = Fmu::instantiate(&shipped_resources());
+    let mut fmu = instance(&shipped_resources());
     fmu.init(&[(P4, 0.4), (P2, -0.1)]);
     for i in 0..100 {
-        fmu.sample((0.2 * i as f64).sin(), (0.2 * (i + 1) as f64).sin());
+        fmu.sample1((0.2 * i as f64).sin(), (0.2 * (i + 1) as f64).sin(), Y);
     }
     assert_eq!(fmu.set_real(DRIVE, 0.8), Fmi2Status::Ok);
     let (y, v, a) = (fmu.get_real(Y), fmu.get_real(V), fmu.get_real(A));
@@ -226,7 +132,7 @@ fn script_errors_fail_instantiation_with_file_and_line() {
     let broken = "// restoring law\nfn g(y) {\n    y * * 2.0\n}\n";
     let res = resources_with(broken);
     // Through the C ABI: no instance, no panic.
-    assert!(Fmu::try_instantiate(Some(res.path())).is_none());
+    assert!(try_instance(Some(res.path())).is_none());
     // The message the exporter logs: file, line, column, source line and caret.
     let mut rig = ScriptedRig::new();
     let e = rig.load_resources(Some(res.path())).unwrap_err();
@@ -235,25 +141,25 @@ fn script_errors_fail_instantiation_with_file_and_line() {
     assert!(e.contains("y * * 2.0") && e.contains('^'), "{e}");
 
     // A law without `fn g(y)`, a missing file, and no resource location at all.
-    assert!(Fmu::try_instantiate(Some(resources_with("fn h(y) { y }").path())).is_none());
+    assert!(try_instance(Some(resources_with("fn h(y) { y }").path())).is_none());
     let empty = tempfile::tempdir().unwrap();
-    assert!(Fmu::try_instantiate(Some(empty.path())).is_none());
+    assert!(try_instance(Some(empty.path())).is_none());
     let e = ScriptedRig::new().load_resources(Some(empty.path())).unwrap_err();
     assert!(e.contains("restoring.rhai"), "{e}");
-    assert!(Fmu::try_instantiate(None).is_none());
+    assert!(try_instance(None).is_none());
 }
 
 #[test]
 fn script_runtime_errors_are_fmi_errors_not_panics() {
     // Fails when first evaluated, at initialization.
     let res = resources_with("fn g(y) {\n    y + not_defined\n}");
-    let mut fmu = Fmu::instantiate(res.path());
+    let mut fmu = instance(res.path());
     assert_eq!(fmu.try_init(&[]), Fmi2Status::Error);
 
     // Fails during a step (only for y > 0.5), and an endless loop is stopped.
     for law in ["fn g(y) { if y > 0.5 { throw \"too far\"; } 0.0 }", "fn g(y) { if y > 0.5 { loop {} } 0.0 }"] {
         let res = resources_with(law);
-        let mut fmu = Fmu::instantiate(res.path());
+        let mut fmu = instance(res.path());
         fmu.init(&[]);
         assert_eq!(fmu.set_real(DRIVE, 2.0), Fmi2Status::Ok);
         let status = (0..200).map(|_| unsafe { fmi2DoStep(fmu.c, fmu.t, 1.0 / FS, 1) }).find(|s| *s != Fmi2Status::Ok);
@@ -267,10 +173,10 @@ fn script_runtime_errors_are_fmi_errors_not_panics() {
 
 #[test]
 fn reset_keeps_the_law_and_snapshots_restore_exactly() {
-    let mut fmu = Fmu::instantiate(&shipped_resources());
-    let run = |fmu: &mut Fmu| {
+    let mut fmu = instance(&shipped_resources());
+    let run = |fmu: &mut Importer| {
         (0..300)
-            .map(|i| fmu.sample((0.1 * i as f64).sin() * 2.0, (0.1 * (i + 1) as f64).sin() * 2.0))
+            .map(|i| fmu.sample1((0.1 * i as f64).sin() * 2.0, (0.1 * (i + 1) as f64).sin() * 2.0, Y))
             .collect::<Vec<_>>()
     };
     fmu.init(&[(P4, 0.4)]);
@@ -291,8 +197,7 @@ fn reset_keeps_the_law_and_snapshots_restore_exactly() {
 
 #[test]
 fn substeps_parameter_is_an_integer() {
-    let mut fmu = Fmu::instantiate(&shipped_resources());
-    let n = 0;
-    assert_eq!(unsafe { fmi2SetInteger(fmu.c, &SUBSTEPS, 1, &n) }, Fmi2Status::Ok);
+    let mut fmu = instance(&shipped_resources());
+    assert_eq!(fmu.set_integer(SUBSTEPS, 0), Fmi2Status::Ok);
     assert_eq!(fmu.try_init(&[]), Fmi2Status::Error);
 }
