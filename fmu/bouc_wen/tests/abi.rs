@@ -3,7 +3,6 @@
 use std::f64::consts::PI;
 use std::ptr::null_mut;
 
-use fmu_export::Description;
 use num_complex::Complex64;
 
 mod fmi {
@@ -34,7 +33,7 @@ fn c() -> f64 {
 }
 
 fn instance(fs: f64) -> Importer {
-    Importer::new(&Description::of::<bouc_wen::BoucWen>().unwrap().guid, fs, &[DRIVE])
+    Importer::of::<bouc_wen::BoucWen>(fs, &[DRIVE])
 }
 
 /// Continuous FRF of the linear limit (β = γ = 0, so z = A y and the stiffness is

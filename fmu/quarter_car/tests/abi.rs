@@ -2,7 +2,6 @@
 
 use std::f64::consts::PI;
 
-use fmu_export::Description;
 use num_complex::Complex64;
 
 mod fmi {
@@ -23,7 +22,7 @@ const K_T: f64 = 200_000.0;
 const C_LINEAR: f64 = 1500.0;
 
 fn instance() -> Importer {
-    Importer::new(&Description::of::<quarter_car::QuarterCar>().unwrap().guid, FS, &[ROAD])
+    Importer::of::<quarter_car::QuarterCar>(FS, &[ROAD])
 }
 
 /// The linear limit: symmetric damper without a knee, bump stop out of reach.

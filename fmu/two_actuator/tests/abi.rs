@@ -3,7 +3,6 @@
 use std::f64::consts::PI;
 use std::ptr::null_mut;
 
-use fmu_export::Description;
 use num_complex::Complex64;
 
 mod fmi {
@@ -34,7 +33,7 @@ const P_F: f64 = 1.6;
 const P_R: f64 = 1.9;
 
 fn instance() -> Importer {
-    Importer::new(&Description::of::<two_actuator::TwoActuator>().unwrap().guid, FS, &DRIVES)
+    Importer::of::<two_actuator::TwoActuator>(FS, &DRIVES)
 }
 
 fn linear() -> Vec<(u32, f64)> {
