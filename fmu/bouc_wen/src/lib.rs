@@ -10,7 +10,7 @@
 //! a linear rig with stiffness k (α + (1 − α) A).
 
 use fmu_export::integrate::{finite_state, rk4};
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var, snapshot};
+use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var, parameters, snapshot};
 
 pub const M: Var = Var::parameter("m", 0, 100.0).unit("kg").describe("Moving mass");
 pub const FN: Var = Var::parameter("fn", 1, 1.0)
@@ -63,24 +63,12 @@ impl Coefficients {
 
     /// Reads and checks the parameters; the message names the offending one.
     fn read(io: &Io) -> Result<Coefficients, String> {
-        let vars = [M, FN, ZETA, ALPHA, A_BW, BETA, GAMMA, N_BW];
-        for v in vars {
-            if !io.get(v).is_finite() {
-                return Err(format!("parameter {} must be finite, got {}", v.name, io.get(v)));
-            }
-        }
-        let [m, fn_hz, zeta, alpha, a, beta, gamma, n] = vars.map(|v| io.get(v));
-        if m <= 0.0 || fn_hz <= 0.0 {
-            return Err(format!("parameters m and fn must be positive, got m = {m}, fn = {fn_hz}"));
-        }
-        if zeta < 0.0 {
-            return Err(format!("parameter zeta must be non-negative, got {zeta}"));
-        }
+        let [m, fn_hz, zeta, alpha, a, beta, gamma, n] =
+            parameters::finite(io, [M, FN, ZETA, ALPHA, A_BW, BETA, GAMMA, N_BW])?;
+        parameters::positive(&[("m", m), ("fn", fn_hz), ("A", a)])?;
+        parameters::non_negative(&[("zeta", zeta)])?;
         if !(0.0..=1.0).contains(&alpha) {
             return Err(format!("parameter alpha must be in [0, 1], got {alpha}"));
-        }
-        if a <= 0.0 {
-            return Err(format!("parameter A must be positive, got {a}"));
         }
         // β ≥ |γ| keeps z bounded and the loop dissipative (the usual admissible range).
         if beta < 0.0 || gamma.abs() > beta {

@@ -4,7 +4,7 @@
 //! m = 100 kg, f_n = 1 Hz, ζ = 0.1, k' = 0 by default.
 
 use fmu_export::integrate::{finite_state, rk4};
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var, snapshot};
+use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var, parameters, snapshot};
 
 pub const M: Var = Var::parameter("m", 0, 100.0).unit("kg").describe("Moving mass");
 pub const FN: Var =
@@ -92,21 +92,11 @@ impl Plant for Duffing {
     }
 
     fn initialize(&mut self, io: &Io) -> Result<(), String> {
-        let (m, fn_hz, zeta) = (io.get(M), io.get(FN), io.get(ZETA));
-        if !(m > 0.0 && m.is_finite()) {
-            return Err(format!("parameter m must be positive and finite, got {m}"));
-        }
-        if !(fn_hz > 0.0 && fn_hz.is_finite()) {
-            return Err(format!("parameter fn must be positive and finite, got {fn_hz}"));
-        }
-        if !(zeta >= 0.0 && zeta.is_finite()) {
-            return Err(format!("parameter zeta must be non-negative and finite, got {zeta}"));
-        }
-        if !io.get(KP).is_finite() {
-            return Err("parameter kp must be finite".into());
-        }
+        let [m, fn_hz, zeta, kp] = parameters::finite(io, [M, FN, ZETA, KP])?;
+        parameters::positive(&[("m", m), ("fn", fn_hz)])?;
+        parameters::non_negative(&[("zeta", zeta)])?;
         let substeps = fmu_export::integrate::substeps(io, SUBSTEPS)?;
-        self.coef = Coefficients::from_parameters(m, fn_hz, zeta, io.get(KP));
+        self.coef = Coefficients::from_parameters(m, fn_hz, zeta, kp);
         self.substeps = substeps;
         self.y = 0.0;
         self.v = 0.0;

@@ -12,6 +12,7 @@ mod instance;
 pub mod integrate;
 mod io;
 mod logger;
+pub mod parameters;
 mod plant;
 mod resources;
 pub mod snapshot;

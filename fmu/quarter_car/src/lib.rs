@@ -12,7 +12,7 @@
 //! from the static equilibrium, so gravity does not appear.
 
 use fmu_export::integrate::{finite_state, rk4};
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var, snapshot};
+use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var, parameters, snapshot};
 
 pub const M_S: Var = Var::parameter("m_s", 0, 300.0).unit("kg").describe("Sprung (body) mass of the corner");
 pub const M_U: Var = Var::parameter("m_u", 1, 40.0).unit("kg").describe("Unsprung (wheel) mass");
@@ -84,36 +84,22 @@ impl Parameters {
 
     /// Reads and checks the parameters; the message names the offending one.
     fn read(io: &Io) -> Result<Parameters, String> {
-        let p = REAL_PARAMETERS.map(|v| io.get(v));
-        for (v, x) in REAL_PARAMETERS.iter().zip(p) {
-            if !x.is_finite() {
-                return Err(format!("parameter {} must be finite, got {x}", v.name));
-            }
-        }
-        let p = Parameters::from_array(p);
-        for (name, x) in [
+        let p = Parameters::from_array(parameters::finite(io, REAL_PARAMETERS)?);
+        parameters::positive(&[
             ("m_s", p.m_s),
             ("m_u", p.m_u),
             ("k_s", p.k_s),
             ("k_t", p.k_t),
             ("v_knee", p.v_knee),
             ("v_smooth", p.v_smooth),
-        ] {
-            if x <= 0.0 {
-                return Err(format!("parameter {name} must be positive, got {x}"));
-            }
-        }
-        for (name, x) in [
+        ])?;
+        parameters::non_negative(&[
             ("c_rebound", p.c_rebound),
             ("c_bump", p.c_bump),
             ("knee_ratio", p.knee_ratio),
             ("bump_gap", p.bump_gap),
             ("k_bump", p.k_bump),
-        ] {
-            if x < 0.0 {
-                return Err(format!("parameter {name} must be non-negative, got {x}"));
-            }
-        }
+        ])?;
         Ok(p)
     }
 

@@ -11,7 +11,7 @@ pub mod law;
 use std::path::Path;
 
 use fmu_export::integrate::{finite_state, try_rk4};
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var, snapshot};
+use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var, parameters, snapshot};
 
 pub use law::Law;
 
@@ -105,10 +105,6 @@ impl ScriptedRig {
     }
 }
 
-fn finite_positive(name: &str, v: f64) -> Result<f64, String> {
-    if v > 0.0 && v.is_finite() { Ok(v) } else { Err(format!("parameter {name} must be positive and finite, got {v}")) }
-}
-
 impl Plant for ScriptedRig {
     const INFO: ModelInfo = ModelInfo {
         model_name: "ScriptedRig",
@@ -148,17 +144,11 @@ impl Plant for ScriptedRig {
     }
 
     fn initialize(&mut self, io: &Io) -> Result<(), String> {
-        let m = finite_positive("m", io.get(M))?;
-        let fn_hz = finite_positive("fn", io.get(FN))?;
-        let zeta = io.get(ZETA);
-        if !(zeta >= 0.0 && zeta.is_finite()) {
-            return Err(format!("parameter zeta must be non-negative and finite, got {zeta}"));
-        }
+        let [m, fn_hz, zeta, p1, p2, p3, p4] = parameters::finite(io, [M, FN, ZETA, P1, P2, P3, P4])?;
+        parameters::positive(&[("m", m), ("fn", fn_hz)])?;
+        parameters::non_negative(&[("zeta", zeta)])?;
         let substeps = fmu_export::integrate::substeps(io, SUBSTEPS)?;
-        let params = [io.get(P1), io.get(P2), io.get(P3), io.get(P4)];
-        if let Some(i) = params.iter().position(|p| !p.is_finite()) {
-            return Err(format!("parameter p{} must be finite", i + 1));
-        }
+        let params = [p1, p2, p3, p4];
         self.coef = Coefficients::from_parameters(m, fn_hz, zeta);
         self.substeps = substeps;
         self.params = params;

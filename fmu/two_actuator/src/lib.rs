@@ -12,7 +12,7 @@
 //! measured from the static equilibrium.
 
 use fmu_export::integrate::{finite_state, rk4};
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var, snapshot};
+use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var, parameters, snapshot};
 
 pub const MASS: Var = Var::parameter("mass", 0, 500.0).unit("kg").describe("Beam mass");
 pub const INERTIA: Var =
@@ -89,31 +89,22 @@ impl Parameters {
 
     /// Reads and checks the parameters; the message names the offending one.
     fn read(io: &Io) -> Result<Parameters, String> {
-        let values = REAL_PARAMETERS.map(|v| io.get(v));
-        for (v, x) in REAL_PARAMETERS.iter().zip(values) {
-            if !x.is_finite() {
-                return Err(format!("parameter {} must be finite, got {x}", v.name));
-            }
-        }
-        let p = Parameters::from_array(values);
-        for (name, x) in [("mass", p.mass), ("inertia", p.inertia), ("k_front", p.k_front), ("k_rear", p.k_rear)] {
-            if x <= 0.0 {
-                return Err(format!("parameter {name} must be positive, got {x}"));
-            }
-        }
+        let p = Parameters::from_array(parameters::finite(io, REAL_PARAMETERS)?);
+        parameters::positive(&[
+            ("mass", p.mass),
+            ("inertia", p.inertia),
+            ("k_front", p.k_front),
+            ("k_rear", p.k_rear),
+        ])?;
         // Hardening springs only: a softening cubic loses all stiffness at |d| = 1/sqrt(-k').
-        for (name, x) in [
+        parameters::non_negative(&[
             ("a", p.a),
             ("b", p.b),
             ("kp_front", p.kp_front),
             ("kp_rear", p.kp_rear),
             ("c_front", p.c_front),
             ("c_rear", p.c_rear),
-        ] {
-            if x < 0.0 {
-                return Err(format!("parameter {name} must be non-negative, got {x}"));
-            }
-        }
+        ])?;
         if p.a + p.b <= 0.0 {
             return Err("parameters a and b must not both be zero: the beam would have no pitch stiffness".into());
         }
