@@ -10,7 +10,7 @@
 //! a linear rig with stiffness k (α + (1 − α) A).
 
 use fmu_export::integrate::{finite_state, rk4};
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var, parameters, snapshot};
+use fmu_export::{Io, ModelInfo, Plant, Var, parameters, snapshot};
 
 pub const M: Var = Var::parameter("m", 0, 100.0).unit("kg").describe("Moving mass");
 pub const FN: Var = Var::parameter("fn", 1, 1.0)
@@ -133,20 +133,12 @@ impl BoucWen {
 }
 
 impl Plant for BoucWen {
-    const INFO: ModelInfo = ModelInfo {
-        model_name: "BoucWen",
-        model_identifier: "bouc_wen",
-        description: "Single-degree-of-freedom rig with a Bouc-Wen hysteretic restoring force, m y'' + c y' + alpha k y + (1 - alpha) k z = k x",
-        version: env!("CARGO_PKG_VERSION"),
-        author: "rig-iteration project",
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 32.0,
-            step_size: 1.0 / 64.0,
-            tolerance: 1e-8,
-        },
-        log_categories: &[],
-    };
+    const INFO: ModelInfo = ModelInfo::rig(
+        "BoucWen",
+        "bouc_wen",
+        "Single-degree-of-freedom rig with a Bouc-Wen hysteretic restoring force, m y'' + c y' + alpha k y + (1 - alpha) k z = k x",
+        env!("CARGO_PKG_VERSION"),
+    );
     const VARIABLES: &'static [Var] =
         &[M, FN, ZETA, ALPHA, A_BW, BETA, GAMMA, N_BW, SUBSTEPS, DRIVE, Y, V, A, Z, FORCE];
 

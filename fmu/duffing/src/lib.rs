@@ -4,7 +4,7 @@
 //! m = 100 kg, f_n = 1 Hz, ζ = 0.1, k' = 0 by default.
 
 use fmu_export::integrate::{finite_state, rk4};
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var, parameters, snapshot};
+use fmu_export::{Io, ModelInfo, Plant, Var, parameters, snapshot};
 
 pub const M: Var = Var::parameter("m", 0, 100.0).unit("kg").describe("Moving mass");
 pub const FN: Var =
@@ -71,20 +71,12 @@ impl Duffing {
 }
 
 impl Plant for Duffing {
-    const INFO: ModelInfo = ModelInfo {
-        model_name: "Duffing",
-        model_identifier: "duffing",
-        description: "Single-degree-of-freedom Duffing oscillator test rig, m y'' + c y' + k y (1 + k' y^2) = k x",
-        version: env!("CARGO_PKG_VERSION"),
-        author: "rig-iteration project",
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 32.0,
-            step_size: 1.0 / 64.0,
-            tolerance: 1e-8,
-        },
-        log_categories: &[],
-    };
+    const INFO: ModelInfo = ModelInfo::rig(
+        "Duffing",
+        "duffing",
+        "Single-degree-of-freedom Duffing oscillator test rig, m y'' + c y' + k y (1 + k' y^2) = k x",
+        env!("CARGO_PKG_VERSION"),
+    );
     const VARIABLES: &'static [Var] = &[M, FN, ZETA, KP, SUBSTEPS, DRIVE, Y, V, A];
 
     fn new() -> Self {

@@ -26,6 +26,32 @@ pub struct ModelInfo {
     pub log_categories: &'static [(&'static str, &'static str)],
 }
 
+impl ModelInfo {
+    /// A test rig of this project: the author, a default experiment of 32 s in steps of 1/64 s
+    /// and no log categories beyond the exporter's, which all the rig plants share.
+    pub const fn rig(
+        model_name: &'static str,
+        model_identifier: &'static str,
+        description: &'static str,
+        version: &'static str,
+    ) -> ModelInfo {
+        ModelInfo {
+            model_name,
+            model_identifier,
+            description,
+            version,
+            author: "rig-iteration project",
+            default_experiment: DefaultExperiment {
+                start_time: 0.0,
+                stop_time: 32.0,
+                step_size: 1.0 / 64.0,
+                tolerance: 1e-8,
+            },
+            log_categories: &[],
+        }
+    }
+}
+
 /// A test-rig plant, written as plain physics.
 ///
 /// The exporter owns the variable values ([`Io`]), enforces causality and the FMI state machine,

@@ -12,7 +12,7 @@
 //! from the static equilibrium, so gravity does not appear.
 
 use fmu_export::integrate::{finite_state, rk4};
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var, parameters, snapshot};
+use fmu_export::{Io, ModelInfo, Plant, Var, parameters, snapshot};
 
 pub const M_S: Var = Var::parameter("m_s", 0, 300.0).unit("kg").describe("Sprung (body) mass of the corner");
 pub const M_U: Var = Var::parameter("m_u", 1, 40.0).unit("kg").describe("Unsprung (wheel) mass");
@@ -172,20 +172,12 @@ impl QuarterCar {
 }
 
 impl Plant for QuarterCar {
-    const INFO: ModelInfo = ModelInfo {
-        model_name: "QuarterCar",
-        model_identifier: "quarter_car",
-        description: "Quarter-car base-excitation rig: body and wheel masses, tyre driven by road displacement, asymmetric blow-off damper, progressive cubic bump stop",
-        version: env!("CARGO_PKG_VERSION"),
-        author: "rig-iteration project",
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 32.0,
-            step_size: 1.0 / 64.0,
-            tolerance: 1e-8,
-        },
-        log_categories: &[],
-    };
+    const INFO: ModelInfo = ModelInfo::rig(
+        "QuarterCar",
+        "quarter_car",
+        "Quarter-car base-excitation rig: body and wheel masses, tyre driven by road displacement, asymmetric blow-off damper, progressive cubic bump stop",
+        env!("CARGO_PKG_VERSION"),
+    );
     const VARIABLES: &'static [Var] = &[
         M_S, M_U, K_S, K_T, C_REBOUND, C_BUMP, V_KNEE, KNEE_RATIO, BUMP_GAP, K_BUMP, SUBSTEPS, V_SMOOTH, ROAD,
         BODY_ACC, TRAVEL, BODY_DISP, WHEEL_DISP, WHEEL_ACC,

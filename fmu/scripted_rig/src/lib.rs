@@ -11,7 +11,7 @@ pub mod law;
 use std::path::Path;
 
 use fmu_export::integrate::{finite_state, try_rk4};
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var, parameters, snapshot};
+use fmu_export::{Io, ModelInfo, Plant, Var, parameters, snapshot};
 
 pub use law::Law;
 
@@ -106,20 +106,12 @@ impl ScriptedRig {
 }
 
 impl Plant for ScriptedRig {
-    const INFO: ModelInfo = ModelInfo {
-        model_name: "ScriptedRig",
-        model_identifier: "scripted_rig",
-        description: "SDOF test rig m y'' + c y' + k (y + g(y)) = k x, restoring law g(y) from resources/restoring.rhai",
-        version: env!("CARGO_PKG_VERSION"),
-        author: "rig-iteration project",
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 32.0,
-            step_size: 1.0 / 64.0,
-            tolerance: 1e-8,
-        },
-        log_categories: &[],
-    };
+    const INFO: ModelInfo = ModelInfo::rig(
+        "ScriptedRig",
+        "scripted_rig",
+        "SDOF test rig m y'' + c y' + k (y + g(y)) = k x, restoring law g(y) from resources/restoring.rhai",
+        env!("CARGO_PKG_VERSION"),
+    );
     const VARIABLES: &'static [Var] = &[M, FN, ZETA, SUBSTEPS, P1, P2, P3, P4, DRIVE, Y, V, A];
 
     fn new() -> Self {

@@ -12,7 +12,7 @@
 //! measured from the static equilibrium.
 
 use fmu_export::integrate::{finite_state, rk4};
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var, parameters, snapshot};
+use fmu_export::{Io, ModelInfo, Plant, Var, parameters, snapshot};
 
 pub const MASS: Var = Var::parameter("mass", 0, 500.0).unit("kg").describe("Beam mass");
 pub const INERTIA: Var =
@@ -162,20 +162,12 @@ impl TwoActuator {
 }
 
 impl Plant for TwoActuator {
-    const INFO: ModelInfo = ModelInfo {
-        model_name: "TwoActuator",
-        model_identifier: "two_actuator",
-        description: "Rigid beam (heave and pitch) on two actuators through corner springs with cubic terms and dampers; responses at two points",
-        version: env!("CARGO_PKG_VERSION"),
-        author: "rig-iteration project",
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 32.0,
-            step_size: 1.0 / 64.0,
-            tolerance: 1e-8,
-        },
-        log_categories: &[],
-    };
+    const INFO: ModelInfo = ModelInfo::rig(
+        "TwoActuator",
+        "two_actuator",
+        "Rigid beam (heave and pitch) on two actuators through corner springs with cubic terms and dampers; responses at two points",
+        env!("CARGO_PKG_VERSION"),
+    );
     const VARIABLES: &'static [Var] = &[
         MASS,
         INERTIA,
