@@ -1,8 +1,8 @@
 //! A minimal in-process FMI 2.0 importer shared by the plant crates' C ABI tests.
 //!
 //! Included with `#[path]` (it is not a crate, so `fmu-pack` does not take it for a plant). The
-//! including test file declares `mod fmi { pub use <plant>::__fmi2_exports::*; pub use fmu_export::ffi::*; }`
-//! next to it, so the same code drives each plant's exported functions exactly as an importer would.
+//! including test file declares `use <plant>::__fmi2_exports as fmi;` next to it (the exported
+//! functions and the FMI types), so the same code drives each plant exactly as an importer would.
 #![allow(dead_code)]
 
 use std::f64::consts::PI;

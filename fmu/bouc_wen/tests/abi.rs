@@ -5,10 +5,7 @@ use std::ptr::null_mut;
 
 use num_complex::Complex64;
 
-mod fmi {
-    pub use bouc_wen::__fmi2_exports::*;
-    pub use fmu_export::ffi::*;
-}
+use bouc_wen::__fmi2_exports as fmi;
 #[path = "../../testkit/importer.rs"]
 mod importer;
 use fmi::*;

@@ -7,10 +7,7 @@ use std::ptr::{null, null_mut};
 
 use num_complex::Complex64;
 
-mod fmi {
-    pub use duffing::__fmi2_exports::*;
-    pub use fmu_export::ffi::*;
-}
+use duffing::__fmi2_exports as fmi;
 #[path = "../../testkit/importer.rs"]
 mod importer;
 use fmi::*;

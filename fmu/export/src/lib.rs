@@ -33,13 +33,14 @@ pub const MODEL_DESCRIPTION_SYMBOL: &str = "fmu_export_model_description";
 #[macro_export]
 macro_rules! export_fmu {
     ($plant:ty) => {
-        /// The generated FMI 2.0 entry points (callable from Rust for in-process tests).
+        /// The generated FMI 2.0 entry points and the C types they take (callable from Rust for
+        /// in-process tests).
         #[doc(hidden)]
         pub mod __fmi2_exports {
             use super::*;
             use std::ffi::c_char;
             use $crate::abi;
-            use $crate::ffi::*;
+            pub use $crate::ffi::*;
             type P = $plant;
 
             fn described() -> &'static abi::Described {

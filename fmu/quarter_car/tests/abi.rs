@@ -4,10 +4,7 @@ use std::f64::consts::PI;
 
 use num_complex::Complex64;
 
-mod fmi {
-    pub use fmu_export::ffi::*;
-    pub use quarter_car::__fmi2_exports::*;
-}
+use quarter_car::__fmi2_exports as fmi;
 #[path = "../../testkit/importer.rs"]
 mod importer;
 use importer::{Importer, gain_error, measured_gains, sampled_frf, solve2};

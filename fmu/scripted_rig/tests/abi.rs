@@ -9,10 +9,7 @@ use fmu_export::Plant;
 use num_complex::Complex64;
 use scripted_rig::ScriptedRig;
 
-mod fmi {
-    pub use fmu_export::ffi::*;
-    pub use scripted_rig::__fmi2_exports::*;
-}
+use scripted_rig::__fmi2_exports as fmi;
 #[path = "../../testkit/importer.rs"]
 mod importer;
 use fmi::*;

@@ -5,10 +5,7 @@ use std::ptr::null_mut;
 
 use num_complex::Complex64;
 
-mod fmi {
-    pub use fmu_export::ffi::*;
-    pub use two_actuator::__fmi2_exports::*;
-}
+use two_actuator::__fmi2_exports as fmi;
 #[path = "../../testkit/importer.rs"]
 mod importer;
 use fmi::*;
