@@ -14,7 +14,7 @@ pub fn finite<const N: usize>(io: &Io, vars: [Var; N]) -> Result<[f64; N], Strin
 
 /// Refuses the first of the named values that is not positive.
 pub fn positive(named: &[(&str, f64)]) -> Result<(), String> {
-    match named.iter().find(|(_, x)| !(*x > 0.0)) {
+    match named.iter().find(|(_, x)| x.is_nan() || *x <= 0.0) {
         Some((name, x)) => Err(format!("parameter {name} must be positive, got {x}")),
         None => Ok(()),
     }
@@ -22,7 +22,7 @@ pub fn positive(named: &[(&str, f64)]) -> Result<(), String> {
 
 /// Refuses the first of the named values that is negative.
 pub fn non_negative(named: &[(&str, f64)]) -> Result<(), String> {
-    match named.iter().find(|(_, x)| !(*x >= 0.0)) {
+    match named.iter().find(|(_, x)| x.is_nan() || *x < 0.0) {
         Some((name, x)) => Err(format!("parameter {name} must be non-negative, got {x}")),
         None => Ok(()),
     }
