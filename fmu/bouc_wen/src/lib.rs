@@ -9,8 +9,8 @@
 //! stiffness is k, so the low-level FRF equals the linear Duffing's. β = γ = 0 makes z = A y:
 //! a linear rig with stiffness k (α + (1 − α) A).
 
-use fmu_export::integrate::rk4;
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
+use fmu_export::integrate::{finite_state, rk4};
+use fmu_export::{Io, ModelInfo, Plant, Var, parameters, snapshot};
 
 pub const M: Var = Var::parameter("m", 0, 100.0).unit("kg").describe("Moving mass");
 pub const FN: Var = Var::parameter("fn", 1, 1.0)
@@ -63,24 +63,12 @@ impl Coefficients {
 
     /// Reads and checks the parameters; the message names the offending one.
     fn read(io: &Io) -> Result<Coefficients, String> {
-        let vars = [M, FN, ZETA, ALPHA, A_BW, BETA, GAMMA, N_BW];
-        for v in vars {
-            if !io.get(v).is_finite() {
-                return Err(format!("parameter {} must be finite, got {}", v.name, io.get(v)));
-            }
-        }
-        let [m, fn_hz, zeta, alpha, a, beta, gamma, n] = vars.map(|v| io.get(v));
-        if m <= 0.0 || fn_hz <= 0.0 {
-            return Err(format!("parameters m and fn must be positive, got m = {m}, fn = {fn_hz}"));
-        }
-        if zeta < 0.0 {
-            return Err(format!("parameter zeta must be non-negative, got {zeta}"));
-        }
+        let [m, fn_hz, zeta, alpha, a, beta, gamma, n] =
+            parameters::finite(io, [M, FN, ZETA, ALPHA, A_BW, BETA, GAMMA, N_BW])?;
+        parameters::positive(&[("m", m), ("fn", fn_hz), ("A", a)])?;
+        parameters::non_negative(&[("zeta", zeta)])?;
         if !(0.0..=1.0).contains(&alpha) {
             return Err(format!("parameter alpha must be in [0, 1], got {alpha}"));
-        }
-        if a <= 0.0 {
-            return Err(format!("parameter A must be positive, got {a}"));
         }
         // β ≥ |γ| keeps z bounded and the loop dissipative (the usual admissible range).
         if beta < 0.0 || gamma.abs() > beta {
@@ -145,20 +133,12 @@ impl BoucWen {
 }
 
 impl Plant for BoucWen {
-    const INFO: ModelInfo = ModelInfo {
-        model_name: "BoucWen",
-        model_identifier: "bouc_wen",
-        description: "Single-degree-of-freedom rig with a Bouc-Wen hysteretic restoring force, m y'' + c y' + alpha k y + (1 - alpha) k z = k x",
-        version: env!("CARGO_PKG_VERSION"),
-        author: "rig-iteration project",
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 32.0,
-            step_size: 1.0 / 64.0,
-            tolerance: 1e-8,
-        },
-        log_categories: &[],
-    };
+    const INFO: ModelInfo = ModelInfo::rig(
+        "BoucWen",
+        "bouc_wen",
+        "Single-degree-of-freedom rig with a Bouc-Wen hysteretic restoring force, m y'' + c y' + alpha k y + (1 - alpha) k z = k x",
+        env!("CARGO_PKG_VERSION"),
+    );
     const VARIABLES: &'static [Var] =
         &[M, FN, ZETA, ALPHA, A_BW, BETA, GAMMA, N_BW, SUBSTEPS, DRIVE, Y, V, A, Z, FORCE];
 
@@ -187,11 +167,7 @@ impl Plant for BoucWen {
 
     fn do_step(&mut self, io: &Io, _t: f64, h: f64) -> Result<(), String> {
         self.advance(io.get(DRIVE), io.input_derivative(DRIVE), h);
-        if self.s.iter().all(|x| x.is_finite()) {
-            Ok(())
-        } else {
-            Err(format!("state became non-finite (y, v, z = {:?})", self.s))
-        }
+        finite_state("y, v, z", &self.s)
     }
 
     fn outputs(&self, io: &mut Io) {
@@ -204,19 +180,12 @@ impl Plant for BoucWen {
     }
 
     fn save(&self) -> Vec<f64> {
-        let mut v = self.s.to_vec();
-        v.extend(self.coef.to_array());
-        v.push(self.substeps as f64);
-        v
+        snapshot::save(&self.s, &self.coef.to_array(), self.substeps)
     }
 
     fn restore(&mut self, v: &[f64]) -> Result<(), String> {
-        if v.len() != 12 {
-            return Err(format!("BoucWen state has 12 numbers, got {}", v.len()));
-        }
-        self.s.copy_from_slice(&v[..3]);
-        self.coef = Coefficients::from_array(v[3..11].try_into().expect("length checked"));
-        self.substeps = v[11] as u32;
+        let (s, coef, substeps) = snapshot::restore(Self::INFO.model_name, v)?;
+        (self.s, self.coef, self.substeps) = (s, Coefficients::from_array(coef), substeps);
         Ok(())
     }
 }

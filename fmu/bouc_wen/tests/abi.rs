@@ -3,13 +3,9 @@
 use std::f64::consts::PI;
 use std::ptr::null_mut;
 
-use fmu_export::Description;
 use num_complex::Complex64;
 
-mod fmi {
-    pub use bouc_wen::__fmi2_exports::*;
-    pub use fmu_export::ffi::*;
-}
+use bouc_wen::__fmi2_exports as fmi;
 #[path = "../../testkit/importer.rs"]
 mod importer;
 use fmi::*;
@@ -34,7 +30,7 @@ fn c() -> f64 {
 }
 
 fn instance(fs: f64) -> Importer {
-    Importer::new(&Description::of::<bouc_wen::BoucWen>().unwrap().guid, fs, &[DRIVE])
+    Importer::of::<bouc_wen::BoucWen>(fs, &[DRIVE])
 }
 
 /// Continuous FRF of the linear limit (β = γ = 0, so z = A y and the stiffness is

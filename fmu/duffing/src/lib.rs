@@ -3,8 +3,8 @@
 //! The drive x is displacement-equivalent (static gain 1). Parameters follow DESIGN.md:
 //! m = 100 kg, f_n = 1 Hz, ζ = 0.1, k' = 0 by default.
 
-use fmu_export::integrate::rk4;
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
+use fmu_export::integrate::{finite_state, rk4};
+use fmu_export::{Io, ModelInfo, Plant, Var, parameters, snapshot};
 
 pub const M: Var = Var::parameter("m", 0, 100.0).unit("kg").describe("Moving mass");
 pub const FN: Var =
@@ -71,20 +71,12 @@ impl Duffing {
 }
 
 impl Plant for Duffing {
-    const INFO: ModelInfo = ModelInfo {
-        model_name: "Duffing",
-        model_identifier: "duffing",
-        description: "Single-degree-of-freedom Duffing oscillator test rig, m y'' + c y' + k y (1 + k' y^2) = k x",
-        version: env!("CARGO_PKG_VERSION"),
-        author: "rig-iteration project",
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 32.0,
-            step_size: 1.0 / 64.0,
-            tolerance: 1e-8,
-        },
-        log_categories: &[],
-    };
+    const INFO: ModelInfo = ModelInfo::rig(
+        "Duffing",
+        "duffing",
+        "Single-degree-of-freedom Duffing oscillator test rig, m y'' + c y' + k y (1 + k' y^2) = k x",
+        env!("CARGO_PKG_VERSION"),
+    );
     const VARIABLES: &'static [Var] = &[M, FN, ZETA, KP, SUBSTEPS, DRIVE, Y, V, A];
 
     fn new() -> Self {
@@ -92,21 +84,11 @@ impl Plant for Duffing {
     }
 
     fn initialize(&mut self, io: &Io) -> Result<(), String> {
-        let (m, fn_hz, zeta) = (io.get(M), io.get(FN), io.get(ZETA));
-        if !(m > 0.0 && m.is_finite()) {
-            return Err(format!("parameter m must be positive and finite, got {m}"));
-        }
-        if !(fn_hz > 0.0 && fn_hz.is_finite()) {
-            return Err(format!("parameter fn must be positive and finite, got {fn_hz}"));
-        }
-        if !(zeta >= 0.0 && zeta.is_finite()) {
-            return Err(format!("parameter zeta must be non-negative and finite, got {zeta}"));
-        }
-        if !io.get(KP).is_finite() {
-            return Err("parameter kp must be finite".into());
-        }
+        let [m, fn_hz, zeta, kp] = parameters::finite(io, [M, FN, ZETA, KP])?;
+        parameters::positive(&[("m", m), ("fn", fn_hz)])?;
+        parameters::non_negative(&[("zeta", zeta)])?;
         let substeps = fmu_export::integrate::substeps(io, SUBSTEPS)?;
-        self.coef = Coefficients::from_parameters(m, fn_hz, zeta, io.get(KP));
+        self.coef = Coefficients::from_parameters(m, fn_hz, zeta, kp);
         self.substeps = substeps;
         self.y = 0.0;
         self.v = 0.0;
@@ -115,11 +97,7 @@ impl Plant for Duffing {
 
     fn do_step(&mut self, io: &Io, _t: f64, h: f64) -> Result<(), String> {
         self.advance(io.get(DRIVE), io.input_derivative(DRIVE), h);
-        if self.y.is_finite() && self.v.is_finite() {
-            Ok(())
-        } else {
-            Err(format!("state became non-finite (y = {}, v = {})", self.y, self.v))
-        }
+        finite_state("y, v", &[self.y, self.v])
     }
 
     fn outputs(&self, io: &mut Io) {
@@ -130,17 +108,15 @@ impl Plant for Duffing {
     }
 
     fn save(&self) -> Vec<f64> {
-        vec![self.y, self.v, self.coef.m, self.coef.c, self.coef.k, self.coef.kp, self.substeps as f64]
+        let Coefficients { m, c, k, kp } = self.coef;
+        snapshot::save(&[self.y, self.v], &[m, c, k, kp], self.substeps)
     }
 
     fn restore(&mut self, s: &[f64]) -> Result<(), String> {
-        let [y, v, m, c, k, kp, n] = s else {
-            return Err(format!("Duffing state has 7 numbers, got {}", s.len()));
-        };
-        self.y = *y;
-        self.v = *v;
-        self.coef = Coefficients { m: *m, c: *c, k: *k, kp: *kp };
-        self.substeps = *n as u32;
+        let ([y, v], [m, c, k, kp], substeps) = snapshot::restore(Self::INFO.model_name, s)?;
+        (self.y, self.v) = (y, v);
+        self.coef = Coefficients { m, c, k, kp };
+        self.substeps = substeps;
         Ok(())
     }
 }

@@ -11,8 +11,8 @@
 //! smoothly from zero (progressive, and C² at first contact). Displacements are measured
 //! from the static equilibrium, so gravity does not appear.
 
-use fmu_export::integrate::rk4;
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
+use fmu_export::integrate::{finite_state, rk4};
+use fmu_export::{Io, ModelInfo, Plant, Var, parameters, snapshot};
 
 pub const M_S: Var = Var::parameter("m_s", 0, 300.0).unit("kg").describe("Sprung (body) mass of the corner");
 pub const M_U: Var = Var::parameter("m_u", 1, 40.0).unit("kg").describe("Unsprung (wheel) mass");
@@ -84,36 +84,22 @@ impl Parameters {
 
     /// Reads and checks the parameters; the message names the offending one.
     fn read(io: &Io) -> Result<Parameters, String> {
-        let p = REAL_PARAMETERS.map(|v| io.get(v));
-        for (v, x) in REAL_PARAMETERS.iter().zip(p) {
-            if !x.is_finite() {
-                return Err(format!("parameter {} must be finite, got {x}", v.name));
-            }
-        }
-        let p = Parameters::from_array(p);
-        for (name, x) in [
+        let p = Parameters::from_array(parameters::finite(io, REAL_PARAMETERS)?);
+        parameters::positive(&[
             ("m_s", p.m_s),
             ("m_u", p.m_u),
             ("k_s", p.k_s),
             ("k_t", p.k_t),
             ("v_knee", p.v_knee),
             ("v_smooth", p.v_smooth),
-        ] {
-            if x <= 0.0 {
-                return Err(format!("parameter {name} must be positive, got {x}"));
-            }
-        }
-        for (name, x) in [
+        ])?;
+        parameters::non_negative(&[
             ("c_rebound", p.c_rebound),
             ("c_bump", p.c_bump),
             ("knee_ratio", p.knee_ratio),
             ("bump_gap", p.bump_gap),
             ("k_bump", p.k_bump),
-        ] {
-            if x < 0.0 {
-                return Err(format!("parameter {name} must be non-negative, got {x}"));
-            }
-        }
+        ])?;
         Ok(p)
     }
 
@@ -186,20 +172,12 @@ impl QuarterCar {
 }
 
 impl Plant for QuarterCar {
-    const INFO: ModelInfo = ModelInfo {
-        model_name: "QuarterCar",
-        model_identifier: "quarter_car",
-        description: "Quarter-car base-excitation rig: body and wheel masses, tyre driven by road displacement, asymmetric blow-off damper, progressive cubic bump stop",
-        version: env!("CARGO_PKG_VERSION"),
-        author: "rig-iteration project",
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 32.0,
-            step_size: 1.0 / 64.0,
-            tolerance: 1e-8,
-        },
-        log_categories: &[],
-    };
+    const INFO: ModelInfo = ModelInfo::rig(
+        "QuarterCar",
+        "quarter_car",
+        "Quarter-car base-excitation rig: body and wheel masses, tyre driven by road displacement, asymmetric blow-off damper, progressive cubic bump stop",
+        env!("CARGO_PKG_VERSION"),
+    );
     const VARIABLES: &'static [Var] = &[
         M_S, M_U, K_S, K_T, C_REBOUND, C_BUMP, V_KNEE, KNEE_RATIO, BUMP_GAP, K_BUMP, SUBSTEPS, V_SMOOTH, ROAD,
         BODY_ACC, TRAVEL, BODY_DISP, WHEEL_DISP, WHEEL_ACC,
@@ -223,11 +201,7 @@ impl Plant for QuarterCar {
 
     fn do_step(&mut self, io: &Io, _t: f64, h: f64) -> Result<(), String> {
         self.advance(io.get(ROAD), io.input_derivative(ROAD), h);
-        if self.s.iter().all(|x| x.is_finite()) {
-            Ok(())
-        } else {
-            Err(format!("state became non-finite (z_s, v_s, z_u, v_u = {:?})", self.s))
-        }
+        finite_state("z_s, v_s, z_u, v_u", &self.s)
     }
 
     fn outputs(&self, io: &mut Io) {
@@ -240,19 +214,12 @@ impl Plant for QuarterCar {
     }
 
     fn save(&self) -> Vec<f64> {
-        let mut v = self.s.to_vec();
-        v.extend(self.p.to_array());
-        v.push(self.substeps as f64);
-        v
+        snapshot::save(&self.s, &self.p.to_array(), self.substeps)
     }
 
     fn restore(&mut self, v: &[f64]) -> Result<(), String> {
-        if v.len() != 16 {
-            return Err(format!("QuarterCar state has 16 numbers, got {}", v.len()));
-        }
-        self.s.copy_from_slice(&v[..4]);
-        self.p = Parameters::from_array(v[4..15].try_into().expect("length checked"));
-        self.substeps = v[15] as u32;
+        let (s, p, substeps) = snapshot::restore(Self::INFO.model_name, v)?;
+        (self.s, self.p, self.substeps) = (s, Parameters::from_array(p), substeps);
         Ok(())
     }
 }

@@ -2,13 +2,9 @@
 
 use std::f64::consts::PI;
 
-use fmu_export::Description;
 use num_complex::Complex64;
 
-mod fmi {
-    pub use fmu_export::ffi::*;
-    pub use quarter_car::__fmi2_exports::*;
-}
+use quarter_car::__fmi2_exports as fmi;
 #[path = "../../testkit/importer.rs"]
 mod importer;
 use importer::{Importer, gain_error, measured_gains, sampled_frf, solve2};
@@ -23,7 +19,7 @@ const K_T: f64 = 200_000.0;
 const C_LINEAR: f64 = 1500.0;
 
 fn instance() -> Importer {
-    Importer::new(&Description::of::<quarter_car::QuarterCar>().unwrap().guid, FS, &[ROAD])
+    Importer::of::<quarter_car::QuarterCar>(FS, &[ROAD])
 }
 
 /// The linear limit: symmetric damper without a knee, bump stop out of reach.

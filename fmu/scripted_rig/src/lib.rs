@@ -10,8 +10,8 @@ pub mod law;
 
 use std::path::Path;
 
-use fmu_export::integrate::try_rk4;
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
+use fmu_export::integrate::{finite_state, try_rk4};
+use fmu_export::{Io, ModelInfo, Plant, Var, parameters, snapshot};
 
 pub use law::Law;
 
@@ -105,25 +105,13 @@ impl ScriptedRig {
     }
 }
 
-fn finite_positive(name: &str, v: f64) -> Result<f64, String> {
-    if v > 0.0 && v.is_finite() { Ok(v) } else { Err(format!("parameter {name} must be positive and finite, got {v}")) }
-}
-
 impl Plant for ScriptedRig {
-    const INFO: ModelInfo = ModelInfo {
-        model_name: "ScriptedRig",
-        model_identifier: "scripted_rig",
-        description: "SDOF test rig m y'' + c y' + k (y + g(y)) = k x, restoring law g(y) from resources/restoring.rhai",
-        version: env!("CARGO_PKG_VERSION"),
-        author: "rig-iteration project",
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 32.0,
-            step_size: 1.0 / 64.0,
-            tolerance: 1e-8,
-        },
-        log_categories: &[],
-    };
+    const INFO: ModelInfo = ModelInfo::rig(
+        "ScriptedRig",
+        "scripted_rig",
+        "SDOF test rig m y'' + c y' + k (y + g(y)) = k x, restoring law g(y) from resources/restoring.rhai",
+        env!("CARGO_PKG_VERSION"),
+    );
     const VARIABLES: &'static [Var] = &[M, FN, ZETA, SUBSTEPS, P1, P2, P3, P4, DRIVE, Y, V, A];
 
     fn new() -> Self {
@@ -148,17 +136,11 @@ impl Plant for ScriptedRig {
     }
 
     fn initialize(&mut self, io: &Io) -> Result<(), String> {
-        let m = finite_positive("m", io.get(M))?;
-        let fn_hz = finite_positive("fn", io.get(FN))?;
-        let zeta = io.get(ZETA);
-        if !(zeta >= 0.0 && zeta.is_finite()) {
-            return Err(format!("parameter zeta must be non-negative and finite, got {zeta}"));
-        }
+        let [m, fn_hz, zeta, p1, p2, p3, p4] = parameters::finite(io, [M, FN, ZETA, P1, P2, P3, P4])?;
+        parameters::positive(&[("m", m), ("fn", fn_hz)])?;
+        parameters::non_negative(&[("zeta", zeta)])?;
         let substeps = fmu_export::integrate::substeps(io, SUBSTEPS)?;
-        let params = [io.get(P1), io.get(P2), io.get(P3), io.get(P4)];
-        if let Some(i) = params.iter().position(|p| !p.is_finite()) {
-            return Err(format!("parameter p{} must be finite", i + 1));
-        }
+        let params = [p1, p2, p3, p4];
         self.coef = Coefficients::from_parameters(m, fn_hz, zeta);
         self.substeps = substeps;
         self.params = params;
@@ -177,11 +159,7 @@ impl Plant for ScriptedRig {
 
     fn do_step(&mut self, io: &Io, _t: f64, h: f64) -> Result<(), String> {
         self.advance(io.get(DRIVE), io.input_derivative(DRIVE), h)?;
-        if self.y.is_finite() && self.v.is_finite() && self.g.is_finite() {
-            Ok(())
-        } else {
-            Err(format!("state became non-finite (y = {}, v = {}, g(y) = {})", self.y, self.v, self.g))
-        }
+        finite_state("y, v, g(y)", &[self.y, self.v, self.g])
     }
 
     fn outputs(&self, io: &mut Io) {
@@ -192,22 +170,19 @@ impl Plant for ScriptedRig {
     }
 
     fn save(&self) -> Vec<f64> {
+        let Coefficients { m, c, k } = self.coef;
         let [p1, p2, p3, p4] = self.params;
-        vec![self.y, self.v, self.g, self.coef.m, self.coef.c, self.coef.k, self.substeps as f64, p1, p2, p3, p4]
+        snapshot::save(&[self.y, self.v, self.g], &[m, c, k, p1, p2, p3, p4], self.substeps)
     }
 
     fn restore(&mut self, s: &[f64]) -> Result<(), String> {
-        let [y, v, g, m, c, k, n, p1, p2, p3, p4] = s else {
-            return Err(format!("ScriptedRig state has 11 numbers, got {}", s.len()));
-        };
-        let params = [*p1, *p2, *p3, *p4];
+        let ([y, v, g], [m, c, k, p1, p2, p3, p4], substeps) = snapshot::restore(Self::INFO.model_name, s)?;
+        let params = [p1, p2, p3, p4];
         self.law()?.set_parameters(params);
         self.params = params;
-        self.y = *y;
-        self.v = *v;
-        self.g = *g;
-        self.coef = Coefficients { m: *m, c: *c, k: *k };
-        self.substeps = *n as u32;
+        (self.y, self.v, self.g) = (y, v, g);
+        self.coef = Coefficients { m, c, k };
+        self.substeps = substeps;
         Ok(())
     }
 

@@ -11,8 +11,8 @@
 //! (linear kinematics); the nonlinearity is in the springs. No gravity: displacements are
 //! measured from the static equilibrium.
 
-use fmu_export::integrate::rk4;
-use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
+use fmu_export::integrate::{finite_state, rk4};
+use fmu_export::{Io, ModelInfo, Plant, Var, parameters, snapshot};
 
 pub const MASS: Var = Var::parameter("mass", 0, 500.0).unit("kg").describe("Beam mass");
 pub const INERTIA: Var =
@@ -89,31 +89,22 @@ impl Parameters {
 
     /// Reads and checks the parameters; the message names the offending one.
     fn read(io: &Io) -> Result<Parameters, String> {
-        let values = REAL_PARAMETERS.map(|v| io.get(v));
-        for (v, x) in REAL_PARAMETERS.iter().zip(values) {
-            if !x.is_finite() {
-                return Err(format!("parameter {} must be finite, got {x}", v.name));
-            }
-        }
-        let p = Parameters::from_array(values);
-        for (name, x) in [("mass", p.mass), ("inertia", p.inertia), ("k_front", p.k_front), ("k_rear", p.k_rear)] {
-            if x <= 0.0 {
-                return Err(format!("parameter {name} must be positive, got {x}"));
-            }
-        }
+        let p = Parameters::from_array(parameters::finite(io, REAL_PARAMETERS)?);
+        parameters::positive(&[
+            ("mass", p.mass),
+            ("inertia", p.inertia),
+            ("k_front", p.k_front),
+            ("k_rear", p.k_rear),
+        ])?;
         // Hardening springs only: a softening cubic loses all stiffness at |d| = 1/sqrt(-k').
-        for (name, x) in [
+        parameters::non_negative(&[
             ("a", p.a),
             ("b", p.b),
             ("kp_front", p.kp_front),
             ("kp_rear", p.kp_rear),
             ("c_front", p.c_front),
             ("c_rear", p.c_rear),
-        ] {
-            if x < 0.0 {
-                return Err(format!("parameter {name} must be non-negative, got {x}"));
-            }
-        }
+        ])?;
         if p.a + p.b <= 0.0 {
             return Err("parameters a and b must not both be zero: the beam would have no pitch stiffness".into());
         }
@@ -171,20 +162,12 @@ impl TwoActuator {
 }
 
 impl Plant for TwoActuator {
-    const INFO: ModelInfo = ModelInfo {
-        model_name: "TwoActuator",
-        model_identifier: "two_actuator",
-        description: "Rigid beam (heave and pitch) on two actuators through corner springs with cubic terms and dampers; responses at two points",
-        version: env!("CARGO_PKG_VERSION"),
-        author: "rig-iteration project",
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 32.0,
-            step_size: 1.0 / 64.0,
-            tolerance: 1e-8,
-        },
-        log_categories: &[],
-    };
+    const INFO: ModelInfo = ModelInfo::rig(
+        "TwoActuator",
+        "two_actuator",
+        "Rigid beam (heave and pitch) on two actuators through corner springs with cubic terms and dampers; responses at two points",
+        env!("CARGO_PKG_VERSION"),
+    );
     const VARIABLES: &'static [Var] = &[
         MASS,
         INERTIA,
@@ -227,11 +210,7 @@ impl Plant for TwoActuator {
         let u0 = [io.get(DRIVE_FRONT), io.get(DRIVE_REAR)];
         let du = [io.input_derivative(DRIVE_FRONT), io.input_derivative(DRIVE_REAR)];
         self.advance(u0, du, h);
-        if self.s.iter().all(|x| x.is_finite()) {
-            Ok(())
-        } else {
-            Err(format!("state became non-finite (z, z', theta, theta' = {:?})", self.s))
-        }
+        finite_state("z, z', theta, theta'", &self.s)
     }
 
     fn outputs(&self, io: &mut Io) {
@@ -243,19 +222,12 @@ impl Plant for TwoActuator {
     }
 
     fn save(&self) -> Vec<f64> {
-        let mut v = self.s.to_vec();
-        v.extend(self.p.to_array());
-        v.push(self.substeps as f64);
-        v
+        snapshot::save(&self.s, &self.p.to_array(), self.substeps)
     }
 
     fn restore(&mut self, v: &[f64]) -> Result<(), String> {
-        if v.len() != 17 {
-            return Err(format!("TwoActuator state has 17 numbers, got {}", v.len()));
-        }
-        self.s.copy_from_slice(&v[..4]);
-        self.p = Parameters::from_array(v[4..16].try_into().expect("length checked"));
-        self.substeps = v[16] as u32;
+        let (s, p, substeps) = snapshot::restore(Self::INFO.model_name, v)?;
+        (self.s, self.p, self.substeps) = (s, Parameters::from_array(p), substeps);
         Ok(())
     }
 }

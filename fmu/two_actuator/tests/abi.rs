@@ -3,13 +3,9 @@
 use std::f64::consts::PI;
 use std::ptr::null_mut;
 
-use fmu_export::Description;
 use num_complex::Complex64;
 
-mod fmi {
-    pub use fmu_export::ffi::*;
-    pub use two_actuator::__fmi2_exports::*;
-}
+use two_actuator::__fmi2_exports as fmi;
 #[path = "../../testkit/importer.rs"]
 mod importer;
 use fmi::*;
@@ -34,7 +30,7 @@ const P_F: f64 = 1.6;
 const P_R: f64 = 1.9;
 
 fn instance() -> Importer {
-    Importer::new(&Description::of::<two_actuator::TwoActuator>().unwrap().guid, FS, &DRIVES)
+    Importer::of::<two_actuator::TwoActuator>(FS, &DRIVES)
 }
 
 fn linear() -> Vec<(u32, f64)> {
