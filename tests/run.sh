@@ -9,11 +9,14 @@ cargo build --release --workspace --all-targets
 cargo run --release -q -p fmu-pack
 cargo test --release --workspace
 # The plants' C-ABI tests need the exported fmi2* functions: feature `export`, which is off by
-# default so that several plants can be linked into one test binary.
+# default so that several plants can be linked into one test binary. Export builds use a target
+# directory of their own, as fmu-pack's do (cargo names a plant's lib files without a hash, so
+# the two variants would overwrite each other).
+export_target="${CARGO_TARGET_DIR:-target}/fmu-export"
 for dir in fmu/*/; do
   plant=$(basename "$dir")
   if [ -f "$dir/Cargo.toml" ] && [ -f "$dir/tests/abi.rs" ]; then
-    cargo test --release -q -p "$plant" --features export --test abi
+    cargo test --release -q -p "$plant" --features export --test abi --target-dir "$export_target"
   fi
 done
 .venv/bin/python -m pytest tests/python -q -p no:cacheprovider

@@ -85,14 +85,24 @@ fn add_dir(
     Ok(())
 }
 
+/// Where the `export` builds go: a target directory of their own. A plant is a cdylib + rlib,
+/// whose files cargo names without a hash, so an export build and a plain one in the same
+/// directory overwrite each other's `lib<plant>.{so,rlib}` while both stay "fresh" to cargo.
+fn export_target_dir(root: &Path) -> PathBuf {
+    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root.join("target"));
+    target.join("fmu-export")
+}
+
 fn pack(root: &Path, plant: &str, out_dir: &Path, build: bool) -> Result<PathBuf> {
     let crate_dir = root.join("fmu").join(plant);
     if !crate_dir.join("Cargo.toml").exists() {
         bail!("no plant crate fmu/{plant} (available: {})", all_plants(root)?.join(", "));
     }
+    let export_target = export_target_dir(root);
     if build {
         let status = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
-            .args(["build", "--release", "--lib", "-p", plant, "--features", "export"])
+            .args(["build", "--release", "--lib", "-p", plant, "--features", "export", "--target-dir"])
+            .arg(&export_target)
             .current_dir(root)
             .status()
             .context("running cargo")?;
@@ -100,8 +110,7 @@ fn pack(root: &Path, plant: &str, out_dir: &Path, build: bool) -> Result<PathBuf
             bail!("cargo build of {plant} failed");
         }
     }
-    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root.join("target"));
-    let lib_path = target.join("release").join(format!("lib{}.so", plant.replace('-', "_")));
+    let lib_path = export_target.join("release").join(format!("lib{}.so", plant.replace('-', "_")));
     let xml = model_description_from(&lib_path)?;
     let md = fmi_schema::fmi2::Fmi2ModelDescription::from_str(&xml)
         .map_err(|e| anyhow::anyhow!("generated modelDescription.xml does not parse: {e:?}"))?;
