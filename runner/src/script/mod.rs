@@ -21,7 +21,10 @@ use std::sync::Arc;
 use rhai::Dynamic;
 
 pub use context::Context;
-pub use types::{FrfHandle, NonlinearityHandle, RigHandle, Signal, StrategyHandle};
+pub use types::{
+    FrfHandle, FrfMatrixHandle, MimoNonlinearityHandle, MimoStrategyHandle, NonlinearityHandle, RigHandle, Signal,
+    StrategyHandle,
+};
 
 use crate::error::{Error, Result};
 

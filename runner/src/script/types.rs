@@ -1,9 +1,12 @@
-//! The custom types scripts hold: records, rigs, FRFs, identified nonlinearities, strategies.
+//! The custom types scripts hold: records, rigs, FRFs and FRF matrices, identified
+//! nonlinearities, strategies.
 
 use std::sync::{Arc, Mutex};
 
-use crate::frf::{Frf, RationalModel};
+use crate::circulant_block::PseudoInverse;
+use crate::frf::{Frf, FrfMatrix, RationalMatrix, RationalModel};
 use crate::ident::Polynomial;
+use crate::iterate::mimo::ResponseNonlinearity;
 use crate::iterate::{FittedModel, Restoring};
 use crate::signal::Band;
 use crate::simulate::FmuSystem;
@@ -36,11 +39,38 @@ pub struct RigHandle {
     pub units: Vec<Option<String>>,
 }
 
+impl RigHandle {
+    /// Several drive or several response channels: the MIMO API applies (as in the CLI).
+    pub fn is_multichannel(&self) -> bool {
+        self.drives.len() > 1 || self.responses.len() > 1
+    }
+}
+
 /// A measured FRF with its rational smoothing (what the strategies are built from).
 #[derive(Clone)]
 pub struct FrfHandle {
     pub raw: Arc<Frf>,
     pub model: Arc<RationalModel>,
+}
+
+/// A measured FRF matrix (outputs × inputs, named by the rig's channels) with every entry
+/// smoothed by a rational fit.
+#[derive(Clone)]
+pub struct FrfMatrixHandle {
+    pub raw: Arc<FrfMatrix>,
+    pub model: Arc<RationalMatrix>,
+    pub inputs: Vec<String>,
+    pub outputs: Vec<String>,
+}
+
+/// An identified MIMO nonlinearity and the pseudo-inverse its C̃ was formed with, so `sysid`
+/// rebuilds the same C̃.
+#[derive(Clone)]
+pub struct MimoNonlinearityHandle {
+    pub q: Arc<ResponseNonlinearity>,
+    pub pseudo_inverse: PseudoInverse,
+    pub inputs: Vec<String>,
+    pub outputs: Vec<String>,
 }
 
 /// An identified restoring law q(y).
@@ -66,6 +96,28 @@ pub enum StrategyHandle {
     Conventional(FrfHandle),
     Broyden(FrfHandle),
     Sysid(FrfHandle, NonlinearityHandle),
+    Mimo(MimoStrategyHandle),
+}
+
+/// The strategies on FRF matrices, for rigs with several channels.
+#[derive(Clone)]
+pub enum MimoStrategyHandle {
+    Conventional(FrfMatrixHandle, PseudoInverse),
+    Broyden(FrfMatrixHandle, PseudoInverse),
+    Sysid(FrfMatrixHandle, MimoNonlinearityHandle),
+    /// G = Sxy Syy⁺ with this relative cutoff.
+    Inverse(FrfMatrixHandle, f64),
+}
+
+impl MimoStrategyHandle {
+    pub fn frf(&self) -> &FrfMatrixHandle {
+        match self {
+            MimoStrategyHandle::Conventional(f, _)
+            | MimoStrategyHandle::Broyden(f, _)
+            | MimoStrategyHandle::Sysid(f, _)
+            | MimoStrategyHandle::Inverse(f, _) => f,
+        }
+    }
 }
 
 impl StrategyHandle {
@@ -74,6 +126,10 @@ impl StrategyHandle {
             StrategyHandle::Conventional(_) => "conventional",
             StrategyHandle::Broyden(_) => "broyden",
             StrategyHandle::Sysid(..) => "sysid",
+            StrategyHandle::Mimo(MimoStrategyHandle::Conventional(..)) => "conventional",
+            StrategyHandle::Mimo(MimoStrategyHandle::Broyden(..)) => "broyden",
+            StrategyHandle::Mimo(MimoStrategyHandle::Sysid(..)) => "sysid",
+            StrategyHandle::Mimo(MimoStrategyHandle::Inverse(..)) => "inverse",
         }
     }
 }

@@ -2,6 +2,7 @@
 
 use std::sync::Arc;
 
+use num_complex::Complex64;
 use rhai::{Dynamic, Engine, Map};
 
 use super::{Counted, call, progress};
@@ -17,6 +18,9 @@ fn measure_frf(ctx: &Context, rig: &RigHandle, options: Map) -> Result<Map> {
         &["rms", "lo", "hi", "pink", "frames", "n", "lead_in", "seed", "num_order", "den_order", "mass"],
         &[&NOISE_KEYS],
     );
+    if rig.is_multichannel() {
+        return super::frf_matrix::measure(ctx, rig, options);
+    }
     let o = Options::new("measure_frf", options, &allowed)?;
     let defaults = FrfConfig::default();
     let band = Band::new(o.f64("lo", defaults.excitation.band.lo)?, o.f64("hi", defaults.excitation.band.hi)?)
@@ -72,19 +76,21 @@ fn measure_frf(ctx: &Context, rig: &RigHandle, options: Map) -> Result<Map> {
     Ok(out)
 }
 
+/// `#{ re, im, abs, phase_deg }` of one FRF value.
+pub fn complex_map(h: Complex64) -> Map {
+    let mut m = Map::new();
+    m.insert("re".into(), h.re.into());
+    m.insert("im".into(), h.im.into());
+    m.insert("abs".into(), h.norm().into());
+    m.insert("phase_deg".into(), h.arg().to_degrees().into());
+    m
+}
+
 pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
     engine.register_type_with_name::<FrfHandle>("Frf");
     let c = ctx.clone();
     engine.register_fn("measure_frf", move |r: &mut RigHandle, o: Map| call(&c, || measure_frf(&c, r, o)));
-    engine.register_fn("eval", |f: &mut FrfHandle, hz: f64| {
-        let h = f.model.eval(hz);
-        let mut m = Map::new();
-        m.insert("re".into(), h.re.into());
-        m.insert("im".into(), h.im.into());
-        m.insert("abs".into(), h.norm().into());
-        m.insert("phase_deg".into(), h.arg().to_degrees().into());
-        m
-    });
+    engine.register_fn("at", |f: &mut FrfHandle, hz: f64| complex_map(f.model.eval(hz)));
     engine.register_fn("to_string", |f: &mut FrfHandle| {
         format!(
             "Frf({} frames of {} samples, smoothed {}/{})",

@@ -32,7 +32,7 @@ fn floats(v: &[f64]) -> Dynamic {
     v.iter().map(|&x| Dynamic::from_float(x)).collect::<Array>().into()
 }
 
-fn selection(o: &Options) -> Result<RecordSelection> {
+pub(super) fn selection(o: &Options) -> Result<RecordSelection> {
     let fraction = o.f64("trim", 0.1)?;
     match o.string("record", "full")?.as_str() {
         "full" => Ok(RecordSelection::Full),
@@ -47,6 +47,12 @@ fn selection(o: &Options) -> Result<RecordSelection> {
 fn identify(ctx: &Context, rig: &RigHandle, linear: &FrfHandle, x: &Signal, options: Map) -> Result<Map> {
     let allowed = keys(&["degree", "bic", "model", "repeats", "record", "trim", "lowpass"], &[&MODE_KEYS, &NOISE_KEYS]);
     let o = Options::new("identify", options, &allowed)?;
+    if rig.is_multichannel() {
+        return Err(o.invalid(format!(
+            "rig {} has several channels: pass the FrfMatrix from measure_frf on it and a map of drive signals",
+            rig.path
+        )));
+    }
     let mode = o.mode()?;
     let repeats = o.usize("repeats", 5)?;
     let select = selection(&o)?;

@@ -13,6 +13,7 @@ use crate::iterate::{
 use crate::script::context::Context;
 use crate::script::options::{MODE_KEYS, NOISE_KEYS, Options, keys};
 use crate::script::types::{FrfHandle, NonlinearityHandle, RigHandle, Signal, StrategyHandle};
+use crate::signal::Band;
 
 fn build(handle: &StrategyHandle, n: usize, fs: f64) -> Result<Box<dyn Strategy>> {
     Ok(match handle {
@@ -24,29 +25,24 @@ fn build(handle: &StrategyHandle, n: usize, fs: f64) -> Result<Box<dyn Strategy>
         StrategyHandle::Sysid(f, NonlinearityHandle::Model(m)) => {
             Box::new(SystemIdentification::with_restoring(&f.model.eval_bins(n, fs), m.clone(), n)?)
         }
+        StrategyHandle::Mimo(_) => return Err(Error::invalid("an FrfMatrix strategy iterates a target map")),
     })
 }
 
-fn stop_text(stop: &StopReason) -> String {
-    match stop {
-        StopReason::Converged => "converged".into(),
-        StopReason::MaxRuns => "max runs".into(),
-        StopReason::Diverged { growing_runs } => format!("diverged ({growing_runs} growing runs)"),
-        StopReason::Failed(why) => format!("failed: {why}"),
-    }
+/// The iteration options both engines read (SISO here, MIMO in `iterate_mimo`).
+pub(super) const ITERATE_KEYS: [&str; 10] =
+    ["gain", "runs", "tol", "band", "line_search", "min_gain", "drive_limit", "divergence_runs", "dir", "label"];
+
+/// The configuration, output subdirectory (created) and label of one `iterate` call.
+pub(super) struct Setup {
+    pub config: IterationConfig,
+    pub out_dir: std::path::PathBuf,
+    pub label: String,
 }
 
-fn floats(v: &[f64]) -> Dynamic {
-    v.iter().map(|&x| Dynamic::from_float(x)).collect::<Array>().into()
-}
-
-fn run(ctx: &Context, rig: &RigHandle, target: &Signal, strategy: &StrategyHandle, options: Map) -> Result<Map> {
-    let allowed = keys(
-        &["gain", "runs", "tol", "band", "line_search", "min_gain", "drive_limit", "divergence_runs", "dir", "label"],
-        &[&MODE_KEYS, &NOISE_KEYS],
-    );
-    let o = Options::new("iterate", options, &allowed)?;
-    let band = match o.opt_band("band")?.or(target.band) {
+/// Reads the iteration options; `band` is the target's band unless the option gives one.
+pub(super) fn setup(ctx: &Context, o: &Options, band: Option<Band>, strategy: &str) -> Result<Setup> {
+    let band = match o.opt_band("band")?.or(band) {
         Some(b) => b,
         None => {
             return Err(
@@ -54,9 +50,6 @@ fn run(ctx: &Context, rig: &RigHandle, target: &Signal, strategy: &StrategyHandl
             );
         }
     };
-    if target.fs != rig.fs {
-        return Err(o.invalid(format!("the target is sampled at {} Hz, the rig at {} Hz", target.fs, rig.fs)));
-    }
     let mut cfg = IterationConfig::new(band, o.mode()?);
     cfg.gain = o.positive("gain", cfg.gain)?;
     cfg.max_runs = o.usize("runs", cfg.max_runs)?;
@@ -71,14 +64,51 @@ fn run(ctx: &Context, rig: &RigHandle, target: &Signal, strategy: &StrategyHandl
     cfg.noise = o.noise()?;
     let dir = match o.opt_string("dir")? {
         Some(d) => d,
-        None => ctx.next_iteration_dir(strategy.name()),
+        None => ctx.next_iteration_dir(strategy),
     };
     let out_dir = ctx.out_path(&dir)?;
     std::fs::create_dir_all(&out_dir).map_err(|e| Error::io(&out_dir, e))?;
     cfg.out_dir = Some(out_dir.clone());
+    let label = o.string("label", &format!("{strategy} λ={}", cfg.gain))?;
+    Ok(Setup { config: cfg, out_dir, label })
+}
+
+pub(super) fn stop_text(stop: &StopReason) -> String {
+    match stop {
+        StopReason::Converged => "converged".into(),
+        StopReason::MaxRuns => "max runs".into(),
+        StopReason::Diverged { growing_runs } => format!("diverged ({growing_runs} growing runs)"),
+        StopReason::Failed(why) => format!("failed: {why}"),
+    }
+}
+
+pub(super) fn floats(v: &[f64]) -> Dynamic {
+    v.iter().map(|&x| Dynamic::from_float(x)).collect::<Array>().into()
+}
+
+fn run(ctx: &Context, rig: &RigHandle, target: &Signal, strategy: &StrategyHandle, options: Map) -> Result<Map> {
+    let o = Options::new("iterate", options, &keys(&ITERATE_KEYS, &[&MODE_KEYS, &NOISE_KEYS]))?;
+    if rig.is_multichannel() {
+        return Err(o.invalid(format!(
+            "rig {} has responses {}: pass the target as a map #{{ channel: Signal }}",
+            rig.path,
+            rig.responses.join(", ")
+        )));
+    }
+    if let StrategyHandle::Mimo(_) = strategy {
+        return Err(o.invalid(format!(
+            "the {} strategy was built from an FrfMatrix; rig {} has one channel: build it from measure_frf(rig, ...).frf",
+            strategy.name(),
+            rig.path
+        )));
+    }
+    if target.fs != rig.fs {
+        return Err(o.invalid(format!("the target is sampled at {} Hz, the rig at {} Hz", target.fs, rig.fs)));
+    }
+    let Setup { config: cfg, out_dir, label } = setup(ctx, &o, target.band, strategy.name())?;
+    let band = cfg.band;
     let n = target.data.len();
     let mut built = build(strategy, n, rig.fs)?;
-    let label = o.string("label", &format!("{} λ={}", strategy.name(), cfg.gain))?;
     let outcome = {
         let mut system = rig.system.lock().expect("not poisoned");
         let mut counted =

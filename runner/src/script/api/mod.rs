@@ -2,10 +2,14 @@
 //! function goes through [`call`], which turns a runner error into a script error (located at
 //! the call by rhai) and restarts the wall-clock guard's clock.
 
+mod channels;
 mod files;
 mod frf;
+mod frf_matrix;
 mod identify;
+mod identify_mimo;
 mod iterate;
+mod iterate_mimo;
 mod plots;
 mod report;
 mod rig;
@@ -26,8 +30,11 @@ pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
     signals::register(engine, ctx);
     rig::register(engine, ctx);
     frf::register(engine, ctx);
+    frf_matrix::register(engine, ctx);
     identify::register(engine, ctx);
+    identify_mimo::register(engine, ctx);
     iterate::register(engine, ctx);
+    iterate_mimo::register(engine, ctx);
     files::register(engine, ctx);
     plots::register(engine, ctx);
     report::register(engine, ctx);

@@ -10,7 +10,7 @@ use crate::error::{Error, Result};
 use crate::plot;
 use crate::script::context::Context;
 use crate::script::options::{Options, number};
-use crate::script::types::{FrfHandle, NonlinearityHandle, Signal};
+use crate::script::types::{FrfHandle, FrfMatrixHandle, NonlinearityHandle, Signal};
 
 fn field<T: Clone + 'static>(function: &str, map: &Map, key: &str, what: &str) -> Result<T> {
     let v = map.get(key).ok_or_else(|| Error::invalid(format!("{function}: entry lacks '{key}' ({what})")))?;
@@ -108,6 +108,14 @@ pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
     });
     let c = ctx.clone();
     engine.register_fn("plot_frf", move |file: &str, f: FrfHandle| call(&c, || frf(&c, file, &f)));
+    let c = ctx.clone();
+    engine.register_fn("plot_frf", move |_file: &str, _f: FrfMatrixHandle| {
+        call(&c, || -> Result<String> {
+            Err(Error::invalid(
+                "plot_frf: FRF-matrix plots are not available yet; write the table with write_frf_matrix(file, frf)",
+            ))
+        })
+    });
     let c = ctx.clone();
     engine.register_fn("plot_scatter", move |file: &str, title: &str, ident: Map| {
         call(&c, || scatter(&c, file, title, ident))

@@ -6,8 +6,9 @@ use std::sync::{Arc, Mutex};
 use rhai::{Dynamic, Engine, Map};
 
 use super::call;
+use super::channels::{Side, channel_records, signal_map};
 use crate::error::{Error, Result};
-use crate::rig::{Rig, StartValue, nearest};
+use crate::rig::{Rig, StartValue};
 use crate::script::context::Context;
 use crate::script::options::{MODE_KEYS, Options, number};
 use crate::script::types::{RigHandle, Signal};
@@ -49,82 +50,17 @@ fn load(ctx: &Context, path: &str, overrides: Map) -> Result<RigHandle> {
     Ok(handle)
 }
 
-/// The drive records in the rig's channel order: one signal for a one-channel rig, or a map
-/// from drive channel names to signals (channels left out are held at zero).
-fn drive_records(rig: &RigHandle, drive: &Dynamic) -> Result<(Vec<Vec<f64>>, Signal)> {
-    if let Some(s) = drive.clone().try_cast::<Signal>() {
-        if rig.drives.len() != 1 {
-            return Err(Error::invalid(format!(
-                "simulate: rig {} has {} drive channels ({}); pass a map #{{ channel: signal }}",
-                rig.path,
-                rig.drives.len(),
-                rig.drives.join(", ")
-            )));
-        }
-        return Ok((vec![s.data.to_vec()], s));
-    }
-    let map = drive.clone().try_cast::<Map>().ok_or_else(|| {
-        Error::invalid(format!("simulate: the drive must be a Signal or a map of Signals, got {}", drive.type_name()))
-    })?;
-    let mut first: Option<Signal> = None;
-    for (name, value) in &map {
-        if !rig.drives.iter().any(|d| d == name.as_str()) {
-            let hint = nearest(name, rig.drives.iter().map(String::as_str))
-                .map(|n| format!("; did you mean '{n}'?"))
-                .unwrap_or_default();
-            return Err(Error::invalid(format!(
-                "simulate: '{name}' is not a drive channel of rig {} ({}){hint}",
-                rig.path,
-                rig.drives.join(", ")
-            )));
-        }
-        let s = value.clone().try_cast::<Signal>().ok_or_else(|| {
-            Error::invalid(format!("simulate: drive channel '{name}' must be a Signal, got {}", value.type_name()))
-        })?;
-        if let Some(f) = &first
-            && f.data.len() != s.data.len()
-        {
-            return Err(Error::invalid(format!(
-                "simulate: drive channels have different lengths ({} and {})",
-                f.data.len(),
-                s.data.len()
-            )));
-        }
-        first.get_or_insert(s);
-    }
-    let first = first.ok_or_else(|| Error::invalid("simulate: no drive channel given"))?;
-    let n = first.data.len();
-    let records = rig
-        .drives
-        .iter()
-        .map(|d| {
-            map.get(d.as_str())
-                .and_then(|v| v.clone().try_cast::<Signal>())
-                .map_or_else(|| vec![0.0; n], |s| s.data.to_vec())
-        })
-        .collect();
-    Ok((records, first))
-}
-
 fn simulate(rig: &RigHandle, drive: Dynamic, options: Map) -> Result<Dynamic> {
     let o = Options::new("simulate", options, &MODE_KEYS)?;
     let mode = o.mode()?;
-    let (records, first) = drive_records(rig, &drive)?;
-    if first.fs != rig.fs {
-        return Err(Error::invalid(format!(
-            "simulate: the drive is sampled at {} Hz, rig {} at {} Hz",
-            first.fs, rig.path, rig.fs
-        )));
-    }
+    // Channels left out of a drive map are held at zero.
+    let drive = channel_records("simulate", rig, Side::Drive, &drive, false)?;
     // One run is quick: no progress bar.
-    let responses = rig.system.lock().expect("not poisoned").run(&records, mode)?;
-    let signals: Vec<Signal> = responses.into_iter().map(|y| Signal::new(y, rig.fs, first.band)).collect();
-    if signals.len() == 1 {
-        return Ok(Dynamic::from(signals.into_iter().next().expect("one")));
+    let mut responses = rig.system.lock().expect("not poisoned").run(&drive.records, mode)?;
+    if responses.len() == 1 {
+        return Ok(Dynamic::from(Signal::new(responses.remove(0), rig.fs, drive.band)));
     }
-    Ok(Dynamic::from_map(
-        rig.responses.iter().zip(signals).map(|(n, s)| (n.as_str().into(), Dynamic::from(s))).collect(),
-    ))
+    Ok(Dynamic::from_map(signal_map(&rig.responses, responses, rig.fs, drive.band)))
 }
 
 pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {

@@ -5,21 +5,31 @@ use std::sync::Arc;
 use rhai::{Array, Dynamic, Engine, Map};
 
 use super::call;
+use super::channels::{signal_map, signals};
 use crate::error::{Error, Result};
+use crate::rig::nearest;
 use crate::script::context::Context;
 use crate::script::options::{Options, number};
 use crate::script::types::{RigHandle, Signal};
 use crate::signal::{self, Band, PeriodicNoise, RandomSpec, Spectrum, Sweep};
 
-fn random(rig: &RigHandle, options: Map, function: &'static str, spectrum: Spectrum) -> Result<Signal> {
-    let o = Options::new(function, options, &["lo", "hi", "rms", "seed", "n"])?;
+/// One Signal, or with `per_channel` (default: the rig has several drives) a map with one
+/// realisation per drive channel, channel c seeded `seed + c` as `runner target` and
+/// [`crate::study::make_target_per_channel`] do.
+fn random(rig: &RigHandle, options: Map, function: &'static str, spectrum: Spectrum) -> Result<Dynamic> {
+    let o = Options::new(function, options, &["lo", "hi", "rms", "seed", "n", "per_channel"])?;
     let (lo, hi) = (o.f64("lo", 0.1)?, o.f64("hi", 5.0)?);
     let band = Band::new(lo, hi).map_err(|e| o.invalid(e))?;
     let spec = RandomSpec { band, rms: o.f64("rms", 1.0)?, spectrum };
     let n = o.usize("n", rig.n)?;
+    let seed = o.usize("seed", 1)? as u64;
+    let per_channel = o.bool("per_channel", rig.drives.len() > 1)?;
     let mut generator = PeriodicNoise::new(n, rig.fs, &spec).map_err(|e| o.invalid(e))?;
-    let data = generator.generate(&mut signal::signal_rng(o.usize("seed", 1)? as u64));
-    Ok(Signal::new(data, rig.fs, Some(band)))
+    if !per_channel {
+        return Ok(Dynamic::from(Signal::new(generator.generate(&mut signal::signal_rng(seed)), rig.fs, Some(band))));
+    }
+    let records = (0..rig.drives.len()).map(|c| generator.generate(&mut signal::signal_rng(seed + c as u64))).collect();
+    Ok(Dynamic::from_map(signal_map(&rig.drives, records, rig.fs, Some(band))))
 }
 
 fn sine(rig: &RigHandle, options: Map) -> Result<Signal> {
@@ -75,13 +85,56 @@ fn combine(a: &Signal, b: &Signal, op: &str, f: impl Fn(f64, f64) -> f64) -> Res
 
 /// 100 |y^D − y| / |y^D|: the paper's fractional error in percent.
 fn error_percent(target: &Signal, y: &Signal) -> Result<f64> {
-    let d = combine(target, y, "error_percent", |a, b| a - b)?;
+    fraction("error_percent", target, y).map(|e| 100.0 * e)
+}
+
+fn fraction(function: &str, target: &Signal, y: &Signal) -> Result<f64> {
+    let d = combine(target, y, function, |a, b| a - b)?;
     let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
     let t = norm(&target.data);
     if t == 0.0 {
-        return Err(Error::invalid("error_percent: the target is identically zero"));
+        return Err(Error::invalid(format!("{function}: the target is identically zero")));
     }
-    Ok(100.0 * norm(&d.data) / t)
+    Ok(norm(&d.data) / t)
+}
+
+/// Channel fractional errors of two maps over the same channels (each channel's record pair
+/// compared as `error_percent` does).
+fn channel_fractions(function: &str, target: &Map, y: &Map) -> Result<Vec<(String, f64)>> {
+    let t = signals(function, "target", target)?;
+    let names: Vec<&str> = t.iter().map(|(n, _)| n.as_str()).collect();
+    if let Some(extra) = y.keys().find(|k| !target.contains_key(k.as_str())) {
+        let hint = nearest(extra, names.iter().copied()).map(|n| format!("; did you mean '{n}'?")).unwrap_or_default();
+        return Err(Error::invalid(format!(
+            "{function}: channel '{extra}' is not in the target (channels: {}){hint}",
+            names.join(", ")
+        )));
+    }
+    if t.is_empty() {
+        return Err(Error::invalid(format!("{function}: the target has no channels")));
+    }
+    let ys = signals(function, "response", y)?;
+    t.iter()
+        .map(|(name, ts)| {
+            let (_, ys) = ys
+                .iter()
+                .find(|(n, _)| n == name)
+                .ok_or_else(|| Error::invalid(format!("{function}: the response lacks target channel '{name}'")))?;
+            let e = fraction(&format!("{function}: channel '{name}'"), ts, ys)?;
+            Ok((name.clone(), e))
+        })
+        .collect()
+}
+
+/// 100 √(mean_c e_c²) with e_c the channel fractional errors: the MIMO engine's error.
+fn error_percent_map(target: &Map, y: &Map) -> Result<f64> {
+    let e = channel_fractions("error_percent", target, y)?;
+    Ok(100.0 * (e.iter().map(|(_, e)| e * e).sum::<f64>() / e.len() as f64).sqrt())
+}
+
+fn channel_errors(target: &Map, y: &Map) -> Result<Map> {
+    let e = channel_fractions("channel_errors", target, y)?;
+    Ok(e.into_iter().map(|(n, e)| (n.into(), Dynamic::from_float(100.0 * e))).collect())
 }
 
 pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
@@ -102,6 +155,10 @@ pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
     engine.register_fn("signal", move |a: Array, fs: f64| call(&c, || from_array(a, fs)));
     let c = ctx.clone();
     engine.register_fn("error_percent", move |t: &mut Signal, y: Signal| call(&c, || error_percent(t, &y)));
+    let c = ctx.clone();
+    engine.register_fn("error_percent", move |t: &mut Map, y: Map| call(&c, || error_percent_map(t, &y)));
+    let c = ctx.clone();
+    engine.register_fn("channel_errors", move |t: &mut Map, y: Map| call(&c, || channel_errors(t, &y)));
     let c = ctx.clone();
     engine.register_fn("+", move |a: Signal, b: Signal| call(&c, || combine(&a, &b, "+", |x, y| x + y)));
     let c = ctx.clone();

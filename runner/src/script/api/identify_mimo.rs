@@ -1,0 +1,145 @@
+//! Identification on rigs with several channels: x = C̃y + q(y), q_i(y) = Σ_j q_ij(y_j) static
+//! polynomials of the responses ([`crate::iterate::mimo::ResponseNonlinearity`]), C̃ the per-bin
+//! pseudo-inverse of the smoothed linear FRF matrix.
+
+use std::sync::Arc;
+
+use rhai::{Array, Dynamic, Engine, Map};
+
+use super::channels::{Side, channel_records};
+use super::identify::selection;
+use super::{Counted, call, progress};
+use crate::circulant_block::{BlockCirculant, PseudoInverse};
+use crate::error::{Error, Result};
+use crate::ident::{DegreeChoice, IdentOptions};
+use crate::iterate::mimo::{Coupling, averaged_response_mimo, identify_response_nonlinearity};
+use crate::script::context::Context;
+use crate::script::options::{MODE_KEYS, NOISE_KEYS, Options, keys};
+use crate::script::types::{FrfMatrixHandle, MimoNonlinearityHandle, RigHandle};
+
+/// An FRF matrix measured on another rig (other channel names) is an error naming both.
+pub fn check_channels(function: &str, rig: &RigHandle, f: &FrfMatrixHandle) -> Result<()> {
+    if f.inputs != rig.drives || f.outputs != rig.responses {
+        return Err(Error::invalid(format!(
+            "{function}: the FRF matrix is of outputs {} against inputs {}, rig {} has responses {} and drives {}",
+            f.outputs.join(", "),
+            f.inputs.join(", "),
+            rig.path,
+            rig.responses.join(", "),
+            rig.drives.join(", ")
+        )));
+    }
+    Ok(())
+}
+
+/// The `cutoff` option: relative singular-value cutoff of the per-bin pseudo-inverse.
+pub fn pseudo_inverse(o: &Options) -> Result<PseudoInverse> {
+    let default = PseudoInverse::default();
+    let cutoff = o.f64("cutoff", default.relative_cutoff)?;
+    if !(cutoff > 0.0 && cutoff < 1.0) {
+        return Err(o.invalid(format!("option 'cutoff' must be in (0, 1), got {cutoff}")));
+    }
+    Ok(PseudoInverse { relative_cutoff: cutoff, ..default })
+}
+
+fn identify(ctx: &Context, rig: &RigHandle, linear: &FrfMatrixHandle, drive: &Dynamic, options: Map) -> Result<Map> {
+    let allowed = keys(
+        &["degree", "coupling", "cutoff", "repeats", "record", "trim", "lowpass", "bic", "model"],
+        &[&MODE_KEYS, &NOISE_KEYS],
+    );
+    let o = Options::new("identify", options, &allowed)?;
+    for key in ["bic", "model"] {
+        if o.has(key) {
+            return Err(o.invalid(format!(
+                "option '{key}' applies to one-channel rigs; on rig {} q is a sum of polynomials of a fixed \
+                 'degree' in the responses",
+                rig.path
+            )));
+        }
+    }
+    check_channels("identify", rig, linear)?;
+    let mode = o.mode()?;
+    let repeats = o.usize("repeats", 5)?;
+    let lowpass = o.opt_f64("lowpass")?;
+    if let Some(l) = lowpass
+        && !(l > 0.0 && l <= rig.fs / 2.0)
+    {
+        return Err(o.invalid(format!("option 'lowpass' must be in (0, {}] Hz (Nyquist), got {l}", rig.fs / 2.0)));
+    }
+    let coupling = match o.string("coupling", "full")?.as_str() {
+        "full" => Coupling::Full,
+        "diagonal" => Coupling::Diagonal,
+        other => return Err(o.invalid(format!("option 'coupling' must be \"full\" or \"diagonal\", got \"{other}\""))),
+    };
+    let pinv = pseudo_inverse(&o)?;
+    let degree = o.usize("degree", 3)?;
+    let options = IdentOptions {
+        degree: DegreeChoice::Fixed(degree),
+        selection: selection(&o)?,
+        lowpass_hz: lowpass,
+        sample_rate: rig.fs,
+    };
+    let x = channel_records("identify", rig, Side::Drive, drive, true)?;
+    let mut c_tilde = BlockCirculant::new(&linear.model.eval_bins(x.n, rig.fs), x.n)?
+        .pseudo_inverse(pinv)
+        .map_err(|e| o.invalid(e))?
+        .operator;
+    let y = {
+        let mut system = rig.system.lock().expect("not poisoned");
+        let mut counted = Counted { inner: &mut *system, bar: progress(ctx, repeats, "identify") };
+        averaged_response_mimo(&mut counted, &x.records, mode, repeats, o.noise()?).map_err(|e| o.invalid(e))?
+    };
+    let q =
+        identify_response_nonlinearity(&x.records, &y, &mut c_tilde, &options, coupling).map_err(|e| o.invalid(e))?;
+    let weights = options.selection.weights(x.n).map_err(|e| o.invalid(e))?;
+    let mut coefficients = Map::new();
+    for (drive, row) in rig.drives.iter().zip(&q.terms) {
+        let terms: Map = rig
+            .responses
+            .iter()
+            .zip(row)
+            .filter_map(|(resp, p)| {
+                let p = p.as_ref()?;
+                Some((
+                    resp.as_str().into(),
+                    p.coefficients.iter().map(|&a| Dynamic::from_float(a)).collect::<Array>().into(),
+                ))
+            })
+            .collect();
+        coefficients.insert(drive.as_str().into(), terms.into());
+    }
+    let mut out = Map::new();
+    out.insert("coefficients".into(), coefficients.into());
+    out.insert(
+        "residuals".into(),
+        rig.drives
+            .iter()
+            .zip(&q.residual_rms)
+            .map(|(d, r)| (d.as_str().into(), Dynamic::from_float(*r)))
+            .collect::<Map>()
+            .into(),
+    );
+    out.insert("residual".into(), q.residual_rms.iter().copied().fold(0.0, f64::max).into());
+    out.insert("degree".into(), (degree as i64).into());
+    out.insert("coupling".into(), if coupling == Coupling::Full { "full" } else { "diagonal" }.into());
+    out.insert("samples".into(), (weights.iter().filter(|&&w| w > 0.0).count() as i64).into());
+    let handle = MimoNonlinearityHandle {
+        q: Arc::new(q),
+        pseudo_inverse: pinv,
+        inputs: rig.drives.clone(),
+        outputs: rig.responses.clone(),
+    };
+    out.insert("nonlinearity".into(), Dynamic::from(handle));
+    Ok(out)
+}
+
+pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
+    engine.register_type_with_name::<MimoNonlinearityHandle>("MimoNonlinearity");
+    let c = ctx.clone();
+    engine.register_fn("identify", move |r: &mut RigHandle, linear: FrfMatrixHandle, x: Dynamic, o: Map| {
+        call(&c, || identify(&c, r, &linear, &x, o))
+    });
+    engine.register_fn("to_string", |nl: &mut MimoNonlinearityHandle| {
+        format!("MimoNonlinearity({} drives × {} responses)", nl.inputs.len(), nl.outputs.len())
+    });
+}
