@@ -92,7 +92,8 @@ fn run(ctx: &Context, rig: &RigHandle, target: Map, strategy: &StrategyHandle, o
         .map(|(c, name)| (name.as_str().into(), floats(&outcome.channel_error_percent(c))))
         .collect();
     let mut out = Map::new();
-    out.insert("strategy".into(), outcome.strategy.into());
+    // The handle's name: G = Sxy Syy⁺ runs as the engine's conventional strategy.
+    out.insert("strategy".into(), strategy.name().into());
     out.insert("label".into(), label.into());
     out.insert("errors".into(), floats(&errors));
     out.insert("true_errors".into(), true_errors.map_or(Dynamic::UNIT, |t| floats(&t)));
