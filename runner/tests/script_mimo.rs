@@ -1,0 +1,263 @@
+//! The rhai API on rigs with several channels (models/two_actuator.yaml, 2 drives × 2 responses)
+//! against the MIMO library called directly with the same setup, its errors, and
+//! `runner run scripts/mimo/two_actuator.rhai` end to end.
+
+mod script_support;
+use script_support::*;
+
+use rhai::Map;
+use runner::RunMode;
+use runner::circulant_block::{BlockCirculant, PseudoInverse};
+use runner::frf::FitConfig;
+use runner::ident::{DegreeChoice, IdentOptions, RecordSelection};
+use runner::iterate::IterationConfig;
+use runner::iterate::mimo::{
+    Coupling, MimoBroyden, MimoConventional, MimoStrategy, MimoSystemIdentification, averaged_response_mimo,
+    identify_response_nonlinearity, iterate_mimo,
+};
+use runner::rig::Rig;
+use runner::signal::{Band, PeriodicNoise, RandomSpec, signal_rng};
+use runner::simulate::FmuSystem;
+use runner::study::{INVERSE_ESTIMATE_CUTOFF, make_target_per_channel, measure_frf_matrix};
+
+const PERIODIC: RunMode = RunMode::Periodic { lead_in: 2 };
+const BAND: Band = Band { lo: 0.1, hi: 6.0 };
+const LEVEL: f64 = 0.03;
+
+fn two_actuator() -> String {
+    root().join("models/two_actuator.yaml").display().to_string()
+}
+
+fn built() -> bool {
+    let ok = root().join("models/two_actuator.fmu").exists();
+    if !ok {
+        eprintln!("SKIPPED: models/two_actuator.fmu not built (run `cargo run --release -p fmu-pack -- two_actuator`)");
+    }
+    ok
+}
+
+fn run_ta(source: &str) -> Run {
+    run_named("mimo.rhai", source, &[&format!("TA={}", two_actuator())])
+}
+
+fn map(m: &Map, key: &str) -> Map {
+    m.get(key).unwrap_or_else(|| panic!("no '{key}'")).clone().try_cast::<Map>().unwrap()
+}
+
+fn assert_same(label: &str, script: &[f64], library: &[f64]) {
+    println!("{label}: script {script:.4?}");
+    assert_eq!(script.len(), library.len(), "{label}: {script:?} vs {library:?}");
+    for (k, (a, b)) in script.iter().zip(library).enumerate() {
+        assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0), "{label} run {k}: script {a}, library {b}");
+    }
+}
+
+/// The script's target, FRF matrix summary, identified coefficients and the four strategies'
+/// error tables equal those of the library called directly with the same settings, to 1e-12.
+#[test]
+fn script_iterations_equal_iterate_mimo_called_directly() {
+    if !built() {
+        return;
+    }
+    let run = run_ta(
+        "let r = rig(TA);
+         let x = band_noise(r, #{ lo: 0.1, hi: 6.0, rms: 0.03, seed: 1 });
+         let t = simulate(r, x);
+         let full = measure_frf(r, #{ lo: 0.1, hi: 6.0, rms: 0.03, seed: 1000 });
+         let low = measure_frf(r, #{ lo: 0.1, hi: 6.0, rms: 0.003, seed: 1000 });
+         let id = identify(r, low.frf, band_noise(r, #{ lo: 0.1, hi: 6.0, rms: 0.03, seed: 99 }), #{ degree: 3 });
+         let opts = #{ gain: 0.5, runs: 9, tol: 0.0 };
+         let c = iterate(r, t, conventional(full.frf), opts);
+         let b = iterate(r, t, broyden(full.frf), opts);
+         let s = iterate(r, t, sysid(low.frf, id.nonlinearity), opts);
+         let g = iterate(r, t, inverse(full.frf), opts);
+         #{ c: c.errors, b: b.errors, s: s.errors, g: g.errors, g_name: g.strategy,
+            s_front: s.channel_errors.y_front, s_rear: s.channel_errors.y_rear,
+            replay: error_percent(t, simulate(r, s.best_drive)), best: s.best_error,
+            per: channel_errors(t, simulate(r, s.best_drive)),
+            condition_max: full.condition_max, cond2: full.frf.condition(2.0), coh2: full.frf.coherence(\"y_rear\", 2.0),
+            h: full.frf.at(2.0).y_rear.drive_front.re, a3: id.coefficients.drive_front.y_front[3],
+            x0: x.drive_front[5], x1: x.drive_rear[5], t0: t.y_front[5] }",
+    );
+    let m = run.ok();
+
+    let mut sys = FmuSystem::new(Rig::load(&root().join("models/two_actuator.yaml")).unwrap()).unwrap();
+    let n = 2048;
+    let target = make_target_per_channel(&mut sys, n, BAND, LEVEL, 1, PERIODIC).unwrap();
+    assert_eq!(float(&m, "x0"), target.drive[0][5]);
+    assert_eq!(float(&m, "x1"), target.drive[1][5]);
+    assert_eq!(float(&m, "t0"), target.response[0][5]);
+    let full = measure_frf_matrix(&mut sys, n, BAND, LEVEL, 10, 1000, None).unwrap();
+    let low = measure_frf_matrix(&mut sys, n, BAND, 0.1 * LEVEL, 10, 1000, None).unwrap();
+    let fit = FitConfig { num_order: 3, den_order: 4, ..FitConfig::default() };
+    let (full_fit, low_fit) = (full.fit_rational(&fit).unwrap(), low.fit_rational(&fit).unwrap());
+    let condition_max = full.band_bins().map(|l| full.condition(l)).fold(0.0, f64::max);
+    assert_eq!(float(&m, "condition_max"), condition_max);
+    assert_eq!(float(&m, "cond2"), full.condition(64));
+    assert_eq!(float(&m, "coh2"), full.multiple_coherence(1, 64));
+    assert_eq!(float(&m, "h"), full_fit.eval(2.0)[(1, 0)].re);
+
+    let mut cfg = IterationConfig::new(BAND, PERIODIC);
+    cfg.max_runs = 9;
+    cfg.tolerance = 0.0;
+    let full_bins = full_fit.eval_bins(n, 64.0);
+    let mut go = |s: &mut dyn MimoStrategy| iterate_mimo(&mut sys, &target.response, s, &cfg).unwrap();
+    let conv = go(&mut MimoConventional::new(&full_bins, n, PseudoInverse::default()).unwrap());
+    assert_same("conventional", &floats(&m, "c"), &conv.error_percent());
+    let broyden = go(&mut MimoBroyden::new(&full_bins, n, PseudoInverse::default()).unwrap());
+    assert_same("broyden", &floats(&m, "b"), &broyden.error_percent());
+    let g =
+        go(&mut MimoConventional::from_inverse_bins(&full.inverse_estimate_bins(INVERSE_ESTIMATE_CUTOFF), n).unwrap());
+    assert_same("inverse", &floats(&m, "g"), &g.error_percent());
+    assert_eq!(m["g_name"].clone().into_string().unwrap(), "inverse");
+
+    let mut c_tilde = BlockCirculant::new(&low_fit.eval_bins(n, 64.0), n)
+        .unwrap()
+        .pseudo_inverse(PseudoInverse::default())
+        .unwrap()
+        .operator;
+    let mut generator = PeriodicNoise::new(n, 64.0, &RandomSpec::white(0.1, 6.0, LEVEL)).unwrap();
+    let x: Vec<Vec<f64>> = (0..2).map(|c| generator.generate(&mut signal_rng(99 + c))).collect();
+    let y = averaged_response_mimo(&mut sys, &x, PERIODIC, 5, None).unwrap();
+    let opts = IdentOptions {
+        degree: DegreeChoice::Fixed(3),
+        selection: RecordSelection::Full,
+        lowpass_hz: None,
+        sample_rate: 64.0,
+    };
+    let q = identify_response_nonlinearity(&x, &y, &mut c_tilde, &opts, Coupling::Full).unwrap();
+    assert_eq!(float(&m, "a3"), q.terms[0][0].as_ref().unwrap().coefficients[3]);
+    let sysid = iterate_mimo(&mut sys, &target.response, &mut MimoSystemIdentification::new(c_tilde, q).unwrap(), &cfg)
+        .unwrap();
+    assert_same("sysid", &floats(&m, "s"), &sysid.error_percent());
+    assert_same("sysid y_front", &floats(&m, "s_front"), &sysid.channel_error_percent(0));
+    assert_same("sysid y_rear", &floats(&m, "s_rear"), &sysid.channel_error_percent(1));
+    // error_percent on maps is the engine's error: replaying the best drive gives the best error.
+    assert!((float(&m, "replay") - float(&m, "best")).abs() < 1e-9);
+    let per = map(&m, "per");
+    let (front, rear) = (per["y_front"].as_float().unwrap(), per["y_rear"].as_float().unwrap());
+    assert!((((front * front + rear * rear) / 2.0).sqrt() - float(&m, "best")).abs() < 1e-9);
+    assert!(sysid.error_percent()[9] < 0.1, "{:?}", sysid.error_percent());
+}
+
+fn error_of(source: &str) -> String {
+    run_ta(&format!("let r = rig(TA);\nlet x = band_noise(r, #{{ lo: 0.1, hi: 6.0, rms: 0.03 }});\n{source}")).error()
+}
+
+/// Channel names, shapes and one-channel-only arguments are script errors that name them.
+#[test]
+fn multichannel_mistakes_are_errors_naming_the_channel_or_type() {
+    if !built() {
+        return;
+    }
+    let cases: &[(&str, &[&str])] = &[
+        (
+            "let t = simulate(r, x); iterate(r, #{ y_frnt: t.y_front, y_rear: t.y_rear }, conventional(measure_frf(r, #{}).frf))",
+            &["iterate: 'y_frnt' is not a response channel", "did you mean 'y_front'?"],
+        ),
+        (
+            "let t = simulate(r, x); iterate(r, #{ y_front: t.y_front }, conventional(measure_frf(r, #{}).frf))",
+            &["iterate: the response map lacks channel 'y_rear'"],
+        ),
+        (
+            "let t = simulate(r, x); iterate(r, t.y_front, conventional(measure_frf(r, #{}).frf))",
+            &["pass the target as a map"],
+        ),
+        ("plot_frf(\"f.svg\", measure_frf(r, #{}).frf)", &["plot_frf: FRF-matrix plots are not available yet"]),
+        (
+            "let d = rig(RIG); let f = measure_frf(r, #{}).frf; identify(d, f, #{ drive: sine(d, #{ freq: 1.0 }) }, #{})",
+            &["identify: the FRF matrix is of outputs y_front, y_rear", "duffing.yaml"],
+        ),
+        (
+            "let d = rig(RIG); let f = measure_frf(d, #{}).frf; let t = simulate(r, x); iterate(r, t, conventional(f))",
+            &["one-channel Frf", "FrfMatrix"],
+        ),
+        ("let d = rig(RIG); inverse(measure_frf(d, #{}).frf)", &["inverse: G = Sxy Syy⁺ needs an FrfMatrix"]),
+        (
+            "conventional(measure_frf(r, #{}).frf, #{ cutof: 1e-4 })",
+            &["unknown option 'cutof'", "did you mean 'cutoff'?"],
+        ),
+        ("measure_frf(r, #{ mass: 500.0 })", &["option 'mass' applies to one-channel rigs"]),
+        (
+            "identify(r, measure_frf(r, #{}).frf, x, #{ model: \"tanh\" })",
+            &["option 'model' applies to one-channel rigs"],
+        ),
+        (
+            "identify(r, measure_frf(r, #{}).frf, #{ drive_front: x.drive_front }, #{})",
+            &["the drive map lacks channel 'drive_rear'"],
+        ),
+        ("measure_frf(r, #{}).frf.coherence(\"y_back\", 2.0)", &["'y_back' is not an output", "did you mean"]),
+        ("measure_frf(r, #{}).frf.condition(20.0)", &["20 Hz is outside the measured band"]),
+        (
+            "let t = simulate(r, x); error_percent(t, #{ y_front: t.y_front })",
+            &["the response lacks target channel 'y_rear'"],
+        ),
+        (
+            "let t = simulate(r, x); channel_errors(t, #{ y_font: t.y_front, y_rear: t.y_rear })",
+            &["channel 'y_font' is not in the target", "did you mean 'y_front'?"],
+        ),
+    ];
+    for (source, expected) in cases {
+        let e = error_of(source);
+        for want in *expected {
+            assert!(e.contains(want), "{source}\n  expected '{want}' in: {e}");
+        }
+    }
+}
+
+/// `band_noise` makes one realisation per drive (seed + c) unless `per_channel: false`.
+#[test]
+fn band_noise_on_a_two_drive_rig_is_a_map_per_drive() {
+    if !built() {
+        return;
+    }
+    let run = run_ta(
+        "let r = rig(TA);
+         let x = band_noise(r, #{ lo: 0.1, hi: 6.0, rms: 0.03, seed: 4 });
+         let one = band_noise(r, #{ lo: 0.1, hi: 6.0, rms: 0.03, seed: 5, per_channel: false });
+         let p = pink_noise(r, #{ rms: 0.02 });
+         #{ keys: x.keys(), rear: x.drive_rear[7], one: one[7], pink_keys: p.keys(), pink_rms: p.drive_front.rms }",
+    );
+    let m = run.ok();
+    assert_eq!(format!("{:?}", m["keys"]), r#"["drive_front", "drive_rear"]"#);
+    assert_eq!(format!("{:?}", m["pink_keys"]), r#"["drive_front", "drive_rear"]"#);
+    let mut generator = PeriodicNoise::new(2048, 64.0, &RandomSpec::white(0.1, 6.0, 0.03)).unwrap();
+    let rear = generator.generate(&mut signal_rng(5));
+    // Channel 1 of seed 4 is the single signal of seed 5.
+    assert_eq!(float(&m, "rear"), rear[7]);
+    assert_eq!(float(&m, "one"), rear[7]);
+    assert!((float(&m, "pink_rms") - 0.02).abs() < 1e-12);
+}
+
+/// `runner run scripts/mimo/two_actuator.rhai`: the four strategies reach below 0.2% by run 9
+/// (measured: conventional 0.065, Broyden 0.129, sysid 0.041, inverse 0.064) and the report
+/// carries the error table and the convergence figure.
+#[test]
+fn the_two_actuator_example_runs_end_to_end() {
+    if !built() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_runner"))
+        .args(["run", "scripts/mimo/two_actuator.rhai", "--out"])
+        .arg(dir.path())
+        .current_dir(root())
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    println!("{stdout}");
+    let table = stdout.lines().skip_while(|l| !l.starts_with("fractional error per run")).collect::<Vec<_>>();
+    assert_eq!(
+        table[1].split_whitespace().collect::<Vec<_>>(),
+        ["run", "conventional", "%", "broyden", "%", "sysid", "%", "inverse", "%"]
+    );
+    let run9: Vec<f64> = table[11].split_whitespace().skip(1).map(|v| v.parse().unwrap()).collect();
+    assert!(table[11].starts_with('9') && run9.len() == 4, "{}", table[11]);
+    assert!(run9.iter().all(|&e| e < 0.2), "run 9: {run9:?}");
+    let html = std::fs::read_to_string(dir.path().join("report.html")).unwrap();
+    assert!(html.contains("fractional error per run") && html.contains("<svg"));
+    for f in ["convergence.svg", "time.svg", "frf_full.csv", "best_drive_sysid.csv"] {
+        assert!(dir.path().join(f).exists(), "{f} missing");
+    }
+}
