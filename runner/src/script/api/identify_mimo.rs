@@ -133,13 +133,16 @@ fn identify(ctx: &Context, rig: &RigHandle, linear: &FrfMatrixHandle, drive: &Dy
     Ok(out)
 }
 
+fn describe(nl: &mut MimoNonlinearityHandle) -> String {
+    format!("MimoNonlinearity({} drives × {} responses)", nl.inputs.len(), nl.outputs.len())
+}
+
 pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
     engine.register_type_with_name::<MimoNonlinearityHandle>("MimoNonlinearity");
     let c = ctx.clone();
     engine.register_fn("identify", move |r: &mut RigHandle, linear: FrfMatrixHandle, x: Dynamic, o: Map| {
         call(&c, || identify(&c, r, &linear, &x, o))
     });
-    engine.register_fn("to_string", |nl: &mut MimoNonlinearityHandle| {
-        format!("MimoNonlinearity({} drives × {} responses)", nl.inputs.len(), nl.outputs.len())
-    });
+    engine.register_fn("to_string", describe);
+    engine.register_fn("to_debug", describe);
 }
