@@ -229,6 +229,25 @@ fn band_noise_on_a_two_drive_rig_is_a_map_per_drive() {
     assert!((float(&m, "pink_rms") - 0.02).abs() < 1e-12);
 }
 
+/// Runs an example script from the repository root into `dir`: the strategy names and the row
+/// of run `run` of the table captioned "fractional error per run" (`None` for "-").
+fn run_example(script: &str, dir: &std::path::Path, run: usize) -> (Vec<String>, Vec<Option<f64>>) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_runner"))
+        .args(["run", script, "--out"])
+        .arg(dir)
+        .current_dir(root())
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(out.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    println!("{stdout}");
+    let table: Vec<&str> = stdout.lines().skip_while(|l| !l.starts_with("fractional error per run")).collect();
+    let header: Vec<String> = table[1].split_whitespace().skip(1).filter(|h| *h != "%").map(str::to_owned).collect();
+    let row: Vec<&str> = table[2 + run].split_whitespace().collect();
+    assert_eq!(row[0], run.to_string(), "{}", table[2 + run]);
+    (header, row[1..].iter().map(|v| v.parse().ok()).collect())
+}
+
 /// `runner run scripts/mimo/two_actuator.rhai`: the four strategies reach below 0.2% by run 9
 /// (measured: conventional 0.065, Broyden 0.129, sysid 0.041, inverse 0.064) and the report
 /// carries the error table and the convergence figure.
@@ -238,26 +257,30 @@ fn the_two_actuator_example_runs_end_to_end() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_runner"))
-        .args(["run", "scripts/mimo/two_actuator.rhai", "--out"])
-        .arg(dir.path())
-        .current_dir(root())
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
-    println!("{stdout}");
-    let table = stdout.lines().skip_while(|l| !l.starts_with("fractional error per run")).collect::<Vec<_>>();
-    assert_eq!(
-        table[1].split_whitespace().collect::<Vec<_>>(),
-        ["run", "conventional", "%", "broyden", "%", "sysid", "%", "inverse", "%"]
-    );
-    let run9: Vec<f64> = table[11].split_whitespace().skip(1).map(|v| v.parse().unwrap()).collect();
-    assert!(table[11].starts_with('9') && run9.len() == 4, "{}", table[11]);
-    assert!(run9.iter().all(|&e| e < 0.2), "run 9: {run9:?}");
+    let (header, run9) = run_example("scripts/mimo/two_actuator.rhai", dir.path(), 9);
+    assert_eq!(header, ["conventional", "broyden", "sysid", "inverse"]);
+    assert!(run9.iter().all(|e| e.is_some_and(|e| e < 0.2)), "run 9: {run9:?}");
     let html = std::fs::read_to_string(dir.path().join("report.html")).unwrap();
     assert!(html.contains("fractional error per run") && html.contains("<svg"));
     for f in ["convergence.svg", "time.svg", "frf_full.csv", "best_drive_sysid.csv"] {
         assert!(dir.path().join(f).exists(), "{f} missing");
     }
+}
+
+/// `runner run scripts/mimo/quarter_car.rhai` (one drive, two responses): at road rms 5 mm
+/// conventional, Broyden and G = Sxy Syy⁺ converge (measured at run 9: 0.353, 0.119, 0.096%);
+/// sysid with static polynomials diverges there (printed, not asserted).
+#[test]
+fn the_quarter_car_example_runs_end_to_end() {
+    if !root().join("models/quarter_car.fmu").exists() {
+        eprintln!("SKIPPED: models/quarter_car.fmu not built (run `cargo run --release -p fmu-pack -- quarter_car`)");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let (header, run9) = run_example("scripts/mimo/quarter_car.rhai", dir.path(), 9);
+    assert_eq!(header, ["conventional", "broyden", "sysid", "inverse"]);
+    for (k, limit) in [(0, 0.5), (1, 0.2), (3, 0.15)] {
+        assert!(run9[k].is_some_and(|e| e < limit), "{} run 9: {:?}", header[k], run9[k]);
+    }
+    assert!(dir.path().join("report.html").exists());
 }
