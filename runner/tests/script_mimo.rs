@@ -16,7 +16,7 @@ use runner::iterate::mimo::{
     identify_response_nonlinearity, iterate_mimo,
 };
 use runner::rig::Rig;
-use runner::signal::{Band, PeriodicNoise, RandomSpec, signal_rng};
+use runner::signal::{Band, MeasurementNoise, PeriodicNoise, RandomSpec, signal_rng};
 use runner::simulate::FmuSystem;
 use runner::study::{INVERSE_ESTIMATE_CUTOFF, make_target_per_channel, measure_frf_matrix};
 
@@ -71,7 +71,9 @@ fn script_iterations_equal_iterate_mimo_called_directly() {
          let b = iterate(r, t, broyden(full.frf), opts);
          let s = iterate(r, t, sysid(low.frf, id.nonlinearity), opts);
          let g = iterate(r, t, inverse(full.frf), opts);
+         let noisy = iterate(r, t, inverse(full.frf), #{ runs: 6, tol: 0.0, noise: 0.05 });
          #{ c: c.errors, b: b.errors, s: s.errors, g: g.errors, g_name: g.strategy,
+            noisy: noisy.errors, noisy_true: noisy.true_errors,
             s_front: s.channel_errors.y_front, s_rear: s.channel_errors.y_rear,
             replay: error_percent(t, simulate(r, s.best_drive)), best: s.best_error,
             per: channel_errors(t, simulate(r, s.best_drive)),
@@ -110,6 +112,21 @@ fn script_iterations_equal_iterate_mimo_called_directly() {
         go(&mut MimoConventional::from_inverse_bins(&full.inverse_estimate_bins(INVERSE_ESTIMATE_CUTOFF), n).unwrap());
     assert_same("inverse", &floats(&m, "g"), &g.error_percent());
     assert_eq!(m["g_name"].clone().into_string().unwrap(), "inverse");
+    let mut noisy_cfg = cfg.clone();
+    noisy_cfg.max_runs = 6;
+    noisy_cfg.noise = Some(MeasurementNoise { level: 0.05, seed: 5, reference_rms: None });
+    let g_bins = full.inverse_estimate_bins(INVERSE_ESTIMATE_CUTOFF);
+    let noisy = iterate_mimo(
+        &mut sys,
+        &target.response,
+        &mut MimoConventional::from_inverse_bins(&g_bins, n).unwrap(),
+        &noisy_cfg,
+    )
+    .unwrap();
+    assert_same("inverse, 5% noise", &floats(&m, "noisy"), &noisy.error_percent());
+    let true_errors: Vec<f64> =
+        std::iter::once(100.0).chain(noisy.runs.iter().map(|r| 100.0 * r.true_error.unwrap())).collect();
+    assert_same("inverse, 5% noise, noise-free", &floats(&m, "noisy_true"), &true_errors);
 
     let mut c_tilde = BlockCirculant::new(&low_fit.eval_bins(n, 64.0), n)
         .unwrap()
