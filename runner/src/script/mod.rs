@@ -1,7 +1,8 @@
 //! Experiments as rhai scripts: `runner run <script.rhai> [--set key=value ...] [--out DIR]`.
 //!
 //! One engine per run, with the API registered once ([`api`]): rigs, signals, simulation, FRFs,
-//! identification, iteration, files, plots and the HTML report. Scripts run in a sandbox
+//! identification, iteration, files, plots and the HTML report; on rigs with several channels
+//! the same functions take and return maps of channels, FRF matrices and the MIMO strategies. Scripts run in a sandbox
 //! ([`sandbox`]): no `import`/`eval`, limits on operations, call depth and container sizes, a
 //! wall-clock guard against endless loops, and writes only inside the output directory.
 //! Errors name the file, line and column with the source line and a caret. The API is

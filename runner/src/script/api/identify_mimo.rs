@@ -32,14 +32,19 @@ pub fn check_channels(function: &str, rig: &RigHandle, f: &FrfMatrixHandle) -> R
     Ok(())
 }
 
-/// The `cutoff` option: relative singular-value cutoff of the per-bin pseudo-inverse.
-pub fn pseudo_inverse(o: &Options) -> Result<PseudoInverse> {
-    let default = PseudoInverse::default();
-    let cutoff = o.f64("cutoff", default.relative_cutoff)?;
+/// The `cutoff` option: a relative singular-value cutoff in (0, 1).
+pub fn cutoff(o: &Options, default: f64) -> Result<f64> {
+    let cutoff = o.f64("cutoff", default)?;
     if !(cutoff > 0.0 && cutoff < 1.0) {
         return Err(o.invalid(format!("option 'cutoff' must be in (0, 1), got {cutoff}")));
     }
-    Ok(PseudoInverse { relative_cutoff: cutoff, ..default })
+    Ok(cutoff)
+}
+
+/// The per-bin pseudo-inverse with the `cutoff` option (default 1e-3).
+pub fn pseudo_inverse(o: &Options) -> Result<PseudoInverse> {
+    let default = PseudoInverse::default();
+    Ok(PseudoInverse { relative_cutoff: cutoff(o, default.relative_cutoff)?, ..default })
 }
 
 fn identify(ctx: &Context, rig: &RigHandle, linear: &FrfMatrixHandle, drive: &Dynamic, options: Map) -> Result<Map> {

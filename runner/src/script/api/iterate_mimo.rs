@@ -7,10 +7,10 @@ use std::sync::Arc;
 use rhai::{Dynamic, Engine, Map};
 
 use super::channels::{Side, channel_records, signal_map};
-use super::identify_mimo::{check_channels, pseudo_inverse};
+use super::identify_mimo::{check_channels, cutoff, pseudo_inverse};
 use super::iterate::{ITERATE_KEYS, Setup, floats, setup, stop_text};
 use super::{Counted, call, progress};
-use crate::circulant_block::BlockCirculant;
+use crate::circulant_block::{BlockCirculant, PseudoInverse};
 use crate::error::{Error, Result};
 use crate::iterate::mimo::{MimoBroyden, MimoConventional, MimoStrategy, MimoSystemIdentification, iterate_mimo};
 use crate::script::context::Context;
@@ -109,12 +109,12 @@ fn run(ctx: &Context, rig: &RigHandle, target: Map, strategy: &StrategyHandle, o
     Ok(out)
 }
 
-/// `conventional`/`broyden` options: the pseudo-inverse cutoff.
+/// `conventional` or `broyden` on an FRF matrix; the option is the pseudo-inverse's cutoff.
 fn inverted(
     function: &'static str,
     f: FrfMatrixHandle,
     options: Map,
-    make: fn(FrfMatrixHandle, crate::circulant_block::PseudoInverse) -> MimoStrategyHandle,
+    make: fn(FrfMatrixHandle, PseudoInverse) -> MimoStrategyHandle,
 ) -> Result<StrategyHandle> {
     let o = Options::new(function, options, &["cutoff"])?;
     Ok(StrategyHandle::Mimo(make(f, pseudo_inverse(&o)?)))
@@ -122,11 +122,7 @@ fn inverted(
 
 fn inverse(f: FrfMatrixHandle, options: Map) -> Result<StrategyHandle> {
     let o = Options::new("inverse", options, &["cutoff"])?;
-    let cutoff = o.f64("cutoff", INVERSE_ESTIMATE_CUTOFF)?;
-    if !(cutoff > 0.0 && cutoff < 1.0) {
-        return Err(o.invalid(format!("option 'cutoff' must be in (0, 1), got {cutoff}")));
-    }
-    Ok(StrategyHandle::Mimo(MimoStrategyHandle::Inverse(f, cutoff)))
+    Ok(StrategyHandle::Mimo(MimoStrategyHandle::Inverse(f, cutoff(&o, INVERSE_ESTIMATE_CUTOFF)?)))
 }
 
 pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
