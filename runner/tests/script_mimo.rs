@@ -79,6 +79,7 @@ fn script_iterations_equal_iterate_mimo_called_directly() {
             per: channel_errors(t, simulate(r, s.best_drive)),
             condition_max: full.condition_max, cond2: full.frf.condition(2.0), coh2: full.frf.coherence(\"y_rear\", 2.0),
             h: full.frf.at(2.0).y_rear.drive_front.re, a3: id.coefficients.drive_front.y_front[3],
+            q_rear: id.nonlinearity.q(#{ y_front: 0.05, y_rear: -0.02 }).drive_rear,
             x0: x.drive_front[5], x1: x.drive_rear[5], t0: t.y_front[5] }",
     );
     let m = run.ok();
@@ -144,6 +145,7 @@ fn script_iterations_equal_iterate_mimo_called_directly() {
     };
     let q = identify_response_nonlinearity(&x, &y, &mut c_tilde, &opts, Coupling::Full).unwrap();
     assert_eq!(float(&m, "a3"), q.terms[0][0].as_ref().unwrap().coefficients[3]);
+    assert_eq!(float(&m, "q_rear"), q.eval(&[vec![0.05], vec![-0.02]])[1][0]);
     let sysid = iterate_mimo(&mut sys, &target.response, &mut MimoSystemIdentification::new(c_tilde, q).unwrap(), &cfg)
         .unwrap();
     assert_same("sysid", &floats(&m, "s"), &sysid.error_percent());
@@ -205,6 +207,10 @@ fn multichannel_mistakes_are_errors_naming_the_channel_or_type() {
         ),
         ("measure_frf(r, #{}).frf.coherence(\"y_back\", 2.0)", &["'y_back' is not an output", "did you mean"]),
         ("measure_frf(r, #{}).frf.condition(20.0)", &["20 Hz is outside the measured band"]),
+        (
+            "identify(r, measure_frf(r, #{}).frf, x, #{}).nonlinearity.q(#{ y_front: 0.0 })",
+            &["q: the point lacks response 'y_rear'"],
+        ),
         (
             "let t = simulate(r, x); error_percent(t, #{ y_front: t.y_front })",
             &["the response lacks target channel 'y_rear'"],

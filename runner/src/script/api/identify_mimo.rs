@@ -14,7 +14,7 @@ use crate::error::{Error, Result};
 use crate::ident::{DegreeChoice, IdentOptions};
 use crate::iterate::mimo::{Coupling, averaged_response_mimo, identify_response_nonlinearity};
 use crate::script::context::Context;
-use crate::script::options::{MODE_KEYS, NOISE_KEYS, Options, keys};
+use crate::script::options::{MODE_KEYS, NOISE_KEYS, Options, keys, number};
 use crate::script::types::{FrfMatrixHandle, MimoNonlinearityHandle, RigHandle};
 
 /// An FRF matrix measured on another rig (other channel names) is an error naming both.
@@ -138,6 +138,25 @@ fn identify(ctx: &Context, rig: &RigHandle, linear: &FrfMatrixHandle, drive: &Dy
     Ok(out)
 }
 
+/// q at one response point `#{ response: value }` (every response): `#{ drive: q_i }`.
+fn q_at(nl: &MimoNonlinearityHandle, y: &Map) -> Result<Map> {
+    if let Some(k) = y.keys().find(|k| !nl.outputs.iter().any(|o| o == k.as_str())) {
+        return Err(Error::invalid(format!("q: '{k}' is not a response channel ({})", nl.outputs.join(", "))));
+    }
+    let point = nl
+        .outputs
+        .iter()
+        .map(|o| {
+            let v = y.get(o.as_str()).ok_or_else(|| Error::invalid(format!("q: the point lacks response '{o}'")))?;
+            number(v)
+                .filter(|x| x.is_finite())
+                .map(|x| vec![x])
+                .ok_or_else(|| Error::invalid(format!("q: response '{o}' must be a finite number, got {v}")))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(nl.inputs.iter().zip(nl.q.eval(&point)).map(|(d, q)| (d.as_str().into(), Dynamic::from_float(q[0]))).collect())
+}
+
 fn describe(nl: &mut MimoNonlinearityHandle) -> String {
     format!("MimoNonlinearity({} drives × {} responses)", nl.inputs.len(), nl.outputs.len())
 }
@@ -148,6 +167,8 @@ pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
     engine.register_fn("identify", move |r: &mut RigHandle, linear: FrfMatrixHandle, x: Dynamic, o: Map| {
         call(&c, || identify(&c, r, &linear, &x, o))
     });
+    let c = ctx.clone();
+    engine.register_fn("q", move |nl: &mut MimoNonlinearityHandle, y: Map| call(&c, || q_at(nl, &y)));
     engine.register_fn("to_string", describe);
     engine.register_fn("to_debug", describe);
 }
