@@ -10,11 +10,11 @@ use runner::RunMode;
 use runner::circulant_block::{BlockCirculant, PseudoInverse};
 use runner::frf::FitConfig;
 use runner::ident::{DegreeChoice, IdentOptions, RecordSelection};
-use runner::iterate::IterationConfig;
 use runner::iterate::mimo::{
     Coupling, MimoBroyden, MimoConventional, MimoStrategy, MimoSystemIdentification, averaged_response_mimo,
     identify_response_nonlinearity, iterate_mimo,
 };
+use runner::iterate::{GainPolicy, IterationConfig};
 use runner::rig::Rig;
 use runner::signal::{Band, MeasurementNoise, PeriodicNoise, RandomSpec, signal_rng};
 use runner::simulate::FmuSystem;
@@ -72,8 +72,9 @@ fn script_iterations_equal_iterate_mimo_called_directly() {
          let s = iterate(r, t, sysid(low.frf, id.nonlinearity), opts);
          let g = iterate(r, t, inverse(full.frf), opts);
          let noisy = iterate(r, t, inverse(full.frf), #{ runs: 6, tol: 0.0, noise: 0.05 });
+         let ls = iterate(r, t, broyden(full.frf), #{ runs: 6, tol: 0.0, line_search: true, dir: \"ls\" });
          #{ c: c.errors, b: b.errors, s: s.errors, g: g.errors, g_name: g.strategy,
-            noisy: noisy.errors, noisy_true: noisy.true_errors,
+            noisy: noisy.errors, noisy_true: noisy.true_errors, ls: ls.errors, ls_gains: ls.gains,
             s_front: s.channel_errors.y_front, s_rear: s.channel_errors.y_rear,
             replay: error_percent(t, simulate(r, s.best_drive)), best: s.best_error,
             per: channel_errors(t, simulate(r, s.best_drive)),
@@ -128,6 +129,26 @@ fn script_iterations_equal_iterate_mimo_called_directly() {
     let true_errors: Vec<f64> =
         std::iter::once(100.0).chain(noisy.runs.iter().map(|r| 100.0 * r.true_error.unwrap())).collect();
     assert_same("inverse, 5% noise, noise-free", &floats(&m, "noisy_true"), &true_errors);
+    let mut ls_cfg = cfg.clone();
+    ls_cfg.max_runs = 6;
+    ls_cfg.gain_policy = GainPolicy::Backtracking { min_gain: 0.5 / 16.0 };
+    let ls = iterate_mimo(
+        &mut sys,
+        &target.response,
+        &mut MimoBroyden::new(&full_bins, n, PseudoInverse::default()).unwrap(),
+        &ls_cfg,
+    )
+    .unwrap();
+    assert_same("broyden, line search", &floats(&m, "ls"), &ls.error_percent());
+    assert_same(
+        "broyden, line search gains",
+        &floats(&m, "ls_gains"),
+        &ls.runs.iter().map(|r| r.gain).collect::<Vec<_>>(),
+    );
+    // The run records are named by the rig's channels, with units.
+    let drive = runner::csv_io::Record::read(&run.out().join("ls/drive_006.csv")).unwrap();
+    assert_eq!(drive.names, ["drive_front", "drive_rear"]);
+    assert_eq!(drive.units, [Some("m".to_owned()), Some("m".to_owned())]);
 
     let mut c_tilde = BlockCirculant::new(&low_fit.eval_bins(n, 64.0), n)
         .unwrap()

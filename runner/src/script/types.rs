@@ -36,7 +36,8 @@ pub struct RigHandle {
     pub n: usize,
     pub drives: Vec<String>,
     pub responses: Vec<String>,
-    pub units: Vec<Option<String>>,
+    pub drive_units: Vec<Option<String>>,
+    pub response_units: Vec<Option<String>>,
 }
 
 impl RigHandle {

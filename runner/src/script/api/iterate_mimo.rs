@@ -13,6 +13,7 @@ use super::{Counted, call, progress};
 use crate::circulant_block::{BlockCirculant, PseudoInverse};
 use crate::error::{Error, Result};
 use crate::iterate::mimo::{MimoBroyden, MimoConventional, MimoStrategy, MimoSystemIdentification, iterate_mimo};
+use crate::iterate::{ChannelNames, Column};
 use crate::script::context::Context;
 use crate::script::options::{MODE_KEYS, NOISE_KEYS, Options, keys};
 use crate::script::types::{
@@ -69,7 +70,15 @@ fn run(ctx: &Context, rig: &RigHandle, target: Map, strategy: &StrategyHandle, o
         return Err(o.invalid(format!("the nonlinearity was identified on another rig than {}", rig.path)));
     }
     let target = channel_records("iterate", rig, Side::Response, &Dynamic::from_map(target), true)?;
-    let Setup { config: cfg, out_dir, label } = setup(ctx, &o, target.band, strategy.name())?;
+    let Setup { config: mut cfg, out_dir, label } = setup(ctx, &o, target.band, strategy.name())?;
+    // The run records name their columns by the rig's channels, as `runner iterate` does.
+    let columns = |names: &[String], units: &[Option<String>]| {
+        names.iter().zip(units).map(|(n, u)| Column::new(n, u.as_deref())).collect()
+    };
+    cfg.channel_names = Some(ChannelNames {
+        drives: columns(&rig.drives, &rig.drive_units),
+        responses: columns(&rig.responses, &rig.response_units),
+    });
     let band = cfg.band;
     let (mut built, ill_conditioned) = build(handle, target.n, rig.fs).map_err(|e| o.invalid(e))?;
     let outcome = {
@@ -98,6 +107,7 @@ fn run(ctx: &Context, rig: &RigHandle, target: Map, strategy: &StrategyHandle, o
     out.insert("errors".into(), floats(&errors));
     out.insert("true_errors".into(), true_errors.map_or(Dynamic::UNIT, |t| floats(&t)));
     out.insert("channel_errors".into(), channel_errors.into());
+    out.insert("gains".into(), floats(&outcome.runs.iter().map(|r| r.gain).collect::<Vec<_>>()));
     out.insert("stop".into(), stop_text(&outcome.stop).into());
     out.insert("runs".into(), (outcome.runs.len() as i64).into());
     out.insert("best_run".into(), (outcome.best_run as i64).into());

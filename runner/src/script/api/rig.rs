@@ -39,7 +39,8 @@ fn load(ctx: &Context, path: &str, overrides: Map) -> Result<RigHandle> {
         n: cfg.record_length,
         drives: cfg.drive.iter().map(|c| c.name.clone()).collect(),
         responses: cfg.response.iter().map(|c| c.name.clone()).collect(),
-        units: cfg.response.iter().map(|c| c.unit.clone()).collect(),
+        drive_units: cfg.drive.iter().map(|c| c.unit.clone()).collect(),
+        response_units: cfg.response.iter().map(|c| c.unit.clone()).collect(),
         system: Arc::new(Mutex::new(system)),
     };
     let mut fmu = ctx.fmu.lock().expect("not poisoned");
