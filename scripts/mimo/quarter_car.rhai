@@ -2,7 +2,8 @@
 // the 2 × 1 FRF matrix and the four MIMO strategies at a road rms of 5 mm. Sysid's static
 // polynomials of the responses cannot represent the asymmetric damper (a function of travel
 // rate), so it is expected to fail here; G = Sxy Syy⁺ is the exact inverse seen through both
-// responses.
+// responses. Measured at run 9, 5 mm: conventional 0.353%, Broyden 0.119%, inverse 0.096%, sysid
+// diverges; at --set level=0.01 only inverse converges (0.078%; conventional 50%, Broyden 13.7%).
 //   runner run scripts/mimo/quarter_car.rhai [--set level=0.005] [--set runs=9]
 let level = setting("level", 0.005);
 let runs = setting("runs", 9);
