@@ -5,12 +5,13 @@ use std::str::FromStr;
 use num_complex::Complex64;
 
 use crate::error::{Error, Result};
-use crate::frf::{FitConfig, Frf, FrfConfig, FrfMode, RationalModel, fit_rational, measure};
+use crate::frf::{FitConfig, Frf, FrfConfig, FrfMode, RationalModel, fit_rational_divided, measure};
 use crate::ident::{
-    DegreeChoice, IdentOptions, Nonlinearity, RecordSelection, averaged_response, identify_nonlinearity,
+    DegreeChoice, IdentOptions, Nonlinearity, RecordSelection, averaged_response, held_drive, identify_nonlinearity,
 };
 use crate::iterate::{Broyden, Conventional, Strategy, SystemIdentification};
 use crate::signal::{Band, MeasurementNoise, PeriodicNoise, RandomSpec, signal_rng, sine};
+use crate::simulate::AppliedHold;
 use crate::system::{RunMode, System};
 
 /// The Jacobian strategy of an iteration (paper sections 3–5).
@@ -74,6 +75,10 @@ pub struct StudySetup {
     pub ident_repeats: usize,
     pub degree: DegreeChoice,
     pub selection: RecordSelection,
+    /// The rig's hold, when known: sysid then fits the FRF without it (H1/S, the continuous-time
+    /// plant), q to S·x − C̃y, and models x = S⁻¹(C̃y + q(y)) (see `ident::held_drive`). `None`:
+    /// the fit of H1 and the bare x, as before (right only when the hold is negligible).
+    pub hold: Option<AppliedHold>,
 }
 
 impl StudySetup {
@@ -93,6 +98,7 @@ impl StudySetup {
             ident_repeats: 5,
             degree: DegreeChoice::Fixed(3),
             selection: RecordSelection::Trim { fraction: 0.1 },
+            hold: None,
         }
     }
 
@@ -123,7 +129,23 @@ pub struct Identification {
     /// The averaged response.
     pub response: Vec<f64>,
     pub options: IdentOptions,
+    /// The hold the fit accounted for: q was fitted against S·drive.
+    pub hold: Option<AppliedHold>,
     pub nonlinearity: Nonlinearity,
+}
+
+impl Identification {
+    /// The drive the fit used: the held drive S·x with a hold, else x.
+    pub fn fitted_drive(&self) -> Result<Vec<f64>> {
+        fitted_drive(&self.drive, self.hold, self.options.sample_rate)
+    }
+}
+
+fn fitted_drive(drive: &[f64], hold: Option<AppliedHold>, fs: f64) -> Result<Vec<f64>> {
+    match hold {
+        Some(hold) => held_drive(drive, hold, fs),
+        None => Ok(drive.to_vec()),
+    }
 }
 
 /// A strategy and what it was built from.
@@ -141,7 +163,9 @@ pub fn whole_period_frequency(f_hz: f64, n: usize, fs: f64) -> f64 {
 }
 
 /// H1 of `frames` periodic-noise frames of `n` samples over `band` at drive rms `rms` (two
-/// lead-in periods discarded), smoothed by the rational 1/2 fit over the band.
+/// lead-in periods discarded), smoothed by the rational 1/2 fit over the band. With a `hold`
+/// the fit is of H1/S: the continuous-time plant without the hold.
+#[allow(clippy::too_many_arguments)]
 pub fn measure_smoothed_frf(
     system: &mut dyn System,
     n: usize,
@@ -150,6 +174,7 @@ pub fn measure_smoothed_frf(
     frames: usize,
     seed: u64,
     noise: Option<MeasurementNoise>,
+    hold: Option<AppliedHold>,
 ) -> Result<MeasuredFrf> {
     let cfg = FrfConfig {
         excitation: RandomSpec::white(band.lo, band.hi, rms),
@@ -161,8 +186,12 @@ pub fn measure_smoothed_frf(
         ..FrfConfig::default()
     };
     let frf = measure(system, &cfg)?;
-    let model = fit_rational(&frf, &FitConfig::default())?;
-    let bins = model.eval_bins(n, system.sample_rate());
+    let fs = system.sample_rate();
+    let model = fit_rational_divided(&frf, &FitConfig::default(), |f| match hold {
+        Some(hold) => hold.transfer(f, fs),
+        None => Complex64::new(1.0, 0.0),
+    })?;
+    let bins = model.eval_bins(n, fs);
     Ok(MeasuredFrf { frf, model, bins, rms })
 }
 
@@ -192,21 +221,43 @@ pub fn identify(
         lowpass_hz: setup.ident_lowpass_hz(fs),
         sample_rate: fs,
     };
-    let nonlinearity = identify_nonlinearity(&drive, &response, c_tilde_bins, &options)?;
-    Ok(Identification { excitation: setup.ident, frequency_hz, drive, response, options, nonlinearity })
+    let fitted = fitted_drive(&drive, setup.hold, fs)?;
+    let nonlinearity = identify_nonlinearity(&fitted, &response, c_tilde_bins, &options)?;
+    Ok(Identification {
+        excitation: setup.ident,
+        frequency_hz,
+        drive,
+        response,
+        options,
+        hold: setup.hold,
+        nonlinearity,
+    })
 }
 
 /// Measures what `setup.method` needs on `system` and builds the strategy for `n`-sample records.
 pub fn build_strategy(system: &mut dyn System, n: usize, setup: &StudySetup) -> Result<BuiltStrategy> {
     setup.band.check_nyquist(system.sample_rate())?;
-    let frf =
-        measure_smoothed_frf(system, n, setup.band, setup.frf_rms, setup.frf_frames, setup.frf_seed, setup.noise)?;
+    // Only sysid's model is continuous-time (x = S⁻¹(C̃y + q(y))); C_h is the sampled FRF.
+    let fit_hold = setup.hold.filter(|_| setup.method == Method::Sysid);
+    let frf = measure_smoothed_frf(
+        system,
+        n,
+        setup.band,
+        setup.frf_rms,
+        setup.frf_frames,
+        setup.frf_seed,
+        setup.noise,
+        fit_hold,
+    )?;
     let (strategy, identification): (Box<dyn Strategy>, _) = match setup.method {
         Method::Conventional => (Box::new(Conventional::new(&frf.bins, n)?), None),
         Method::Broyden => (Box::new(Broyden::new(&frf.bins, n)?), None),
         Method::Sysid => {
             let ident = identify(system, &frf.bins, n, setup)?;
-            let s = SystemIdentification::new(&frf.bins, ident.nonlinearity.polynomial.clone(), n)?;
+            let mut s = SystemIdentification::new(&frf.bins, ident.nonlinearity.polynomial.clone(), n)?;
+            if let Some(hold) = setup.hold {
+                s = s.with_hold(hold, system.sample_rate())?;
+            }
             (Box::new(s), Some(ident))
         }
     };
