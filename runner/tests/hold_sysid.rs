@@ -8,11 +8,11 @@
 
 use std::path::{Path, PathBuf};
 
+use runner::RunMode;
 use runner::iterate::{IterationConfig, iterate};
 use runner::signal::Band;
 use runner::simulate::{AppliedHold, FmuSystem};
 use runner::study::{Method, StudySetup, build_strategy, make_target};
-use runner::RunMode;
 
 const N: usize = 2048;
 const PERIODIC: RunMode = RunMode::Periodic { lead_in: 2 };

@@ -203,7 +203,6 @@ fn multichannel_mistakes_are_errors_naming_the_channel_or_type() {
             "let t = simulate(r, x); iterate(r, t.y_front, conventional(measure_frf(r, #{}).frf))",
             &["pass the target as a map"],
         ),
-        ("plot_frf(\"f.svg\", measure_frf(r, #{}).frf)", &["plot_frf: FRF-matrix plots are not available yet"]),
         (
             "let d = rig(RIG); let f = measure_frf(r, #{}).frf; identify(d, f, #{ drive: sine(d, #{ freq: 1.0 }) }, #{})",
             &["identify: the FRF matrix is of outputs y_front, y_rear", "duffing.yaml"],
@@ -309,6 +308,12 @@ fn the_two_actuator_example_runs_end_to_end() {
     for f in ["convergence.svg", "time.svg", "frf_full.csv", "best_drive_sysid.csv"] {
         assert!(dir.path().join(f).exists(), "{f} missing");
     }
+    // the FRF-matrix figure: one panel per entry, inlined in the report
+    let svg = std::fs::read_to_string(dir.path().join("frf_full.svg")).unwrap();
+    for entry in ["y_front / drive_front", "y_front / drive_rear", "y_rear / drive_front", "y_rear / drive_rear"] {
+        assert!(svg.contains(entry), "panel {entry} missing");
+    }
+    assert!(html.contains("FRF matrix at the full level"));
 }
 
 /// `runner run scripts/mimo/quarter_car.rhai` (one drive, two responses): at road rms 5 mm

@@ -23,6 +23,9 @@ table("FRF matrices (rational 3/4 fit per entry)", ["level", "rms", "worst condi
       [["full", level, full.condition_max, full.coherence_min, full.residual],
        ["low", 0.1 * level, low.condition_max, low.coherence_min, low.residual]]);
 write_frf_matrix("frf_full.csv", full.frf);
+plot_frf("frf_full.svg", full.frf);
+figure("FRF matrix at the full level: |H| per entry (raw H1 and fit), multiple coherence, condition number.",
+    "frf_full.svg");
 
 // Sysid: q_i(y) = Σ_j q_ij(y_j), cubic, fitted to 5 averaged runs of per-channel noise at the target level.
 let id = identify(r, low.frf, band_noise(r, #{ lo: band[0], hi: band[1], rms: level, seed: 99 }), #{ degree: 3 });

@@ -1,16 +1,18 @@
-//! SVG figures written into the output directory: convergence, FRF, nonlinearity scatter, time
-//! history. Each returns the path written.
+//! SVG figures written into the output directory: convergence, FRF (one channel or a matrix),
+//! nonlinearity scatter, time history. Each returns the path written.
 
 use std::sync::Arc;
 
 use rhai::{Array, Dynamic, Engine, Map};
 
 use super::call;
+use crate::circulant_block::PseudoInverse;
 use crate::error::{Error, Result};
 use crate::plot;
 use crate::script::context::Context;
 use crate::script::options::{Options, number};
 use crate::script::types::{FrfHandle, FrfMatrixHandle, NonlinearityHandle, Signal};
+use crate::study::{MimoChannel, ill_conditioned_raw_bins, write_frf_matrix_svg};
 
 fn field<T: Clone + 'static>(function: &str, map: &Map, key: &str, what: &str) -> Result<T> {
     let v = map.get(key).ok_or_else(|| Error::invalid(format!("{function}: entry lacks '{key}' ({what})")))?;
@@ -48,6 +50,19 @@ fn convergence(ctx: &Context, file: &str, title: &str, series: Array) -> Result<
 fn frf(ctx: &Context, file: &str, f: &FrfHandle) -> Result<String> {
     let path = ctx.out_path(file)?;
     plot::frf::write_svg(&path, &f.raw, Some(&f.model), None)?;
+    Ok(path.display().to_string())
+}
+
+fn labels(names: &[String]) -> Vec<MimoChannel<'_>> {
+    names.iter().map(|n| MimoChannel { name: n, unit: None }).collect()
+}
+
+/// One panel per entry (raw H1 and fit), multiple coherence and condition number; bins the
+/// default pseudo-inverse would regularise are marked.
+fn frf_matrix(ctx: &Context, file: &str, f: &FrfMatrixHandle) -> Result<String> {
+    let path = ctx.out_path(file)?;
+    let marked = ill_conditioned_raw_bins(&f.raw, PseudoInverse::default());
+    write_frf_matrix_svg(&path, &f.raw, Some(&f.model), &labels(&f.inputs), &labels(&f.outputs), &marked)?;
     Ok(path.display().to_string())
 }
 
@@ -109,13 +124,7 @@ pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
     let c = ctx.clone();
     engine.register_fn("plot_frf", move |file: &str, f: FrfHandle| call(&c, || frf(&c, file, &f)));
     let c = ctx.clone();
-    engine.register_fn("plot_frf", move |_file: &str, _f: FrfMatrixHandle| {
-        call(&c, || -> Result<String> {
-            Err(Error::invalid(
-                "plot_frf: FRF-matrix plots are not available yet; write the table with write_frf_matrix(file, frf)",
-            ))
-        })
-    });
+    engine.register_fn("plot_frf", move |file: &str, f: FrfMatrixHandle| call(&c, || frf_matrix(&c, file, &f)));
     let c = ctx.clone();
     engine.register_fn("plot_scatter", move |file: &str, title: &str, ident: Map| {
         call(&c, || scatter(&c, file, title, ident))
