@@ -133,6 +133,11 @@ pub struct IterateArgs {
     /// Polynomial degree of q, or `auto` (lowest BIC up to 7).
     #[arg(long, default_value = "3", value_parser = parse_degree)]
     degree: DegreeChoice,
+    /// MIMO sysid: fit q in the coordinates of this response channel and its rate (d/dt), each
+    /// shaped by the identity and a double integral, instead of static polynomials of every
+    /// response (e.g. `travel` on the quarter car, whose damper is a function of travel rate).
+    #[arg(long, value_name = "CHANNEL")]
+    sysid_rate_of: Option<String>,
     /// Time-history window T0:T1 in seconds for the report.
     #[arg(long, default_value = "0:8", value_parser = parse_window)]
     window: (f64, f64),

@@ -12,8 +12,8 @@ use crate::error::{Error, Result};
 use crate::frf::{FitConfig, FrfMatrix, FrfMatrixConfig, measure_matrix};
 use crate::ident::{DegreeChoice, IdentOptions, RecordSelection};
 use crate::iterate::mimo::{
-    Coupling, MimoBroyden, MimoConventional, MimoOutcome, MimoStrategy, MimoSystemIdentification,
-    averaged_response_mimo, identify_response_nonlinearity,
+    MimoBroyden, MimoConventional, MimoOutcome, MimoStrategy, MimoSystemIdentification, SysidStructure,
+    averaged_response_mimo, identify_response_nonlinearity, identify_transformed_nonlinearity,
 };
 use crate::plot::convergence::{self, ConvergenceSeries};
 use crate::report::{Block, Report};
@@ -48,7 +48,8 @@ pub enum MimoMethod {
     Conventional,
     /// C_h⁺ plus rank-one updates on the stacked vector.
     Broyden,
-    /// C̃ = pinv of the low-level FRF matrix plus static polynomials of the responses.
+    /// C̃ = pinv of the low-level FRF matrix plus polynomials of the responses
+    /// ([`MimoSetup::sysid_structure`]).
     Sysid,
     /// The inverse FRF estimated directly, G = Sxy Syy⁺, at the full level (no smoothing).
     Inverse,
@@ -86,7 +87,7 @@ impl FromStr for MimoMethod {
 pub const INVERSE_ESTIMATE_CUTOFF: f64 = 1e-6;
 
 /// Everything [`build_mimo_strategy`] needs beyond the rig and the record length.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct MimoSetup {
     pub method: MimoMethod,
     pub band: Band,
@@ -103,6 +104,9 @@ pub struct MimoSetup {
     pub ident_seed: u64,
     pub ident_repeats: usize,
     pub degree: usize,
+    /// Sysid: static polynomials of the responses (default; `degree` applies) or polynomials of
+    /// transformed coordinates (each term has its own degree).
+    pub sysid_structure: SysidStructure,
     pub pseudo_inverse: PseudoInverse,
 }
 
@@ -177,8 +181,17 @@ pub fn build_mimo_strategy(system: &mut dyn System, n: usize, setup: &MimoSetup)
                 lowpass_hz: setup.noise.map(|_| (3.0 * setup.band.hi).min(0.49 * fs)),
                 sample_rate: fs,
             };
-            let q = identify_response_nonlinearity(&x, &y, &mut c_tilde, &options, Coupling::Full)?;
-            (Box::new(MimoSystemIdentification::new(c_tilde, q)?), inverted.warnings.len())
+            let strategy: Box<dyn MimoStrategy> = match &setup.sysid_structure {
+                SysidStructure::Static(coupling) => {
+                    let q = identify_response_nonlinearity(&x, &y, &mut c_tilde, &options, *coupling)?;
+                    Box::new(MimoSystemIdentification::new(c_tilde, q)?)
+                }
+                SysidStructure::Transformed(structure) => {
+                    let q = identify_transformed_nonlinearity(&x, &y, &mut c_tilde, &options, structure)?;
+                    Box::new(MimoSystemIdentification::new(c_tilde, q)?)
+                }
+            };
+            (strategy, inverted.warnings.len())
         }
     };
     Ok(BuiltMimoStrategy { strategy, frf, ill_conditioned_bins: warnings })

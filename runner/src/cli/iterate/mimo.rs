@@ -9,7 +9,7 @@ use crate::circulant_block::PseudoInverse;
 use crate::csv_io::Record;
 use crate::error::{Error, Result};
 use crate::iterate::IterationConfig;
-use crate::iterate::mimo::iterate_mimo;
+use crate::iterate::mimo::{SysidStructure, displacement_and_rate, iterate_mimo};
 use crate::rpc3::{self, WriteOptions};
 use crate::signal::{Band, MeasurementNoise, rms};
 use crate::simulate::FmuSystem;
@@ -85,6 +85,15 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
         }
     };
     let noise = args.noise.map(|level| MeasurementNoise { level, seed: args.noise_seed, reference_rms: None });
+    let sysid_structure = match &args.sysid_rate_of {
+        None => SysidStructure::default(),
+        Some(name) => {
+            let channel = response_names.iter().position(|r| r == name).ok_or_else(|| {
+                Error::invalid(format!("--sysid-rate-of: no response channel '{name}' (rig has {response_names:?})"))
+            })?;
+            SysidStructure::Transformed(displacement_and_rate(channel, response_names.len(), degree, band, fs)?)
+        }
+    };
     let setup = MimoSetup {
         method,
         band,
@@ -98,6 +107,7 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
         ident_seed: args.ident_seed,
         ident_repeats: args.ident_repeats,
         degree,
+        sysid_structure,
         pseudo_inverse: PseudoInverse::default(),
     };
     let progress = spinner(format!("measuring the {} × {} FRF matrix", response_names.len(), drive_names.len()), quiet);
@@ -178,9 +188,15 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
         configuration.push((
             "identification".to_owned(),
             format!(
-                "periodic noise rms {:.4e} per drive (seed {} + channel), {} runs averaged, cubic-style degree {}, \
-                 full coupling",
-                setup.ident_rms, setup.ident_seed, setup.ident_repeats, degree
+                "periodic noise rms {:.4e} per drive (seed {} + channel), {} runs averaged, degree {}, {}",
+                setup.ident_rms,
+                setup.ident_seed,
+                setup.ident_repeats,
+                degree,
+                match &args.sysid_rate_of {
+                    None => "static polynomials of every response (full coupling)".to_owned(),
+                    Some(c) => format!("polynomials of {c} and d/dt {c}, shaped by identity and double integral"),
+                }
             ),
         ));
     }

@@ -95,23 +95,11 @@ pub fn identify_response_nonlinearity(
     };
     let (n_in, n_out) = (c_tilde.rows(), c_tilde.cols());
     let n = c_tilde.len();
-    if x.len() != n_in || y.len() != n_out || x.iter().chain(y).any(|c| c.len() != n) {
-        return Err(Error::invalid(format!(
-            "identification needs {n_in} drive and {n_out} response channels of {n} samples, got {} and {}",
-            x.len(),
-            y.len()
-        )));
-    }
+    check_identification_records(x, y, n_in, n_out, n)?;
     if coupling == Coupling::Diagonal && n_in != n_out {
         return Err(Error::invalid(format!("diagonal coupling needs a square rig, this one is {n_out} × {n_in}")));
     }
-    let (x, y): (Record, Record) = match options.lowpass_hz {
-        Some(cut) => {
-            let mut lp = BandLimiter::new(Band::new(0.0, cut)?, n, options.sample_rate)?;
-            (x.iter().map(|c| lp.apply(c)).collect(), y.iter().map(|c| lp.apply(c)).collect())
-        }
-        None => (x.to_vec(), y.to_vec()),
-    };
+    let (x, y) = lowpassed(x, y, options, n)?;
     let cy = c_tilde.apply(&y);
     let w = options.selection.weights(n)?;
     let weight_sum: f64 = w.iter().sum();
@@ -137,6 +125,35 @@ pub fn identify_response_nonlinearity(
         residual_rms.push((rss / weight_sum).sqrt());
     }
     Ok(ResponseNonlinearity { terms, residual_rms })
+}
+
+/// Checks the identification records: `n_in` drive and `n_out` response channels of `n` samples.
+pub(super) fn check_identification_records(
+    x: &[Vec<f64>],
+    y: &[Vec<f64>],
+    n_in: usize,
+    n_out: usize,
+    n: usize,
+) -> Result<()> {
+    if x.len() != n_in || y.len() != n_out || x.iter().chain(y).any(|c| c.len() != n) {
+        return Err(Error::invalid(format!(
+            "identification needs {n_in} drive and {n_out} response channels of {n} samples, got {} and {}",
+            x.len(),
+            y.len()
+        )));
+    }
+    Ok(())
+}
+
+/// Drive and response low-passed to `options.lowpass_hz` (DESIGN.md note 3), or as they are.
+pub(super) fn lowpassed(x: &[Vec<f64>], y: &[Vec<f64>], options: &IdentOptions, n: usize) -> Result<(Record, Record)> {
+    Ok(match options.lowpass_hz {
+        Some(cut) => {
+            let mut lp = BandLimiter::new(Band::new(0.0, cut)?, n, options.sample_rate)?;
+            (x.iter().map(|c| lp.apply(c)).collect(), y.iter().map(|c| lp.apply(c)).collect())
+        }
+        None => (x.to_vec(), y.to_vec()),
+    })
 }
 
 /// Weighted least squares of r ≈ a0 + Σ_j Σ_{k=1..d} a_jk y_j^k, each y_j scaled to [-1, 1],

@@ -4,7 +4,8 @@
 //! The SISO engine in [`crate::iterate`] is unchanged; these types mirror it for several
 //! channels. The block-circulant C_h ([`crate::circulant_block`]) replaces the circulant, the
 //! per-bin pseudo-inverse replaces 1/H, and sysid's nonlinearity becomes a set of static
-//! polynomials of the response channels (see [`ResponseNonlinearity`]).
+//! polynomials of the response channels (see [`ResponseNonlinearity`]) or of linearly
+//! transformed coordinates (see [`TransformedNonlinearity`]).
 
 mod broyden;
 mod conventional;
@@ -12,10 +13,17 @@ mod engine;
 mod identify;
 mod strategy;
 mod sysid;
+mod transform;
+mod transformed;
 
 pub use broyden::MimoBroyden;
 pub use conventional::MimoConventional;
 pub use engine::{MimoOutcome, MimoRunRecord, iterate_mimo};
 pub use identify::{Coupling, ResponseNonlinearity, averaged_response_mimo, identify_response_nonlinearity};
 pub use strategy::{MimoStrategy, Record};
-pub use sysid::MimoSystemIdentification;
+pub use sysid::{InverseNonlinearity, MimoSystemIdentification};
+pub use transform::{Coordinate, Operator, OperatorBank, TermSpec};
+pub use transformed::{
+    Curve, SysidStructure, TransformedNonlinearity, TransformedStructure, displacement_and_rate,
+    identify_transformed_nonlinearity,
+};
