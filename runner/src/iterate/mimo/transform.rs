@@ -74,8 +74,10 @@ impl Coordinate {
 }
 
 /// One term of the transformed nonlinearity: a polynomial of `degree` (no constant) in the
-/// coordinate, plus b|z| if `abs`, whose output is passed through each operator of `shaping`
-/// with its own coefficients per drive channel (`[Operator::Identity]` is the paper's static form).
+/// coordinate, plus b|z| if `abs`, plus `hinges` ramps (z − c_j)₊ with knots at quantiles of the
+/// identification data (a linear spline), whose output is passed through each operator of
+/// `shaping` with its own coefficients per drive channel (`[Operator::Identity]` is the paper's
+/// static form).
 #[derive(Clone, Debug, PartialEq)]
 pub struct TermSpec {
     pub coordinate: Coordinate,
@@ -83,13 +85,17 @@ pub struct TermSpec {
     /// Adds |z| to the basis: the kink of a law whose slope differs on the two sides of zero
     /// (an asymmetric damper), which low even powers only smear.
     pub abs: bool,
+    /// Ramps (z − c_j)₊ at the j/(hinges + 1) quantiles of z: a blow-off knee or a bump stop's
+    /// onset, and linear (not polynomial) growth beyond the data, so q′ stays bounded where the
+    /// iteration leaves the identified range.
+    pub hinges: usize,
     pub shaping: Vec<Operator>,
 }
 
 impl TermSpec {
     /// A polynomial of `degree` in the coordinate, added to every drive channel as it is.
     pub fn new(coordinate: Coordinate, degree: usize) -> TermSpec {
-        TermSpec { coordinate, degree, abs: false, shaping: vec![Operator::Identity] }
+        TermSpec { coordinate, degree, abs: false, hinges: 0, shaping: vec![Operator::Identity] }
     }
 }
 

@@ -58,20 +58,24 @@ impl TransformedStructure {
     }
 }
 
-/// q(z) = a_1 z + … + a_d z^d + b|z| (the constant lives in the model's offset).
+/// q(z) = a_1 z + … + a_d z^d + b|z| + Σ_j s_j (z − c_j)₊ (the constant lives in the model's
+/// offset).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Curve {
     /// Ascending powers; `powers.coefficients[0]` is unused (zero).
     pub powers: Polynomial,
     pub abs: f64,
+    /// (knot c_j, slope s_j) of each ramp.
+    pub hinges: Vec<(f64, f64)>,
 }
 
 impl Curve {
     pub fn new(powers: Vec<f64>, abs: f64) -> Curve {
-        Curve { powers: Polynomial::new(powers), abs }
+        Curve { powers: Polynomial::new(powers), abs, hinges: Vec::new() }
     }
     pub fn eval(&self, z: f64) -> f64 {
-        self.powers.eval(z) + self.abs * z.abs()
+        let ramps: f64 = self.hinges.iter().map(|&(c, s)| s * (z - c).max(0.0)).sum();
+        self.powers.eval(z) + self.abs * z.abs() + ramps
     }
     /// q′(z), with sign(0) = 0 at the kink.
     pub fn derivative(&self, z: f64) -> f64 {
@@ -82,10 +86,12 @@ impl Curve {
         } else {
             0.0
         };
-        self.powers.derivative(z) + self.abs * sign
+        let ramps: f64 = self.hinges.iter().filter(|&&(c, _)| z > c).map(|&(_, s)| s).sum();
+        self.powers.derivative(z) + self.abs * sign + ramps
     }
     fn coefficients(&self) -> impl Iterator<Item = &f64> {
-        self.powers.coefficients.iter().chain(std::iter::once(&self.abs))
+        let hinges = self.hinges.iter().flat_map(|(c, s)| [c, s]);
+        self.powers.coefficients.iter().chain(std::iter::once(&self.abs)).chain(hinges)
     }
 }
 
@@ -213,6 +219,16 @@ impl TransformedNonlinearity {
     }
 }
 
+/// One basis function of the least squares, in the coordinate scaled to [-1, 1].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Basis {
+    Constant,
+    Power(usize),
+    Abs,
+    /// The j-th ramp.
+    Hinge(usize),
+}
+
 /// Fits the transformed model to r = x − C̃y (eq. 18 generalised) by one SVD least squares shared
 /// by all drive channels. Low-pass and record selection as in
 /// [`super::identify_response_nonlinearity`]; the degree is each term's own.
@@ -246,8 +262,9 @@ pub fn identify_transformed_nonlinearity(
     )?;
     let z = model.coordinates(&y)?;
 
-    // Columns: the constant, then M_m((z_k/s_k)^p) for every term k, shaping m, power p (and |z|).
-    let mut columns: Vec<(usize, usize, usize, Vec<f64>)> = vec![(usize::MAX, 0, 0, project(vec![1.0; n]))];
+    // Columns: the constant, then M_m(φ(z_k/s_k)) for every term k, shaping m and basis function φ.
+    let mut columns: Vec<(usize, usize, Basis, Vec<f64>)> =
+        vec![(usize::MAX, 0, Basis::Constant, project(vec![1.0; n]))];
     let mut scales = Vec::with_capacity(z.len());
     for (k, (term, zk)) in structure.terms.iter().zip(&z).enumerate() {
         let s = used.iter().map(|&i| zk[i].abs()).fold(0.0, f64::max);
@@ -258,14 +275,29 @@ pub fn identify_transformed_nonlinearity(
             )));
         }
         scales.push(s);
+        let mut sorted: Vec<f64> = used.iter().map(|&i| zk[i]).collect();
+        sorted.sort_by(f64::total_cmp);
+        let knots: Vec<f64> = (1..=term.hinges).map(|j| sorted[j * sorted.len() / (term.hinges + 1)]).collect();
+        for curve in model.curves.iter_mut().flat_map(|row| &mut row[k]) {
+            curve.hinges = knots.iter().map(|&c| (c, 0.0)).collect();
+        }
+        let mut basis: Vec<Basis> = (1..=term.degree).map(Basis::Power).collect();
+        basis.extend(term.abs.then_some(Basis::Abs));
+        basis.extend((0..term.hinges).map(Basis::Hinge));
         for (m, &op) in term.shaping.iter().enumerate() {
-            // Power 0 stands for |z|.
-            for p in (if term.abs { 0 } else { 1 })..=term.degree {
-                let power: Vec<f64> =
-                    zk.iter().map(|v| if p == 0 { (v / s).abs() } else { (v / s).powi(p as i32) }).collect();
+            for &b in &basis {
+                let phi: Vec<f64> = zk
+                    .iter()
+                    .map(|v| match b {
+                        Basis::Power(p) => (v / s).powi(p as i32),
+                        Basis::Abs => (v / s).abs(),
+                        Basis::Hinge(j) => ((v - knots[j]) / s).max(0.0),
+                        Basis::Constant => 1.0,
+                    })
+                    .collect();
                 let mut col = vec![0.0; n];
-                model.bank.apply_into(op, &power, &mut col);
-                columns.push((k, m, p, project(col)));
+                model.bank.apply_into(op, &phi, &mut col);
+                columns.push((k, m, b, project(col)));
             }
         }
     }
@@ -297,15 +329,17 @@ pub fn identify_transformed_nonlinearity(
         let mut offset = 0.0;
         for (c, &col) in keep.iter().enumerate() {
             let value = solution[(c, i)] / norms[col];
-            let (k, m, p, _) = &columns[col];
-            if *k == usize::MAX {
+            let (k, m, b, _) = columns[col];
+            if b == Basis::Constant {
                 offset = value;
                 continue;
             }
-            let curve = &mut model.curves[i][*k][*m];
-            match *p {
-                0 => curve.abs = value / scales[*k],
-                p => curve.powers.coefficients[p] = value / scales[*k].powi(p as i32),
+            let curve = &mut model.curves[i][k][m];
+            match b {
+                Basis::Power(p) => curve.powers.coefficients[p] = value / scales[k].powi(p as i32),
+                Basis::Abs => curve.abs = value / scales[k],
+                Basis::Hinge(j) => curve.hinges[j].1 = value / scales[k],
+                Basis::Constant => {}
             }
         }
         model.offset[i] = offset;
@@ -330,13 +364,14 @@ impl Default for SysidStructure {
 }
 
 /// Displacement-and-rate coordinates of response channel `channel` (of `n_outputs`): a polynomial
-/// of `degree` in the channel and one in its derivative, each shaped by the identity and a double
-/// integral, derivatives up to three times the drive band's top (its harmonics, below 0.49 fs),
-/// fitted in the drive band.
+/// of `degree` in the channel and one in its derivative plus |rate|, each shaped by the identity
+/// and a double integral, derivatives up to three times the drive band's top (its harmonics,
+/// below 0.49 fs), fitted in the drive band.
 ///
-/// Why this shaping: a force between two masses that reaches a base drive (the quarter car's
-/// damper and bump stop, between body and wheel, with the road under the tyre) enters the road
-/// as ∬F/m_s + F (m_s + m_u)/(m_s k_t): a double integral plus a constant.
+/// Why this form: a force between two masses that reaches a base drive (the quarter car's damper
+/// and bump stop, between body and wheel, with the road under the tyre) enters the road as
+/// ∬F/m_s + F (m_s + m_u)/(m_s k_t): a double integral plus a constant. |rate| is the kink of a
+/// damper that is stiffer in rebound than in bump.
 pub fn displacement_and_rate(
     channel: usize,
     n_outputs: usize,
@@ -348,14 +383,15 @@ pub fn displacement_and_rate(
     if channel >= n_outputs {
         return Err(Error::invalid(format!("response channel {channel} does not exist (the rig has {n_outputs})")));
     }
-    let term = |op| TermSpec {
+    let term = |op, abs| TermSpec {
         coordinate: Coordinate::channel(channel, n_outputs, op),
         degree,
-        abs: false,
+        abs,
+        hinges: 0,
         shaping: vec![Operator::Identity, Operator::DoubleIntegral],
     };
     Ok(TransformedStructure {
-        terms: vec![term(Operator::Identity), term(Operator::Derivative)],
+        terms: vec![term(Operator::Identity, false), term(Operator::Derivative, true)],
         band,
         fit_band: Some(drive_band),
     })
@@ -396,12 +432,14 @@ mod tests {
                     coordinate: Coordinate::channel(1, 2, Identity),
                     degree: 3,
                     abs: false,
+                    hinges: 0,
                     shaping: vec![Identity],
                 },
                 TermSpec {
                     coordinate: Coordinate { weights: vec![1.0, -0.5], operator: Derivative },
                     degree: 2,
                     abs: true,
+                    hinges: 2,
                     shaping: vec![Identity, DoubleIntegral],
                 },
             ],
@@ -434,17 +472,33 @@ mod tests {
         BlockCirculant::new(&bins, N).unwrap()
     }
 
+    /// The known curves with ramps at the terciles of z1 (where the fit puts its knots) + `shift`.
+    fn curves_with_ramps(y: &[Vec<f64>], shift: f64) -> Vec<Vec<Vec<Curve>>> {
+        let mut bank = OperatorBank::new(N, FS, band()).unwrap();
+        let mut z1 = bank.coordinate(&structure().terms[1].coordinate, y).unwrap();
+        z1.sort_by(f64::total_cmp);
+        let knots = [z1[N / 3] + shift, z1[2 * N / 3] + shift];
+        let mut c = curves();
+        for (i, row) in c.iter_mut().enumerate() {
+            for (m, curve) in row[1].iter_mut().enumerate() {
+                curve.hinges = knots.iter().enumerate().map(|(j, &k)| (k, 0.1 * (1 + i + j + m) as f64)).collect();
+            }
+        }
+        c
+    }
+
     #[test]
     fn fit_recovers_known_coefficients() {
         let y = responses();
-        let mut truth = TransformedNonlinearity::new(structure(), curves(), vec![0.05, -0.02], N, FS).unwrap();
+        let mut truth =
+            TransformedNonlinearity::new(structure(), curves_with_ramps(&y, 0.0), vec![0.05, -0.02], N, FS).unwrap();
         let mut c = c_tilde();
         let cy = c.apply(&y);
         let q = truth.eval(&y).unwrap();
         let x: Record = cy.iter().zip(&q).map(|(a, b)| a.iter().zip(b).map(|(u, v)| u + v).collect()).collect();
         let opts = IdentOptions { selection: RecordSelection::Full, ..IdentOptions::new(FS) };
         let fit = identify_transformed_nonlinearity(&x, &y, &mut c, &opts, &structure()).unwrap();
-        for (i, (got, want)) in fit.curves.iter().zip(curves()).enumerate() {
+        for (i, (got, want)) in fit.curves.iter().zip(curves_with_ramps(&y, 0.0)).enumerate() {
             for (a, b) in got.iter().flatten().zip(want.iter().flatten()) {
                 for (u, v) in a.coefficients().zip(b.coefficients()) {
                     assert!((u - v).abs() < 1e-8, "drive {i}: {a:?} vs {b:?}");
@@ -456,7 +510,8 @@ mod tests {
     }
 
     /// The strategy's direction C̃e + Σ M[q′(Ly) ⊙ Le] against the central difference
-    /// (x(y + εe) − x(y − εe)) / 2ε of its model x(y) = C̃y + q(y).
+    /// (x(y + εe) − x(y − εe)) / 2ε of its model x(y) = C̃y + q(y). Knots sit off the samples:
+    /// at a kink the difference quotient is not the derivative.
     #[test]
     fn jacobian_matches_finite_difference_of_the_model() {
         let y = responses();
@@ -464,7 +519,8 @@ mod tests {
             (0..N).map(|i| (2.0 * PI * 2.5 * i as f64 / FS + 0.7).sin()).collect(),
             (0..N).map(|i| 0.3 * (2.0 * PI * 0.75 * i as f64 / FS).cos()).collect(),
         ];
-        let q = TransformedNonlinearity::new(structure(), curves(), vec![0.05, -0.02], N, FS).unwrap();
+        let q =
+            TransformedNonlinearity::new(structure(), curves_with_ramps(&y, 1e-3), vec![0.05, -0.02], N, FS).unwrap();
         let mut s = MimoSystemIdentification::new(c_tilde(), q).unwrap();
         s.observe(&[vec![0.0; N], vec![0.0; N]], &y).unwrap();
         let jacobian = s.direction(&e).unwrap();
