@@ -67,7 +67,10 @@ fn travel_and_rate_converge_where_static_polynomials_diverge_body_acc_and_travel
     for (level, bound) in [(0.005, 3.0), (0.01, 6.0)] {
         let (stat, tr, _, _) = study(&["body_acc", "travel"], level, 0);
         assert!(run9(&tr) < bound, "level {level}: transformed run 9 {}", run9(&tr));
-        assert!(!(run9(&stat) < 10.0), "measured: static polynomials diverge at {level}: {stat:?}");
+        assert!(
+            run9(&stat).is_nan() || run9(&stat) > 10.0,
+            "measured: static polynomials diverge at {level}: {stat:?}"
+        );
     }
 }
 
@@ -95,7 +98,10 @@ fn travel_and_rate_converge_where_static_polynomials_diverge_travel_only() {
     for (level, bound) in [(0.005, 0.5), (0.01, 8.0)] {
         let (stat, tr, mut q, y) = study(&["travel"], level, 0);
         assert!(run9(&tr) < bound, "level {level}: transformed run 9 {}", run9(&tr));
-        assert!(!(run9(&stat) < 10.0), "measured: static polynomials diverge at {level}: {stat:?}");
+        assert!(
+            run9(&stat).is_nan() || run9(&stat) > 10.0,
+            "measured: static polynomials diverge at {level}: {stat:?}"
+        );
         let z = q.coordinates(&y).unwrap();
         let (travel, rate) = (&z[0], &z[1]);
         let curves = &q.curves[0][1];

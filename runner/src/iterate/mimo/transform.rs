@@ -172,7 +172,8 @@ mod tests {
         let t = |i: usize| i as f64 / fs;
         let x: Vec<f64> = (0..n).map(|i| (w * t(i)).sin()).collect();
         let mut out = vec![0.0; n];
-        let cases: [(Operator, Box<dyn Fn(usize) -> f64>); 4] = [
+        type Expected<'a> = Box<dyn Fn(usize) -> f64 + 'a>;
+        let cases: [(Operator, Expected); 4] = [
             (Operator::Derivative, Box::new(|i| w * (w * t(i)).cos())),
             (Operator::SecondDerivative, Box::new(|i| -w * w * (w * t(i)).sin())),
             (Operator::Integral, Box::new(|i| -(w * t(i)).cos() / w)),
