@@ -4,14 +4,19 @@
 //! e = y^D − y, p = P (C̃ + [diag q′(y)]) e, x₊ = x + λ p, with C̃ on the whole record (one FFT
 //! per channel) or frame by frame (8192-sample Hann frames, overlap-add); and the one-off work
 //! before the first run: C̃ (rational model at 153,601 bins, per-bin SVD pseudo-inverse) and the
-//! nonlinearity fit on the whole record. Peak memory (VmHWM, whole process) is printed at the end.
+//! nonlinearity fit on the whole record. The same for the transformed-coordinate nonlinearity
+//! (y_front and its rate, shaped by identity and ∬: 6 FFTs more per update). Peak memory (VmHWM,
+//! whole process) is printed at the end.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use runner::circulant::BandLimiter;
 use runner::circulant_block::{BlockCirculant, PseudoInverse};
 use runner::frf::{FitConfig, FrfMatrixConfig, measure_matrix};
 use runner::ident::{DegreeChoice, IdentOptions, RecordSelection};
-use runner::iterate::mimo::{Coupling, MimoStrategy, Record, identify_response_nonlinearity};
+use runner::iterate::mimo::{
+    Coupling, MimoStrategy, MimoSystemIdentification, Record, displacement_and_rate, identify_response_nonlinearity,
+    identify_transformed_nonlinearity,
+};
 use runner::longrecord::{LongRecordMethod, LongRecordSysid};
 use runner::native::NativeSystem;
 use runner::signal::{Band, PeriodicNoise, RandomSpec, signal_rng};
@@ -101,6 +106,10 @@ fn benches(c: &mut Criterion) {
     let y0 = rig.run(&x0, periodic).unwrap();
     whole.observe(&x0, &y0).unwrap();
     framed.observe(&x0, &y0).unwrap();
+    let structure = displacement_and_rate(0, 2, 3, band, FS).unwrap();
+    let transformed = identify_transformed_nonlinearity(&x_id, &y_id, &mut c_tilde, &opts, &structure).unwrap();
+    let mut transformed = MimoSystemIdentification::new(build_c_tilde(), transformed).unwrap();
+    transformed.observe(&x0, &y0).unwrap();
     let mut limiter = BandLimiter::new(band, N, FS).unwrap();
     println!("peak memory after setup (simulations included): {:.0} MiB", peak_memory_mib());
 
@@ -112,9 +121,24 @@ fn benches(c: &mut Criterion) {
     group.bench_function("sysid update, overlap-add 8192", |b| {
         b.iter(|| update(&mut framed, &mut limiter, &x0, &y0, &t))
     });
+    group.bench_function("sysid update, transformed coordinates, whole-record FFT", |b| {
+        b.iter(|| {
+            let e: Record = t.iter().zip(&y0).map(|(a, b)| a.iter().zip(b).map(|(p, q)| p - q).collect()).collect();
+            let p = transformed.direction(&e).unwrap();
+            let x: Record = x0
+                .iter()
+                .zip(&p)
+                .map(|(xc, pc)| xc.iter().zip(limiter.apply(pc)).map(|(a, b)| a + 0.5 * b).collect())
+                .collect();
+            x
+        })
+    });
     group.bench_function("build C̃ (153,601 bins, SVD pseudo-inverse)", |b| b.iter(build_c_tilde));
     group.bench_function("fit q (additive cubic, whole record)", |b| {
         b.iter(|| identify_response_nonlinearity(&x_id, &y_id, &mut c_tilde, &opts, Coupling::Full).unwrap())
+    });
+    group.bench_function("fit q (transformed coordinates, whole record)", |b| {
+        b.iter(|| identify_transformed_nonlinearity(&x_id, &y_id, &mut c_tilde, &opts, &structure).unwrap())
     });
     group.finish();
     let peak = peak_memory_mib();
