@@ -18,9 +18,24 @@ use runner::System;
 use runner::ident::{DegreeChoice, IdentOptions, RecordSelection};
 use runner::iterate::mimo::*;
 
-/// Error % per run (static, transformed), the transformed model and its identification response;
-/// `ramps` > 0 replaces the rate polynomial by a line, |rate| and that many ramps (a linear spline).
-fn study(outputs: &[&str], level: f64, ramps: usize) -> (Vec<f64>, Vec<f64>, TransformedNonlinearity, Vec<Vec<f64>>) {
+/// Variants of the preset [`displacement_and_rate`] structure.
+#[derive(Clone, Copy, PartialEq)]
+enum Variant {
+    Preset,
+    /// The rate polynomial replaced by a line, |rate| and 4 ramps (a linear spline).
+    Ramps,
+    /// Plus the linear terms of the rig's exact inverse, road = (∬/m_s + κ) m_s body_acc − travel
+    /// − (m_u/k_t) travel'': body_acc shaped by identity and ∬, travel''. They let the fit move
+    /// C̃ = H⁺ (one left inverse of many) towards the physical one.
+    LinearInverse,
+}
+
+/// Error % per run (static, transformed), the transformed model and its identification response.
+fn study(
+    outputs: &[&str],
+    level: f64,
+    variant: Variant,
+) -> (Vec<f64>, Vec<f64>, TransformedNonlinearity, Vec<Vec<f64>>) {
     let s = Setup { level, ..QUARTER_CAR };
     let mut sys = quarter_car(outputs);
     let t = target(&mut sys, s, 1);
@@ -40,9 +55,22 @@ fn study(outputs: &[&str], level: f64, ramps: usize) -> (Vec<f64>, Vec<f64>, Tra
     let stat = iterate_mimo(&mut sys, &t, &mut stat, &cfg).unwrap().error_percent();
     let travel = outputs.iter().position(|o| *o == "travel").unwrap();
     let mut structure = displacement_and_rate(travel, outputs.len(), 3, s.band, s.fs).unwrap();
-    if ramps > 0 {
-        structure.terms[1].degree = 1;
-        structure.terms[1].hinges = ramps;
+    let linear = |coordinate, shaping| TermSpec { coordinate, degree: 1, abs: false, hinges: 0, shaping };
+    match variant {
+        Variant::Preset => {}
+        Variant::Ramps => {
+            structure.terms[1].degree = 1;
+            structure.terms[1].hinges = 4;
+        }
+        Variant::LinearInverse => {
+            let n = outputs.len();
+            if let Some(acc) = outputs.iter().position(|o| *o == "body_acc") {
+                let both = vec![Operator::Identity, Operator::DoubleIntegral];
+                structure.terms.push(linear(Coordinate::channel(acc, n, Operator::Identity), both));
+            }
+            let travel_acc = Coordinate::channel(travel, n, Operator::SecondDerivative);
+            structure.terms.push(linear(travel_acc, vec![Operator::Identity]));
+        }
     }
     let q = identify_transformed_nonlinearity(&x, &y, &mut c_tilde, &opts, &structure).unwrap();
     println!("{outputs:?} level {level}: residual rms {:.3e}, offset {:.3e}", q.residual_rms[0], q.offset[0]);
@@ -54,8 +82,18 @@ fn study(outputs: &[&str], level: f64, ramps: usize) -> (Vec<f64>, Vec<f64>, Tra
     let mut tr = MimoSystemIdentification::new(c_tilde, q.clone()).unwrap();
     let tr = iterate_mimo(&mut sys, &t, &mut tr, &cfg).unwrap().error_percent();
     println!("{}", table(&format!("{outputs:?} level {level} sysid static     "), &stat));
-    println!("{}", table(&format!("{outputs:?} level {level} sysid transformed, {ramps} ramps"), &tr));
+    println!("{}", table(&format!("{outputs:?} level {level} sysid transformed, {}", variant.name()), &tr));
     (stat, tr, q, y)
+}
+
+impl Variant {
+    fn name(self) -> &'static str {
+        match self {
+            Variant::Preset => "preset",
+            Variant::Ramps => "4 ramps in the rate",
+            Variant::LinearInverse => "plus linear inverse terms",
+        }
+    }
 }
 
 fn run9(e: &[f64]) -> f64 {
@@ -65,7 +103,7 @@ fn run9(e: &[f64]) -> f64 {
 #[test]
 fn travel_and_rate_converge_where_static_polynomials_diverge_body_acc_and_travel() {
     for (level, bound) in [(0.005, 3.0), (0.01, 6.0)] {
-        let (stat, tr, _, _) = study(&["body_acc", "travel"], level, 0);
+        let (stat, tr, _, _) = study(&["body_acc", "travel"], level, Variant::Preset);
         assert!(run9(&tr) < bound, "level {level}: transformed run 9 {}", run9(&tr));
         assert!(
             run9(&stat).is_nan() || run9(&stat) > 10.0,
@@ -96,7 +134,7 @@ fn travel_and_rate_converge_where_static_polynomials_diverge_travel_only() {
     let p = quarter_car::QuarterCar::new().parameters();
     let kappa = (p.m_s + p.m_u) / (p.m_s * p.k_t);
     for (level, bound) in [(0.005, 0.5), (0.01, 8.0)] {
-        let (stat, tr, mut q, y) = study(&["travel"], level, 0);
+        let (stat, tr, mut q, y) = study(&["travel"], level, Variant::Preset);
         assert!(run9(&tr) < bound, "level {level}: transformed run 9 {}", run9(&tr));
         assert!(
             run9(&stat).is_nan() || run9(&stat) > 10.0,
@@ -127,7 +165,23 @@ fn travel_and_rate_converge_where_static_polynomials_diverge_travel_only() {
 #[test]
 fn ramps_in_the_rate_basis_travel_only() {
     for (level, bound) in [(0.005, 0.3), (0.01, 4.0)] {
-        let (_, tr, _, _) = study(&["travel"], level, 4);
+        let (_, tr, _, _) = study(&["travel"], level, Variant::Ramps);
         assert!(run9(&tr) < bound, "level {level}: transformed with ramps, run 9 {}", run9(&tr));
+    }
+}
+
+/// With the linear terms of the exact inverse the two-output rig converges like the inverse FRF
+/// estimate G (which regresses that inverse directly): measured run 9 0.316% at 5 mm, 0.618% at
+/// 10 mm (G 0.095 and 0.078; conventional 0.353 and 49.9).
+#[test]
+fn linear_inverse_terms_body_acc_and_travel() {
+    for (level, bound) in [(0.005, 0.5), (0.01, 1.0)] {
+        let (_, tr, _, _) = study(&["body_acc", "travel"], level, Variant::LinearInverse);
+        assert!(run9(&tr) < bound, "level {level}: with linear inverse terms, run 9 {}", run9(&tr));
+    }
+    for (level, bound) in [(0.005, 0.5), (0.01, 8.0)] {
+        let (_, tr, _, _) = study(&["travel"], level, Variant::LinearInverse);
+        println!("travel only, level {level}, with travel'': run 9 {}", run9(&tr));
+        assert!(run9(&tr) < bound, "level {level}: travel only with travel'', run 9 {}", run9(&tr));
     }
 }
