@@ -7,6 +7,7 @@
 //! level: the rig's dominant nonlinearity is the asymmetric damper, a function of the travel
 //! *rate* (nonlinear at any amplitude, since bump and rebound slopes differ), which no static
 //! q(travel) or q(body_acc) represents; the fitted cubic's q′ then corrupts the Jacobian.
+//! Sysid in travel and travel-rate coordinates converges: mimo_quarter_car_transformed.rs.
 
 mod mimo_support;
 use mimo_support::*;

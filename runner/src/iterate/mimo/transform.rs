@@ -15,7 +15,7 @@ use crate::error::{Error, Result};
 use crate::signal::Band;
 
 /// A linear operator on a record, one complex gain per DFT bin.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Operator {
     Identity,
     /// d/dt: jω for bins at or below the band's upper edge, zero above.
