@@ -18,6 +18,7 @@ use num_complex::Complex64;
 use runner::System;
 use runner::circulant_block::PseudoInverse;
 use runner::ident::RecordSelection;
+use runner::iterate::mimo::SysidStructure;
 use runner::native::NativeSystem;
 use runner::signal::Band;
 use runner::study::{IdentExcitation, MimoMethod, MimoSetup, build_mimo_strategy, mimo_ident_drive};
@@ -64,6 +65,7 @@ fn setup(ident: IdentExcitation) -> MimoSetup {
         ident_selection: RecordSelection::Full,
         degree: 3,
         pseudo_inverse: PseudoInverse::default(),
+        sysid_structure: SysidStructure::default(),
     }
 }
 
@@ -104,7 +106,7 @@ fn sine_identification_recovers_each_corner_springs_cubic_coefficient() {
     assert_eq!(f, 45.0 / 32.0, "1.4 Hz moved to whole periods in 2048 samples at 64 Hz");
     let (x, _) = mimo_ident_drive(SINE, 2, N, FS, BAND).unwrap();
     let y = sys.run(&x, PERIODIC).unwrap();
-    let q = id.nonlinearity.eval(&y);
+    let q = id.nonlinearity.as_ref().expect("static polynomials").eval(&y);
     let predicted = predicted_third_harmonic(&y, f, kp);
     for i in 0..2 {
         let got = harmonic(&q[i], 3.0 * f);
@@ -130,7 +132,7 @@ fn sine_identification_on_the_linear_rig_finds_no_cubic() {
         let f = id.frequency_hz.unwrap();
         let (x, _) = mimo_ident_drive(SINE, 2, N, FS, BAND).unwrap();
         let y = sys.run(&x, PERIODIC).unwrap();
-        let q = id.nonlinearity.eval(&y);
+        let q = id.nonlinearity.as_ref().expect("static polynomials").eval(&y);
         [0, 1].map(|i| harmonic(&q[i], 3.0 * f).norm())
     };
     let (linear, hard) = (third(0.0), third(20.0));

@@ -3,6 +3,7 @@
 
 use std::process::Command;
 
+use runner::iterate::mimo::SysidStructure;
 use runner::plot::{convergence, scatter, time_history};
 use runner::report::{Block, Report};
 
@@ -131,6 +132,7 @@ fn mimo_report_renders_every_figure() {
         ident_selection: RecordSelection::Full,
         degree: 3,
         pseudo_inverse: PseudoInverse::default(),
+        sysid_structure: SysidStructure::default(),
     };
     let mut built = build_mimo_strategy(&mut sys, 2048, &setup).unwrap();
     let mut config = IterationConfig::new(band, mode);

@@ -13,8 +13,8 @@ use crate::error::{Error, Result};
 use crate::frf::{FitConfig, FrfMatrix, FrfMatrixConfig, RationalMatrix, measure_matrix};
 use crate::ident::{DegreeChoice, IdentOptions, RecordSelection};
 use crate::iterate::mimo::{
-    Coupling, MimoBroyden, MimoConventional, MimoOutcome, MimoStrategy, MimoSystemIdentification, ResponseNonlinearity,
-    averaged_response_mimo, identify_response_nonlinearity,
+    MimoBroyden, MimoConventional, MimoOutcome, MimoStrategy, MimoSystemIdentification, ResponseNonlinearity,
+    SysidStructure, averaged_response_mimo, identify_response_nonlinearity, identify_transformed_nonlinearity,
 };
 use crate::plot::convergence::{self, ConvergenceSeries};
 use crate::plot::frf_matrix::{self, ChannelLabel, FrfMatrixPlot};
@@ -51,7 +51,8 @@ pub enum MimoMethod {
     Conventional,
     /// C_h⁺ plus rank-one updates on the stacked vector.
     Broyden,
-    /// C̃ = pinv of the low-level FRF matrix plus static polynomials of the responses.
+    /// C̃ = pinv of the low-level FRF matrix plus polynomials of the responses
+    /// ([`MimoSetup::sysid_structure`]).
     Sysid,
     /// The inverse FRF estimated directly, G = Sxy Syy⁺, at the full level (no smoothing).
     Inverse,
@@ -89,7 +90,7 @@ impl FromStr for MimoMethod {
 pub const INVERSE_ESTIMATE_CUTOFF: f64 = 1e-6;
 
 /// Everything [`build_mimo_strategy`] needs beyond the rig and the record length.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct MimoSetup {
     pub method: MimoMethod,
     pub band: Band,
@@ -107,6 +108,9 @@ pub struct MimoSetup {
     pub ident_repeats: usize,
     pub ident_selection: RecordSelection,
     pub degree: usize,
+    /// Sysid: static polynomials of the responses (default; `degree` applies) or polynomials of
+    /// transformed coordinates (each term has its own degree).
+    pub sysid_structure: SysidStructure,
     pub pseudo_inverse: PseudoInverse,
 }
 
@@ -129,7 +133,9 @@ pub struct MimoIdentification {
     /// For a sine: the frequency used (whole periods in the record).
     pub frequency_hz: Option<f64>,
     pub selection: RecordSelection,
-    pub nonlinearity: ResponseNonlinearity,
+    /// The static polynomials q_ij(y_j); None for the transformed-coordinate structure, whose
+    /// curves are not tabulated.
+    pub nonlinearity: Option<ResponseNonlinearity>,
 }
 
 /// The identification drive of every input channel, with the sine frequency used. Random:
@@ -229,14 +235,25 @@ pub fn build_mimo_strategy(system: &mut dyn System, n: usize, setup: &MimoSetup)
                 lowpass_hz: setup.noise.map(|_| (3.0 * setup.band.hi).min(0.49 * fs)),
                 sample_rate: fs,
             };
-            let q = identify_response_nonlinearity(&x, &y, &mut c_tilde, &options, Coupling::Full)?;
+            let mut static_q = None;
+            let strategy: Box<dyn MimoStrategy> = match &setup.sysid_structure {
+                SysidStructure::Static(coupling) => {
+                    let q = identify_response_nonlinearity(&x, &y, &mut c_tilde, &options, *coupling)?;
+                    static_q = Some(q.clone());
+                    Box::new(MimoSystemIdentification::new(c_tilde, q)?)
+                }
+                SysidStructure::Transformed(structure) => {
+                    let q = identify_transformed_nonlinearity(&x, &y, &mut c_tilde, &options, structure)?;
+                    Box::new(MimoSystemIdentification::new(c_tilde, q)?)
+                }
+            };
             identification = Some(MimoIdentification {
                 excitation: setup.ident,
                 frequency_hz,
                 selection: setup.ident_selection,
-                nonlinearity: q.clone(),
+                nonlinearity: static_q,
             });
-            (Box::new(MimoSystemIdentification::new(c_tilde, q)?), inverted.warnings)
+            (strategy, inverted.warnings)
         }
     };
     Ok(BuiltMimoStrategy { strategy, frf, fit, ill_conditioned: warnings, identification })
@@ -400,12 +417,14 @@ pub fn write_mimo_report(dir: &Path, r: &MimoReport) -> Result<PathBuf> {
             "q_i(y) = Σ_j q_ij(y_j) fitted to x_i − [C̃y]_i from {source}; record selection {:?}.",
             id.selection
         )));
-        let (header, rows) = mimo_coefficient_rows(&id.nonlinearity, &drive_names, &response_names);
-        report.push(Block::Table {
-            caption: "coefficients of q_ij(y_j) = a0 + a1 y_j + a2 y_j² + ... per drive i and response j".into(),
-            header,
-            rows,
-        });
+        if let Some(q) = &id.nonlinearity {
+            let (header, rows) = mimo_coefficient_rows(q, &drive_names, &response_names);
+            report.push(Block::Table {
+                caption: "coefficients of q_ij(y_j) = a0 + a1 y_j + a2 y_j² + ... per drive i and response j".into(),
+                header,
+                rows,
+            });
+        }
     }
 
     report.push(Block::Heading("Time histories".into()));

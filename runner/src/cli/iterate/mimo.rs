@@ -9,7 +9,7 @@ use super::{IdentArg, IterateArgs, MethodArg, RecordArg, parameters_text};
 use crate::circulant_block::PseudoInverse;
 use crate::error::{Error, Result};
 use crate::ident::RecordSelection;
-use crate::iterate::mimo::MimoRunRecord;
+use crate::iterate::mimo::{MimoRunRecord, SysidStructure, displacement_and_rate};
 use crate::iterate::{ChannelNames, Column, Executor, GainPolicy, IterationConfig, RunRecord};
 use crate::rpc3::{self, WriteOptions};
 use crate::signal::{Band, MeasurementNoise, rms};
@@ -108,6 +108,15 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
     };
     let ident = ident_excitation(args, full_rms)?;
     let noise = args.noise.map(|level| MeasurementNoise { level, seed: args.noise_seed, reference_rms: None });
+    let sysid_structure = match &args.sysid_rate_of {
+        None => SysidStructure::default(),
+        Some(name) => {
+            let channel = response_names.iter().position(|r| r == name).ok_or_else(|| {
+                Error::invalid(format!("--sysid-rate-of: no response channel '{name}' (rig has {response_names:?})"))
+            })?;
+            SysidStructure::Transformed(displacement_and_rate(channel, response_names.len(), degree, band, fs)?)
+        }
+    };
     let setup = MimoSetup {
         method,
         band,
@@ -124,6 +133,7 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
             RecordArg::Reduced => RecordSelection::Trim { fraction: 0.1 },
         },
         degree,
+        sysid_structure,
         pseudo_inverse: PseudoInverse::default(),
     };
     let progress = spinner(format!("measuring the {} × {} FRF matrix", response_names.len(), drive_names.len()), quiet);
@@ -220,8 +230,13 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
         configuration.push((
             "identification".to_owned(),
             format!(
-                "{excitation}, {} runs averaged, {:?}, polynomial degree {degree} per response, full coupling",
-                setup.ident_repeats, id.selection
+                "{excitation}, {} runs averaged, {:?}, polynomial degree {degree}, {}",
+                setup.ident_repeats,
+                id.selection,
+                match &args.sysid_rate_of {
+                    None => "static polynomials of every response (full coupling)".to_owned(),
+                    Some(c) => format!("polynomials of {c} and d/dt {c}, shaped by identity and double integral"),
+                }
             ),
         ));
     }
@@ -264,9 +279,11 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
         if let Some(f) = id.frequency_hz {
             println!("identification sine at {f} Hz (whole periods in {n} samples)");
         }
-        println!("identified nonlinearity q_ij(y_j):");
-        let (h, rows) = mimo_coefficient_rows(&id.nonlinearity, &drive_names, &response_names);
-        print!("{}", text_table(&h, &rows));
+        if let Some(q) = &id.nonlinearity {
+            println!("identified nonlinearity q_ij(y_j):");
+            let (h, rows) = mimo_coefficient_rows(q, &drive_names, &response_names);
+            print!("{}", text_table(&h, &rows));
+        }
     }
     println!(
         "convergence (MIMO {}, {} × {}, λ = {}, {:?}):",
