@@ -9,7 +9,7 @@ use crate::ident::Polynomial;
 use crate::iterate::mimo::ResponseNonlinearity;
 use crate::iterate::{FittedModel, Restoring};
 use crate::signal::Band;
-use crate::simulate::FmuSystem;
+use crate::simulate::{AppliedHold, FmuSystem};
 
 /// A sampled record: one channel at `fs`, with the band it was made in when known (a target
 /// inherits its drive's band, which the iteration then limits every drive update to).
@@ -51,7 +51,12 @@ impl RigHandle {
 #[derive(Clone)]
 pub struct FrfHandle {
     pub raw: Arc<Frf>,
+    /// The rational fit of H1: the sampled rig as the iteration sees it (conventional, Broyden).
     pub model: Arc<RationalModel>,
+    /// The rig's hold S and the fit of H1/S, the plant without it: what `identify` and `sysid`
+    /// model, x = S⁻¹(C̃y + q(y)).
+    pub hold: AppliedHold,
+    pub unheld: Arc<RationalModel>,
 }
 
 /// A measured FRF matrix (outputs × inputs, named by the rig's channels) with every entry

@@ -7,7 +7,7 @@ use rhai::{Dynamic, Engine, Map};
 
 use super::{Counted, call, progress};
 use crate::error::Result;
-use crate::frf::{FitConfig, FrfConfig, FrfMode, fit_rational, measure};
+use crate::frf::{FitConfig, FrfConfig, FrfMode, fit_rational, fit_rational_divided, measure};
 use crate::script::context::Context;
 use crate::script::options::{NOISE_KEYS, Options, keys};
 use crate::script::types::{FrfHandle, RigHandle};
@@ -41,11 +41,13 @@ fn measure_frf(ctx: &Context, rig: &RigHandle, options: Map) -> Result<Map> {
         FitConfig { num_order: o.usize("num_order", 1)?, den_order: o.usize("den_order", 2)?, ..FitConfig::default() };
     let mass = o.opt_f64("mass")?;
     let mut system = rig.system.lock().expect("not poisoned");
+    let hold = system.hold();
     let raw = {
         let mut counted = Counted { inner: &mut *system, bar: progress(ctx, cfg.frames, "measure_frf") };
         measure(&mut counted, &cfg).map_err(|e| o.invalid(e))?
     };
     let model = fit_rational(&raw, &fit).map_err(|e| o.invalid(e))?;
+    let unheld = fit_rational_divided(&raw, &fit, |f| hold.transfer(f, rig.fs)).map_err(|e| o.invalid(e))?;
     let coherence = raw.coherence();
     let bins = band.bins(raw.frame_len, raw.fs);
     let coherence_min = bins.map(|l| coherence[l]).fold(1.0_f64, f64::min);
@@ -72,7 +74,8 @@ fn measure_frf(ctx: &Context, rig: &RigHandle, options: Map) -> Result<Map> {
         out.insert("c".into(), p.c.into());
         out.insert("k".into(), p.k.into());
     }
-    out.insert("frf".into(), Dynamic::from(FrfHandle { raw: Arc::new(raw), model: Arc::new(model) }));
+    let handle = FrfHandle { raw: Arc::new(raw), model: Arc::new(model), hold, unheld: Arc::new(unheld) };
+    out.insert("frf".into(), Dynamic::from(handle));
     Ok(out)
 }
 

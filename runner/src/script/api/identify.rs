@@ -9,7 +9,8 @@ use rhai::{Array, Dynamic, Engine, Map};
 use super::{Counted, call, progress};
 use crate::error::{Error, Result};
 use crate::ident::{
-    DegreeChoice, IdentOptions, RecordSelection, averaged_response, identify_nonlinearity, linear_inverse_residual,
+    DegreeChoice, IdentOptions, RecordSelection, averaged_response, held_drive, identify_nonlinearity,
+    linear_inverse_residual,
 };
 use crate::iterate::FittedModel;
 use crate::nonlinearity::{self, FitMethod, Model};
@@ -68,13 +69,15 @@ fn identify(ctx: &Context, rig: &RigHandle, linear: &FrfHandle, x: &Signal, opti
         return Err(o.invalid(format!("the drive is sampled at {} Hz, the rig at {} Hz", x.fs, rig.fs)));
     }
     let n = x.data.len();
-    let bins = linear.model.eval_bins(n, rig.fs);
+    // The plant without the rig's hold, against the held drive S·x (x − C̃y would be biased by it).
+    let bins = linear.unheld.eval_bins(n, rig.fs);
+    let held = held_drive(&x.data, linear.hold, rig.fs)?;
     let y = {
         let mut system = rig.system.lock().expect("not poisoned");
         let mut counted = Counted { inner: &mut *system, bar: progress(ctx, repeats, "identify") };
         averaged_response(&mut counted, &x.data, mode, repeats, o.noise()?).map_err(|e| o.invalid(e))?
     };
-    let (ys, rs) = linear_inverse_residual(&x.data, &y, &bins, lowpass, rig.fs)?;
+    let (ys, rs) = linear_inverse_residual(&held, &y, &bins, lowpass, rig.fs)?;
     let weights = select.weights(n).map_err(|e| o.invalid(e))?;
     let kept: Vec<usize> = (0..n).filter(|&i| weights[i] > 0.0).collect();
     let mut out = Map::new();
@@ -85,7 +88,7 @@ fn identify(ctx: &Context, rig: &RigHandle, linear: &FrfHandle, x: &Signal, opti
                 max => DegreeChoice::Bic { max },
             };
             let opts = IdentOptions { degree: choice, selection: select, lowpass_hz: lowpass, sample_rate: rig.fs };
-            let nl = identify_nonlinearity(&x.data, &y, &bins, &opts).map_err(|e| o.invalid(e))?;
+            let nl = identify_nonlinearity(&held, &y, &bins, &opts).map_err(|e| o.invalid(e))?;
             let names: Array = (0..nl.polynomial.coefficients.len()).map(|k| Dynamic::from(format!("a{k}"))).collect();
             out.insert("names".into(), names.into());
             out.insert("coefficients".into(), floats(&nl.polynomial.coefficients));
