@@ -63,7 +63,7 @@ fn setup(ident: IdentExcitation) -> MimoSetup {
         ident,
         ident_repeats: 1,
         ident_selection: RecordSelection::Full,
-        degree: 3,
+        degree: runner::ident::DegreeChoice::Fixed(3),
         pseudo_inverse: PseudoInverse::default(),
         sysid_structure: SysidStructure::default(),
     }

@@ -130,7 +130,7 @@ fn mimo_report_renders_every_figure() {
         ident: IdentExcitation::Sine { amplitude: 0.042, frequency_hz: 1.4 },
         ident_repeats: 1,
         ident_selection: RecordSelection::Full,
-        degree: 3,
+        degree: runner::ident::DegreeChoice::Fixed(3),
         pseudo_inverse: PseudoInverse::default(),
         sysid_structure: SysidStructure::default(),
     };

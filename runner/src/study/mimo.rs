@@ -107,7 +107,7 @@ pub struct MimoSetup {
     pub ident: IdentExcitation,
     pub ident_repeats: usize,
     pub ident_selection: RecordSelection,
-    pub degree: usize,
+    pub degree: DegreeChoice,
     /// Sysid: static polynomials of the responses (default; `degree` applies) or polynomials of
     /// transformed coordinates (each term has its own degree).
     pub sysid_structure: SysidStructure,
@@ -230,7 +230,7 @@ pub fn build_mimo_strategy(system: &mut dyn System, n: usize, setup: &MimoSetup)
             let (x, frequency_hz) = mimo_ident_drive(setup.ident, system.n_inputs(), n, fs, setup.band)?;
             let y = averaged_response_mimo(system, &x, setup.mode, setup.ident_repeats, setup.noise)?;
             let options = IdentOptions {
-                degree: DegreeChoice::Fixed(setup.degree),
+                degree: setup.degree,
                 selection: setup.ident_selection,
                 lowpass_hz: setup.noise.map(|_| (3.0 * setup.band.hi).min(0.49 * fs)),
                 sample_rate: fs,

@@ -8,7 +8,7 @@ use super::super::progress::{RunProgress, spinner};
 use super::{IdentArg, IterateArgs, MethodArg, RecordArg, parameters_text};
 use crate::circulant_block::PseudoInverse;
 use crate::error::{Error, Result};
-use crate::ident::RecordSelection;
+use crate::ident::{DegreeChoice, RecordSelection};
 use crate::iterate::mimo::{MimoRunRecord, SysidStructure, displacement_and_rate};
 use crate::iterate::{ChannelNames, Column, Executor, GainPolicy, IterationConfig, RunRecord};
 use crate::rpc3::{self, WriteOptions};
@@ -100,12 +100,7 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
         MimoMethod::Sysid => positive("--sysid-frf-rms", args.sysid_frf_rms.unwrap_or(0.1 * full_rms))?,
         _ => full_rms,
     };
-    let degree = match args.degree {
-        crate::ident::DegreeChoice::Fixed(d) => d,
-        crate::ident::DegreeChoice::Bic { .. } => {
-            return Err(Error::invalid("--degree auto is not supported on rigs with several channels; give a degree"));
-        }
-    };
+    let degree = args.degree;
     let ident = ident_excitation(args, full_rms)?;
     let noise = args.noise.map(|level| MeasurementNoise { level, seed: args.noise_seed, reference_rms: None });
     let sysid_structure = match &args.sysid_rate_of {
@@ -114,6 +109,9 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
             let channel = response_names.iter().position(|r| r == name).ok_or_else(|| {
                 Error::invalid(format!("--sysid-rate-of: no response channel '{name}' (rig has {response_names:?})"))
             })?;
+            let DegreeChoice::Fixed(degree) = degree else {
+                return Err(Error::invalid("--degree auto does not apply to --sysid-rate-of; give a degree"));
+            };
             SysidStructure::Transformed(displacement_and_rate(channel, response_names.len(), degree, band, fs)?)
         }
     };
@@ -230,9 +228,13 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
         configuration.push((
             "identification".to_owned(),
             format!(
-                "{excitation}, {} runs averaged, {:?}, polynomial degree {degree}, {}",
+                "{excitation}, {} runs averaged, {:?}, polynomial degree {}, {}",
                 setup.ident_repeats,
                 id.selection,
+                match degree {
+                    DegreeChoice::Fixed(d) => d.to_string(),
+                    DegreeChoice::Bic { max } => format!("chosen by BIC up to {max}"),
+                },
                 match &args.sysid_rate_of {
                     None => "static polynomials of every response (full coupling)".to_owned(),
                     Some(c) => format!("polynomials of {c} and d/dt {c}, shaped by identity and double integral"),

@@ -82,7 +82,9 @@ impl ResponseNonlinearity {
 }
 
 /// Fits q to r = x − C̃y (eq. 18 per drive channel). `c_tilde` is the linear inverse model
-/// (n_in × n_out, e.g. the pseudo-inverse of the low-level FRF matrix). Only a fixed degree.
+/// (n_in × n_out, e.g. the pseudo-inverse of the low-level FRF matrix). With
+/// [`DegreeChoice::Bic`] one degree serves every term: the one with the lowest total BIC,
+/// Σ_i [W ln(RSS_i/W) + k ln W] over the drive channels, k the coefficients of drive i's q_i.
 pub fn identify_response_nonlinearity(
     x: &[Vec<f64>],
     y: &[Vec<f64>],
@@ -90,8 +92,12 @@ pub fn identify_response_nonlinearity(
     options: &IdentOptions,
     coupling: Coupling,
 ) -> Result<ResponseNonlinearity> {
-    let DegreeChoice::Fixed(degree) = options.degree else {
-        return Err(Error::invalid("MIMO identification needs a fixed polynomial degree"));
+    let degrees = match options.degree {
+        DegreeChoice::Fixed(d) => d..=d,
+        DegreeChoice::Bic { max: 0 } => {
+            return Err(Error::invalid("automatic degree choice needs a maximum degree of at least 1"));
+        }
+        DegreeChoice::Bic { max } => 1..=max,
     };
     let (n_in, n_out) = (c_tilde.rows(), c_tilde.cols());
     let n = c_tilde.len();
@@ -103,28 +109,38 @@ pub fn identify_response_nonlinearity(
     let cy = c_tilde.apply(&y);
     let w = options.selection.weights(n)?;
     let weight_sum: f64 = w.iter().sum();
-    let mut terms = Vec::with_capacity(n_in);
-    let mut residual_rms = Vec::with_capacity(n_in);
-    for i in 0..n_in {
-        let r: Vec<f64> = x[i].iter().zip(&cy[i]).map(|(a, b)| a - b).collect();
-        let channels: Vec<usize> = match coupling {
-            Coupling::Diagonal => vec![i],
-            Coupling::Full => (0..n_out).collect(),
-        };
-        let (polys, rss) = if let [j] = channels[..] {
-            let fit = fit_polynomial(&y[j], &r, &w, degree)?;
-            (vec![(j, fit.polynomial)], fit.weighted_rss)
-        } else {
-            fit_additive(&y, &channels, &r, &w, degree)?
-        };
-        let mut row = vec![None; n_out];
-        for (j, p) in polys {
-            row[j] = Some(p);
+    let residuals: Vec<Vec<f64>> = (0..n_in).map(|i| x[i].iter().zip(&cy[i]).map(|(a, b)| a - b).collect()).collect();
+    let mut best: Option<(f64, ResponseNonlinearity)> = None;
+    for degree in degrees {
+        let mut terms = Vec::with_capacity(n_in);
+        let mut residual_rms = Vec::with_capacity(n_in);
+        let mut bic = 0.0;
+        for (i, r) in residuals.iter().enumerate() {
+            let channels: Vec<usize> = match coupling {
+                Coupling::Diagonal => vec![i],
+                Coupling::Full => (0..n_out).collect(),
+            };
+            let (polys, rss) = if let [j] = channels[..] {
+                let fit = fit_polynomial(&y[j], r, &w, degree)?;
+                (vec![(j, fit.polynomial)], fit.weighted_rss)
+            } else {
+                fit_additive(&y, &channels, r, &w, degree)?
+            };
+            let coefficients = 1 + channels.len() * degree;
+            // Guard ln(0) for data the polynomials fit exactly.
+            bic += weight_sum * (rss.max(f64::MIN_POSITIVE) / weight_sum).ln() + coefficients as f64 * weight_sum.ln();
+            let mut row = vec![None; n_out];
+            for (j, p) in polys {
+                row[j] = Some(p);
+            }
+            terms.push(row);
+            residual_rms.push((rss / weight_sum).sqrt());
         }
-        terms.push(row);
-        residual_rms.push((rss / weight_sum).sqrt());
+        if best.as_ref().is_none_or(|(b, _)| bic < *b) {
+            best = Some((bic, ResponseNonlinearity { terms, residual_rms }));
+        }
     }
-    Ok(ResponseNonlinearity { terms, residual_rms })
+    Ok(best.expect("at least one degree tried").1)
 }
 
 /// Checks the identification records: `n_in` drive and `n_out` response channels of `n` samples.
@@ -282,5 +298,20 @@ mod tests {
         }
         let d = identify_response_nonlinearity(&x, &y, &mut c, &opts, Coupling::Diagonal).unwrap();
         assert!(d.terms[0][1].is_none() && d.terms[1][1].is_some());
+
+        // BIC over degrees 1..=7 with a little wideband disturbance (sin of i², deterministic)
+        // picks the cubic the data were made with, and its coefficients.
+        let noisy: Record = x
+            .iter()
+            .map(|c| c.iter().enumerate().map(|(i, v)| v + 1e-3 * (0.7 * (i * i) as f64).sin()).collect())
+            .collect();
+        let auto = IdentOptions { degree: DegreeChoice::Bic { max: 7 }, ..opts };
+        let q = identify_response_nonlinearity(&noisy, &y, &mut c, &auto, Coupling::Full).unwrap();
+        let degrees: Vec<usize> = q.terms.iter().flatten().flatten().map(|p| p.coefficients.len() - 1).collect();
+        assert_eq!(degrees, [3, 3, 3, 3], "BIC chose {degrees:?}");
+        let a3 = q.terms[0][0].as_ref().unwrap().coefficients[3];
+        assert!((a3 - 0.4).abs() < 0.01, "a3 {a3}");
+        let zero = IdentOptions { degree: DegreeChoice::Bic { max: 0 }, ..opts };
+        assert!(identify_response_nonlinearity(&noisy, &y, &mut c, &zero, Coupling::Full).is_err());
     }
 }
