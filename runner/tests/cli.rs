@@ -1,20 +1,13 @@
 //! The `runner` binary: info, simulate, errors on stderr with exit codes.
 
+mod cli_support;
 mod support;
 
 use std::path::Path;
-use std::process::{Command, Output};
 
+use cli_support::{assert_fails, runner, text};
 use runner::csv_io::Record;
 use support::{Xml, probe_fmu, probe_rig};
-
-fn runner(args: &[&dyn AsRef<std::ffi::OsStr>]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_runner")).args(args.iter().map(|a| a.as_ref())).output().unwrap()
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
 
 #[test]
 fn info_prints_description_capabilities_and_variables() {
@@ -76,14 +69,6 @@ fn simulate_writes_the_response_csv() {
     ]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     assert_eq!(Record::read(&out_csv).unwrap().data[1][0], 16.0);
-}
-
-fn assert_fails(out: &Output, code: i32, parts: &[&str]) {
-    let err = text(&out.stderr);
-    assert_eq!(out.status.code(), Some(code), "stderr: {err}");
-    for p in parts {
-        assert!(err.contains(p), "stderr lacks {p:?}: {err}");
-    }
 }
 
 #[test]

@@ -1,18 +1,9 @@
 //! `runner convert`: CSV ↔ RPC III round trips within the reported quantisation.
 
-use std::process::{Command, Output};
+mod cli_support;
 
+use cli_support::{runner, succeed};
 use runner::csv_io::Record;
-
-fn runner(args: &[&dyn AsRef<std::ffi::OsStr>]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_runner")).args(args.iter().map(|a| a.as_ref())).output().unwrap()
-}
-
-fn succeed(out: Output) -> String {
-    let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
-    assert!(out.status.success(), "exit {:?}: {}", out.status.code(), text(&out.stderr));
-    text(&out.stdout)
-}
 
 /// Two channels of 3000 samples at 64 Hz (not a whole number of RPC groups, so the pad matters).
 fn record() -> Record {

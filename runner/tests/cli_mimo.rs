@@ -3,48 +3,13 @@
 //! the quarter car (models/quarter_car.fmu): target, iterate with its files, frf's matrix
 //! table, and bad arguments.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod cli_support;
 
+use std::path::Path;
+
+use cli_support::{built, convergence, fail, iterate, models, runner, succeed};
 use runner::csv_io::Record;
 use runner::signal::{PeriodicNoise, RandomSpec, rms, signal_rng};
-
-fn models() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().join("models")
-}
-
-fn built(plant: &str) -> bool {
-    let ok = models().join(format!("{plant}.fmu")).exists();
-    if !ok {
-        eprintln!("SKIPPED: models/{plant}.fmu not built (run `cargo run --release -p fmu-pack -- {plant}`)");
-    }
-    ok
-}
-
-fn runner(args: &[&dyn AsRef<std::ffi::OsStr>]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_runner")).args(args.iter().map(|a| a.as_ref())).output().unwrap()
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
-
-fn succeed(out: Output) -> String {
-    assert!(
-        out.status.success(),
-        "exit {:?}\nstdout: {}\nstderr: {}",
-        out.status.code(),
-        text(&out.stdout),
-        text(&out.stderr)
-    );
-    text(&out.stdout)
-}
-
-/// Exit code 1 and the stderr text.
-fn fail(out: Output) -> String {
-    assert_eq!(out.status.code(), Some(1), "stdout: {}\nstderr: {}", text(&out.stdout), text(&out.stderr));
-    text(&out.stderr)
-}
 
 /// Rms over channels of the channel fractional errors |y^D − y| / |y^D| (the MIMO error).
 fn mimo_error(target: &[Vec<f64>], y: &[Vec<f64>]) -> f64 {
@@ -88,21 +53,7 @@ fn target_then_conventional_iteration_on_the_two_actuator_rig() {
     assert_eq!(t.units, [Some("m".to_owned()), Some("m".to_owned())]);
 
     let out = dir.path().join("it");
-    let stdout = succeed(runner(&[
-        &"iterate",
-        &"--rig",
-        &rig,
-        &"--target",
-        &target,
-        &"--band",
-        &"0.1:6",
-        &"--method",
-        &"conventional",
-        &"--tol",
-        &"0",
-        &"--out",
-        &out,
-    ]));
+    let stdout = succeed(iterate(&rig, &target, &out, &["--band", "0.1:6", "--method", "conventional", "--tol", "0"]));
     println!("{stdout}");
     assert!(stdout.contains("y_front %") && stdout.contains("y_rear %"), "{stdout}");
     let convergence = std::fs::read_to_string(out.join("convergence.csv")).unwrap();
@@ -243,23 +194,8 @@ fn sysid_with_a_sine_identification_and_every_report_figure() {
     let target = dir.path().join("target.csv");
     succeed(runner(&[&"target", &"--rig", &rig, &"--band", &"0.1:6", &"--rms", &"0.03", &"--out", &target]));
     let out = dir.path().join("it");
-    let stdout = succeed(runner(&[
-        &"iterate",
-        &"--rig",
-        &rig,
-        &"--target",
-        &target,
-        &"--band",
-        &"0.1:6",
-        &"--method",
-        &"sysid",
-        &"--ident",
-        &"sine",
-        &"--tol",
-        &"0",
-        &"--out",
-        &out,
-    ]));
+    let options = ["--band", "0.1:6", "--method", "sysid", "--ident", "sine", "--tol", "0"];
+    let stdout = succeed(iterate(&rig, &target, &out, &options));
     println!("{stdout}");
     assert!(stdout.contains("identification sine at 1.40625 Hz"), "{stdout}");
     assert!(stdout.contains("drive_front") && stdout.contains("a3"), "{stdout}");
@@ -277,8 +213,7 @@ fn sysid_with_a_sine_identification_and_every_report_figure() {
     }
     assert_eq!(html.matches("<figure").count(), figures.len(), "figures inlined in report.html");
     assert!(html.contains("0.0–8.0 s of the 32.0 s record"), "time-history caption names the window");
-    let convergence = std::fs::read_to_string(out.join("convergence.csv")).unwrap();
-    let run9: f64 = convergence.lines().nth(10).unwrap().split(',').nth(1).unwrap().parse().unwrap();
+    let run9 = convergence(&out)[9];
     println!("sine identification: run 9 at {run9}%");
 }
 
@@ -301,19 +236,7 @@ fn bad_arguments_name_the_argument() {
     .unwrap();
     let target = dir.path().join("t.csv");
     succeed(runner(&[&"target", &"--rig", &one, &"--band", &"0.5:15", &"--rms", &"0.005", &"--out", &target]));
-    let err = fail(runner(&[
-        &"iterate",
-        &"--rig",
-        &one,
-        &"--target",
-        &target,
-        &"--band",
-        &"0.5:15",
-        &"--method",
-        &"inverse",
-        &"--out",
-        &dir.path().join("o"),
-    ]));
+    let err = fail(iterate(&one, &target, &dir.path().join("o"), &["--band", "0.5:15", "--method", "inverse"]));
     assert!(err.contains("--method inverse") && err.contains("travel_only.yaml"), "{err}");
 
     let rig = models().join("two_actuator.yaml");
@@ -327,46 +250,14 @@ fn bad_arguments_name_the_argument() {
         ("--ident-amplitude", &["--ident-amplitude", "0.04"]),
         ("--ident-frequency", &["--ident", "random", "--ident-frequency", "2"]),
     ] {
-        let mut args: Vec<&dyn AsRef<std::ffi::OsStr>> = vec![
-            &"iterate",
-            &"--rig",
-            &rig,
-            &"--target",
-            &t2,
-            &"--band",
-            &"0.1:6",
-            &"--method",
-            &"sysid",
-            &"--out",
-            &out,
-        ];
-        args.extend(extra.iter().map(|a| a as &dyn AsRef<std::ffi::OsStr>));
-        let err = fail(runner(&args));
+        let options = [&["--band", "0.1:6", "--method", "sysid"][..], extra].concat();
+        let err = fail(iterate(&rig, &t2, &out, &options));
         assert!(err.contains(flag), "{flag}: {err}");
     }
-    let err = fail(runner(&[
-        &"frf",
-        &"--rig",
-        &rig,
-        &"--band",
-        &"0.1:6",
-        &"--mode",
-        &"continuous",
-        &"--out",
-        &dir.path().join("f.csv"),
-    ]));
+    let f = dir.path().join("f.csv");
+    let err = fail(runner(&[&"frf", &"--rig", &rig, &"--band", &"0.1:6", &"--mode", &"continuous", &"--out", &f]));
     assert!(err.contains("--mode continuous") && err.contains("two_actuator.yaml"), "{err}");
-    let err = fail(runner(&[
-        &"frf",
-        &"--rig",
-        &rig,
-        &"--band",
-        &"0.1:6",
-        &"--frames",
-        &"1",
-        &"--out",
-        &dir.path().join("f.csv"),
-    ]));
+    let err = fail(runner(&[&"frf", &"--rig", &rig, &"--band", &"0.1:6", &"--frames", &"1", &"--out", &f]));
     assert!(err.contains("--frames 1"), "{err}");
 }
 
@@ -384,28 +275,10 @@ fn broyden_on_the_quarter_car_rig() {
     succeed(runner(&[&"target", &"--rig", &rig, &"--band", &"0.5:15", &"--rms", &"0.005", &"--out", &target]));
     assert_eq!(Record::read(&target).unwrap().names, ["body_acc", "travel"]);
     let out = dir.path().join("it");
-    let stdout = succeed(runner(&[
-        &"iterate",
-        &"--rig",
-        &rig,
-        &"--target",
-        &target,
-        &"--band",
-        &"0.5:15",
-        &"--fit-num",
-        &"4",
-        &"--fit-den",
-        &"4",
-        &"--method",
-        &"broyden",
-        &"--tol",
-        &"0",
-        &"--out",
-        &out,
-    ]));
+    let options = ["--band", "0.5:15", "--fit-num", "4", "--fit-den", "4", "--method", "broyden", "--tol", "0"];
+    let stdout = succeed(iterate(&rig, &target, &out, &options));
     println!("{stdout}");
-    let convergence = std::fs::read_to_string(out.join("convergence.csv")).unwrap();
-    let run9: f64 = convergence.lines().nth(10).unwrap().split(',').nth(1).unwrap().parse().unwrap();
+    let run9 = convergence(&out)[9];
     assert!(run9 < 0.5, "run 9: {run9}%");
     assert_eq!(runner::rpc3::read(out.join("best_drive.drv")).unwrap().channels.len(), 1);
     assert_eq!(Record::read(&out.join("best_drive.csv")).unwrap().names, ["road"]);
@@ -423,33 +296,16 @@ fn resume_and_line_search_on_the_two_actuator_rig() {
     let dir = tempfile::tempdir().unwrap();
     let target = dir.path().join("target.csv");
     succeed(runner(&[&"target", &"--rig", &rig, &"--band", &"0.1:6", &"--rms", &"0.03", &"--out", &target]));
-    let iterate = |out: &std::path::Path, runs: &str, extra: &[&str]| {
-        let mut args: Vec<&dyn AsRef<std::ffi::OsStr>> = vec![
-            &"iterate",
-            &"--rig",
-            &rig,
-            &"--target",
-            &target,
-            &"--band",
-            &"0.1:6",
-            &"--method",
-            &"broyden",
-            &"--tol",
-            &"0",
-            &"--runs",
-        ];
-        args.push(&runs);
-        args.push(&"--out");
-        args.push(&out);
-        args.extend(extra.iter().map(|a| a as &dyn AsRef<std::ffi::OsStr>));
-        succeed(runner(&args))
+    let broyden = |out: &Path, runs: &str, extra: &[&str]| {
+        let options = [&["--band", "0.1:6", "--method", "broyden", "--tol", "0", "--runs", runs][..], extra].concat();
+        succeed(iterate(&rig, &target, out, &options))
     };
     let (whole, cut) = (dir.path().join("whole"), dir.path().join("cut"));
-    iterate(&whole, "9", &[]);
-    iterate(&cut, "4", &[]);
+    broyden(&whole, "9", &[]);
+    broyden(&cut, "4", &[]);
     assert!(!cut.join("drive_005.csv").exists());
-    iterate(&cut, "9", &["--resume"]);
-    let read = |d: &std::path::Path, f: &str| std::fs::read_to_string(d.join(f)).unwrap();
+    broyden(&cut, "9", &["--resume"]);
+    let read = |d: &Path, f: &str| std::fs::read_to_string(d.join(f)).unwrap();
     for file in ["convergence.csv", "drive_009.csv", "response_009.csv", "best_drive.csv"] {
         assert_eq!(read(&whole, file), read(&cut, file), "{file}");
     }
@@ -457,10 +313,9 @@ fn resume_and_line_search_on_the_two_actuator_rig() {
     assert!(read(&cut, "report.html").contains("resumed"));
 
     let searched = dir.path().join("search");
-    let stdout = iterate(&searched, "9", &["--line-search"]);
+    let stdout = broyden(&searched, "9", &["--line-search"]);
     println!("{stdout}");
-    let convergence = read(&searched, "convergence.csv");
-    let run9: f64 = convergence.lines().nth(10).unwrap().split(',').nth(1).unwrap().parse().unwrap();
+    let run9 = convergence(&searched)[9];
     assert!(run9 < 1.0, "line search, run 9: {run9}%");
     assert!(read(&searched, "report.html").contains("backtracking line search"));
 }

@@ -2,21 +2,17 @@
 //! `cargo run --release -p fmu-pack -- duffing`): frf, target, iterate with its records, report
 //! and resume, and bad arguments.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod cli_support;
 
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use cli_support::{assert_fails, built, iterate, models, runner, succeed, text};
 use runner::iterate::records::{column, read_columns};
 
+/// The packed Duffing plant the rigs here point at.
 fn fmu() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().join("models/duffing.fmu")
-}
-
-fn fmu_built() -> bool {
-    let built = fmu().exists();
-    if !built {
-        eprintln!("SKIPPED: models/duffing.fmu not built (run `cargo run --release -p fmu-pack -- duffing`)");
-    }
-    built
+    models().join("duffing.fmu")
 }
 
 /// The paper rig (models/duffing.yaml) with cubic stiffness `kp`.
@@ -30,25 +26,6 @@ fn rig(dir: &Path, kp: f64) -> PathBuf {
     path
 }
 
-fn runner(args: &[&dyn AsRef<std::ffi::OsStr>]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_runner")).args(args.iter().map(|a| a.as_ref())).output().unwrap()
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
-
-fn succeed(out: Output) -> String {
-    assert!(
-        out.status.success(),
-        "exit {:?}\nstdout: {}\nstderr: {}",
-        out.status.code(),
-        text(&out.stdout),
-        text(&out.stderr)
-    );
-    text(&out.stdout)
-}
-
 /// The number at the end of the table row that starts with `label`.
 fn row_value(stdout: &str, label: &str) -> f64 {
     let line = stdout.lines().find(|l| l.starts_with(label)).unwrap_or_else(|| panic!("no row {label:?} in\n{stdout}"));
@@ -57,7 +34,7 @@ fn row_value(stdout: &str, label: &str) -> f64 {
 
 #[test]
 fn frf_on_the_linear_rig_recovers_fn_and_zeta_and_writes_csv_and_svg() {
-    if !fmu_built() {
+    if !built("duffing") {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
@@ -97,7 +74,7 @@ fn frf_on_the_linear_rig_recovers_fn_and_zeta_and_writes_csv_and_svg() {
 
 #[test]
 fn target_then_sysid_iteration_records_report_and_resume() {
-    if !fmu_built() {
+    if !built("duffing") {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
@@ -114,22 +91,8 @@ fn target_then_sysid_iteration_records_report_and_resume() {
     assert_eq!((t.names.as_slice(), t.time.len()), (&["y".to_owned()][..], 2048));
 
     let out = dir.path().join("sysid");
-    let args: Vec<&dyn AsRef<std::ffi::OsStr>> = vec![
-        &"iterate",
-        &"--rig",
-        &rig04,
-        &"--target",
-        &target,
-        &"--method",
-        &"sysid",
-        &"--gain",
-        &"0.5",
-        &"--runs",
-        &"9",
-        &"--out",
-        &out,
-    ];
-    let result = runner(&args);
+    let options = ["--method", "sysid", "--gain", "0.5", "--runs", "9"];
+    let result = iterate(&rig04, &target, &out, &options);
     assert!(!text(&result.stderr).contains("run 1/9"), "progress bar drawn although stderr is not a terminal");
     let stdout = succeed(result);
     println!("{stdout}");
@@ -193,9 +156,7 @@ fn target_then_sysid_iteration_records_report_and_resume() {
     // Interrupted after the last run's records but before its convergence row: resume redoes it.
     let cut: Vec<&str> = first.lines().collect();
     std::fs::write(&conv, cut[..cut.len() - 1].join("\n") + "\n").unwrap();
-    let mut resume = args.clone();
-    resume.push(&"--resume");
-    let stdout = succeed(runner(&resume));
+    let stdout = succeed(iterate(&rig04, &target, &out, &[&options[..], &["--resume"]].concat()));
     assert_eq!(std::fs::read_to_string(&conv).unwrap(), first, "resumed iteration differs:\n{stdout}");
 }
 
@@ -232,7 +193,7 @@ fn rendered_dom(html: &Path) -> Option<String> {
 /// reported as it happens (the paper's Fig. 4 says it fails to converge).
 #[test]
 fn noisy_sysid_and_conventional_runs() {
-    if !fmu_built() {
+    if !built("duffing") {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
@@ -240,25 +201,9 @@ fn noisy_sysid_and_conventional_runs() {
     let target = dir.path().join("t.csv");
     succeed(runner(&[&"target", &"--rig", &rig04, &"--seed", &"1", &"--out", &target]));
     let out = dir.path().join("noisy");
-    let stdout = succeed(runner(&[
-        &"iterate",
-        &"--rig",
-        &rig04,
-        &"--target",
-        &target,
-        &"--method",
-        &"sysid",
-        &"--noise",
-        &"0.05",
-        &"--ident",
-        &"random",
-        &"--ident-record",
-        &"full",
-        &"--runs",
-        &"9",
-        &"--out",
-        &out,
-    ]));
+    let options =
+        ["--method", "sysid", "--noise", "0.05", "--ident", "random", "--ident-record", "full", "--runs", "9"];
+    let stdout = succeed(iterate(&rig04, &target, &out, &options));
     println!("{stdout}");
     let conv = out.join("convergence.csv");
     assert!(std::fs::read_to_string(&conv).unwrap().starts_with("run,error_percent,true_error_percent\n"));
@@ -270,17 +215,7 @@ fn noisy_sysid_and_conventional_runs() {
     assert!((row_value(&stdout, "a3") / 0.4 - 1.0).abs() < 0.05);
 
     let out = dir.path().join("conventional");
-    let stdout = succeed(runner(&[
-        &"iterate",
-        &"--rig",
-        &rig04,
-        &"--target",
-        &target,
-        &"--method",
-        &"conventional",
-        &"--out",
-        &out,
-    ]));
+    let stdout = succeed(iterate(&rig04, &target, &out, &["--method", "conventional"]));
     println!("{stdout}");
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert_eq!(html.matches("<figure").count(), 3, "no nonlinearity figure without identification");
@@ -289,60 +224,33 @@ fn noisy_sysid_and_conventional_runs() {
 
 #[test]
 fn bad_arguments_name_the_thing_and_fail() {
-    if !fmu_built() {
+    if !built("duffing") {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
     let lin = rig(dir.path(), 0.0);
     let csv = dir.path().join("frf.csv");
-    let check = |out: Output, code: i32, parts: &[&str]| {
-        let err = text(&out.stderr);
-        assert_eq!(out.status.code(), Some(code), "stderr: {err}");
-        for p in parts {
-            assert!(err.contains(p), "stderr lacks {p:?}: {err}");
-        }
-    };
-    check(
-        runner(&[&"frf", &"--rig", &lin, &"--band", &"0.1:40", &"--out", &csv]),
+    assert_fails(
+        &runner(&[&"frf", &"--rig", &lin, &"--band", &"0.1:40", &"--out", &csv]),
         1,
         &["--band 0.1:40", "Nyquist frequency 32 Hz"],
     );
-    check(runner(&[&"target", &"--rig", &lin, &"--band", &"0.1:33", &"--out", &csv]), 1, &["--band 0.1:33", "Nyquist"]);
-    check(runner(&[&"frf", &"--rig", &lin, &"--band", &"5:1", &"--out", &csv]), 2, &["--band", "lo < hi"]);
+    let out = runner(&[&"target", &"--rig", &lin, &"--band", &"0.1:33", &"--out", &csv]);
+    assert_fails(&out, 1, &["--band 0.1:33", "Nyquist"]);
+    assert_fails(&runner(&[&"frf", &"--rig", &lin, &"--band", &"5:1", &"--out", &csv]), 2, &["--band", "lo < hi"]);
     let missing = dir.path().join("no_such_target.csv");
-    check(
-        runner(&[&"iterate", &"--rig", &lin, &"--target", &missing, &"--method", &"newton", &"--out", &dir.path()]),
+    assert_fails(
+        &iterate(&lin, &missing, dir.path(), &["--method", "newton"]),
         2,
         &["invalid value 'newton'", "--method", "conventional", "sysid"],
     );
-    check(
-        runner(&[
-            &"iterate",
-            &"--rig",
-            &lin,
-            &"--target",
-            &missing,
-            &"--method",
-            &"sysid",
-            &"--out",
-            &dir.path().join("o"),
-        ]),
+    assert_fails(
+        &iterate(&lin, &missing, &dir.path().join("o"), &["--method", "sysid"]),
         1,
         &["target file", "no_such_target.csv", "does not exist"],
     );
-    check(
-        runner(&[
-            &"iterate",
-            &"--rig",
-            &lin,
-            &"--target",
-            &csv,
-            &"--method",
-            &"sysid",
-            &"--resume",
-            &"--out",
-            &dir.path().join("empty"),
-        ]),
+    assert_fails(
+        &iterate(&lin, &csv, &dir.path().join("empty"), &["--method", "sysid", "--resume"]),
         1,
         &["--resume", "empty", "no convergence.csv"],
     );
@@ -354,7 +262,7 @@ fn bad_arguments_name_the_thing_and_fail() {
 /// be caught between runs.
 #[test]
 fn kill_nine_mid_iteration_then_resume_loses_nothing() {
-    if !fmu_built() {
+    if !built("duffing") {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
@@ -382,7 +290,7 @@ fn kill_nine_mid_iteration_then_resume_loses_nothing() {
         &"--out",
         &target,
     ]));
-    let iterate = |out: &Path| -> Command {
+    let iteration = |out: &Path| -> Command {
         let mut c = Command::new(env!("CARGO_BIN_EXE_runner"));
         c.args([
             "--quiet", "iterate", "--method", "sysid", "--gain", "0.5", "--runs", "12", "--tol", "1e-12", "--noise",
@@ -397,13 +305,13 @@ fn kill_nine_mid_iteration_then_resume_loses_nothing() {
         c
     };
     let reference = dir.path().join("reference");
-    assert!(iterate(&reference).output().unwrap().status.success());
+    assert!(iteration(&reference).output().unwrap().status.success());
     let full = std::fs::read_to_string(reference.join("convergence.csv")).unwrap();
     assert!(full.lines().count() >= 6, "reference ran too few runs to interrupt:\n{full}");
 
     let killed = dir.path().join("killed");
     let mut child =
-        iterate(&killed).stdout(std::process::Stdio::null()).stderr(std::process::Stdio::null()).spawn().unwrap();
+        iteration(&killed).stdout(std::process::Stdio::null()).stderr(std::process::Stdio::null()).spawn().unwrap();
     let conv = killed.join("convergence.csv");
     let committed = |p: &Path| std::fs::read_to_string(p).map(|s| s.lines().count().saturating_sub(1)).unwrap_or(0);
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
@@ -417,7 +325,7 @@ fn kill_nine_mid_iteration_then_resume_loses_nothing() {
     let at_kill = committed(&conv);
     assert!(at_kill < full.lines().count() - 1, "killed after the last run");
 
-    let mut resume = iterate(&killed);
+    let mut resume = iteration(&killed);
     resume.arg("--resume");
     let out = resume.output().unwrap();
     assert!(out.status.success(), "resume failed: {}", text(&out.stderr));
