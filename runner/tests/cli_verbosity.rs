@@ -1,10 +1,12 @@
 //! `-v` / `-q`: which FMU log messages reach stderr (the probe FMU logs "instantiated" at
 //! fmi2OK and, with warn_step, a warning from fmi2DoStep).
 
+mod cli_support;
 mod support;
 
-use std::process::{Command, Output};
+use std::process::Output;
 
+use cli_support::{Arg, runner};
 use support::{Xml, probe_fmu, probe_rig};
 
 fn stderr_of(out: Output) -> String {
@@ -23,19 +25,9 @@ fn verbose_shows_every_fmu_message_quiet_none_default_warnings() {
     std::fs::write(&drive, format!("time,x\n{rows}")).unwrap();
     let out = dir.path().join("y.csv");
     let run = |flag: Option<&str>| {
-        let mut cmd = Command::new(env!("CARGO_BIN_EXE_runner"));
-        cmd.args(flag);
-        stderr_of(
-            cmd.arg("simulate")
-                .arg("--rig")
-                .arg(&rig)
-                .arg("--drive")
-                .arg(&drive)
-                .arg("--out")
-                .arg(&out)
-                .output()
-                .unwrap(),
-        )
+        let mut args: Vec<Arg> = flag.iter().map(|f| f as Arg).collect();
+        args.extend([&"simulate" as Arg, &"--rig", &rig, &"--drive", &drive, &"--out", &out]);
+        stderr_of(runner(&args))
     };
     let default = run(None);
     assert!(default.contains("step 3 was suspicious") && !default.contains("instantiated"), "{default}");
@@ -49,6 +41,6 @@ fn verbose_shows_every_fmu_message_quiet_none_default_warnings() {
         !quiet.contains("suspicious") && !quiet.contains("instantiated") && !quiet.contains("fmi2Warning"),
         "{quiet}"
     );
-    let both = Command::new(env!("CARGO_BIN_EXE_runner")).args(["-q", "-v", "info", "x.fmu"]).output().unwrap();
+    let both = runner(&[&"-q", &"-v", &"info", &"x.fmu"]);
     assert_eq!(both.status.code(), Some(2));
 }

@@ -1,13 +1,9 @@
 //! `runner run` from the command line: --set constants, --out, errors with exit codes.
 
+mod cli_support;
 mod script_support;
+use cli_support::runner_at_root;
 use script_support::*;
-
-use std::process::Command;
-
-fn runner(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_runner")).args(args).current_dir(root()).output().unwrap()
-}
 
 #[test]
 fn run_with_settings_writes_into_the_output_directory() {
@@ -25,19 +21,19 @@ fn run_with_settings_writes_into_the_output_directory() {
     )
     .unwrap();
     let out = dir.path().join("out");
-    let o = runner(&[
-        "run",
-        script.to_str().unwrap(),
-        "--set",
-        "kp=0.0",
-        "--set",
-        "level=0.5",
-        "--set",
-        "runs=3",
-        "--set",
-        "label=first try",
-        "--out",
-        out.to_str().unwrap(),
+    let o = runner_at_root(&[
+        &"run",
+        &script,
+        &"--set",
+        &"kp=0.0",
+        &"--set",
+        &"level=0.5",
+        &"--set",
+        &"runs=3",
+        &"--set",
+        &"label=first try",
+        &"--out",
+        &out,
     ]);
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -56,11 +52,11 @@ fn script_errors_exit_1_with_the_location_on_stderr() {
     let dir = tempfile::tempdir().unwrap();
     let script = dir.path().join("bad.rhai");
     std::fs::write(&script, "let x = 1;\nlet y = x +;\n").unwrap();
-    let o = runner(&["run", script.to_str().unwrap(), "--out", dir.path().join("o").to_str().unwrap()]);
+    let o = runner_at_root(&[&"run", &script, &"--out", &dir.path().join("o")]);
     assert_eq!(o.status.code(), Some(1));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("bad.rhai:2:") && err.contains("let y = x +;") && err.contains('^'), "{err}");
-    let o = runner(&["run", script.to_str().unwrap(), "--set", "oops"]);
+    let o = runner_at_root(&[&"run", &script, &"--set", &"oops"]);
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("expected key=value"));
 }

@@ -2,7 +2,9 @@
 //! against the MIMO library called directly with the same setup, its errors, and
 //! `runner run scripts/mimo/two_actuator.rhai` end to end.
 
+mod cli_support;
 mod script_support;
+use cli_support::{built, runner_at_root};
 use script_support::*;
 
 use rhai::Map;
@@ -28,14 +30,6 @@ fn two_actuator() -> String {
     root().join("models/two_actuator.yaml").display().to_string()
 }
 
-fn built() -> bool {
-    let ok = root().join("models/two_actuator.fmu").exists();
-    if !ok {
-        eprintln!("SKIPPED: models/two_actuator.fmu not built (run `cargo run --release -p fmu-pack -- two_actuator`)");
-    }
-    ok
-}
-
 fn run_ta(source: &str) -> Run {
     run_named("mimo.rhai", source, &[&format!("TA={}", two_actuator())])
 }
@@ -56,7 +50,7 @@ fn assert_same(label: &str, script: &[f64], library: &[f64]) {
 /// error tables equal those of the library called directly with the same settings, to 1e-12.
 #[test]
 fn script_iterations_equal_iterate_mimo_called_directly() {
-    if !built() {
+    if !built("two_actuator") {
         return;
     }
     let run = run_ta(
@@ -187,7 +181,7 @@ fn error_of(source: &str) -> String {
 /// Channel names, shapes and one-channel-only arguments are script errors that name them.
 #[test]
 fn multichannel_mistakes_are_errors_naming_the_channel_or_type() {
-    if !built() {
+    if !built("two_actuator") {
         return;
     }
     let cases: &[(&str, &[&str])] = &[
@@ -251,7 +245,7 @@ fn multichannel_mistakes_are_errors_naming_the_channel_or_type() {
 /// `band_noise` makes one realisation per drive (seed + c) unless `per_channel: false`.
 #[test]
 fn band_noise_on_a_two_drive_rig_is_a_map_per_drive() {
-    if !built() {
+    if !built("two_actuator") {
         return;
     }
     let run = run_ta(
@@ -275,12 +269,7 @@ fn band_noise_on_a_two_drive_rig_is_a_map_per_drive() {
 /// Runs an example script from the repository root into `dir`: the strategy names and the row
 /// of run `run` of the table captioned "fractional error per run" (`None` for "-").
 fn run_example(script: &str, dir: &std::path::Path, run: usize) -> (Vec<String>, Vec<Option<f64>>) {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_runner"))
-        .args(["run", script, "--out"])
-        .arg(dir)
-        .current_dir(root())
-        .output()
-        .unwrap();
+    let out = runner_at_root(&[&"run", &script, &"--out", &dir]);
     let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
     assert!(out.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
     println!("{stdout}");
@@ -296,7 +285,7 @@ fn run_example(script: &str, dir: &std::path::Path, run: usize) -> (Vec<String>,
 /// carries the error table and the convergence figure.
 #[test]
 fn the_two_actuator_example_runs_end_to_end() {
-    if !built() {
+    if !built("two_actuator") {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
@@ -321,8 +310,7 @@ fn the_two_actuator_example_runs_end_to_end() {
 /// sysid with static polynomials diverges there (printed, not asserted).
 #[test]
 fn the_quarter_car_example_runs_end_to_end() {
-    if !root().join("models/quarter_car.fmu").exists() {
-        eprintln!("SKIPPED: models/quarter_car.fmu not built (run `cargo run --release -p fmu-pack -- quarter_car`)");
+    if !built("quarter_car") {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
