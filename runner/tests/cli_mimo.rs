@@ -244,7 +244,7 @@ fn bad_arguments_name_the_argument() {
     succeed(runner(&[&"target", &"--rig", &rig, &"--band", &"0.1:6", &"--rms", &"0.03", &"--out", &t2]));
     let out = dir.path().join("o2");
     for (flag, extra) in [
-        ("--degree auto", &["--degree", "auto"][..]),
+        ("--degree auto", &["--degree", "auto", "--sysid-rate-of", "y_front"][..]),
         ("--ident-rms", &["--ident", "sine", "--ident-rms", "0.02"]),
         ("--ident-seed", &["--ident", "sine", "--ident-seed", "3"]),
         ("--ident-amplitude", &["--ident-amplitude", "0.04"]),
@@ -254,6 +254,14 @@ fn bad_arguments_name_the_argument() {
         let err = fail(iterate(&rig, &t2, &out, &options));
         assert!(err.contains(flag), "{flag}: {err}");
     }
+    // With static polynomials the degree may be chosen by BIC; the report says so.
+    let auto = dir.path().join("auto");
+    let stdout =
+        succeed(iterate(&rig, &t2, &auto, &["--band", "0.1:6", "--method", "sysid", "--degree", "auto", "--tol", "0"]));
+    println!("{stdout}");
+    let run9 = convergence(&auto)[9];
+    assert!(run9 < 0.2, "sysid, degree by BIC, run 9: {run9}%");
+    assert!(std::fs::read_to_string(auto.join("report.html")).unwrap().contains("chosen by BIC up to 7"));
     let f = dir.path().join("f.csv");
     let err = fail(runner(&[&"frf", &"--rig", &rig, &"--band", &"0.1:6", &"--mode", &"continuous", &"--out", &f]));
     assert!(err.contains("--mode continuous") && err.contains("two_actuator.yaml"), "{err}");

@@ -60,6 +60,7 @@ fn script_iterations_equal_iterate_mimo_called_directly() {
          let full = measure_frf(r, #{ lo: 0.1, hi: 6.0, rms: 0.03, seed: 1000 });
          let low = measure_frf(r, #{ lo: 0.1, hi: 6.0, rms: 0.003, seed: 1000 });
          let id = identify(r, low.frf, band_noise(r, #{ lo: 0.1, hi: 6.0, rms: 0.03, seed: 99 }), #{ degree: 3 });
+         let by_bic = identify(r, low.frf, band_noise(r, #{ lo: 0.1, hi: 6.0, rms: 0.03, seed: 99 }), #{ bic: 5 });
          let opts = #{ gain: 0.5, runs: 9, tol: 0.0 };
          let c = iterate(r, t, conventional(full.frf), opts);
          let b = iterate(r, t, broyden(full.frf), opts);
@@ -74,6 +75,7 @@ fn script_iterations_equal_iterate_mimo_called_directly() {
             per: channel_errors(t, simulate(r, s.best_drive)),
             condition_max: full.condition_max, cond2: full.frf.condition(2.0), coh2: full.frf.coherence(\"y_rear\", 2.0),
             h: full.frf.at(2.0).y_rear.drive_front.re, a3: id.coefficients.drive_front.y_front[3],
+            bic_degree: by_bic.degree, bic_a1: by_bic.coefficients.drive_rear.y_rear[1],
             q_rear: id.nonlinearity.q(#{ y_front: 0.05, y_rear: -0.02 }).drive_rear,
             x0: x.drive_front[5], x1: x.drive_rear[5], t0: t.y_front[5] }",
     );
@@ -160,6 +162,12 @@ fn script_iterations_equal_iterate_mimo_called_directly() {
     };
     let q = identify_response_nonlinearity(&x, &y, &mut c_tilde, &opts, Coupling::Full).unwrap();
     assert_eq!(float(&m, "a3"), q.terms[0][0].as_ref().unwrap().coefficients[3]);
+    let auto = IdentOptions { degree: DegreeChoice::Bic { max: 5 }, ..opts };
+    let q_bic = identify_response_nonlinearity(&x, &y, &mut c_tilde, &auto, Coupling::Full).unwrap();
+    let bic_degree = q_bic.terms[1][1].as_ref().unwrap().coefficients.len() - 1;
+    assert_eq!(m.get("bic_degree").unwrap().as_int().unwrap() as usize, bic_degree);
+    assert_eq!(float(&m, "bic_a1"), q_bic.terms[1][1].as_ref().unwrap().coefficients[1]);
+    println!("identify with bic: 5 chose degree {bic_degree}");
     assert_eq!(float(&m, "q_rear"), q.eval(&[vec![0.05], vec![-0.02]])[1][0]);
     let sysid = iterate_mimo(&mut sys, &target.response, &mut MimoSystemIdentification::new(c_tilde, q).unwrap(), &cfg)
         .unwrap();

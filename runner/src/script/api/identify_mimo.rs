@@ -53,14 +53,12 @@ fn identify(ctx: &Context, rig: &RigHandle, linear: &FrfMatrixHandle, drive: &Dy
         &[&MODE_KEYS, &NOISE_KEYS],
     );
     let o = Options::new("identify", options, &allowed)?;
-    for key in ["bic", "model"] {
-        if o.has(key) {
-            return Err(o.invalid(format!(
-                "option '{key}' applies to one-channel rigs; on rig {} q is a sum of polynomials of a fixed \
-                 'degree' in the responses",
-                rig.path
-            )));
-        }
+    if o.has("model") {
+        return Err(o.invalid(format!(
+            "option 'model' applies to one-channel rigs; on rig {} q is a sum of polynomials in the responses \
+             ('degree', or 'bic' to choose it)",
+            rig.path
+        )));
     }
     check_channels("identify", rig, linear)?;
     let mode = o.mode()?;
@@ -77,13 +75,11 @@ fn identify(ctx: &Context, rig: &RigHandle, linear: &FrfMatrixHandle, drive: &Dy
         other => return Err(o.invalid(format!("option 'coupling' must be \"full\" or \"diagonal\", got \"{other}\""))),
     };
     let pinv = pseudo_inverse(&o)?;
-    let degree = o.usize("degree", 3)?;
-    let options = IdentOptions {
-        degree: DegreeChoice::Fixed(degree),
-        selection: selection(&o)?,
-        lowpass_hz: lowpass,
-        sample_rate: rig.fs,
+    let choice = match o.usize("bic", 0)? {
+        0 => DegreeChoice::Fixed(o.usize("degree", 3)?),
+        max => DegreeChoice::Bic { max },
     };
+    let options = IdentOptions { degree: choice, selection: selection(&o)?, lowpass_hz: lowpass, sample_rate: rig.fs };
     let x = channel_records("identify", rig, Side::Drive, drive, true)?;
     let mut c_tilde = BlockCirculant::new(&linear.model.eval_bins(x.n, rig.fs), x.n)?
         .pseudo_inverse(pinv)
@@ -125,6 +121,8 @@ fn identify(ctx: &Context, rig: &RigHandle, linear: &FrfMatrixHandle, drive: &Dy
             .into(),
     );
     out.insert("residual".into(), q.residual_rms.iter().copied().fold(0.0, f64::max).into());
+    // The degree used (chosen by BIC or given): every term has it.
+    let degree = q.terms.iter().flatten().flatten().map(|p| p.coefficients.len() - 1).max().unwrap_or(0);
     out.insert("degree".into(), (degree as i64).into());
     out.insert("coupling".into(), if coupling == Coupling::Full { "full" } else { "diagonal" }.into());
     out.insert("samples".into(), (weights.iter().filter(|&&w| w > 0.0).count() as i64).into());
