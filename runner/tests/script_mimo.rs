@@ -224,6 +224,15 @@ fn multichannel_mistakes_are_errors_naming_the_channel_or_type() {
             &["option 'model' applies to one-channel rigs"],
         ),
         (
+            "identify(r, measure_frf(r, #{}).frf, x, #{ rate_of: \"y_middle\" })",
+            &["'y_middle' is not a response channel", "y_front, y_rear"],
+        ),
+        ("identify(r, measure_frf(r, #{}).frf, x, #{ rate_of: \"y_front\", bic: 5 })", &["drop 'bic'"]),
+        (
+            "identify(r, measure_frf(r, #{}).frf, x, #{ rate_of: \"y_front\" }).nonlinearity.q(#{ y_front: 0.0, y_rear: 0.0 })",
+            &["acts on records"],
+        ),
+        (
             "identify(r, measure_frf(r, #{}).frf, #{ drive_front: x.drive_front }, #{})",
             &["the drive map lacks channel 'drive_rear'"],
         ),
@@ -315,7 +324,8 @@ fn the_two_actuator_example_runs_end_to_end() {
 
 /// `runner run scripts/mimo/quarter_car.rhai` (one drive, two responses): at road rms 5 mm
 /// conventional, Broyden and G = Sxy Syy⁺ converge (measured at run 9: 0.353, 0.119, 0.096%);
-/// sysid with static polynomials diverges there (printed, not asserted).
+/// sysid with static polynomials diverges there (printed, not asserted), sysid in travel and its
+/// rate converges (2.51%, the library's and the CLI's number).
 #[test]
 fn the_quarter_car_example_runs_end_to_end() {
     if !built("quarter_car") {
@@ -323,8 +333,9 @@ fn the_quarter_car_example_runs_end_to_end() {
     }
     let dir = tempfile::tempdir().unwrap();
     let (header, run9) = run_example("scripts/mimo/quarter_car.rhai", dir.path(), 9);
-    assert_eq!(header, ["conventional", "broyden", "sysid", "inverse"]);
-    for (k, limit) in [(0, 0.5), (1, 0.2), (3, 0.15)] {
+    assert_eq!(header, ["conventional", "broyden", "sysid", "inverse", "sysid_rate"]);
+    // sysid in travel and its rate converges where the static polynomials (column 2) diverge
+    for (k, limit) in [(0, 0.5), (1, 0.2), (3, 0.15), (4, 3.0)] {
         assert!(run9[k].is_some_and(|e| e < limit), "{} run 9: {:?}", header[k], run9[k]);
     }
     assert!(dir.path().join("report.html").exists());

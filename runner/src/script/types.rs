@@ -6,7 +6,7 @@ use std::sync::{Arc, Mutex};
 use crate::circulant_block::PseudoInverse;
 use crate::frf::{Frf, FrfMatrix, RationalMatrix, RationalModel};
 use crate::ident::Polynomial;
-use crate::iterate::mimo::ResponseNonlinearity;
+use crate::iterate::mimo::{ResponseNonlinearity, TransformedNonlinearity};
 use crate::iterate::{FittedModel, Restoring};
 use crate::signal::Band;
 use crate::simulate::{AppliedHold, FmuSystem};
@@ -69,11 +69,19 @@ pub struct FrfMatrixHandle {
     pub outputs: Vec<String>,
 }
 
+/// An identified MIMO q: static polynomials of the responses, or curves of transformed
+/// coordinates (a response and its rate).
+#[derive(Clone)]
+pub enum MimoQ {
+    Static(Arc<ResponseNonlinearity>),
+    Transformed(Arc<TransformedNonlinearity>),
+}
+
 /// An identified MIMO nonlinearity and the pseudo-inverse its C̃ was formed with, so `sysid`
 /// rebuilds the same C̃.
 #[derive(Clone)]
 pub struct MimoNonlinearityHandle {
-    pub q: Arc<ResponseNonlinearity>,
+    pub q: MimoQ,
     pub pseudo_inverse: PseudoInverse,
     pub inputs: Vec<String>,
     pub outputs: Vec<String>,

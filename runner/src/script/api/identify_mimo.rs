@@ -1,6 +1,7 @@
 //! Identification on rigs with several channels: x = C̃y + q(y), q_i(y) = Σ_j q_ij(y_j) static
-//! polynomials of the responses ([`crate::iterate::mimo::ResponseNonlinearity`]), C̃ the per-bin
-//! pseudo-inverse of the smoothed linear FRF matrix.
+//! polynomials of the responses ([`crate::iterate::mimo::ResponseNonlinearity`]), or with
+//! `rate_of` polynomials of one response and its rate ([`crate::iterate::mimo::displacement_and_rate`]);
+//! C̃ the per-bin pseudo-inverse of the smoothed linear FRF matrix.
 
 use std::sync::Arc;
 
@@ -12,10 +13,13 @@ use super::{Counted, call, progress};
 use crate::circulant_block::{BlockCirculant, PseudoInverse};
 use crate::error::{Error, Result};
 use crate::ident::{DegreeChoice, IdentOptions};
-use crate::iterate::mimo::{Coupling, averaged_response_mimo, identify_response_nonlinearity};
+use crate::iterate::mimo::{
+    Coupling, averaged_response_mimo, displacement_and_rate, identify_response_nonlinearity,
+    identify_transformed_nonlinearity,
+};
 use crate::script::context::Context;
 use crate::script::options::{MODE_KEYS, NOISE_KEYS, Options, keys, number};
-use crate::script::types::{FrfMatrixHandle, MimoNonlinearityHandle, RigHandle};
+use crate::script::types::{FrfMatrixHandle, MimoNonlinearityHandle, MimoQ, RigHandle};
 
 /// An FRF matrix measured on another rig (other channel names) is an error naming both.
 pub fn check_channels(function: &str, rig: &RigHandle, f: &FrfMatrixHandle) -> Result<()> {
@@ -49,7 +53,7 @@ pub fn pseudo_inverse(o: &Options) -> Result<PseudoInverse> {
 
 fn identify(ctx: &Context, rig: &RigHandle, linear: &FrfMatrixHandle, drive: &Dynamic, options: Map) -> Result<Map> {
     let allowed = keys(
-        &["degree", "coupling", "cutoff", "repeats", "record", "trim", "lowpass", "bic", "model"],
+        &["degree", "coupling", "cutoff", "repeats", "record", "trim", "lowpass", "bic", "model", "rate_of"],
         &[&MODE_KEYS, &NOISE_KEYS],
     );
     let o = Options::new("identify", options, &allowed)?;
@@ -75,6 +79,10 @@ fn identify(ctx: &Context, rig: &RigHandle, linear: &FrfMatrixHandle, drive: &Dy
         other => return Err(o.invalid(format!("option 'coupling' must be \"full\" or \"diagonal\", got \"{other}\""))),
     };
     let pinv = pseudo_inverse(&o)?;
+    let rate_of = o.opt_string("rate_of")?;
+    if rate_of.is_some() && (o.has("bic") || o.has("coupling")) {
+        return Err(o.invalid("option 'rate_of' fits its own structure at a fixed 'degree'; drop 'bic' and 'coupling'"));
+    }
     let choice = match o.usize("bic", 0)? {
         0 => DegreeChoice::Fixed(o.usize("degree", 3)?),
         max => DegreeChoice::Bic { max },
@@ -90,9 +98,37 @@ fn identify(ctx: &Context, rig: &RigHandle, linear: &FrfMatrixHandle, drive: &Dy
         let mut counted = Counted { inner: &mut *system, bar: progress(ctx, repeats, "identify") };
         averaged_response_mimo(&mut counted, &x.records, mode, repeats, o.noise()?).map_err(|e| o.invalid(e))?
     };
+    let weights = options.selection.weights(x.n).map_err(|e| o.invalid(e))?;
+    let samples = weights.iter().filter(|&&w| w > 0.0).count() as i64;
+    let handle = |q: MimoQ| MimoNonlinearityHandle {
+        q,
+        pseudo_inverse: pinv,
+        inputs: rig.drives.clone(),
+        outputs: rig.responses.clone(),
+    };
+    if let Some(name) = rate_of {
+        let channel = rig.responses.iter().position(|r| *r == name).ok_or_else(|| {
+            o.invalid(format!("option 'rate_of': '{name}' is not a response channel ({})", rig.responses.join(", ")))
+        })?;
+        let DegreeChoice::Fixed(degree) = choice else { unreachable!("bic refused with rate_of above") };
+        let band = x.band.unwrap_or(linear.raw.band);
+        let structure = displacement_and_rate(channel, rig.responses.len(), degree, band, rig.fs)?;
+        let q = identify_transformed_nonlinearity(&x.records, &y, &mut c_tilde, &options, &structure)
+            .map_err(|e| o.invalid(e))?;
+        let mut out = Map::new();
+        out.insert("residuals".into(), per_drive(rig, &q.residual_rms));
+        out.insert("residual".into(), q.residual_rms.iter().copied().fold(0.0, f64::max).into());
+        out.insert("degree".into(), (degree as i64).into());
+        out.insert(
+            "structure".into(),
+            format!("polynomials of {name} and d/dt {name}, shaped by identity and ∬").into(),
+        );
+        out.insert("samples".into(), samples.into());
+        out.insert("nonlinearity".into(), Dynamic::from(handle(MimoQ::Transformed(Arc::new(q)))));
+        return Ok(out);
+    }
     let q =
         identify_response_nonlinearity(&x.records, &y, &mut c_tilde, &options, coupling).map_err(|e| o.invalid(e))?;
-    let weights = options.selection.weights(x.n).map_err(|e| o.invalid(e))?;
     let mut coefficients = Map::new();
     for (drive, row) in rig.drives.iter().zip(&q.terms) {
         let terms: Map = rig
@@ -111,29 +147,21 @@ fn identify(ctx: &Context, rig: &RigHandle, linear: &FrfMatrixHandle, drive: &Dy
     }
     let mut out = Map::new();
     out.insert("coefficients".into(), coefficients.into());
-    out.insert(
-        "residuals".into(),
-        rig.drives
-            .iter()
-            .zip(&q.residual_rms)
-            .map(|(d, r)| (d.as_str().into(), Dynamic::from_float(*r)))
-            .collect::<Map>()
-            .into(),
-    );
+    out.insert("residuals".into(), per_drive(rig, &q.residual_rms));
     out.insert("residual".into(), q.residual_rms.iter().copied().fold(0.0, f64::max).into());
     // The degree used (chosen by BIC or given): every term has it.
     let degree = q.terms.iter().flatten().flatten().map(|p| p.coefficients.len() - 1).max().unwrap_or(0);
     out.insert("degree".into(), (degree as i64).into());
     out.insert("coupling".into(), if coupling == Coupling::Full { "full" } else { "diagonal" }.into());
-    out.insert("samples".into(), (weights.iter().filter(|&&w| w > 0.0).count() as i64).into());
-    let handle = MimoNonlinearityHandle {
-        q: Arc::new(q),
-        pseudo_inverse: pinv,
-        inputs: rig.drives.clone(),
-        outputs: rig.responses.clone(),
-    };
-    out.insert("nonlinearity".into(), Dynamic::from(handle));
+    out.insert("structure".into(), "static polynomials of the responses".into());
+    out.insert("samples".into(), samples.into());
+    out.insert("nonlinearity".into(), Dynamic::from(handle(MimoQ::Static(Arc::new(q)))));
     Ok(out)
+}
+
+/// `#{ drive: value }` of one number per drive channel.
+fn per_drive(rig: &RigHandle, values: &[f64]) -> Dynamic {
+    rig.drives.iter().zip(values).map(|(d, r)| (d.as_str().into(), Dynamic::from_float(*r))).collect::<Map>().into()
 }
 
 /// q at one response point `#{ response: value }` (every response): `#{ drive: q_i }`.
@@ -152,7 +180,13 @@ fn q_at(nl: &MimoNonlinearityHandle, y: &Map) -> Result<Map> {
                 .ok_or_else(|| Error::invalid(format!("q: response '{o}' must be a finite number, got {v}")))
         })
         .collect::<Result<Vec<_>>>()?;
-    Ok(nl.inputs.iter().zip(nl.q.eval(&point)).map(|(d, q)| (d.as_str().into(), Dynamic::from_float(q[0]))).collect())
+    let MimoQ::Static(q) = &nl.q else {
+        return Err(Error::invalid(
+            "q: a nonlinearity in a response and its rate acts on records (its rate needs the whole record), not on \
+             one point",
+        ));
+    };
+    Ok(nl.inputs.iter().zip(q.eval(&point)).map(|(d, q)| (d.as_str().into(), Dynamic::from_float(q[0]))).collect())
 }
 
 fn describe(nl: &mut MimoNonlinearityHandle) -> String {

@@ -17,7 +17,7 @@ use crate::iterate::{ChannelNames, Column};
 use crate::script::context::Context;
 use crate::script::options::{MODE_KEYS, NOISE_KEYS, Options, keys};
 use crate::script::types::{
-    FrfHandle, FrfMatrixHandle, MimoNonlinearityHandle, MimoStrategyHandle, NonlinearityHandle, RigHandle,
+    FrfHandle, FrfMatrixHandle, MimoNonlinearityHandle, MimoQ, MimoStrategyHandle, NonlinearityHandle, RigHandle,
     StrategyHandle,
 };
 use crate::study::INVERSE_ESTIMATE_CUTOFF;
@@ -38,7 +38,11 @@ fn build(handle: &MimoStrategyHandle, n: usize, fs: f64) -> Result<(Box<dyn Mimo
         MimoStrategyHandle::Sysid(f, nl) => {
             let inverted = BlockCirculant::new(&f.model.eval_bins(n, fs), n)?.pseudo_inverse(nl.pseudo_inverse)?;
             let w = inverted.warnings.len();
-            (Box::new(MimoSystemIdentification::new(inverted.operator, (*nl.q).clone())?), w)
+            let strategy: Box<dyn MimoStrategy> = match &nl.q {
+                MimoQ::Static(q) => Box::new(MimoSystemIdentification::new(inverted.operator, (**q).clone())?),
+                MimoQ::Transformed(q) => Box::new(MimoSystemIdentification::new(inverted.operator, (**q).clone())?),
+            };
+            (strategy, w)
         }
         MimoStrategyHandle::Inverse(f, cutoff) => {
             if f.raw.frame_len != n {
