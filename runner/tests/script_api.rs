@@ -61,6 +61,10 @@ fn sysid_iteration_converges_and_records_its_runs_in_the_output_subdirectory() {
          let id = identify(r, lin.frf, band_noise(r, #{ rms: 1.0, seed: 99 }), #{});
          let out = iterate(r, t, sysid(lin.frf, id.nonlinearity), #{ gain: 0.5, runs: 9, tol: 0.0, dir: \"sysid\" });
          out.check = error_percent(t, simulate(r, out.best_drive));
+         iterate(r, t, sysid(lin.frf, id.nonlinearity), #{ gain: 0.5, runs: 4, tol: 0.0, dir: \"cut\" });
+         let resumed = iterate(r, t, sysid(lin.frf, id.nonlinearity),
+                               #{ gain: 0.5, runs: 9, tol: 0.0, dir: \"cut\", resume: true });
+         out.resumed = resumed.errors;
          out",
     );
     let m = run.ok();
@@ -76,6 +80,21 @@ fn sysid_iteration_converges_and_records_its_runs_in_the_output_subdirectory() {
     let dir = run.out().join("sysid");
     for f in ["convergence.csv", "target.csv", "best_drive.csv", "drive_009.csv", "response_009.csv"] {
         assert!(dir.join(f).exists(), "{f} missing");
+    }
+    // 4 runs, then resumed to 9 from the records: the same errors as 9 runs at once.
+    assert_eq!(floats(&m, "resumed"), errors);
+    let read = |d: &str| std::fs::read_to_string(run.out().join(d).join("drive_009.csv")).unwrap();
+    assert_eq!(read("cut"), read("sysid"));
+    for (source, expected) in [
+        ("iterate(r, t, conventional(lin.frf), #{ resume: true })", "needs the 'dir'"),
+        ("iterate(r, t, conventional(lin.frf), #{ resume: true, dir: \"empty\" })", "holds no iteration records"),
+    ] {
+        let src = format!(
+            "let r = rig(RIG); let t = simulate(r, band_noise(r, #{{ rms: 0.1, seed: 1 }}));
+             let lin = measure_frf(r, #{{ rms: 0.1, frames: 2 }}); {source}"
+        );
+        let err = run_src(&src).error();
+        assert!(err.contains(expected), "{source}: {err}");
     }
 }
 

@@ -68,8 +68,12 @@ fn script_iterations_equal_iterate_mimo_called_directly() {
          let g = iterate(r, t, inverse(full.frf), opts);
          let noisy = iterate(r, t, inverse(full.frf), #{ runs: 6, tol: 0.0, noise: 0.05 });
          let ls = iterate(r, t, broyden(full.frf), #{ runs: 6, tol: 0.0, line_search: true, dir: \"ls\" });
+         iterate(r, t, broyden(full.frf), #{ runs: 3, tol: 0.0, line_search: true, dir: \"ls_cut\" });
+         let ls_resumed = iterate(r, t, broyden(full.frf),
+                                  #{ runs: 6, tol: 0.0, line_search: true, dir: \"ls_cut\", resume: true });
          #{ c: c.errors, b: b.errors, s: s.errors, g: g.errors, g_name: g.strategy,
             noisy: noisy.errors, noisy_true: noisy.true_errors, ls: ls.errors, ls_gains: ls.gains,
+            ls_resumed: ls_resumed.errors, ls_resumed_gains: ls_resumed.gains,
             s_front: s.channel_errors.y_front, s_rear: s.channel_errors.y_rear,
             replay: error_percent(t, simulate(r, s.best_drive)), best: s.best_error,
             per: channel_errors(t, simulate(r, s.best_drive)),
@@ -141,6 +145,9 @@ fn script_iterations_equal_iterate_mimo_called_directly() {
         &floats(&m, "ls_gains"),
         &ls.runs.iter().map(|r| r.gain).collect::<Vec<_>>(),
     );
+    // Stopped after 3 runs and resumed to 6 from the records: the same errors and gains.
+    assert_eq!(floats(&m, "ls_resumed"), floats(&m, "ls"));
+    assert_eq!(floats(&m, "ls_resumed_gains"), floats(&m, "ls_gains"));
     // The run records are named by the rig's channels, with units.
     let drive = runner::csv_io::Record::read(&run.out().join("ls/drive_006.csv")).unwrap();
     assert_eq!(drive.names, ["drive_front", "drive_rear"]);

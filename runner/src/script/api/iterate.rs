@@ -8,7 +8,7 @@ use rhai::{Array, Dynamic, Engine, Map};
 use super::{Counted, call, progress};
 use crate::error::{Error, Result};
 use crate::iterate::{
-    Broyden, Conventional, GainPolicy, IterationConfig, StopReason, Strategy, SystemIdentification, iterate,
+    Broyden, Conventional, GainPolicy, IterationConfig, StopReason, Strategy, SystemIdentification, iterate, resume,
 };
 use crate::script::context::Context;
 use crate::script::options::{MODE_KEYS, NOISE_KEYS, Options, keys};
@@ -31,14 +31,27 @@ fn build(handle: &StrategyHandle, n: usize, fs: f64) -> Result<Box<dyn Strategy>
 }
 
 /// The iteration options both engines read (SISO here, MIMO in `iterate_mimo`).
-pub(super) const ITERATE_KEYS: [&str; 10] =
-    ["gain", "runs", "tol", "band", "line_search", "min_gain", "drive_limit", "divergence_runs", "dir", "label"];
+pub(super) const ITERATE_KEYS: [&str; 11] = [
+    "gain",
+    "runs",
+    "tol",
+    "band",
+    "line_search",
+    "min_gain",
+    "drive_limit",
+    "divergence_runs",
+    "dir",
+    "label",
+    "resume",
+];
 
 /// The configuration, output subdirectory (created) and label of one `iterate` call.
 pub(super) struct Setup {
     pub config: IterationConfig,
     pub out_dir: std::path::PathBuf,
     pub label: String,
+    /// Continue from the run records in `out_dir` instead of starting from x⁽⁰⁾.
+    pub resume: bool,
 }
 
 /// Reads the iteration options; `band` is the target's band unless the option gives one.
@@ -63,15 +76,20 @@ pub(super) fn setup(ctx: &Context, o: &Options, band: Option<Band>, strategy: &s
         return Err(o.invalid("option 'min_gain' needs line_search: true"));
     }
     cfg.noise = o.noise()?;
+    let resume = o.bool("resume", false)?;
     let dir = match o.opt_string("dir")? {
         Some(d) => d,
+        None if resume => return Err(o.invalid("option 'resume' needs the 'dir' of the records to continue")),
         None => ctx.next_iteration_dir(strategy),
     };
     let out_dir = ctx.out_path(&dir)?;
+    if resume && !out_dir.join("convergence.csv").exists() {
+        return Err(o.invalid(format!("option 'resume': {} holds no iteration records", out_dir.display())));
+    }
     std::fs::create_dir_all(&out_dir).map_err(|e| Error::io(&out_dir, e))?;
     cfg.out_dir = Some(out_dir.clone());
     let label = o.string("label", &format!("{strategy} λ={}", cfg.gain))?;
-    Ok(Setup { config: cfg, out_dir, label })
+    Ok(Setup { config: cfg, out_dir, label, resume })
 }
 
 pub(super) fn stop_text(stop: &StopReason) -> String {
@@ -106,7 +124,7 @@ fn run(ctx: &Context, rig: &RigHandle, target: &Signal, strategy: &StrategyHandl
     if target.fs != rig.fs {
         return Err(o.invalid(format!("the target is sampled at {} Hz, the rig at {} Hz", target.fs, rig.fs)));
     }
-    let Setup { config: cfg, out_dir, label } = setup(ctx, &o, target.band, strategy.name())?;
+    let Setup { config: cfg, out_dir, label, resume: resuming } = setup(ctx, &o, target.band, strategy.name())?;
     let band = cfg.band;
     let n = target.data.len();
     let mut built = build(strategy, n, rig.fs)?;
@@ -114,7 +132,12 @@ fn run(ctx: &Context, rig: &RigHandle, target: &Signal, strategy: &StrategyHandl
         let mut system = rig.system.lock().expect("not poisoned");
         let mut counted =
             Counted { inner: &mut *system, bar: progress(ctx, cfg.max_runs, &format!("iterate {label}")) };
-        iterate(&mut counted, &target.data, built.as_mut(), &cfg).map_err(|e| o.invalid(e))?
+        let outcome = if resuming {
+            resume(&mut counted, &target.data, built.as_mut(), &cfg)
+        } else {
+            iterate(&mut counted, &target.data, built.as_mut(), &cfg)
+        };
+        outcome.map_err(|e| o.invalid(e))?
     };
     let mut out = Map::new();
     out.insert("strategy".into(), outcome.strategy.into());

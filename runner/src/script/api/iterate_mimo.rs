@@ -12,7 +12,9 @@ use super::iterate::{ITERATE_KEYS, Setup, floats, setup, stop_text};
 use super::{Counted, call, progress};
 use crate::circulant_block::{BlockCirculant, PseudoInverse};
 use crate::error::{Error, Result};
-use crate::iterate::mimo::{MimoBroyden, MimoConventional, MimoStrategy, MimoSystemIdentification, iterate_mimo};
+use crate::iterate::mimo::{
+    MimoBroyden, MimoConventional, MimoStrategy, MimoSystemIdentification, iterate_mimo, resume_mimo,
+};
 use crate::iterate::{ChannelNames, Column};
 use crate::script::context::Context;
 use crate::script::options::{MODE_KEYS, NOISE_KEYS, Options, keys};
@@ -74,7 +76,7 @@ fn run(ctx: &Context, rig: &RigHandle, target: Map, strategy: &StrategyHandle, o
         return Err(o.invalid(format!("the nonlinearity was identified on another rig than {}", rig.path)));
     }
     let target = channel_records("iterate", rig, Side::Response, &Dynamic::from_map(target), true)?;
-    let Setup { config: mut cfg, out_dir, label } = setup(ctx, &o, target.band, strategy.name())?;
+    let Setup { config: mut cfg, out_dir, label, resume: resuming } = setup(ctx, &o, target.band, strategy.name())?;
     // The run records name their columns by the rig's channels, as `runner iterate` does.
     let columns = |names: &[String], units: &[Option<String>]| {
         names.iter().zip(units).map(|(n, u)| Column::new(n, u.as_deref())).collect()
@@ -89,7 +91,12 @@ fn run(ctx: &Context, rig: &RigHandle, target: Map, strategy: &StrategyHandle, o
         let mut system = rig.system.lock().expect("not poisoned");
         let mut counted =
             Counted { inner: &mut *system, bar: progress(ctx, cfg.max_runs, &format!("iterate {label}")) };
-        iterate_mimo(&mut counted, &target.records, built.as_mut(), &cfg).map_err(|e| o.invalid(e))?
+        let outcome = if resuming {
+            resume_mimo(&mut counted, &target.records, built.as_mut(), &cfg)
+        } else {
+            iterate_mimo(&mut counted, &target.records, built.as_mut(), &cfg)
+        };
+        outcome.map_err(|e| o.invalid(e))?
     };
     let errors = outcome.error_percent();
     let true_errors = outcome
