@@ -21,7 +21,8 @@ from fmpy.validation import validate_fmu
 import fmpy
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-RUNNER = pathlib.Path(os.environ.get("RUNNER_BIN", ROOT / "target" / "release" / "runner"))
+TARGET = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+RUNNER = pathlib.Path(os.environ.get("RUNNER_BIN", TARGET / "release" / "runner"))
 N = 512
 TOL = 1e-9
 

@@ -34,7 +34,8 @@ F32_EPS = 2.0**-23
 @pytest.fixture(scope="session")
 def tool():
     """The rpc3_tool example; built in release by the test command, else built here."""
-    path = pathlib.Path(os.environ.get("RPC3_TOOL", ROOT / "target" / "release" / "examples" / "rpc3_tool"))
+    target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+    path = pathlib.Path(os.environ.get("RPC3_TOOL", target / "release" / "examples" / "rpc3_tool"))
     if not path.exists():
         subprocess.run(["cargo", "build", "--release", "-q", "-p", "runner", "--example", "rpc3_tool"], cwd=ROOT, check=True)
     return path
