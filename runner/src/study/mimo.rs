@@ -7,7 +7,6 @@ use std::str::FromStr;
 
 use super::setup::{IdentExcitation, whole_period_frequency};
 use super::tables::Rows;
-use super::target::Target;
 use crate::circulant_block::{BlockCirculant, IllConditionedBin, PseudoInverse, truncated_pseudo_inverse};
 use crate::error::{Error, Result};
 use crate::frf::{FitConfig, FrfMatrix, FrfMatrixConfig, RationalMatrix, measure_matrix};
@@ -22,27 +21,6 @@ use crate::plot::time_history::{self, Trace};
 use crate::report::{Block, Report};
 use crate::signal::{Band, MeasurementNoise, PeriodicNoise, RandomSpec, signal_rng, sine};
 use crate::system::{RunMode, System};
-
-/// Drives input channel c with white periodic noise over `band` at rms `rms` seeded
-/// `seed + c` (so adding a channel does not change the others) and returns the response.
-pub fn make_target_per_channel(
-    system: &mut dyn System,
-    n: usize,
-    band: Band,
-    rms: f64,
-    seed: u64,
-    mode: RunMode,
-) -> Result<Target> {
-    if !(rms > 0.0 && rms.is_finite()) {
-        return Err(Error::invalid(format!("target drive rms must be positive, got {rms}")));
-    }
-    band.check_nyquist(system.sample_rate())?;
-    let mut generator = PeriodicNoise::new(n, system.sample_rate(), &RandomSpec::white(band.lo, band.hi, rms))?;
-    let drive: Vec<Vec<f64>> =
-        (0..system.n_inputs()).map(|c| generator.generate(&mut signal_rng(seed + c as u64))).collect();
-    let response = system.run(&drive, mode)?;
-    Ok(Target { drive, response })
-}
 
 /// The MIMO Jacobian strategies.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

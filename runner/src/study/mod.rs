@@ -26,8 +26,8 @@ mod target;
 pub use duffing::{DuffingLinear, rig_mass};
 pub use mimo::{
     BuiltMimoStrategy, INVERSE_ESTIMATE_CUTOFF, MimoChannel, MimoIdentification, MimoMethod, MimoReport, MimoSetup,
-    build_mimo_strategy, ill_conditioned_raw_bins, make_target_per_channel, measure_frf_matrix, mimo_coefficient_rows,
-    mimo_convergence_rows, mimo_ident_drive, write_frf_matrix_csv, write_frf_matrix_svg, write_mimo_report,
+    build_mimo_strategy, ill_conditioned_raw_bins, measure_frf_matrix, mimo_coefficient_rows, mimo_convergence_rows,
+    mimo_ident_drive, write_frf_matrix_csv, write_frf_matrix_svg, write_mimo_report,
 };
 pub use report::{IterationReport, write_iteration_report};
 pub use setup::{
@@ -35,4 +35,4 @@ pub use setup::{
     measure_smoothed_frf, whole_period_frequency,
 };
 pub use tables::{coefficient_rows, convergence_rows, frf_fit_rows, text_table};
-pub use target::{Target, make_target};
+pub use target::{Target, make_target, make_target_per_channel};

@@ -24,13 +24,38 @@ pub fn make_target(
     seed: u64,
     mode: RunMode,
 ) -> Result<Target> {
+    let mut rng = signal_rng(seed);
+    noise_target(system, n, band, rms, mode, |generator, _| generator.generate(&mut rng))
+}
+
+/// Drives input channel c with white periodic noise over `band` at rms `rms` seeded
+/// `seed + c` (so adding a channel does not change the others) and returns the response.
+pub fn make_target_per_channel(
+    system: &mut dyn System,
+    n: usize,
+    band: Band,
+    rms: f64,
+    seed: u64,
+    mode: RunMode,
+) -> Result<Target> {
+    noise_target(system, n, band, rms, mode, |generator, c| generator.generate(&mut signal_rng(seed + c as u64)))
+}
+
+/// The checks and the run both targets share; `draw` makes channel c's drive.
+fn noise_target(
+    system: &mut dyn System,
+    n: usize,
+    band: Band,
+    rms: f64,
+    mode: RunMode,
+    mut draw: impl FnMut(&mut PeriodicNoise, usize) -> Vec<f64>,
+) -> Result<Target> {
     if !(rms > 0.0 && rms.is_finite()) {
         return Err(Error::invalid(format!("target drive rms must be positive, got {rms}")));
     }
     band.check_nyquist(system.sample_rate())?;
     let mut generator = PeriodicNoise::new(n, system.sample_rate(), &RandomSpec::white(band.lo, band.hi, rms))?;
-    let mut rng = signal_rng(seed);
-    let drive: Vec<Vec<f64>> = (0..system.n_inputs()).map(|_| generator.generate(&mut rng)).collect();
+    let drive: Vec<Vec<f64>> = (0..system.n_inputs()).map(|c| draw(&mut generator, c)).collect();
     let response = system.run(&drive, mode)?;
     Ok(Target { drive, response })
 }
