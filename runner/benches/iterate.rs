@@ -40,16 +40,18 @@ fn benches(c: &mut Criterion) {
 
     // One sysid step: p = P (C̃ + diag q′(y)) e.
     let q = Polynomial::new(vec![0.0, 0.0, 0.0, 0.1]);
-    let mut sysid = SystemIdentification::new(&h, q, N).unwrap();
-    let y = rig.run(&[sysid.initial_drive(&target).unwrap()], RunMode::Transient).unwrap().swap_remove(0);
-    sysid.observe(&target, &y).unwrap();
+    let mut sysid = SystemIdentification::single_channel(&h, q, N).unwrap();
+    let t = [target.clone()];
+    let y = rig.run(&sysid.initial_drive(&t).unwrap(), RunMode::Transient).unwrap().swap_remove(0);
+    sysid.observe(&t, std::slice::from_ref(&y)).unwrap();
     let e: Vec<f64> = target.iter().zip(&y).map(|(a, b)| a - b).collect();
+    let e_record = [e.clone()];
     let mut group = c.benchmark_group("N=2^20");
     group.sample_size(10);
-    group.bench_function("sysid step", |b| b.iter(|| limiter.apply(&sysid.direction(&e).unwrap())));
+    group.bench_function("sysid step", |b| b.iter(|| limiter.apply(&sysid.direction(&e_record).unwrap()[0])));
 
     // Broyden after 10 real runs of the rig, then one more run's rank-one update and step.
-    let mut broyden = Broyden::new(&h, N).unwrap();
+    let mut broyden = Broyden::single_channel(&h, N).unwrap();
     let mut cfg = IterationConfig::new(band, RunMode::Transient);
     cfg.max_runs = 10;
     cfg.tolerance = 0.0;
@@ -58,13 +60,14 @@ fn benches(c: &mut Criterion) {
     assert_eq!(broyden.rank(), 9, "{:?}", out.stop);
     let x11: Vec<f64> = out.best_drive.iter().zip(&limiter.apply(&e)).map(|(a, b)| a + 0.01 * b).collect();
     let y11 = rig.run(std::slice::from_ref(&x11), RunMode::Transient).unwrap().swap_remove(0);
-    let e11: Vec<f64> = target.iter().zip(&y11).map(|(a, b)| a - b).collect();
+    let e11 = [target.iter().zip(&y11).map(|(a, b)| a - b).collect::<Vec<f64>>()];
+    let (x11, y11) = ([x11], [y11]);
     group.bench_function("broyden update + step after 10 runs", |b| {
         b.iter_batched(
             || broyden.clone(),
             |mut s| {
                 s.observe(&x11, &y11).unwrap();
-                limiter.apply(&s.direction(&e11).unwrap())
+                limiter.apply(&s.direction(&e11).unwrap()[0])
             },
             BatchSize::LargeInput,
         )

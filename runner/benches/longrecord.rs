@@ -14,10 +14,11 @@ use runner::circulant_block::{BlockCirculant, PseudoInverse};
 use runner::frf::{FitConfig, FrfMatrixConfig, measure_matrix};
 use runner::ident::{DegreeChoice, IdentOptions, RecordSelection};
 use runner::iterate::mimo::{
-    Coupling, MimoStrategy, MimoSystemIdentification, Record, displacement_and_rate, identify_response_nonlinearity,
+    Coupling, ResponseNonlinearity, displacement_and_rate, identify_response_nonlinearity,
     identify_transformed_nonlinearity,
 };
-use runner::longrecord::{LongRecordMethod, LongRecordSysid};
+use runner::iterate::{Channels, Strategy, SystemIdentification};
+use runner::longrecord::{LongRecordMethod, RecordOperator};
 use runner::native::NativeSystem;
 use runner::signal::{Band, PeriodicNoise, RandomSpec, signal_rng};
 use runner::{RunMode, System};
@@ -36,7 +37,7 @@ fn peak_memory_mib() -> f64 {
         .map_or(f64::NAN, |kb| kb / 1024.0)
 }
 
-fn noise(n: usize, rms: f64, seed: u64, band: Band) -> Record {
+fn noise(n: usize, rms: f64, seed: u64, band: Band) -> Channels {
     let mut g =
         PeriodicNoise::new(n, FS, &RandomSpec { band, rms, spectrum: runner::signal::Spectrum::White }).unwrap();
     (0..2)
@@ -48,8 +49,14 @@ fn noise(n: usize, rms: f64, seed: u64, band: Band) -> Record {
         .collect()
 }
 
-fn update(s: &mut LongRecordSysid, band: &mut BandLimiter, x: &Record, y: &Record, t: &Record) -> Record {
-    let e: Record = t.iter().zip(y).map(|(a, b)| a.iter().zip(b).map(|(p, q)| p - q).collect()).collect();
+fn update(
+    s: &mut SystemIdentification<ResponseNonlinearity>,
+    band: &mut BandLimiter,
+    x: &Channels,
+    y: &Channels,
+    t: &Channels,
+) -> Channels {
+    let e: Channels = t.iter().zip(y).map(|(a, b)| a.iter().zip(b).map(|(p, q)| p - q).collect()).collect();
     let p = s.direction(&e).unwrap();
     x.iter().zip(&p).map(|(xc, pc)| xc.iter().zip(band.apply(pc)).map(|(a, b)| a + 0.5 * b).collect()).collect()
 }
@@ -90,16 +97,24 @@ fn benches(c: &mut Criterion) {
     };
     let mut c_tilde = build_c_tilde();
     let q = identify_response_nonlinearity(&x_id, &y_id, &mut c_tilde, &opts, Coupling::Full).unwrap();
-    let mut whole =
-        LongRecordSysid::new(&model, q.clone(), N, FS, LongRecordMethod::WholeRecord, PseudoInverse::default())
-            .unwrap();
-    let mut framed = LongRecordSysid::new(
-        &model,
+    let mut whole = SystemIdentification::new(
+        RecordOperator::pseudo_inverse_of(&model, N, FS, LongRecordMethod::WholeRecord, PseudoInverse::default())
+            .unwrap()
+            .0,
         q.clone(),
-        N,
-        FS,
-        LongRecordMethod::Framed { frame_len: FRAME },
-        PseudoInverse::default(),
+    )
+    .unwrap();
+    let mut framed = SystemIdentification::new(
+        RecordOperator::pseudo_inverse_of(
+            &model,
+            N,
+            FS,
+            LongRecordMethod::Framed { frame_len: FRAME },
+            PseudoInverse::default(),
+        )
+        .unwrap()
+        .0,
+        q.clone(),
     )
     .unwrap();
     let x0 = whole.initial_drive(&t).unwrap();
@@ -108,7 +123,7 @@ fn benches(c: &mut Criterion) {
     framed.observe(&x0, &y0).unwrap();
     let structure = displacement_and_rate(0, 2, 3, band, FS).unwrap();
     let transformed = identify_transformed_nonlinearity(&x_id, &y_id, &mut c_tilde, &opts, &structure).unwrap();
-    let mut transformed = MimoSystemIdentification::new(build_c_tilde(), transformed).unwrap();
+    let mut transformed = SystemIdentification::new(build_c_tilde(), transformed).unwrap();
     transformed.observe(&x0, &y0).unwrap();
     let mut limiter = BandLimiter::new(band, N, FS).unwrap();
     println!("peak memory after setup (simulations included): {:.0} MiB", peak_memory_mib());
@@ -123,9 +138,9 @@ fn benches(c: &mut Criterion) {
     });
     group.bench_function("sysid update, transformed coordinates, whole-record FFT", |b| {
         b.iter(|| {
-            let e: Record = t.iter().zip(&y0).map(|(a, b)| a.iter().zip(b).map(|(p, q)| p - q).collect()).collect();
+            let e: Channels = t.iter().zip(&y0).map(|(a, b)| a.iter().zip(b).map(|(p, q)| p - q).collect()).collect();
             let p = transformed.direction(&e).unwrap();
-            let x: Record = x0
+            let x: Channels = x0
                 .iter()
                 .zip(&p)
                 .map(|(xc, pc)| xc.iter().zip(limiter.apply(pc)).map(|(a, b)| a + 0.5 * b).collect())

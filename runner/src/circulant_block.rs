@@ -140,6 +140,13 @@ impl BlockCirculant {
         let (n_in, n_out) = if transpose { (rows, cols) } else { (cols, rows) };
         assert_eq!(x.len(), n_in, "channel count differs from the operator's");
         let n = self.len();
+        if rows == 1 && cols == 1 {
+            // One channel: a scalar filter, one FFT pair and no spectrum copies.
+            let mut out = vec![0.0; n];
+            let values = &self.values;
+            self.spectral.filter_into(&x[0], &mut out, |l| if transpose { values[l].conj() } else { values[l] });
+            return vec![out];
+        }
         self.input_spectra.resize(n_in, vec![Complex64::default(); n / 2 + 1]);
         for (c, spectrum) in x.iter().zip(self.input_spectra.iter_mut()) {
             self.spectral.half_spectrum_into(c, spectrum);
@@ -187,6 +194,16 @@ impl BlockCirculant {
 /// number σ_max/σ_min and the number of singular values kept.
 pub fn truncated_pseudo_inverse(h: &DMatrix<Complex64>, relative_cutoff: f64) -> (DMatrix<Complex64>, f64, usize) {
     let (rows, cols) = h.shape();
+    if (rows, cols) == (1, 1) {
+        // A 1 × 1 bin is its own σ_max: 1/h unless it is zero (the SVD would give 1/h up to
+        // rounding; the exact reciprocal keeps one-channel results those of the plain circulant).
+        let v = h[(0, 0)];
+        return if v.norm() > 0.0 {
+            (DMatrix::from_element(1, 1, v.inv()), 1.0, 1)
+        } else {
+            (DMatrix::zeros(1, 1), f64::INFINITY, 0)
+        };
+    }
     let svd = h.clone().svd(true, true);
     let u = svd.u.expect("requested");
     let v_t = svd.v_t.expect("requested");

@@ -63,11 +63,11 @@ fn sysid_on_the_hysteretic_rig_is_measured() {
             "level {level}: q = {:?}, residual rms {:.3e} (drive rms {level})",
             nl.polynomial.coefficients, nl.residual_rms
         );
-        let mut s = SystemIdentification::new(&low, nl.polynomial, N).unwrap();
+        let mut s = SystemIdentification::single_channel(&low, nl.polynomial, N).unwrap();
         let out = iterate(&mut sys, &t, &mut s, &cfg).unwrap();
         println!("{}", table(&format!("  sysid        level {level}"), &out.error_percent()));
         let full = smoothed(&mut sys, level);
-        let mut c = Conventional::new(&full, N).unwrap();
+        let mut c = Conventional::single_channel(&full, N).unwrap();
         let conv = iterate(&mut sys, &t, &mut c, &cfg).unwrap();
         println!("{}", table(&format!("  conventional level {level}"), &conv.error_percent()));
         let (sysid9, conv9) = (out.runs[8].error, conv.runs[8].error);

@@ -18,6 +18,7 @@ use runner::frf::{FitConfig, FrfConfig, FrfMode, fit_rational, measure};
 use runner::ident::{DegreeChoice, IdentOptions, RecordSelection};
 use runner::iterate::IterationConfig;
 use runner::iterate::mimo::*;
+use runner::iterate::*;
 use runner::native::NativeSystem;
 use runner::signal::{Band, PeriodicNoise, RandomSpec, signal_rng};
 use runner::{RunMode, System};
@@ -42,7 +43,7 @@ fn c_tilde(sys: &mut dyn System, rms: f64) -> BlockCirculant {
     BlockCirculant::new(&inv, N).unwrap()
 }
 
-fn run9(sys: &mut dyn System, t: &[Vec<f64>], s: &mut dyn MimoStrategy) -> Vec<f64> {
+fn run9(sys: &mut dyn System, t: &[Vec<f64>], s: &mut dyn Strategy) -> Vec<f64> {
     let mut cfg = IterationConfig::new(Band::new(0.1, 5.0).unwrap(), PERIODIC);
     cfg.tolerance = 0.0;
     cfg.divergence_runs = 9;
@@ -65,7 +66,7 @@ fn rate_coordinates_on_the_hysteretic_rig_are_measured() {
         let x = vec![noise(level, 99)];
         let y = averaged_response_mimo(&mut sys, &x, PERIODIC, 5, None).unwrap();
         let q = identify_response_nonlinearity(&x, &y, &mut c, &opts, Coupling::Full).unwrap();
-        let stat = run9(&mut sys, &t, &mut MimoSystemIdentification::new(c.clone(), q).unwrap());
+        let stat = run9(&mut sys, &t, &mut SystemIdentification::new(c.clone(), q).unwrap());
         let mut row = vec![level, stat[9]];
         for shaping in [vec![Operator::Identity], vec![Operator::Identity, Operator::Integral]] {
             let mut st = displacement_and_rate(0, 1, 3, Band::new(0.1, 5.0).unwrap(), FS).unwrap();
@@ -75,7 +76,7 @@ fn rate_coordinates_on_the_hysteretic_rig_are_measured() {
             });
             let q = identify_transformed_nonlinearity(&x, &y, &mut c, &opts, &st).unwrap();
             println!("level {level} {shaping:?}: residual {:?}, q {:?}", q.residual_rms, q.curves[0]);
-            let e = run9(&mut sys, &t, &mut MimoSystemIdentification::new(c.clone(), q).unwrap());
+            let e = run9(&mut sys, &t, &mut SystemIdentification::new(c.clone(), q).unwrap());
             println!("  transformed {shaping:?} level {level}: {e:.3?}");
             row.push(e.get(9).copied().unwrap_or(f64::NAN));
         }

@@ -236,8 +236,12 @@ fn bad_arguments_name_the_argument() {
     .unwrap();
     let target = dir.path().join("t.csv");
     succeed(runner(&[&"target", &"--rig", &one, &"--band", &"0.5:15", &"--rms", &"0.005", &"--out", &target]));
-    let err = fail(iterate(&one, &target, &dir.path().join("o"), &["--band", "0.5:15", "--method", "inverse"]));
-    assert!(err.contains("--method inverse") && err.contains("travel_only.yaml"), "{err}");
+    // The inverse method is the 1 × 1 case on a one-channel rig (G = 1/H2): it runs and improves.
+    let one_out = dir.path().join("o");
+    let stdout = succeed(iterate(&one, &target, &one_out, &["--band", "0.5:15", "--method", "inverse"]));
+    assert!(stdout.contains("convergence (inverse"), "{stdout}");
+    let errors = convergence(&one_out);
+    assert!(errors[9] < 0.5 * errors[1], "{errors:?}");
 
     let rig = models().join("two_actuator.yaml");
     let t2 = dir.path().join("t2.csv");

@@ -50,9 +50,9 @@ fn run_with(
     cfg.divergence_runs = guard.unwrap_or(usize::MAX);
     let mut sys = rig(st.kp);
     let out = if broyden {
-        iterate(&mut sys, &st.target, &mut Broyden::new(&st.frf, N).unwrap(), &cfg).unwrap()
+        iterate(&mut sys, &st.target, &mut Broyden::single_channel(&st.frf, N).unwrap(), &cfg).unwrap()
     } else {
-        iterate(&mut sys, &st.target, &mut Conventional::new(&st.frf, N).unwrap(), &cfg).unwrap()
+        iterate(&mut sys, &st.target, &mut Conventional::single_channel(&st.frf, N).unwrap(), &cfg).unwrap()
     };
     println!(
         "{}  [{:?}]",

@@ -70,14 +70,18 @@ fn resume_after_interruption_is_identical_to_an_uninterrupted_run() {
     let (t, frf, noise) = setup();
     let whole = tempfile::tempdir().unwrap();
     let reference =
-        iterate(&mut rig(0.3), &t, &mut Broyden::new(&frf, N).unwrap(), &config(whole.path(), noise, 8)).unwrap();
+        iterate(&mut rig(0.3), &t, &mut Broyden::single_channel(&frf, N).unwrap(), &config(whole.path(), noise, 8))
+            .unwrap();
 
     // Killed during run 5: runs 1–4 are recorded.
     let cut = tempfile::tempdir().unwrap();
     let cfg = config(cut.path(), noise, 8);
     let mut faulty = Faulty { inner: rig(0.3), runs: 0, fail_from: 5, nan: false };
-    assert!(matches!(iterate(&mut faulty, &t, &mut Broyden::new(&frf, N).unwrap(), &cfg), Err(Error::Fmu { .. })));
-    let resumed = resume(&mut rig(0.3), &t, &mut Broyden::new(&frf, N).unwrap(), &cfg).unwrap();
+    assert!(matches!(
+        iterate(&mut faulty, &t, &mut Broyden::single_channel(&frf, N).unwrap(), &cfg),
+        Err(Error::Fmu { .. })
+    ));
+    let resumed = resume(&mut rig(0.3), &t, &mut Broyden::single_channel(&frf, N).unwrap(), &cfg).unwrap();
 
     println!("{}", table("uninterrupted", &reference.error_percent()));
     println!("{}", table("resumed      ", &resumed.error_percent()));
@@ -100,10 +104,12 @@ fn backtracking_state_survives_a_resume() {
         c
     };
     let whole = tempfile::tempdir().unwrap();
-    let reference = iterate(&mut rig(0.3), &t, &mut Broyden::new(&frf, N).unwrap(), &cfg(whole.path(), 8)).unwrap();
+    let reference =
+        iterate(&mut rig(0.3), &t, &mut Broyden::single_channel(&frf, N).unwrap(), &cfg(whole.path(), 8)).unwrap();
     let cut = tempfile::tempdir().unwrap();
-    iterate(&mut rig(0.3), &t, &mut Broyden::new(&frf, N).unwrap(), &cfg(cut.path(), 4)).unwrap();
-    let resumed = resume(&mut rig(0.3), &t, &mut Broyden::new(&frf, N).unwrap(), &cfg(cut.path(), 8)).unwrap();
+    iterate(&mut rig(0.3), &t, &mut Broyden::single_channel(&frf, N).unwrap(), &cfg(cut.path(), 4)).unwrap();
+    let resumed =
+        resume(&mut rig(0.3), &t, &mut Broyden::single_channel(&frf, N).unwrap(), &cfg(cut.path(), 8)).unwrap();
     assert!(reference.runs.iter().any(|r| r.gain < 0.5 && r.gain > 0.0), "no step was rejected");
     assert_eq!(reference.runs, resumed.runs);
     assert_eq!(reference.best_drive, resumed.best_drive);
@@ -116,7 +122,7 @@ fn a_run_recorded_but_not_committed_is_redone_identically() {
     let (t, _, noise) = setup();
     let whole = tempfile::tempdir().unwrap();
     let sysid_q = runner::ident::Polynomial::new(vec![0.0, 0.0, 0.0, 0.3]);
-    let strategy = || SystemIdentification::new(&analytic_bins(N), sysid_q.clone(), N).unwrap();
+    let strategy = || SystemIdentification::single_channel(&analytic_bins(N), sysid_q.clone(), N).unwrap();
     let reference = iterate(&mut rig(0.3), &t, &mut strategy(), &config(whole.path(), noise, 6)).unwrap();
     let cut = tempfile::tempdir().unwrap();
     let cfg = config(cut.path(), noise, 3);
@@ -137,14 +143,14 @@ fn resume_refuses_a_different_target_or_noise_setting() {
     let (t, frf, noise) = setup();
     let dir = tempfile::tempdir().unwrap();
     let cfg = config(dir.path(), noise, 2);
-    iterate(&mut rig(0.3), &t, &mut Conventional::new(&frf, N).unwrap(), &cfg).unwrap();
+    iterate(&mut rig(0.3), &t, &mut Conventional::single_channel(&frf, N).unwrap(), &cfg).unwrap();
     let mut other = t.clone();
     other[5] += 1e-9;
-    let err = resume(&mut rig(0.3), &other, &mut Conventional::new(&frf, N).unwrap(), &cfg).unwrap_err();
+    let err = resume(&mut rig(0.3), &other, &mut Conventional::single_channel(&frf, N).unwrap(), &cfg).unwrap_err();
     assert!(err.to_string().contains("target differs"), "{err}");
     let mut quiet = cfg.clone();
     quiet.noise = None;
-    let err = resume(&mut rig(0.3), &t, &mut Conventional::new(&frf, N).unwrap(), &quiet).unwrap_err();
+    let err = resume(&mut rig(0.3), &t, &mut Conventional::single_channel(&frf, N).unwrap(), &quiet).unwrap_err();
     assert!(err.to_string().contains("noise"), "{err}");
 }
 
@@ -157,7 +163,8 @@ fn drive_limit_is_never_exceeded() {
     cfg.out_dir = Some(dir.path().to_path_buf());
     let q = runner::ident::Polynomial::new(vec![0.0, 0.0, 0.0, 0.4]);
     let out =
-        iterate(&mut rig(0.4), &t, &mut SystemIdentification::new(&analytic_bins(N), q, N).unwrap(), &cfg).unwrap();
+        iterate(&mut rig(0.4), &t, &mut SystemIdentification::single_channel(&analytic_bins(N), q, N).unwrap(), &cfg)
+            .unwrap();
     println!("{}", table("sysid with drive limit 1.5", &out.error_percent()));
     assert!(out.runs.iter().all(|r| r.clipped_samples > 0), "the limit should be active here");
     for r in &out.runs {
@@ -174,7 +181,9 @@ fn non_finite_response_stops_with_the_best_finite_drive() {
     let mut faulty = Faulty { inner: rig(0.4), runs: 0, fail_from: 3, nan: true };
     let q = runner::ident::Polynomial::new(vec![0.0, 0.0, 0.0, 0.4]);
     let cfg = IterationConfig::new(band(), PERIODIC);
-    let out = iterate(&mut faulty, &t, &mut SystemIdentification::new(&analytic_bins(N), q, N).unwrap(), &cfg).unwrap();
+    let out =
+        iterate(&mut faulty, &t, &mut SystemIdentification::single_channel(&analytic_bins(N), q, N).unwrap(), &cfg)
+            .unwrap();
     assert!(matches!(out.stop, StopReason::Failed(_)), "{:?}", out.stop);
     assert_eq!(out.runs.len(), 2);
     assert_eq!(out.best_run, 2);
@@ -187,15 +196,15 @@ fn bad_arguments_are_named() {
     let h = analytic_bins(N);
     let mut cfg = IterationConfig::new(band(), PERIODIC);
     cfg.gain = -1.0;
-    let err = iterate(&mut rig(0.0), &t, &mut Conventional::new(&h, N).unwrap(), &cfg).unwrap_err();
+    let err = iterate(&mut rig(0.0), &t, &mut Conventional::single_channel(&h, N).unwrap(), &cfg).unwrap_err();
     assert!(err.to_string().contains("gain"), "{err}");
     let err = iterate(
         &mut rig(0.0),
         &t[..1024],
-        &mut Conventional::new(&h, N).unwrap(),
+        &mut Conventional::single_channel(&h, N).unwrap(),
         &IterationConfig::new(band(), PERIODIC),
     )
     .unwrap_err();
     assert!(err.to_string().contains("2048"), "{err}");
-    assert!(Conventional::new(&h[..100], N).is_err());
+    assert!(Conventional::single_channel(&h[..100], N).is_err());
 }

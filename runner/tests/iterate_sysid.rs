@@ -14,7 +14,7 @@ fn sysid(
     mode: RunMode,
     selection: RecordSelection,
     noise: Option<MeasurementNoise>,
-) -> SystemIdentification {
+) -> SystemIdentification<PerChannel<Polynomial>> {
     sysid_with(&analytic_bins(N), x, mode, selection, noise)
 }
 
@@ -24,7 +24,7 @@ fn sysid_with(
     mode: RunMode,
     selection: RecordSelection,
     noise: Option<MeasurementNoise>,
-) -> SystemIdentification {
+) -> SystemIdentification<PerChannel<Polynomial>> {
     let mut sys = rig(0.4);
     let y = averaged_response(&mut sys, x, mode, 5, noise).unwrap();
     let options =
@@ -32,7 +32,7 @@ fn sysid_with(
     let nl = identify_nonlinearity(x, &y, c_tilde, &options).unwrap();
     let a: Vec<String> = nl.polynomial.coefficients.iter().map(|v| format!("{v:.4}")).collect();
     println!("  identified q: [{}]", a.join(", "));
-    SystemIdentification::new(c_tilde, nl.polynomial, N).unwrap()
+    SystemIdentification::single_channel(c_tilde, nl.polynomial, N).unwrap()
 }
 
 fn nine_runs(mode: RunMode) -> IterationConfig {
@@ -152,7 +152,7 @@ fn hold_aware_sysid() {
     ] {
         let x = if hold { &held } else { &sine };
         let q = identify_nonlinearity(x, &y, &c, &options).unwrap().polynomial;
-        let mut s = SystemIdentification::new(&c, q, N).unwrap();
+        let mut s = SystemIdentification::single_channel(&c, q, N).unwrap();
         if hold {
             s = s.with_hold(AppliedHold::FirstOrder, FS).unwrap();
         }

@@ -21,7 +21,7 @@ use runner::ident::RecordSelection;
 use runner::iterate::mimo::SysidStructure;
 use runner::native::NativeSystem;
 use runner::signal::Band;
-use runner::study::{IdentExcitation, MimoMethod, MimoSetup, build_mimo_strategy, mimo_ident_drive};
+use runner::study::{IdentExcitation, Method, MimoSetup, build_mimo_strategy, mimo_ident_drive};
 use runner::system::RunMode;
 
 const FS: f64 = 64.0;
@@ -52,7 +52,7 @@ fn rig(kp_front: f64, kp_rear: f64) -> NativeSystem<two_actuator::TwoActuator> {
 
 fn setup(ident: IdentExcitation) -> MimoSetup {
     MimoSetup {
-        method: MimoMethod::Sysid,
+        method: Method::Sysid,
         band: BAND,
         mode: PERIODIC,
         frf_rms: 0.003,

@@ -8,7 +8,8 @@ use runner::circulant_block::{BlockCirculant, PseudoInverse};
 use runner::frf::FitConfig;
 use runner::ident::{DegreeChoice, IdentOptions, RecordSelection};
 use runner::iterate::mimo::*;
-use runner::longrecord::{LongRecordMethod, LongRecordSysid};
+use runner::iterate::*;
+use runner::longrecord::{LongRecordMethod, RecordOperator};
 
 fn rel_diff(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
     let d: f64 = a.iter().flatten().zip(b.iter().flatten()).map(|(x, y)| (x - y) * (x - y)).sum();
@@ -39,13 +40,19 @@ fn overlap_add_matches_the_whole_record() {
         sample_rate: s.fs,
     };
     let q = identify_response_nonlinearity(&x, &y, &mut c_tilde, &opts, Coupling::Full).unwrap();
-    let make = |method| LongRecordSysid::new(&model, q.clone(), s.n, s.fs, method, PseudoInverse::default()).unwrap();
+    let make = |method| {
+        SystemIdentification::new(
+            RecordOperator::pseudo_inverse_of(&model, s.n, s.fs, method, PseudoInverse::default()).unwrap().0,
+            q.clone(),
+        )
+        .unwrap()
+    };
 
     // One step from the same run: x⁽⁰⁾ and the direction.
     let mut whole = make(LongRecordMethod::WholeRecord);
     let x0_whole = whole.initial_drive(&t).unwrap();
     let y0 = sys.run(&x0_whole, PERIODIC).unwrap();
-    let e: Record = t.iter().zip(&y0).map(|(a, b)| a.iter().zip(b).map(|(p, q)| p - q).collect()).collect();
+    let e: Channels = t.iter().zip(&y0).map(|(a, b)| a.iter().zip(b).map(|(p, q)| p - q).collect()).collect();
     whole.observe(&x0_whole, &y0).unwrap();
     let p_whole = whole.direction(&e).unwrap();
     for frame_len in [1024, 2048, 4096] {

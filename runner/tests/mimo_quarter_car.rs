@@ -13,6 +13,7 @@ mod mimo_support;
 use mimo_support::*;
 use runner::circulant_block::PseudoInverse;
 use runner::iterate::mimo::*;
+use runner::iterate::*;
 
 fn study(outputs: &[&str], level: f64) -> Vec<(String, Vec<f64>)> {
     let s = Setup { level, ..QUARTER_CAR };
@@ -22,12 +23,12 @@ fn study(outputs: &[&str], level: f64) -> Vec<(String, Vec<f64>)> {
     let low = smoothed(&mut sys, s, 0.1 * s.level, 4, 4);
     let cfg = nine_runs(s);
     let mut rows = Vec::new();
-    let mut conv = MimoConventional::new(&full, s.n, PseudoInverse::default()).unwrap();
+    let mut conv = Conventional::new(&full, s.n, PseudoInverse::default()).unwrap();
     rows.push(("conventional".to_string(), iterate_mimo(&mut sys, &t, &mut conv, &cfg).unwrap().error_percent()));
-    let mut broyden = MimoBroyden::new(&full, s.n, PseudoInverse::default()).unwrap();
+    let mut broyden = Broyden::new(&full, s.n, PseudoInverse::default()).unwrap();
     rows.push(("broyden".to_string(), iterate_mimo(&mut sys, &t, &mut broyden, &cfg).unwrap().error_percent()));
     let g = frf_matrix(&mut sys, s, s.level).inverse_estimate_bins(1e-6);
-    let mut direct = MimoConventional::from_inverse_bins(&g, s.n).unwrap();
+    let mut direct = Conventional::from_inverse_bins(&g, s.n).unwrap();
     rows.push((
         "conventional, inverse FRF x on y".to_string(),
         iterate_mimo(&mut sys, &t, &mut direct, &cfg).unwrap().error_percent(),

@@ -17,6 +17,7 @@ use mimo_support::*;
 use runner::System;
 use runner::ident::{DegreeChoice, IdentOptions, RecordSelection};
 use runner::iterate::mimo::*;
+use runner::iterate::*;
 
 /// Variants of the preset [`displacement_and_rate`] structure.
 #[derive(Clone, Copy, PartialEq)]
@@ -51,7 +52,7 @@ fn study(
         sample_rate: s.fs,
     };
     let q = identify_response_nonlinearity(&x, &y, &mut c_tilde, &opts, Coupling::Full).unwrap();
-    let mut stat = MimoSystemIdentification::new(c_tilde.clone(), q).unwrap();
+    let mut stat = SystemIdentification::new(c_tilde.clone(), q).unwrap();
     let stat = iterate_mimo(&mut sys, &t, &mut stat, &cfg).unwrap().error_percent();
     let travel = outputs.iter().position(|o| *o == "travel").unwrap();
     let mut structure = displacement_and_rate(travel, outputs.len(), 3, s.band, s.fs).unwrap();
@@ -79,7 +80,7 @@ fn study(
             println!("  {name}, {}: {:?}", op.name(), q.curves[0][k][m]);
         }
     }
-    let mut tr = MimoSystemIdentification::new(c_tilde, q.clone()).unwrap();
+    let mut tr = SystemIdentification::new(c_tilde, q.clone()).unwrap();
     let tr = iterate_mimo(&mut sys, &t, &mut tr, &cfg).unwrap().error_percent();
     println!("{}", table(&format!("{outputs:?} level {level} sysid static     "), &stat));
     println!("{}", table(&format!("{outputs:?} level {level} sysid transformed, {}", variant.name()), &tr));

@@ -9,6 +9,7 @@ use mimo_support::*;
 use runner::circulant_block::PseudoInverse;
 use runner::error::Error;
 use runner::iterate::mimo::*;
+use runner::iterate::*;
 use runner::iterate::{ChannelNames, Column, GainPolicy, IterationConfig};
 use runner::signal::MeasurementNoise;
 use runner::{RunMode, System};
@@ -71,7 +72,7 @@ fn resume_after_interruption_is_identical_to_an_uninterrupted_run() {
     let s = Setup { level: 0.03, ..TWO_ACTUATOR };
     let t = target(&mut two_actuator(20.0), s, 1);
     let full = smoothed(&mut two_actuator(20.0), s, s.level, 3, 4);
-    let broyden = || MimoBroyden::new(&full, s.n, PseudoInverse::default()).unwrap();
+    let broyden = || Broyden::new(&full, s.n, PseudoInverse::default()).unwrap();
 
     let whole = tempfile::tempdir().unwrap();
     let reference = iterate_mimo(&mut two_actuator(20.0), &t, &mut broyden(), &config(s, whole.path(), 7)).unwrap();
@@ -109,7 +110,7 @@ fn resume_refuses_foreign_records() {
     let s = Setup { level: 0.03, ..TWO_ACTUATOR };
     let t = target(&mut two_actuator(20.0), s, 1);
     let full = smoothed(&mut two_actuator(20.0), s, s.level, 3, 4);
-    let conv = || MimoConventional::new(&full, s.n, PseudoInverse::default()).unwrap();
+    let conv = || Conventional::new(&full, s.n, PseudoInverse::default()).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let cfg = config(s, dir.path(), 2);
     iterate_mimo(&mut two_actuator(20.0), &t, &mut conv(), &cfg).unwrap();

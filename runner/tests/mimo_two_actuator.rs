@@ -6,6 +6,7 @@ use mimo_support::*;
 use runner::circulant_block::PseudoInverse;
 use runner::iterate::StopReason;
 use runner::iterate::mimo::*;
+use runner::iterate::*;
 
 /// Linear rig (kp = 0): H1 from 10 frames of independent periodic noise on both drives equals
 /// the sampled analytic matrix at every excited bin; coherence 1; the condition number shows
@@ -59,11 +60,11 @@ fn three_strategies_on_the_nonlinear_rig() {
     let low = smoothed(&mut sys, s, 0.1 * s.level, 3, 4);
     let cfg = nine_runs(s);
 
-    let mut conv = MimoConventional::new(&full, s.n, PseudoInverse::default()).unwrap();
+    let mut conv = Conventional::new(&full, s.n, PseudoInverse::default()).unwrap();
     let conv_out = iterate_mimo(&mut sys, &t, &mut conv, &cfg).unwrap();
     println!("{}", table("conventional", &conv_out.error_percent()));
     assert!(conv_out.runs[8].error < 0.01, "conventional run 9: {}", conv_out.runs[8].error);
-    let mut broyden = MimoBroyden::new(&full, s.n, PseudoInverse::default()).unwrap();
+    let mut broyden = Broyden::new(&full, s.n, PseudoInverse::default()).unwrap();
     let broyden_out = iterate_mimo(&mut sys, &t, &mut broyden, &cfg).unwrap();
     println!("{}", table("broyden     ", &broyden_out.error_percent()));
     assert!(broyden_out.runs[8].error < 0.01, "broyden run 9: {}", broyden_out.runs[8].error);
@@ -87,7 +88,7 @@ fn linear_rig_error_halves_per_run() {
     let mut sys = two_actuator(0.0);
     let t = target(&mut sys, s, 1);
     let h = smoothed(&mut sys, s, s.level, 3, 4);
-    let mut conv = MimoConventional::new(&h, s.n, PseudoInverse::default()).unwrap();
+    let mut conv = Conventional::new(&h, s.n, PseudoInverse::default()).unwrap();
     let out = iterate_mimo(&mut sys, &t, &mut conv, &nine_runs(s)).unwrap();
     println!("{}", table("linear conventional", &out.error_percent()));
     assert!(out.runs[0].error < 0.01, "run 1: {}", out.runs[0].error);
@@ -126,7 +127,7 @@ fn mismatched_shapes_are_errors() {
     let mut sys = two_actuator(0.0);
     let t = target(&mut sys, s, 1);
     let h = smoothed(&mut sys, s, s.level, 3, 4);
-    let mut conv = MimoConventional::new(&h, s.n, PseudoInverse::default()).unwrap();
+    let mut conv = Conventional::new(&h, s.n, PseudoInverse::default()).unwrap();
     let err = iterate_mimo(&mut sys, &t[..1], &mut conv, &nine_runs(s)).unwrap_err().to_string();
     assert!(err.contains("2 channels"), "{err}");
     let mut one = quarter_car(&["travel"]);
@@ -152,14 +153,14 @@ fn static_response_nonlinearity_fails_where_conventional_still_converges() {
     let full = smoothed(&mut sys, s, s.level, 3, 4);
     let low = smoothed(&mut sys, s, 0.1 * s.level, 3, 4);
     let cfg = nine_runs(s);
-    let mut conv = MimoConventional::new(&full, s.n, PseudoInverse::default()).unwrap();
+    let mut conv = Conventional::new(&full, s.n, PseudoInverse::default()).unwrap();
     let conv_out = iterate_mimo(&mut sys, &t, &mut conv, &cfg).unwrap();
     println!("{}", table("0.04 conventional", &conv_out.error_percent()));
     let mut strategy = sysid(&mut sys, s, &low, Coupling::Full);
     let sysid_out = iterate_mimo(&mut sys, &t, &mut strategy, &cfg).unwrap();
     println!("{}", table("0.04 sysid       ", &sysid_out.error_percent()));
     let g = frf_matrix(&mut sys, s, s.level).inverse_estimate_bins(1e-6);
-    let mut direct = MimoConventional::from_inverse_bins(&g, s.n).unwrap();
+    let mut direct = Conventional::from_inverse_bins(&g, s.n).unwrap();
     let direct_out = iterate_mimo(&mut sys, &t, &mut direct, &cfg).unwrap();
     println!("{}", table("0.04 inverse x on y", &direct_out.error_percent()));
     assert!(conv_out.runs[8].error < 0.01 && direct_out.runs[8].error < 0.01);

@@ -101,11 +101,11 @@ fn mimo_report_renders_every_figure() {
     use runner::circulant_block::PseudoInverse;
     use runner::ident::RecordSelection;
     use runner::iterate::IterationConfig;
-    use runner::iterate::mimo::iterate_mimo;
+    use runner::iterate::iterate_mimo;
     use runner::native::NativeSystem;
     use runner::signal::Band;
     use runner::study::{
-        IdentExcitation, MimoChannel, MimoMethod, MimoReport, MimoSetup, build_mimo_strategy, make_target_per_channel,
+        IdentExcitation, Method, MimoChannel, MimoReport, MimoSetup, build_mimo_strategy, make_target_per_channel,
     };
     use runner::system::RunMode;
 
@@ -119,7 +119,7 @@ fn mimo_report_renders_every_figure() {
     let (band, mode) = (Band { lo: 0.1, hi: 6.0 }, RunMode::Periodic { lead_in: 2 });
     let target = make_target_per_channel(&mut sys, 2048, band, 0.03, 1, mode).unwrap();
     let setup = MimoSetup {
-        method: MimoMethod::Sysid,
+        method: Method::Sysid,
         band,
         mode,
         frf_rms: 0.003,

@@ -12,10 +12,8 @@ use runner::RunMode;
 use runner::circulant_block::{BlockCirculant, PseudoInverse};
 use runner::frf::FitConfig;
 use runner::ident::{DegreeChoice, IdentOptions, RecordSelection};
-use runner::iterate::mimo::{
-    Coupling, MimoBroyden, MimoConventional, MimoStrategy, MimoSystemIdentification, averaged_response_mimo,
-    identify_response_nonlinearity, iterate_mimo,
-};
+use runner::iterate::mimo::{Coupling, averaged_response_mimo, identify_response_nonlinearity};
+use runner::iterate::{Broyden, Conventional, Strategy, SystemIdentification, iterate_mimo};
 use runner::iterate::{GainPolicy, IterationConfig};
 use runner::rig::Rig;
 use runner::signal::{Band, MeasurementNoise, PeriodicNoise, RandomSpec, signal_rng};
@@ -105,26 +103,21 @@ fn script_iterations_equal_iterate_mimo_called_directly() {
     cfg.max_runs = 9;
     cfg.tolerance = 0.0;
     let full_bins = full_fit.eval_bins(n, 64.0);
-    let mut go = |s: &mut dyn MimoStrategy| iterate_mimo(&mut sys, &target.response, s, &cfg).unwrap();
-    let conv = go(&mut MimoConventional::new(&full_bins, n, PseudoInverse::default()).unwrap());
+    let mut go = |s: &mut dyn Strategy| iterate_mimo(&mut sys, &target.response, s, &cfg).unwrap();
+    let conv = go(&mut Conventional::new(&full_bins, n, PseudoInverse::default()).unwrap());
     assert_same("conventional", &floats(&m, "c"), &conv.error_percent());
-    let broyden = go(&mut MimoBroyden::new(&full_bins, n, PseudoInverse::default()).unwrap());
+    let broyden = go(&mut Broyden::new(&full_bins, n, PseudoInverse::default()).unwrap());
     assert_same("broyden", &floats(&m, "b"), &broyden.error_percent());
-    let g =
-        go(&mut MimoConventional::from_inverse_bins(&full.inverse_estimate_bins(INVERSE_ESTIMATE_CUTOFF), n).unwrap());
+    let g = go(&mut Conventional::from_inverse_bins(&full.inverse_estimate_bins(INVERSE_ESTIMATE_CUTOFF), n).unwrap());
     assert_same("inverse", &floats(&m, "g"), &g.error_percent());
     assert_eq!(m["g_name"].clone().into_string().unwrap(), "inverse");
     let mut noisy_cfg = cfg.clone();
     noisy_cfg.max_runs = 6;
     noisy_cfg.noise = Some(MeasurementNoise { level: 0.05, seed: 5, reference_rms: None });
     let g_bins = full.inverse_estimate_bins(INVERSE_ESTIMATE_CUTOFF);
-    let noisy = iterate_mimo(
-        &mut sys,
-        &target.response,
-        &mut MimoConventional::from_inverse_bins(&g_bins, n).unwrap(),
-        &noisy_cfg,
-    )
-    .unwrap();
+    let noisy =
+        iterate_mimo(&mut sys, &target.response, &mut Conventional::from_inverse_bins(&g_bins, n).unwrap(), &noisy_cfg)
+            .unwrap();
     assert_same("inverse, 5% noise", &floats(&m, "noisy"), &noisy.error_percent());
     let true_errors: Vec<f64> =
         std::iter::once(100.0).chain(noisy.runs.iter().map(|r| 100.0 * r.true_error.unwrap())).collect();
@@ -135,7 +128,7 @@ fn script_iterations_equal_iterate_mimo_called_directly() {
     let ls = iterate_mimo(
         &mut sys,
         &target.response,
-        &mut MimoBroyden::new(&full_bins, n, PseudoInverse::default()).unwrap(),
+        &mut Broyden::new(&full_bins, n, PseudoInverse::default()).unwrap(),
         &ls_cfg,
     )
     .unwrap();
@@ -176,8 +169,8 @@ fn script_iterations_equal_iterate_mimo_called_directly() {
     assert_eq!(float(&m, "bic_a1"), q_bic.terms[1][1].as_ref().unwrap().coefficients[1]);
     println!("identify with bic: 5 chose degree {bic_degree}");
     assert_eq!(float(&m, "q_rear"), q.eval(&[vec![0.05], vec![-0.02]])[1][0]);
-    let sysid = iterate_mimo(&mut sys, &target.response, &mut MimoSystemIdentification::new(c_tilde, q).unwrap(), &cfg)
-        .unwrap();
+    let sysid =
+        iterate_mimo(&mut sys, &target.response, &mut SystemIdentification::new(c_tilde, q).unwrap(), &cfg).unwrap();
     assert_same("sysid", &floats(&m, "s"), &sysid.error_percent());
     assert_same("sysid y_front", &floats(&m, "s_front"), &sysid.channel_error_percent(0));
     assert_same("sysid y_rear", &floats(&m, "s_rear"), &sysid.channel_error_percent(1));

@@ -33,8 +33,19 @@ pub enum MethodArg {
     Broyden,
     /// Low-amplitude C̃ plus the identified polynomial nonlinearity (paper section 5).
     Sysid,
-    /// Rigs with several channels only: the inverse FRF estimated directly, G = Sxy Syy⁺.
+    /// The inverse FRF estimated directly at the full level, G = Sxy Syy⁺ (1/H2 on one channel).
     Inverse,
+}
+
+impl MethodArg {
+    pub fn method(self) -> Method {
+        match self {
+            MethodArg::Conventional => Method::Conventional,
+            MethodArg::Broyden => Method::Broyden,
+            MethodArg::Sysid => Method::Sysid,
+            MethodArg::Inverse => Method::Inverse,
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -218,18 +229,7 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
         Mode::Periodic => RunMode::Periodic { lead_in: 2 },
         Mode::Transient => RunMode::Transient,
     };
-    let method = match args.method {
-        MethodArg::Conventional => Method::Conventional,
-        MethodArg::Broyden => Method::Broyden,
-        MethodArg::Sysid => Method::Sysid,
-        MethodArg::Inverse => {
-            return Err(Error::invalid(format!(
-                "--method inverse is for rigs with several channels; {} has one drive and one response \
-                 (use conventional, broyden or sysid)",
-                rig.path.display()
-            )));
-        }
-    };
+    let method = args.method.method();
     let (full_rms, full_rms_source) = full_level_rms(args, &target, &drive_ch.name, &rig)?;
     let noise =
         args.noise.map(|level| MeasurementNoise { level, seed: args.noise_seed, reference_rms: Some(rms(&target)) });

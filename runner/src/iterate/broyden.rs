@@ -1,72 +1,95 @@
-//! Broyden's method (paper section 4, after Roberts and Hay): B₀ = C_h, then a rank-one secant
-//! update after each run.
+//! Broyden's method (paper section 4, after Roberts and Hay) on the stacked vector of all
+//! channels, matrix-free.
 //!
-//! This is Broyden's "good" update B₊ = B + (Δy − BΔx)Δxᵀ / (ΔxᵀΔx), carried in inverse form
-//! through Sherman–Morrison: H₊ = H + (Δx − HΔy)(HᵀΔx)ᵀ / (ΔxᵀHΔy), H = B⁻¹, H₀ = C_h⁻¹.
-//! H is stored matrix-free as H₀ (an FFT circulant) plus pairs u_j v_jᵀ, so applying it costs
-//! two FFTs and 2 dot products per update, and memory is 2N numbers per update (no N×N).
+//! Broyden's "good" update B₊ = B + (Δy − BΔx)Δxᵀ / (ΔxᵀΔx) is carried in inverse form through
+//! Sherman–Morrison: H = B⁻¹ starts as the per-bin pseudo-inverse of C_h (a block-circulant;
+//! 1/H for one channel) and after each run takes H₊ = H + (Δx − HΔy)(HᵀΔx)ᵀ / (ΔxᵀHΔy), which
+//! satisfies the secant condition H₊Δy = Δx whatever the shape (for a non-square rig it is no
+//! longer Sherman–Morrison of a B update, but still the least change of H along HᵀΔx). Stored as
+//! the base plus pairs (u_j, v_j) of records: two FFTs and 2 dot products per update applied,
+//! no N × N matrix.
 
+use nalgebra::DMatrix;
 use num_complex::Complex64;
 
-use super::strategy::Strategy;
-use crate::circulant::Circulant;
+use super::strategy::{Channels, Strategy, one_by_one};
+use crate::circulant_block::{BlockCirculant, IllConditionedBin, PseudoInverse};
 use crate::error::Result;
 
 #[derive(Clone)]
 pub struct Broyden {
-    c_h: Circulant,
-    /// H = C_h⁻¹ + Σ u_j v_jᵀ.
-    u: Vec<Vec<f64>>,
-    v: Vec<Vec<f64>>,
-    last: Option<(Vec<f64>, Vec<f64>)>,
+    inverse: BlockCirculant,
+    warnings: Vec<IllConditionedBin>,
+    /// H = C_h⁺ + Σ u_j v_jᵀ, u drive-shaped, v response-shaped.
+    u: Vec<Channels>,
+    v: Vec<Channels>,
+    last: Option<(Channels, Channels)>,
     skipped: usize,
 }
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+fn dot(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
+    a.iter().zip(b).map(|(p, q)| p.iter().zip(q).map(|(x, y)| x * y).sum::<f64>()).sum()
 }
 
-fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
-    for (yi, xi) in y.iter_mut().zip(x) {
-        *yi += alpha * xi;
+fn axpy(alpha: f64, x: &[Vec<f64>], y: &mut [Vec<f64>]) {
+    for (yc, xc) in y.iter_mut().zip(x) {
+        for (yi, xi) in yc.iter_mut().zip(xc) {
+            *yi += alpha * xi;
+        }
     }
+}
+
+fn diff(a: &[Vec<f64>], b: &[Vec<f64>]) -> Channels {
+    a.iter().zip(b).map(|(p, q)| p.iter().zip(q).map(|(x, y)| x - y).collect()).collect()
 }
 
 impl Broyden {
-    /// `frf_bins`: the smoothed full-amplitude FRF at bins 0..=N/2 of an `n`-sample record.
-    pub fn new(frf_bins: &[Complex64], n: usize) -> Result<Broyden> {
-        Ok(Broyden { c_h: Circulant::new(frf_bins, n)?, u: Vec::new(), v: Vec::new(), last: None, skipped: 0 })
+    /// `frf_bins`: the smoothed full-amplitude FRF matrix at bins 0..=N/2.
+    pub fn new(frf_bins: &[DMatrix<Complex64>], n: usize, pinv: PseudoInverse) -> Result<Broyden> {
+        let inverted = BlockCirculant::new(frf_bins, n)?.pseudo_inverse(pinv)?;
+        Ok(Broyden {
+            inverse: inverted.operator,
+            warnings: inverted.warnings,
+            u: Vec::new(),
+            v: Vec::new(),
+            last: None,
+            skipped: 0,
+        })
     }
 
-    /// Number of rank-one terms held.
+    /// One drive and one response: `frf_bins` is H at bins 0..=N/2.
+    pub fn single_channel(frf_bins: &[Complex64], n: usize) -> Result<Broyden> {
+        Broyden::new(&one_by_one(frf_bins), n, PseudoInverse::default())
+    }
+
+    pub fn warnings(&self) -> &[IllConditionedBin] {
+        &self.warnings
+    }
     pub fn rank(&self) -> usize {
         self.u.len()
     }
-
-    /// Updates skipped because ΔxᵀHΔy vanished (no secant information in that run).
     pub fn skipped_updates(&self) -> usize {
         self.skipped
     }
 
     /// H y.
-    pub fn apply_inverse_jacobian(&mut self, y: &[f64]) -> Vec<f64> {
-        let mut out = self.c_h.apply_inverse(y);
+    pub fn apply_inverse_jacobian(&mut self, y: &[Vec<f64>]) -> Channels {
+        let mut out = self.inverse.apply(y);
         for (u, v) in self.u.iter().zip(&self.v) {
             axpy(dot(v, y), u, &mut out);
         }
         out
     }
 
-    /// Hᵀ x.
-    fn apply_inverse_jacobian_transpose(&mut self, x: &[f64]) -> Vec<f64> {
-        let mut out = self.c_h.apply_inverse_transpose(x);
+    fn apply_inverse_jacobian_transpose(&mut self, x: &[Vec<f64>]) -> Channels {
+        let mut out = self.inverse.apply_transpose(x);
         for (u, v) in self.u.iter().zip(&self.v) {
             axpy(dot(u, x), v, &mut out);
         }
         out
     }
 
-    fn secant_update(&mut self, dx: &[f64], dy: &[f64]) {
+    fn secant_update(&mut self, dx: &[Vec<f64>], dy: &[Vec<f64>]) {
         let h_dy = self.apply_inverse_jacobian(dy);
         let denom = dot(dx, &h_dy);
         let scale = (dot(dx, dx) * dot(&h_dy, &h_dy)).sqrt();
@@ -74,7 +97,8 @@ impl Broyden {
             self.skipped += 1;
             return;
         }
-        let u: Vec<f64> = dx.iter().zip(&h_dy).map(|(a, b)| (a - b) / denom).collect();
+        let mut u = diff(dx, &h_dy);
+        u.iter_mut().flatten().for_each(|v| *v /= denom);
         let v = self.apply_inverse_jacobian_transpose(dx);
         self.u.push(u);
         self.v.push(v);
@@ -86,21 +110,25 @@ impl Strategy for Broyden {
         "broyden"
     }
     fn record_len(&self) -> usize {
-        self.c_h.len()
+        self.inverse.len()
     }
-    fn initial_drive(&mut self, target: &[f64]) -> Result<Vec<f64>> {
-        Ok(self.c_h.apply_inverse(target))
+    fn n_inputs(&self) -> usize {
+        self.inverse.rows()
     }
-    fn observe(&mut self, drive: &[f64], response: &[f64]) -> Result<()> {
+    fn n_outputs(&self) -> usize {
+        self.inverse.cols()
+    }
+    fn initial_drive(&mut self, target: &[Vec<f64>]) -> Result<Channels> {
+        Ok(self.inverse.apply(target))
+    }
+    fn observe(&mut self, drive: &[Vec<f64>], response: &[Vec<f64>]) -> Result<()> {
         if let Some((x0, y0)) = self.last.take() {
-            let dx: Vec<f64> = drive.iter().zip(&x0).map(|(a, b)| a - b).collect();
-            let dy: Vec<f64> = response.iter().zip(&y0).map(|(a, b)| a - b).collect();
-            self.secant_update(&dx, &dy);
+            self.secant_update(&diff(drive, &x0), &diff(response, &y0));
         }
         self.last = Some((drive.to_vec(), response.to_vec()));
         Ok(())
     }
-    fn direction(&mut self, error: &[f64]) -> Result<Vec<f64>> {
+    fn direction(&mut self, error: &[Vec<f64>]) -> Result<Channels> {
         Ok(self.apply_inverse_jacobian(error))
     }
 }
@@ -109,26 +137,34 @@ impl Strategy for Broyden {
 mod tests {
     use super::*;
 
-    /// After an update the inverse secant condition H₊Δy = Δx holds.
     #[test]
-    fn update_satisfies_inverse_secant_condition() {
+    fn update_satisfies_the_stacked_secant_condition() {
         let n = 16;
-        let bins: Vec<Complex64> = (0..=n / 2).map(|l| Complex64::new(1.0 + 0.1 * l as f64, 0.05 * l as f64)).collect();
-        let mut b = Broyden::new(&bins, n).unwrap();
-        let x0: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
-        let y0: Vec<f64> = (0..n).map(|i| (i as f64 * 0.3).cos()).collect();
-        let x1: Vec<f64> = x0.iter().enumerate().map(|(i, v)| v + 0.1 * (i as f64).cos()).collect();
-        let y1: Vec<f64> = y0.iter().enumerate().map(|(i, v)| v + 0.2 * (i as f64 * 1.3).sin()).collect();
-        let x2: Vec<f64> = x1.iter().enumerate().map(|(i, v)| v - 0.05 * (i as f64 * 2.1).sin()).collect();
-        let y2: Vec<f64> = y1.iter().enumerate().map(|(i, v)| v + 0.07 * (i as f64 * 0.4).cos()).collect();
+        let bins: Vec<DMatrix<Complex64>> = (0..=n / 2)
+            .map(|l| {
+                let t = l as f64;
+                DMatrix::from_row_slice(
+                    2,
+                    2,
+                    &[
+                        Complex64::new(1.0 + 0.1 * t, 0.05 * t),
+                        Complex64::new(0.3, 0.0),
+                        Complex64::new(-0.2, 0.1),
+                        Complex64::new(0.8, -0.02 * t),
+                    ],
+                )
+            })
+            .collect();
+        let mut b = Broyden::new(&bins, n, PseudoInverse::default()).unwrap();
+        let rec = |f: f64, s: f64| -> Channels {
+            (0..2).map(|c| (0..n).map(|i| s * ((c + 1) as f64 * f * i as f64).sin()).collect()).collect()
+        };
+        let (x0, y0, x1, y1) = (rec(0.7, 1.0), rec(0.3, 1.0), rec(0.9, 0.5), rec(0.4, 0.7));
         b.observe(&x0, &y0).unwrap();
         b.observe(&x1, &y1).unwrap();
-        b.observe(&x2, &y2).unwrap();
-        assert_eq!(b.rank(), 2);
-        let dy: Vec<f64> = y2.iter().zip(&y1).map(|(a, c)| a - c).collect();
-        let dx: Vec<f64> = x2.iter().zip(&x1).map(|(a, c)| a - c).collect();
-        let h_dy = b.apply_inverse_jacobian(&dy);
-        for (a, c) in h_dy.iter().zip(&dx) {
+        assert_eq!(b.rank(), 1);
+        let h_dy = b.apply_inverse_jacobian(&diff(&y1, &y0));
+        for (a, c) in h_dy.iter().flatten().zip(diff(&x1, &x0).iter().flatten()) {
             assert!((a - c).abs() < 1e-10, "{a} vs {c}");
         }
     }

@@ -13,9 +13,9 @@
 
 use std::path::PathBuf;
 
-use super::mimo::{MimoStrategy, Record};
 use super::noise::{add_record_noise, noise_sigma};
 use super::records::{ChannelNames, Column, RecordColumns, RunFiles, column, read_columns, write_columns};
+use super::strategy::{Channels, Strategy};
 use crate::circulant::BandLimiter;
 use crate::error::{Error, Result};
 use crate::signal::{Band, MeasurementNoise};
@@ -113,8 +113,8 @@ pub struct MimoOutcome {
     pub stop: StopReason,
     /// The run with the lowest measured error, its drive and measured response.
     pub best_run: usize,
-    pub best_drive: Record,
-    pub best_response: Record,
+    pub best_drive: Channels,
+    pub best_response: Channels,
 }
 
 impl MimoOutcome {
@@ -137,7 +137,7 @@ impl MimoOutcome {
 pub fn iterate_mimo(
     system: &mut dyn System,
     target: &[Vec<f64>],
-    strategy: &mut dyn MimoStrategy,
+    strategy: &mut dyn Strategy,
     config: &IterationConfig,
 ) -> Result<MimoOutcome> {
     Executor::new(system, target, strategy, config)?.run()
@@ -147,7 +147,7 @@ pub fn iterate_mimo(
 pub fn resume_mimo(
     system: &mut dyn System,
     target: &[Vec<f64>],
-    strategy: &mut dyn MimoStrategy,
+    strategy: &mut dyn Strategy,
     config: &IterationConfig,
 ) -> Result<MimoOutcome> {
     Executor::new(system, target, strategy, config)?.resume()
@@ -163,7 +163,7 @@ impl<'a> Executor<'a> {
     pub fn new(
         system: &'a mut dyn System,
         target: &'a [Vec<f64>],
-        strategy: &'a mut dyn MimoStrategy,
+        strategy: &'a mut dyn Strategy,
         config: &'a IterationConfig,
     ) -> Result<Executor<'a>> {
         Ok(Executor { engine: Engine::new(system, target, strategy, config)? })
@@ -194,14 +194,14 @@ impl<'a> Executor<'a> {
 }
 
 struct StoredRun {
-    drive: Record,
-    response: Record,
-    response_true: Option<Record>,
+    drive: Channels,
+    response: Channels,
+    response_true: Option<Channels>,
 }
 
-fn read_record(path: &std::path::Path, names: &[Column], len: usize, what: &str, run: usize) -> Result<Record> {
+fn read_record(path: &std::path::Path, names: &[Column], len: usize, what: &str, run: usize) -> Result<Channels> {
     let (h, mut c) = read_columns(path)?;
-    let record: Record = names.iter().map(|col| column(path, &h, &mut c, &col.name)).collect::<Result<_>>()?;
+    let record: Channels = names.iter().map(|col| column(path, &h, &mut c, &col.name)).collect::<Result<_>>()?;
     if let Some(bad) = record.iter().find(|r| r.len() != len) {
         return Err(Error::invalid(format!(
             "resume: run {run} {what} {} has {} samples, the target {len}",
@@ -255,8 +255,8 @@ const NOISE_FLOOR_MARGIN: f64 = 1.5;
 struct Best {
     run: usize,
     error: f64,
-    drive: Record,
-    response: Record,
+    drive: Channels,
+    response: Channels,
 }
 
 struct Engine<'a> {
@@ -269,7 +269,7 @@ struct Engine<'a> {
     noise_sigmas: Vec<f64>,
     /// Expected measured error of a perfect drive: rms over channels of σ_c √N / |y^D_c|.
     noise_floor: f64,
-    strategy: &'a mut dyn MimoStrategy,
+    strategy: &'a mut dyn Strategy,
     config: &'a IterationConfig,
     band: BandLimiter,
     columns: RecordColumns,
@@ -306,7 +306,7 @@ impl<'a> Engine<'a> {
     fn new(
         system: &'a mut dyn System,
         target: &'a [Vec<f64>],
-        strategy: &'a mut dyn MimoStrategy,
+        strategy: &'a mut dyn Strategy,
         config: &'a IterationConfig,
     ) -> Result<Engine<'a>> {
         let (n_in, n_out) = (system.n_inputs(), system.n_outputs());
@@ -388,7 +388,7 @@ impl<'a> Engine<'a> {
         })
     }
 
-    fn band_limited(&mut self, record: &[Vec<f64>]) -> Record {
+    fn band_limited(&mut self, record: &[Vec<f64>]) -> Channels {
         record.iter().map(|c| self.band.apply(c)).collect()
     }
 
@@ -523,7 +523,7 @@ impl<'a> Engine<'a> {
     }
 
     /// The next drive after run `run` (drive x, response y), or None when the step is not finite.
-    fn step_after(&mut self, run: usize, x: &[Vec<f64>], y: &[Vec<f64>]) -> Result<Option<Record>> {
+    fn step_after(&mut self, run: usize, x: &[Vec<f64>], y: &[Vec<f64>]) -> Result<Option<Channels>> {
         let next = match self.config.gain_policy {
             GainPolicy::Fixed => self.next_drive(x, y)?,
             GainPolicy::Backtracking { min_gain } => {
@@ -547,8 +547,9 @@ impl<'a> Engine<'a> {
     }
 
     /// x + λ P Bₙ⁻¹ (y^D − y), or None when the step is not finite.
-    fn next_drive(&mut self, x: &[Vec<f64>], y: &[Vec<f64>]) -> Result<Option<Record>> {
-        let e: Record = self.target.iter().zip(y).map(|(d, v)| d.iter().zip(v).map(|(a, b)| a - b).collect()).collect();
+    fn next_drive(&mut self, x: &[Vec<f64>], y: &[Vec<f64>]) -> Result<Option<Channels>> {
+        let e: Channels =
+            self.target.iter().zip(y).map(|(d, v)| d.iter().zip(v).map(|(a, b)| a - b).collect()).collect();
         let direction = self.strategy.direction(&e)?;
         let p = self.band_limited(&direction);
         if p.iter().flatten().any(|v| !v.is_finite()) {

@@ -1,23 +1,30 @@
-//! Drive-file iteration (paper eqs. 3–8): one engine on records of any number of channels,
-//! three Jacobian strategies; [`iterate`] and [`resume`] are its single-channel front.
+//! Drive-file iteration (paper eqs. 3–8): one engine and one [`Strategy`] trait on channel-major
+//! records of any number of channels, with one implementation of each method (conventional,
+//! Broyden, sysid; the inverse method is the conventional iteration on a directly estimated
+//! inverse). A single-channel rig is their 1 × 1 case; [`iterate`] and [`resume`] take and give
+//! plain vectors for it.
 
 mod broyden;
 mod conventional;
 mod engine;
+mod inverse_nonlinearity;
 pub mod mimo;
 mod noise;
+mod one_channel;
 pub mod records;
 mod restoring;
-mod single_channel;
 mod strategy;
 mod sysid;
 
 pub use broyden::Broyden;
 pub use conventional::Conventional;
-pub use engine::{Executor, GainPolicy, IterationConfig, StopReason};
+pub use engine::{
+    Executor, GainPolicy, IterationConfig, MimoOutcome, MimoRunRecord, StopReason, iterate_mimo, resume_mimo,
+};
+pub use inverse_nonlinearity::{InverseNonlinearity, PerChannel};
 pub use noise::{IDENT_STREAM_BASE, add_record_noise, noise_sigma};
+pub use one_channel::{IterationOutcome, RunRecord, iterate, iterate_with_progress, resume, resume_with_progress};
 pub use records::{ChannelNames, Column};
 pub use restoring::{FittedModel, Restoring};
-pub use single_channel::{IterationOutcome, RunRecord, iterate, iterate_with_progress, resume, resume_with_progress};
-pub use strategy::Strategy;
+pub use strategy::{Channels, Strategy, one_by_one};
 pub use sysid::SystemIdentification;

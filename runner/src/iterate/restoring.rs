@@ -1,5 +1,6 @@
 //! The restoring law q(y) of the identified inverse f⁻¹(y) ≈ C̃y + q(y) (paper eq. 20), as the
-//! system-identification strategy needs it: q and q′ over whole records.
+//! system-identification strategy needs it on one channel: q and q′ over whole records
+//! ([`super::PerChannel`] takes one law per channel).
 //!
 //! Implemented for the fitted [`Polynomial`] and for a rhai nonlinearity model with its fitted
 //! parameters ([`FittedModel`]), so any model under `scripts/nonlinearity/` can drive sysid.
@@ -15,6 +16,8 @@ pub trait Restoring {
     fn q(&self, y: &[f64]) -> Result<Vec<f64>>;
     /// q′(y_i) for every sample: the diagonal of the Jacobian term (eq. 23).
     fn dq(&self, y: &[f64]) -> Result<Vec<f64>>;
+    /// Whether every coefficient is finite (a sysid model is refused otherwise).
+    fn is_finite(&self) -> bool;
 }
 
 impl Restoring for Polynomial {
@@ -23,6 +26,9 @@ impl Restoring for Polynomial {
     }
     fn dq(&self, y: &[f64]) -> Result<Vec<f64>> {
         Ok(y.iter().map(|&v| self.derivative(v)).collect())
+    }
+    fn is_finite(&self) -> bool {
+        self.coefficients.iter().all(|a| a.is_finite())
     }
 }
 
@@ -54,6 +60,9 @@ impl Restoring for FittedModel {
     }
     fn dq(&self, y: &[f64]) -> Result<Vec<f64>> {
         Ok(self.model.dq_vec(y, &self.theta)?.values)
+    }
+    fn is_finite(&self) -> bool {
+        self.theta.iter().all(|t| t.is_finite())
     }
 }
 

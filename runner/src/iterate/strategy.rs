@@ -1,20 +1,29 @@
-//! How a method models the rig's Jacobian on one channel (the paper's case); the engine drives it
-//! through its multichannel form, [`crate::iterate::mimo::MimoStrategy`].
+//! The interface the engine drives: a Jacobian strategy on channel-major records of any number
+//! of channels. A single-channel rig is the 1 × 1 case of the same strategies.
 
 use crate::error::Result;
 
-/// A Jacobian strategy (paper eqs. 4–5): it supplies x⁽⁰⁾, applies Bₙ⁻¹ to an error vector and
-/// learns from each completed run. The engine owns the loop, gain, band limits, drive limits,
-/// stopping and records; a strategy only does linear algebra on records of one length.
+/// Samples of several channels, channel-major: `channels[channel][sample]`.
+pub type Channels = Vec<Vec<f64>>;
+
+/// A Jacobian strategy (paper eqs. 4–5 on the stacked vector of all channels): it supplies x⁽⁰⁾,
+/// applies Bₙ⁻¹ to an error and learns from each completed run. The engine owns the loop, gain,
+/// band limits, drive limits, stopping and records; a strategy only does linear algebra.
 pub trait Strategy {
-    /// A short name for records and reports ("conventional", "broyden", "sysid").
+    /// A short name for records and reports ("conventional", "broyden", "sysid", "inverse").
     fn name(&self) -> &'static str;
-    /// The record length the strategy was built for.
     fn record_len(&self) -> usize;
-    /// The initial drive x⁽⁰⁾ for the target y^D, before the engine band-limits and clips it.
-    fn initial_drive(&mut self, target: &[f64]) -> Result<Vec<f64>>;
-    /// Called after every completed run with the drive actually applied and the measured response.
-    fn observe(&mut self, drive: &[f64], response: &[f64]) -> Result<()>;
-    /// p = Bₙ⁻¹ e at the most recently observed run (e = y^D − y⁽ⁿ⁾).
-    fn direction(&mut self, error: &[f64]) -> Result<Vec<f64>>;
+    fn n_inputs(&self) -> usize;
+    fn n_outputs(&self) -> usize;
+    /// x⁽⁰⁾ for the target y^D (`n_outputs` channels), before band-limiting and clipping.
+    fn initial_drive(&mut self, target: &[Vec<f64>]) -> Result<Channels>;
+    /// Called after every completed run with the applied drive and the measured response.
+    fn observe(&mut self, drive: &[Vec<f64>], response: &[Vec<f64>]) -> Result<()>;
+    /// p = Bₙ⁻¹ e at the most recently observed run (`n_inputs` channels).
+    fn direction(&mut self, error: &[Vec<f64>]) -> Result<Channels>;
+}
+
+/// One-channel FRF bins as the 1 × 1 matrices the strategies take.
+pub fn one_by_one(bins: &[num_complex::Complex64]) -> Vec<nalgebra::DMatrix<num_complex::Complex64>> {
+    bins.iter().map(|&h| nalgebra::DMatrix::from_element(1, 1, h)).collect()
 }

@@ -1,95 +1,120 @@
 //! The system-identification strategy (paper section 5): f⁻¹(y) ≈ C̃y + q(y) (eq. 20), so
-//! x⁽⁰⁾ = C̃y^D + q(y^D) (eq. 21) and Bₙ⁻¹ = C̃ + diag q′(y⁽ⁿ⁾) (eqs. 22–24).
+//! x⁽⁰⁾ = C̃y^D + q(y^D) (eq. 21) and Bₙ⁻¹ = C̃ + q′(y⁽ⁿ⁾) (eqs. 22–24): no solve, O(N log N)
+//! per step.
 //!
-//! C̃ is the circulant whose DFT action is Y_l / H̃_l (eq. 15) with H̃ the low-amplitude FRF at
-//! every bin. The step is one circulant product plus a diagonal: O(N log N), no solve.
-//! q is any [`Restoring`] law: the fitted polynomial by default, or a fitted rhai model.
-//! With a hold ([`SystemIdentification::with_hold`]) and C̃ the continuous-time linear part,
-//! the model is x = S⁻¹(C̃y + q(y)), S the hold's transfer: the plant sees the held drive.
+//! C̃ is the per-bin pseudo-inverse of the low-level FRF (matrix) at every bin (eq. 15; for one
+//! channel 1/H̃), applied to the whole record or frame by frame ([`RecordOperator`]); q is any
+//! [`InverseNonlinearity`]. With a hold ([`SystemIdentification::with_hold`]) and C̃ the
+//! continuous-time linear part, the model is x = S⁻¹(C̃y + q(y)), S the hold's transfer: the
+//! plant sees the held drive.
 
 use num_complex::Complex64;
 
+use super::inverse_nonlinearity::{InverseNonlinearity, PerChannel};
 use super::restoring::Restoring;
-use super::strategy::Strategy;
+use super::strategy::{Channels, Strategy, one_by_one};
 use crate::circulant::Circulant;
+use crate::circulant_block::{BlockCirculant, PseudoInverse};
 use crate::error::{Error, Result};
-use crate::ident::Polynomial;
+use crate::longrecord::RecordOperator;
 use crate::simulate::AppliedHold;
 
 #[derive(Clone)]
-pub struct SystemIdentification<R = Polynomial> {
-    h_tilde: Circulant,
-    q: R,
-    response: Option<Vec<f64>>,
-    /// The hold's transfer S, whose inverse is applied to C̃y + q(y).
+pub struct SystemIdentification<Q> {
+    c_tilde: RecordOperator,
+    q: Q,
+    response: Option<Channels>,
+    /// The hold's transfer S, whose inverse is applied to every drive channel of C̃y + q(y).
     hold: Option<Circulant>,
 }
 
-impl SystemIdentification {
-    /// `low_amplitude_frf_bins`: H̃ at bins 0..=N/2; `q`: the identified nonlinearity.
-    pub fn new(low_amplitude_frf_bins: &[Complex64], q: Polynomial, n: usize) -> Result<SystemIdentification> {
-        if q.coefficients.iter().any(|a| !a.is_finite()) {
-            return Err(Error::invalid(format!("nonlinearity coefficients must be finite, got {:?}", q.coefficients)));
-        }
-        Ok(SystemIdentification { h_tilde: Circulant::new(low_amplitude_frf_bins, n)?, q, response: None, hold: None })
-    }
-
-    pub fn nonlinearity(&self) -> &Polynomial {
-        &self.q
+impl<R: Restoring> SystemIdentification<PerChannel<R>> {
+    /// One drive and one response: `low_amplitude_frf_bins` is H̃ at bins 0..=N/2, `q` the
+    /// identified restoring law (the fitted polynomial or a rhai model).
+    pub fn single_channel(low_amplitude_frf_bins: &[Complex64], q: R, n: usize) -> Result<Self> {
+        let c_tilde = BlockCirculant::new(&one_by_one(low_amplitude_frf_bins), n)?
+            .pseudo_inverse(PseudoInverse::default())?
+            .operator;
+        SystemIdentification::new(c_tilde, PerChannel::new(vec![q])?)
     }
 }
 
-impl<R: Restoring> SystemIdentification<R> {
-    /// Like [`SystemIdentification::new`] with any restoring law (e.g. a fitted rhai model).
-    pub fn with_restoring(low_amplitude_frf_bins: &[Complex64], q: R, n: usize) -> Result<SystemIdentification<R>> {
-        Ok(SystemIdentification { h_tilde: Circulant::new(low_amplitude_frf_bins, n)?, q, response: None, hold: None })
-    }
-
-    pub fn restoring(&self) -> &R {
-        &self.q
+impl<Q: InverseNonlinearity> SystemIdentification<Q> {
+    /// `c_tilde`: the linear inverse model (n_in × n_out per bin); `q` fitted against it.
+    pub fn new(c_tilde: impl Into<RecordOperator>, q: Q) -> Result<SystemIdentification<Q>> {
+        let c_tilde = c_tilde.into();
+        if q.n_inputs() != c_tilde.rows() || q.n_outputs() != c_tilde.cols() {
+            return Err(Error::invalid(format!(
+                "nonlinearity is {} × {}, the linear inverse {} × {}",
+                q.n_inputs(),
+                q.n_outputs(),
+                c_tilde.rows(),
+                c_tilde.cols()
+            )));
+        }
+        if let Some(n) = q.record_len().filter(|&n| n != c_tilde.len()) {
+            return Err(Error::invalid(format!(
+                "nonlinearity is planned for {n} samples, the linear inverse for {}",
+                c_tilde.len()
+            )));
+        }
+        if !q.is_finite() {
+            return Err(Error::invalid("nonlinearity coefficients must be finite"));
+        }
+        Ok(SystemIdentification { c_tilde, q, response: None, hold: None })
     }
 
     /// Models the rig's hold: x = S⁻¹(C̃y + q(y)). Use it when C̃ is a continuous-time model
     /// (the rational fit) and q was identified from [`crate::ident::held_drive`]; with C̃ from a
     /// sampled FRF (which already contains S) it would count the hold twice.
-    pub fn with_hold(mut self, hold: AppliedHold, sample_rate: f64) -> Result<SystemIdentification<R>> {
-        let n = self.h_tilde.len();
+    pub fn with_hold(mut self, hold: AppliedHold, sample_rate: f64) -> Result<SystemIdentification<Q>> {
+        let n = self.c_tilde.len();
         self.hold = Some(Circulant::new(&hold.bins(n, sample_rate), n)?);
         Ok(self)
     }
 
-    fn unhold(&mut self, v: Vec<f64>) -> Vec<f64> {
+    pub fn nonlinearity(&self) -> &Q {
+        &self.q
+    }
+
+    fn unhold(&mut self, v: Channels) -> Channels {
         match self.hold.as_mut() {
-            Some(s) => s.apply_inverse(&v),
+            Some(s) => v.iter().map(|c| s.apply_inverse(c)).collect(),
             None => v,
         }
     }
 }
 
-impl<R: Restoring> Strategy for SystemIdentification<R> {
+fn add_into(a: &mut [Vec<f64>], b: &[Vec<f64>]) {
+    a.iter_mut().flatten().zip(b.iter().flatten()).for_each(|(x, y)| *x += y);
+}
+
+impl<Q: InverseNonlinearity> Strategy for SystemIdentification<Q> {
     fn name(&self) -> &'static str {
-        "sysid"
+        if self.c_tilde.is_framed() { "sysid (overlap-add)" } else { "sysid" }
     }
     fn record_len(&self) -> usize {
-        self.h_tilde.len()
+        self.c_tilde.len()
     }
-    fn initial_drive(&mut self, target: &[f64]) -> Result<Vec<f64>> {
-        let mut x = self.h_tilde.apply_inverse(target);
-        for (xi, q) in x.iter_mut().zip(self.q.q(target)?) {
-            *xi += q;
-        }
+    fn n_inputs(&self) -> usize {
+        self.c_tilde.rows()
+    }
+    fn n_outputs(&self) -> usize {
+        self.c_tilde.cols()
+    }
+    fn initial_drive(&mut self, target: &[Vec<f64>]) -> Result<Channels> {
+        let mut x = self.c_tilde.apply(target)?;
+        add_into(&mut x, &self.q.eval(target)?);
         Ok(self.unhold(x))
     }
-    fn observe(&mut self, _drive: &[f64], response: &[f64]) -> Result<()> {
+    fn observe(&mut self, _drive: &[Vec<f64>], response: &[Vec<f64>]) -> Result<()> {
         self.response = Some(response.to_vec());
         Ok(())
     }
-    fn direction(&mut self, error: &[f64]) -> Result<Vec<f64>> {
+    fn direction(&mut self, error: &[Vec<f64>]) -> Result<Channels> {
         let y = self.response.as_ref().ok_or_else(|| Error::invalid("sysid direction requested before any run"))?;
-        let mut p = self.h_tilde.apply_inverse(error);
-        for ((pi, &e), dq) in p.iter_mut().zip(error).zip(self.q.dq(y)?) {
-            *pi += dq * e;
-        }
+        let mut p = self.c_tilde.apply(error)?;
+        add_into(&mut p, &self.q.jacobian_apply(y, error)?);
         Ok(self.unhold(p))
     }
 }

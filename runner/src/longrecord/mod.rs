@@ -1,5 +1,6 @@
-//! Long records (10⁵–10⁶ samples per channel): the sysid step on the whole record with one long
-//! FFT per channel, or frame by frame with tapered frames cross-faded back together.
+//! Long records (10⁵–10⁶ samples per channel): the linear inverse C̃ applied to the whole record
+//! with one long FFT per channel, or frame by frame with tapered frames cross-faded back together
+//! ([`RecordOperator`]); the sysid strategy takes either.
 //!
 //! Measured (benches/longrecord.rs, 307,200 samples × 2 channels, two-actuator rig, on a shared
 //! 2-core machine): one sysid update takes 44–61 ms with the whole-record FFT and 62–64 ms
@@ -9,8 +10,8 @@
 //! approximates it (relative step difference 2.5e-5–1e-4, tests/mimo_longrecord.rs). Overlap-add
 //! stays for records that must stream or do not fit in memory.
 
+mod operator;
 mod overlap_add;
-mod strategy;
 
+pub use operator::{LongRecordMethod, RecordOperator};
 pub use overlap_add::OverlapAdd;
-pub use strategy::{LongRecordMethod, LongRecordSysid};

@@ -1,7 +1,7 @@
 //! Frame-by-frame application of a linear operator to a long record by weighted overlap-add.
 
 use crate::error::{Error, Result};
-use crate::iterate::mimo::Record;
+use crate::iterate::Channels;
 use crate::signal::hann;
 
 /// Frames of `frame_len` samples at a hop of half a frame, each multiplied by a periodic Hann
@@ -33,7 +33,7 @@ impl OverlapAdd {
 
     /// Applies `op` (frame record in, frame record out, any channel counts) frame by frame.
     /// The record length must be a multiple of the hop and at least one frame.
-    pub fn apply(&self, x: &[Vec<f64>], op: &mut dyn FnMut(&[Vec<f64>]) -> Record) -> Result<Record> {
+    pub fn apply(&self, x: &[Vec<f64>], op: &mut dyn FnMut(&[Vec<f64>]) -> Channels) -> Result<Channels> {
         let n = x.first().map_or(0, |c| c.len());
         let len = self.window.len();
         if n < len || !n.is_multiple_of(self.hop) {
@@ -42,8 +42,8 @@ impl OverlapAdd {
                 self.hop
             )));
         }
-        let mut frame: Record = vec![vec![0.0; len]; x.len()];
-        let mut out: Option<Record> = None;
+        let mut frame: Channels = vec![vec![0.0; len]; x.len()];
+        let mut out: Option<Channels> = None;
         for k in 0..n / self.hop {
             let start = k * self.hop;
             for (f, c) in frame.iter_mut().zip(x) {
@@ -71,7 +71,7 @@ mod tests {
     /// windows sum to one.
     #[test]
     fn identity_and_local_operators_are_exact() {
-        let x: Record = vec![(0..64).map(|i| (i as f64 * 0.37).sin()).collect()];
+        let x: Channels = vec![(0..64).map(|i| (i as f64 * 0.37).sin()).collect()];
         let ola = OverlapAdd::new(16).unwrap();
         let y = ola.apply(&x, &mut |f| f.iter().map(|c| c.iter().map(|v| 3.0 * v).collect()).collect()).unwrap();
         for (a, b) in y[0].iter().zip(&x[0]) {

@@ -3,8 +3,8 @@
 //! [`super::write_iteration_report`] for [`crate::iterate::mimo`].
 
 use std::path::{Path, PathBuf};
-use std::str::FromStr;
 
+use super::method::Method;
 use super::setup::{IdentExcitation, whole_period_frequency};
 use super::tables::Rows;
 use crate::circulant_block::{BlockCirculant, IllConditionedBin, PseudoInverse, truncated_pseudo_inverse};
@@ -12,55 +12,16 @@ use crate::error::{Error, Result};
 use crate::frf::{FitConfig, FrfMatrix, FrfMatrixConfig, RationalMatrix, measure_matrix};
 use crate::ident::{DegreeChoice, IdentOptions, RecordSelection};
 use crate::iterate::mimo::{
-    MimoBroyden, MimoConventional, MimoOutcome, MimoStrategy, MimoSystemIdentification, ResponseNonlinearity,
-    SysidStructure, averaged_response_mimo, identify_response_nonlinearity, identify_transformed_nonlinearity,
+    ResponseNonlinearity, SysidStructure, averaged_response_mimo, identify_response_nonlinearity,
+    identify_transformed_nonlinearity,
 };
+use crate::iterate::{Broyden, Conventional, MimoOutcome, Strategy, SystemIdentification};
 use crate::plot::convergence::{self, ConvergenceSeries};
 use crate::plot::frf_matrix::{self, ChannelLabel, FrfMatrixPlot};
 use crate::plot::time_history::{self, Trace};
 use crate::report::{Block, Report};
 use crate::signal::{Band, MeasurementNoise, PeriodicNoise, RandomSpec, signal_rng, sine};
 use crate::system::{RunMode, System};
-
-/// The MIMO Jacobian strategies.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum MimoMethod {
-    /// Block-circulant C_h⁺ of the smoothed full-level FRF matrix.
-    Conventional,
-    /// C_h⁺ plus rank-one updates on the stacked vector.
-    Broyden,
-    /// C̃ = pinv of the low-level FRF matrix plus polynomials of the responses
-    /// ([`MimoSetup::sysid_structure`]).
-    Sysid,
-    /// The inverse FRF estimated directly, G = Sxy Syy⁺, at the full level (no smoothing).
-    Inverse,
-}
-
-impl MimoMethod {
-    pub fn name(self) -> &'static str {
-        match self {
-            MimoMethod::Conventional => "conventional",
-            MimoMethod::Broyden => "broyden",
-            MimoMethod::Sysid => "sysid",
-            MimoMethod::Inverse => "inverse",
-        }
-    }
-}
-
-impl FromStr for MimoMethod {
-    type Err = Error;
-    fn from_str(s: &str) -> Result<MimoMethod> {
-        match s {
-            "conventional" => Ok(MimoMethod::Conventional),
-            "broyden" => Ok(MimoMethod::Broyden),
-            "sysid" => Ok(MimoMethod::Sysid),
-            "inverse" => Ok(MimoMethod::Inverse),
-            other => Err(Error::invalid(format!(
-                "unknown MIMO iteration method '{other}' (conventional, broyden, sysid, inverse)"
-            ))),
-        }
-    }
-}
 
 /// Relative singular-value cutoff of the Syy pseudo-inverse in G = Sxy Syy⁺: far below the
 /// C_h⁺ cutoff, because with fewer inputs than outputs Syy is nearly rank-deficient and its small
@@ -70,7 +31,7 @@ pub const INVERSE_ESTIMATE_CUTOFF: f64 = 1e-6;
 /// Everything [`build_mimo_strategy`] needs beyond the rig and the record length.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MimoSetup {
-    pub method: MimoMethod,
+    pub method: Method,
     pub band: Band,
     pub mode: RunMode,
     /// Drive rms per input of the FRF measurement (the low level for sysid).
@@ -94,7 +55,7 @@ pub struct MimoSetup {
 
 /// A MIMO strategy with the FRF matrix it was built from.
 pub struct BuiltMimoStrategy {
-    pub strategy: Box<dyn MimoStrategy>,
+    pub strategy: Box<dyn Strategy>,
     pub frf: FrfMatrix,
     /// The rational fit of every entry (all methods but the direct inverse estimate).
     pub fit: Option<RationalMatrix>,
@@ -182,27 +143,27 @@ pub fn build_mimo_strategy(system: &mut dyn System, n: usize, setup: &MimoSetup)
     let fs = system.sample_rate();
     let fit_config = FitConfig { num_order: setup.fit_orders.0, den_order: setup.fit_orders.1, ..FitConfig::default() };
     let fit = match setup.method {
-        MimoMethod::Inverse => None,
+        Method::Inverse => None,
         _ => Some(frf.fit_rational(&fit_config)?),
     };
     let smoothed: Vec<_> = fit.as_ref().map_or_else(Vec::new, |f| f.eval_bins(n, fs));
     let mut identification = None;
-    let (strategy, warnings): (Box<dyn MimoStrategy>, Vec<IllConditionedBin>) = match setup.method {
-        MimoMethod::Conventional => {
-            let s = MimoConventional::new(&smoothed, n, setup.pseudo_inverse)?;
+    let (strategy, warnings): (Box<dyn Strategy>, Vec<IllConditionedBin>) = match setup.method {
+        Method::Conventional => {
+            let s = Conventional::new(&smoothed, n, setup.pseudo_inverse)?;
             let w = s.warnings().to_vec();
             (Box::new(s), w)
         }
-        MimoMethod::Broyden => {
-            let s = MimoBroyden::new(&smoothed, n, setup.pseudo_inverse)?;
+        Method::Broyden => {
+            let s = Broyden::new(&smoothed, n, setup.pseudo_inverse)?;
             let w = s.warnings().to_vec();
             (Box::new(s), w)
         }
-        MimoMethod::Inverse => {
+        Method::Inverse => {
             let g = frf.inverse_estimate_bins(INVERSE_ESTIMATE_CUTOFF);
-            (Box::new(MimoConventional::from_inverse_bins(&g, n)?), Vec::new())
+            (Box::new(Conventional::from_inverse_bins(&g, n)?), Vec::new())
         }
-        MimoMethod::Sysid => {
+        Method::Sysid => {
             let inverted = BlockCirculant::new(&smoothed, n)?.pseudo_inverse(setup.pseudo_inverse)?;
             let mut c_tilde = inverted.operator;
             let (x, frequency_hz) = mimo_ident_drive(setup.ident, system.n_inputs(), n, fs, setup.band)?;
@@ -214,15 +175,15 @@ pub fn build_mimo_strategy(system: &mut dyn System, n: usize, setup: &MimoSetup)
                 sample_rate: fs,
             };
             let mut static_q = None;
-            let strategy: Box<dyn MimoStrategy> = match &setup.sysid_structure {
+            let strategy: Box<dyn Strategy> = match &setup.sysid_structure {
                 SysidStructure::Static(coupling) => {
                     let q = identify_response_nonlinearity(&x, &y, &mut c_tilde, &options, *coupling)?;
                     static_q = Some(q.clone());
-                    Box::new(MimoSystemIdentification::new(c_tilde, q)?)
+                    Box::new(SystemIdentification::new(c_tilde, q)?)
                 }
                 SysidStructure::Transformed(structure) => {
                     let q = identify_transformed_nonlinearity(&x, &y, &mut c_tilde, &options, structure)?;
-                    Box::new(MimoSystemIdentification::new(c_tilde, q)?)
+                    Box::new(SystemIdentification::new(c_tilde, q)?)
                 }
             };
             identification = Some(MimoIdentification {

@@ -17,6 +17,7 @@
 //! bundled Duffing oscillator.
 
 mod duffing;
+mod method;
 mod mimo;
 mod report;
 mod setup;
@@ -24,14 +25,15 @@ mod tables;
 mod target;
 
 pub use duffing::{DuffingLinear, rig_mass};
+pub use method::Method;
 pub use mimo::{
-    BuiltMimoStrategy, INVERSE_ESTIMATE_CUTOFF, MimoChannel, MimoIdentification, MimoMethod, MimoReport, MimoSetup,
+    BuiltMimoStrategy, INVERSE_ESTIMATE_CUTOFF, MimoChannel, MimoIdentification, MimoReport, MimoSetup,
     build_mimo_strategy, ill_conditioned_raw_bins, measure_frf_matrix, mimo_coefficient_rows, mimo_convergence_rows,
     mimo_ident_drive, write_frf_matrix_csv, write_frf_matrix_svg, write_mimo_report,
 };
 pub use report::{IterationReport, write_iteration_report};
 pub use setup::{
-    BuiltStrategy, IdentExcitation, Identification, MeasuredFrf, Method, StudySetup, build_strategy, identify,
+    BuiltStrategy, IdentExcitation, Identification, MeasuredFrf, StudySetup, build_strategy, identify,
     measure_smoothed_frf, whole_period_frequency,
 };
 pub use tables::{coefficient_rows, convergence_rows, frf_fit_rows, text_table};

@@ -1,48 +1,17 @@
 //! The measurements each iteration method needs, and the strategy built from them.
 
-use std::str::FromStr;
-
 use num_complex::Complex64;
 
-use crate::error::{Error, Result};
+use super::method::Method;
+use crate::error::Result;
 use crate::frf::{FitConfig, Frf, FrfConfig, FrfMode, RationalModel, fit_rational_divided, measure};
 use crate::ident::{
     DegreeChoice, IdentOptions, Nonlinearity, RecordSelection, averaged_response, held_drive, identify_nonlinearity,
 };
-use crate::iterate::{Broyden, Conventional, Strategy, SystemIdentification};
+use crate::iterate::{Broyden, Conventional, Strategy, SystemIdentification, one_by_one};
 use crate::signal::{Band, MeasurementNoise, PeriodicNoise, RandomSpec, signal_rng, sine};
 use crate::simulate::AppliedHold;
 use crate::system::{RunMode, System};
-
-/// The Jacobian strategy of an iteration (paper sections 3–5).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Method {
-    Conventional,
-    Broyden,
-    Sysid,
-}
-
-impl Method {
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Conventional => "conventional",
-            Method::Broyden => "broyden",
-            Method::Sysid => "sysid",
-        }
-    }
-}
-
-impl FromStr for Method {
-    type Err = Error;
-    fn from_str(s: &str) -> Result<Method> {
-        match s {
-            "conventional" => Ok(Method::Conventional),
-            "broyden" => Ok(Method::Broyden),
-            "sysid" => Ok(Method::Sysid),
-            other => Err(Error::invalid(format!("unknown iteration method '{other}' (conventional, broyden, sysid)"))),
-        }
-    }
-}
 
 /// The excitation the nonlinearity is identified from (paper section 5).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -234,6 +203,17 @@ pub fn identify(
     })
 }
 
+/// G = Syx/Syy (1/H2) at the excited bins, zero elsewhere: the one-channel case of
+/// [`crate::frf::FrfMatrix::inverse_estimate_bins`] (the iteration band-limits every update).
+fn inverse_estimate(frf: &Frf, band: Band) -> Vec<Complex64> {
+    let excited = band.bins(frf.frame_len, frf.fs);
+    (0..frf.n_bins())
+        .map(|l| {
+            if excited.contains(&l) && frf.syy[l] > 0.0 { frf.sxy[l].conj() / frf.syy[l] } else { Complex64::default() }
+        })
+        .collect()
+}
+
 /// Measures what `setup.method` needs on `system` and builds the strategy for `n`-sample records.
 pub fn build_strategy(system: &mut dyn System, n: usize, setup: &StudySetup) -> Result<BuiltStrategy> {
     setup.band.check_nyquist(system.sample_rate())?;
@@ -250,11 +230,15 @@ pub fn build_strategy(system: &mut dyn System, n: usize, setup: &StudySetup) -> 
         fit_hold,
     )?;
     let (strategy, identification): (Box<dyn Strategy>, _) = match setup.method {
-        Method::Conventional => (Box::new(Conventional::new(&frf.bins, n)?), None),
-        Method::Broyden => (Box::new(Broyden::new(&frf.bins, n)?), None),
+        Method::Conventional => (Box::new(Conventional::single_channel(&frf.bins, n)?), None),
+        Method::Broyden => (Box::new(Broyden::single_channel(&frf.bins, n)?), None),
+        Method::Inverse => {
+            let g = one_by_one(&inverse_estimate(&frf.frf, setup.band));
+            (Box::new(Conventional::from_inverse_bins(&g, n)?), None)
+        }
         Method::Sysid => {
             let ident = identify(system, &frf.bins, n, setup)?;
-            let mut s = SystemIdentification::new(&frf.bins, ident.nonlinearity.polynomial.clone(), n)?;
+            let mut s = SystemIdentification::single_channel(&frf.bins, ident.nonlinearity.polynomial.clone(), n)?;
             if let Some(hold) = setup.hold {
                 s = s.with_hold(hold, system.sample_rate())?;
             }
@@ -273,7 +257,5 @@ mod tests {
         // N = 2048 at 64 Hz: bins are 1/32 Hz apart, 1.4 Hz lies nearest bin 45.
         assert_eq!(whole_period_frequency(1.4, 2048, 64.0), 45.0 / 32.0);
         assert_eq!(whole_period_frequency(0.0, 2048, 64.0), 1.0 / 32.0);
-        assert_eq!("sysid".parse::<Method>().unwrap(), Method::Sysid);
-        assert!("newton".parse::<Method>().unwrap_err().to_string().contains("'newton'"));
     }
 }

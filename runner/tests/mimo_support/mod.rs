@@ -11,6 +11,7 @@ use runner::frf::{FitConfig, FrfMatrix, FrfMatrixConfig, measure_matrix};
 use runner::ident::{DegreeChoice, IdentOptions, RecordSelection};
 use runner::iterate::IterationConfig;
 use runner::iterate::mimo::*;
+use runner::iterate::*;
 use runner::native::NativeSystem;
 use runner::signal::{Band, PeriodicNoise, RandomSpec, signal_rng};
 use runner::{RunMode, System};
@@ -101,7 +102,7 @@ pub fn sysid(
     s: Setup,
     low: &[DMatrix<Complex64>],
     coupling: Coupling,
-) -> MimoSystemIdentification {
+) -> SystemIdentification<ResponseNonlinearity> {
     let mut c_tilde = inverse(low, s.n);
     let x = drive_noise(s, sys.n_inputs(), s.level, 99);
     let y = averaged_response_mimo(sys, &x, PERIODIC, 5, None).unwrap();
@@ -123,7 +124,7 @@ pub fn sysid(
             .collect();
         println!("  q drive {i}: max |coef| per response {:?}, residual rms {:.3e}", cells, q.residual_rms[i]);
     }
-    MimoSystemIdentification::new(c_tilde, q).unwrap()
+    SystemIdentification::new(c_tilde, q).unwrap()
 }
 
 pub fn nine_runs(s: Setup) -> IterationConfig {

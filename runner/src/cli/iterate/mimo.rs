@@ -5,17 +5,18 @@
 use super::super::Mode;
 use super::super::args::{beside, positive, read_record};
 use super::super::progress::{RunProgress, spinner};
-use super::{IdentArg, IterateArgs, MethodArg, RecordArg, parameters_text};
+use super::{IdentArg, IterateArgs, RecordArg, parameters_text};
 use crate::circulant_block::PseudoInverse;
 use crate::error::{Error, Result};
 use crate::ident::{DegreeChoice, RecordSelection};
-use crate::iterate::mimo::{MimoRunRecord, SysidStructure, displacement_and_rate};
+use crate::iterate::MimoRunRecord;
+use crate::iterate::mimo::{SysidStructure, displacement_and_rate};
 use crate::iterate::{ChannelNames, Column, Executor, GainPolicy, IterationConfig, RunRecord};
 use crate::rpc3::{self, WriteOptions};
 use crate::signal::{Band, MeasurementNoise, rms};
 use crate::simulate::FmuSystem;
 use crate::study::{
-    IdentExcitation, MimoChannel, MimoMethod, MimoReport, MimoSetup, build_mimo_strategy, mimo_coefficient_rows,
+    IdentExcitation, Method, MimoChannel, MimoReport, MimoSetup, build_mimo_strategy, mimo_coefficient_rows,
     mimo_convergence_rows, text_table, write_mimo_report,
 };
 use crate::system::RunMode;
@@ -64,12 +65,7 @@ fn ident_excitation(args: &IterateArgs, full_rms: f64) -> Result<IdentExcitation
 
 pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: bool) -> Result<()> {
     let rig = system.rig().clone();
-    let method = match args.method {
-        MethodArg::Conventional => MimoMethod::Conventional,
-        MethodArg::Broyden => MimoMethod::Broyden,
-        MethodArg::Sysid => MimoMethod::Sysid,
-        MethodArg::Inverse => MimoMethod::Inverse,
-    };
+    let method = args.method.method();
     let response_names: Vec<String> = rig.config.response.iter().map(|c| c.name.clone()).collect();
     let drive_names: Vec<String> = rig.config.drive.iter().map(|c| c.name.clone()).collect();
     let record = read_record(&args.target, "target", &rig)?;
@@ -97,7 +93,7 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
         }
     };
     let frf_rms = match method {
-        MimoMethod::Sysid => positive("--sysid-frf-rms", args.sysid_frf_rms.unwrap_or(0.1 * full_rms))?,
+        Method::Sysid => positive("--sysid-frf-rms", args.sysid_frf_rms.unwrap_or(0.1 * full_rms))?,
         _ => full_rms,
     };
     let degree = args.degree;
@@ -200,7 +196,7 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
                 "{} periodic frames at drive rms {frf_rms:.4e} per channel ({}), seed {} (input c: stream c); \
                  rational {}/{} fit per entry; pseudo-inverse cutoff 1e-3 σ_max (G = Sxy Syy⁺: 1e-6); {} ill-conditioned bins",
                 setup.frf_frames,
-                if method == MimoMethod::Sysid { "low level" } else { full_rms_source.as_str() },
+                if method == Method::Sysid { "low level" } else { full_rms_source.as_str() },
                 setup.frf_seed,
                 setup.fit_orders.0,
                 setup.fit_orders.1,
@@ -249,7 +245,7 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
     let frf_description = format!(
         "{} periodic frames at drive rms {frf_rms:.4e} per channel{}",
         setup.frf_frames,
-        if method == MimoMethod::Sysid { ", the low level" } else { "" }
+        if method == Method::Sysid { ", the low level" } else { "" }
     );
     let report = write_mimo_report(
         &args.out,

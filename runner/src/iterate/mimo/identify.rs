@@ -12,11 +12,11 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::strategy::Record;
 use crate::circulant::BandLimiter;
 use crate::circulant_block::BlockCirculant;
 use crate::error::{Error, Result};
 use crate::ident::{DegreeChoice, IdentOptions, Polynomial, fit_polynomial};
+use crate::iterate::Channels;
 use crate::iterate::{IDENT_STREAM_BASE, add_record_noise, noise_sigma};
 use crate::signal::{Band, MeasurementNoise};
 use crate::system::{RunMode, System};
@@ -47,7 +47,7 @@ impl ResponseNonlinearity {
     }
 
     /// q(y) for every drive channel.
-    pub fn eval(&self, y: &[Vec<f64>]) -> Record {
+    pub fn eval(&self, y: &[Vec<f64>]) -> Channels {
         self.terms
             .iter()
             .map(|row| {
@@ -63,7 +63,7 @@ impl ResponseNonlinearity {
     }
 
     /// [q′(y)] e: drive channel i gets Σ_j q_ij′(y_j) e_j (the diagonal blocks of eq. 23).
-    pub fn jacobian_apply(&self, y: &[Vec<f64>], e: &[Vec<f64>]) -> Record {
+    pub fn jacobian_apply(&self, y: &[Vec<f64>], e: &[Vec<f64>]) -> Channels {
         self.terms
             .iter()
             .map(|row| {
@@ -162,7 +162,12 @@ pub(super) fn check_identification_records(
 }
 
 /// Drive and response low-passed to `options.lowpass_hz` (DESIGN.md note 3), or as they are.
-pub(super) fn lowpassed(x: &[Vec<f64>], y: &[Vec<f64>], options: &IdentOptions, n: usize) -> Result<(Record, Record)> {
+pub(super) fn lowpassed(
+    x: &[Vec<f64>],
+    y: &[Vec<f64>],
+    options: &IdentOptions,
+    n: usize,
+) -> Result<(Channels, Channels)> {
     Ok(match options.lowpass_hz {
         Some(cut) => {
             let mut lp = BandLimiter::new(Band::new(0.0, cut)?, n, options.sample_rate)?;
@@ -230,11 +235,11 @@ pub fn averaged_response_mimo(
     mode: RunMode,
     repeats: usize,
     noise: Option<MeasurementNoise>,
-) -> Result<Record> {
+) -> Result<Channels> {
     if repeats == 0 {
         return Err(Error::invalid("identification needs at least one repeat"));
     }
-    let mut sum: Option<Record> = None;
+    let mut sum: Option<Channels> = None;
     for r in 0..repeats {
         let mut y = system.run(drive, mode)?;
         if let Some(noise) = &noise {
@@ -267,11 +272,11 @@ mod tests {
         let n = 256;
         let bins = vec![DMatrix::<Complex64>::identity(2, 2); n / 2 + 1];
         let mut c = BlockCirculant::new(&bins, n).unwrap();
-        let y: Record = vec![
+        let y: Channels = vec![
             (0..n).map(|i| (0.05 * i as f64).sin()).collect(),
             (0..n).map(|i| 0.5 * (0.13 * i as f64 + 1.0).cos()).collect(),
         ];
-        let x: Record = (0..2)
+        let x: Channels = (0..2)
             .map(|d| {
                 (0..n)
                     .map(|i| {
@@ -301,7 +306,7 @@ mod tests {
 
         // BIC over degrees 1..=7 with a little wideband disturbance (sin of i², deterministic)
         // picks the cubic the data were made with, and its coefficients.
-        let noisy: Record = x
+        let noisy: Channels = x
             .iter()
             .map(|c| c.iter().enumerate().map(|(i, v)| v + 1e-3 * (0.7 * (i * i) as f64).sin()).collect())
             .collect();

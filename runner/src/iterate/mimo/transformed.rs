@@ -13,12 +13,12 @@
 use nalgebra::DMatrix;
 
 use super::identify::{check_identification_records, lowpassed};
-use super::strategy::Record;
 use super::transform::{Coordinate, Operator, OperatorBank, TermSpec};
 use crate::circulant::BandLimiter;
 use crate::circulant_block::BlockCirculant;
 use crate::error::{Error, Result};
 use crate::ident::{IdentOptions, Polynomial};
+use crate::iterate::Channels;
 use crate::signal::Band;
 
 /// What to fit: the terms, and the band in which their derivatives and integrals act (derivatives
@@ -151,24 +151,24 @@ impl TransformedNonlinearity {
     }
 
     /// z_k = L_k y for every term.
-    pub fn coordinates(&mut self, y: &[Vec<f64>]) -> Result<Record> {
+    pub fn coordinates(&mut self, y: &[Vec<f64>]) -> Result<Channels> {
         self.check_record(y, "response")?;
         let terms = &self.structure.terms;
         terms.iter().map(|t| self.bank.coordinate(&t.coordinate, y)).collect()
     }
 
     /// The nonlinear part a + Σ M q(L y) for every drive channel.
-    pub fn eval(&mut self, y: &[Vec<f64>]) -> Result<Record> {
+    pub fn eval(&mut self, y: &[Vec<f64>]) -> Result<Channels> {
         let z = self.coordinates(y)?;
         Ok(self.shaped_sum(&z, None))
     }
 
     /// Σ_k Σ_m M_m[q_ikm′(z_k) ⊙ L_k e]: the nonlinear part of the Jacobian at y applied to e.
-    pub fn jacobian_apply(&mut self, y: &[Vec<f64>], e: &[Vec<f64>]) -> Result<Record> {
+    pub fn jacobian_apply(&mut self, y: &[Vec<f64>], e: &[Vec<f64>]) -> Result<Channels> {
         let z = self.coordinates(y)?;
         self.check_record(e, "error")?;
         let terms = &self.structure.terms;
-        let d: Record = terms.iter().map(|t| self.bank.coordinate(&t.coordinate, e)).collect::<Result<_>>()?;
+        let d: Channels = terms.iter().map(|t| self.bank.coordinate(&t.coordinate, e)).collect::<Result<_>>()?;
         Ok(self.shaped_sum(&z, Some(&d)))
     }
 
@@ -192,7 +192,7 @@ impl TransformedNonlinearity {
 
     /// Per drive channel: for each shaping operator, the sum of q (or q′ ⊙ d) over the terms that
     /// use it, filtered once; plus the offset when evaluating the model.
-    fn shaped_sum(&mut self, z: &[Vec<f64>], d: Option<&[Vec<f64>]>) -> Record {
+    fn shaped_sum(&mut self, z: &[Vec<f64>], d: Option<&[Vec<f64>]>) -> Channels {
         let n = self.record_len();
         let (mut acc, mut filtered) = (vec![0.0; n], vec![0.0; n]);
         let mut out = Vec::with_capacity(self.n_inputs());
@@ -249,7 +249,7 @@ pub fn identify_transformed_nonlinearity(
         Some(p) => p.apply(&v),
         None => v,
     };
-    let r: Record = x.iter().zip(&cy).map(|(a, b)| project(a.iter().zip(b).map(|(u, v)| u - v).collect())).collect();
+    let r: Channels = x.iter().zip(&cy).map(|(a, b)| project(a.iter().zip(b).map(|(u, v)| u - v).collect())).collect();
     let w = options.selection.weights(n)?;
     let used: Vec<usize> = (0..n).filter(|&i| w[i] > 0.0).collect();
     let zero = |t: &TermSpec| vec![Curve::new(vec![0.0; t.degree + 1], 0.0); t.shaping.len()];
@@ -399,10 +399,10 @@ pub fn displacement_and_rate(
 
 #[cfg(test)]
 mod tests {
-    use super::super::MimoStrategy;
-    use super::super::MimoSystemIdentification;
     use super::*;
     use crate::ident::RecordSelection;
+    use crate::iterate::Strategy;
+    use crate::iterate::SystemIdentification;
     use nalgebra::DMatrix;
     use num_complex::Complex64;
     use std::f64::consts::PI;
@@ -415,7 +415,7 @@ mod tests {
     }
 
     /// Two response channels, sums of in-band sines.
-    fn responses() -> Record {
+    fn responses() -> Channels {
         let t = |i: usize| i as f64 / FS;
         vec![
             (0..N).map(|i| (2.0 * PI * 1.0 * t(i)).sin() + 0.4 * (2.0 * PI * 3.5 * t(i) + 0.3).cos()).collect(),
@@ -495,7 +495,7 @@ mod tests {
         let mut c = c_tilde();
         let cy = c.apply(&y);
         let q = truth.eval(&y).unwrap();
-        let x: Record = cy.iter().zip(&q).map(|(a, b)| a.iter().zip(b).map(|(u, v)| u + v).collect()).collect();
+        let x: Channels = cy.iter().zip(&q).map(|(a, b)| a.iter().zip(b).map(|(u, v)| u + v).collect()).collect();
         let opts = IdentOptions { selection: RecordSelection::Full, ..IdentOptions::new(FS) };
         let fit = identify_transformed_nonlinearity(&x, &y, &mut c, &opts, &structure()).unwrap();
         for (i, (got, want)) in fit.curves.iter().zip(curves_with_ramps(&y, 0.0)).enumerate() {
@@ -515,17 +515,17 @@ mod tests {
     #[test]
     fn jacobian_matches_finite_difference_of_the_model() {
         let y = responses();
-        let e: Record = vec![
+        let e: Channels = vec![
             (0..N).map(|i| (2.0 * PI * 2.5 * i as f64 / FS + 0.7).sin()).collect(),
             (0..N).map(|i| 0.3 * (2.0 * PI * 0.75 * i as f64 / FS).cos()).collect(),
         ];
         let q =
             TransformedNonlinearity::new(structure(), curves_with_ramps(&y, 1e-3), vec![0.05, -0.02], N, FS).unwrap();
-        let mut s = MimoSystemIdentification::new(c_tilde(), q).unwrap();
+        let mut s = SystemIdentification::new(c_tilde(), q).unwrap();
         s.observe(&[vec![0.0; N], vec![0.0; N]], &y).unwrap();
         let jacobian = s.direction(&e).unwrap();
         let eps = 1e-5;
-        let shifted = |sign: f64| -> Record {
+        let shifted = |sign: f64| -> Channels {
             y.iter().zip(&e).map(|(a, b)| a.iter().zip(b).map(|(u, v)| u + sign * eps * v).collect()).collect()
         };
         let (plus, minus) = (s.initial_drive(&shifted(1.0)).unwrap(), s.initial_drive(&shifted(-1.0)).unwrap());

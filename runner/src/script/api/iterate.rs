@@ -17,14 +17,14 @@ use crate::signal::Band;
 
 fn build(handle: &StrategyHandle, n: usize, fs: f64) -> Result<Box<dyn Strategy>> {
     Ok(match handle {
-        StrategyHandle::Conventional(f) => Box::new(Conventional::new(&f.model.eval_bins(n, fs), n)?),
-        StrategyHandle::Broyden(f) => Box::new(Broyden::new(&f.model.eval_bins(n, fs), n)?),
+        StrategyHandle::Conventional(f) => Box::new(Conventional::single_channel(&f.model.eval_bins(n, fs), n)?),
+        StrategyHandle::Broyden(f) => Box::new(Broyden::single_channel(&f.model.eval_bins(n, fs), n)?),
         // Sysid models the plant without the hold, x = S⁻¹(C̃y + q(y)), as `identify` fitted q.
-        StrategyHandle::Sysid(f, NonlinearityHandle::Polynomial(p)) => {
-            Box::new(SystemIdentification::new(&f.unheld.eval_bins(n, fs), p.clone(), n)?.with_hold(f.hold, fs)?)
-        }
+        StrategyHandle::Sysid(f, NonlinearityHandle::Polynomial(p)) => Box::new(
+            SystemIdentification::single_channel(&f.unheld.eval_bins(n, fs), p.clone(), n)?.with_hold(f.hold, fs)?,
+        ),
         StrategyHandle::Sysid(f, NonlinearityHandle::Model(m)) => Box::new(
-            SystemIdentification::with_restoring(&f.unheld.eval_bins(n, fs), m.clone(), n)?.with_hold(f.hold, fs)?,
+            SystemIdentification::single_channel(&f.unheld.eval_bins(n, fs), m.clone(), n)?.with_hold(f.hold, fs)?,
         ),
         StrategyHandle::Mimo(_) => return Err(Error::invalid("an FrfMatrix strategy iterates a target map")),
     })

@@ -12,9 +12,7 @@ use super::iterate::{ITERATE_KEYS, Setup, floats, setup, stop_text};
 use super::{Counted, call, progress};
 use crate::circulant_block::{BlockCirculant, PseudoInverse};
 use crate::error::{Error, Result};
-use crate::iterate::mimo::{
-    MimoBroyden, MimoConventional, MimoStrategy, MimoSystemIdentification, iterate_mimo, resume_mimo,
-};
+use crate::iterate::{Broyden, Conventional, Strategy, SystemIdentification, iterate_mimo, resume_mimo};
 use crate::iterate::{ChannelNames, Column};
 use crate::script::context::Context;
 use crate::script::options::{MODE_KEYS, NOISE_KEYS, Options, keys};
@@ -25,24 +23,24 @@ use crate::script::types::{
 use crate::study::INVERSE_ESTIMATE_CUTOFF;
 
 /// The strategy for `n`-sample records and the number of bins its pseudo-inverse regularised.
-fn build(handle: &MimoStrategyHandle, n: usize, fs: f64) -> Result<(Box<dyn MimoStrategy>, usize)> {
+fn build(handle: &MimoStrategyHandle, n: usize, fs: f64) -> Result<(Box<dyn Strategy>, usize)> {
     Ok(match handle {
         MimoStrategyHandle::Conventional(f, p) => {
-            let s = MimoConventional::new(&f.model.eval_bins(n, fs), n, *p)?;
+            let s = Conventional::new(&f.model.eval_bins(n, fs), n, *p)?;
             let w = s.warnings().len();
             (Box::new(s), w)
         }
         MimoStrategyHandle::Broyden(f, p) => {
-            let s = MimoBroyden::new(&f.model.eval_bins(n, fs), n, *p)?;
+            let s = Broyden::new(&f.model.eval_bins(n, fs), n, *p)?;
             let w = s.warnings().len();
             (Box::new(s), w)
         }
         MimoStrategyHandle::Sysid(f, nl) => {
             let inverted = BlockCirculant::new(&f.model.eval_bins(n, fs), n)?.pseudo_inverse(nl.pseudo_inverse)?;
             let w = inverted.warnings.len();
-            let strategy: Box<dyn MimoStrategy> = match &nl.q {
-                MimoQ::Static(q) => Box::new(MimoSystemIdentification::new(inverted.operator, (**q).clone())?),
-                MimoQ::Transformed(q) => Box::new(MimoSystemIdentification::new(inverted.operator, (**q).clone())?),
+            let strategy: Box<dyn Strategy> = match &nl.q {
+                MimoQ::Static(q) => Box::new(SystemIdentification::new(inverted.operator, (**q).clone())?),
+                MimoQ::Transformed(q) => Box::new(SystemIdentification::new(inverted.operator, (**q).clone())?),
             };
             (strategy, w)
         }
@@ -54,7 +52,7 @@ fn build(handle: &MimoStrategyHandle, n: usize, fs: f64) -> Result<(Box<dyn Mimo
                     f.raw.frame_len
                 )));
             }
-            (Box::new(MimoConventional::from_inverse_bins(&f.raw.inverse_estimate_bins(*cutoff), n)?), 0)
+            (Box::new(Conventional::from_inverse_bins(&f.raw.inverse_estimate_bins(*cutoff), n)?), 0)
         }
     })
 }

@@ -1,9 +1,8 @@
 //! The paper's iteration on one drive and one response channel: the engine on one-channel
-//! records, with the [`Strategy`] adapted to the multichannel interface and plain-vector results.
+//! records, with a plain-vector target and results.
 
 use super::engine::{Executor, GainPolicy, IterationConfig, MimoOutcome, MimoRunRecord, StopReason};
-use super::mimo::{MimoStrategy, Record};
-use super::strategy::Strategy;
+use super::strategy::{Channels, Strategy};
 use crate::error::{Error, Result};
 use crate::system::System;
 
@@ -58,7 +57,7 @@ impl IterationOutcome {
 
 impl From<MimoOutcome> for IterationOutcome {
     fn from(o: MimoOutcome) -> IterationOutcome {
-        let first = |mut r: Record| r.swap_remove(0);
+        let first = |mut r: Channels| r.swap_remove(0);
         IterationOutcome {
             strategy: o.strategy,
             gain_policy: o.gain_policy,
@@ -68,33 +67,6 @@ impl From<MimoOutcome> for IterationOutcome {
             best_drive: first(o.best_drive),
             best_response: first(o.best_response),
         }
-    }
-}
-
-/// A single-channel strategy seen as a 1 × 1 multichannel one.
-struct SingleChannel<'a>(&'a mut dyn Strategy);
-
-impl MimoStrategy for SingleChannel<'_> {
-    fn name(&self) -> &'static str {
-        self.0.name()
-    }
-    fn record_len(&self) -> usize {
-        self.0.record_len()
-    }
-    fn n_inputs(&self) -> usize {
-        1
-    }
-    fn n_outputs(&self) -> usize {
-        1
-    }
-    fn initial_drive(&mut self, target: &[Vec<f64>]) -> Result<Record> {
-        Ok(vec![self.0.initial_drive(&target[0])?])
-    }
-    fn observe(&mut self, drive: &[Vec<f64>], response: &[Vec<f64>]) -> Result<()> {
-        self.0.observe(&drive[0], &response[0])
-    }
-    fn direction(&mut self, error: &[Vec<f64>]) -> Result<Record> {
-        Ok(vec![self.0.direction(&error[0])?])
     }
 }
 
@@ -114,9 +86,8 @@ fn single_channel(
         )));
     }
     let target = [target.to_vec()];
-    let mut adapted = SingleChannel(strategy);
     let mut forward = progress.map(|p| move |r: &MimoRunRecord| p(&RunRecord::from(r)));
-    let mut executor = Executor::new(system, &target, &mut adapted, config)?;
+    let mut executor = Executor::new(system, &target, strategy, config)?;
     if let Some(f) = forward.as_mut() {
         executor = executor.with_progress(f);
     }
