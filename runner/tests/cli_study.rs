@@ -257,6 +257,31 @@ fn bad_arguments_name_the_thing_and_fail() {
     assert!(!csv.exists());
 }
 
+/// Options the study would ignore are refused by name on a one-channel rig, as on others (the
+/// check runs before the target is read, so no target is needed).
+#[test]
+fn options_that_do_not_apply_are_refused_by_name() {
+    if !built("duffing") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let lin = rig(dir.path(), 0.0);
+    let target = dir.path().join("not_read.csv");
+    let out = dir.path().join("o");
+    for (options, needles) in [
+        (&["--method", "sysid", "--sysid-rate-of", "y", "--fit-num", "9"][..], &["--sysid-rate-of", "has one"][..]),
+        (&["--method", "conventional", "--degree", "5"], &["--degree", "--method sysid", "conventional"]),
+        (&["--method", "broyden", "--ident-repeats", "3"], &["--ident-repeats", "broyden"]),
+        (&["--method", "sysid", "--ident-rms", "0.5"], &["--ident-rms", "sine", "default"]),
+        (&["--method", "sysid", "--ident", "random", "--ident-frequency", "2"], &["--ident-frequency", "random"]),
+        (&["--method", "inverse", "--fit-num", "2"], &["--fit-num", "without a rational fit"]),
+        (&["--method", "sysid", "--frf-rms", "1"], &["--frf-rms", "--sysid-frf-rms"]),
+    ] {
+        assert_fails(&iterate(&lin, &target, &out, options), 1, needles);
+    }
+    assert!(!out.exists(), "a refused study writes nothing");
+}
+
 /// A real kill -9 in the middle of an iteration, then `--resume`: the finished records equal an
 /// uninterrupted run's byte for byte. Long records (2^16 samples) make each run slow enough to
 /// be caught between runs.

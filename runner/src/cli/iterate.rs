@@ -3,6 +3,7 @@
 //! [`mimo`].
 
 mod mimo;
+mod options;
 
 use std::path::{Path, PathBuf};
 
@@ -114,12 +115,13 @@ pub struct IterateArgs {
     sysid_frf_rms: Option<f64>,
     #[arg(long, default_value_t = 10)]
     frf_frames: usize,
-    /// MIMO: numerator order of the rational fit smoothing every FRF-matrix entry.
-    #[arg(long, default_value_t = 3)]
-    fit_num: usize,
-    /// MIMO: denominator order of that fit.
-    #[arg(long, default_value_t = 4)]
-    fit_den: usize,
+    /// Numerator order of the rational fit smoothing the FRF (every entry of an FRF matrix)
+    /// [default: 1 on a one-channel rig (the paper's), 3 on others].
+    #[arg(long)]
+    fit_num: Option<usize>,
+    /// Denominator order of that fit [default: 2 on a one-channel rig, 4 on others].
+    #[arg(long)]
+    fit_den: Option<usize>,
     #[arg(long, default_value_t = 1000)]
     frf_seed: u64,
     /// Identification excitation for sysid [default: sine; MIMO: random]. On a rig with several
@@ -139,15 +141,15 @@ pub struct IterateArgs {
     /// Seed of the identification noise [default: 99] (MIMO: drive c uses seed + c).
     #[arg(long)]
     ident_seed: Option<u64>,
-    /// Identification runs averaged.
-    #[arg(long, default_value_t = 5)]
-    ident_repeats: usize,
+    /// Identification runs averaged [default: 5].
+    #[arg(long)]
+    ident_repeats: Option<usize>,
     /// Samples the nonlinearity is fitted on [default: reduced; MIMO: full].
     #[arg(long, value_enum)]
     ident_record: Option<RecordArg>,
-    /// Polynomial degree of q, or `auto` (lowest BIC up to 7).
-    #[arg(long, default_value = "3", value_parser = parse_degree)]
-    degree: DegreeChoice,
+    /// Polynomial degree of q, or `auto` (lowest BIC up to 7) [default: 3].
+    #[arg(long, value_parser = parse_degree)]
+    degree: Option<DegreeChoice>,
     /// MIMO sysid: fit q in the coordinates of this response channel and its rate (d/dt), each
     /// shaped by the identity and a double integral, instead of static polynomials of every
     /// response (e.g. `travel` on the quarter car, whose damper is a function of travel rate).
@@ -217,7 +219,9 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
             args.out.display()
         )));
     }
-    if rig.config.drive.len() != 1 || rig.config.response.len() != 1 {
+    let one_channel = rig.config.drive.len() == 1 && rig.config.response.len() == 1;
+    options::check_applicable(args, one_channel)?;
+    if !one_channel {
         return mimo::run(args, system, band, quiet);
     }
     let (drive_ch, response_ch) = (&rig.config.drive[0], &rig.config.response[0]);
@@ -240,7 +244,8 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
     setup.frf_frames = args.frf_frames;
     setup.frf_seed = args.frf_seed;
     setup.noise = noise;
-    setup.ident = match args.ident.unwrap_or(IdentArg::Sine) {
+    setup.fit_orders = (args.fit_num.unwrap_or(1), args.fit_den.unwrap_or(2));
+    setup.ident = match options::ident_arg(args, true) {
         IdentArg::Sine => IdentExcitation::Sine {
             amplitude: args.ident_amplitude.unwrap_or(2.0),
             frequency_hz: args.ident_frequency.unwrap_or(1.4),
@@ -249,9 +254,9 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
             IdentExcitation::Random { rms: args.ident_rms.unwrap_or(1.0), seed: args.ident_seed.unwrap_or(99) }
         }
     };
-    setup.ident_repeats = args.ident_repeats;
+    setup.ident_repeats = args.ident_repeats.unwrap_or(5);
     setup.hold = Some(system.hold());
-    setup.degree = args.degree;
+    setup.degree = args.degree.unwrap_or(DegreeChoice::Fixed(3));
     setup.selection = match args.ident_record.unwrap_or(RecordArg::Reduced) {
         RecordArg::Full => RecordSelection::Full,
         RecordArg::Reduced => RecordSelection::Trim { fraction: 0.1 },

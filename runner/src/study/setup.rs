@@ -36,6 +36,8 @@ pub struct StudySetup {
     pub frf_rms: f64,
     pub frf_frames: usize,
     pub frf_seed: u64,
+    /// Numerator and denominator orders of the rational fit smoothing the FRF (paper: 1 and 2).
+    pub fit_orders: (usize, usize),
     /// Measurement noise on every measured response; give `reference_rms` = the target's rms for
     /// the paper's convention (the same absolute noise at every level).
     pub noise: Option<MeasurementNoise>,
@@ -62,6 +64,7 @@ impl StudySetup {
             frf_rms: if method == Method::Sysid { 0.1 } else { full_level_rms },
             frf_frames: 10,
             frf_seed: 1000,
+            fit_orders: (1, 2),
             noise: None,
             ident: IdentExcitation::Sine { amplitude: 2.0, frequency_hz: 1.4 },
             ident_repeats: 5,
@@ -132,8 +135,9 @@ pub fn whole_period_frequency(f_hz: f64, n: usize, fs: f64) -> f64 {
 }
 
 /// H1 of `frames` periodic-noise frames of `n` samples over `band` at drive rms `rms` (two
-/// lead-in periods discarded), smoothed by the rational 1/2 fit over the band. With a `hold`
-/// the fit is of H1/S: the continuous-time plant without the hold.
+/// lead-in periods discarded), smoothed by the rational fit of `fit_orders` (numerator,
+/// denominator; the paper's 1/2) over the band. With a `hold` the fit is of H1/S: the
+/// continuous-time plant without the hold.
 #[allow(clippy::too_many_arguments)]
 pub fn measure_smoothed_frf(
     system: &mut dyn System,
@@ -144,6 +148,7 @@ pub fn measure_smoothed_frf(
     seed: u64,
     noise: Option<MeasurementNoise>,
     hold: Option<AppliedHold>,
+    fit_orders: (usize, usize),
 ) -> Result<MeasuredFrf> {
     let cfg = FrfConfig {
         excitation: RandomSpec::white(band.lo, band.hi, rms),
@@ -156,7 +161,8 @@ pub fn measure_smoothed_frf(
     };
     let frf = measure(system, &cfg)?;
     let fs = system.sample_rate();
-    let model = fit_rational_divided(&frf, &FitConfig::default(), |f| match hold {
+    let fit = FitConfig { num_order: fit_orders.0, den_order: fit_orders.1, ..FitConfig::default() };
+    let model = fit_rational_divided(&frf, &fit, |f| match hold {
         Some(hold) => hold.transfer(f, fs),
         None => Complex64::new(1.0, 0.0),
     })?;
@@ -228,6 +234,7 @@ pub fn build_strategy(system: &mut dyn System, n: usize, setup: &StudySetup) -> 
         setup.frf_seed,
         setup.noise,
         fit_hold,
+        setup.fit_orders,
     )?;
     let (strategy, identification): (Box<dyn Strategy>, _) = match setup.method {
         Method::Conventional => (Box::new(Conventional::single_channel(&frf.bins, n)?), None),

@@ -30,36 +30,17 @@ fn pooled_rms(channels: &[Vec<f64>]) -> f64 {
 
 /// The identification drive from the `--ident*` options: random by default (per-channel noise
 /// at the full level), a sine (amplitude √2 × the full level, so its rms is the target drive's)
-/// with `--ident sine`. An option the chosen excitation would ignore is an error naming it.
+/// with `--ident sine` (options that do not apply were refused by `options::check_applicable`).
 fn ident_excitation(args: &IterateArgs, full_rms: f64) -> Result<IdentExcitation> {
-    let unused = |flag: &str, kind: &str| {
-        Error::invalid(format!("{flag} does not apply to a {kind} identification on a rig with several channels"))
-    };
-    match args.ident.unwrap_or(IdentArg::Random) {
-        IdentArg::Random => {
-            if args.ident_amplitude.is_some() {
-                return Err(unused("--ident-amplitude", "random (--ident random, the MIMO default)"));
-            }
-            if args.ident_frequency.is_some() {
-                return Err(unused("--ident-frequency", "random (--ident random, the MIMO default)"));
-            }
-            Ok(IdentExcitation::Random {
-                rms: positive("--ident-rms", args.ident_rms.unwrap_or(full_rms))?,
-                seed: args.ident_seed.unwrap_or(99),
-            })
-        }
-        IdentArg::Sine => {
-            if args.ident_rms.is_some() {
-                return Err(unused("--ident-rms", "sine (--ident sine)"));
-            }
-            if args.ident_seed.is_some() {
-                return Err(unused("--ident-seed", "sine (--ident sine)"));
-            }
-            Ok(IdentExcitation::Sine {
-                amplitude: positive("--ident-amplitude", args.ident_amplitude.unwrap_or(2f64.sqrt() * full_rms))?,
-                frequency_hz: positive("--ident-frequency", args.ident_frequency.unwrap_or(1.4))?,
-            })
-        }
+    match super::options::ident_arg(args, false) {
+        IdentArg::Random => Ok(IdentExcitation::Random {
+            rms: positive("--ident-rms", args.ident_rms.unwrap_or(full_rms))?,
+            seed: args.ident_seed.unwrap_or(99),
+        }),
+        IdentArg::Sine => Ok(IdentExcitation::Sine {
+            amplitude: positive("--ident-amplitude", args.ident_amplitude.unwrap_or(2f64.sqrt() * full_rms))?,
+            frequency_hz: positive("--ident-frequency", args.ident_frequency.unwrap_or(1.4))?,
+        }),
     }
 }
 
@@ -96,7 +77,7 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
         Method::Sysid => positive("--sysid-frf-rms", args.sysid_frf_rms.unwrap_or(0.1 * full_rms))?,
         _ => full_rms,
     };
-    let degree = args.degree;
+    let degree = args.degree.unwrap_or(DegreeChoice::Fixed(3));
     let ident = ident_excitation(args, full_rms)?;
     let noise = args.noise.map(|level| MeasurementNoise { level, seed: args.noise_seed, reference_rms: None });
     let sysid_structure = match &args.sysid_rate_of {
@@ -118,10 +99,10 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
         frf_rms,
         frf_frames: args.frf_frames,
         frf_seed: args.frf_seed,
-        fit_orders: (args.fit_num, args.fit_den),
+        fit_orders: (args.fit_num.unwrap_or(3), args.fit_den.unwrap_or(4)),
         noise,
         ident,
-        ident_repeats: args.ident_repeats,
+        ident_repeats: args.ident_repeats.unwrap_or(5),
         ident_selection: match args.ident_record.unwrap_or(RecordArg::Full) {
             RecordArg::Full => RecordSelection::Full,
             RecordArg::Reduced => RecordSelection::Trim { fraction: 0.1 },
