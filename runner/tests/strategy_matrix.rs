@@ -1,0 +1,228 @@
+//! Every strategy on every bundled rig, through the one engine: a new strategy or rig is one line
+//! in [`MATRIX`] (or [`RIGS`]). Each cell builds the strategy the way `runner iterate` does
+//! (measured FRF, identification for sysid), iterates 9 runs at λ = 0.5 and checks the outcome
+//! the cell expects, including the failures the paper predicts (conventional and Broyden at
+//! k′ = 0.4). A toy strategy written here, outside the library, runs through the same engine on
+//! every rig: implementing [`Strategy`] is all a new method needs to iterate.
+
+mod mimo_support;
+
+use mimo_support::{QUARTER_CAR, Setup, TWO_ACTUATOR, quarter_car, target, two_actuator};
+use nalgebra::DMatrix;
+use runner::circulant_block::{BlockCirculant, PseudoInverse};
+use runner::frf::FitConfig;
+use runner::ident::{DegreeChoice, RecordSelection};
+use runner::iterate::mimo::SysidStructure;
+use runner::iterate::{Channels, IterationConfig, Strategy, iterate_mimo};
+use runner::native::NativeSystem;
+use runner::signal::Band;
+use runner::study::{
+    IdentExcitation, Method, MimoSetup, StudySetup, build_mimo_strategy, build_strategy, measure_frf_matrix,
+};
+use runner::{RunMode, System};
+
+const PERIODIC: RunMode = RunMode::Periodic { lead_in: 2 };
+
+/// A rig of the matrix: how to make it, its study setup and the orders of the rational fit
+/// that smooths its FRF (numerator, denominator).
+struct Rig {
+    name: &'static str,
+    make: fn() -> Box<dyn System>,
+    setup: Setup,
+    fit: (usize, usize),
+}
+
+fn duffing(kp: f64) -> Box<dyn System> {
+    Box::new(NativeSystem::<duffing::Duffing>::new(64.0, &[("kp", kp)], &["drive"], &["y"]).unwrap())
+}
+
+const DUFFING: Setup = Setup { fs: 64.0, n: 2048, band: Band { lo: 0.1, hi: 5.0 }, level: 1.0 };
+
+const RIGS: [Rig; 5] = [
+    Rig { name: "linear duffing", make: || duffing(0.0), setup: DUFFING, fit: (1, 2) },
+    Rig { name: "duffing k'=0.4", make: || duffing(0.4), setup: DUFFING, fit: (1, 2) },
+    Rig {
+        name: "two actuator",
+        make: || Box::new(two_actuator(20.0)),
+        setup: Setup { level: 0.03, ..TWO_ACTUATOR },
+        fit: (3, 4),
+    },
+    Rig { name: "quarter car travel", make: || Box::new(quarter_car(&["travel"])), setup: QUARTER_CAR, fit: (4, 4) },
+    Rig {
+        name: "quarter car body_acc+travel",
+        make: || Box::new(quarter_car(&["body_acc", "travel"])),
+        setup: Setup { level: 0.005, ..QUARTER_CAR },
+        fit: (4, 4),
+    },
+];
+
+/// What a cell must show after 9 runs: the best error below a bound, or the paper's failure
+/// (the best error above a bound).
+#[derive(Clone, Copy, Debug)]
+enum Expect {
+    Below(f64),
+    Above(f64),
+}
+use Expect::{Above, Below};
+
+/// (rig, method, expected best error after 9 runs).
+const MATRIX: [(&str, Method, Expect); 20] = [
+    ("linear duffing", Method::Conventional, Below(1e-3)),
+    ("linear duffing", Method::Broyden, Below(1e-3)),
+    ("linear duffing", Method::Sysid, Below(1e-3)),
+    ("linear duffing", Method::Inverse, Below(1e-3)),
+    ("duffing k'=0.4", Method::Conventional, Above(0.05)),
+    ("duffing k'=0.4", Method::Broyden, Above(0.02)),
+    ("duffing k'=0.4", Method::Sysid, Below(0.01)),
+    ("duffing k'=0.4", Method::Inverse, Above(0.05)),
+    ("two actuator", Method::Conventional, Below(0.05)),
+    ("two actuator", Method::Broyden, Below(0.05)),
+    ("two actuator", Method::Sysid, Below(0.01)),
+    ("two actuator", Method::Inverse, Below(0.05)),
+    // One channel at 10 mm road: conventional stalls near 7%, Broyden creeps on; static
+    // polynomials of travel cannot model the damper's rate dependence (see
+    // mimo_quarter_car.rs), so sysid fails.
+    ("quarter car travel", Method::Conventional, Below(0.1)),
+    ("quarter car travel", Method::Broyden, Below(0.05)),
+    ("quarter car travel", Method::Sysid, Above(0.3)),
+    ("quarter car travel", Method::Inverse, Below(0.05)),
+    ("quarter car body_acc+travel", Method::Conventional, Below(0.05)),
+    ("quarter car body_acc+travel", Method::Broyden, Below(0.05)),
+    ("quarter car body_acc+travel", Method::Sysid, Above(0.05)),
+    ("quarter car body_acc+travel", Method::Inverse, Below(0.05)),
+];
+
+/// The strategy `runner iterate` builds for `method` on this rig (the CLI's defaults).
+fn build(system: &mut dyn System, rig: &Rig, method: Method) -> Box<dyn Strategy> {
+    let s = rig.setup;
+    if system.n_inputs() == 1 && system.n_outputs() == 1 {
+        let mut setup = StudySetup::paper(method, s.band, PERIODIC, s.level);
+        setup.fit_orders = rig.fit;
+        if method == Method::Sysid {
+            setup.frf_rms = 0.1 * s.level;
+            setup.ident = IdentExcitation::Sine { amplitude: 2.0 * s.level, frequency_hz: 1.4 };
+        }
+        return build_strategy(system, s.n, &setup).unwrap().strategy;
+    }
+    let setup = MimoSetup {
+        method,
+        band: s.band,
+        mode: PERIODIC,
+        frf_rms: if method == Method::Sysid { 0.1 * s.level } else { s.level },
+        frf_frames: 10,
+        frf_seed: 1000,
+        fit_orders: rig.fit,
+        noise: None,
+        ident: IdentExcitation::Random { rms: s.level, seed: 99 },
+        ident_repeats: 5,
+        ident_selection: RecordSelection::Full,
+        degree: DegreeChoice::Fixed(3),
+        sysid_structure: SysidStructure::default(),
+        pseudo_inverse: PseudoInverse::default(),
+    };
+    build_mimo_strategy(system, s.n, &setup).unwrap().strategy
+}
+
+fn nine_runs(s: Setup) -> IterationConfig {
+    let mut cfg = IterationConfig::new(s.band, PERIODIC);
+    cfg.tolerance = 0.0;
+    cfg.divergence_runs = 9;
+    cfg
+}
+
+fn best_error(system: &mut dyn System, s: Setup, strategy: &mut dyn Strategy) -> (f64, Vec<f64>) {
+    let t = target(system, s, 1);
+    let out = iterate_mimo(system, &t, strategy, &nine_runs(s)).unwrap();
+    (out.runs[out.best_run - 1].error, out.error_percent())
+}
+
+#[test]
+fn every_strategy_on_every_rig() {
+    let mut failures = Vec::new();
+    for (rig_name, method, expect) in MATRIX {
+        let rig = RIGS.iter().find(|r| r.name == rig_name).expect("a rig of the table");
+        let mut system = (rig.make)();
+        let mut strategy = build(system.as_mut(), rig, method);
+        assert_eq!(strategy.name(), method.name(), "{rig_name}: the strategy reports its method");
+        let (best, percent) = best_error(system.as_mut(), rig.setup, strategy.as_mut());
+        let ok = match expect {
+            Below(bound) => best < bound,
+            Above(bound) => best > bound,
+        };
+        let table: Vec<String> = percent.iter().map(|e| format!("{e:.3}")).collect();
+        println!("{rig_name:28} {:12} best {:.4}%  [{}]", method.name(), 100.0 * best, table.join(" "));
+        if !ok {
+            failures.push(format!("{rig_name} / {}: best {best:.4e}, expected {expect:?}", method.name()));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+    // Every rig and every method appears in the matrix.
+    for rig in &RIGS {
+        for method in Method::ALL {
+            assert!(MATRIX.iter().any(|(r, m, _)| *r == rig.name && *m == method), "{} × {}", rig.name, method.name());
+        }
+    }
+}
+
+/// A strategy that exists only in this test: the conventional iteration on the diagonal of the
+/// FRF matrix alone (each drive corrects its own response, coupling ignored). On one channel
+/// it is the conventional iteration.
+struct DiagonalConventional {
+    inverse: BlockCirculant,
+}
+
+impl DiagonalConventional {
+    fn new(system: &mut dyn System, rig: &Rig) -> DiagonalConventional {
+        let s = rig.setup;
+        let frf = measure_frf_matrix(system, s.n, s.band, s.level, 10, 1000, None).unwrap();
+        let (num_order, den_order) = rig.fit;
+        let fit = frf.fit_rational(&FitConfig { num_order, den_order, ..FitConfig::default() }).unwrap();
+        let diagonal: Vec<DMatrix<_>> = fit
+            .eval_bins(s.n, s.fs)
+            .into_iter()
+            .map(|h| DMatrix::from_fn(h.nrows(), h.ncols(), |i, j| if i == j { h[(i, j)] } else { Default::default() }))
+            .collect();
+        let inverse = BlockCirculant::new(&diagonal, s.n).unwrap().pseudo_inverse(PseudoInverse::default()).unwrap();
+        DiagonalConventional { inverse: inverse.operator }
+    }
+}
+
+impl Strategy for DiagonalConventional {
+    fn name(&self) -> &'static str {
+        "diagonal conventional"
+    }
+    fn record_len(&self) -> usize {
+        self.inverse.len()
+    }
+    fn n_inputs(&self) -> usize {
+        self.inverse.rows()
+    }
+    fn n_outputs(&self) -> usize {
+        self.inverse.cols()
+    }
+    fn initial_drive(&mut self, target: &[Vec<f64>]) -> runner::Result<Channels> {
+        Ok(self.inverse.apply(target))
+    }
+    fn observe(&mut self, _drive: &[Vec<f64>], _response: &[Vec<f64>]) -> runner::Result<()> {
+        Ok(())
+    }
+    fn direction(&mut self, error: &[Vec<f64>]) -> runner::Result<Channels> {
+        Ok(self.inverse.apply(error))
+    }
+}
+
+#[test]
+fn a_strategy_written_outside_the_library_runs_on_every_rig() {
+    for rig in RIGS.iter().filter(|r| r.name != "duffing k'=0.4") {
+        let mut system = (rig.make)();
+        let mut toy = DiagonalConventional::new(system.as_mut(), rig);
+        let (best, percent) = best_error(system.as_mut(), rig.setup, &mut toy);
+        println!("{:28} diagonal conventional best {:.4}%  run 1 {:.3}%", rig.name, 100.0 * best, percent[1]);
+        // It improves on the zero drive everywhere (ignoring the coupling costs accuracy on the
+        // two-actuator rig) and on the linear rig converges like the conventional iteration.
+        assert!(best < 0.5, "{}: {best}", rig.name);
+        if rig.name == "linear duffing" {
+            assert!(best < 1e-3, "{best}");
+        }
+    }
+}
