@@ -27,29 +27,6 @@ use crate::system::RunMode;
 use crate::time_history::{Channel, TimeHistory};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum MethodArg {
-    /// Constant Jacobian C_h from the smoothed full-amplitude FRF (paper eqs. 10–13).
-    Conventional,
-    /// C_h plus Broyden rank-one updates (inverse form, matrix-free).
-    Broyden,
-    /// Low-amplitude C̃ plus the identified polynomial nonlinearity (paper section 5).
-    Sysid,
-    /// The inverse FRF estimated directly at the full level, G = Sxy Syy⁺ (1/H2 on one channel).
-    Inverse,
-}
-
-impl MethodArg {
-    pub fn method(self) -> Method {
-        match self {
-            MethodArg::Conventional => Method::Conventional,
-            MethodArg::Broyden => Method::Broyden,
-            MethodArg::Sysid => Method::Sysid,
-            MethodArg::Inverse => Method::Inverse,
-        }
-    }
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum IdentArg {
     /// A sine (--ident-amplitude, --ident-frequency moved to whole periods in the record).
     Sine,
@@ -74,7 +51,7 @@ pub struct IterateArgs {
     #[arg(long)]
     target: PathBuf,
     #[arg(long, value_enum)]
-    method: MethodArg,
+    method: Method,
     /// Gain λ (eq. 4); with --line-search the largest gain tried.
     #[arg(long, default_value_t = 0.5)]
     gain: f64,
@@ -233,7 +210,7 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
         Mode::Periodic => RunMode::Periodic { lead_in: 2 },
         Mode::Transient => RunMode::Transient,
     };
-    let method = args.method.method();
+    let method = args.method;
     let (full_rms, full_rms_source) = full_level_rms(args, &target, &drive_ch.name, &rig)?;
     let noise =
         args.noise.map(|level| MeasurementNoise { level, seed: args.noise_seed, reference_rms: Some(rms(&target)) });

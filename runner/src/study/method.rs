@@ -1,11 +1,17 @@
-//! The iteration methods, one list for rigs of any channel count.
+//! The iteration methods, one list for rigs of any channel count (the CLI's `--method` values
+//! and rhai's names), and the one place a method without identification becomes a strategy.
 
 use std::str::FromStr;
 
+use nalgebra::DMatrix;
+use num_complex::Complex64;
+
+use crate::circulant_block::{IllConditionedBin, PseudoInverse};
 use crate::error::{Error, Result};
+use crate::iterate::{Broyden, Conventional, Strategy};
 
 /// The Jacobian strategy of an iteration (paper sections 4–5, plus the direct inverse).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Method {
     /// Constant C_h⁺ of the smoothed full-level FRF (matrix); 1/H on one channel.
     Conventional,
@@ -28,6 +34,40 @@ impl Method {
             Method::Sysid => "sysid",
             Method::Inverse => "inverse",
         }
+    }
+}
+
+impl Method {
+    /// The strategy of a method built on an FRF alone (every method but sysid, which needs an
+    /// identification: see `build_strategy`), with the bins its pseudo-inverse regularised.
+    /// `frf_bins` (bins 0..=N/2): the smoothed FRF (matrix) for conventional and Broyden, the
+    /// directly estimated inverse for inverse ([`Method::uses_inverse_estimate`]).
+    pub fn frf_strategy(
+        self,
+        frf_bins: &[DMatrix<Complex64>],
+        n: usize,
+        pinv: PseudoInverse,
+    ) -> Result<(Box<dyn Strategy>, Vec<IllConditionedBin>)> {
+        match self {
+            Method::Conventional => {
+                let s = Conventional::new(frf_bins, n, pinv)?;
+                let warnings = s.warnings().to_vec();
+                Ok((Box::new(s), warnings))
+            }
+            Method::Broyden => {
+                let s = Broyden::new(frf_bins, n, pinv)?;
+                let warnings = s.warnings().to_vec();
+                Ok((Box::new(s), warnings))
+            }
+            Method::Inverse => Ok((Box::new(Conventional::from_inverse_bins(frf_bins, n)?), Vec::new())),
+            Method::Sysid => Err(Error::invalid("sysid is built from an identification, not from an FRF alone")),
+        }
+    }
+
+    /// Whether [`Method::frf_strategy`] takes the inverse estimated directly (G = Sxy Syy⁺)
+    /// rather than the smoothed FRF.
+    pub fn uses_inverse_estimate(self) -> bool {
+        self == Method::Inverse
     }
 }
 

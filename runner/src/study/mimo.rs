@@ -15,7 +15,7 @@ use crate::iterate::mimo::{
     ResponseNonlinearity, SysidStructure, averaged_response_mimo, identify_response_nonlinearity,
     identify_transformed_nonlinearity,
 };
-use crate::iterate::{Broyden, Conventional, MimoOutcome, Strategy, SystemIdentification};
+use crate::iterate::{MimoOutcome, Strategy, SystemIdentification};
 use crate::plot::convergence::{self, ConvergenceSeries};
 use crate::plot::frf_matrix::{self, ChannelLabel, FrfMatrixPlot};
 use crate::plot::time_history::{self, Trace};
@@ -149,20 +149,6 @@ pub fn build_mimo_strategy(system: &mut dyn System, n: usize, setup: &MimoSetup)
     let smoothed: Vec<_> = fit.as_ref().map_or_else(Vec::new, |f| f.eval_bins(n, fs));
     let mut identification = None;
     let (strategy, warnings): (Box<dyn Strategy>, Vec<IllConditionedBin>) = match setup.method {
-        Method::Conventional => {
-            let s = Conventional::new(&smoothed, n, setup.pseudo_inverse)?;
-            let w = s.warnings().to_vec();
-            (Box::new(s), w)
-        }
-        Method::Broyden => {
-            let s = Broyden::new(&smoothed, n, setup.pseudo_inverse)?;
-            let w = s.warnings().to_vec();
-            (Box::new(s), w)
-        }
-        Method::Inverse => {
-            let g = frf.inverse_estimate_bins(INVERSE_ESTIMATE_CUTOFF);
-            (Box::new(Conventional::from_inverse_bins(&g, n)?), Vec::new())
-        }
         Method::Sysid => {
             let inverted = BlockCirculant::new(&smoothed, n)?.pseudo_inverse(setup.pseudo_inverse)?;
             let mut c_tilde = inverted.operator;
@@ -194,6 +180,10 @@ pub fn build_mimo_strategy(system: &mut dyn System, n: usize, setup: &MimoSetup)
             });
             (strategy, inverted.warnings)
         }
+        method if method.uses_inverse_estimate() => {
+            method.frf_strategy(&frf.inverse_estimate_bins(INVERSE_ESTIMATE_CUTOFF), n, setup.pseudo_inverse)?
+        }
+        method => method.frf_strategy(&smoothed, n, setup.pseudo_inverse)?,
     };
     Ok(BuiltMimoStrategy { strategy, frf, fit, ill_conditioned: warnings, identification })
 }

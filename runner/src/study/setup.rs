@@ -3,12 +3,13 @@
 use num_complex::Complex64;
 
 use super::method::Method;
+use crate::circulant_block::PseudoInverse;
 use crate::error::Result;
 use crate::frf::{FitConfig, Frf, FrfConfig, FrfMode, RationalModel, fit_rational_divided, measure};
 use crate::ident::{
     DegreeChoice, IdentOptions, Nonlinearity, RecordSelection, averaged_response, held_drive, identify_nonlinearity,
 };
-use crate::iterate::{Broyden, Conventional, Strategy, SystemIdentification, one_by_one};
+use crate::iterate::{Strategy, SystemIdentification, one_by_one};
 use crate::signal::{Band, MeasurementNoise, PeriodicNoise, RandomSpec, signal_rng, sine};
 use crate::simulate::AppliedHold;
 use crate::system::{RunMode, System};
@@ -237,12 +238,6 @@ pub fn build_strategy(system: &mut dyn System, n: usize, setup: &StudySetup) -> 
         setup.fit_orders,
     )?;
     let (strategy, identification): (Box<dyn Strategy>, _) = match setup.method {
-        Method::Conventional => (Box::new(Conventional::single_channel(&frf.bins, n)?), None),
-        Method::Broyden => (Box::new(Broyden::single_channel(&frf.bins, n)?), None),
-        Method::Inverse => {
-            let g = one_by_one(&inverse_estimate(&frf.frf, setup.band));
-            (Box::new(Conventional::from_inverse_bins(&g, n)?), None)
-        }
         Method::Sysid => {
             let ident = identify(system, &frf.bins, n, setup)?;
             let mut s = SystemIdentification::single_channel(&frf.bins, ident.nonlinearity.polynomial.clone(), n)?;
@@ -250,6 +245,11 @@ pub fn build_strategy(system: &mut dyn System, n: usize, setup: &StudySetup) -> 
                 s = s.with_hold(hold, system.sample_rate())?;
             }
             (Box::new(s), Some(ident))
+        }
+        method => {
+            let bins =
+                if method.uses_inverse_estimate() { inverse_estimate(&frf.frf, setup.band) } else { frf.bins.clone() };
+            (method.frf_strategy(&one_by_one(&bins), n, PseudoInverse::default())?.0, None)
         }
     };
     Ok(BuiltStrategy { strategy, frf, identification })

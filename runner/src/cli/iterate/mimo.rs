@@ -46,7 +46,7 @@ fn ident_excitation(args: &IterateArgs, full_rms: f64) -> Result<IdentExcitation
 
 pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: bool) -> Result<()> {
     let rig = system.rig().clone();
-    let method = args.method.method();
+    let method = args.method;
     let response_names: Vec<String> = rig.config.response.iter().map(|c| c.name.clone()).collect();
     let drive_names: Vec<String> = rig.config.drive.iter().map(|c| c.name.clone()).collect();
     let record = read_record(&args.target, "target", &rig)?;

@@ -13,7 +13,7 @@ pub(super) fn ident_arg(args: &IterateArgs, one_channel: bool) -> IdentArg {
 
 /// Refuses every given option that would not affect the study.
 pub(super) fn check_applicable(args: &IterateArgs, one_channel: bool) -> Result<()> {
-    let method = args.method.method();
+    let method = args.method;
     let given = |flag: &'static str, set: bool| set.then_some(flag);
     let refuse = |flag: &str, why: String| Err(Error::invalid(format!("{flag} does not apply: {why}")));
     if method != Method::Sysid {
