@@ -70,7 +70,7 @@ impl Importer {
 
     pub fn get_real(&mut self, vr: u32) -> f64 {
         let (status, v) = self.try_get_real(vr);
-        assert_eq!(status, Fmi2Status::Ok, "fmi2GetReal({vr})");
+        assert_eq!(status, FMI2_OK, "fmi2GetReal({vr})");
         v
     }
 
@@ -84,36 +84,31 @@ impl Importer {
     /// Sets real parameters, then runs initialisation; returns the status of leaving it.
     pub fn try_init(&mut self, params: &[(u32, f64)]) -> Fmi2Status {
         for &(vr, v) in params {
-            assert_eq!(self.set_real(vr, v), Fmi2Status::Ok, "setting parameter {vr}");
+            assert_eq!(self.set_real(vr, v), FMI2_OK, "setting parameter {vr}");
         }
         self.t = 0.0;
         unsafe {
-            assert_eq!(fmi2SetupExperiment(self.c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::Ok);
-            assert_eq!(fmi2EnterInitializationMode(self.c), Fmi2Status::Ok);
+            assert_eq!(fmi2SetupExperiment(self.c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
+            assert_eq!(fmi2EnterInitializationMode(self.c), FMI2_OK);
             fmi2ExitInitializationMode(self.c)
         }
     }
 
     pub fn init(&mut self, params: &[(u32, f64)]) {
-        assert_eq!(self.try_init(params), Fmi2Status::Ok, "initialisation failed");
+        assert_eq!(self.try_init(params), FMI2_OK, "initialisation failed");
     }
 
     /// One sample: set the inputs to `x` with first-order-hold slopes towards `x_next`, read
     /// `outputs`, then step by 1/fs.
     pub fn sample(&mut self, x: &[f64], x_next: &[f64], outputs: &[u32]) -> Vec<f64> {
         let n = self.inputs.len();
-        assert_eq!(unsafe { fmi2SetReal(self.c, self.inputs.as_ptr(), n, x.as_ptr()) }, Fmi2Status::Ok);
+        assert_eq!(unsafe { fmi2SetReal(self.c, self.inputs.as_ptr(), n, x.as_ptr()) }, FMI2_OK);
         let der: Vec<f64> = x.iter().zip(x_next).map(|(a, b)| (b - a) * self.fs).collect();
         let order = vec![1; n];
         let s = unsafe { fmi2SetRealInputDerivatives(self.c, self.inputs.as_ptr(), n, order.as_ptr(), der.as_ptr()) };
-        assert_eq!(s, Fmi2Status::Ok);
+        assert_eq!(s, FMI2_OK);
         let y = outputs.iter().map(|&vr| self.get_real(vr)).collect();
-        assert_eq!(
-            unsafe { fmi2DoStep(self.c, self.t, 1.0 / self.fs, 1) },
-            Fmi2Status::Ok,
-            "fmi2DoStep at t = {}",
-            self.t
-        );
+        assert_eq!(unsafe { fmi2DoStep(self.c, self.t, 1.0 / self.fs, 1) }, FMI2_OK, "fmi2DoStep at t = {}", self.t);
         self.t += 1.0 / self.fs;
         y
     }

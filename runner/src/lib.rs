@@ -1,4 +1,5 @@
 //! Drive-file iteration for servo-hydraulic test rigs on FMI 2.0 co-simulation FMUs.
+#![deny(unsafe_code)]
 
 pub mod circulant;
 pub mod circulant_block;

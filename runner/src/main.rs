@@ -1,3 +1,4 @@
+#![deny(unsafe_code)]
 use clap::Parser;
 use runner::cli::{Cli, exit_code, run};
 

@@ -12,6 +12,7 @@ import csv
 import os
 import pathlib
 import subprocess
+import tomllib
 
 import numpy as np
 import pytest
@@ -38,8 +39,16 @@ SETTINGS = {
 }
 
 
+def is_plant(manifest):
+    """A plant crate has a [package.metadata.fmu] table (as fmu-pack decides)."""
+    if not manifest.exists():
+        return False
+    with open(manifest, "rb") as f:
+        return "fmu" in tomllib.load(f).get("package", {}).get("metadata", {})
+
+
 def exported_fmus():
-    plants = sorted(p.name for p in (ROOT / "fmu").iterdir() if (p / "Cargo.toml").exists() and p.name not in ("export", "pack"))
+    plants = sorted(p.name for p in (ROOT / "fmu").iterdir() if is_plant(p / "Cargo.toml"))
     return [ROOT / "models" / f"{p}.fmu" for p in plants]
 
 

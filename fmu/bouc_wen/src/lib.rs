@@ -8,6 +8,7 @@
 //! rig the drive x is displacement-equivalent and k = m (2π f_n)²; with A = 1 the small-amplitude
 //! stiffness is k, so the low-level FRF equals the linear Duffing's. β = γ = 0 makes z = A y:
 //! a linear rig with stiffness k (α + (1 − α) A).
+#![deny(unsafe_code)]
 
 use fmu_export::integrate::{finite_state, rk4};
 use fmu_export::{Io, ModelInfo, Plant, Var, parameters, snapshot};

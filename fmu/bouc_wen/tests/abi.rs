@@ -89,7 +89,7 @@ struct Cycle {
 
 fn steady_cycle(f: f64, amplitude: f64, fs: f64, cycles: usize) -> Cycle {
     let mut fmu = instance(fs);
-    assert_eq!(fmu.set_integer(SUBSTEPS, 1), Status::Ok);
+    assert_eq!(fmu.set_integer(SUBSTEPS, 1), FMI2_OK);
     fmu.init(&[]);
     let per = (fs / f).round() as usize;
     let x = |i: usize| [amplitude * (2.0 * PI * i as f64 / per as f64).sin()];
@@ -105,8 +105,6 @@ fn steady_cycle(f: f64, amplitude: f64, fs: f64, cycles: usize) -> Cycle {
     }
     cyc
 }
-
-type Status = Fmi2Status;
 
 /// Trapezoidal ∫ f g' dt over the cycle, with g' given as samples.
 fn trapezoid(f: &[f64], g: &[f64], h: f64) -> f64 {
@@ -186,7 +184,7 @@ fn snapshot_restore_reproduces_the_run_bit_for_bit() {
         fmu.sample(&x(i), &x(i + 1), &OUTPUTS);
     }
     let mut state: Fmi2FmuState = null_mut();
-    assert_eq!(unsafe { fmi2GetFMUstate(fmu.c, &mut state) }, Status::Ok);
+    assert_eq!(unsafe { fmi2GetFMUstate(fmu.c, &mut state) }, FMI2_OK);
     let t_snap = fmu.t;
     let first: Vec<Vec<f64>> = (500..1000).map(|i| fmu.sample(&x(i), &x(i + 1), &OUTPUTS)).collect();
     let bits = |r: &[Vec<f64>]| r.iter().flatten().map(|v| v.to_bits()).collect::<Vec<_>>();
@@ -194,27 +192,27 @@ fn snapshot_restore_reproduces_the_run_bit_for_bit() {
     assert!(first.iter().any(|o| o[3].abs() > 0.5));
 
     // Restore in place.
-    assert_eq!(unsafe { fmi2SetFMUstate(fmu.c, state) }, Status::Ok);
+    assert_eq!(unsafe { fmi2SetFMUstate(fmu.c, state) }, FMI2_OK);
     fmu.t = t_snap;
     let again: Vec<Vec<f64>> = (500..1000).map(|i| fmu.sample(&x(i), &x(i + 1), &OUTPUTS)).collect();
     assert_eq!(bits(&first), bits(&again));
 
     // Serialize, deserialize into a fresh instance (with different parameters), continue there.
     let mut size = 0usize;
-    assert_eq!(unsafe { fmi2SerializedFMUstateSize(fmu.c, state, &mut size) }, Status::Ok);
+    assert_eq!(unsafe { fmi2SerializedFMUstateSize(fmu.c, state, &mut size) }, FMI2_OK);
     let mut bytes = vec![0 as Fmi2Byte; size];
-    assert_eq!(unsafe { fmi2SerializeFMUstate(fmu.c, state, bytes.as_mut_ptr(), size) }, Status::Ok);
+    assert_eq!(unsafe { fmi2SerializeFMUstate(fmu.c, state, bytes.as_mut_ptr(), size) }, FMI2_OK);
     let mut other = instance(FS);
     other.init(&[(BETA, 0.0), (GAMMA, 0.0)]);
     let mut state2: Fmi2FmuState = null_mut();
-    assert_eq!(unsafe { fmi2DeSerializeFMUstate(other.c, bytes.as_ptr(), size, &mut state2) }, Status::Ok);
-    assert_eq!(unsafe { fmi2SetFMUstate(other.c, state2) }, Status::Ok);
+    assert_eq!(unsafe { fmi2DeSerializeFMUstate(other.c, bytes.as_ptr(), size, &mut state2) }, FMI2_OK);
+    assert_eq!(unsafe { fmi2SetFMUstate(other.c, state2) }, FMI2_OK);
     other.t = t_snap;
     let moved: Vec<Vec<f64>> = (500..1000).map(|i| other.sample(&x(i), &x(i + 1), &OUTPUTS)).collect();
     assert_eq!(bits(&first), bits(&moved));
     unsafe {
-        assert_eq!(fmi2FreeFMUstate(fmu.c, &mut state), Status::Ok);
-        assert_eq!(fmi2FreeFMUstate(other.c, &mut state2), Status::Ok);
+        assert_eq!(fmi2FreeFMUstate(fmu.c, &mut state), FMI2_OK);
+        assert_eq!(fmi2FreeFMUstate(other.c, &mut state2), FMI2_OK);
         assert!(state.is_null() && state2.is_null());
     }
 }
@@ -224,7 +222,7 @@ fn default_integration_error_is_small() {
     // Default 8 substeps against 256 on a strongly yielding run.
     let run = |substeps: i32| {
         let mut fmu = instance(FS);
-        assert_eq!(fmu.set_integer(SUBSTEPS, substeps), Status::Ok);
+        assert_eq!(fmu.set_integer(SUBSTEPS, substeps), FMI2_OK);
         fmu.init(&[]);
         let x =
             |i: usize| [2.0 * (2.0 * PI * 0.9 * i as f64 / FS).sin() + 0.5 * (2.0 * PI * 4.7 * i as f64 / FS).sin()];
@@ -244,6 +242,6 @@ fn invalid_parameters_are_refused_at_initialisation() {
     // m = 0, fn < 0, alpha > 1, A = 0, gamma > beta, beta < 0, n < 1.
     for (vr, value) in [(0, 0.0), (1, -1.0), (3, 1.5), (4, 0.0), (6, 0.8), (5, -0.5), (7, 0.5)] {
         let mut fmu = instance(FS);
-        assert_eq!(fmu.try_init(&[(vr, value)]), Status::Error, "parameter {vr} = {value}");
+        assert_eq!(fmu.try_init(&[(vr, value)]), FMI2_ERROR, "parameter {vr} = {value}");
     }
 }

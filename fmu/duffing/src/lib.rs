@@ -2,6 +2,7 @@
 //!
 //! The drive x is displacement-equivalent (static gain 1). Parameters follow DESIGN.md:
 //! m = 100 kg, f_n = 1 Hz, ζ = 0.1, k' = 0 by default.
+#![deny(unsafe_code)]
 
 use fmu_export::integrate::{finite_state, rk4};
 use fmu_export::{Io, ModelInfo, Plant, Var, parameters, snapshot};

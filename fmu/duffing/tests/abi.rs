@@ -67,7 +67,7 @@ fn integration_error_is_far_below_the_study() {
     // RK4 with the default 8 substeps against 256 substeps, for a strongly nonlinear run.
     let run = |substeps: i32| {
         let mut fmu = instance();
-        assert_eq!(fmu.set_integer(SUBSTEPS, substeps), Fmi2Status::Ok);
+        assert_eq!(fmu.set_integer(SUBSTEPS, substeps), FMI2_OK);
         fmu.init(&[(KP, 0.4)]);
         let x = |i: usize| 2.0 * (2.0 * PI * 1.4 * i as f64 / FS).sin() + 0.5 * (2.0 * PI * 4.7 * i as f64 / FS).sin();
         (0..2048).map(|i| fmu.sample1(x(i), x(i + 1), Y)).collect::<Vec<_>>()
@@ -89,37 +89,37 @@ fn snapshot_restore_reproduces_the_run_bit_for_bit() {
         fmu.sample1(x(i), x(i + 1), Y);
     }
     let mut state: Fmi2FmuState = null_mut();
-    assert_eq!(unsafe { fmi2GetFMUstate(fmu.c, &mut state) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { fmi2GetFMUstate(fmu.c, &mut state) }, FMI2_OK);
     let t_snap = fmu.t;
     let first: Vec<f64> = (500..1000).map(|i| fmu.sample1(x(i), x(i + 1), Y)).collect();
 
     // Restore in place.
-    assert_eq!(unsafe { fmi2SetFMUstate(fmu.c, state) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { fmi2SetFMUstate(fmu.c, state) }, FMI2_OK);
     fmu.t = t_snap;
     let again: Vec<f64> = (500..1000).map(|i| fmu.sample1(x(i), x(i + 1), Y)).collect();
     assert!(first.iter().zip(&again).all(|(a, b)| a.to_bits() == b.to_bits()));
 
     // Serialize, deserialize into a fresh instance, and continue there.
     let mut size = 0usize;
-    assert_eq!(unsafe { fmi2SerializedFMUstateSize(fmu.c, state, &mut size) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { fmi2SerializedFMUstateSize(fmu.c, state, &mut size) }, FMI2_OK);
     let mut bytes = vec![0 as Fmi2Byte; size];
-    assert_eq!(unsafe { fmi2SerializeFMUstate(fmu.c, state, bytes.as_mut_ptr(), size) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { fmi2SerializeFMUstate(fmu.c, state, bytes.as_mut_ptr(), size) }, FMI2_OK);
     let mut other = instance();
     let mut state2: Fmi2FmuState = null_mut();
-    assert_eq!(unsafe { fmi2DeSerializeFMUstate(other.c, bytes.as_ptr(), size, &mut state2) }, Fmi2Status::Ok);
-    assert_eq!(unsafe { fmi2SetFMUstate(other.c, state2) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { fmi2DeSerializeFMUstate(other.c, bytes.as_ptr(), size, &mut state2) }, FMI2_OK);
+    assert_eq!(unsafe { fmi2SetFMUstate(other.c, state2) }, FMI2_OK);
     other.t = t_snap;
     let moved: Vec<f64> = (500..1000).map(|i| other.sample1(x(i), x(i + 1), Y)).collect();
     assert!(first.iter().zip(&moved).all(|(a, b)| a.to_bits() == b.to_bits()));
 
     // A truncated buffer is refused.
     let mut state3: Fmi2FmuState = null_mut();
-    assert_eq!(unsafe { fmi2DeSerializeFMUstate(other.c, bytes.as_ptr(), size - 3, &mut state3) }, Fmi2Status::Error);
+    assert_eq!(unsafe { fmi2DeSerializeFMUstate(other.c, bytes.as_ptr(), size - 3, &mut state3) }, FMI2_ERROR);
     unsafe {
-        assert_eq!(fmi2FreeFMUstate(fmu.c, &mut state), Fmi2Status::Ok);
+        assert_eq!(fmi2FreeFMUstate(fmu.c, &mut state), FMI2_OK);
         assert!(state.is_null());
         let mut other2 = instance();
-        assert_eq!(fmi2FreeFMUstate(other2.c, &mut state2), Fmi2Status::Ok);
+        assert_eq!(fmi2FreeFMUstate(other2.c, &mut state2), FMI2_OK);
         other2.t = 0.0;
     }
 }
@@ -153,40 +153,40 @@ fn two_instances_do_not_interfere() {
 fn illegal_calls_return_error_and_do_not_crash() {
     let mut fmu = instance();
     // Step before initialisation.
-    assert_eq!(unsafe { fmi2DoStep(fmu.c, 0.0, 0.01, 1) }, Fmi2Status::Error);
+    assert_eq!(unsafe { fmi2DoStep(fmu.c, 0.0, 0.01, 1) }, FMI2_ERROR);
     // The error state allows reset, which returns to instantiated.
-    assert_eq!(unsafe { fmi2Reset(fmu.c) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { fmi2Reset(fmu.c) }, FMI2_OK);
     // Reading outputs before initialisation is illegal.
-    assert_eq!(fmu.try_get_real(Y).0, Fmi2Status::Error);
+    assert_eq!(fmu.try_get_real(Y).0, FMI2_ERROR);
     unsafe { fmi2Reset(fmu.c) };
     fmu.init(&[]);
     // Unknown value reference, wrong type, setting an output, setting a fixed parameter after init.
-    assert_eq!(fmu.try_get_real(999).0, Fmi2Status::Error);
+    assert_eq!(fmu.try_get_real(999).0, FMI2_ERROR);
     unsafe { fmi2Reset(fmu.c) };
     fmu.init(&[]);
     let mut i = 0;
-    assert_eq!(unsafe { fmi2GetInteger(fmu.c, &Y, 1, &mut i) }, Fmi2Status::Error);
+    assert_eq!(unsafe { fmi2GetInteger(fmu.c, &Y, 1, &mut i) }, FMI2_ERROR);
     unsafe { fmi2Reset(fmu.c) };
     fmu.init(&[]);
-    assert_eq!(fmu.set_real(Y, 1.0), Fmi2Status::Error);
+    assert_eq!(fmu.set_real(Y, 1.0), FMI2_ERROR);
     unsafe { fmi2Reset(fmu.c) };
     fmu.init(&[]);
-    assert_eq!(fmu.set_real(KP, 1.0), Fmi2Status::Error);
+    assert_eq!(fmu.set_real(KP, 1.0), FMI2_ERROR);
     unsafe { fmi2Reset(fmu.c) };
     fmu.init(&[]);
     // Null array with non-zero length, non-finite input, zero step, wrong communication point.
-    assert_eq!(unsafe { fmi2GetReal(fmu.c, null(), 1, null_mut()) }, Fmi2Status::Error);
+    assert_eq!(unsafe { fmi2GetReal(fmu.c, null(), 1, null_mut()) }, FMI2_ERROR);
     unsafe { fmi2Reset(fmu.c) };
     fmu.init(&[]);
-    assert_eq!(fmu.set_real(DRIVE, f64::NAN), Fmi2Status::Error);
+    assert_eq!(fmu.set_real(DRIVE, f64::NAN), FMI2_ERROR);
     unsafe { fmi2Reset(fmu.c) };
     fmu.init(&[]);
-    assert_eq!(unsafe { fmi2DoStep(fmu.c, 0.0, 0.0, 1) }, Fmi2Status::Error);
+    assert_eq!(unsafe { fmi2DoStep(fmu.c, 0.0, 0.0, 1) }, FMI2_ERROR);
     unsafe { fmi2Reset(fmu.c) };
     fmu.init(&[]);
-    assert_eq!(unsafe { fmi2DoStep(fmu.c, 5.0, 0.01, 1) }, Fmi2Status::Error);
+    assert_eq!(unsafe { fmi2DoStep(fmu.c, 5.0, 0.01, 1) }, FMI2_ERROR);
     // Null component pointers.
-    assert_eq!(unsafe { fmi2DoStep(null_mut(), 0.0, 0.01, 1) }, Fmi2Status::Error);
+    assert_eq!(unsafe { fmi2DoStep(null_mut(), 0.0, 0.01, 1) }, FMI2_ERROR);
     unsafe { fmi2FreeInstance(null_mut()) };
     // After all that the instance still works from reset.
     unsafe { fmi2Reset(fmu.c) };
@@ -194,8 +194,8 @@ fn illegal_calls_return_error_and_do_not_crash() {
     fmu.sample1(1.0, 1.0, Y);
     assert!(fmu.get_real(Y) > 0.0);
     // Terminated: no more steps.
-    assert_eq!(unsafe { fmi2Terminate(fmu.c) }, Fmi2Status::Ok);
-    assert_eq!(unsafe { fmi2DoStep(fmu.c, fmu.t, 0.01, 1) }, Fmi2Status::Error);
+    assert_eq!(unsafe { fmi2Terminate(fmu.c) }, FMI2_OK);
+    assert_eq!(unsafe { fmi2DoStep(fmu.c, fmu.t, 0.01, 1) }, FMI2_ERROR);
 }
 
 #[test]
@@ -214,7 +214,7 @@ fn acceleration_has_direct_feedthrough_and_obeys_the_equation() {
     for i in 0..100 {
         fmu.sample1((0.2 * i as f64).sin(), (0.2 * (i + 1) as f64).sin(), Y);
     }
-    assert_eq!(fmu.set_real(DRIVE, 0.8), Fmi2Status::Ok);
+    assert_eq!(fmu.set_real(DRIVE, 0.8), FMI2_OK);
     let (y, v, a) = (fmu.get_real(Y), fmu.get_real(V), fmu.get_real(A));
     let k = 100.0 * (2.0 * PI).powi(2);
     let c = 2.0 * 0.1 * (k * 100.0f64).sqrt();
@@ -228,14 +228,14 @@ fn status_functions() {
     fmu.init(&[]);
     fmu.sample1(0.0, 0.0, Y);
     let mut t = 0.0;
-    assert_eq!(unsafe { fmi2GetRealStatus(fmu.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { fmi2GetRealStatus(fmu.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) }, FMI2_OK);
     assert_eq!(t, 1.0 / FS);
     let mut b = 7;
-    assert_eq!(unsafe { fmi2GetBooleanStatus(fmu.c, FMI2_TERMINATED, &mut b) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { fmi2GetBooleanStatus(fmu.c, FMI2_TERMINATED, &mut b) }, FMI2_OK);
     assert_eq!(b, FMI2_FALSE);
-    let mut s = Fmi2Status::Ok;
-    assert_eq!(unsafe { fmi2GetStatus(fmu.c, FMI2_DO_STEP_STATUS, &mut s) }, Fmi2Status::Discard);
-    assert_eq!(unsafe { fmi2CancelStep(fmu.c) }, Fmi2Status::Error);
+    let mut s = FMI2_OK;
+    assert_eq!(unsafe { fmi2GetStatus(fmu.c, FMI2_DO_STEP_STATUS, &mut s) }, FMI2_DISCARD);
+    assert_eq!(unsafe { fmi2CancelStep(fmu.c) }, FMI2_ERROR);
 }
 
 #[test]

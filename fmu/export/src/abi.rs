@@ -60,30 +60,30 @@ unsafe fn call<P: Plant>(
     kind: Call,
     body: impl FnOnce(&mut Instance<P>) -> Outcome,
 ) -> Fmi2Status {
-    let Some(comp) = (unsafe { component::<P>(c) }) else { return Fmi2Status::Error };
+    let Some(comp) = (unsafe { component::<P>(c) }) else { return FMI2_ERROR };
     let inst = &mut comp.instance;
     let result = catch_unwind(AssertUnwindSafe(|| {
         if inst.logger.is_enabled("logCalls") {
-            inst.logger.log(Fmi2Status::Ok, "logCalls", name);
+            inst.logger.log(FMI2_OK, "logCalls", name);
         }
         inst.check(kind, name)?;
         body(inst)
     }));
     let status = match result {
-        Ok(Ok(())) => return Fmi2Status::Ok,
+        Ok(Ok(())) => return FMI2_OK,
         Ok(Err(f)) => {
             let _ = catch_unwind(AssertUnwindSafe(|| inst.logger.error(&format!("{name}: {}", f.message))));
             f.status
         }
         Err(p) => {
             let msg = format!("{name}: internal error (panic: {})", panic_text(p.as_ref()));
-            let _ = catch_unwind(AssertUnwindSafe(|| inst.logger.log(Fmi2Status::Fatal, "logStatusError", &msg)));
-            Fmi2Status::Fatal
+            let _ = catch_unwind(AssertUnwindSafe(|| inst.logger.log(FMI2_FATAL, "logStatusError", &msg)));
+            FMI2_FATAL
         }
     };
     match status {
-        Fmi2Status::Error if inst.phase != Phase::Fatal => inst.phase = Phase::Error,
-        Fmi2Status::Fatal => inst.phase = Phase::Fatal,
+        FMI2_ERROR if inst.phase != Phase::Fatal => inst.phase = Phase::Error,
+        FMI2_FATAL => inst.phase = Phase::Fatal,
         _ => {}
     }
     status

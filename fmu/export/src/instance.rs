@@ -1,7 +1,7 @@
 //! One FMU instance: the plant, its variable values, the FMI 2.0 co-simulation state machine
 //! (standard section 4.2.4) and the legality rules for getting and setting variables.
 
-use crate::ffi::Fmi2Status;
+use crate::ffi::{FMI2_DISCARD, FMI2_ERROR, Fmi2Status};
 use crate::io::Io;
 use crate::logger::Logger;
 use crate::plant::Plant;
@@ -67,10 +67,10 @@ pub struct Failure {
 
 impl Failure {
     pub fn error(message: impl Into<String>) -> Failure {
-        Failure { status: Fmi2Status::Error, message: message.into() }
+        Failure { status: FMI2_ERROR, message: message.into() }
     }
     pub fn discard(message: impl Into<String>) -> Failure {
-        Failure { status: Fmi2Status::Discard, message: message.into() }
+        Failure { status: FMI2_DISCARD, message: message.into() }
     }
 }
 

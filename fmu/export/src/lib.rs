@@ -2,8 +2,13 @@
 //!
 //! A plant crate implements [`Plant`], declares its variables once as [`Var`] constants and calls
 //! [`export_fmu!`]. This crate holds all `unsafe` and `extern "C"` code; plant crates hold physics.
+//! `unsafe` is denied here except in the raw C ABI (`abi`) and the call of the importer's logger
+//! (`logger`); the code [`export_fmu!`] generates carries its own allow, so a plant crate can
+//! deny `unsafe` for all of its own code.
+#![deny(unsafe_code)]
 
 #[doc(hidden)]
+#[allow(unsafe_code)]
 pub mod abi;
 mod description;
 #[doc(hidden)]
@@ -11,6 +16,7 @@ pub mod ffi;
 mod instance;
 pub mod integrate;
 mod io;
+#[allow(unsafe_code)]
 mod logger;
 pub mod parameters;
 mod plant;
@@ -34,8 +40,9 @@ pub const MODEL_DESCRIPTION_SYMBOL: &str = "fmu_export_model_description";
 macro_rules! export_fmu {
     ($plant:ty) => {
         /// The generated FMI 2.0 entry points and the C types they take (callable from Rust for
-        /// in-process tests).
+        /// in-process tests). The only place in a plant crate where `unsafe` is allowed.
         #[doc(hidden)]
+        #[allow(unsafe_code)]
         pub mod __fmi2_exports {
             use super::*;
             use std::ffi::c_char;
@@ -314,6 +321,44 @@ macro_rules! export_fmu {
                     abi::get_status::<P, Fmi2String>(c, "fmi2GetStringStatus", k, v, abi::no_status::<P, Fmi2String>)
                 }
             }
+
+            // Each definition above has the signature the importer binds (fmi2-types).
+            const _: () = {
+                let _: Fmi2GetTypesPlatformFn = fmi2GetTypesPlatform;
+                let _: Fmi2GetVersionFn = fmi2GetVersion;
+                let _: Fmi2SetDebugLoggingFn = fmi2SetDebugLogging;
+                let _: Fmi2InstantiateFn = fmi2Instantiate;
+                let _: Fmi2FreeInstanceFn = fmi2FreeInstance;
+                let _: Fmi2SetupExperimentFn = fmi2SetupExperiment;
+                let _: Fmi2EnterInitializationModeFn = fmi2EnterInitializationMode;
+                let _: Fmi2ExitInitializationModeFn = fmi2ExitInitializationMode;
+                let _: Fmi2TerminateFn = fmi2Terminate;
+                let _: Fmi2ResetFn = fmi2Reset;
+                let _: Fmi2GetRealFn = fmi2GetReal;
+                let _: Fmi2GetIntegerFn = fmi2GetInteger;
+                let _: Fmi2GetBooleanFn = fmi2GetBoolean;
+                let _: Fmi2GetStringFn = fmi2GetString;
+                let _: Fmi2SetRealFn = fmi2SetReal;
+                let _: Fmi2SetIntegerFn = fmi2SetInteger;
+                let _: Fmi2SetBooleanFn = fmi2SetBoolean;
+                let _: Fmi2SetStringFn = fmi2SetString;
+                let _: Fmi2GetFmuStateFn = fmi2GetFMUstate;
+                let _: Fmi2SetFmuStateFn = fmi2SetFMUstate;
+                let _: Fmi2FreeFmuStateFn = fmi2FreeFMUstate;
+                let _: Fmi2SerializedFmuStateSizeFn = fmi2SerializedFMUstateSize;
+                let _: Fmi2SerializeFmuStateFn = fmi2SerializeFMUstate;
+                let _: Fmi2DeSerializeFmuStateFn = fmi2DeSerializeFMUstate;
+                let _: Fmi2GetDirectionalDerivativeFn = fmi2GetDirectionalDerivative;
+                let _: Fmi2SetRealInputDerivativesFn = fmi2SetRealInputDerivatives;
+                let _: Fmi2GetRealOutputDerivativesFn = fmi2GetRealOutputDerivatives;
+                let _: Fmi2DoStepFn = fmi2DoStep;
+                let _: Fmi2CancelStepFn = fmi2CancelStep;
+                let _: Fmi2GetStatusFn = fmi2GetStatus;
+                let _: Fmi2GetRealStatusFn = fmi2GetRealStatus;
+                let _: Fmi2GetIntegerStatusFn = fmi2GetIntegerStatus;
+                let _: Fmi2GetBooleanStatusFn = fmi2GetBooleanStatus;
+                let _: Fmi2GetStringStatusFn = fmi2GetStringStatus;
+            };
         }
     };
 }

@@ -2,7 +2,7 @@
 
 use std::ffi::CString;
 
-use crate::ffi::{Fmi2CallbackFunctions, Fmi2Status};
+use crate::ffi::{FMI2_ERROR, Fmi2CallbackFunctions, Fmi2Status};
 
 /// Categories every exported FMU declares, before the plant's own.
 pub const STANDARD_CATEGORIES: &[(&str, &str)] = &[
@@ -66,7 +66,7 @@ impl Logger {
             logger(
                 self.callbacks.component_environment,
                 self.instance_name.as_ptr(),
-                status as i32,
+                status,
                 category.as_ptr(),
                 c"%s".as_ptr(),
                 message.as_ptr(),
@@ -75,7 +75,7 @@ impl Logger {
     }
 
     pub fn error(&self, message: &str) {
-        self.log(Fmi2Status::Error, "logStatusError", message);
+        self.log(FMI2_ERROR, "logStatusError", message);
     }
 }
 

@@ -70,8 +70,8 @@ fn instance() -> (Fmi2Component, Box<Fmi2CallbackFunctions>) {
     let c = unsafe { fmi2Instantiate(c"t".as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), null(), &*cb, 0, 0) };
     assert!(!c.is_null());
     unsafe {
-        assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::Ok);
-        assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::Ok);
+        assert_eq!(fmi2EnterInitializationMode(c), FMI2_OK);
+        assert_eq!(fmi2ExitInitializationMode(c), FMI2_OK);
     }
     (c, cb)
 }
@@ -81,12 +81,12 @@ fn a_panic_in_the_plant_becomes_fatal_and_the_instance_stays_dead() {
     let (c, _cb) = instance();
     let big = 1000.0;
     unsafe {
-        assert_eq!(fmi2SetReal(c, &U.vr, 1, &big), Fmi2Status::Ok);
-        assert_eq!(fmi2DoStep(c, 0.0, 0.1, 1), Fmi2Status::Fatal);
+        assert_eq!(fmi2SetReal(c, &U.vr, 1, &big), FMI2_OK);
+        assert_eq!(fmi2DoStep(c, 0.0, 0.1, 1), FMI2_FATAL);
         // Fatal: nothing but freeing is allowed any more.
-        assert_eq!(fmi2Reset(c), Fmi2Status::Error);
+        assert_eq!(fmi2Reset(c), FMI2_ERROR);
         let mut y = 0.0;
-        assert_eq!(fmi2GetReal(c, &Y.vr, 1, &mut y), Fmi2Status::Error);
+        assert_eq!(fmi2GetReal(c, &Y.vr, 1, &mut y), FMI2_ERROR);
         fmi2FreeInstance(c);
     }
 }
@@ -97,15 +97,15 @@ fn first_order_hold_input_is_linear_over_the_step() {
     let (u, du, order) = (1.0, 4.0, 1);
     let mut y = 0.0;
     unsafe {
-        assert_eq!(fmi2SetReal(c, &U.vr, 1, &u), Fmi2Status::Ok);
-        assert_eq!(fmi2SetRealInputDerivatives(c, &U.vr, 1, &order, &du), Fmi2Status::Ok);
-        assert_eq!(fmi2DoStep(c, 0.0, 0.5, 1), Fmi2Status::Ok);
-        assert_eq!(fmi2GetReal(c, &Y.vr, 1, &mut y), Fmi2Status::Ok);
+        assert_eq!(fmi2SetReal(c, &U.vr, 1, &u), FMI2_OK);
+        assert_eq!(fmi2SetRealInputDerivatives(c, &U.vr, 1, &order, &du), FMI2_OK);
+        assert_eq!(fmi2DoStep(c, 0.0, 0.5, 1), FMI2_OK);
+        assert_eq!(fmi2GetReal(c, &Y.vr, 1, &mut y), FMI2_OK);
         // ∫0^0.5 2(1 + 4t) dt = 2(0.5 + 0.5) = 2
         assert!((y - 2.0).abs() < 1e-12, "y = {y}");
         // Order 2 is refused.
         let two = 2;
-        assert_eq!(fmi2SetRealInputDerivatives(c, &U.vr, 1, &two, &du), Fmi2Status::Error);
+        assert_eq!(fmi2SetRealInputDerivatives(c, &U.vr, 1, &two, &du), FMI2_ERROR);
         fmi2FreeInstance(c);
     }
 }
@@ -116,11 +116,11 @@ fn a_tunable_parameter_can_change_between_steps_and_variable_steps_work() {
     let (u, g) = (1.0, 10.0);
     let mut y = 0.0;
     unsafe {
-        assert_eq!(fmi2SetReal(c, &U.vr, 1, &u), Fmi2Status::Ok);
-        assert_eq!(fmi2DoStep(c, 0.0, 0.1, 1), Fmi2Status::Ok);
-        assert_eq!(fmi2SetReal(c, &GAIN.vr, 1, &g), Fmi2Status::Ok);
-        assert_eq!(fmi2DoStep(c, 0.1, 0.3, 1), Fmi2Status::Ok);
-        assert_eq!(fmi2GetReal(c, &Y.vr, 1, &mut y), Fmi2Status::Ok);
+        assert_eq!(fmi2SetReal(c, &U.vr, 1, &u), FMI2_OK);
+        assert_eq!(fmi2DoStep(c, 0.0, 0.1, 1), FMI2_OK);
+        assert_eq!(fmi2SetReal(c, &GAIN.vr, 1, &g), FMI2_OK);
+        assert_eq!(fmi2DoStep(c, 0.1, 0.3, 1), FMI2_OK);
+        assert_eq!(fmi2GetReal(c, &Y.vr, 1, &mut y), FMI2_OK);
         assert!((y - (0.2 + 3.0)).abs() < 1e-12, "y = {y}");
         fmi2FreeInstance(c);
     }
@@ -132,9 +132,9 @@ fn debug_logging_accepts_declared_categories_only() {
     let good = [c"logPhysics".as_ptr(), c"logCalls".as_ptr()];
     let bad = [c"logNonsense".as_ptr()];
     unsafe {
-        assert_eq!(fmi2SetDebugLogging(c, 1, 2, good.as_ptr()), Fmi2Status::Ok);
-        assert_eq!(fmi2SetDebugLogging(c, 1, 0, null()), Fmi2Status::Ok);
-        assert_eq!(fmi2SetDebugLogging(c, 1, 1, bad.as_ptr()), Fmi2Status::Error);
+        assert_eq!(fmi2SetDebugLogging(c, 1, 2, good.as_ptr()), FMI2_OK);
+        assert_eq!(fmi2SetDebugLogging(c, 1, 0, null()), FMI2_OK);
+        assert_eq!(fmi2SetDebugLogging(c, 1, 1, bad.as_ptr()), FMI2_ERROR);
         fmi2FreeInstance(c);
     }
 }

@@ -1,6 +1,7 @@
 //! `fmu-pack <plant>...`: builds each plant crate under `fmu/` in release mode and writes
 //! `models/<plant>.fmu`. The `modelDescription.xml` in the archive is read from the built
 //! library itself (symbol `fmu_export_model_description`), so code and XML cannot drift apart.
+#![deny(unsafe_code)]
 
 use std::fs::File;
 use std::io::Write;
@@ -10,6 +11,9 @@ use std::str::FromStr;
 
 use anyhow::{Context, Result, bail};
 use clap::Parser;
+
+#[allow(unsafe_code)]
+mod library;
 
 #[derive(Parser)]
 #[command(about = "Build plant crates and package them as FMI 2.0 co-simulation FMUs")]
@@ -28,41 +32,23 @@ fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").canonicalize().expect("workspace root exists")
 }
 
-/// Plant crates: directories under fmu/ with a Cargo.toml, except the tooling crates.
+/// Plant crates: directories under fmu/ whose Cargo.toml has a `[package.metadata.fmu]` table.
+/// The tooling crates (exporter, C types, this tool) have none.
 fn all_plants(root: &Path) -> Result<Vec<String>> {
     let mut plants = Vec::new();
     for entry in std::fs::read_dir(root.join("fmu")).context("reading fmu/")? {
         let entry = entry?;
-        let name = entry.file_name().to_string_lossy().into_owned();
-        if entry.path().join("Cargo.toml").exists() && name != "export" && name != "pack" {
-            plants.push(name);
+        let manifest = entry.path().join("Cargo.toml");
+        if manifest.exists() && is_plant(&std::fs::read_to_string(&manifest)?) {
+            plants.push(entry.file_name().to_string_lossy().into_owned());
         }
     }
     plants.sort();
     Ok(plants)
 }
 
-fn model_description_from(lib_path: &Path) -> Result<String> {
-    // SAFETY: the library is one of our own plant crates, just built; loading it runs no
-    // initialisers beyond Rust's, and the symbol has the signature the exporter macro generates.
-    unsafe {
-        let lib = libloading::Library::new(lib_path).with_context(|| format!("loading {}", lib_path.display()))?;
-        let f: libloading::Symbol<unsafe extern "C" fn() -> *const std::ffi::c_char> =
-            lib.get(b"fmu_export_model_description\0").with_context(|| {
-                format!(
-                    "{} does not export fmu_export_model_description: is it built with fmu_export::export_fmu!?",
-                    lib_path.display()
-                )
-            })?;
-        let p = f();
-        if p.is_null() {
-            bail!(
-                "{}: the plant's variable declaration is invalid (the exporter refused it; run its tests for the reason)",
-                lib_path.display()
-            );
-        }
-        Ok(std::ffi::CStr::from_ptr(p).to_str().context("model description is not UTF-8")?.to_owned())
-    }
+fn is_plant(manifest: &str) -> bool {
+    manifest.lines().any(|line| line.trim() == "[package.metadata.fmu]")
 }
 
 fn add_dir(
@@ -95,7 +81,8 @@ fn export_target_dir(root: &Path) -> PathBuf {
 
 fn pack(root: &Path, plant: &str, out_dir: &Path, build: bool) -> Result<PathBuf> {
     let crate_dir = root.join("fmu").join(plant);
-    if !crate_dir.join("Cargo.toml").exists() {
+    let manifest = std::fs::read_to_string(crate_dir.join("Cargo.toml")).unwrap_or_default();
+    if !is_plant(&manifest) {
         bail!("no plant crate fmu/{plant} (available: {})", all_plants(root)?.join(", "));
     }
     let export_target = export_target_dir(root);
@@ -111,7 +98,7 @@ fn pack(root: &Path, plant: &str, out_dir: &Path, build: bool) -> Result<PathBuf
         }
     }
     let lib_path = export_target.join("release").join(format!("lib{}.so", plant.replace('-', "_")));
-    let xml = model_description_from(&lib_path)?;
+    let xml = library::model_description(&lib_path)?;
     let md = fmi_schema::fmi2::Fmi2ModelDescription::from_str(&xml)
         .map_err(|e| anyhow::anyhow!("generated modelDescription.xml does not parse: {e:?}"))?;
     let cs = md.co_simulation.as_ref().context("generated description has no CoSimulation element")?;
@@ -147,4 +134,16 @@ fn main() -> Result<()> {
         println!("wrote {}", path.display());
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn plants_are_the_crates_with_fmu_metadata() {
+        let plants = all_plants(&workspace_root()).unwrap();
+        assert_eq!(plants, ["bouc_wen", "duffing", "quarter_car", "scripted_rig", "two_actuator"]);
+        assert!(!is_plant("[package]\nname = \"fmu-export\"\n# [package.metadata.fmu]\n"));
+    }
 }

@@ -10,6 +10,7 @@
 //! stop f_b is zero up to a compression `bump_gap` and cubic beyond it, so its stiffness grows
 //! smoothly from zero (progressive, and C² at first contact). Displacements are measured
 //! from the static equilibrium, so gravity does not appear.
+#![deny(unsafe_code)]
 
 use fmu_export::integrate::{finite_state, rk4};
 use fmu_export::{Io, ModelInfo, Plant, Var, parameters, snapshot};

@@ -84,7 +84,7 @@ fn default_integration_error_is_small() {
     // limit of the same run is at 3e-7 with 16 substeps, the default run at 1.3e-4 with 16.
     let run = |substeps: i32| {
         let mut fmu = instance();
-        assert_eq!(fmu.set_integer(10, substeps), fmi::Fmi2Status::Ok);
+        assert_eq!(fmu.set_integer(10, substeps), fmi::FMI2_OK);
         fmu.init(&[]);
         let x = |i: usize| {
             let t = i as f64 / FS;
@@ -158,7 +158,7 @@ fn body_acceleration_is_the_suspension_force_over_the_body_mass() {
         fmu.sample(&x(i), &x(i + 1), &OUTPUTS);
     }
     let before: Vec<f64> = OUTPUTS.iter().map(|&vr| fmu.get_real(vr)).collect();
-    assert_eq!(fmu.set_real(ROAD, 0.02), fmi::Fmi2Status::Ok);
+    assert_eq!(fmu.set_real(ROAD, 0.02), fmi::FMI2_OK);
     let after: Vec<f64> = OUTPUTS.iter().map(|&vr| fmu.get_real(vr)).collect();
     let road_before = x(200)[0];
     assert_eq!(before[0], after[0]);
@@ -204,11 +204,11 @@ fn damper_is_asymmetric_and_bump_stop_progressive() {
 fn invalid_parameters_are_refused_at_initialisation() {
     for (vr, value) in [(0, 0.0), (1, -40.0), (5, -1.0), (6, 0.0), (8, -0.01)] {
         let mut fmu = instance();
-        assert_eq!(fmu.try_init(&[(vr, value)]), fmi::Fmi2Status::Error, "parameter {vr} = {value}");
+        assert_eq!(fmu.try_init(&[(vr, value)]), fmi::FMI2_ERROR, "parameter {vr} = {value}");
     }
     let mut fmu = instance();
-    assert_eq!(fmu.set_integer(10, 0), fmi::Fmi2Status::Ok);
-    assert_eq!(fmu.try_init(&[]), fmi::Fmi2Status::Error, "substeps = 0");
+    assert_eq!(fmu.set_integer(10, 0), fmi::FMI2_OK);
+    assert_eq!(fmu.try_init(&[]), fmi::FMI2_ERROR, "substeps = 0");
 }
 
 #[test]
@@ -220,13 +220,13 @@ fn snapshot_restore_reproduces_the_run_bit_for_bit() {
         fmu.sample(&x(i), &x(i + 1), &OUTPUTS);
     }
     let mut state: fmi::Fmi2FmuState = std::ptr::null_mut();
-    assert_eq!(unsafe { fmi::fmi2GetFMUstate(fmu.c, &mut state) }, fmi::Fmi2Status::Ok);
+    assert_eq!(unsafe { fmi::fmi2GetFMUstate(fmu.c, &mut state) }, fmi::FMI2_OK);
     let t_snap = fmu.t;
     let bits = |r: &[Vec<f64>]| r.iter().flatten().map(|v| v.to_bits()).collect::<Vec<_>>();
     let first: Vec<Vec<f64>> = (300..600).map(|i| fmu.sample(&x(i), &x(i + 1), &OUTPUTS)).collect();
-    assert_eq!(unsafe { fmi::fmi2SetFMUstate(fmu.c, state) }, fmi::Fmi2Status::Ok);
+    assert_eq!(unsafe { fmi::fmi2SetFMUstate(fmu.c, state) }, fmi::FMI2_OK);
     fmu.t = t_snap;
     let again: Vec<Vec<f64>> = (300..600).map(|i| fmu.sample(&x(i), &x(i + 1), &OUTPUTS)).collect();
     assert_eq!(bits(&first), bits(&again));
-    assert_eq!(unsafe { fmi::fmi2FreeFMUstate(fmu.c, &mut state) }, fmi::Fmi2Status::Ok);
+    assert_eq!(unsafe { fmi::fmi2FreeFMUstate(fmu.c, &mut state) }, fmi::FMI2_OK);
 }

@@ -5,6 +5,7 @@
 //! gain of the linear part at 1 and makes x − C̃y = g(y) exactly, with C̃ the inverse of the linear
 //! part: the identification recovers the script's function itself. The shipped law is the cubic
 //! p1 + p2 y + p3 y² + p4 y³ (all zero by default: the linear rig; p4 = k' gives the Duffing rig).
+#![deny(unsafe_code)]
 
 pub mod law;
 

@@ -116,7 +116,7 @@ fn acceleration_output_uses_the_script() {
     for i in 0..100 {
         fmu.sample1((0.2 * i as f64).sin(), (0.2 * (i + 1) as f64).sin(), Y);
     }
-    assert_eq!(fmu.set_real(DRIVE, 0.8), Fmi2Status::Ok);
+    assert_eq!(fmu.set_real(DRIVE, 0.8), FMI2_OK);
     let (y, v, a) = (fmu.get_real(Y), fmu.get_real(V), fmu.get_real(A));
     let c = 2.0 * 0.1 * (K * 100.0f64).sqrt();
     let g = -0.1 * y + 0.4 * y * y * y;
@@ -151,16 +151,16 @@ fn script_runtime_errors_are_fmi_errors_not_panics() {
     // Fails when first evaluated, at initialization.
     let res = resources_with("fn g(y) {\n    y + not_defined\n}");
     let mut fmu = instance(res.path());
-    assert_eq!(fmu.try_init(&[]), Fmi2Status::Error);
+    assert_eq!(fmu.try_init(&[]), FMI2_ERROR);
 
     // Fails during a step (only for y > 0.5), and an endless loop is stopped.
     for law in ["fn g(y) { if y > 0.5 { throw \"too far\"; } 0.0 }", "fn g(y) { if y > 0.5 { loop {} } 0.0 }"] {
         let res = resources_with(law);
         let mut fmu = instance(res.path());
         fmu.init(&[]);
-        assert_eq!(fmu.set_real(DRIVE, 2.0), Fmi2Status::Ok);
-        let status = (0..200).map(|_| unsafe { fmi2DoStep(fmu.c, fmu.t, 1.0 / FS, 1) }).find(|s| *s != Fmi2Status::Ok);
-        assert_eq!(status, Some(Fmi2Status::Error), "{law}");
+        assert_eq!(fmu.set_real(DRIVE, 2.0), FMI2_OK);
+        let status = (0..200).map(|_| unsafe { fmi2DoStep(fmu.c, fmu.t, 1.0 / FS, 1) }).find(|s| *s != FMI2_OK);
+        assert_eq!(status, Some(FMI2_ERROR), "{law}");
         let mut rig = ScriptedRig::new();
         rig.load_law(law, "law.rhai").unwrap();
         let e = rig.advance(2.0, 0.0, 10.0).unwrap_err();
@@ -178,23 +178,23 @@ fn reset_keeps_the_law_and_snapshots_restore_exactly() {
     };
     fmu.init(&[(P4, 0.4)]);
     let first = run(&mut fmu);
-    assert_eq!(unsafe { fmi2Reset(fmu.c) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { fmi2Reset(fmu.c) }, FMI2_OK);
     fmu.init(&[(P4, 0.4)]);
     assert_eq!(run(&mut fmu), first);
 
     let mut state: Fmi2FmuState = null_mut();
-    assert_eq!(unsafe { fmi2GetFMUstate(fmu.c, &mut state) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { fmi2GetFMUstate(fmu.c, &mut state) }, FMI2_OK);
     let t = fmu.t;
     let ahead = run(&mut fmu);
-    assert_eq!(unsafe { fmi2SetFMUstate(fmu.c, state) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { fmi2SetFMUstate(fmu.c, state) }, FMI2_OK);
     fmu.t = t;
     assert!(run(&mut fmu).iter().zip(&ahead).all(|(a, b)| a.to_bits() == b.to_bits()));
-    assert_eq!(unsafe { fmi2FreeFMUstate(fmu.c, &mut state) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { fmi2FreeFMUstate(fmu.c, &mut state) }, FMI2_OK);
 }
 
 #[test]
 fn substeps_parameter_is_an_integer() {
     let mut fmu = instance(&shipped_resources());
-    assert_eq!(fmu.set_integer(SUBSTEPS, 0), Fmi2Status::Ok);
-    assert_eq!(fmu.try_init(&[]), Fmi2Status::Error);
+    assert_eq!(fmu.set_integer(SUBSTEPS, 0), FMI2_OK);
+    assert_eq!(fmu.try_init(&[]), FMI2_ERROR);
 }

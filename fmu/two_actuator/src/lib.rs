@@ -10,6 +10,7 @@
 //! measurement points: the 2×2 FRF matrix has full off-diagonal terms. Rotations are small
 //! (linear kinematics); the nonlinearity is in the springs. No gravity: displacements are
 //! measured from the static equilibrium.
+#![deny(unsafe_code)]
 
 use fmu_export::integrate::{finite_state, rk4};
 use fmu_export::{Io, ModelInfo, Plant, Var, parameters, snapshot};

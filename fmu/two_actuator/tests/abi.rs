@@ -147,7 +147,7 @@ fn default_integration_error_is_small() {
     // Default 8 substeps against 256 with the cubic springs well engaged.
     let run = |substeps: i32| {
         let mut fmu = instance();
-        assert_eq!(fmu.set_integer(SUBSTEPS, substeps), Status::Ok);
+        assert_eq!(fmu.set_integer(SUBSTEPS, substeps), FMI2_OK);
         fmu.init(&[]);
         let x = |i: usize| {
             let t = i as f64 / FS;
@@ -173,15 +173,15 @@ fn snapshot_restore_reproduces_the_run_bit_for_bit() {
         fmu.sample(&x(i), &x(i + 1), &OUTPUTS);
     }
     let mut state: Fmi2FmuState = null_mut();
-    assert_eq!(unsafe { fmi2GetFMUstate(fmu.c, &mut state) }, Status::Ok);
+    assert_eq!(unsafe { fmi2GetFMUstate(fmu.c, &mut state) }, FMI2_OK);
     let t_snap = fmu.t;
     let bits = |r: &[Vec<f64>]| r.iter().flatten().map(|v| v.to_bits()).collect::<Vec<_>>();
     let first: Vec<Vec<f64>> = (300..600).map(|i| fmu.sample(&x(i), &x(i + 1), &OUTPUTS)).collect();
-    assert_eq!(unsafe { fmi2SetFMUstate(fmu.c, state) }, Status::Ok);
+    assert_eq!(unsafe { fmi2SetFMUstate(fmu.c, state) }, FMI2_OK);
     fmu.t = t_snap;
     let again: Vec<Vec<f64>> = (300..600).map(|i| fmu.sample(&x(i), &x(i + 1), &OUTPUTS)).collect();
     assert_eq!(bits(&first), bits(&again));
-    assert_eq!(unsafe { fmi2FreeFMUstate(fmu.c, &mut state) }, Status::Ok);
+    assert_eq!(unsafe { fmi2FreeFMUstate(fmu.c, &mut state) }, FMI2_OK);
 }
 
 #[test]
@@ -197,8 +197,6 @@ fn invalid_parameters_are_refused_at_initialisation() {
         vec![(2, 0.0), (3, 0.0)],
     ] {
         let mut fmu = instance();
-        assert_eq!(fmu.try_init(&params), Status::Error, "parameters {params:?}");
+        assert_eq!(fmu.try_init(&params), FMI2_ERROR, "parameters {params:?}");
     }
 }
-
-type Status = Fmi2Status;

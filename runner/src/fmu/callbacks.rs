@@ -109,15 +109,7 @@ impl LogSink {
 
 /// The name of an fmi2Status value, tolerating values outside the standard.
 pub fn status_name(status: ffi::Status) -> String {
-    match status {
-        ffi::OK => "fmi2OK".into(),
-        ffi::WARNING => "fmi2Warning".into(),
-        ffi::DISCARD => "fmi2Discard".into(),
-        ffi::ERROR => "fmi2Error".into(),
-        ffi::FATAL => "fmi2Fatal".into(),
-        ffi::PENDING => "fmi2Pending".into(),
-        other => format!("invalid status {other}"),
-    }
+    status.name().map_or_else(|| format!("invalid status {}", status.0), str::to_owned)
 }
 
 /// The callback struct for `sink`. Both must outlive the instance (the FMU may keep the pointers).
@@ -162,6 +154,7 @@ pub unsafe extern "C" fn runner_fmu_log_message(
         let (category, text, instance) = unsafe {
             (text(category, "(no category)"), text(message, "(no message)"), text(instance, "(no instance)"))
         };
+        let status = ffi::Status(status);
         let message = LogMessage { status, category, text };
         if env.is_null() {
             eprintln!("FMU instance '{instance}' {} [{}]: {}", status_name(status), message.category, message.text);
@@ -197,7 +190,7 @@ mod tests {
                 2.5f64,
                 s.as_ptr(),
             );
-            log(cb.component_environment, std::ptr::null(), 42, std::ptr::null(), std::ptr::null());
+            log(cb.component_environment, std::ptr::null(), ffi::Status(42), std::ptr::null(), std::ptr::null());
             let long = CString::new("%s").unwrap();
             let big = CString::new("z".repeat(5000)).unwrap();
             log(cb.component_environment, std::ptr::null(), ffi::ERROR, std::ptr::null(), long.as_ptr(), big.as_ptr());
@@ -207,9 +200,12 @@ mod tests {
             got[0],
             LogMessage { status: ffi::WARNING, category: "logAll".into(), text: "x = 7, y = 2.50, s = hello".into() }
         );
-        assert_eq!(got[1], LogMessage { status: 42, category: "(no category)".into(), text: "(no message)".into() });
+        assert_eq!(
+            got[1],
+            LogMessage { status: ffi::Status(42), category: "(no category)".into(), text: "(no message)".into() }
+        );
         assert_eq!(got[2].text.len(), 5000);
-        assert_eq!(status_name(42), "invalid status 42");
+        assert_eq!(status_name(ffi::Status(42)), "invalid status 42");
         assert!(sink.drain().is_empty());
     }
 }

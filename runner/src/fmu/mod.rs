@@ -2,14 +2,18 @@
 //!
 //! Safe against the hazards in DESIGN.md ("FMI facts worth knowing"): archive entries are
 //! checked before extraction, all 34 functions are bound at load time, and the callbacks are
-//! our own (NULL-tolerant, any status, no unwinding across FFI).
+//! our own (NULL-tolerant, any status, no unwinding across FFI). `unsafe` is allowed only in
+//! the raw parts: binding the library, the callbacks, and the calls on an instance.
 
 mod archive;
+#[allow(unsafe_code)]
 mod binding;
+#[allow(unsafe_code)]
 mod callbacks;
 mod description;
 mod ffi;
 mod import;
+#[allow(unsafe_code)]
 mod instance;
 
 pub use binding::REQUIRED as REQUIRED_FUNCTIONS;
