@@ -9,6 +9,8 @@
 //! documented with an example per function in `scripts/README.md`.
 
 mod api;
+#[cfg(test)]
+mod api_docs;
 mod context;
 mod errors;
 mod options;
