@@ -109,6 +109,20 @@ pub struct Fmi2CallbackFunctions {
     pub component_environment: Fmi2ComponentEnvironment,
 }
 
+// The layout fmi2FunctionTypes.h gives, checked on every build: five pointers, in this order
+// (an `Option` of a function pointer is one pointer, NULL for `None`).
+const _: () = {
+    use core::mem::{align_of, offset_of, size_of};
+    let pointer = size_of::<*const c_void>();
+    assert!(size_of::<Fmi2Status>() == size_of::<c_int>() && align_of::<Fmi2Status>() == align_of::<c_int>());
+    assert!(size_of::<Fmi2CallbackFunctions>() == 5 * pointer);
+    assert!(offset_of!(Fmi2CallbackFunctions, logger) == 0);
+    assert!(offset_of!(Fmi2CallbackFunctions, allocate_memory) == pointer);
+    assert!(offset_of!(Fmi2CallbackFunctions, free_memory) == 2 * pointer);
+    assert!(offset_of!(Fmi2CallbackFunctions, step_finished) == 3 * pointer);
+    assert!(offset_of!(Fmi2CallbackFunctions, component_environment) == 4 * pointer);
+};
+
 // The functions, one signature per `fmi2…TYPE` of fmi2FunctionTypes.h (co-simulation and common).
 pub type Fmi2GetTypesPlatformFn = unsafe extern "C" fn() -> Fmi2String;
 pub type Fmi2GetVersionFn = unsafe extern "C" fn() -> Fmi2String;
@@ -187,3 +201,19 @@ pub type Fmi2GetRealStatusFn = unsafe extern "C" fn(Fmi2Component, Fmi2StatusKin
 pub type Fmi2GetIntegerStatusFn = unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2Integer) -> Fmi2Status;
 pub type Fmi2GetBooleanStatusFn = unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2Boolean) -> Fmi2Status;
 pub type Fmi2GetStringStatusFn = unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2String) -> Fmi2Status;
+
+#[cfg(test)]
+mod tests {
+    extern crate std;
+    use super::*;
+    use std::format;
+
+    #[test]
+    fn any_status_value_has_a_readable_name() {
+        assert_eq!(format!("{:?}", FMI2_ERROR), "fmi2Error");
+        assert_eq!(FMI2_PENDING.name(), Some("fmi2Pending"));
+        assert_eq!(Fmi2Status(42).name(), None);
+        assert_eq!(format!("{:?}", Fmi2Status(-7)), "fmi2Status(-7)");
+        assert_ne!(Fmi2Status(42), FMI2_OK);
+    }
+}
