@@ -64,6 +64,12 @@ pub fn render(md: &ModelDescription, binaries: &[String]) -> String {
         ),
         None => line(&mut s, "Default experiment:", "-"),
     }
+    if !md.warnings.is_empty() {
+        s.push_str("Warnings (tolerated):\n");
+        for w in &md.warnings {
+            s.push_str(&format!("  {w}\n"));
+        }
+    }
     s.push_str(&format!("Variables ({}):\n", md.variables.len()));
     let header = ["name", "vr", "causality", "variability", "type", "start", "unit", "description"];
     let rows: Vec<[String; 8]> = md

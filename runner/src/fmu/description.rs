@@ -1,16 +1,21 @@
-//! The parts of `modelDescription.xml` the runner uses, checked for FMI 2.0 co-simulation.
+//! The parts of `modelDescription.xml` the runner uses: read tolerantly, then checked strictly.
 //!
-//! The schema is the `fmi` crate's (`Fmi2ModelDescription`). fmi-schema 0.8 drops the `unit`
-//! attribute of a variable's `<Real>` element, so units are read in a second, tolerant pass
-//! with roxmltree.
+//! Tolerant, because vendors' exporters bend the schema in harmless ways: namespaces and
+//! `xsi:*` attributes, annotations anywhere the schema allows them, attributes of newer schema
+//! revisions; anything outside the FMI 2.0 schema is a warning (see `schema`), and a
+//! `modelIdentifier` that is not a C identifier is a warning (the binary is found by file name).
+//! Strict, where the runner relies on it and the standard requires it: every variable has a
+//! name, a value reference and one type element; names are unique; a value reference is shared
+//! only by aliases, of which at most one can be set; ModelStructure indices are in range;
+//! start values are finite. Each refusal names the element and its line.
 
 use std::collections::HashMap;
+use std::fmt;
 use std::str::FromStr;
 
-use fmi::schema::fmi2::{self, Fmi2ModelDescription, ScalarVariableElement, SimpleTypeElement};
-use fmi::schema::minimal::MinModelDescription;
+use roxmltree::{Document, Node};
 
-pub use fmi::schema::fmi2::{Causality, Initial, Variability};
+use super::schema::{self, is_fmi};
 
 /// A variable's type and start value.
 #[derive(Clone, Debug, PartialEq)]
@@ -41,7 +46,75 @@ impl Value {
             _ => String::new(),
         }
     }
+
+    /// The value-reference namespace: Integer and Enumeration share one (FMI 2.0, 2.2.7).
+    fn base_type(&self) -> &'static str {
+        match self {
+            Value::Enumeration => "Integer",
+            other => other.type_name(),
+        }
+    }
 }
+
+/// Declares an enumeration of schema keywords, parsed from and shown as the XML spelling.
+macro_rules! keywords {
+    ($(#[$doc:meta])* $name:ident, default $default:ident { $($variant:ident = $text:literal,)* }) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        pub enum $name { $($variant,)* }
+
+        impl Default for $name {
+            fn default() -> Self { $name::$default }
+        }
+
+        impl FromStr for $name {
+            type Err = ();
+            fn from_str(s: &str) -> Result<Self, ()> {
+                match s.trim() { $($text => Ok($name::$variant),)* _ => Err(()) }
+            }
+        }
+
+        impl fmt::Display for $name {
+            fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str(match self { $($name::$variant => $text,)* })
+            }
+        }
+
+        impl $name {
+            const ALL: &'static str = concat!($($text, " "),*);
+        }
+    };
+}
+
+keywords!(
+    /// FMI 2.0 causality; absent means local.
+    Causality, default Local {
+        Parameter = "parameter",
+        CalculatedParameter = "calculatedParameter",
+        Input = "input",
+        Output = "output",
+        Local = "local",
+        Independent = "independent",
+    }
+);
+keywords!(
+    /// FMI 2.0 variability; absent means continuous.
+    Variability, default Continuous {
+        Constant = "constant",
+        Fixed = "fixed",
+        Tunable = "tunable",
+        Discrete = "discrete",
+        Continuous = "continuous",
+    }
+);
+keywords!(
+    /// FMI 2.0 initial; absent means the default of the causality/variability table.
+    Initial, default Exact {
+        Exact = "exact",
+        Approx = "approx",
+        Calculated = "calculated",
+    }
+);
 
 #[derive(Clone, Debug)]
 pub struct Variable {
@@ -94,76 +167,150 @@ pub struct ModelDescription {
     pub capabilities: Capabilities,
     pub default_experiment: Option<DefaultExperiment>,
     pub variables: Vec<Variable>,
+    /// What was tolerated: parts outside the schema, a modelIdentifier that is not a C identifier.
+    pub warnings: Vec<String>,
+}
+
+const INVALID: &str = "modelDescription.xml is not a valid FMI model description";
+
+/// An element as messages name it: `<ScalarVariable name="x"> (line 12)`.
+fn describe(doc: &Document, node: Node) -> String {
+    let line = doc.text_pos_at(node.range().start).row;
+    match node.attribute("name") {
+        Some(name) => format!("<{} name=\"{name}\"> (line {line})", node.tag_name().name()),
+        None => format!("<{}> (line {line})", node.tag_name().name()),
+    }
+}
+
+/// Typed attribute access whose errors name the element, the attribute and the text.
+struct Attrs<'a, 'input> {
+    doc: &'a Document<'input>,
+    node: Node<'a, 'input>,
+}
+
+impl<'a, 'input> Attrs<'a, 'input> {
+    fn text(&self, name: &str) -> Option<&'a str> {
+        self.node.attribute(name)
+    }
+
+    fn required(&self, name: &str) -> Result<&'a str, String> {
+        self.text(name).ok_or_else(|| format!("{} has no {name} attribute (required)", describe(self.doc, self.node)))
+    }
+
+    fn parse<T>(&self, name: &str, kind: &str, parse: impl Fn(&str) -> Option<T>) -> Result<Option<T>, String> {
+        match self.text(name) {
+            None => Ok(None),
+            Some(text) => parse(text.trim()).map(Some).ok_or_else(|| {
+                format!("{}: {name}=\"{text}\" is not {kind}", describe(self.doc, self.node))
+            }),
+        }
+    }
+
+    fn bool(&self, name: &str) -> Result<Option<bool>, String> {
+        self.parse(name, "a boolean (true, false, 1 or 0)", |t| match t {
+            "true" | "1" => Some(true),
+            "false" | "0" => Some(false),
+            _ => None,
+        })
+    }
+
+    fn flag(&self, name: &str) -> Result<bool, String> {
+        Ok(self.bool(name)?.unwrap_or(false))
+    }
+
+    fn f64(&self, name: &str) -> Result<Option<f64>, String> {
+        self.parse(name, "a number", |t| t.parse().ok())
+    }
+
+    fn i32(&self, name: &str) -> Result<Option<i32>, String> {
+        self.parse(name, "a 32-bit integer", |t| t.parse().ok())
+    }
+
+    fn u32(&self, name: &str) -> Result<Option<u32>, String> {
+        self.parse(name, "an unsigned 32-bit integer", |t| t.parse().ok())
+    }
+
+    fn keyword<T: FromStr>(&self, name: &str, all: &str) -> Result<Option<T>, String> {
+        self.parse(name, &format!("one of: {}", all.trim_end().replace(' ', ", ")), |t| t.parse().ok())
+    }
 }
 
 impl ModelDescription {
-    /// Parses and checks: fmiVersion 2.0, a CoSimulation element, a usable model identifier.
+    /// Parses and checks (see the module comment); warnings are in [`ModelDescription::warnings`].
     pub fn parse(xml: &str) -> Result<ModelDescription, String> {
-        let min: MinModelDescription = fmi::schema::deserialize(xml)
-            .map_err(|e| format!("modelDescription.xml is not a valid FMI model description: {e}"))?;
-        if min.fmi_version.trim() != "2.0" {
-            return Err(format!("fmiVersion is \"{}\"; the runner imports FMI 2.0 only", min.fmi_version));
+        let xml = xml.strip_prefix('\u{feff}').unwrap_or(xml);
+        let doc = Document::parse(xml).map_err(|e| format!("{INVALID}: not well-formed XML: {e}"))?;
+        let root = doc.root_element();
+        if root.tag_name().name() != schema::ROOT.name {
+            return Err(format!("{INVALID}: the root element is <{}>, not <fmiModelDescription>", root.tag_name().name()));
         }
-        let md = Fmi2ModelDescription::from_str(xml)
-            .map_err(|e| format!("modelDescription.xml does not follow the FMI 2.0 schema: {e}"))?;
-        let Some(cs) = &md.co_simulation else {
-            let kind = if md.model_exchange.is_some() { "is Model Exchange only" } else { "declares no interface" };
+        let ns = root.tag_name().namespace();
+        let a = Attrs { doc: &doc, node: root };
+        let fmi_version = a.required("fmiVersion")?.trim().to_owned();
+        if fmi_version != "2.0" {
+            return Err(format!("fmiVersion is \"{fmi_version}\"; the runner imports FMI 2.0 only"));
+        }
+        let child = |name: &str| root.children().find(|c| is_fmi(*c, ns) && c.tag_name().name() == name);
+        let Some(cs) = child("CoSimulation") else {
+            let kind = if child("ModelExchange").is_some() { "is Model Exchange only" } else { "declares no interface" };
             return Err(format!("the FMU {kind}; the runner needs FMI 2.0 Co-Simulation (no <CoSimulation> element)"));
         };
-        let id = &cs.model_identifier;
-        if id.is_empty() || !id.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
-            return Err(format!("CoSimulation modelIdentifier \"{id}\" is not a C identifier"));
-        }
-        let units = units(xml)?;
-        let type_units: HashMap<&str, &str> = md
-            .type_definitions
-            .iter()
-            .flat_map(|t| t.types.iter())
-            .filter_map(|t| match &t.elem {
-                SimpleTypeElement::Real(r) => r.unit.as_deref().map(|u| (t.name.as_str(), u)),
-                _ => None,
-            })
-            .collect();
-        let variables = md
-            .model_variables
-            .variables
-            .iter()
-            .enumerate()
-            .map(|(i, sv)| variable(sv, units.get(i).cloned().flatten(), &type_units))
-            .collect();
+        let mut warnings = schema::unknown_parts(&doc);
+        let c = Attrs { doc: &doc, node: cs };
+        let model_identifier = c.required("modelIdentifier")?.trim().to_owned();
+        check_model_identifier(&model_identifier, &mut warnings)?;
         let capabilities = Capabilities {
-            needs_execution_tool: cs.needs_execution_tool.unwrap_or(false),
-            can_handle_variable_communication_step_size: cs
-                .can_handle_variable_communication_step_size
-                .unwrap_or(false),
-            can_interpolate_inputs: cs.can_interpolate_inputs.unwrap_or(false),
-            max_output_derivative_order: cs.max_output_derivative_order.unwrap_or(0),
-            can_run_asynchronously: cs.can_run_asynchronuously.unwrap_or(false),
-            can_be_instantiated_only_once_per_process: cs.can_be_instantiated_only_once_per_process.unwrap_or(false),
-            can_not_use_memory_management_functions: cs.can_not_use_memory_management_functions.unwrap_or(false),
-            can_get_and_set_fmu_state: cs.can_get_and_set_fmu_state.unwrap_or(false),
-            can_serialize_fmu_state: cs.can_serialize_fmu_state.unwrap_or(false),
-            provides_directional_derivative: cs.provides_directional_derivative.unwrap_or(false),
+            needs_execution_tool: c.flag("needsExecutionTool")?,
+            can_handle_variable_communication_step_size: c.flag("canHandleVariableCommunicationStepSize")?,
+            can_interpolate_inputs: c.flag("canInterpolateInputs")?,
+            max_output_derivative_order: c.u32("maxOutputDerivativeOrder")?.unwrap_or(0),
+            can_run_asynchronously: c.flag("canRunAsynchronuously")?,
+            can_be_instantiated_only_once_per_process: c.flag("canBeInstantiatedOnlyOncePerProcess")?,
+            can_not_use_memory_management_functions: c.flag("canNotUseMemoryManagementFunctions")?,
+            can_get_and_set_fmu_state: c.flag("canGetAndSetFMUstate")?,
+            can_serialize_fmu_state: c.flag("canSerializeFMUstate")?,
+            provides_directional_derivative: c.flag("providesDirectionalDerivative")?,
         };
+        let default_experiment = match child("DefaultExperiment") {
+            Some(node) => {
+                let d = Attrs { doc: &doc, node };
+                Some(DefaultExperiment {
+                    start_time: d.f64("startTime")?,
+                    stop_time: d.f64("stopTime")?,
+                    tolerance: d.f64("tolerance")?,
+                    step_size: d.f64("stepSize")?,
+                })
+            }
+            None => None,
+        };
+        let types = simple_types(&doc, child("TypeDefinitions"), ns)?;
+        let Some(model_variables) = child("ModelVariables") else {
+            return Err(format!("{INVALID}: <fmiModelDescription> has no <ModelVariables> element (required)"));
+        };
+        let nodes: Vec<Node> =
+            model_variables.children().filter(|n| is_fmi(*n, ns) && n.has_tag_name("ScalarVariable")).collect();
+        let variables =
+            nodes.iter().map(|&node| variable(&doc, node, ns, &types, nodes.len())).collect::<Result<Vec<_>, _>>()?;
+        check_unique_names(&doc, &nodes, &variables)?;
+        check_aliases(&doc, &nodes, &variables)?;
+        if let Some(structure) = child("ModelStructure") {
+            check_model_structure(&doc, structure, ns, variables.len())?;
+        }
         Ok(ModelDescription {
-            fmi_version: md.fmi_version.clone(),
-            model_name: md.model_name.clone(),
-            guid: md.guid.clone(),
-            description: md.description.clone(),
-            author: md.author.clone(),
-            version: md.version.clone(),
-            generation_tool: md.generation_tool.clone(),
-            generation_date_and_time: md.generation_date_and_time.clone(),
-            model_identifier: id.clone(),
-            has_model_exchange: md.model_exchange.is_some(),
+            fmi_version,
+            model_name: a.required("modelName")?.to_owned(),
+            guid: a.required("guid")?.to_owned(),
+            description: a.text("description").map(str::to_owned),
+            author: a.text("author").map(str::to_owned),
+            version: a.text("version").map(str::to_owned),
+            generation_tool: a.text("generationTool").map(str::to_owned),
+            generation_date_and_time: a.text("generationDateAndTime").map(str::to_owned),
+            model_identifier,
+            has_model_exchange: child("ModelExchange").is_some(),
             capabilities,
-            default_experiment: md.default_experiment.as_ref().map(|d| DefaultExperiment {
-                start_time: d.start_time,
-                stop_time: d.stop_time,
-                tolerance: d.tolerance,
-                step_size: d.step_size,
-            }),
+            default_experiment,
             variables,
+            warnings,
         })
     }
 
@@ -176,38 +323,215 @@ impl ModelDescription {
     }
 }
 
-fn variable(sv: &fmi2::ScalarVariable, unit: Option<String>, type_units: &HashMap<&str, &str>) -> Variable {
-    let (value, declared) = match &sv.elem {
-        ScalarVariableElement::Real(r) => (Value::Real(r.start), r.declared_type.as_deref()),
-        ScalarVariableElement::Integer(i) => (Value::Integer(i.start), i.declared_type.as_deref()),
-        ScalarVariableElement::Boolean(b) => (Value::Boolean(b.start), b.declared_type.as_deref()),
-        ScalarVariableElement::String => (Value::String, None),
-        ScalarVariableElement::Enumeration => (Value::Enumeration, None),
-    };
-    let unit = unit.or_else(|| declared.and_then(|d| type_units.get(d)).map(|u| u.to_string()));
-    Variable {
-        name: sv.name.clone(),
-        value_reference: sv.value_reference,
-        causality: sv.causality.clone(),
-        variability: sv.variability.unwrap_or_default(),
-        initial: sv.initial.clone(),
-        value,
-        unit,
-        description: sv.description.clone(),
+/// The binary is `binaries/linux64/<modelIdentifier>.so`: it must be a plain file name. The
+/// standard also asks for a C identifier, but FMUs whose identifier has a hyphen or a dot
+/// load fine (their functions are unprefixed), so that is only a warning.
+fn check_model_identifier(id: &str, warnings: &mut Vec<String>) -> Result<(), String> {
+    if id.is_empty() || id.contains(['/', '\\', '\0']) || id.starts_with('.') {
+        return Err(format!("CoSimulation modelIdentifier \"{id}\" cannot name a binary file"));
     }
+    let c_identifier = id.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+        && !id.starts_with(|c: char| c.is_ascii_digit());
+    if !c_identifier {
+        warnings.push(format!(
+            "CoSimulation modelIdentifier \"{id}\" is not a C identifier, as the standard requires; \
+             accepted, since the binary is found by its file name"
+        ));
+    }
+    Ok(())
 }
 
-/// The `unit` attribute of each ScalarVariable's `<Real>` element, in document order.
-fn units(xml: &str) -> Result<Vec<Option<String>>, String> {
-    let doc = roxmltree::Document::parse(xml).map_err(|e| format!("modelDescription.xml is malformed: {e}"))?;
-    let Some(vars) = doc.root_element().children().find(|n| n.has_tag_name("ModelVariables")) else {
-        return Ok(Vec::new());
+/// `<SimpleType>` name → (base type, unit), for declaredType checks and inherited units.
+fn simple_types<'a>(
+    doc: &Document,
+    definitions: Option<Node<'a, '_>>,
+    ns: Option<&str>,
+) -> Result<HashMap<&'a str, (&'a str, Option<&'a str>)>, String> {
+    let mut types = HashMap::new();
+    for node in definitions.into_iter().flat_map(|d| d.children()).filter(|n| is_fmi(*n, ns)) {
+        if !node.has_tag_name("SimpleType") {
+            continue;
+        }
+        let Some(name) = node.attribute("name") else {
+            return Err(format!("{} has no name attribute (required)", describe(doc, node)));
+        };
+        let Some(elem) = node.children().find(|n| is_fmi(*n, ns)) else {
+            return Err(format!(
+                "{} has no type element: one of <Real>, <Integer>, <Boolean>, <String> or <Enumeration> is required",
+                describe(doc, node)
+            ));
+        };
+        types.insert(name, (elem.tag_name().name(), elem.attribute("unit")));
+    }
+    Ok(types)
+}
+
+fn variable(
+    doc: &Document,
+    node: Node,
+    ns: Option<&str>,
+    types: &HashMap<&str, (&str, Option<&str>)>,
+    count: usize,
+) -> Result<Variable, String> {
+    let a = Attrs { doc, node };
+    let name = a.required("name")?;
+    let Some(value_reference) = a.u32("valueReference")? else {
+        return Err(format!("{} has no valueReference attribute (required)", describe(doc, node)));
     };
-    Ok(vars
-        .children()
-        .filter(|n| n.has_tag_name("ScalarVariable"))
-        .map(|sv| sv.children().find(|n| n.has_tag_name("Real")).and_then(|r| r.attribute("unit")).map(str::to_owned))
-        .collect())
+    let causality = a.keyword("causality", Causality::ALL)?.unwrap_or_default();
+    let variability = a.keyword("variability", Variability::ALL)?.unwrap_or_default();
+    let initial = a.keyword("initial", Initial::ALL)?;
+    a.bool("canHandleMultipleSetPerTimeInstant")?;
+    const TYPES: [&str; 5] = ["Real", "Integer", "Boolean", "String", "Enumeration"];
+    let typed: Vec<Node> = node.children().filter(|n| is_fmi(*n, ns) && TYPES.contains(&n.tag_name().name())).collect();
+    let elem = match typed.as_slice() {
+        [one] => *one,
+        [] => {
+            return Err(format!(
+                "{} has no type element: one of <Real>, <Integer>, <Boolean>, <String> or <Enumeration> is required",
+                describe(doc, node)
+            ));
+        }
+        [_, second, ..] => {
+            return Err(format!(
+                "{} has more than one type element (<{}> on line {})",
+                describe(doc, node),
+                second.tag_name().name(),
+                doc.text_pos_at(second.range().start).row
+            ));
+        }
+    };
+    let t = Attrs { doc, node: elem };
+    let kind = elem.tag_name().name();
+    let declared = t.text("declaredType");
+    let declared_unit = match declared {
+        None => None,
+        Some(d) => match types.get(d) {
+            None => {
+                return Err(format!(
+                    "{}: <{kind} declaredType=\"{d}\"> names no <SimpleType> in <TypeDefinitions>",
+                    describe(doc, node)
+                ));
+            }
+            Some((base, _)) if *base != kind => {
+                return Err(format!(
+                    "{}: <{kind} declaredType=\"{d}\"> names a {base} type, not a {kind} type",
+                    describe(doc, node)
+                ));
+            }
+            Some((_, unit)) => *unit,
+        },
+    };
+    let value = match kind {
+        "Real" => {
+            let start = t.f64("start")?;
+            if let Some(v) = start.filter(|v| !v.is_finite()) {
+                return Err(format!("{}: <Real start=\"{v}\"> is not a finite number", describe(doc, node)));
+            }
+            if let Some(d) = t.u32("derivative")?.filter(|&d| d == 0 || d as usize > count) {
+                return Err(format!(
+                    "{}: <Real derivative=\"{d}\"> is not the index of a ScalarVariable (1 to {count})",
+                    describe(doc, node)
+                ));
+            }
+            Value::Real(start)
+        }
+        "Integer" => Value::Integer(t.i32("start")?),
+        "Boolean" => Value::Boolean(t.bool("start")?),
+        "Enumeration" => {
+            t.i32("start")?;
+            Value::Enumeration
+        }
+        _ => Value::String,
+    };
+    let unit = match value {
+        Value::Real(_) => t.text("unit").or(declared_unit).map(str::to_owned),
+        _ => None,
+    };
+    Ok(Variable {
+        name: name.to_owned(),
+        value_reference,
+        causality,
+        variability,
+        initial,
+        value,
+        unit,
+        description: a.text("description").map(str::to_owned),
+    })
+}
+
+fn line(doc: &Document, node: Node) -> u32 {
+    doc.text_pos_at(node.range().start).row
+}
+
+fn check_unique_names(doc: &Document, nodes: &[Node], variables: &[Variable]) -> Result<(), String> {
+    let mut seen: HashMap<&str, usize> = HashMap::new();
+    for (i, v) in variables.iter().enumerate() {
+        if let Some(first) = seen.insert(&v.name, i) {
+            return Err(format!(
+                "{} has the name of the ScalarVariable on line {}; variable names must be unique",
+                describe(doc, nodes[i]),
+                line(doc, nodes[first])
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Variables of one base type that share a value reference are aliases (FMI 2.0, 2.2.7).
+/// The runner sets inputs and parameters by value reference, so an alias set with two
+/// settable members would make setting one silently set the other: refused.
+fn check_aliases(doc: &Document, nodes: &[Node], variables: &[Variable]) -> Result<(), String> {
+    let mut settable: HashMap<(&str, u32), usize> = HashMap::new();
+    for (i, v) in variables.iter().enumerate() {
+        if !matches!(v.causality, Causality::Input | Causality::Parameter) {
+            continue;
+        }
+        if let Some(first) = settable.insert((v.value.base_type(), v.value_reference), i) {
+            let other = &variables[first];
+            return Err(format!(
+                "{} has valueReference {} of the {} {} '{}' (line {}); aliases may share a value reference, \
+                 but at most one of them may be an input or parameter",
+                describe(doc, nodes[i]),
+                v.value_reference,
+                other.value.base_type(),
+                other.causality,
+                other.name,
+                line(doc, nodes[first])
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Every `<Unknown index>` and each of its `dependencies` must be a ScalarVariable index.
+fn check_model_structure(doc: &Document, structure: Node, ns: Option<&str>, count: usize) -> Result<(), String> {
+    for list in structure.children().filter(|n| is_fmi(*n, ns)) {
+        for unknown in list.children().filter(|n| is_fmi(*n, ns) && n.has_tag_name("Unknown")) {
+            let a = Attrs { doc, node: unknown };
+            let at = || format!("ModelStructure/{}/Unknown (line {})", list.tag_name().name(), line(doc, unknown));
+            let in_range = |i: u64| i >= 1 && i <= count as u64;
+            let index = a.u32("index")?.ok_or_else(|| format!("{} has no index attribute (required)", at()))?;
+            if !in_range(u64::from(index)) {
+                return Err(format!(
+                    "{}: index=\"{index}\" is not the index of a ScalarVariable (there are {count})",
+                    at()
+                ));
+            }
+            for dep in a.text("dependencies").unwrap_or("").split_whitespace() {
+                match dep.parse::<u64>() {
+                    Ok(d) if in_range(d) => {}
+                    _ => {
+                        return Err(format!(
+                            "{}: dependencies entry \"{dep}\" is not the index of a ScalarVariable (there are {count})",
+                            at()
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -236,8 +560,11 @@ mod tests {
         assert_eq!(md.default_experiment.as_ref().unwrap().step_size, Some(0.01));
         let k = md.variable("k").unwrap();
         assert_eq!((k.unit.as_deref(), &k.value), (Some("1/m2"), &Value::Real(Some(0.4))));
+        assert_eq!((k.causality, k.variability), (Causality::Parameter, Variability::Fixed));
         assert_eq!(md.variable("u").unwrap().unit.as_deref(), Some("mm"));
+        assert_eq!(md.variable("u").unwrap().variability, Variability::Continuous);
         assert_eq!(md.variable("n").unwrap().value, Value::Integer(Some(8)));
+        assert!(md.warnings.is_empty(), "{:?}", md.warnings);
     }
 
     #[test]
@@ -249,5 +576,30 @@ mod tests {
             "<ModelExchange modelIdentifier=\"m_1\"/>",
         );
         assert!(ModelDescription::parse(&me).unwrap_err().contains("Model Exchange only"));
+    }
+
+    #[test]
+    fn unknown_attributes_and_elements_are_counted_warnings() {
+        let xml = XML
+            .replace("valueReference=\"1\"", "valueReference=\"1\" vendorFlag=\"x\"")
+            .replace("valueReference=\"2\"", "valueReference=\"2\" vendorFlag=\"y\"")
+            .replace("<ModelStructure/>", "<ModelStructure/><Extras/>");
+        let md = ModelDescription::parse(&xml).unwrap();
+        assert_eq!(
+            md.warnings,
+            [
+                "attribute 'vendorFlag' on <ModelVariables/ScalarVariable> (2 times, first on line 7) is not part of the FMI 2.0 schema; ignored",
+                "element <Extras> (line 11) is not part of the FMI 2.0 schema; ignored",
+            ]
+        );
+    }
+
+    #[test]
+    fn keywords_name_the_allowed_values() {
+        let err = ModelDescription::parse(&XML.replace("causality=\"input\"", "causality=\"inpt\"")).unwrap_err();
+        assert!(
+            err.contains("<ScalarVariable name=\"u\"> (line 8): causality=\"inpt\" is not one of: parameter, calculatedParameter, input, output, local, independent"),
+            "{err}"
+        );
     }
 }

@@ -5,6 +5,7 @@ use std::sync::Arc;
 
 use super::archive::{Archive, MODEL_DESCRIPTION};
 use super::binding::Functions;
+use super::callbacks::{LogVerbosity, log_verbosity};
 use super::description::ModelDescription;
 use super::instance::Instance;
 use crate::error::{Error, Result};
@@ -54,6 +55,11 @@ impl Fmu {
         let mut archive = Archive::open(path).map_err(import)?;
         let xml = archive.read_text(MODEL_DESCRIPTION).map_err(import)?;
         let description = ModelDescription::parse(&xml).map_err(import)?;
+        if log_verbosity() > LogVerbosity::Quiet {
+            for warning in &description.warnings {
+                eprintln!("warning: FMU '{}': {warning}", path.display());
+            }
+        }
         let binary = binary_entry(&description.model_identifier);
         if !archive.contains(&binary) {
             return Err(import(format!(

@@ -11,6 +11,7 @@ mod description;
 mod ffi;
 mod import;
 mod instance;
+mod schema;
 
 pub use binding::REQUIRED as REQUIRED_FUNCTIONS;
 pub use callbacks::{LogVerbosity, log_verbosity, set_log_verbosity};
