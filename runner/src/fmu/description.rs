@@ -289,8 +289,10 @@ impl ModelDescription {
         };
         let nodes: Vec<Node> =
             model_variables.children().filter(|n| is_fmi(*n, ns) && n.has_tag_name("ScalarVariable")).collect();
-        let variables =
-            nodes.iter().map(|&node| variable(&doc, node, ns, &types, nodes.len())).collect::<Result<Vec<_>, _>>()?;
+        let variables = nodes
+            .iter()
+            .map(|&node| variable(&doc, node, ns, &types, nodes.len(), &mut warnings))
+            .collect::<Result<Vec<_>, _>>()?;
         check_unique_names(&doc, &nodes, &variables)?;
         check_aliases(&doc, &nodes, &variables)?;
         if let Some(structure) = child("ModelStructure") {
@@ -372,6 +374,7 @@ fn variable(
     ns: Option<&str>,
     types: &HashMap<&str, (&str, Option<&str>)>,
     count: usize,
+    warnings: &mut Vec<String>,
 ) -> Result<Variable, String> {
     let a = Attrs { doc, node };
     let name = a.required("name")?;
@@ -414,10 +417,11 @@ fn variable(
                 ));
             }
             Some((base, _)) if *base != kind => {
-                return Err(format!(
-                    "{}: <{kind} declaredType=\"{d}\"> names a {base} type, not a {kind} type",
+                warnings.push(format!(
+                    "{}: <{kind} declaredType=\"{d}\"> names a SimpleType of type {base}, not {kind}; the type is ignored",
                     describe(doc, node)
                 ));
+                None
             }
             Some((_, unit)) => *unit,
         },

@@ -1,0 +1,12 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- A declaredType that is not defined. Written for the runner's tests.
+     expect: <ScalarVariable name="u"> (line 8): <Real declaredType="Length"> names no <SimpleType> in <TypeDefinitions> -->
+<fmiModelDescription fmiVersion="2.0" modelName="R" guid="{r-1}">
+  <CoSimulation modelIdentifier="r"/>
+  <TypeDefinitions><SimpleType name="Count"><Integer min="0"/></SimpleType></TypeDefinitions>
+  <ModelVariables>
+    <ScalarVariable name="u" valueReference="0" causality="input"><Real declaredType="Length" start="0"/></ScalarVariable>
+    <ScalarVariable name="y" valueReference="1" causality="output"><Real/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure><Outputs><Unknown index="2"/></Outputs><InitialUnknowns><Unknown index="2"/></InitialUnknowns></ModelStructure>
+</fmiModelDescription>
