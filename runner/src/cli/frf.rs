@@ -13,7 +13,7 @@ use crate::plot::frf::write_svg;
 use crate::signal::{Band, MeasurementNoise, RandomSpec};
 use crate::simulate::FmuSystem;
 use crate::study::{
-    DuffingLinear, MimoChannel, frf_fit_rows, ill_conditioned_raw_bins, measure_frf_matrix, rig_mass, text_table,
+    DuffingLinear, MimoChannel, frf_fit_rows, ill_conditioned_raw_bins, mass_hint, measure_frf_matrix, rig_mass, text_table,
     write_frf_matrix_csv, write_frf_matrix_svg,
 };
 
@@ -125,7 +125,7 @@ pub fn run(args: &FrfArgs, quiet: bool) -> Result<()> {
     let (header, rows) = frf_fit_rows(&model, mass);
     print!("{}", text_table(&header, &rows));
     if mass.is_none() {
-        println!("(k and c need the moving mass: set parameter m in the rig)");
+        println!("({})", mass_hint(&rig, md));
     }
     if let Some(lin) = linear {
         println!(

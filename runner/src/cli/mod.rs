@@ -4,6 +4,7 @@ mod args;
 mod convert;
 mod frf;
 mod info;
+mod init;
 mod iterate;
 mod progress;
 mod run;
@@ -43,6 +44,9 @@ pub enum Command {
         /// The .fmu archive.
         fmu: PathBuf,
     },
+    /// Write a commented rig file for an FMU: its Real inputs and outputs as channel candidates,
+    /// its parameters at their start values, FILL_IN where only you know the value (limits).
+    Init(init::InitArgs),
     /// Run a drive file through a rig and write the responses.
     Simulate {
         /// Rig YAML (FMU, channels, sample rate, start values, limits).
@@ -99,6 +103,7 @@ pub fn run(cli: Cli) -> Result<()> {
     });
     match cli.command {
         Command::Info { fmu } => info::run(&fmu),
+        Command::Init(args) => init::run(&args, cli.quiet),
         Command::Simulate { rig, drive, out, mode, lead_in } => {
             simulate::run(&rig, &drive, &out, mode, lead_in, cli.quiet)
         }

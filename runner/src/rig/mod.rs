@@ -10,10 +10,16 @@
 //! response:
 //!   - { name: y, variable: y, unit: m }
 //! parameters: { kp: 0.4 }   # start values, set before initialisation
+//! mass: 100                 # kg, study setting: only for an FMU without a mass parameter
 //! ```
+//!
+//! `runner init` writes a skeleton of this file from an FMU (see `skeleton`), with `FILL_IN`
+//! where only the user knows the value (the limits); the loader refuses a file that still has one.
 
 mod channels;
+mod fill_in;
 mod limits;
+mod skeleton;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -24,6 +30,7 @@ use crate::error::{Error, Result};
 
 pub use channels::{ResolvedRig, Start, nearest};
 pub use limits::{LimitReport, enforce_limits};
+pub use skeleton::skeleton;
 
 /// How the drive is interpolated over a communication step (DESIGN.md note 1).
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
@@ -95,6 +102,10 @@ pub struct RigConfig {
     pub response: Vec<ResponseChannel>,
     #[serde(default)]
     pub parameters: BTreeMap<String, StartValue>,
+    /// The moving mass in kg, for k and c of a fitted FRF: a study setting for FMUs that have
+    /// no mass parameter (see `study::rig_mass`).
+    #[serde(default)]
+    pub mass: Option<f64>,
 }
 
 /// A rig file read and checked, with the FMU path made absolute.
@@ -113,6 +124,7 @@ impl Rig {
 
     /// Parses `text` as if read from `path` (used for messages and to resolve the FMU path).
     pub fn parse(path: &Path, text: &str) -> Result<Rig> {
+        fill_in::refuse_markers(path, text)?;
         let config: RigConfig = serde_yaml::from_str(text).map_err(|e| {
             let location = e.location();
             let message = e.to_string();
@@ -156,6 +168,9 @@ impl Rig {
             if let Some(rate) = rate.filter(|r| !(*r > 0.0 && r.is_finite())) {
                 return Err(invalid(format!("drive channel '{}': limits.rate must be positive, got {rate}", c.name)));
             }
+        }
+        if let Some(mass) = config.mass.filter(|m| !(*m > 0.0 && m.is_finite())) {
+            return Err(invalid(format!("mass must be positive (kg), got {mass}")));
         }
         let base = path.parent().unwrap_or(Path::new("."));
         let fmu_path = if config.fmu.is_absolute() { config.fmu.clone() } else { base.join(&config.fmu) };

@@ -2,9 +2,11 @@
 
 use num_complex::Complex64;
 
-use crate::fmu::{ModelDescription, Value};
+use crate::fmu::ModelDescription;
 use crate::frf::sampled_mass_spring_damper;
-use crate::rig::{Rig, StartValue};
+use crate::rig::Rig;
+
+use super::mass::{parameter, rig_mass};
 
 /// The model name the bundled Duffing FMU declares.
 pub const DUFFING_MODEL_NAME: &str = "Duffing";
@@ -15,25 +17,6 @@ pub struct DuffingLinear {
     pub m: f64,
     pub c: f64,
     pub k: f64,
-}
-
-/// A parameter as the rig sets it, else the FMU's start value.
-fn parameter(rig: &Rig, md: &ModelDescription, name: &str) -> Option<f64> {
-    match rig.config.parameters.get(name) {
-        Some(StartValue::Number(v)) => return Some(*v),
-        Some(StartValue::Boolean(_)) => return None,
-        None => {}
-    }
-    match md.variable(name)?.value {
-        Value::Real(v) => v,
-        Value::Integer(v) => v.map(f64::from),
-        _ => None,
-    }
-}
-
-/// The moving mass `m` of the rig, if the rig or its FMU declares one.
-pub fn rig_mass(rig: &Rig, md: &ModelDescription) -> Option<f64> {
-    parameter(rig, md, "m").filter(|m| *m > 0.0 && m.is_finite())
 }
 
 impl DuffingLinear {

@@ -17,13 +17,15 @@
 //! bundled Duffing oscillator.
 
 mod duffing;
+mod mass;
 mod mimo;
 mod report;
 mod setup;
 mod tables;
 mod target;
 
-pub use duffing::{DuffingLinear, rig_mass};
+pub use duffing::DuffingLinear;
+pub use mass::{mass_hint, mass_parameter, rig_mass};
 pub use mimo::{
     BuiltMimoStrategy, INVERSE_ESTIMATE_CUTOFF, MimoChannel, MimoIdentification, MimoMethod, MimoReport, MimoSetup,
     build_mimo_strategy, ill_conditioned_raw_bins, measure_frf_matrix, mimo_coefficient_rows, mimo_convergence_rows,
