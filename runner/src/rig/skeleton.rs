@@ -168,9 +168,15 @@ fn number(v: f64) -> String {
 
 /// A YAML scalar: plain when that cannot be misread, else double-quoted.
 fn scalar(text: &str) -> String {
-    let plain = text.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+    let mut chars = text.chars();
+    let starts_well = match (chars.next(), chars.next()) {
+        (Some(c), _) if c.is_ascii_alphabetic() || c == '_' || c == '/' => true,
+        (Some('.'), Some(d)) => !d.is_ascii_digit(),
+        _ => false,
+    };
+    let plain = starts_well
         && text.chars().all(|c| c.is_ascii_alphanumeric() || "_.-/".contains(c))
-        && !["true", "false", "null", "yes", "no", "on", "off"].contains(&text.to_lowercase().as_str());
+        && ![".inf", ".nan", "true", "false", "null", "yes", "no", "on", "off"].contains(&text.to_lowercase().as_str());
     if plain {
         text.to_owned()
     } else {
