@@ -178,7 +178,7 @@ fn unknown_variables_list_candidates_and_suggest() {
     probe_fmu(dir.path(), "probe.fmu", &Xml::default(), &[]);
     let err = FmuSystem::from_rig_file(&probe_rig(dir.path(), "probe.fmu", &["ecko"], "")).err().unwrap().to_string();
     for part in
-        ["probe.fmu.yaml", "response channel 'ecko'", "does not exist", "echo, integral, steps", "did you mean 'echo'?"]
+        ["probe.fmu.yaml", "response channel 'ecko'", "does not exist", "Real outputs are: echo, integral, steps", "did you mean 'echo'?"]
     {
         assert!(err.contains(part), "{err} lacks {part}");
     }
@@ -188,7 +188,7 @@ fn unknown_variables_list_candidates_and_suggest() {
         .to_string();
     assert!(err.contains("parameter 'gian'") && err.contains("did you mean 'gain'?"), "{err}");
     let err = FmuSystem::from_rig_file(&probe_rig(dir.path(), "probe.fmu", &["u"], "")).err().unwrap().to_string();
-    assert!(err.contains("is a input Real variable, not a Real output"), "{err}");
+    assert!(err.contains("is a Real input, not a Real output"), "{err}");
 }
 
 #[test]
