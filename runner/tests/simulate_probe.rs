@@ -132,6 +132,22 @@ fn fmi2_error_at_step_k_names_fmu_function_and_time() {
     assert!(sys.run(&[sine(1.0, 0.0)], RunMode::Transient).is_err());
 }
 
+/// The probe logs "instantiated probe" (fmi2OK) at instantiation; a failure that logs nothing
+/// must not quote that unrelated line as if it explained the failure.
+#[test]
+fn a_silent_discard_quotes_nothing_from_earlier_calls() {
+    let (_dir, mut sys) = system(
+        &Xml::default(),
+        "parameters: { error_step: 4 }\n",
+        &["PROBE_FAIL_STATUS=fmi2Discard", "PROBE_SILENT_FAILURE"],
+    );
+    let err = sys.run(&[sine(1.0, 0.0)], RunMode::Transient).unwrap_err();
+    let Error::Fmu { function, message, .. } = &err else { panic!("expected an FMU error, got {err}") };
+    assert_eq!(function, "fmi2DoStep", "{err}");
+    assert!(message.contains("returned fmi2Discard"), "{message}");
+    assert!(!message.contains("instantiated") && !message.contains("FMU log"), "{message}");
+}
+
 #[test]
 fn after_fmi2_fatal_the_instance_is_replaced_not_reset() {
     let (_dir, mut sys) = system(&Xml::default(), "parameters: { error_step: 3 }\n", &["PROBE_FAIL_STATUS=fmi2Fatal"]);

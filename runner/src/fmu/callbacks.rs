@@ -7,7 +7,7 @@
 use std::collections::VecDeque;
 use std::ffi::{CStr, c_char, c_int, c_void};
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicU8, Ordering};
+use std::sync::atomic::{AtomicU8, AtomicU64, Ordering};
 
 use super::ffi;
 
@@ -68,16 +68,25 @@ pub struct LogMessage {
 }
 
 /// Where one instance's log messages go: warnings and worse are printed to stderr, and the
-/// recent ones are kept so that a failed call's error can quote what the FMU said.
+/// recent ones are kept, stamped with the FMI call they arrived in, so that a failed call's
+/// error quotes what the FMU said during that call and nothing older.
 pub struct LogSink {
     fmu: String,
     echo: bool,
-    recent: Mutex<VecDeque<LogMessage>>,
+    /// How many FMI calls have returned; a message logged now belongs to call number `calls`.
+    calls: AtomicU64,
+    recent: Mutex<VecDeque<(u64, LogMessage)>>,
 }
 
 impl LogSink {
     pub fn new(fmu: &str, echo: bool) -> LogSink {
-        LogSink { fmu: fmu.to_owned(), echo, recent: Mutex::new(VecDeque::with_capacity(RECENT)) }
+        LogSink { fmu: fmu.to_owned(), echo, calls: AtomicU64::new(0), recent: Mutex::new(VecDeque::with_capacity(RECENT)) }
+    }
+
+    /// Marks the end of one FMI call: what is logged from now on belongs to the next.
+    #[inline]
+    pub fn end_call(&self) {
+        self.calls.fetch_add(1, Ordering::Relaxed);
     }
 
     fn push(&self, message: LogMessage) {
@@ -89,11 +98,12 @@ impl LogSink {
         if self.echo && shown {
             eprintln!("FMU '{}' {} [{}]: {}", self.fmu, status_name(message.status), message.category, message.text);
         }
+        let call = self.calls.load(Ordering::Relaxed);
         let mut recent = self.recent.lock().unwrap_or_else(|p| p.into_inner());
         if recent.len() == RECENT {
             recent.pop_front();
         }
-        recent.push_back(message);
+        recent.push_back((call, message));
     }
 
     /// Whether messages of fmi2Warning and worse are printed as they arrive.
@@ -101,9 +111,12 @@ impl LogSink {
         self.echo && log_verbosity() >= LogVerbosity::Warnings
     }
 
-    /// Takes the messages logged since the last call.
+    /// Takes the messages logged during the current call (since the last [`LogSink::end_call`]),
+    /// dropping older ones, which belong to calls that succeeded.
     pub fn drain(&self) -> Vec<LogMessage> {
-        self.recent.lock().unwrap_or_else(|p| p.into_inner()).drain(..).collect()
+        let call = self.calls.load(Ordering::Relaxed);
+        let mut recent = self.recent.lock().unwrap_or_else(|p| p.into_inner());
+        recent.drain(..).filter(|(c, _)| *c == call).map(|(_, m)| m).collect()
     }
 }
 
@@ -210,6 +223,19 @@ mod tests {
         assert_eq!(got[1], LogMessage { status: 42, category: "(no category)".into(), text: "(no message)".into() });
         assert_eq!(got[2].text.len(), 5000);
         assert_eq!(status_name(42), "invalid status 42");
+        assert!(sink.drain().is_empty());
+    }
+
+    #[test]
+    fn drain_keeps_only_the_current_call() {
+        let sink = LogSink::new("test", false);
+        let message = |text: &str| LogMessage { status: ffi::OK, category: "c".into(), text: text.into() };
+        sink.push(message("instantiated"));
+        sink.end_call();
+        sink.push(message("during the failing call"));
+        assert_eq!(sink.drain(), [message("during the failing call")]);
+        sink.push(message("old"));
+        sink.end_call();
         assert!(sink.drain().is_empty());
     }
 }

@@ -83,8 +83,16 @@ impl Instance {
         self.fatal
     }
 
+    /// Turns a call's status into a result, quoting what the FMU logged during the call.
     #[inline]
     fn check(&mut self, function: &str, status: ffi::Status) -> Result<()> {
+        let result = self.check_status(function, status);
+        self.sink.end_call();
+        result
+    }
+
+    #[inline]
+    fn check_status(&mut self, function: &str, status: ffi::Status) -> Result<()> {
         match status {
             ffi::OK => Ok(()),
             ffi::WARNING => {

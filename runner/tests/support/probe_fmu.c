@@ -159,7 +159,9 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
     Probe *p = c;
     if (p->steps == p->error_step) {
         p->fatal = PROBE_FAIL_STATUS == fmi2Fatal;
+#ifndef PROBE_SILENT_FAILURE
         p->cb->logger(p->cb->componentEnvironment, p->name, PROBE_FAIL_STATUS, NULL, "injected failure at step %d (t = %g)", p->steps, t);
+#endif
         return PROBE_FAIL_STATUS;
     }
     if (fabs(t - p->time) > 1e-9) {
