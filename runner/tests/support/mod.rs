@@ -2,6 +2,8 @@
 //! compiler), its model description with switchable capabilities, and broken variants.
 #![allow(dead_code)]
 
+pub mod raw_zip;
+
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
