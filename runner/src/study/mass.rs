@@ -65,3 +65,57 @@ pub fn mass_hint(rig: &Rig, md: &ModelDescription) -> String {
         ),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    fn md(params: &str) -> ModelDescription {
+        ModelDescription::parse(&format!(
+            r#"<fmiModelDescription fmiVersion="2.0" modelName="M" guid="{{m}}">
+  <CoSimulation modelIdentifier="m"/>
+  <ModelVariables>
+    <ScalarVariable name="u" valueReference="0" causality="input"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="y" valueReference="1" causality="output"><Real/></ScalarVariable>
+    {params}
+  </ModelVariables>
+</fmiModelDescription>"#
+        ))
+        .unwrap()
+    }
+
+    fn rig(extra: &str) -> Rig {
+        let yaml = format!(
+            "fmu: vendor.fmu\nsample_rate: 10\nrecord_length: 8\ndrive:\n  - {{ name: x, variable: u, limits: {{ peak: 1 }} }}\nresponse:\n  - {{ name: y, variable: y }}\n{extra}"
+        );
+        Rig::parse(Path::new("rigs/vendor.yaml"), &yaml).unwrap()
+    }
+
+    const MASS: &str = r#"<ScalarVariable name="mass" valueReference="2" causality="parameter" variability="fixed"><Real start="80" unit="kg"/></ScalarVariable>
+    <ScalarVariable name="k" valueReference="3" causality="parameter" variability="fixed"><Real start="1000" unit="N/m"/></ScalarVariable>"#;
+
+    #[test]
+    fn the_fmus_own_mass_parameter_is_found_and_named() {
+        let md = md(MASS);
+        assert_eq!(mass_parameter(&md).map(|v| v.name.as_str()), Some("mass"));
+        assert_eq!(rig_mass(&rig(""), &md), Some(80.0));
+        assert_eq!(rig_mass(&rig("parameters: { mass: 90 }\n"), &md), Some(90.0));
+        assert_eq!(rig_mass(&rig("mass: 75\n"), &md), Some(75.0));
+        let hint = mass_hint(&rig("parameters: { mass: 0 }\n"), &md);
+        assert!(hint.contains("mass parameter 'mass'") && hint.contains("rigs/vendor.yaml"), "{hint}");
+        // by unit alone, when the name says nothing
+        let md2 = self::md(r#"<ScalarVariable name="load" valueReference="2" causality="parameter" variability="fixed"><Real start="5" unit="kg"/></ScalarVariable>"#);
+        assert_eq!(mass_parameter(&md2).map(|v| v.name.as_str()), Some("load"));
+    }
+
+    #[test]
+    fn without_a_mass_parameter_the_hint_asks_for_the_study_setting() {
+        let md = md(r#"<ScalarVariable name="k" valueReference="3" causality="parameter" variability="fixed"><Real start="1000" unit="N/m"/></ScalarVariable>"#);
+        assert_eq!(mass_parameter(&md).map(|v| v.name.as_str()), None);
+        assert_eq!(rig_mass(&rig(""), &md), None);
+        let hint = mass_hint(&rig(""), &md);
+        assert!(hint.contains("vendor.fmu has no mass parameter") && hint.contains("`mass: <kg>`"), "{hint}");
+        assert_eq!(rig_mass(&rig("mass: 12.5\n"), &md), Some(12.5));
+    }
+}
