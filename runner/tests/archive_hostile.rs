@@ -39,11 +39,11 @@ fn lying_zip_bomb_stops_at_once_in_bounded_memory() {
     let path = dir.path().join("bomb.fmu");
     write_raw_zip(
         &path,
-        &[model_description(), RawEntry::stored("binaries/linux64/probe.so", b"ELF"), RawEntry::zeros(
-            "resources/table.bin",
-            2 * GIB,
-            4096,
-        )],
+        &[
+            model_description(),
+            RawEntry::stored("binaries/linux64/probe.so", b"ELF"),
+            RawEntry::zeros("resources/table.bin", 2 * GIB, 4096),
+        ],
     );
     let start = Instant::now();
     let err = open_error(&path);

@@ -45,10 +45,16 @@ fn init_fill_and_simulate(plant: &str, drives: &[&str], responses: &[&str]) {
     assert_fails(
         &runner(&simulate),
         1,
-        &[&format!("{plant}.yaml"), &format!("drive '{first}' limits.peak"), &format!("drive '{first}' limits.rate"), "FILL_IN"],
+        &[
+            &format!("{plant}.yaml"),
+            &format!("drive '{first}' limits.peak"),
+            &format!("drive '{first}' limits.rate"),
+            "FILL_IN",
+        ],
     );
 
-    std::fs::write(&rig, skeleton.replace("peak: FILL_IN", "peak: 1.0").replace("rate: FILL_IN", "rate: 100.0")).unwrap();
+    std::fs::write(&rig, skeleton.replace("peak: FILL_IN", "peak: 1.0").replace("rate: FILL_IN", "rate: 100.0"))
+        .unwrap();
     succeed(runner(&simulate));
     let header = text(&std::fs::read(&out).unwrap()).lines().next().unwrap().to_owned();
     for r in responses {

@@ -11,21 +11,15 @@ use support::{Xml, compile_probe, write_zip};
 fn hyphenated_model_identifier_and_xsi_attributes_load_with_a_warning() {
     let dir = tempfile::tempdir().unwrap();
     let so = compile_probe(dir.path(), &[]);
-    let xml = Xml::default()
-        .render()
-        .replace("modelIdentifier=\"probe\"", "modelIdentifier=\"probe-rig.v2\"")
-        .replace(
-            "<fmiModelDescription ",
-            "<fmiModelDescription xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" \
+    let xml = Xml::default().render().replace("modelIdentifier=\"probe\"", "modelIdentifier=\"probe-rig.v2\"").replace(
+        "<fmiModelDescription ",
+        "<fmiModelDescription xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" \
              xsi:noNamespaceSchemaLocation=\"fmi2ModelDescription.xsd\" ",
-        );
+    );
     let path = dir.path().join("vendor.fmu");
     write_zip(
         &path,
-        &[
-            ("modelDescription.xml", xml.into_bytes()),
-            ("binaries/linux64/probe-rig.v2.so", std::fs::read(so).unwrap()),
-        ],
+        &[("modelDescription.xml", xml.into_bytes()), ("binaries/linux64/probe-rig.v2.so", std::fs::read(so).unwrap())],
     );
     let fmu = Fmu::open(&path).unwrap_or_else(|e| panic!("{e}"));
     let md = fmu.description();

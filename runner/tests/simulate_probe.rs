@@ -193,9 +193,13 @@ fn unknown_variables_list_candidates_and_suggest() {
     let dir = tempfile::tempdir().unwrap();
     probe_fmu(dir.path(), "probe.fmu", &Xml::default(), &[]);
     let err = FmuSystem::from_rig_file(&probe_rig(dir.path(), "probe.fmu", &["ecko"], "")).err().unwrap().to_string();
-    for part in
-        ["probe.fmu.yaml", "response channel 'ecko'", "does not exist", "Real outputs are: echo, integral, steps", "did you mean 'echo'?"]
-    {
+    for part in [
+        "probe.fmu.yaml",
+        "response channel 'ecko'",
+        "does not exist",
+        "Real outputs are: echo, integral, steps",
+        "did you mean 'echo'?",
+    ] {
         assert!(err.contains(part), "{err} lacks {part}");
     }
     let err = FmuSystem::from_rig_file(&probe_rig(dir.path(), "probe.fmu", &["echo"], "parameters: { gian: 2 }\n"))

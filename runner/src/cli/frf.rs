@@ -13,8 +13,8 @@ use crate::plot::frf::write_svg;
 use crate::signal::{Band, MeasurementNoise, RandomSpec};
 use crate::simulate::FmuSystem;
 use crate::study::{
-    DuffingLinear, MimoChannel, frf_fit_rows, ill_conditioned_raw_bins, mass_hint, measure_frf_matrix, rig_mass, text_table,
-    write_frf_matrix_csv, write_frf_matrix_svg,
+    DuffingLinear, MimoChannel, frf_fit_rows, ill_conditioned_raw_bins, mass_hint, measure_frf_matrix, rig_mass,
+    text_table, write_frf_matrix_csv, write_frf_matrix_svg,
 };
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]

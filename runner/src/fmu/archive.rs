@@ -69,7 +69,7 @@ fn parse_size(text: &str) -> Option<u64> {
 /// Human-readable bytes for messages: `1 GiB`, `64 MiB`, `1500 bytes`.
 fn bytes(n: u64) -> String {
     for (shift, unit) in [(30, "GiB"), (20, "MiB"), (10, "KiB")] {
-        if n >= 1 << shift && n % (1 << shift) == 0 {
+        if n >= 1 << shift && n & ((1 << shift) - 1) == 0 {
             return format!("{} {unit}", n >> shift);
         }
     }
@@ -338,13 +338,19 @@ mod tests {
         let path = dir.path().join("bomb.fmu");
         write_raw_zip(
             &path,
-            &[RawEntry::stored("modelDescription.xml", b"<x/>"), RawEntry::zeros("resources/zeros.bin", 256 * MIB, 4096)],
+            &[
+                RawEntry::stored("modelDescription.xml", b"<x/>"),
+                RawEntry::zeros("resources/zeros.bin", 256 * MIB, 4096),
+            ],
         );
         let mut archive = Archive::open_with(&path, limits(MIB)).unwrap();
         let out = dir.path().join("out");
         std::fs::create_dir(&out).unwrap();
         let err = archive.extract_to(&out).unwrap_err();
-        assert!(err.contains("'resources/zeros.bin' inflates to more than the 4096 bytes its header declares"), "{err}");
+        assert!(
+            err.contains("'resources/zeros.bin' inflates to more than the 4096 bytes its header declares"),
+            "{err}"
+        );
         let written = disk_usage(&out);
         assert!(written <= 4096 + 4 + 1, "{written} bytes written");
     }

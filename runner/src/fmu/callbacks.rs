@@ -80,7 +80,12 @@ pub struct LogSink {
 
 impl LogSink {
     pub fn new(fmu: &str, echo: bool) -> LogSink {
-        LogSink { fmu: fmu.to_owned(), echo, calls: AtomicU64::new(0), recent: Mutex::new(VecDeque::with_capacity(RECENT)) }
+        LogSink {
+            fmu: fmu.to_owned(),
+            echo,
+            calls: AtomicU64::new(0),
+            recent: Mutex::new(VecDeque::with_capacity(RECENT)),
+        }
     }
 
     /// Marks the end of one FMI call: what is logged from now on belongs to the next.

@@ -200,9 +200,9 @@ impl<'a, 'input> Attrs<'a, 'input> {
     fn parse<T>(&self, name: &str, kind: &str, parse: impl Fn(&str) -> Option<T>) -> Result<Option<T>, String> {
         match self.text(name) {
             None => Ok(None),
-            Some(text) => parse(text.trim()).map(Some).ok_or_else(|| {
-                format!("{}: {name}=\"{text}\" is not {kind}", describe(self.doc, self.node))
-            }),
+            Some(text) => parse(text.trim())
+                .map(Some)
+                .ok_or_else(|| format!("{}: {name}=\"{text}\" is not {kind}", describe(self.doc, self.node))),
         }
     }
 
@@ -242,7 +242,10 @@ impl ModelDescription {
         let doc = Document::parse(xml).map_err(|e| format!("{INVALID}: not well-formed XML: {e}"))?;
         let root = doc.root_element();
         if root.tag_name().name() != schema::ROOT.name {
-            return Err(format!("{INVALID}: the root element is <{}>, not <fmiModelDescription>", root.tag_name().name()));
+            return Err(format!(
+                "{INVALID}: the root element is <{}>, not <fmiModelDescription>",
+                root.tag_name().name()
+            ));
         }
         let ns = root.tag_name().namespace();
         let a = Attrs { doc: &doc, node: root };
@@ -252,7 +255,8 @@ impl ModelDescription {
         }
         let child = |name: &str| root.children().find(|c| is_fmi(*c, ns) && c.tag_name().name() == name);
         let Some(cs) = child("CoSimulation") else {
-            let kind = if child("ModelExchange").is_some() { "is Model Exchange only" } else { "declares no interface" };
+            let kind =
+                if child("ModelExchange").is_some() { "is Model Exchange only" } else { "declares no interface" };
             return Err(format!("the FMU {kind}; the runner needs FMI 2.0 Co-Simulation (no <CoSimulation> element)"));
         };
         let mut warnings = schema::unknown_parts(&doc);
@@ -332,8 +336,8 @@ fn check_model_identifier(id: &str, warnings: &mut Vec<String>) -> Result<(), St
     if id.is_empty() || id.contains(['/', '\\', '\0']) || id.starts_with('.') {
         return Err(format!("CoSimulation modelIdentifier \"{id}\" cannot name a binary file"));
     }
-    let c_identifier = id.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
-        && !id.starts_with(|c: char| c.is_ascii_digit());
+    let c_identifier =
+        id.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') && !id.starts_with(|c: char| c.is_ascii_digit());
     if !c_identifier {
         warnings.push(format!(
             "CoSimulation modelIdentifier \"{id}\" is not a C identifier, as the standard requires; \

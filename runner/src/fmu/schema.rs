@@ -111,11 +111,18 @@ const VAR_REAL: Element = element(
 const VAR_INTEGER: Element = element("Integer", &["declaredType", "quantity", "min", "max", "start"], &[]);
 const VAR_BOOLEAN: Element = element("Boolean", &["declaredType", "start"], &[]);
 const VAR_STRING: Element = element("String", &["declaredType", "start"], &[]);
-const VAR_ENUMERATION: Element =
-    element("Enumeration", &["declaredType", "quantity", "min", "max", "start"], &[]);
+const VAR_ENUMERATION: Element = element("Enumeration", &["declaredType", "quantity", "min", "max", "start"], &[]);
 const SCALAR_VARIABLE: Element = element(
     "ScalarVariable",
-    &["name", "valueReference", "description", "causality", "variability", "initial", "canHandleMultipleSetPerTimeInstant"],
+    &[
+        "name",
+        "valueReference",
+        "description",
+        "causality",
+        "variability",
+        "initial",
+        "canHandleMultipleSetPerTimeInstant",
+    ],
     &[&VAR_REAL, &VAR_INTEGER, &VAR_BOOLEAN, &VAR_STRING, &VAR_ENUMERATION, &ANNOTATIONS],
 );
 const MODEL_VARIABLES: Element = element("ModelVariables", &[], &[&SCALAR_VARIABLE]);
@@ -171,7 +178,8 @@ pub fn unknown_parts(doc: &roxmltree::Document) -> Vec<String> {
     let mut by_line: Vec<(u32, String)> = found
         .into_iter()
         .map(|(what, (count, line))| {
-            let times = if count > 1 { format!(" ({count} times, first on line {line})") } else { format!(" (line {line})") };
+            let times =
+                if count > 1 { format!(" ({count} times, first on line {line})") } else { format!(" (line {line})") };
             (line, format!("{what}{times} is not part of the FMI 2.0 schema; ignored"))
         })
         .collect();

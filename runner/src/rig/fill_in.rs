@@ -38,14 +38,22 @@ pub fn refuse_markers(path: &Path, text: &str) -> Result<()> {
 /// The path of every marker below `value`: `sample_rate`, `drive 'x' limits.peak`.
 fn collect(value: &Value, path: String, out: &mut Vec<String>) {
     match value {
-        Value::String(s) if s.trim() == MARKER => out.push(if path.is_empty() { "(the whole file)".into() } else { path }),
+        Value::String(s) if s.trim() == MARKER => {
+            out.push(if path.is_empty() { "(the whole file)".into() } else { path })
+        }
         Value::Mapping(map) => {
             for (key, v) in map {
                 let key = match key {
                     Value::String(k) => k.clone(),
                     other => serde_yaml::to_string(other).unwrap_or_default().trim().to_owned(),
                 };
-                let sub = if path.is_empty() { key } else if path.ends_with('\'') { format!("{path} {key}") } else { format!("{path}.{key}") };
+                let sub = if path.is_empty() {
+                    key
+                } else if path.ends_with('\'') {
+                    format!("{path} {key}")
+                } else {
+                    format!("{path}.{key}")
+                };
                 collect(v, sub, out);
             }
         }
@@ -74,7 +82,11 @@ mod tests {
             panic!("accepted")
         };
         assert_eq!(line, Some(3));
-        assert!(message.contains("these fields still say FILL_IN: sample_rate, drive 'x' limits.peak, drive 'x' limits.rate"), "{message}");
+        assert!(
+            message
+                .contains("these fields still say FILL_IN: sample_rate, drive 'x' limits.peak, drive 'x' limits.rate"),
+            "{message}"
+        );
         assert!(refuse_markers(Path::new("r.yaml"), "fmu: a.fmu\nsample_rate: 64\n").is_ok());
     }
 }

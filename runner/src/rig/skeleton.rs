@@ -17,7 +17,11 @@ const DEFAULT_RECORD_LENGTH: usize = 2048;
 pub fn skeleton(md: &ModelDescription, fmu: &str) -> String {
     let mut s = String::new();
     let w = &mut s;
-    let _ = writeln!(w, "# Rig file for {} ({fmu}), written by `runner init` from its modelDescription.xml.", md.model_name);
+    let _ = writeln!(
+        w,
+        "# Rig file for {} ({fmu}), written by `runner init` from its modelDescription.xml.",
+        md.model_name
+    );
     if let Some(tool) = &md.generation_tool {
         let _ = writeln!(w, "# The FMU was exported by {}.", one_line(tool));
     }
@@ -29,7 +33,11 @@ pub fn skeleton(md: &ModelDescription, fmu: &str) -> String {
     let rate = experiment.step_size.filter(|h| *h > 0.0 && h.is_finite()).map(|h| 1.0 / h);
     match rate {
         Some(fs) => {
-            let _ = writeln!(w, "# Hz, from the FMU's default step size ({} s); the rig's own rate if it differs.", number(1.0 / fs));
+            let _ = writeln!(
+                w,
+                "# Hz, from the FMU's default step size ({} s); the rig's own rate if it differs.",
+                number(1.0 / fs)
+            );
             let _ = writeln!(w, "sample_rate: {}", number(fs));
         }
         None => {
@@ -61,7 +69,10 @@ pub fn skeleton(md: &ModelDescription, fmu: &str) -> String {
 
     let real = |v: &&Variable| matches!(v.value, Value::Real(_));
     let inputs: Vec<&Variable> = md.with_causality(Causality::Input).filter(real).collect();
-    let _ = writeln!(w, "\n# Drive candidates: every Real input of the FMU. Keep the ones the rig drives, delete the rest.");
+    let _ = writeln!(
+        w,
+        "\n# Drive candidates: every Real input of the FMU. Keep the ones the rig drives, delete the rest."
+    );
     let _ = writeln!(
         w,
         "# limits: the actuator's stroke (peak, in the channel's unit) and speed (rate, unit per second);\n\
@@ -84,7 +95,8 @@ pub fn skeleton(md: &ModelDescription, fmu: &str) -> String {
     not_usable(w, md, Causality::Input, "drives");
 
     let outputs: Vec<&Variable> = md.with_causality(Causality::Output).filter(real).collect();
-    let _ = writeln!(w, "\n# Response candidates: every Real output of the FMU. Delete those the rig does not measure.");
+    let _ =
+        writeln!(w, "\n# Response candidates: every Real output of the FMU. Delete those the rig does not measure.");
     if outputs.is_empty() {
         let _ = writeln!(w, "# The FMU has no Real output: a rig needs at least one.\nresponse: {MARKER}");
     } else {
@@ -99,7 +111,10 @@ pub fn skeleton(md: &ModelDescription, fmu: &str) -> String {
 
     let params: Vec<&Variable> = md.with_causality(Causality::Parameter).collect();
     let settable: Vec<(&Variable, String)> = params.iter().filter_map(|v| Some((*v, start(&v.value)?))).collect();
-    let _ = writeln!(w, "\n# Parameters, at the FMU's start values; set before initialisation. Edit, or delete to keep the FMU's value.");
+    let _ = writeln!(
+        w,
+        "\n# Parameters, at the FMU's start values; set before initialisation. Edit, or delete to keep the FMU's value."
+    );
     if settable.is_empty() {
         let _ = writeln!(w, "parameters: {{}}");
     } else {
@@ -114,7 +129,18 @@ pub fn skeleton(md: &ModelDescription, fmu: &str) -> String {
     let other: Vec<String> = params
         .iter()
         .filter(|v| start(&v.value).is_none())
-        .map(|v| format!("{} ({}{})", v.name, v.value.type_name(), if matches!(v.value, Value::Real(None) | Value::Integer(None) | Value::Boolean(None)) { ", no start value" } else { "" }))
+        .map(|v| {
+            format!(
+                "{} ({}{})",
+                v.name,
+                v.value.type_name(),
+                if matches!(v.value, Value::Real(None) | Value::Integer(None) | Value::Boolean(None)) {
+                    ", no start value"
+                } else {
+                    ""
+                }
+            )
+        })
         .collect();
     if !other.is_empty() {
         let _ = writeln!(w, "# Not settable from a rig file: {}.", other.join(", "));
@@ -177,11 +203,7 @@ fn scalar(text: &str) -> String {
     let plain = starts_well
         && text.chars().all(|c| c.is_ascii_alphanumeric() || "_.-/".contains(c))
         && ![".inf", ".nan", "true", "false", "null", "yes", "no", "on", "off"].contains(&text.to_lowercase().as_str());
-    if plain {
-        text.to_owned()
-    } else {
-        format!("\"{}\"", text.replace('\\', "\\\\").replace('"', "\\\""))
-    }
+    if plain { text.to_owned() } else { format!("\"{}\"", text.replace('\\', "\\\\").replace('"', "\\\"")) }
 }
 
 fn one_line(text: &str) -> String {
@@ -213,7 +235,10 @@ mod tests {
         let md = ModelDescription::parse(XML).unwrap();
         let text = skeleton(&md, "vendor.fmu");
         assert!(text.contains("sample_rate: FILL_IN"), "{text}");
-        assert!(text.contains("  # Actuator force\n  - name: \"force[1]\"\n    variable: \"force[1]\"\n    unit: N\n"), "{text}");
+        assert!(
+            text.contains("  # Actuator force\n  - name: \"force[1]\"\n    variable: \"force[1]\"\n    unit: N\n"),
+            "{text}"
+        );
         assert!(text.contains("Not usable as drives (only Real inputs are): mode (Integer)."), "{text}");
         assert!(text.contains("  - { name: y, variable: y, unit: \"1\" }"), "{text}");
         assert!(text.contains("Not settable from a rig file: label (String)."), "{text}");

@@ -42,10 +42,7 @@ pub fn mass_parameter(md: &ModelDescription) -> Option<&Variable> {
 
 /// The moving mass of the rig, if the rig file gives it or the FMU has a mass parameter.
 pub fn rig_mass(rig: &Rig, md: &ModelDescription) -> Option<f64> {
-    rig.config
-        .mass
-        .or_else(|| parameter(rig, md, &mass_parameter(md)?.name))
-        .filter(|m| *m > 0.0 && m.is_finite())
+    rig.config.mass.or_else(|| parameter(rig, md, &mass_parameter(md)?.name)).filter(|m| *m > 0.0 && m.is_finite())
 }
 
 /// What to do when [`rig_mass`] is `None`, in the FMU's own terms.
@@ -105,13 +102,17 @@ mod tests {
         let hint = mass_hint(&rig("parameters: { mass: 0 }\n"), &md);
         assert!(hint.contains("mass parameter 'mass'") && hint.contains("rigs/vendor.yaml"), "{hint}");
         // by unit alone, when the name says nothing
-        let md2 = self::md(r#"<ScalarVariable name="load" valueReference="2" causality="parameter" variability="fixed"><Real start="5" unit="kg"/></ScalarVariable>"#);
+        let md2 = self::md(
+            r#"<ScalarVariable name="load" valueReference="2" causality="parameter" variability="fixed"><Real start="5" unit="kg"/></ScalarVariable>"#,
+        );
         assert_eq!(mass_parameter(&md2).map(|v| v.name.as_str()), Some("load"));
     }
 
     #[test]
     fn without_a_mass_parameter_the_hint_asks_for_the_study_setting() {
-        let md = md(r#"<ScalarVariable name="k" valueReference="3" causality="parameter" variability="fixed"><Real start="1000" unit="N/m"/></ScalarVariable>"#);
+        let md = md(
+            r#"<ScalarVariable name="k" valueReference="3" causality="parameter" variability="fixed"><Real start="1000" unit="N/m"/></ScalarVariable>"#,
+        );
         assert_eq!(mass_parameter(&md).map(|v| v.name.as_str()), None);
         assert_eq!(rig_mass(&rig(""), &md), None);
         let hint = mass_hint(&rig(""), &md);

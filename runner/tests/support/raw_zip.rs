@@ -31,7 +31,14 @@ impl RawEntry {
 
     /// A deflate entry inflating to `actual` zero bytes whose headers declare `declared`.
     pub fn zeros(name: &str, actual: u64, declared: u32) -> RawEntry {
-        RawEntry { name: name.into(), method: 8, flags: 0, data: deflate_zeros(actual), crc: 0, declared_size: declared }
+        RawEntry {
+            name: name.into(),
+            method: 8,
+            flags: 0,
+            data: deflate_zeros(actual),
+            crc: 0,
+            declared_size: declared,
+        }
     }
 }
 
