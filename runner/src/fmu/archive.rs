@@ -136,8 +136,8 @@ impl Archive {
         self.zip.index_for_name(name).is_some()
     }
 
-    /// The text of one entry (the model description), read with its own size cap.
-    pub fn read_text(&mut self, name: &str) -> Result<String, String> {
+    /// The bytes of one entry (the model description), read with its own size cap.
+    pub fn read_small(&mut self, name: &str) -> Result<Vec<u8>, String> {
         let cap = self.limits.xml_bytes;
         let mut entry = self.zip.by_name(name).map_err(|_| format!("archive has no {name} at its root"))?;
         let declared = entry.size();
@@ -153,7 +153,7 @@ impl Archive {
         if buf.len() as u64 > declared {
             return Err(inflates_beyond(name, declared));
         }
-        String::from_utf8(buf).map_err(|e| format!("{name} is not UTF-8 (FMI requires it): {e}"))
+        Ok(buf)
     }
 
     /// Extracts every entry below `dir` (the names were checked in [`Archive::open_with`]).
@@ -382,11 +382,11 @@ mod tests {
         let mut xml = RawEntry::zeros(MODEL_DESCRIPTION, 2 * MIB, 2 * MIB as u32);
         xml.crc = raw_zip_crc_of_zeros(2 * MIB);
         write_raw_zip(&honest, &[xml]);
-        let err = Archive::open_with(&honest, limits(4 * MIB)).unwrap().read_text(MODEL_DESCRIPTION).unwrap_err();
+        let err = Archive::open_with(&honest, limits(4 * MIB)).unwrap().read_small(MODEL_DESCRIPTION).unwrap_err();
         assert!(err.contains("modelDescription.xml is 2097152 bytes, more than the 1 MiB allowed"), "{err}");
         let lying = dir.path().join("lying.fmu");
         write_raw_zip(&lying, &[RawEntry::zeros(MODEL_DESCRIPTION, 64 * MIB, 100)]);
-        let err = Archive::open_with(&lying, limits(4 * MIB)).unwrap().read_text(MODEL_DESCRIPTION).unwrap_err();
+        let err = Archive::open_with(&lying, limits(4 * MIB)).unwrap().read_small(MODEL_DESCRIPTION).unwrap_err();
         assert!(err.contains("inflates to more than the 100 bytes"), "{err}");
     }
 

@@ -236,6 +236,35 @@ impl<'a, 'input> Attrs<'a, 'input> {
 }
 
 impl ModelDescription {
+    /// [`ModelDescription::parse`] of the file's bytes. FMI requires UTF-8, but some exporters
+    /// write ISO-8859-1 and say so in the XML declaration, which XML parsers such as fmpy's
+    /// honour: such a file is decoded, with a warning.
+    pub fn parse_bytes(bytes: &[u8]) -> Result<ModelDescription, String> {
+        match std::str::from_utf8(bytes) {
+            Ok(xml) => ModelDescription::parse(xml),
+            Err(e) => {
+                let head = String::from_utf8_lossy(&bytes[..bytes.len().min(256)]).to_lowercase();
+                let declaration = head.split("?>").next().unwrap_or("");
+                let latin1 = ["iso-8859-1", "iso8859-1", "latin1", "latin-1"].iter().any(|e| {
+                    declaration.contains(&format!("encoding=\"{e}\""))
+                        || declaration.contains(&format!("encoding='{e}'"))
+                });
+                if !latin1 {
+                    return Err(format!(
+                        "modelDescription.xml is not UTF-8, as FMI requires, and declares no ISO-8859-1 encoding: {e}"
+                    ));
+                }
+                let text: String = bytes.iter().map(|&b| char::from(b)).collect();
+                let mut md = ModelDescription::parse(&text)?;
+                md.warnings.insert(
+                    0,
+                    "modelDescription.xml is ISO-8859-1, not UTF-8 as FMI requires; decoded as declared".into(),
+                );
+                Ok(md)
+            }
+        }
+    }
+
     /// Parses and checks (see the module comment); warnings are in [`ModelDescription::warnings`].
     pub fn parse(xml: &str) -> Result<ModelDescription, String> {
         let xml = xml.strip_prefix('\u{feff}').unwrap_or(xml);
@@ -600,6 +629,20 @@ mod tests {
                 "element <Extras> (line 11) is not part of the FMI 2.0 schema; ignored",
             ]
         );
+    }
+
+    #[test]
+    fn iso_8859_1_is_decoded_when_declared() {
+        let latin1 = |xml: &str| -> Vec<u8> { xml.chars().map(|c| c as u32 as u8).collect() };
+        let xml = XML
+            .replace("UTF-8", "ISO-8859-1")
+            .replace("description=\"", "description=\"")
+            .replace("generationTool=\"hand\"", "generationTool=\"h\u{e9}\"");
+        let md = ModelDescription::parse_bytes(&latin1(&xml)).unwrap();
+        assert_eq!(md.generation_tool.as_deref(), Some("h\u{e9}"));
+        assert!(md.warnings[0].contains("ISO-8859-1"), "{:?}", md.warnings);
+        let undeclared = latin1(&XML.replace("generationTool=\"hand\"", "generationTool=\"h\u{e9}\""));
+        assert!(ModelDescription::parse_bytes(&undeclared).unwrap_err().contains("not UTF-8"));
     }
 
     #[test]

@@ -35,8 +35,8 @@ pub struct Inspection {
 pub fn inspect(path: &Path) -> Result<Inspection> {
     let import = |message: String| Error::Import { path: path.to_owned(), message };
     let mut archive = Archive::open(path).map_err(import)?;
-    let xml = archive.read_text(MODEL_DESCRIPTION).map_err(import)?;
-    let description = ModelDescription::parse(&xml).map_err(import)?;
+    let xml = archive.read_small(MODEL_DESCRIPTION).map_err(import)?;
+    let description = ModelDescription::parse_bytes(&xml).map_err(import)?;
     let binaries =
         archive.names().filter(|n| n.starts_with("binaries/") && !n.ends_with('/')).map(str::to_owned).collect();
     Ok(Inspection { description, binaries })
@@ -53,8 +53,8 @@ impl Fmu {
     pub fn open(path: &Path) -> Result<Fmu> {
         let import = |message: String| Error::Import { path: path.to_owned(), message };
         let mut archive = Archive::open(path).map_err(import)?;
-        let xml = archive.read_text(MODEL_DESCRIPTION).map_err(import)?;
-        let description = ModelDescription::parse(&xml).map_err(import)?;
+        let xml = archive.read_small(MODEL_DESCRIPTION).map_err(import)?;
+        let description = ModelDescription::parse_bytes(&xml).map_err(import)?;
         if log_verbosity() > LogVerbosity::Quiet {
             for warning in &description.warnings {
                 eprintln!("warning: FMU '{}': {warning}", path.display());
