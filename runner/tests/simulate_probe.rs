@@ -132,6 +132,22 @@ fn fmi2_error_at_step_k_names_fmu_function_and_time() {
     assert!(sys.run(&[sine(1.0, 0.0)], RunMode::Transient).is_err());
 }
 
+/// The probe logs "instantiated probe" (fmi2OK) at instantiation; a failure that logs nothing
+/// must not quote that unrelated line as if it explained the failure.
+#[test]
+fn a_silent_discard_quotes_nothing_from_earlier_calls() {
+    let (_dir, mut sys) = system(
+        &Xml::default(),
+        "parameters: { error_step: 4 }\n",
+        &["PROBE_FAIL_STATUS=fmi2Discard", "PROBE_SILENT_FAILURE"],
+    );
+    let err = sys.run(&[sine(1.0, 0.0)], RunMode::Transient).unwrap_err();
+    let Error::Fmu { function, message, .. } = &err else { panic!("expected an FMU error, got {err}") };
+    assert_eq!(function, "fmi2DoStep", "{err}");
+    assert!(message.contains("returned fmi2Discard"), "{message}");
+    assert!(!message.contains("instantiated") && !message.contains("FMU log"), "{message}");
+}
+
 #[test]
 fn after_fmi2_fatal_the_instance_is_replaced_not_reset() {
     let (_dir, mut sys) = system(&Xml::default(), "parameters: { error_step: 3 }\n", &["PROBE_FAIL_STATUS=fmi2Fatal"]);
@@ -177,9 +193,13 @@ fn unknown_variables_list_candidates_and_suggest() {
     let dir = tempfile::tempdir().unwrap();
     probe_fmu(dir.path(), "probe.fmu", &Xml::default(), &[]);
     let err = FmuSystem::from_rig_file(&probe_rig(dir.path(), "probe.fmu", &["ecko"], "")).err().unwrap().to_string();
-    for part in
-        ["probe.fmu.yaml", "response channel 'ecko'", "does not exist", "echo, integral, steps", "did you mean 'echo'?"]
-    {
+    for part in [
+        "probe.fmu.yaml",
+        "response channel 'ecko'",
+        "does not exist",
+        "Real outputs are: echo, integral, steps",
+        "did you mean 'echo'?",
+    ] {
         assert!(err.contains(part), "{err} lacks {part}");
     }
     let err = FmuSystem::from_rig_file(&probe_rig(dir.path(), "probe.fmu", &["echo"], "parameters: { gian: 2 }\n"))
@@ -188,7 +208,7 @@ fn unknown_variables_list_candidates_and_suggest() {
         .to_string();
     assert!(err.contains("parameter 'gian'") && err.contains("did you mean 'gain'?"), "{err}");
     let err = FmuSystem::from_rig_file(&probe_rig(dir.path(), "probe.fmu", &["u"], "")).err().unwrap().to_string();
-    assert!(err.contains("is a input Real variable, not a Real output"), "{err}");
+    assert!(err.contains("is a Real input, not a Real output"), "{err}");
 }
 
 #[test]

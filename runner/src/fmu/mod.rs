@@ -15,6 +15,7 @@ mod ffi;
 mod import;
 #[allow(unsafe_code)]
 mod instance;
+mod schema;
 
 pub use binding::REQUIRED as REQUIRED_FUNCTIONS;
 pub use callbacks::{LogVerbosity, log_verbosity, set_log_verbosity};

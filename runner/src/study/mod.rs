@@ -17,6 +17,7 @@
 //! bundled Duffing oscillator.
 
 mod duffing;
+mod mass;
 mod method;
 mod mimo;
 mod report;
@@ -24,7 +25,8 @@ mod setup;
 mod tables;
 mod target;
 
-pub use duffing::{DuffingLinear, rig_mass};
+pub use duffing::DuffingLinear;
+pub use mass::{mass_hint, mass_parameter, rig_mass};
 pub use method::Method;
 pub use mimo::{
     BuiltMimoStrategy, INVERSE_ESTIMATE_CUTOFF, MimoChannel, MimoIdentification, MimoReport, MimoSetup,
