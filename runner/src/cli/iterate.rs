@@ -10,6 +10,7 @@ use clap::{Args, ValueEnum};
 
 use super::Mode;
 use super::args::{beside, channel, checked_band, parse_band, parse_degree, parse_window, positive, read_record};
+use super::exit::outcome_code;
 use super::progress::{RunProgress, spinner};
 use crate::error::{Error, Result};
 use crate::ident::{DegreeChoice, RecordSelection};
@@ -19,8 +20,8 @@ use crate::rpc3::{self, WriteOptions};
 use crate::signal::{Band, MeasurementNoise, rms};
 use crate::simulate::FmuSystem;
 use crate::study::{
-    DuffingLinear, IdentExcitation, IterationReport, Method, StudySetup, build_strategy, coefficient_rows,
-    convergence_rows, rig_mass, text_table, write_iteration_report,
+    DuffingLinear, IdentExcitation, IterationReport, Method, Settings, StudyInputs, StudySetup, build_strategy,
+    coefficient_rows, convergence_rows, rig_mass, study_manifest, text_table, write_iteration_report,
 };
 use crate::system::RunMode;
 use crate::time_history::{Channel, TimeHistory};
@@ -185,7 +186,8 @@ fn same_file(a: &Path, b: &Path) -> bool {
     matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
 }
 
-pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
+/// Runs the study and returns the exit code of its outcome ([`outcome_code`]).
+pub fn run(args: &IterateArgs, quiet: bool) -> Result<i32> {
     let mut system = FmuSystem::from_rig_file(&args.rig)?;
     let rig = system.rig().clone();
     let band = checked_band(args.band, &rig)?;
@@ -257,16 +259,6 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
         RecordArg::Reduced => RecordSelection::Trim { fraction: 0.1 },
     };
 
-    let what = if method == Method::Sysid {
-        "measuring the low-amplitude FRF and identifying the nonlinearity"
-    } else {
-        "measuring the FRF"
-    };
-    let progress = spinner(what, quiet);
-    let built = build_strategy(&mut system, n, &setup);
-    progress.finish_and_clear();
-    let mut built = built?;
-
     let mut config = IterationConfig::new(band, mode);
     config.gain = args.gain;
     config.gain_policy =
@@ -277,6 +269,18 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
     config.noise = noise;
     config.drive_limit = Some(drive_ch.limits.peak);
     config.out_dir = Some(args.out.clone());
+    begin_study(args, &system, std::slice::from_ref(&target), method.name(), &config, Settings::of_setup(&setup))?;
+
+    let what = if method == Method::Sysid {
+        "measuring the low-amplitude FRF and identifying the nonlinearity"
+    } else {
+        "measuring the FRF"
+    };
+    let progress = spinner(what, quiet);
+    let built = build_strategy(&mut system, n, &setup);
+    progress.finish_and_clear();
+    let mut built = built?;
+
     let bar = RunProgress::new(args.runs, quiet);
     let mut on_run = |r: &crate::iterate::RunRecord| bar.update(r);
     let outcome = if args.resume {
@@ -288,11 +292,16 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
     let outcome = outcome?;
 
     let drv = args.out.join("best_drive.drv");
-    let history = TimeHistory::new(
-        1.0 / fs,
-        vec![Channel::new(&drive_ch.name, drive_ch.unit.clone().unwrap_or_default(), outcome.best_drive.clone())],
-    )?;
-    let written = rpc3::write(&drv, &history, &WriteOptions::default())?;
+    let written = if outcome.improved() {
+        let history = TimeHistory::new(
+            1.0 / fs,
+            vec![Channel::new(&drive_ch.name, drive_ch.unit.clone().unwrap_or_default(), outcome.best_drive.clone())],
+        )?;
+        Some(rpc3::write(&drv, &history, &WriteOptions::default())?)
+    } else {
+        remove_stale(&drv)?;
+        None
+    };
 
     let md = system.fmu().description();
     let linear = DuffingLinear::of_rig(&rig, md);
@@ -361,8 +370,9 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
             window_s: args.window,
         },
     )?;
+    let code = outcome_code(&outcome.stop);
     if quiet {
-        return Ok(());
+        return Ok(code);
     }
     if let Some(id) = ident {
         if let Some(f) = id.frequency_hz {
@@ -378,21 +388,40 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<()> {
     println!("convergence ({}, λ = {}, {:?}):", outcome.strategy, args.gain, mode);
     let (h, rows) = convergence_rows(&outcome);
     print!("{}", text_table(&h, &rows));
-    println!(
-        "stopped: {:?}; best run {} at {:.4}%",
-        outcome.stop,
-        outcome.best_run,
-        100.0 * outcome.runs[outcome.best_run - 1].error
-    );
-    let ch = &written.channels[0];
-    println!(
-        "best drive -> {} (16-bit, scale {:.4e}, quantisation max {:.3e}, rms {:.3e} {})",
-        drv.display(),
-        ch.scale,
-        ch.max_abs_error,
-        ch.rms_error,
-        drive_ch.unit.as_deref().unwrap_or("")
-    );
-    println!("records -> {}; report -> {}", args.out.display(), report.display());
-    Ok(())
+    println!("{}", outcome.summary());
+    if let Some(written) = written {
+        let ch = &written.channels[0];
+        println!(
+            "best drive -> {} (16-bit, scale {:.4e}, quantisation max {:.3e}, rms {:.3e} {})",
+            drv.display(),
+            ch.scale,
+            ch.max_abs_error,
+            ch.rms_error,
+            drive_ch.unit.as_deref().unwrap_or("")
+        );
+    }
+    println!("records -> {}; report -> {}; exit code {code}", args.out.display(), report.display());
+    Ok(code)
+}
+
+/// Writes the study manifest into --out, or with --resume checks the stored one first.
+fn begin_study(
+    args: &IterateArgs,
+    system: &FmuSystem,
+    target: &[Vec<f64>],
+    method: &str,
+    config: &IterationConfig,
+    settings: Settings,
+) -> Result<()> {
+    let target_source = args.target.display().to_string();
+    let manifest = study_manifest(StudyInputs { system, target, target_source, method, config, settings })?;
+    manifest.begin(&args.out, args.resume, "--resume")
+}
+
+/// Removes a best drive an earlier study left in --out: this study has none.
+fn remove_stale(path: &Path) -> Result<()> {
+    match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(Error::io(path, e)),
+        _ => Ok(()),
+    }
 }

@@ -2,6 +2,7 @@
 
 mod args;
 mod convert;
+pub mod exit;
 mod frf;
 mod info;
 mod iterate;
@@ -14,15 +15,18 @@ use std::path::PathBuf;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
-use crate::error::{Error, Result};
+use crate::error::Result;
+pub use exit::exit_code;
 
 #[derive(Debug, Parser)]
 #[command(
     name = "runner",
     version,
     about = "Drive-file iteration for servo-hydraulic test rigs on FMI 2.0 co-simulation FMUs",
-    after_help = "Exit codes: 0 success, 1 bad input (rig file, drive file, FMU archive, argument), \
-                  2 usage error, 3 the FMU failed during simulation, 4 numerical failure."
+    after_help = "Exit codes: 0 success (iterate: the tolerance was reached), 1 bad input (rig file, drive \
+                  file, FMU archive, argument, a resume that does not match the study's manifest), 2 usage \
+                  error, 3 the FMU failed, 4 numerical failure; iterate also: 5 runs used up without reaching \
+                  the tolerance, 6 stopped by the divergence guard, 7 the rig refused a drive."
 )]
 pub struct Cli {
     /// Print only errors and runner warnings: no summary lines, progress bars or FMU log messages.
@@ -88,8 +92,9 @@ pub enum Mode {
     Periodic,
 }
 
-/// Runs a parsed command; output goes to stdout.
-pub fn run(cli: Cli) -> Result<()> {
+/// Runs a parsed command; output goes to stdout. Returns the exit code of a command that ran
+/// (see [`exit`]): 0, or `iterate`'s outcome.
+pub fn run(cli: Cli) -> Result<i32> {
     use crate::fmu::{LogVerbosity, set_log_verbosity};
     set_log_verbosity(match (cli.quiet, cli.verbose) {
         (true, _) => LogVerbosity::Quiet,
@@ -97,28 +102,16 @@ pub fn run(cli: Cli) -> Result<()> {
         (false, 1) => LogVerbosity::All,
         (false, _) => LogVerbosity::Debug,
     });
+    let done = |r: Result<()>| r.map(|()| exit::SUCCESS);
     match cli.command {
-        Command::Info { fmu } => info::run(&fmu),
+        Command::Info { fmu } => done(info::run(&fmu)),
         Command::Simulate { rig, drive, out, mode, lead_in } => {
-            simulate::run(&rig, &drive, &out, mode, lead_in, cli.quiet)
+            done(simulate::run(&rig, &drive, &out, mode, lead_in, cli.quiet))
         }
-        Command::Frf(args) => frf::run(&args, cli.quiet),
-        Command::Target(args) => target::run(&args, cli.quiet),
+        Command::Frf(args) => done(frf::run(&args, cli.quiet)),
+        Command::Target(args) => done(target::run(&args, cli.quiet)),
         Command::Iterate(args) => iterate::run(&args, cli.quiet),
-        Command::Convert(args) => convert::run(&args, cli.quiet),
-        Command::Run { script, set, out } => run::run(&script, &set, out.as_deref(), cli.quiet),
-    }
-}
-
-/// The process exit code for an error (see the `--help` text).
-pub fn exit_code(error: &Error) -> i32 {
-    match error {
-        Error::Fmu { .. } => 3,
-        Error::Numeric(_) => 4,
-        Error::Import { .. }
-        | Error::Config { .. }
-        | Error::FileFormat { .. }
-        | Error::InvalidArgument(_)
-        | Error::Io { .. } => 1,
+        Command::Convert(args) => done(convert::run(&args, cli.quiet)),
+        Command::Run { script, set, out } => done(run::run(&script, &set, out.as_deref(), cli.quiet)),
     }
 }

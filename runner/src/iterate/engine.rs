@@ -87,6 +87,11 @@ pub enum StopReason {
     Diverged {
         growing_runs: usize,
     },
+    /// The rig refused a drive: its limits cannot be met (e.g. a periodic record's wrap beyond
+    /// the rate limit).
+    DriveRefused(String),
+    /// The FMU failed during a run (an FMI call failed or an output was not finite).
+    FmuFailed(String),
     /// A run or the next step failed numerically (non-finite response or step).
     Failed(String),
 }
@@ -396,6 +401,11 @@ impl<'a> Engine<'a> {
         if stored.is_empty()
             && let Some(files) = &self.files
         {
+            // A best drive left by an earlier study in this directory is not this study's.
+            let stale = files.best_drive();
+            if stale.exists() {
+                std::fs::remove_file(&stale).map_err(|e| Error::io(&stale, e))?;
+            }
             self.write_record(&files.target(), &self.columns.target, self.target, None)?;
             self.write_convergence()?;
         }
@@ -429,7 +439,10 @@ impl<'a> Engine<'a> {
                 // A drive the rig refuses (its limits cannot be met, e.g. a periodic record's
                 // wrap beyond the rate limit) ends a diverging iteration, keeping the best drive.
                 Err(Error::InvalidArgument(msg)) if self.best.is_some() => {
-                    return self.finish(StopReason::Failed(format!("run {run}: the rig refused the drive: {msg}")));
+                    return self.finish(StopReason::DriveRefused(format!("run {run}: {msg}")));
+                }
+                Err(e @ Error::Fmu { .. }) if self.best.is_some() => {
+                    return self.finish(StopReason::FmuFailed(format!("run {run}: {e}")));
                 }
                 Err(e) => return Err(e),
             };
@@ -506,7 +519,8 @@ impl<'a> Engine<'a> {
         self.strategy.observe(x, y)?;
         if self.best.as_ref().is_none_or(|b| error < b.error) {
             self.best = Some(Best { run, error, drive: x.to_vec(), response: y.to_vec() });
-            if let Some(files) = &self.files {
+            // Only a drive better than the zero drive (run 0, 100%) is a result worth a file.
+            if let Some(files) = self.files.as_ref().filter(|_| error < 1.0) {
                 self.write_record(&files.best_drive(), &self.columns.drive, x, None)?;
             }
         }

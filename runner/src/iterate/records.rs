@@ -8,7 +8,8 @@
 //! - `convergence.csv`: `run,error_percent[,true_error_percent]`, and with several response
 //!   channels `<channel>_error_percent` each; run 0 is the zero drive, whose response is zero, so
 //!   its error is 100% (the paper's tables start so).
-//! - `best_drive.csv`: the drive with the lowest measured error so far.
+//! - `best_drive.csv`: the drive with the lowest measured error so far, once a run beats the
+//!   zero drive (error below 100%); without such a run there is no file.
 //!
 //! Every file is written to a temporary name in the same directory and renamed into place.
 //! `convergence.csv` is written last for each run: it is the commit point that resume reads.

@@ -343,13 +343,9 @@ pub fn write_mimo_report(dir: &Path, r: &MimoReport) -> Result<PathBuf> {
     report.push(Block::Heading("Configuration".into())).push(Block::KeyValues(r.configuration.clone()));
     report.push(Block::Heading("Convergence".into()));
     report.push(Block::Paragraph(format!(
-        "{}: stopped by {:?} after {} runs; best run {} at {:.4}% error (rms over the response channels of \
-         their fractional errors).",
+        "{}: {} (Errors are rms over the response channels of their fractional errors.)",
         out.strategy,
-        out.stop,
-        out.runs.len(),
-        out.best_run,
-        100.0 * out.runs[out.best_run - 1].error
+        out.summary()
     )));
     let (header, rows) = mimo_convergence_rows(out, &response_names);
     report.push(Block::Table { caption: "fractional error per run, total and per channel".into(), header, rows });
@@ -408,7 +404,7 @@ pub fn write_mimo_report(dir: &Path, r: &MimoReport) -> Result<PathBuf> {
     report.push(Block::Heading("Time histories".into()));
     let duration = r.target[0].len() as f64 / r.sample_rate;
     let window = (r.window_s.0.min(duration), r.window_s.1.min(duration));
-    let achieved = format!("achieved (run {})", out.best_run);
+    let achieved = super::report::achieved_label(out.best_run, out.improved());
     for (c, channel) in r.responses.iter().enumerate() {
         let path = dir.join(channel_file("time_history_", c, channel.name));
         time_history::write_svg(

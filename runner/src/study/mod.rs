@@ -13,10 +13,14 @@
 //! Rigs with several drive or response channels use the MIMO counterparts in `mimo`
 //! ([`make_target_per_channel`], [`build_mimo_strategy`], [`write_mimo_report`]).
 //!
+//! Before the first run, [`study_manifest`] records the study's settings in the output
+//! directory, and a resume refuses any difference ([`Manifest::begin`]).
+//!
 //! [`DuffingLinear`] gives the analytic |H_lin| and the known mass when the rig's FMU is the
 //! bundled Duffing oscillator.
 
 mod duffing;
+mod manifest;
 mod mimo;
 mod report;
 mod setup;
@@ -24,6 +28,7 @@ mod tables;
 mod target;
 
 pub use duffing::{DuffingLinear, rig_mass};
+pub use manifest::{MANIFEST_FILE, MAY_CHANGE, Manifest, Settings, StudyInputs, debug_sha256, study_manifest};
 pub use mimo::{
     BuiltMimoStrategy, INVERSE_ESTIMATE_CUTOFF, MimoChannel, MimoIdentification, MimoMethod, MimoReport, MimoSetup,
     build_mimo_strategy, ill_conditioned_raw_bins, measure_frf_matrix, mimo_coefficient_rows, mimo_convergence_rows,

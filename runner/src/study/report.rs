@@ -41,6 +41,11 @@ pub struct IterationReport<'a> {
     pub window_s: (f64, f64),
 }
 
+/// The time histories' label of the best run; one worse than the zero drive is no result.
+pub(super) fn achieved_label(best_run: usize, improved: bool) -> String {
+    if improved { format!("achieved (run {best_run})") } else { format!("run {best_run}, worse than the zero drive") }
+}
+
 fn table(caption: &str, (header, rows): Rows) -> Block {
     Block::Table { caption: caption.into(), header, rows }
 }
@@ -54,15 +59,7 @@ pub fn write_iteration_report(dir: &Path, r: &IterationReport) -> Result<PathBuf
 
     let out = r.outcome;
     report.push(Block::Heading("Convergence".into()));
-    report.push(Block::Paragraph(format!(
-        "{} ({:?} gain): stopped by {:?} after {} runs; best run {} at {:.4}% error.",
-        out.strategy,
-        out.gain_policy,
-        out.stop,
-        out.runs.len(),
-        out.best_run,
-        100.0 * out.runs[out.best_run - 1].error
-    )));
+    report.push(Block::Paragraph(format!("{} ({:?} gain): {}", out.strategy, out.gain_policy, out.summary())));
     report.push(table("fractional error |y_D − y| / |y_D| per run", convergence_rows(out)));
     let errors = out.error_percent();
     let true_errors = out.true_error_percent();
@@ -140,7 +137,7 @@ pub fn write_iteration_report(dir: &Path, r: &IterationReport) -> Result<PathBuf
     let path = dir.join(TIME_HISTORY_SVG);
     let duration = r.target.len() as f64 / r.sample_rate;
     let window = (r.window_s.0.min(duration), r.window_s.1.min(duration));
-    let achieved = format!("achieved (run {})", out.best_run);
+    let achieved = achieved_label(out.best_run, out.improved());
     time_history::write_svg(
         &path,
         "target against achieved response, and drive",

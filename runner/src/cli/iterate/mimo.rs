@@ -4,8 +4,9 @@
 
 use super::super::Mode;
 use super::super::args::{beside, positive, read_record};
+use super::super::exit::outcome_code;
 use super::super::progress::{RunProgress, spinner};
-use super::{IdentArg, IterateArgs, MethodArg, RecordArg, parameters_text};
+use super::{IdentArg, IterateArgs, MethodArg, RecordArg, begin_study, parameters_text, remove_stale};
 use crate::circulant_block::PseudoInverse;
 use crate::error::{Error, Result};
 use crate::ident::{DegreeChoice, RecordSelection};
@@ -15,8 +16,8 @@ use crate::rpc3::{self, WriteOptions};
 use crate::signal::{Band, MeasurementNoise, rms};
 use crate::simulate::FmuSystem;
 use crate::study::{
-    IdentExcitation, MimoChannel, MimoMethod, MimoReport, MimoSetup, build_mimo_strategy, mimo_coefficient_rows,
-    mimo_convergence_rows, text_table, write_mimo_report,
+    IdentExcitation, MimoChannel, MimoMethod, MimoReport, MimoSetup, Settings, build_mimo_strategy,
+    mimo_coefficient_rows, mimo_convergence_rows, text_table, write_mimo_report,
 };
 use crate::system::RunMode;
 use crate::time_history::{Channel, TimeHistory};
@@ -62,7 +63,7 @@ fn ident_excitation(args: &IterateArgs, full_rms: f64) -> Result<IdentExcitation
     }
 }
 
-pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: bool) -> Result<()> {
+pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: bool) -> Result<i32> {
     let rig = system.rig().clone();
     let method = match args.method {
         MethodArg::Conventional => MimoMethod::Conventional,
@@ -134,11 +135,6 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
         sysid_structure,
         pseudo_inverse: PseudoInverse::default(),
     };
-    let progress = spinner(format!("measuring the {} × {} FRF matrix", response_names.len(), drive_names.len()), quiet);
-    let built = build_mimo_strategy(&mut system, n, &setup);
-    progress.finish_and_clear();
-    let mut built = built?;
-
     let mut config = IterationConfig::new(band, mode);
     config.gain = args.gain;
     config.max_runs = args.runs;
@@ -153,6 +149,13 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
         drives: rig.config.drive.iter().map(|c| Column::new(&c.name, c.unit.as_deref())).collect(),
         responses: rig.config.response.iter().map(|c| Column::new(&c.name, c.unit.as_deref())).collect(),
     });
+    begin_study(args, &system, &target, method.name(), &config, Settings::of_mimo_setup(&setup))?;
+
+    let progress = spinner(format!("measuring the {} × {} FRF matrix", response_names.len(), drive_names.len()), quiet);
+    let built = build_mimo_strategy(&mut system, n, &setup);
+    progress.finish_and_clear();
+    let mut built = built?;
+
     let bar = RunProgress::new(args.runs, quiet);
     let mut on_run = |r: &MimoRunRecord| bar.update(&RunRecord::from(r));
     let executor = Executor::new(&mut system, &target, built.strategy.as_mut(), &config)?.with_progress(&mut on_run);
@@ -163,14 +166,18 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
     // The engine wrote convergence.csv, the run records and best_drive.csv (with units).
     let drive_csv = args.out.join("best_drive.csv");
     let drv = args.out.join("best_drive.drv");
-    let channels = rig
-        .config
-        .drive
-        .iter()
-        .zip(&outcome.best_drive)
-        .map(|(c, data)| Channel::new(&c.name, c.unit.clone().unwrap_or_default(), data.clone()))
-        .collect();
-    rpc3::write(&drv, &TimeHistory::new(1.0 / fs, channels)?, &WriteOptions::default())?;
+    if outcome.improved() {
+        let channels = rig
+            .config
+            .drive
+            .iter()
+            .zip(&outcome.best_drive)
+            .map(|(c, data)| Channel::new(&c.name, c.unit.clone().unwrap_or_default(), data.clone()))
+            .collect();
+        rpc3::write(&drv, &TimeHistory::new(1.0 / fs, channels)?, &WriteOptions::default())?;
+    } else {
+        remove_stale(&drv)?;
+    }
 
     let md = system.fmu().description();
     let configuration = vec![
@@ -271,8 +278,9 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
             fmu_guid: &md.guid,
         },
     )?;
+    let code = outcome_code(&outcome.stop);
     if quiet {
-        return Ok(());
+        return Ok(code);
     }
     if !built.ill_conditioned.is_empty() {
         eprintln!("warning: the pseudo-inverse regularised {} ill-conditioned bins", built.ill_conditioned.len());
@@ -297,15 +305,12 @@ pub(super) fn run(args: &IterateArgs, mut system: FmuSystem, band: Band, quiet: 
     );
     let (h, rows) = mimo_convergence_rows(&outcome, &response_names);
     print!("{}", text_table(&h, &rows));
-    println!(
-        "stopped: {:?}; best run {} at {:.4}%",
-        outcome.stop,
-        outcome.best_run,
-        100.0 * outcome.runs[outcome.best_run - 1].error
-    );
-    let drive_rms: Vec<String> =
-        drive_names.iter().zip(&outcome.best_drive).map(|(n, d)| format!("{n} {:.4e}", rms(d))).collect();
-    println!("best drive rms: {} -> {} and {}", drive_rms.join(", "), drive_csv.display(), drv.display());
-    println!("records -> {}; report -> {}", args.out.display(), report.display());
-    Ok(())
+    println!("{}", outcome.summary());
+    if outcome.improved() {
+        let drive_rms: Vec<String> =
+            drive_names.iter().zip(&outcome.best_drive).map(|(n, d)| format!("{n} {:.4e}", rms(d))).collect();
+        println!("best drive rms: {} -> {} and {}", drive_rms.join(", "), drive_csv.display(), drv.display());
+    }
+    println!("records -> {}; report -> {}; exit code {code}", args.out.display(), report.display());
+    Ok(code)
 }

@@ -92,13 +92,12 @@ pub(super) fn setup(ctx: &Context, o: &Options, band: Option<Band>, strategy: &s
     Ok(Setup { config: cfg, out_dir, label, resume })
 }
 
-pub(super) fn stop_text(stop: &StopReason) -> String {
-    match stop {
-        StopReason::Converged => "converged".into(),
-        StopReason::MaxRuns => "max runs".into(),
-        StopReason::Diverged { growing_runs } => format!("diverged ({growing_runs} growing runs)"),
-        StopReason::Failed(why) => format!("failed: {why}"),
-    }
+/// The outcome both `iterate` functions return beside the errors: `stop`, the words the CLI
+/// prints; `outcome`, their first words; `improved`, whether a run beat the zero drive.
+pub(super) fn insert_outcome(out: &mut Map, stop: &StopReason, improved: bool) {
+    out.insert("stop".into(), stop.text().into());
+    out.insert("outcome".into(), stop.kind().into());
+    out.insert("improved".into(), improved.into());
 }
 
 pub(super) fn floats(v: &[f64]) -> Dynamic {
@@ -124,7 +123,9 @@ fn run(ctx: &Context, rig: &RigHandle, target: &Signal, strategy: &StrategyHandl
     if target.fs != rig.fs {
         return Err(o.invalid(format!("the target is sampled at {} Hz, the rig at {} Hz", target.fs, rig.fs)));
     }
-    let Setup { config: cfg, out_dir, label, resume: resuming } = setup(ctx, &o, target.band, strategy.name())?;
+    let study = setup(ctx, &o, target.band, strategy.name())?;
+    super::manifest::begin(&o, rig, std::slice::from_ref(&*target.data), strategy, &study)?;
+    let Setup { config: cfg, out_dir, label, resume: resuming } = study;
     let band = cfg.band;
     let n = target.data.len();
     let mut built = build(strategy, n, rig.fs)?;
@@ -145,7 +146,7 @@ fn run(ctx: &Context, rig: &RigHandle, target: &Signal, strategy: &StrategyHandl
     out.insert("errors".into(), floats(&outcome.error_percent()));
     out.insert("true_errors".into(), outcome.true_error_percent().map_or(Dynamic::UNIT, |t| floats(&t)));
     out.insert("gains".into(), floats(&outcome.runs.iter().map(|r| r.gain).collect::<Vec<_>>()));
-    out.insert("stop".into(), stop_text(&outcome.stop).into());
+    insert_outcome(&mut out, &outcome.stop, outcome.improved());
     out.insert("runs".into(), (outcome.runs.len() as i64).into());
     out.insert("best_run".into(), (outcome.best_run as i64).into());
     out.insert("best_error".into(), outcome.error_percent()[outcome.best_run].into());

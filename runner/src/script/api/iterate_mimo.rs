@@ -8,7 +8,7 @@ use rhai::{Dynamic, Engine, Map};
 
 use super::channels::{Side, channel_records, signal_map};
 use super::identify_mimo::{check_channels, cutoff, pseudo_inverse};
-use super::iterate::{ITERATE_KEYS, Setup, floats, setup, stop_text};
+use super::iterate::{ITERATE_KEYS, Setup, floats, insert_outcome, setup};
 use super::{Counted, call, progress};
 use crate::circulant_block::{BlockCirculant, PseudoInverse};
 use crate::error::{Error, Result};
@@ -76,15 +76,17 @@ fn run(ctx: &Context, rig: &RigHandle, target: Map, strategy: &StrategyHandle, o
         return Err(o.invalid(format!("the nonlinearity was identified on another rig than {}", rig.path)));
     }
     let target = channel_records("iterate", rig, Side::Response, &Dynamic::from_map(target), true)?;
-    let Setup { config: mut cfg, out_dir, label, resume: resuming } = setup(ctx, &o, target.band, strategy.name())?;
+    let mut study = setup(ctx, &o, target.band, strategy.name())?;
     // The run records name their columns by the rig's channels, as `runner iterate` does.
     let columns = |names: &[String], units: &[Option<String>]| {
         names.iter().zip(units).map(|(n, u)| Column::new(n, u.as_deref())).collect()
     };
-    cfg.channel_names = Some(ChannelNames {
+    study.config.channel_names = Some(ChannelNames {
         drives: columns(&rig.drives, &rig.drive_units),
         responses: columns(&rig.responses, &rig.response_units),
     });
+    super::manifest::begin(&o, rig, &target.records, strategy, &study)?;
+    let Setup { config: cfg, out_dir, label, resume: resuming } = study;
     let band = cfg.band;
     let (mut built, ill_conditioned) = build(handle, target.n, rig.fs).map_err(|e| o.invalid(e))?;
     let outcome = {
@@ -119,7 +121,7 @@ fn run(ctx: &Context, rig: &RigHandle, target: Map, strategy: &StrategyHandle, o
     out.insert("true_errors".into(), true_errors.map_or(Dynamic::UNIT, |t| floats(&t)));
     out.insert("channel_errors".into(), channel_errors.into());
     out.insert("gains".into(), floats(&outcome.runs.iter().map(|r| r.gain).collect::<Vec<_>>()));
-    out.insert("stop".into(), stop_text(&outcome.stop).into());
+    insert_outcome(&mut out, &outcome.stop, outcome.improved());
     out.insert("runs".into(), (outcome.runs.len() as i64).into());
     out.insert("best_run".into(), (outcome.best_run as i64).into());
     out.insert("best_error".into(), errors[outcome.best_run].into());

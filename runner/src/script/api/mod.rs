@@ -10,6 +10,7 @@ mod identify;
 mod identify_mimo;
 mod iterate;
 mod iterate_mimo;
+mod manifest;
 mod plots;
 mod report;
 mod rig;

@@ -1,0 +1,442 @@
+//! The study manifest (`manifest.yaml` in the output directory): what the study there was made
+//! with — runner version, rig file and parameters, FMU, target, method, gain and every option
+//! that changes the records. It is written before the first run, so a resume can refuse to
+//! continue a different study under the old records (a sysid study resumed as conventional with
+//! another gain would otherwise go on silently, its report calling every run conventional).
+//!
+//! On resume every field must match except those in [`MAY_CHANGE`]: where the study stops (more
+//! runs, a tighter tolerance, a longer divergence guard: the records stay those of one
+//! uninterrupted study with the new rule, as the engine replays the stored runs through the same
+//! stop test) and the paths the rig, FMU and target were read from (their contents are compared
+//! by SHA-256). The report window is not in the manifest: it changes no record. A directory with
+//! records but no manifest (written by a runner before manifests) is refused: its settings
+//! cannot be checked.
+
+use std::collections::BTreeMap;
+use std::fmt::{self, Debug, Write as _};
+use std::path::Path;
+
+use serde::Serialize;
+use serde_yaml::{Mapping, Value};
+use sha2::{Digest, Sha256};
+
+use super::mimo::{INVERSE_ESTIMATE_CUTOFF, MimoMethod, MimoSetup};
+use super::setup::{IdentExcitation, Method, StudySetup};
+use crate::error::{Error, Result};
+use crate::frf::FitConfig;
+use crate::fs_util::write_atomic;
+use crate::ident::{DegreeChoice, RecordSelection};
+use crate::iterate::mimo::SysidStructure;
+use crate::iterate::{GainPolicy, IterationConfig};
+use crate::rig::StartValue;
+use crate::simulate::FmuSystem;
+use crate::system::RunMode;
+
+/// The manifest's file name in the output directory.
+pub const MANIFEST_FILE: &str = "manifest.yaml";
+
+/// Fields a resume may change (see the module documentation); the manifest is rewritten with
+/// the new values.
+pub const MAY_CHANGE: [&str; 6] = ["runs", "tolerance", "divergence_runs", "rig.path", "fmu.path", "target.path"];
+
+/// The method's own settings, in the order they are written: the FRF the strategy is built
+/// from, the identification, the pseudo-inverse. Only settings that change the records belong
+/// here (an option the method ignores does not).
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+#[serde(transparent)]
+pub struct Settings(Mapping);
+
+impl Settings {
+    pub fn set(&mut self, key: &str, value: impl Into<Value>) -> &mut Settings {
+        self.0.insert(key.into(), value.into());
+        self
+    }
+
+    /// The settings `build_strategy` resolves for a rig with one drive and one response.
+    pub fn of_setup(setup: &StudySetup) -> Settings {
+        let mut s = Settings::default();
+        let fit = FitConfig::default();
+        s.set("frf_rms", setup.frf_rms)
+            .set("frf_frames", setup.frf_frames)
+            .set("frf_seed", setup.frf_seed)
+            .set("frf_fit", format!("{}/{}", fit.num_order, fit.den_order));
+        if setup.method == Method::Sysid {
+            s.identification(setup.ident, setup.ident_repeats, setup.selection, setup.degree);
+            s.set("hold_modelled", setup.hold.map_or("none".to_owned(), |h| format!("{h:?}")));
+        }
+        s
+    }
+
+    /// The settings `build_mimo_strategy` resolves for a rig with several channels.
+    pub fn of_mimo_setup(setup: &MimoSetup) -> Settings {
+        let mut s = Settings::default();
+        s.set("frf_rms", setup.frf_rms).set("frf_frames", setup.frf_frames).set("frf_seed", setup.frf_seed);
+        if setup.method == MimoMethod::Inverse {
+            s.set("inverse_cutoff", INVERSE_ESTIMATE_CUTOFF);
+            return s;
+        }
+        s.set("frf_fit", format!("{}/{}", setup.fit_orders.0, setup.fit_orders.1)).set(
+            "pseudo_inverse",
+            mapping([
+                ("relative_cutoff", setup.pseudo_inverse.relative_cutoff.into()),
+                ("warn_condition", setup.pseudo_inverse.warn_condition.into()),
+            ]),
+        );
+        if setup.method == MimoMethod::Sysid {
+            s.identification(setup.ident, setup.ident_repeats, setup.ident_selection, setup.degree);
+            let structure = match &setup.sysid_structure {
+                SysidStructure::Static(coupling) => format!("static polynomials ({coupling:?} coupling)"),
+                SysidStructure::Transformed(t) => format!("transformed coordinates, sha256 {}", debug_sha256(t)),
+            };
+            s.set("structure", structure);
+        }
+        s
+    }
+
+    fn identification(
+        &mut self,
+        ident: IdentExcitation,
+        repeats: usize,
+        selection: RecordSelection,
+        degree: DegreeChoice,
+    ) {
+        let excitation = match ident {
+            IdentExcitation::Sine { amplitude, frequency_hz } => mapping([
+                ("kind", "sine".into()),
+                ("amplitude", amplitude.into()),
+                ("frequency_hz", frequency_hz.into()),
+            ]),
+            IdentExcitation::Random { rms, seed } => {
+                mapping([("kind", "random".into()), ("rms", rms.into()), ("seed", seed.into())])
+            }
+        };
+        let selection = match selection {
+            RecordSelection::Full => "full".to_owned(),
+            RecordSelection::Trim { fraction } => format!("trim {fraction} at each end"),
+            RecordSelection::Window { taper } => format!("Tukey window, taper {taper}"),
+        };
+        let degree: Value = match degree {
+            DegreeChoice::Fixed(d) => d.into(),
+            DegreeChoice::Bic { max } => format!("lowest BIC up to {max}").into(),
+        };
+        self.set("ident", excitation)
+            .set("ident_repeats", repeats)
+            .set("ident_record", selection)
+            .set("degree", degree);
+    }
+}
+
+fn mapping<const N: usize>(entries: [(&str, Value); N]) -> Value {
+    Value::Mapping(entries.into_iter().map(|(k, v)| (Value::from(k), v)).collect())
+}
+
+/// Everything the manifest is built from, resolved: the rig as loaded (parameter overrides
+/// included), the target samples the iteration uses, the method, the iteration configuration
+/// and the method's settings.
+pub struct StudyInputs<'a> {
+    pub system: &'a FmuSystem,
+    pub target: &'a [Vec<f64>],
+    /// Where the target came from: its file, or what made it in a script.
+    pub target_source: String,
+    pub method: &'a str,
+    pub config: &'a IterationConfig,
+    pub settings: Settings,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Manifest {
+    pub runner_version: String,
+    pub method: String,
+    pub gain: f64,
+    /// `false`, or the smallest gain of the backtracking line search.
+    pub line_search: Value,
+    pub mode: String,
+    pub band: [f64; 2],
+    /// `none`, or level (noise rms / reference rms), seed and the reference rms when fixed.
+    pub noise: Value,
+    /// The peak every drive channel is clipped to before a run (`none`: the rig's limits only).
+    pub drive_limit: Option<f64>,
+    pub runs: usize,
+    pub tolerance: f64,
+    pub divergence_runs: usize,
+    pub strategy: Settings,
+    pub rig: RigEntry,
+    pub fmu: FmuEntry,
+    pub target: TargetEntry,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RigEntry {
+    /// Start values set before the run: the rig file's, with a script's overrides.
+    pub parameters: BTreeMap<String, Value>,
+    pub hold: String,
+    pub sample_rate: f64,
+    /// Peak and rate limit per drive channel.
+    pub drive_limits: BTreeMap<String, Value>,
+    pub path: String,
+    /// Of the file: any other change to it (channels, FMU path, even a comment) differs too.
+    pub sha256: String,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FmuEntry {
+    pub path: String,
+    pub model_name: String,
+    pub guid: String,
+    pub sha256: String,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TargetEntry {
+    pub path: String,
+    pub channels: usize,
+    pub samples: usize,
+    /// Of the samples used (little-endian f64, channel after channel).
+    pub sha256: String,
+}
+
+/// SHA-256 of a file's bytes, in hex.
+fn file_sha256(path: &Path) -> Result<String> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    Ok(hex(&Sha256::digest(&bytes)))
+}
+
+fn hex(bytes: &[u8]) -> String {
+    bytes.iter().fold(String::with_capacity(2 * bytes.len()), |mut s, b| {
+        let _ = write!(s, "{b:02x}");
+        s
+    })
+}
+
+/// SHA-256 of a record's samples.
+fn record_sha256(record: &[Vec<f64>]) -> String {
+    let mut h = Sha256::new();
+    for channel in record {
+        for v in channel {
+            h.update(v.to_le_bytes());
+        }
+    }
+    hex(&h.finalize())
+}
+
+/// Feeds formatted text into a hash without building the string.
+struct HashWriter(Sha256);
+
+impl fmt::Write for HashWriter {
+    fn write_str(&mut self, s: &str) -> fmt::Result {
+        self.0.update(s.as_bytes());
+        Ok(())
+    }
+}
+
+/// SHA-256 of a value's `Debug` form: a fingerprint of fitted models (FRF fits, identified
+/// nonlinearities) whose every number changes the iteration. Floats print in their shortest
+/// round-trip form, so equal values give equal fingerprints.
+pub fn debug_sha256(value: &impl Debug) -> String {
+    let mut w = HashWriter(Sha256::new());
+    let _ = write!(w, "{value:?}");
+    hex(&w.0.finalize())
+}
+
+/// Builds the manifest of a study: the one function the CLI (one channel or several) and rhai's
+/// `iterate` use. Reads the rig file and the FMU archive to hash them.
+pub fn study_manifest(inputs: StudyInputs) -> Result<Manifest> {
+    let system = inputs.system;
+    let rig = system.rig();
+    let cfg = inputs.config;
+    let parameters = rig
+        .config
+        .parameters
+        .iter()
+        .map(|(k, v)| {
+            let v = match v {
+                StartValue::Number(x) => Value::from(*x),
+                StartValue::Boolean(b) => Value::from(*b),
+            };
+            (k.clone(), v)
+        })
+        .collect();
+    let drive_limits = rig
+        .config
+        .drive
+        .iter()
+        .map(|c| {
+            let rate = c.limits.rate.map_or(Value::from("none"), Value::from);
+            (c.name.clone(), mapping([("peak", c.limits.peak.into()), ("rate", rate)]))
+        })
+        .collect();
+    let description = system.fmu().description();
+    let noise = match cfg.noise {
+        None => Value::from("none"),
+        Some(z) => {
+            let reference = z.reference_rms.map_or(Value::from("each record's rms"), Value::from);
+            mapping([("level", z.level.into()), ("seed", z.seed.into()), ("reference_rms", reference)])
+        }
+    };
+    Ok(Manifest {
+        runner_version: env!("CARGO_PKG_VERSION").to_owned(),
+        method: inputs.method.to_owned(),
+        gain: cfg.gain,
+        line_search: match cfg.gain_policy {
+            GainPolicy::Fixed => Value::Bool(false),
+            GainPolicy::Backtracking { min_gain } => mapping([("min_gain", min_gain.into())]),
+        },
+        mode: match cfg.mode {
+            RunMode::Transient => "transient".to_owned(),
+            RunMode::Periodic { lead_in } => format!("periodic, {lead_in} lead-in periods"),
+        },
+        band: [cfg.band.lo, cfg.band.hi],
+        noise,
+        drive_limit: cfg.drive_limit,
+        runs: cfg.max_runs,
+        tolerance: cfg.tolerance,
+        divergence_runs: cfg.divergence_runs,
+        strategy: inputs.settings,
+        rig: RigEntry {
+            parameters,
+            hold: format!("{:?}", system.hold()),
+            sample_rate: rig.config.sample_rate,
+            drive_limits,
+            path: rig.path.display().to_string(),
+            sha256: file_sha256(&rig.path)?,
+        },
+        fmu: FmuEntry {
+            path: rig.fmu_path.display().to_string(),
+            model_name: description.model_name.clone(),
+            guid: description.guid.clone(),
+            sha256: file_sha256(&rig.fmu_path)?,
+        },
+        target: TargetEntry {
+            path: inputs.target_source,
+            channels: inputs.target.len(),
+            samples: inputs.target.first().map_or(0, Vec::len),
+            sha256: record_sha256(inputs.target),
+        },
+    })
+}
+
+impl Manifest {
+    /// Starts the study in `dir`: writes the manifest for a new study; on resume first checks it
+    /// against the stored one and refuses any difference outside [`MAY_CHANGE`], naming every
+    /// differing field with both values. `flag` names the resume option in messages.
+    pub fn begin(&self, dir: &Path, resume: bool, flag: &str) -> Result<()> {
+        let path = dir.join(MANIFEST_FILE);
+        if resume {
+            self.check(&path, flag)?;
+        }
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        let text = serde_yaml::to_string(self).map_err(|e| Error::invalid(format!("{}: {e}", path.display())))?;
+        let header = "# The study in this directory, written by runner before its first run; a resume must match it\n\
+                      # (only runs, tolerance, divergence_runs and the paths may change).\n";
+        write_atomic(&path, format!("{header}{text}").as_bytes())
+    }
+
+    fn check(&self, path: &Path, flag: &str) -> Result<()> {
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let text = match std::fs::read_to_string(path) {
+            Ok(t) => t,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                return Err(Error::invalid(format!(
+                    "{flag}: {} holds run records but no {MANIFEST_FILE} (written by a runner before study manifests), \
+                     so its settings cannot be checked against this study; run it afresh without {flag}",
+                    dir.display()
+                )));
+            }
+            Err(e) => return Err(Error::io(path, e)),
+        };
+        let stored: Value = serde_yaml::from_str(&text).map_err(|e| Error::Config {
+            path: path.to_path_buf(),
+            line: e.location().map(|l| l.line()),
+            column: e.location().map(|l| l.column()),
+            message: format!("not a study manifest: {e}"),
+        })?;
+        let current = serde_yaml::to_value(self).map_err(|e| Error::invalid(format!("{}: {e}", path.display())))?;
+        let mut differences = Vec::new();
+        compare("", &stored, &current, &mut differences);
+        differences.retain(|d| !MAY_CHANGE.contains(&d.field.as_str()));
+        if differences.is_empty() {
+            return Ok(());
+        }
+        let text: Vec<String> = differences
+            .iter()
+            .map(|d| format!("{} differs: {} says {}, this study is {}", d.field, path.display(), d.stored, d.current))
+            .collect();
+        Err(Error::invalid(format!("{flag}: {}", text.join("; "))))
+    }
+}
+
+/// One field whose stored and current values differ, both rendered.
+struct Difference {
+    field: String,
+    stored: String,
+    current: String,
+}
+
+/// Collects the leaves where `a` (stored) and `b` (current) differ, named by dotted paths.
+fn compare(field: &str, a: &Value, b: &Value, out: &mut Vec<Difference>) {
+    if let (Value::Mapping(ma), Value::Mapping(mb)) = (a, b) {
+        let mut keys: Vec<&Value> = mb.keys().collect();
+        keys.extend(ma.keys().filter(|k| !mb.contains_key(*k)));
+        for key in keys {
+            let name = render(key);
+            let child = if field.is_empty() { name } else { format!("{field}.{name}") };
+            let absent = Value::String("absent".into());
+            compare(&child, ma.get(key).unwrap_or(&absent), mb.get(key).unwrap_or(&absent), out);
+        }
+    } else if a != b {
+        out.push(Difference { field: field.to_owned(), stored: render(a), current: render(b) });
+    }
+}
+
+/// A value on one line: scalars as written, mappings and lists in flow style.
+fn render(v: &Value) -> String {
+    match v {
+        Value::Null => "none".into(),
+        Value::Bool(b) => b.to_string(),
+        Value::Number(n) => n.to_string(),
+        Value::String(s) => s.clone(),
+        Value::Sequence(items) => format!("[{}]", items.iter().map(render).collect::<Vec<_>>().join(", ")),
+        Value::Mapping(m) => {
+            format!(
+                "{{{}}}",
+                m.iter().map(|(k, v)| format!("{}: {}", render(k), render(v))).collect::<Vec<_>>().join(", ")
+            )
+        }
+        Value::Tagged(t) => format!("!{} {}", t.tag, render(&t.value)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn value(yaml: &str) -> Value {
+        serde_yaml::from_str(yaml).unwrap()
+    }
+
+    #[test]
+    fn differences_are_named_by_their_dotted_field_with_both_values() {
+        let stored = value("method: sysid\ngain: 0.5\nnoise: none\nrig: { parameters: { kp: 0.4 }, sha256: ab }\n");
+        let current = value(
+            "method: conventional\ngain: 0.5\nnoise: { level: 0.05, seed: 5 }\nrig: { parameters: { kp: 0.3 }, sha256: ab }\n",
+        );
+        let mut d = Vec::new();
+        compare("", &stored, &current, &mut d);
+        let text: Vec<String> = d.iter().map(|d| format!("{}: {} -> {}", d.field, d.stored, d.current)).collect();
+        assert_eq!(
+            text,
+            ["method: sysid -> conventional", "noise: none -> {level: 0.05, seed: 5}", "rig.parameters.kp: 0.4 -> 0.3"]
+        );
+    }
+
+    #[test]
+    fn numbers_survive_the_file_exactly_and_a_fingerprint_follows_every_digit() {
+        let x = [0.1f64, 1e-3, 1.0 / 3.0, 2048.0];
+        let text = serde_yaml::to_string(&x).unwrap();
+        let back: Vec<f64> = serde_yaml::from_str(&text).unwrap();
+        assert_eq!(back, x);
+        assert_eq!(debug_sha256(&vec![0.1, 0.2]), debug_sha256(&vec![0.1, 0.2]));
+        assert_ne!(debug_sha256(&vec![0.1, 0.2]), debug_sha256(&vec![0.1, f64::from_bits(0.2f64.to_bits() + 1)]));
+        assert_eq!(record_sha256(&[vec![1.0]]).len(), 64);
+    }
+}
