@@ -1,0 +1,136 @@
+//! The study manifest on real files: `runner iterate` writes `manifest.yaml` before the first
+//! run, and `--resume` refuses another method, gain, rig parameter or target by the field's
+//! name, while the same study with more runs resumes to the records of one uninterrupted study.
+//! On the bundled Duffing FMU (one channel) and the two-actuator FMU (several).
+
+mod cli_support;
+
+use std::path::{Path, PathBuf};
+
+use cli_support::{assert_fails, built, iterate, models, runner, succeed};
+
+/// A copy of models/duffing.yaml in `dir` with cubic stiffness `kp` (the FMU by absolute path).
+fn duffing_copy(dir: &Path, kp: &str) -> PathBuf {
+    let text = std::fs::read_to_string(models().join("duffing.yaml")).unwrap();
+    assert!(text.contains("kp: 0.4") && text.contains("fmu: duffing.fmu"), "models/duffing.yaml changed");
+    let fmu = format!("fmu: {}", models().join("duffing.fmu").display());
+    let path = dir.join(format!("duffing_kp{kp}.yaml"));
+    std::fs::write(&path, text.replace("fmu: duffing.fmu", &fmu).replace("kp: 0.4", &format!("kp: {kp}"))).unwrap();
+    path
+}
+
+fn read(dir: &Path, file: &str) -> String {
+    std::fs::read_to_string(dir.join(file)).unwrap_or_else(|e| panic!("{}: {e}", dir.join(file).display()))
+}
+
+/// Runs the binary expecting exit code `code`; returns stdout.
+fn exits(out: std::process::Output, code: i32) -> String {
+    let stdout = cli_support::text(&out.stdout);
+    assert_eq!(out.status.code(), Some(code), "stdout: {stdout}\nstderr: {}", cli_support::text(&out.stderr));
+    stdout
+}
+
+#[test]
+fn a_resume_of_another_study_is_refused_by_field_and_the_same_study_resumes_exactly() {
+    if !built("duffing") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let rig = duffing_copy(dir.path(), "0.4");
+    let other_kp = duffing_copy(dir.path(), "0.3");
+    let target = dir.path().join("target.csv");
+    succeed(runner(&[&"target", &"--rig", &rig, &"--seed", &"1", &"--out", &target]));
+    let sysid = ["--method", "sysid", "--tol", "0"];
+    let with = |extra: &[&'static str]| -> Vec<&'static str> { [&sysid[..], extra].concat() };
+
+    // Runs used up without reaching --tol 0: exit code 5, records and manifest written.
+    let (cut, whole) = (dir.path().join("cut"), dir.path().join("whole"));
+    exits(iterate(&rig, &target, &whole, &with(&["--runs", "6"])), 5);
+    exits(iterate(&rig, &target, &cut, &with(&["--runs", "3"])), 5);
+    let manifest = read(&cut, "manifest.yaml");
+    for part in
+        ["runner_version: ", "method: sysid", "gain: 0.5", "kp: 0.4", "guid: ", "frf_seed: 1000", "amplitude: 2.0"]
+    {
+        assert!(manifest.contains(part), "manifest lacks {part:?}:\n{manifest}");
+    }
+    let before = read(&cut, "convergence.csv");
+
+    let shown = cut.join("manifest.yaml").display().to_string();
+    let refused = [
+        (
+            iterate(&rig, &target, &cut, &["--method", "conventional", "--tol", "0", "--runs", "6", "--resume"]),
+            format!("--resume: method differs: {shown} says sysid, this study is conventional"),
+        ),
+        (
+            iterate(&rig, &target, &cut, &with(&["--gain", "0.2", "--runs", "6", "--resume"])),
+            format!("gain differs: {shown} says 0.5, this study is 0.2"),
+        ),
+        (
+            iterate(&other_kp, &target, &cut, &with(&["--runs", "6", "--resume"])),
+            format!("rig.parameters.kp differs: {shown} says 0.4, this study is 0.3"),
+        ),
+        (
+            iterate(&rig, &target, &cut, &with(&["--ident-amplitude", "1.5", "--runs", "6", "--resume"])),
+            format!("strategy.ident.amplitude differs: {shown} says 2.0, this study is 1.5"),
+        ),
+    ];
+    for (out, message) in &refused {
+        assert_fails(out, 1, &[message]);
+    }
+    let other_target = dir.path().join("other.csv");
+    succeed(runner(&[&"target", &"--rig", &rig, &"--seed", &"2", &"--out", &other_target]));
+    assert_fails(
+        &iterate(&rig, &other_target, &cut, &with(&["--runs", "6", "--resume"])),
+        1,
+        &["--resume: target.sha256 differs: ", &shown],
+    );
+    assert_eq!(read(&cut, "convergence.csv"), before, "a refused resume leaves the records alone");
+
+    // The same study with more runs: the records of the uninterrupted one, byte for byte.
+    exits(iterate(&rig, &target, &cut, &with(&["--runs", "6", "--resume"])), 5);
+    for file in ["convergence.csv", "drive_006.csv", "response_006.csv", "best_drive.csv"] {
+        assert_eq!(read(&cut, file), read(&whole, file), "{file}");
+    }
+    assert!(read(&cut, "manifest.yaml").contains("runs: 6"), "the manifest follows the new run count");
+
+    // Records without a manifest (an older runner's): refused, naming the missing file.
+    std::fs::remove_file(cut.join("manifest.yaml")).unwrap();
+    assert_fails(
+        &iterate(&rig, &target, &cut, &with(&["--runs", "7", "--resume"])),
+        1,
+        &["--resume: ", "no manifest.yaml", "without --resume"],
+    );
+}
+
+#[test]
+fn a_multichannel_resume_with_another_method_or_fit_is_refused() {
+    if !built("two_actuator") {
+        return;
+    }
+    let rig = models().join("two_actuator.yaml");
+    let dir = tempfile::tempdir().unwrap();
+    let target = dir.path().join("target.csv");
+    succeed(runner(&[&"target", &"--rig", &rig, &"--band", &"0.1:6", &"--rms", &"0.03", &"--out", &target]));
+    let out = dir.path().join("it");
+    let options = ["--band", "0.1:6", "--method", "conventional", "--tol", "0"];
+    let with = |extra: &[&'static str]| -> Vec<&'static str> { [&options[..], extra].concat() };
+    exits(iterate(&rig, &target, &out, &with(&["--runs", "2"])), 5);
+    let shown = out.join("manifest.yaml").display().to_string();
+    assert_fails(
+        &iterate(&rig, &target, &out, &["--band", "0.1:6", "--method", "broyden", "--tol", "0", "--resume"]),
+        1,
+        &[&format!("--resume: method differs: {shown} says conventional, this study is broyden")],
+    );
+    assert_fails(
+        &iterate(&rig, &target, &out, &with(&["--fit-num", "2", "--resume"])),
+        1,
+        &[&format!("strategy.frf_fit differs: {shown} says 3/4, this study is 2/4")],
+    );
+    assert_fails(
+        &iterate(&rig, &target, &out, &with(&["--noise", "0.02", "--resume"])),
+        1,
+        &["noise differs: ", "says none, this study is {level: 0.02, seed: 5"],
+    );
+    exits(iterate(&rig, &target, &out, &with(&["--runs", "3", "--resume"])), 5);
+    assert_eq!(cli_support::convergence(&out).len(), 4, "runs 0–3");
+}
