@@ -7,7 +7,7 @@ mod cli_support;
 
 use std::path::{Path, PathBuf};
 
-use cli_support::{assert_fails, built, iterate, models, runner, succeed};
+use cli_support::{assert_fails, built, exits, iterate, models, runner, succeed};
 
 /// A copy of models/duffing.yaml in `dir` with cubic stiffness `kp` (the FMU by absolute path).
 fn duffing_copy(dir: &Path, kp: &str) -> PathBuf {
@@ -21,13 +21,6 @@ fn duffing_copy(dir: &Path, kp: &str) -> PathBuf {
 
 fn read(dir: &Path, file: &str) -> String {
     std::fs::read_to_string(dir.join(file)).unwrap_or_else(|e| panic!("{}: {e}", dir.join(file).display()))
-}
-
-/// Runs the binary expecting exit code `code`; returns stdout.
-fn exits(out: std::process::Output, code: i32) -> String {
-    let stdout = cli_support::text(&out.stdout);
-    assert_eq!(out.status.code(), Some(code), "stdout: {stdout}\nstderr: {}", cli_support::text(&out.stderr));
-    stdout
 }
 
 #[test]

@@ -7,7 +7,8 @@ mod cli_support;
 
 use std::path::Path;
 
-use cli_support::{built, convergence, fail, iterate, models, runner, succeed};
+use cli_support::{built, convergence, exits, fail, iterate, models, runner, succeed};
+use runner::cli::exit::RUNS_USED_UP;
 use runner::csv_io::Record;
 use runner::signal::{PeriodicNoise, RandomSpec, rms, signal_rng};
 
@@ -53,7 +54,10 @@ fn target_then_conventional_iteration_on_the_two_actuator_rig() {
     assert_eq!(t.units, [Some("m".to_owned()), Some("m".to_owned())]);
 
     let out = dir.path().join("it");
-    let stdout = succeed(iterate(&rig, &target, &out, &["--band", "0.1:6", "--method", "conventional", "--tol", "0"]));
+    let stdout = exits(
+        iterate(&rig, &target, &out, &["--band", "0.1:6", "--method", "conventional", "--tol", "0"]),
+        RUNS_USED_UP,
+    );
     println!("{stdout}");
     assert!(stdout.contains("y_front %") && stdout.contains("y_rear %"), "{stdout}");
     let convergence = std::fs::read_to_string(out.join("convergence.csv")).unwrap();
@@ -195,7 +199,7 @@ fn sysid_with_a_sine_identification_and_every_report_figure() {
     succeed(runner(&[&"target", &"--rig", &rig, &"--band", &"0.1:6", &"--rms", &"0.03", &"--out", &target]));
     let out = dir.path().join("it");
     let options = ["--band", "0.1:6", "--method", "sysid", "--ident", "sine", "--tol", "0"];
-    let stdout = succeed(iterate(&rig, &target, &out, &options));
+    let stdout = exits(iterate(&rig, &target, &out, &options), RUNS_USED_UP);
     println!("{stdout}");
     assert!(stdout.contains("identification sine at 1.40625 Hz"), "{stdout}");
     assert!(stdout.contains("drive_front") && stdout.contains("a3"), "{stdout}");
@@ -256,8 +260,10 @@ fn bad_arguments_name_the_argument() {
     }
     // With static polynomials the degree may be chosen by BIC; the report says so.
     let auto = dir.path().join("auto");
-    let stdout =
-        succeed(iterate(&rig, &t2, &auto, &["--band", "0.1:6", "--method", "sysid", "--degree", "auto", "--tol", "0"]));
+    let stdout = exits(
+        iterate(&rig, &t2, &auto, &["--band", "0.1:6", "--method", "sysid", "--degree", "auto", "--tol", "0"]),
+        RUNS_USED_UP,
+    );
     println!("{stdout}");
     let run9 = convergence(&auto)[9];
     assert!(run9 < 0.2, "sysid, degree by BIC, run 9: {run9}%");
@@ -284,7 +290,7 @@ fn broyden_on_the_quarter_car_rig() {
     assert_eq!(Record::read(&target).unwrap().names, ["body_acc", "travel"]);
     let out = dir.path().join("it");
     let options = ["--band", "0.5:15", "--fit-num", "4", "--fit-den", "4", "--method", "broyden", "--tol", "0"];
-    let stdout = succeed(iterate(&rig, &target, &out, &options));
+    let stdout = exits(iterate(&rig, &target, &out, &options), RUNS_USED_UP);
     println!("{stdout}");
     let run9 = convergence(&out)[9];
     assert!(run9 < 0.5, "run 9: {run9}%");
@@ -306,7 +312,7 @@ fn resume_and_line_search_on_the_two_actuator_rig() {
     succeed(runner(&[&"target", &"--rig", &rig, &"--band", &"0.1:6", &"--rms", &"0.03", &"--out", &target]));
     let broyden = |out: &Path, runs: &str, extra: &[&str]| {
         let options = [&["--band", "0.1:6", "--method", "broyden", "--tol", "0", "--runs", runs][..], extra].concat();
-        succeed(iterate(&rig, &target, out, &options))
+        exits(iterate(&rig, &target, out, &options), RUNS_USED_UP)
     };
     let (whole, cut) = (dir.path().join("whole"), dir.path().join("cut"));
     broyden(&whole, "9", &[]);

@@ -7,7 +7,8 @@ mod cli_support;
 
 use std::path::Path;
 
-use cli_support::{built, convergence, iterate, models, runner, text};
+use cli_support::{built, convergence, exits, iterate, models, runner, text};
+use runner::cli::exit;
 
 /// Measured at road rms 5 mm, run 9: 2.51% with `--sysid-rate-of travel`; the static default
 /// diverges (280% at run 2, stopped by the divergence guard).
@@ -26,15 +27,13 @@ fn rate_coordinates_on_the_quarter_car_rig() {
         iterate(&rig, &target, out, &[&fixed[..], extra].concat())
     };
     let rate = dir.path().join("rate");
-    let done = sysid(&["--sysid-rate-of", "travel"], &rate);
-    assert!(done.status.success(), "{}", text(&done.stderr));
+    exits(sysid(&["--sysid-rate-of", "travel"], &rate), exit::RUNS_USED_UP);
     let e = convergence(&rate);
     assert!(e[9] < 3.0, "run 9 with travel-rate coordinates: {e:?}");
     let report = std::fs::read_to_string(rate.join("report.html")).unwrap();
     assert!(report.contains("d/dt travel"), "the report names the structure");
     let stat = dir.path().join("static");
-    let done = sysid(&[], &stat);
-    assert!(done.status.success(), "{}", text(&done.stderr));
+    exits(sysid(&[], &stat), exit::DIVERGED);
     let e = convergence(&stat);
     assert!(e.len() < 10 || e[9] > 10.0, "measured: the static polynomials diverge: {e:?}");
     let bad = sysid(&["--sysid-rate-of", "wheel"], &dir.path().join("bad"));

@@ -7,7 +7,8 @@ mod cli_support;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use cli_support::{assert_fails, built, iterate, models, runner, succeed, text};
+use cli_support::{assert_fails, built, exits, iterate, models, runner, succeed, text};
+use runner::cli::exit;
 use runner::iterate::records::{column, read_columns};
 
 /// The packed Duffing plant the rigs here point at.
@@ -203,7 +204,7 @@ fn noisy_sysid_and_conventional_runs() {
     let out = dir.path().join("noisy");
     let options =
         ["--method", "sysid", "--noise", "0.05", "--ident", "random", "--ident-record", "full", "--runs", "9"];
-    let stdout = succeed(iterate(&rig04, &target, &out, &options));
+    let stdout = exits(iterate(&rig04, &target, &out, &options), exit::RUNS_USED_UP);
     println!("{stdout}");
     let conv = out.join("convergence.csv");
     assert!(std::fs::read_to_string(&conv).unwrap().starts_with("run,error_percent,true_error_percent\n"));
@@ -215,7 +216,7 @@ fn noisy_sysid_and_conventional_runs() {
     assert!((row_value(&stdout, "a3") / 0.4 - 1.0).abs() < 0.05);
 
     let out = dir.path().join("conventional");
-    let stdout = succeed(iterate(&rig04, &target, &out, &["--method", "conventional"]));
+    let stdout = exits(iterate(&rig04, &target, &out, &["--method", "conventional"]), exit::DIVERGED);
     println!("{stdout}");
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert_eq!(html.matches("<figure").count(), 3, "no nonlinearity figure without identification");
@@ -305,7 +306,8 @@ fn kill_nine_mid_iteration_then_resume_loses_nothing() {
         c
     };
     let reference = dir.path().join("reference");
-    assert!(iteration(&reference).output().unwrap().status.success());
+    // --tol 1e-12 under 5% noise is never reached: every run is used.
+    assert_eq!(iteration(&reference).output().unwrap().status.code(), Some(exit::RUNS_USED_UP));
     let full = std::fs::read_to_string(reference.join("convergence.csv")).unwrap();
     assert!(full.lines().count() >= 6, "reference ran too few runs to interrupt:\n{full}");
 
@@ -328,7 +330,7 @@ fn kill_nine_mid_iteration_then_resume_loses_nothing() {
     let mut resume = iteration(&killed);
     resume.arg("--resume");
     let out = resume.output().unwrap();
-    assert!(out.status.success(), "resume failed: {}", text(&out.stderr));
+    assert_eq!(out.status.code(), Some(exit::RUNS_USED_UP), "resume failed: {}", text(&out.stderr));
     assert_eq!(std::fs::read_to_string(&conv).unwrap(), full, "resumed after {at_kill} committed runs");
     assert_eq!(
         std::fs::read(killed.join("best_drive.csv")).unwrap(),

@@ -73,7 +73,9 @@ fn sysid_iteration_converges_and_records_its_runs_in_the_output_subdirectory() {
     assert_eq!(errors[0], 100.0);
     assert!(errors[9] < 0.2, "run 9: {}%", errors[9]);
     assert!(errors.windows(2).all(|w| w[1] < w[0]), "{errors:?}");
-    assert_eq!(m["stop"].clone().into_string().unwrap(), "max runs");
+    assert_eq!(m["stop"].clone().into_string().unwrap(), "runs used up: the tolerance was not reached");
+    assert_eq!(m["outcome"].clone().into_string().unwrap(), "runs used up");
+    assert!(m["improved"].as_bool().unwrap());
     assert!(m["true_errors"].is_unit());
     // The best drive really gives the best error.
     assert!((float(&m, "check") - float(&m, "best_error")).abs() < 1e-9);
@@ -196,11 +198,54 @@ fn a_diverging_iteration_that_the_rig_refuses_stops_with_its_best_drive() {
     let m = run.ok();
     let stop = m["stop"].clone().into_string().unwrap();
     assert!(
-        stop.starts_with("failed: run ") && stop.contains("the rig refused the drive") && stop.contains("rate limit"),
+        stop.starts_with("drive refused: the rig refused the drive of run ") && stop.contains("rate limit"),
         "{stop}"
     );
+    assert_eq!(m["outcome"].clone().into_string().unwrap(), "drive refused");
+    assert!(!m["improved"].as_bool().unwrap(), "no run beat the zero drive");
     let errors = floats(&m, "errors");
     assert!(errors.len() < 16, "stopped early");
     assert!(errors[1..].iter().all(|e| *e > 100.0), "Broyden never gets below the zero drive here: {errors:?}");
     assert!((float(&m, "check") - float(&m, "best_error")).abs() < 1e-9);
+}
+
+/// `iterate` with `resume: true` checks the directory's manifest as `runner iterate --resume`
+/// does: another method, gain or rig parameter is refused by name; the same study with more
+/// runs continues to the errors of one uninterrupted study.
+#[test]
+fn a_resume_with_another_setting_is_refused_by_field() {
+    if !fmu_built() {
+        return;
+    }
+    let run = run_src(
+        "let r = rig(RIG, #{ kp: 0.4 });
+         let t = simulate(r, band_noise(r, #{ rms: 1.0, seed: 1 }));
+         let lin = measure_frf(r, #{ rms: 0.1, seed: 1000 });
+         let id = identify(r, lin.frf, band_noise(r, #{ rms: 1.0, seed: 99 }), #{});
+         let s = sysid(lin.frf, id.nonlinearity);
+         iterate(r, t, s, #{ runs: 3, tol: 0.0, dir: \"cut\" });
+         let refused = [];
+         try { iterate(r, t, conventional(lin.frf), #{ runs: 5, tol: 0.0, dir: \"cut\", resume: true }); }
+         catch (e) { refused.push(e) }
+         try { iterate(r, t, s, #{ gain: 0.2, runs: 5, tol: 0.0, dir: \"cut\", resume: true }); }
+         catch (e) { refused.push(e) }
+         try { iterate(rig(RIG, #{ kp: 0.3 }), t, s, #{ runs: 5, tol: 0.0, dir: \"cut\", resume: true }); }
+         catch (e) { refused.push(e) }
+         let resumed = iterate(r, t, s, #{ runs: 5, tol: 0.0, dir: \"cut\", resume: true });
+         let whole = iterate(r, t, s, #{ runs: 5, tol: 0.0, dir: \"whole\" });
+         #{ refused: refused, resumed: resumed.errors, whole: whole.errors }",
+    );
+    let m = run.ok();
+    let refused: Vec<String> = m["refused"].clone().into_array().unwrap().into_iter().map(|e| e.to_string()).collect();
+    let manifest = run.out().join("cut/manifest.yaml").display().to_string();
+    let expected = [
+        format!("option 'resume': method differs: {manifest} says sysid, this study is conventional"),
+        format!("option 'resume': gain differs: {manifest} says 0.5, this study is 0.2"),
+        format!("option 'resume': rig.parameters.kp differs: {manifest} says 0.4, this study is 0.3"),
+    ];
+    assert_eq!(refused.len(), expected.len(), "{refused:?}");
+    for (got, want) in refused.iter().zip(&expected) {
+        assert!(got.contains(want.as_str()), "{got}\nlacks {want}");
+    }
+    assert_eq!(floats(&m, "resumed"), floats(&m, "whole"));
 }

@@ -66,6 +66,13 @@ pub fn succeed(out: Output) -> String {
     text(&out.stdout)
 }
 
+/// Asserts exit code `code` (showing both streams otherwise) and returns stdout: for `iterate`,
+/// whose code tells its outcome (`runner::cli::exit`).
+pub fn exits(out: Output, code: i32) -> String {
+    assert_eq!(out.status.code(), Some(code), "stdout: {}\nstderr: {}", text(&out.stdout), text(&out.stderr));
+    text(&out.stdout)
+}
+
 /// Asserts exit code 1 and returns stderr.
 pub fn fail(out: Output) -> String {
     assert_eq!(out.status.code(), Some(1), "stdout: {}\nstderr: {}", text(&out.stdout), text(&out.stderr));
