@@ -45,10 +45,10 @@ for k in 0..=runs {
 table("fractional error per run (rms over body_acc, travel of the channel errors), λ = 0.5", header, rows);
 let rows = [];
 for out in results {
-    rows.push([out.label, out.stop, out.best_run, out.best_error, out.channel_errors.body_acc[out.best_run],
+    rows.push([out.label, out.outcome, out.best_run, out.best_error, out.channel_errors.body_acc[out.best_run],
                out.channel_errors.travel[out.best_run]]);
 }
-table("best runs", ["strategy", "stop", "best run", "error %", "body_acc %", "travel %"], rows);
+table("best runs", ["strategy", "outcome", "best run", "error %", "body_acc %", "travel %"], rows);
 plot_convergence("convergence.svg", "quarter car, road rms 5 mm, λ = 0.5", results);
 figure("Fractional error against run, the MIMO strategies.", "convergence.svg");
 write_report("MIMO iteration on the quarter car");

@@ -56,10 +56,10 @@ table("fractional error per run (rms over y_front, y_rear of the channel errors)
 
 let rows = [];
 for out in results {
-    rows.push([out.strategy, out.stop, out.best_run, out.best_error, out.channel_errors.y_front[out.best_run],
+    rows.push([out.strategy, out.outcome, out.best_run, out.best_error, out.channel_errors.y_front[out.best_run],
                out.channel_errors.y_rear[out.best_run], error_percent(target, simulate(r, out.best_drive))]);
 }
-table("best runs", ["strategy", "stop", "best run", "error %", "y_front %", "y_rear %", "replayed %"], rows);
+table("best runs", ["strategy", "outcome", "best run", "error %", "y_front %", "y_rear %", "replayed %"], rows);
 
 plot_convergence("convergence.svg", "two-actuator rig, λ = 0.5", results);
 figure("Fractional error against run, the four MIMO strategies.", "convergence.svg");
