@@ -72,11 +72,13 @@ fn resume_after_interruption_is_identical_to_an_uninterrupted_run() {
     let reference =
         iterate(&mut rig(0.3), &t, &mut Broyden::new(&frf, N).unwrap(), &config(whole.path(), noise, 8)).unwrap();
 
-    // Killed during run 5: runs 1–4 are recorded.
+    // The FMU fails in run 5 (as if killed): the iteration stops there with runs 1–4 recorded.
     let cut = tempfile::tempdir().unwrap();
     let cfg = config(cut.path(), noise, 8);
     let mut faulty = Faulty { inner: rig(0.3), runs: 0, fail_from: 5, nan: false };
-    assert!(matches!(iterate(&mut faulty, &t, &mut Broyden::new(&frf, N).unwrap(), &cfg), Err(Error::Fmu { .. })));
+    let stopped = iterate(&mut faulty, &t, &mut Broyden::new(&frf, N).unwrap(), &cfg).unwrap();
+    assert!(matches!(stopped.stop, StopReason::FmuFailed(ref why) if why.starts_with("run 5: ")), "{:?}", stopped.stop);
+    assert_eq!(stopped.runs.len(), 4);
     let resumed = resume(&mut rig(0.3), &t, &mut Broyden::new(&frf, N).unwrap(), &cfg).unwrap();
 
     println!("{}", table("uninterrupted", &reference.error_percent()));

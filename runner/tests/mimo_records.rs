@@ -9,7 +9,7 @@ use mimo_support::*;
 use runner::circulant_block::PseudoInverse;
 use runner::error::Error;
 use runner::iterate::mimo::*;
-use runner::iterate::{ChannelNames, Column, GainPolicy, IterationConfig};
+use runner::iterate::{ChannelNames, Column, GainPolicy, IterationConfig, StopReason};
 use runner::signal::MeasurementNoise;
 use runner::{RunMode, System};
 
@@ -79,7 +79,9 @@ fn resume_after_interruption_is_identical_to_an_uninterrupted_run() {
     let cut = tempfile::tempdir().unwrap();
     let cfg = config(s, cut.path(), 7);
     let mut faulty = Faulty { inner: two_actuator(20.0), runs: 0, fail_from: 4 };
-    assert!(matches!(iterate_mimo(&mut faulty, &t, &mut broyden(), &cfg), Err(Error::Fmu { .. })));
+    // The FMU fails in run 4 (as if killed): the iteration stops with runs 1–3 recorded.
+    let stopped = iterate_mimo(&mut faulty, &t, &mut broyden(), &cfg).unwrap();
+    assert!(matches!(stopped.stop, StopReason::FmuFailed(ref why) if why.starts_with("run 4: ")), "{:?}", stopped.stop);
     assert!(!cut.path().join("drive_004.csv").exists());
     let resumed = resume_mimo(&mut two_actuator(20.0), &t, &mut broyden(), &cfg).unwrap();
 
@@ -148,7 +150,7 @@ fn line_search_keeps_a_diverging_mimo_sysid_iteration_at_its_best() {
     println!("line-search gains {gains:?}");
 
     assert_eq!(search.gain_policy, search_cfg.gain_policy);
-    assert!(matches!(fixed.stop, runner::iterate::StopReason::Diverged { .. }), "{:?}", fixed.stop);
+    assert!(matches!(fixed.stop, StopReason::Diverged { .. }), "{:?}", fixed.stop);
     let best = |o: &MimoOutcome| o.runs[o.best_run - 1].error;
     assert!(best(&search) < best(&fixed), "line search {} vs fixed {}", best(&search), best(&fixed));
     assert!(gains.iter().any(|&g| g < 0.5), "some run was rejected and the gain halved: {gains:?}");
