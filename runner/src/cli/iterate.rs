@@ -3,6 +3,7 @@
 //! [`mimo`].
 
 mod mimo;
+mod options;
 
 use std::path::{Path, PathBuf};
 
@@ -34,8 +35,19 @@ pub enum MethodArg {
     Broyden,
     /// Low-amplitude C̃ plus the identified polynomial nonlinearity (paper section 5).
     Sysid,
-    /// Rigs with several channels only: the inverse FRF estimated directly, G = Sxy Syy⁺.
+    /// The inverse FRF estimated directly at the full level, G = Sxy Syy⁺ (1/H2 on one channel).
     Inverse,
+}
+
+impl MethodArg {
+    pub fn method(self) -> Method {
+        match self {
+            MethodArg::Conventional => Method::Conventional,
+            MethodArg::Broyden => Method::Broyden,
+            MethodArg::Sysid => Method::Sysid,
+            MethodArg::Inverse => Method::Inverse,
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -104,12 +116,13 @@ pub struct IterateArgs {
     sysid_frf_rms: Option<f64>,
     #[arg(long, default_value_t = 10)]
     frf_frames: usize,
-    /// MIMO: numerator order of the rational fit smoothing every FRF-matrix entry.
-    #[arg(long, default_value_t = 3)]
-    fit_num: usize,
-    /// MIMO: denominator order of that fit.
-    #[arg(long, default_value_t = 4)]
-    fit_den: usize,
+    /// Numerator order of the rational fit smoothing the FRF (every entry of an FRF matrix)
+    /// [default: 1 on a one-channel rig (the paper's), 3 on others].
+    #[arg(long)]
+    fit_num: Option<usize>,
+    /// Denominator order of that fit [default: 2 on a one-channel rig, 4 on others].
+    #[arg(long)]
+    fit_den: Option<usize>,
     #[arg(long, default_value_t = 1000)]
     frf_seed: u64,
     /// Identification excitation for sysid [default: sine; MIMO: random]. On a rig with several
@@ -129,15 +142,15 @@ pub struct IterateArgs {
     /// Seed of the identification noise [default: 99] (MIMO: drive c uses seed + c).
     #[arg(long)]
     ident_seed: Option<u64>,
-    /// Identification runs averaged.
-    #[arg(long, default_value_t = 5)]
-    ident_repeats: usize,
+    /// Identification runs averaged [default: 5].
+    #[arg(long)]
+    ident_repeats: Option<usize>,
     /// Samples the nonlinearity is fitted on [default: reduced; MIMO: full].
     #[arg(long, value_enum)]
     ident_record: Option<RecordArg>,
-    /// Polynomial degree of q, or `auto` (lowest BIC up to 7).
-    #[arg(long, default_value = "3", value_parser = parse_degree)]
-    degree: DegreeChoice,
+    /// Polynomial degree of q, or `auto` (lowest BIC up to 7) [default: 3].
+    #[arg(long, value_parser = parse_degree)]
+    degree: Option<DegreeChoice>,
     /// MIMO sysid: fit q in the coordinates of this response channel and its rate (d/dt), each
     /// shaped by the identity and a double integral, instead of static polynomials of every
     /// response (e.g. `travel` on the quarter car, whose damper is a function of travel rate).
@@ -208,7 +221,9 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<i32> {
             args.out.display()
         )));
     }
-    if rig.config.drive.len() != 1 || rig.config.response.len() != 1 {
+    let one_channel = rig.config.drive.len() == 1 && rig.config.response.len() == 1;
+    options::check_applicable(args, one_channel)?;
+    if !one_channel {
         return mimo::run(args, system, band, quiet);
     }
     let (drive_ch, response_ch) = (&rig.config.drive[0], &rig.config.response[0]);
@@ -220,18 +235,7 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<i32> {
         Mode::Periodic => RunMode::Periodic { lead_in: 2 },
         Mode::Transient => RunMode::Transient,
     };
-    let method = match args.method {
-        MethodArg::Conventional => Method::Conventional,
-        MethodArg::Broyden => Method::Broyden,
-        MethodArg::Sysid => Method::Sysid,
-        MethodArg::Inverse => {
-            return Err(Error::invalid(format!(
-                "--method inverse is for rigs with several channels; {} has one drive and one response \
-                 (use conventional, broyden or sysid)",
-                rig.path.display()
-            )));
-        }
-    };
+    let method = args.method.method();
     let (full_rms, full_rms_source) = full_level_rms(args, &target, &drive_ch.name, &rig)?;
     let noise =
         args.noise.map(|level| MeasurementNoise { level, seed: args.noise_seed, reference_rms: Some(rms(&target)) });
@@ -242,7 +246,8 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<i32> {
     setup.frf_frames = args.frf_frames;
     setup.frf_seed = args.frf_seed;
     setup.noise = noise;
-    setup.ident = match args.ident.unwrap_or(IdentArg::Sine) {
+    setup.fit_orders = (args.fit_num.unwrap_or(1), args.fit_den.unwrap_or(2));
+    setup.ident = match options::ident_arg(args, true) {
         IdentArg::Sine => IdentExcitation::Sine {
             amplitude: args.ident_amplitude.unwrap_or(2.0),
             frequency_hz: args.ident_frequency.unwrap_or(1.4),
@@ -251,9 +256,9 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<i32> {
             IdentExcitation::Random { rms: args.ident_rms.unwrap_or(1.0), seed: args.ident_seed.unwrap_or(99) }
         }
     };
-    setup.ident_repeats = args.ident_repeats;
+    setup.ident_repeats = args.ident_repeats.unwrap_or(5);
     setup.hold = Some(system.hold());
-    setup.degree = args.degree;
+    setup.degree = args.degree.unwrap_or(DegreeChoice::Fixed(3));
     setup.selection = match args.ident_record.unwrap_or(RecordArg::Reduced) {
         RecordArg::Full => RecordSelection::Full,
         RecordArg::Reduced => RecordSelection::Trim { fraction: 0.1 },

@@ -2,7 +2,7 @@
 //! rhai's `iterate` returns, and whether any run beat the zero drive (run 0, 100% error).
 
 use super::engine::{MimoOutcome, StopReason};
-use super::single_channel::IterationOutcome;
+use super::one_channel::IterationOutcome;
 
 impl StopReason {
     /// The outcome in a word or two; [`StopReason::text`] starts with it.

@@ -20,10 +20,10 @@ use serde::Serialize;
 use serde_yaml::{Mapping, Value};
 use sha2::{Digest, Sha256};
 
-use super::mimo::{INVERSE_ESTIMATE_CUTOFF, MimoMethod, MimoSetup};
-use super::setup::{IdentExcitation, Method, StudySetup};
+use super::method::Method;
+use super::mimo::{INVERSE_ESTIMATE_CUTOFF, MimoSetup};
+use super::setup::{IdentExcitation, StudySetup};
 use crate::error::{Error, Result};
-use crate::frf::FitConfig;
 use crate::fs_util::write_atomic;
 use crate::ident::{DegreeChoice, RecordSelection};
 use crate::iterate::mimo::SysidStructure;
@@ -55,11 +55,12 @@ impl Settings {
     /// The settings `build_strategy` resolves for a rig with one drive and one response.
     pub fn of_setup(setup: &StudySetup) -> Settings {
         let mut s = Settings::default();
-        let fit = FitConfig::default();
-        s.set("frf_rms", setup.frf_rms)
-            .set("frf_frames", setup.frf_frames)
-            .set("frf_seed", setup.frf_seed)
-            .set("frf_fit", format!("{}/{}", fit.num_order, fit.den_order));
+        s.set("frf_rms", setup.frf_rms).set("frf_frames", setup.frf_frames).set("frf_seed", setup.frf_seed);
+        // The inverse method uses 1/H2 of the measured bins, no fit.
+        if setup.method == Method::Inverse {
+            return s;
+        }
+        s.set("frf_fit", format!("{}/{}", setup.fit_orders.0, setup.fit_orders.1));
         if setup.method == Method::Sysid {
             s.identification(setup.ident, setup.ident_repeats, setup.selection, setup.degree);
             s.set("hold_modelled", setup.hold.map_or("none".to_owned(), |h| format!("{h:?}")));
@@ -71,7 +72,7 @@ impl Settings {
     pub fn of_mimo_setup(setup: &MimoSetup) -> Settings {
         let mut s = Settings::default();
         s.set("frf_rms", setup.frf_rms).set("frf_frames", setup.frf_frames).set("frf_seed", setup.frf_seed);
-        if setup.method == MimoMethod::Inverse {
+        if setup.method == Method::Inverse {
             s.set("inverse_cutoff", INVERSE_ESTIMATE_CUTOFF);
             return s;
         }
@@ -82,7 +83,7 @@ impl Settings {
                 ("warn_condition", setup.pseudo_inverse.warn_condition.into()),
             ]),
         );
-        if setup.method == MimoMethod::Sysid {
+        if setup.method == Method::Sysid {
             s.identification(setup.ident, setup.ident_repeats, setup.ident_selection, setup.degree);
             let structure = match &setup.sysid_structure {
                 SysidStructure::Static(coupling) => format!("static polynomials ({coupling:?} coupling)"),
