@@ -242,7 +242,7 @@ fn bad_arguments_name_the_argument() {
     succeed(runner(&[&"target", &"--rig", &one, &"--band", &"0.5:15", &"--rms", &"0.005", &"--out", &target]));
     // The inverse method is the 1 × 1 case on a one-channel rig (G = 1/H2): it runs and improves.
     let one_out = dir.path().join("o");
-    let stdout = succeed(iterate(&one, &target, &one_out, &["--band", "0.5:15", "--method", "inverse"]));
+    let stdout = exits(iterate(&one, &target, &one_out, &["--band", "0.5:15", "--method", "inverse"]), RUNS_USED_UP);
     assert!(stdout.contains("convergence (inverse"), "{stdout}");
     let errors = convergence(&one_out);
     assert!(errors[9] < 0.5 * errors[1], "{errors:?}");
