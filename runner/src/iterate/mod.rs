@@ -11,6 +11,7 @@ mod inverse_nonlinearity;
 pub mod mimo;
 mod noise;
 mod one_channel;
+mod outcome;
 pub mod records;
 mod restoring;
 mod strategy;
@@ -24,6 +25,7 @@ pub use engine::{
 pub use inverse_nonlinearity::{InverseNonlinearity, PerChannel};
 pub use noise::{IDENT_STREAM_BASE, add_record_noise, noise_sigma};
 pub use one_channel::{IterationOutcome, RunRecord, iterate, iterate_with_progress, resume, resume_with_progress};
+pub use outcome::{beats_zero_drive, summary};
 pub use records::{ChannelNames, Column};
 pub use restoring::{FittedModel, Restoring};
 pub use strategy::{Channels, Strategy, one_by_one};

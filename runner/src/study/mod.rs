@@ -13,10 +13,14 @@
 //! Rigs with several drive or response channels use the MIMO counterparts in `mimo`
 //! ([`make_target_per_channel`], [`build_mimo_strategy`], [`write_mimo_report`]).
 //!
+//! Before the first run, [`study_manifest`] records the study's settings in the output
+//! directory, and a resume refuses any difference ([`Manifest::begin`]).
+//!
 //! [`DuffingLinear`] gives the analytic |H_lin| and the known mass when the rig's FMU is the
 //! bundled Duffing oscillator.
 
 mod duffing;
+mod manifest;
 mod mass;
 mod method;
 mod mimo;
@@ -26,6 +30,7 @@ mod tables;
 mod target;
 
 pub use duffing::DuffingLinear;
+pub use manifest::{MANIFEST_FILE, MAY_CHANGE, Manifest, Settings, StudyInputs, debug_sha256, study_manifest};
 pub use mass::{mass_hint, mass_parameter, rig_mass};
 pub use method::Method;
 pub use mimo::{
