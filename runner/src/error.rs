@@ -8,6 +8,21 @@ pub enum Error {
     #[error("FMU '{fmu}': {function} failed at t = {time} s: {message}")]
     Fmu { fmu: String, function: String, time: f64, message: String },
 
+    /// The isolated FMU host process died while it ran the FMU: a signal (segmentation fault,
+    /// bus error, abort) or an exit. The runner itself carries on; run records stay intact.
+    #[error(
+        "FMU '{fmu}' crashed in {function} at t = {time} s: the host process {how}; the runner survived \
+         (isolation: process) and the records written so far are intact"
+    )]
+    FmuCrashed { fmu: String, function: String, time: f64, how: String },
+
+    /// An FMI call did not return within the watchdog time, so the host process was killed.
+    #[error(
+        "FMU '{fmu}' hung in {function} at t = {time} s: no return within the {seconds} s watchdog \
+         (rig key `watchdog`), so its host process was killed"
+    )]
+    FmuHung { fmu: String, function: String, time: f64, seconds: f64 },
+
     /// The FMU archive or its model description cannot be used.
     #[error("FMU '{path}': {message}")]
     Import { path: PathBuf, message: String },

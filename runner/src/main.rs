@@ -1,8 +1,19 @@
 use clap::Parser;
-use runner::cli::{Cli, exit_code, run};
+use runner::cli::{Cli, Command, exit_code, run};
 
 fn main() {
     let cli = Cli::parse();
+    if matches!(cli.command, Command::FmuHost) {
+        std::process::exit(runner::simulate::host::serve());
+    }
+    // FMUs run in child processes of this binary (see runner::simulate::host)
+    match std::env::current_exe() {
+        Ok(me) => runner::simulate::host::set_host_program(me),
+        Err(e) => eprintln!("warning: cannot find the runner binary ({e}); FMUs run in-process"),
+    }
+    if let Err(e) = runner::fmu::cleanup::install_signal_cleanup() {
+        eprintln!("warning: cannot install the SIGINT/SIGTERM cleanup: {e}");
+    }
     if let Err(error) = run(cli) {
         let mut shown = error.to_string();
         eprintln!("error: {shown}");

@@ -1,22 +1,26 @@
 //! The simulation service: runs drive records through an FMI 2.0 co-simulation FMU.
 //!
-//! Sample alignment (DESIGN.md note 1): at each t_i the drive sample x_i is set (with the
-//! first-order-hold slope (x_{i+1} − x_i)·fs when the FMU interpolates inputs), the response y_i
-//! is read, then the FMU steps to t_{i+1}. The instance is created once and reused between runs
-//! via fmi2Reset; start values from the rig are set in the instantiated state before
-//! fmi2SetupExperiment. Drive limits are enforced here (see `rig::limits`): clipped and reported.
+//! The rig is resolved against the model description, the hold chosen and the drive limits
+//! enforced here (see `rig::limits`: clipped and reported); the FMI calls themselves run in
+//! [`local::LocalSimulator`], either in this process or in an isolated host process
+//! ([`host`], the default: an FMU that crashes or hangs cannot take the runner with it).
 
+pub mod host;
 mod half_sample;
 mod hold_transfer;
+pub mod local;
 
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 pub use half_sample::{HalfSampleAdvance, advance_transient};
 
 use crate::error::{Error, Result};
-use crate::fmu::{Fmu, Instance};
-use crate::rig::{Hold, LimitReport, ResolvedRig, Rig, Start, enforce_limits};
+use crate::fmu::{Fmu, FmuFile};
+use crate::rig::{Hold, Isolation, LimitReport, ResolvedRig, Rig, enforce_limits};
 use crate::system::{RunMode, System};
+use host::HostProxy;
+use local::{LocalSimulator, RunPlan, check_drive};
 
 /// How the drive actually reaches the FMU, after resolving [`Hold::Auto`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -30,25 +34,23 @@ pub enum AppliedHold {
     ZeroOrder,
 }
 
+/// Where the FMU's code runs.
+enum Backend {
+    InProcess(Box<LocalSimulator>),
+    Isolated(HostProxy),
+}
+
 /// An FMU rig behind the [`System`] trait.
 pub struct FmuSystem {
     rig: Rig,
     resolved: ResolvedRig,
     hold: AppliedHold,
-    can_interpolate: bool,
-    instance: Instance,
-    fmu: Fmu,
-    /// True until the first run: a fresh instance needs no fmi2Reset.
-    fresh: bool,
+    fmu: FmuFile,
+    backend: Backend,
     half_sample: HalfSampleAdvance,
     last_limits: LimitReport,
     /// Runs whose drive had to be clipped, for rate-limited warnings.
     clipped_runs: usize,
-    // per-step buffers, allocated once
-    x: Vec<f64>,
-    dx: Vec<f64>,
-    y: Vec<f64>,
-    orders: Vec<i32>,
 }
 
 impl FmuSystem {
@@ -58,7 +60,7 @@ impl FmuSystem {
     }
 
     pub fn new(rig: Rig) -> Result<FmuSystem> {
-        let fmu = Fmu::open(&rig.fmu_path)?;
+        let fmu = FmuFile::open(&rig.fmu_path)?;
         let md = fmu.description();
         let resolved = ResolvedRig::new(&rig, md)?;
         let can_interpolate = md.capabilities.can_interpolate_inputs;
@@ -84,23 +86,31 @@ impl FmuSystem {
             }
             (Hold::Zoh, _) => AppliedHold::ZeroOrder,
         };
-        let instance = fmu.instantiate(&md.model_identifier, true)?;
-        let (nx, ny) = (resolved.drive_vrs.len(), resolved.response_vrs.len());
+        let first_order = hold == AppliedHold::FirstOrder;
+        let plan = RunPlan {
+            sample_rate: rig.config.sample_rate,
+            first_order,
+            zero_slope: !first_order && can_interpolate,
+            drive_vrs: resolved.drive_vrs.clone(),
+            response_vrs: resolved.response_vrs.clone(),
+            responses: rig.config.response.iter().map(|c| (c.name.clone(), c.variable.clone())).collect(),
+            starts: resolved.starts.clone(),
+            instance_name: md.model_identifier.clone(),
+            echo_log: true,
+        };
+        let backend = match host_for(&rig, &fmu)? {
+            Some(program) => Backend::Isolated(HostProxy::spawn(&program, fmu.clone(), plan, rig.watchdog_s())?),
+            None => Backend::InProcess(Box::new(LocalSimulator::new(Fmu::load(fmu.clone())?, plan)?)),
+        };
         Ok(FmuSystem {
             rig,
             resolved,
             hold,
-            can_interpolate,
-            instance,
             fmu,
-            fresh: true,
+            backend,
             half_sample: HalfSampleAdvance::default(),
             last_limits: LimitReport::default(),
             clipped_runs: 0,
-            x: vec![0.0; nx],
-            dx: vec![0.0; nx],
-            y: vec![0.0; ny],
-            orders: vec![1; nx],
         })
     }
 
@@ -108,7 +118,8 @@ impl FmuSystem {
         &self.rig
     }
 
-    pub fn fmu(&self) -> &Fmu {
+    /// The FMU archive and its model description.
+    pub fn fmu(&self) -> &FmuFile {
         &self.fmu
     }
 
@@ -116,73 +127,44 @@ impl FmuSystem {
         self.hold
     }
 
+    /// True when the FMU runs in an isolated host process.
+    pub fn is_isolated(&self) -> bool {
+        matches!(self.backend, Backend::Isolated(_))
+    }
+
     /// What the drive limits changed in the last run.
     pub fn last_limit_report(&self) -> &LimitReport {
         &self.last_limits
     }
+}
 
-    /// Back to the start values and through initialisation, at t = 0.
-    fn initialize(&mut self) -> Result<()> {
-        if self.instance.is_fatal() {
-            // fmi2Fatal forbids fmi2Reset: replace the instance (the library stays loaded)
-            self.instance = self.fmu.instantiate(&self.fmu.description().model_identifier, true)?;
-        } else if !self.fresh {
-            self.instance.reset()?;
+/// The host program to isolate this rig's FMU with, or `None` to run it in-process.
+fn host_for(rig: &Rig, fmu: &FmuFile) -> Result<Option<std::path::PathBuf>> {
+    match (rig.config.isolation, host::host_program()) {
+        (Some(Isolation::InProcess), _) => Ok(None),
+        (_, Some(program)) => Ok(Some(program)),
+        (Some(Isolation::Process), None) => Err(Error::Config {
+            path: rig.path.clone(),
+            line: None,
+            column: None,
+            message: format!(
+                "isolation: process, but this program is not the runner and no FMU host program is known; \
+                 set {} to a runner binary (or call runner::simulate::host::set_host_program)",
+                host::HOST_ENV
+            ),
+        }),
+        (None, None) => {
+            static WARNED: AtomicBool = AtomicBool::new(false);
+            if !WARNED.swap(true, Ordering::Relaxed) {
+                eprintln!(
+                    "warning: no FMU host program is known to this process (set {} to a runner binary); FMU '{}' \
+                     and any later one run in-process, where a crash or a hang of the FMU ends this program",
+                    host::HOST_ENV,
+                    fmu.name()
+                );
+            }
+            Ok(None)
         }
-        self.fresh = false;
-        for start in &self.resolved.starts {
-            match *start {
-                Start::Real(vr, v) => self.instance.set_real(&[vr], &[v])?,
-                Start::Integer(vr, v) => self.instance.set_integer(&[vr], &[v])?,
-                Start::Boolean(vr, v) => self.instance.set_boolean(&[vr], &[v])?,
-            }
-        }
-        self.instance.setup_experiment(None, 0.0)?;
-        self.instance.enter_initialization_mode()?;
-        self.instance.exit_initialization_mode()
-    }
-
-    /// One pass over the record starting at sample index `k0`; `out` receives the responses.
-    fn pass(
-        &mut self,
-        drive: &[Vec<f64>],
-        wrap_slope: &[f64],
-        k0: usize,
-        mut out: Option<&mut [Vec<f64>]>,
-    ) -> Result<()> {
-        let n = drive[0].len();
-        let fs = self.rig.config.sample_rate;
-        let h = 1.0 / fs;
-        let first_order = self.hold == AppliedHold::FirstOrder;
-        let zero_slope = !first_order && self.can_interpolate;
-        for i in 0..n {
-            for (c, d) in drive.iter().enumerate() {
-                self.x[c] = d[i];
-                self.dx[c] = if i + 1 < n { (d[i + 1] - d[i]) * fs } else { wrap_slope[c] };
-            }
-            self.instance.set_real(&self.resolved.drive_vrs, &self.x)?;
-            if first_order {
-                self.instance.set_real_input_derivatives(&self.resolved.drive_vrs, &self.orders, &self.dx)?;
-            } else if zero_slope {
-                self.dx.fill(0.0);
-                self.instance.set_real_input_derivatives(&self.resolved.drive_vrs, &self.orders, &self.dx)?;
-            }
-            self.instance.get_real(&self.resolved.response_vrs, &mut self.y)?;
-            if let Some(c) = self.y.iter().position(|v| !v.is_finite()) {
-                let ch = &self.rig.config.response[c];
-                return Err(self.instance.error(
-                    "fmi2GetReal",
-                    format!("response channel '{}' (FMU variable '{}') is {}", ch.name, ch.variable, self.y[c]),
-                ));
-            }
-            if let Some(out) = out.as_deref_mut() {
-                for (c, v) in self.y.iter().enumerate() {
-                    out[c][i] = *v;
-                }
-            }
-            self.instance.do_step((k0 + i) as f64 * h, h)?;
-        }
-        Ok(())
     }
 }
 
@@ -202,13 +184,7 @@ impl System for FmuSystem {
     /// Runs one record of any length (the rig's `record_length` is the default for callers).
     fn run(&mut self, drive: &[Vec<f64>], mode: RunMode) -> Result<Vec<Vec<f64>>> {
         let names = self.rig.drive_names().iter().map(|s| s.to_string()).collect::<Vec<_>>();
-        if drive.len() != names.len() || drive.iter().any(|d| d.len() != drive[0].len()) || drive[0].len() < 2 {
-            return Err(Error::invalid(format!(
-                "drive must have {} channels ({}) of equal length, at least 2 samples",
-                names.len(),
-                names.join(", ")
-            )));
-        }
+        check_drive(drive, &names)?;
         let periodic = matches!(mode, RunMode::Periodic { .. });
         let compensated: Vec<Vec<f64>>;
         let to_limit = match (self.hold, periodic) {
@@ -241,18 +217,14 @@ impl System for FmuSystem {
             }
         }
         self.last_limits = limited.report;
-        self.initialize()?;
-        let n = drive[0].len();
-        let mut out = vec![vec![0.0; n]; self.n_outputs()];
         let lead_in = match mode {
             RunMode::Transient => 0,
             RunMode::Periodic { lead_in } => lead_in,
         };
-        for p in 0..lead_in {
-            self.pass(&limited.drive, &limited.wrap_slope, p * n, None)?;
+        match &mut self.backend {
+            Backend::InProcess(sim) => sim.run(&limited.drive, &limited.wrap_slope, lead_in),
+            Backend::Isolated(proxy) => proxy.run(&limited.drive, &limited.wrap_slope, lead_in),
         }
-        self.pass(&limited.drive, &limited.wrap_slope, lead_in * n, Some(&mut out))?;
-        Ok(out)
     }
 }
 

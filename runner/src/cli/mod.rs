@@ -22,7 +22,9 @@ use crate::error::{Error, Result};
     version,
     about = "Drive-file iteration for servo-hydraulic test rigs on FMI 2.0 co-simulation FMUs",
     after_help = "Exit codes: 0 success, 1 bad input (rig file, drive file, FMU archive, argument), \
-                  2 usage error, 3 the FMU failed during simulation, 4 numerical failure."
+                  2 usage error, 3 the FMU failed during simulation, 4 numerical failure, 5 the FMU \
+                  crashed its host process (signal, abort, exit), 6 an FMI call hung past the watchdog, \
+                  130/143 stopped by SIGINT/SIGTERM."
 )]
 pub struct Cli {
     /// Print only errors and runner warnings: no summary lines, progress bars or FMU log messages.
@@ -80,6 +82,9 @@ pub enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// The isolated FMU host (started by the runner itself; protocol on stdin/stdout).
+    #[command(name = "fmu-host", hide = true)]
+    FmuHost,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -107,6 +112,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Iterate(args) => iterate::run(&args, cli.quiet),
         Command::Convert(args) => convert::run(&args, cli.quiet),
         Command::Run { script, set, out } => run::run(&script, &set, out.as_deref(), cli.quiet),
+        Command::FmuHost => std::process::exit(crate::simulate::host::serve()),
     }
 }
 
@@ -115,6 +121,8 @@ pub fn exit_code(error: &Error) -> i32 {
     match error {
         Error::Fmu { .. } => 3,
         Error::Numeric(_) => 4,
+        Error::FmuCrashed { .. } => 5,
+        Error::FmuHung { .. } => 6,
         Error::Import { .. }
         | Error::Config { .. }
         | Error::FileFormat { .. }

@@ -1,4 +1,5 @@
-//! An imported FMU: the archive checked and extracted once, the library loaded and bound.
+//! An imported FMU: the archive checked and extracted once per process, the library loaded
+//! and bound (in this process, or in an isolated host given the extracted [`FmuFile`]).
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -6,6 +7,8 @@ use std::sync::Arc;
 use super::archive::{Archive, MODEL_DESCRIPTION};
 use super::binding::Functions;
 use super::description::ModelDescription;
+use super::extraction::{self, Extraction};
+use super::inflight::{self, Call};
 use super::instance::Instance;
 use crate::error::{Error, Result};
 
@@ -13,7 +16,74 @@ use crate::error::{Error, Result};
 pub(super) struct Loaded {
     pub functions: Functions,
     pub resource_uri: String,
-    _dir: tempfile::TempDir,
+    _dir: Option<Arc<Extraction>>,
+}
+
+/// An FMU archive checked and extracted, its library not loaded: what the parent of an
+/// isolated host holds, and what either process loads.
+#[derive(Clone, Debug)]
+pub struct FmuFile {
+    path: PathBuf,
+    description: ModelDescription,
+    /// The extracted archive's root.
+    root: PathBuf,
+    /// `None` in a host process, whose parent owns the directory.
+    extraction: Option<Arc<Extraction>>,
+}
+
+impl FmuFile {
+    /// Checks every archive entry name, the model description and the binary, then extracts
+    /// the archive into a private temporary directory (once per archive per process).
+    pub fn open(path: &Path) -> Result<FmuFile> {
+        let import = |message: String| Error::Import { path: path.to_owned(), message };
+        let mut archive = Archive::open(path).map_err(import)?;
+        let xml = archive.read_text(MODEL_DESCRIPTION).map_err(import)?;
+        let description = ModelDescription::parse(&xml).map_err(import)?;
+        let binary = binary_entry(&description.model_identifier);
+        if !archive.contains(&binary) {
+            return Err(import(format!(
+                "no {binary} in the archive: the FMU has no binary for this platform (linux64)"
+            )));
+        }
+        let extraction = extraction::extract(path, |root| archive.extract_to(root)).map_err(import)?;
+        Ok(FmuFile { path: path.to_owned(), description, root: extraction.root().to_owned(), extraction: Some(extraction) })
+    }
+
+    /// An archive another process extracted into `root` (an isolated host's view).
+    pub fn extracted(path: &Path, root: &Path) -> Result<FmuFile> {
+        let import = |message: String| Error::Import { path: path.to_owned(), message };
+        let xml_path = root.join(MODEL_DESCRIPTION);
+        let xml = std::fs::read_to_string(&xml_path).map_err(|e| import(format!("cannot read {}: {e}", xml_path.display())))?;
+        let description = ModelDescription::parse(&xml).map_err(import)?;
+        Ok(FmuFile { path: path.to_owned(), description, root: root.to_owned(), extraction: None })
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    pub fn description(&self) -> &ModelDescription {
+        &self.description
+    }
+
+    /// The extracted archive.
+    pub fn root(&self) -> &Path {
+        &self.root
+    }
+
+    /// The private directory the extraction sits in, if this process owns it.
+    pub fn private_dir(&self) -> Option<&Path> {
+        self.extraction.as_deref().map(Extraction::dir)
+    }
+
+    /// The name used in messages: the file name of the archive.
+    pub fn name(&self) -> String {
+        file_name(&self.path)
+    }
+}
+
+fn file_name(path: &Path) -> String {
+    path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| path.display().to_string())
 }
 
 /// An FMI 2.0 co-simulation FMU ready to instantiate.
@@ -47,30 +117,25 @@ pub fn binary_entry(model_identifier: &str) -> String {
 }
 
 impl Fmu {
-    /// Checks every archive entry name, the model description and the binary, then extracts
-    /// the archive into a private temporary directory and binds all 34 functions.
+    /// Checks and extracts the archive (see [`FmuFile::open`]) and binds all 34 functions.
     pub fn open(path: &Path) -> Result<Fmu> {
-        let import = |message: String| Error::Import { path: path.to_owned(), message };
-        let mut archive = Archive::open(path).map_err(import)?;
-        let xml = archive.read_text(MODEL_DESCRIPTION).map_err(import)?;
-        let description = ModelDescription::parse(&xml).map_err(import)?;
-        let binary = binary_entry(&description.model_identifier);
-        if !archive.contains(&binary) {
-            return Err(import(format!(
-                "no {binary} in the archive: the FMU has no binary for this platform (linux64)"
-            )));
-        }
-        let dir = tempfile::Builder::new()
-            .prefix("runner-fmu-")
-            .tempdir()
-            .map_err(|e| import(format!("cannot create a temporary directory: {e}")))?;
-        archive.extract_to(dir.path()).map_err(import)?;
-        let functions = Functions::load(&dir.path().join(&binary)).map_err(import)?;
-        let resources = dir.path().join("resources");
+        Fmu::load(FmuFile::open(path)?)
+    }
+
+    /// Loads the library of an extracted archive into this process and binds all 34 functions.
+    pub fn load(file: FmuFile) -> Result<Fmu> {
+        let import = |message: String| Error::Import { path: file.path.clone(), message };
+        let binary = file.root.join(binary_entry(&file.description.model_identifier));
+        let functions = {
+            let _busy = inflight::busy(Call::Load, 0.0);
+            Functions::load(&binary).map_err(import)?
+        };
+        let resources = file.root.join("resources");
         let resource_uri = url::Url::from_directory_path(&resources)
             .map_err(|()| import(format!("cannot form a file URI for {}", resources.display())))?
             .to_string();
-        Ok(Fmu { path: path.to_owned(), description, loaded: Arc::new(Loaded { functions, resource_uri, _dir: dir }) })
+        let loaded = Loaded { functions, resource_uri, _dir: file.extraction };
+        Ok(Fmu { path: file.path, description: file.description, loaded: Arc::new(loaded) })
     }
 
     pub fn path(&self) -> &Path {
@@ -83,10 +148,7 @@ impl Fmu {
 
     /// The name used in messages: the file name of the archive.
     pub fn name(&self) -> String {
-        self.path
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_else(|| self.path.display().to_string())
+        file_name(&self.path)
     }
 
     /// A new co-simulation instance; `echo_log` prints the FMU's warnings and errors to stderr.

@@ -6,6 +6,7 @@ use std::sync::Arc;
 
 use super::callbacks::{LogSink, LogVerbosity, callbacks, log_verbosity, status_name};
 use super::ffi;
+use super::inflight::{self, Call};
 use super::import::Loaded;
 use crate::error::{Error, Result};
 
@@ -45,6 +46,7 @@ impl Instance {
         let (name, guid_c, uri) = (c(instance_name)?, c(guid)?, c(&loaded.resource_uri)?);
         let sink = Box::new(LogSink::new(fmu, echo_log));
         let cb = Box::new(callbacks(&sink));
+        let busy = inflight::busy(Call::Instantiate, 0.0);
         // SAFETY: all strings are NUL-terminated and live across the call; the callbacks and
         // the sink are boxed and outlive the instance.
         let component = unsafe {
@@ -58,6 +60,7 @@ impl Instance {
                 if log_verbosity() >= LogVerbosity::Debug { ffi::FMI2_TRUE } else { ffi::FMI2_FALSE },
             )
         };
+        drop(busy);
         if component.is_null() {
             return Err(fail(format!("returned NULL (GUID {guid}){}", log_text(&sink))));
         }
@@ -123,20 +126,26 @@ impl Instance {
             Some(t) => (ffi::FMI2_TRUE, t),
             None => (ffi::FMI2_FALSE, 0.0),
         };
+        let busy = inflight::busy(Call::SetupExperiment, self.time);
         // SAFETY: valid instance; plain values.
         let status = unsafe { f(self.component, on, tol, start_time, ffi::FMI2_FALSE, 0.0) };
+        drop(busy);
         self.check("fmi2SetupExperiment", status)
     }
 
     pub fn enter_initialization_mode(&mut self) -> Result<()> {
+        let busy = inflight::busy(Call::EnterInitializationMode, self.time);
         // SAFETY: valid instance.
         let status = unsafe { (self.loaded.functions.enter_initialization_mode)(self.component) };
+        drop(busy);
         self.check("fmi2EnterInitializationMode", status)
     }
 
     pub fn exit_initialization_mode(&mut self) -> Result<()> {
+        let busy = inflight::busy(Call::ExitInitializationMode, self.time);
         // SAFETY: valid instance.
         let status = unsafe { (self.loaded.functions.exit_initialization_mode)(self.component) };
+        drop(busy);
         self.check("fmi2ExitInitializationMode", status)?;
         self.initialized = true;
         Ok(())
@@ -144,16 +153,20 @@ impl Instance {
 
     /// Back to the instantiated state with start values, without unloading anything.
     pub fn reset(&mut self) -> Result<()> {
+        let busy = inflight::busy(Call::Reset, self.time);
         // SAFETY: valid instance.
         let status = unsafe { (self.loaded.functions.reset)(self.component) };
+        drop(busy);
         self.time = 0.0;
         self.initialized = false;
         self.check("fmi2Reset", status)
     }
 
     pub fn terminate(&mut self) -> Result<()> {
+        let busy = inflight::busy(Call::Terminate, self.time);
         // SAFETY: valid instance.
         let status = unsafe { (self.loaded.functions.terminate)(self.component) };
+        drop(busy);
         self.initialized = false;
         self.check("fmi2Terminate", status)
     }
@@ -161,6 +174,7 @@ impl Instance {
     #[inline]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
         assert_eq!(vrs.len(), values.len());
+        let _busy = inflight::busy(Call::SetReal, self.time);
         // SAFETY: both slices have vrs.len() elements.
         let status =
             unsafe { (self.loaded.functions.set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
@@ -170,6 +184,7 @@ impl Instance {
     #[inline]
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<()> {
         assert_eq!(vrs.len(), values.len());
+        let _busy = inflight::busy(Call::GetReal, self.time);
         // SAFETY: both slices have vrs.len() elements.
         let status =
             unsafe { (self.loaded.functions.get_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
@@ -178,6 +193,7 @@ impl Instance {
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<()> {
         assert_eq!(vrs.len(), values.len());
+        let _busy = inflight::busy(Call::SetInteger, self.time);
         // SAFETY: both slices have vrs.len() elements.
         let status =
             unsafe { (self.loaded.functions.set_integer)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
@@ -188,6 +204,7 @@ impl Instance {
         assert_eq!(vrs.len(), values.len());
         let values: Vec<ffi::Boolean> =
             values.iter().map(|&b| if b { ffi::FMI2_TRUE } else { ffi::FMI2_FALSE }).collect();
+        let _busy = inflight::busy(Call::SetBoolean, self.time);
         // SAFETY: both slices have vrs.len() elements.
         let status =
             unsafe { (self.loaded.functions.set_boolean)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
@@ -198,6 +215,7 @@ impl Instance {
     #[inline]
     pub fn set_real_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Result<()> {
         assert!(vrs.len() == values.len() && vrs.len() == orders.len());
+        let _busy = inflight::busy(Call::SetRealInputDerivatives, self.time);
         // SAFETY: all slices have vrs.len() elements.
         let status = unsafe {
             (self.loaded.functions.set_real_input_derivatives)(
@@ -215,8 +233,10 @@ impl Instance {
     #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<()> {
         self.time = t;
+        let busy = inflight::busy(Call::DoStep, t);
         // SAFETY: valid instance.
         let status = unsafe { (self.loaded.functions.do_step)(self.component, t, h, ffi::FMI2_TRUE) };
+        drop(busy);
         self.check("fmi2DoStep", status)?;
         self.time = t + h;
         Ok(())
@@ -226,9 +246,11 @@ impl Instance {
 impl Drop for Instance {
     fn drop(&mut self) {
         if self.initialized && !self.fatal {
+            let _busy = inflight::busy(Call::Terminate, self.time);
             // SAFETY: valid instance; the status no longer matters.
             unsafe { (self.loaded.functions.terminate)(self.component) };
         }
+        let _busy = inflight::busy(Call::FreeInstance, self.time);
         // SAFETY: the component came from fmi2Instantiate and is freed exactly once.
         unsafe { (self.loaded.functions.free_instance)(self.component) };
     }

@@ -7,9 +7,13 @@
 mod archive;
 mod binding;
 mod callbacks;
+pub mod cleanup;
 mod description;
+pub mod extraction;
 mod ffi;
+pub mod host_os;
 mod import;
+pub mod inflight;
 mod instance;
 
 pub use binding::REQUIRED as REQUIRED_FUNCTIONS;
@@ -17,5 +21,5 @@ pub use callbacks::{LogVerbosity, log_verbosity, set_log_verbosity};
 pub use description::{
     Capabilities, Causality, DefaultExperiment, Initial, ModelDescription, Value, Variability, Variable,
 };
-pub use import::{Fmu, Inspection, binary_entry, inspect};
+pub use import::{Fmu, FmuFile, Inspection, binary_entry, inspect};
 pub use instance::Instance;

@@ -5,6 +5,8 @@
 //! sample_rate: 64           # Hz
 //! record_length: 2048       # samples, the default record for drives made for this rig
 //! hold: auto                # auto | foh | zoh (see `Hold`)
+//! isolation: process        # process (default) | in-process (see `Isolation`)
+//! watchdog: 10              # seconds one FMI call may take (isolation: process only)
 //! drive:
 //!   - { name: drive, variable: drive, unit: m, limits: { peak: 5.0, rate: 300.0 } }
 //! response:
@@ -39,6 +41,17 @@ pub enum Hold {
     /// Plain zero-order hold, uncompensated (drive and response half a sample apart); for
     /// comparison with tools that hold inputs constant, such as fmpy.
     Zoh,
+}
+
+/// Where the FMU's code runs.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum Isolation {
+    /// In a host process of its own (the default): a crash or a hang of the FMU becomes an
+    /// error instead of ending the runner. Costs well under 5% on the paper study.
+    Process,
+    /// In the runner's process: for FMUs that cannot run in a child process, or to debug one.
+    InProcess,
 }
 
 /// Per-channel drive limits. Samples beyond them are clipped, never sent (see `limits`).
@@ -91,6 +104,13 @@ pub struct RigConfig {
     pub record_length: usize,
     #[serde(default)]
     pub hold: Hold,
+    /// Unset means `process`, or in-process with a warning where no host program is known
+    /// (see `simulate::host`).
+    #[serde(default)]
+    pub isolation: Option<Isolation>,
+    /// Seconds one FMI call may take in an isolated host before it is killed.
+    #[serde(default)]
+    pub watchdog: Option<f64>,
     pub drive: Vec<DriveChannel>,
     pub response: Vec<ResponseChannel>,
     #[serde(default)]
@@ -135,6 +155,14 @@ impl Rig {
         if config.record_length < 2 {
             return Err(invalid(format!("record_length must be at least 2 samples, got {}", config.record_length)));
         }
+        if let Some(w) = config.watchdog.filter(|w| !(*w > 0.0 && w.is_finite())) {
+            return Err(invalid(format!("watchdog must be a positive number of seconds, got {w}")));
+        }
+        if config.watchdog.is_some() && config.isolation == Some(Isolation::InProcess) {
+            return Err(invalid(
+                "watchdog needs isolation: process (an FMU call in this process cannot be stopped)".into(),
+            ));
+        }
         if config.drive.is_empty() || config.response.is_empty() {
             return Err(invalid("a rig needs at least one drive and one response channel".into()));
         }
@@ -160,6 +188,11 @@ impl Rig {
         let base = path.parent().unwrap_or(Path::new("."));
         let fmu_path = if config.fmu.is_absolute() { config.fmu.clone() } else { base.join(&config.fmu) };
         Ok(Rig { path: path.to_owned(), config, fmu_path })
+    }
+
+    /// The watchdog time per FMI call, in seconds.
+    pub fn watchdog_s(&self) -> f64 {
+        self.config.watchdog.unwrap_or(crate::simulate::host::DEFAULT_WATCHDOG_S)
     }
 
     pub fn drive_names(&self) -> Vec<&str> {
@@ -219,5 +252,19 @@ mod tests {
         assert!(config_error(&YAML.replace("peak: 5.0", "peak: -1")).2.contains("limits.peak must be positive"));
         assert!(config_error(&YAML.replace("sample_rate: 64", "sample_rate: 0")).2.contains("sample_rate"));
         assert!(config_error(&YAML.replace("name: y,", "name: drive,")).2.contains("used twice"));
+        assert!(config_error(&format!("{YAML}watchdog: 0\n")).2.contains("watchdog must be a positive"));
+        let both = format!("{YAML}watchdog: 2\nisolation: in-process\n");
+        assert!(config_error(&both).2.contains("watchdog needs isolation: process"));
+    }
+
+    #[test]
+    fn isolation_and_watchdog() {
+        let rig = Rig::parse(Path::new("r.yaml"), YAML).unwrap();
+        assert_eq!((rig.config.isolation, rig.watchdog_s()), (None, crate::simulate::host::DEFAULT_WATCHDOG_S));
+        let rig = Rig::parse(Path::new("r.yaml"), &format!("{YAML}isolation: process\nwatchdog: 2.5\n")).unwrap();
+        assert_eq!((rig.config.isolation, rig.watchdog_s()), (Some(Isolation::Process), 2.5));
+        let rig = Rig::parse(Path::new("r.yaml"), &format!("{YAML}isolation: in-process\n")).unwrap();
+        assert_eq!(rig.config.isolation, Some(Isolation::InProcess));
+        assert!(config_error(&format!("{YAML}isolation: thread\n")).2.contains("unknown variant `thread`"));
     }
 }
