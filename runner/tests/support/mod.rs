@@ -62,10 +62,11 @@ impl Xml {
     <ScalarVariable name="echo" valueReference="20" causality="output" variability="continuous"><Real unit="m"/></ScalarVariable>
     <ScalarVariable name="integral" valueReference="21" causality="output" variability="continuous"><Real unit="m.s"/></ScalarVariable>
     <ScalarVariable name="steps" valueReference="22" causality="output" variability="discrete"><Real/></ScalarVariable>
+    <ScalarVariable name="spring" valueReference="23" causality="output" variability="continuous"><Real unit="m"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
-    <Outputs><Unknown index="6"/><Unknown index="7"/><Unknown index="8"/></Outputs>
-    <InitialUnknowns><Unknown index="6"/><Unknown index="7"/><Unknown index="8"/></InitialUnknowns>
+    <Outputs><Unknown index="6"/><Unknown index="7"/><Unknown index="8"/><Unknown index="9"/></Outputs>
+    <InitialUnknowns><Unknown index="6"/><Unknown index="7"/><Unknown index="8"/><Unknown index="9"/></InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
 "#,

@@ -8,8 +8,15 @@
  * fmi2DoStep (0-based) fail with fmi2Error; nan_step = k makes echo NaN from step k on;
  * warn_step = k makes the k-th fmi2DoStep return fmi2Warning (and still step).
  * -DPROBE_FAIL_STATUS=fmi2Fatal makes the injected failure fatal; fmi2Reset then refuses.
- * -DPROBE_OMIT_CANCEL_STEP / -DPROBE_OMIT_GET_STRING_STATUS leave functions out. */
+ * -DPROBE_OMIT_CANCEL_STEP / -DPROBE_OMIT_GET_STRING_STATUS leave functions out.
+ * spring (output, vr 23) is a linear oscillator driven by gain*u (f_n = 1 Hz, zeta = 0.1, static
+ * gain 1; RK4 over 8 substeps of the interpolated input), a plant an iteration converges on.
+ * Misbehaviour for the isolated host's tests, at step PROBE_CRASH_STEP (default 3) of run
+ * PROBE_CRASH_RUN (default 1; runs are counted by fmi2ExitInitializationMode in this process):
+ * -DPROBE_SEGV writes through NULL, -DPROBE_ABORT calls abort(), -DPROBE_HANG loops forever,
+ * -DPROBE_EXIT calls exit(7). -DPROBE_BROKEN_RESET makes fmi2Reset fail. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -42,17 +49,26 @@ typedef struct {
 #ifndef PROBE_GUID
 #define PROBE_GUID "{probe-0001}"
 #endif
+#ifndef PROBE_CRASH_RUN
+#define PROBE_CRASH_RUN 1
+#endif
+#ifndef PROBE_CRASH_STEP
+#define PROBE_CRASH_STEP 3
+#endif
+
+static int runs; /* fmi2ExitInitializationMode calls in this process */
 
 typedef struct {
     const fmi2CallbackFunctions *cb;
     char name[64];
-    double gain, u, du, integral, time;
+    double gain, u, du, integral, time, y, v;
     int error_step, nan_step, warn_step, steps, fatal;
 } Probe;
 
 static void defaults(Probe *p) {
     p->gain = 1.0; p->error_step = -1; p->nan_step = -1; p->warn_step = -1;
     p->u = 0.0; p->du = 0.0; p->integral = 0.0; p->time = 0.0; p->steps = 0; p->fatal = 0;
+    p->y = 0.0; p->v = 0.0;
 }
 
 EXPORT const char *fmi2GetTypesPlatform(void) { return "default"; }
@@ -82,10 +98,14 @@ EXPORT fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tol_on, fmi2R
     ((Probe *)c)->time = start; return fmi2OK;
 }
 EXPORT fmi2Status fmi2EnterInitializationMode(fmi2Component c) { return fmi2OK; }
-EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c) { return fmi2OK; }
+EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c) { runs++; return fmi2OK; }
 EXPORT fmi2Status fmi2Terminate(fmi2Component c) { return fmi2OK; }
 EXPORT fmi2Status fmi2Reset(fmi2Component c) {
     Probe *p = c;
+#ifdef PROBE_BROKEN_RESET
+    p->cb->logger(p->cb->componentEnvironment, p->name, fmi2Error, "logStatusError", "fmi2Reset is not implemented");
+    return fmi2Error;
+#endif
     if (p->fatal) {
         p->cb->logger(p->cb->componentEnvironment, p->name, fmi2Error, "logStatusError", "fmi2Reset after fmi2Fatal is illegal");
         return fmi2Error;
@@ -103,6 +123,7 @@ EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], si
         case 20: v[i] = (p->nan_step >= 0 && p->steps >= p->nan_step) ? NAN : p->gain * p->u; break;
         case 21: v[i] = p->integral; break;
         case 22: v[i] = p->steps; break;
+        case 23: v[i] = p->y; break;
         default:
             p->cb->logger(p->cb->componentEnvironment, p->name, fmi2Error, "logStatusError", "no Real vr %u", vr[i]);
             return fmi2Error;
@@ -165,6 +186,32 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
     if (fabs(t - p->time) > 1e-9) {
         p->cb->logger(p->cb->componentEnvironment, p->name, fmi2Error, "logStatusError", "doStep at t = %g, expected %g", t, p->time);
         return fmi2Error;
+    }
+    if (runs == PROBE_CRASH_RUN && p->steps == PROBE_CRASH_STEP) {
+#if defined(PROBE_SEGV)
+        *(volatile int *)0 = 1;
+#elif defined(PROBE_ABORT)
+        abort();
+#elif defined(PROBE_HANG)
+        for (volatile int spin = 1; spin;) {}
+#elif defined(PROBE_EXIT)
+        exit(7);
+#endif
+    }
+    /* the oscillator y'' = w^2 (gain u(s) - y) - 2 zeta w y', RK4 over 8 substeps */
+    const double w = 2.0 * 3.14159265358979323846, zeta = 0.1;
+    const int sub = 8;
+    double hs = h / sub;
+    for (int k = 0; k < sub; k++) {
+        double s0 = k * hs;
+#define ACC(s, y, v) (w * w * (p->gain * (p->u + p->du * (s)) - (y)) - 2.0 * zeta * w * (v))
+        double k1y = p->v, k1v = ACC(s0, p->y, p->v);
+        double k2y = p->v + 0.5 * hs * k1v, k2v = ACC(s0 + 0.5 * hs, p->y + 0.5 * hs * k1y, p->v + 0.5 * hs * k1v);
+        double k3y = p->v + 0.5 * hs * k2v, k3v = ACC(s0 + 0.5 * hs, p->y + 0.5 * hs * k2y, p->v + 0.5 * hs * k2v);
+        double k4y = p->v + hs * k3v, k4v = ACC(s0 + hs, p->y + hs * k3y, p->v + hs * k3v);
+#undef ACC
+        p->y += hs / 6.0 * (k1y + 2.0 * k2y + 2.0 * k3y + k4y);
+        p->v += hs / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
     }
     p->integral += p->gain * h * (p->u + 0.5 * p->du * h);
     p->u += p->du * h; /* the interpolated input at the end of the step */

@@ -180,8 +180,9 @@ impl HostProxy {
     }
 
     fn hung(&mut self, snapshot: Snapshot) -> Error {
-        let host = self.host.take().expect("a host was running");
-        drop(host); // kills it
+        let mut host = self.host.take().expect("a host was running");
+        let _ = host.child.kill();
+        drop(host);
         let seconds = self.watchdog.as_secs_f64();
         self.error_at(snapshot, |fmu, function, time| Error::FmuHung { fmu, function, time, seconds })
     }
