@@ -1,5 +1,6 @@
-//! The same drive through the Duffing rig: (a) the runner on models/duffing.fmu,
-//! (c) NativeSystem<Duffing> without FMI. (b), fmpy, is tests/python/bench_fmpy.py.
+//! The same drive through the Duffing rig: (a) the runner on models/duffing.fmu, in an isolated
+//! host process and in-process, (c) NativeSystem<Duffing> without FMI. (b), fmpy, is
+//! tests/python/bench_fmpy.py.
 //! Throughput is in communication steps; µs per step = time per iteration / N.
 //!
 //! `cargo bench -p runner --bench simulate` (needs `cargo run --release -p fmu-pack -- duffing`).
@@ -10,6 +11,7 @@ use std::path::Path;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use runner::native::NativeSystem;
+use runner::rig::{Isolation, Rig};
 use runner::simulate::FmuSystem;
 use runner::{RunMode, System};
 
@@ -34,10 +36,13 @@ fn bench(c: &mut Criterion) {
 
     let rig = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/duffing.yaml");
     if Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/duffing.fmu").exists() {
-        let mut fmu = FmuSystem::from_rig_file(&rig).expect("models/duffing.yaml loads");
-        group.bench_function("a_runner_fmu", |b| {
-            b.iter(|| black_box(fmu.run(black_box(&x), RunMode::Transient).unwrap()))
-        });
+        runner::simulate::host::set_host_program(env!("CARGO_BIN_EXE_runner"));
+        for (name, isolation) in [("a_runner_fmu_isolated", Isolation::Process), ("a_runner_fmu_in_process", Isolation::InProcess)] {
+            let mut config = Rig::load(&rig).expect("models/duffing.yaml loads");
+            config.config.isolation = Some(isolation);
+            let mut fmu = FmuSystem::new(config).expect("the Duffing FMU instantiates");
+            group.bench_function(name, |b| b.iter(|| black_box(fmu.run(black_box(&x), RunMode::Transient).unwrap())));
+        }
     } else {
         eprintln!("models/duffing.fmu not built: skipping (a); run `cargo run --release -p fmu-pack -- duffing`");
     }

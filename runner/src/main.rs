@@ -14,6 +14,8 @@ fn main() {
     if let Err(e) = runner::fmu::cleanup::install_signal_cleanup() {
         eprintln!("warning: cannot install the SIGINT/SIGTERM cleanup: {e}");
     }
+    // what a runner killed outright left behind
+    runner::fmu::extraction::reap_stale_once();
     if let Err(error) = run(cli) {
         let mut shown = error.to_string();
         eprintln!("error: {shown}");

@@ -24,7 +24,7 @@ fn info_prints_description_capabilities_and_variables() {
         "binaries/linux64/probe.so (present)",
         "canInterpolateInputs                    yes",
         "Default experiment: start 0 s, stop 1 s, step 0.015625 s, tolerance -",
-        "Variables (8):",
+        "Variables (9):",
     ] {
         assert!(s.contains(part), "info output lacks {part:?}:\n{s}");
     }

@@ -118,6 +118,7 @@ fn assert_failure(s: &Scratch, (out, elapsed): (Output, Duration), code: i32, li
         assert!(err.contains(n), "stderr lacks {n:?}:\n{err}");
     }
     assert!(elapsed < limit, "took {elapsed:?}, more than {limit:?}");
+    eprintln!("exit {code} after {:.2} s: {}", elapsed.as_secs_f64(), err.trim());
     assert_eq!(s.leftovers(), Vec::<String>::new(), "temporary files left behind");
     assert_eq!(s.live_hosts(), Vec::<u32>::new(), "host processes left running");
 }
@@ -306,6 +307,32 @@ fn sigint_removes_the_extraction_and_ends_the_host() {
     interrupted_run_cleans_up(2, 130);
 }
 
+#[test]
+fn a_runner_killed_outright_loses_its_host_and_the_next_runner_reaps_its_directory() {
+    let s = Scratch::new();
+    let rig = s.probe("hang", &["PROBE_HANG"], "watchdog: 60\n");
+    let (drive, out) = (s.drive(), s.path().join("response.csv"));
+    let mut child = s.command(&[&"simulate", &"--rig", &rig, &"--drive", &drive, &"--out", &out]).spawn().unwrap();
+    let deadline = Instant::now() + Duration::from_secs(10);
+    while s.live_hosts().is_empty() || s.leftovers().is_empty() {
+        assert!(Instant::now() < deadline, "the host never started");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.kill().unwrap(); // SIGKILL: no cleanup can run
+    child.wait().unwrap();
+    let left = s.leftovers();
+    assert_eq!(left.len(), 1, "{left:?}");
+    // the host, its FMU in an endless loop, notices that its parent is gone
+    let deadline = Instant::now() + Duration::from_secs(2);
+    while !s.live_hosts().is_empty() {
+        assert!(Instant::now() < deadline, "orphaned host still running: {:?}", s.live_hosts());
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let (out, _) = s.run(&[&"info", &s.path().join("hang.fmu")]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(s.leftovers(), Vec::<String>::new(), "the next runner reaps the orphaned directory");
+}
+
 fn convergence(dir: &Path) -> String {
     std::fs::read_to_string(dir.join("convergence.csv")).unwrap()
 }
@@ -359,4 +386,41 @@ fn study_killed_by_a_crash_at_run_5_resumes_to_the_uninterrupted_result() {
         );
     }
     assert_eq!(s.leftovers(), Vec::<String>::new());
+}
+
+#[test]
+fn library_proxy_reports_a_crash_and_starts_a_new_host_for_the_next_run() {
+    runner::simulate::host::set_host_program(env!("CARGO_BIN_EXE_runner"));
+    let s = Scratch::new();
+    let rig = s.probe("second", &["PROBE_SEGV", "PROBE_CRASH_RUN=2"], "");
+    let mut system = runner::simulate::FmuSystem::from_rig_file(&rig).unwrap();
+    assert!(system.is_isolated());
+    let drive = vec![(0..64).map(|i| (i as f64 * 0.3).sin()).collect::<Vec<f64>>()];
+    use runner::System;
+    let first = system.run(&drive, runner::RunMode::Transient).unwrap();
+    match system.run(&drive, runner::RunMode::Transient) {
+        Err(runner::Error::FmuCrashed { fmu, function, time, how }) => {
+            assert_eq!((fmu.as_str(), function.as_str(), time), ("second.fmu", "fmi2DoStep", 3.0 / 64.0));
+            assert!(how.contains("SIGSEGV"), "{how}");
+        }
+        other => panic!("expected a crash, got {other:?}"),
+    }
+    // a new host counts its runs from 1 again
+    assert_eq!(system.run(&drive, runner::RunMode::Transient).unwrap(), first);
+}
+
+#[test]
+fn each_archive_is_extracted_once_per_process() {
+    let s = Scratch::new();
+    let a = s.probe("a", &[], "isolation: in-process\n");
+    std::fs::copy(s.path().join("a.fmu"), s.path().join("copy.fmu")).unwrap();
+    let copy = s.rig("copy", "copy.fmu", 64, "isolation: in-process\n");
+    let other = s.probe("other", &["PROBE_BROKEN_RESET"], "isolation: in-process\n");
+    let open = |rig: &Path| runner::simulate::FmuSystem::from_rig_file(rig).unwrap();
+    let (first, second, same_bytes, different) = (open(&a), open(&a), open(&copy), open(&other));
+    assert_eq!(first.fmu().root(), second.fmu().root());
+    assert_eq!(first.fmu().root(), same_bytes.fmu().root(), "the cache is by content, not by path");
+    assert_ne!(first.fmu().root(), different.fmu().root());
+    assert!(first.fmu().root().starts_with(std::env::temp_dir()));
+    assert!(first.fmu().private_dir().unwrap().join("runner-fmu-owner").exists());
 }

@@ -75,10 +75,7 @@ fn content_hash(path: &Path) -> std::io::Result<u64> {
 /// The extraction of `archive`, made by `fill` (which writes the entries below the root it is
 /// given) the first time this process sees these archive bytes.
 pub fn extract(archive: &Path, fill: impl FnOnce(&Path) -> Result<(), String>) -> Result<Arc<Extraction>, String> {
-    static REAP: Once = Once::new();
-    REAP.call_once(|| {
-        reap_stale(&std::env::temp_dir());
-    });
+    reap_stale_once();
     let hash = content_hash(archive).map_err(|e| format!("cannot read: {e}"))?;
     let mut cache = cache().lock().unwrap_or_else(|p| p.into_inner());
     if let Some(hit) = cache.get(&hash) {
@@ -130,6 +127,15 @@ fn owner_alive(marker: &str) -> bool {
         (Some(now), Some(then)) => now == then,
         (Some(_), None) => true,
     }
+}
+
+/// Reaps the temporary directory once per process: at the runner's start, and at the first
+/// extraction of any other program using the library.
+pub fn reap_stale_once() {
+    static REAP: Once = Once::new();
+    REAP.call_once(|| {
+        reap_stale(&std::env::temp_dir());
+    });
 }
 
 /// Removes extraction directories in `tmp` whose marker names an owner that is gone.
