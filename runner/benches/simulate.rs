@@ -37,7 +37,9 @@ fn bench(c: &mut Criterion) {
     let rig = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/duffing.yaml");
     if Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/duffing.fmu").exists() {
         runner::simulate::host::set_host_program(env!("CARGO_BIN_EXE_runner"));
-        for (name, isolation) in [("a_runner_fmu_isolated", Isolation::Process), ("a_runner_fmu_in_process", Isolation::InProcess)] {
+        for (name, isolation) in
+            [("a_runner_fmu_isolated", Isolation::Process), ("a_runner_fmu_in_process", Isolation::InProcess)]
+        {
             let mut config = Rig::load(&rig).expect("models/duffing.yaml loads");
             config.config.isolation = Some(isolation);
             let mut fmu = FmuSystem::new(config).expect("the Duffing FMU instantiates");

@@ -5,9 +5,9 @@
 //! [`local::LocalSimulator`], either in this process or in an isolated host process
 //! ([`host`], the default: an FMU that crashes or hangs cannot take the runner with it).
 
-pub mod host;
 mod half_sample;
 mod hold_transfer;
+pub mod host;
 pub mod local;
 
 use std::path::Path;
@@ -37,7 +37,7 @@ pub enum AppliedHold {
 /// Where the FMU's code runs.
 enum Backend {
     InProcess(Box<LocalSimulator>),
-    Isolated(HostProxy),
+    Isolated(Box<HostProxy>),
 }
 
 /// An FMU rig behind the [`System`] trait.
@@ -99,7 +99,9 @@ impl FmuSystem {
             echo_log: true,
         };
         let backend = match host_for(&rig, &fmu)? {
-            Some(program) => Backend::Isolated(HostProxy::spawn(&program, fmu.clone(), plan, rig.watchdog_s())?),
+            Some(program) => {
+                Backend::Isolated(Box::new(HostProxy::spawn(&program, fmu.clone(), plan, rig.watchdog_s())?))
+            }
             None => Backend::InProcess(Box::new(LocalSimulator::new(Fmu::load(fmu.clone())?, plan)?)),
         };
         Ok(FmuSystem {

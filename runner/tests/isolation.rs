@@ -220,7 +220,10 @@ fn broken_reset_falls_back_to_reinstantiation_once_for_the_run() {
         assert_eq!(table, reference, "{name}: re-instantiating gives the results of a working reset");
         let warnings: Vec<&str> = err.lines().filter(|l| l.contains("instantiating FMU 'broken.fmu' again")).collect();
         assert_eq!(warnings.len(), 1, "{name}: one warning for the run, then the choice is remembered:\n{err}");
-        assert!(warnings[0].contains("fmi2Reset failed") && warnings[0].contains("fmi2Reset is not implemented"), "{err}");
+        assert!(
+            warnings[0].contains("fmi2Reset failed") && warnings[0].contains("fmi2Reset is not implemented"),
+            "{err}"
+        );
     }
     assert_eq!(s.leftovers(), Vec::<String>::new());
 }

@@ -46,14 +46,20 @@ impl FmuFile {
             )));
         }
         let extraction = extraction::extract(path, |root| archive.extract_to(root)).map_err(import)?;
-        Ok(FmuFile { path: path.to_owned(), description, root: extraction.root().to_owned(), extraction: Some(extraction) })
+        Ok(FmuFile {
+            path: path.to_owned(),
+            description,
+            root: extraction.root().to_owned(),
+            extraction: Some(extraction),
+        })
     }
 
     /// An archive another process extracted into `root` (an isolated host's view).
     pub fn extracted(path: &Path, root: &Path) -> Result<FmuFile> {
         let import = |message: String| Error::Import { path: path.to_owned(), message };
         let xml_path = root.join(MODEL_DESCRIPTION);
-        let xml = std::fs::read_to_string(&xml_path).map_err(|e| import(format!("cannot read {}: {e}", xml_path.display())))?;
+        let xml = std::fs::read_to_string(&xml_path)
+            .map_err(|e| import(format!("cannot read {}: {e}", xml_path.display())))?;
         let description = ModelDescription::parse(&xml).map_err(import)?;
         Ok(FmuFile { path: path.to_owned(), description, root: root.to_owned(), extraction: None })
     }

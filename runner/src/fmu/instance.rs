@@ -6,8 +6,8 @@ use std::sync::Arc;
 
 use super::callbacks::{LogSink, LogVerbosity, callbacks, log_verbosity, status_name};
 use super::ffi;
-use super::inflight::{self, Call};
 use super::import::Loaded;
+use super::inflight::{self, Call};
 use crate::error::{Error, Result};
 
 pub struct Instance {

@@ -140,7 +140,13 @@ impl LocalSimulator {
     }
 
     /// One pass over the record starting at sample index `k0`; `out` receives the responses.
-    fn pass(&mut self, drive: &[Vec<f64>], wrap_slope: &[f64], k0: usize, mut out: Option<&mut [Vec<f64>]>) -> Result<()> {
+    fn pass(
+        &mut self,
+        drive: &[Vec<f64>],
+        wrap_slope: &[f64],
+        k0: usize,
+        mut out: Option<&mut [Vec<f64>]>,
+    ) -> Result<()> {
         let n = drive[0].len();
         let fs = self.plan.sample_rate;
         let h = 1.0 / fs;

@@ -126,7 +126,9 @@ impl HostProxy {
         }
         let sent = protocol::send_run(self.host_stdin(), lead_in, drive, wrap_slope);
         match self.exchange(sent)? {
-            Reply::Responses(r) if r.len() == self.plan.response_vrs.len() && r.iter().all(|c| c.len() == drive[0].len()) => {
+            Reply::Responses(r)
+                if r.len() == self.plan.response_vrs.len() && r.iter().all(|c| c.len() == drive[0].len()) =>
+            {
                 Ok(r)
             }
             Reply::Failed(e) => Err(e),
