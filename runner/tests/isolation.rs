@@ -229,6 +229,18 @@ fn broken_reset_falls_back_to_reinstantiation_once_for_the_run() {
 }
 
 #[test]
+fn broken_reset_without_a_working_fallback_is_an_fmu_error() {
+    let s = Scratch::new();
+    let rig = s.probe("once", &["PROBE_BROKEN_RESET", "PROBE_INSTANTIATE_ONCE"], "");
+    let (result, _) = frf(&s, &rig, "once");
+    let err = stderr(&result);
+    assert_eq!(result.status.code(), Some(3), "{err}");
+    assert!(err.contains("fmi2Reset is not implemented"), "the warning quotes why the reset failed:\n{err}");
+    assert!(err.contains("fmi2Instantiate failed") && err.contains("instantiated once per process"), "{err}");
+    assert_eq!(s.leftovers(), Vec::<String>::new());
+}
+
+#[test]
 fn in_process_isolation_gives_the_same_responses_as_the_host() {
     let s = Scratch::new();
     let isolated = s.probe("iso", &[], "isolation: process\n");

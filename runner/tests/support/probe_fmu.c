@@ -14,7 +14,8 @@
  * Misbehaviour for the isolated host's tests, at step PROBE_CRASH_STEP (default 3) of run
  * PROBE_CRASH_RUN (default 1; runs are counted by fmi2ExitInitializationMode in this process):
  * -DPROBE_SEGV writes through NULL, -DPROBE_ABORT calls abort(), -DPROBE_HANG loops forever,
- * -DPROBE_EXIT calls exit(7). -DPROBE_BROKEN_RESET makes fmi2Reset fail. */
+ * -DPROBE_EXIT calls exit(7). -DPROBE_BROKEN_RESET makes fmi2Reset fail; -DPROBE_INSTANTIATE_ONCE
+ * refuses a second fmi2Instantiate in the process. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -86,6 +87,13 @@ EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String 
         cb->logger(cb->componentEnvironment, name, fmi2Error, "logStatusError", "bad type %d or resource location", (int)type);
         return NULL;
     }
+#ifdef PROBE_INSTANTIATE_ONCE
+    static int instances;
+    if (instances++ > 0) {
+        cb->logger(cb->componentEnvironment, name, fmi2Error, "logStatusError", "this FMU can be instantiated once per process");
+        return NULL;
+    }
+#endif
     Probe *p = cb->allocateMemory(1, sizeof(Probe));
     p->cb = cb;
     strncpy(p->name, name, sizeof p->name - 1);
