@@ -5,10 +5,13 @@
 //! hosts that notice their parent is gone and exit.
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Mutex, Once};
 
 static DIRS: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 static CHILDREN: Mutex<Vec<u32>> = Mutex::new(Vec::new());
+/// Set once a signal has asked the process to stop.
+static STOPPING: AtomicBool = AtomicBool::new(false);
 
 fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
     m.lock().unwrap_or_else(|p| p.into_inner())
@@ -49,6 +52,15 @@ pub fn cleanup_now() {
     }
 }
 
+/// Called where a host's death is noticed: while a signal stops the process (and kills the
+/// hosts), that death is not the FMU's fault, so the caller waits here for the exit instead of
+/// reporting a crash and exiting with its own status first.
+pub fn wait_if_stopping() {
+    while STOPPING.load(Ordering::Acquire) {
+        std::thread::park();
+    }
+}
+
 extern "C" fn at_exit() {
     // a panic must not cross into libc
     let _ = std::panic::catch_unwind(cleanup_now);
@@ -62,6 +74,7 @@ pub fn install_signal_cleanup() -> std::io::Result<()> {
     std::thread::Builder::new().name("signal-cleanup".into()).spawn(move || {
         if let Some(signal) = signals.forever().next() {
             let name = if signal == SIGINT { "SIGINT" } else { "SIGTERM" };
+            STOPPING.store(true, Ordering::Release);
             eprintln!("runner: {name} received; removing temporary FMU directories and stopping");
             cleanup_now();
             std::process::exit(128 + signal);

@@ -171,6 +171,7 @@ impl HostProxy {
 
     /// The host closed its end: wait for it and say what ended it.
     fn died(&mut self) -> Error {
+        cleanup::wait_if_stopping();
         let mut host = self.host.take().expect("a host was running");
         let snapshot = host.status.read();
         let status = wait_briefly(&mut host.child);
@@ -191,6 +192,7 @@ impl HostProxy {
 
     /// A host that breaks the protocol is ended like a crashed one.
     fn broken(&mut self, what: &str) -> Error {
+        cleanup::wait_if_stopping();
         let snapshot = self.host.as_ref().map(|h| h.status.read());
         self.host = None;
         let how = format!("broke the protocol ({what}) and was killed");
