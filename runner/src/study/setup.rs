@@ -1,48 +1,18 @@
 //! The measurements each iteration method needs, and the strategy built from them.
 
-use std::str::FromStr;
-
 use num_complex::Complex64;
 
-use crate::error::{Error, Result};
+use super::method::Method;
+use crate::circulant_block::PseudoInverse;
+use crate::error::Result;
 use crate::frf::{FitConfig, Frf, FrfConfig, FrfMode, RationalModel, fit_rational_divided, measure};
 use crate::ident::{
     DegreeChoice, IdentOptions, Nonlinearity, RecordSelection, averaged_response, held_drive, identify_nonlinearity,
 };
-use crate::iterate::{Broyden, Conventional, Strategy, SystemIdentification};
+use crate::iterate::{Strategy, SystemIdentification, one_by_one};
 use crate::signal::{Band, MeasurementNoise, PeriodicNoise, RandomSpec, signal_rng, sine};
 use crate::simulate::AppliedHold;
 use crate::system::{RunMode, System};
-
-/// The Jacobian strategy of an iteration (paper sections 3–5).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Method {
-    Conventional,
-    Broyden,
-    Sysid,
-}
-
-impl Method {
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Conventional => "conventional",
-            Method::Broyden => "broyden",
-            Method::Sysid => "sysid",
-        }
-    }
-}
-
-impl FromStr for Method {
-    type Err = Error;
-    fn from_str(s: &str) -> Result<Method> {
-        match s {
-            "conventional" => Ok(Method::Conventional),
-            "broyden" => Ok(Method::Broyden),
-            "sysid" => Ok(Method::Sysid),
-            other => Err(Error::invalid(format!("unknown iteration method '{other}' (conventional, broyden, sysid)"))),
-        }
-    }
-}
 
 /// The excitation the nonlinearity is identified from (paper section 5).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -67,6 +37,8 @@ pub struct StudySetup {
     pub frf_rms: f64,
     pub frf_frames: usize,
     pub frf_seed: u64,
+    /// Numerator and denominator orders of the rational fit smoothing the FRF (paper: 1 and 2).
+    pub fit_orders: (usize, usize),
     /// Measurement noise on every measured response; give `reference_rms` = the target's rms for
     /// the paper's convention (the same absolute noise at every level).
     pub noise: Option<MeasurementNoise>,
@@ -93,6 +65,7 @@ impl StudySetup {
             frf_rms: if method == Method::Sysid { 0.1 } else { full_level_rms },
             frf_frames: 10,
             frf_seed: 1000,
+            fit_orders: (1, 2),
             noise: None,
             ident: IdentExcitation::Sine { amplitude: 2.0, frequency_hz: 1.4 },
             ident_repeats: 5,
@@ -163,8 +136,9 @@ pub fn whole_period_frequency(f_hz: f64, n: usize, fs: f64) -> f64 {
 }
 
 /// H1 of `frames` periodic-noise frames of `n` samples over `band` at drive rms `rms` (two
-/// lead-in periods discarded), smoothed by the rational 1/2 fit over the band. With a `hold`
-/// the fit is of H1/S: the continuous-time plant without the hold.
+/// lead-in periods discarded), smoothed by the rational fit of `fit_orders` (numerator,
+/// denominator; the paper's 1/2) over the band. With a `hold` the fit is of H1/S: the
+/// continuous-time plant without the hold.
 #[allow(clippy::too_many_arguments)]
 pub fn measure_smoothed_frf(
     system: &mut dyn System,
@@ -175,6 +149,7 @@ pub fn measure_smoothed_frf(
     seed: u64,
     noise: Option<MeasurementNoise>,
     hold: Option<AppliedHold>,
+    fit_orders: (usize, usize),
 ) -> Result<MeasuredFrf> {
     let cfg = FrfConfig {
         excitation: RandomSpec::white(band.lo, band.hi, rms),
@@ -187,7 +162,8 @@ pub fn measure_smoothed_frf(
     };
     let frf = measure(system, &cfg)?;
     let fs = system.sample_rate();
-    let model = fit_rational_divided(&frf, &FitConfig::default(), |f| match hold {
+    let fit = FitConfig { num_order: fit_orders.0, den_order: fit_orders.1, ..FitConfig::default() };
+    let model = fit_rational_divided(&frf, &fit, |f| match hold {
         Some(hold) => hold.transfer(f, fs),
         None => Complex64::new(1.0, 0.0),
     })?;
@@ -234,6 +210,17 @@ pub fn identify(
     })
 }
 
+/// G = Syx/Syy (1/H2) at the excited bins, zero elsewhere: the one-channel case of
+/// [`crate::frf::FrfMatrix::inverse_estimate_bins`] (the iteration band-limits every update).
+fn inverse_estimate(frf: &Frf, band: Band) -> Vec<Complex64> {
+    let excited = band.bins(frf.frame_len, frf.fs);
+    (0..frf.n_bins())
+        .map(|l| {
+            if excited.contains(&l) && frf.syy[l] > 0.0 { frf.sxy[l].conj() / frf.syy[l] } else { Complex64::default() }
+        })
+        .collect()
+}
+
 /// Measures what `setup.method` needs on `system` and builds the strategy for `n`-sample records.
 pub fn build_strategy(system: &mut dyn System, n: usize, setup: &StudySetup) -> Result<BuiltStrategy> {
     setup.band.check_nyquist(system.sample_rate())?;
@@ -248,17 +235,21 @@ pub fn build_strategy(system: &mut dyn System, n: usize, setup: &StudySetup) -> 
         setup.frf_seed,
         setup.noise,
         fit_hold,
+        setup.fit_orders,
     )?;
     let (strategy, identification): (Box<dyn Strategy>, _) = match setup.method {
-        Method::Conventional => (Box::new(Conventional::new(&frf.bins, n)?), None),
-        Method::Broyden => (Box::new(Broyden::new(&frf.bins, n)?), None),
         Method::Sysid => {
             let ident = identify(system, &frf.bins, n, setup)?;
-            let mut s = SystemIdentification::new(&frf.bins, ident.nonlinearity.polynomial.clone(), n)?;
+            let mut s = SystemIdentification::single_channel(&frf.bins, ident.nonlinearity.polynomial.clone(), n)?;
             if let Some(hold) = setup.hold {
                 s = s.with_hold(hold, system.sample_rate())?;
             }
             (Box::new(s), Some(ident))
+        }
+        method => {
+            let bins =
+                if method.uses_inverse_estimate() { inverse_estimate(&frf.frf, setup.band) } else { frf.bins.clone() };
+            (method.frf_strategy(&one_by_one(&bins), n, PseudoInverse::default())?.0, None)
         }
     };
     Ok(BuiltStrategy { strategy, frf, identification })
@@ -273,7 +264,5 @@ mod tests {
         // N = 2048 at 64 Hz: bins are 1/32 Hz apart, 1.4 Hz lies nearest bin 45.
         assert_eq!(whole_period_frequency(1.4, 2048, 64.0), 45.0 / 32.0);
         assert_eq!(whole_period_frequency(0.0, 2048, 64.0), 1.0 / 32.0);
-        assert_eq!("sysid".parse::<Method>().unwrap(), Method::Sysid);
-        assert!("newton".parse::<Method>().unwrap_err().to_string().contains("'newton'"));
     }
 }
