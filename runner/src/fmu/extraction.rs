@@ -98,12 +98,6 @@ pub fn extract(archive: &Path, fill: impl FnOnce(&Path) -> Result<(), String>) -
     Ok(extraction)
 }
 
-/// Drops every cached extraction (their directories go with them).
-pub fn clear_cache() {
-    let drained: Vec<_> = cache().lock().unwrap_or_else(|p| p.into_inner()).drain().collect();
-    drop(drained);
-}
-
 fn marker_text(pid: u32) -> String {
     let start = process_start_time(pid).map_or_else(|| "unknown".to_owned(), |s| s.to_string());
     format!("{MARKER_HEADER}\npid {pid}\nstart {start}\n")

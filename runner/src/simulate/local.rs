@@ -32,7 +32,7 @@ pub struct RunPlan {
 
 /// How an instance gets back to its start values between runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Restart {
+enum Restart {
     Reset,
     /// fmi2Reset failed once; free and instantiate from then on.
     Reinstantiate,
@@ -68,14 +68,6 @@ impl LocalSimulator {
             y: vec![0.0; ny],
             orders: vec![1; nx],
         })
-    }
-
-    pub fn fmu(&self) -> &Fmu {
-        &self.fmu
-    }
-
-    pub fn restart(&self) -> Restart {
-        self.restart
     }
 
     /// Runs `lead_in` discarded passes and one recorded pass over an already limited drive.
