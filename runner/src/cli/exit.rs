@@ -22,12 +22,18 @@ pub const RUNS_USED_UP: i32 = 5;
 pub const DIVERGED: i32 = 6;
 /// `iterate`: the rig refused a drive (its limits cannot be met).
 pub const DRIVE_REFUSED: i32 = 7;
+/// The FMU crashed its host process (a signal, an abort or an exit inside an FMI call).
+pub const FMU_CRASHED: i32 = 8;
+/// An FMI call outlasted the watchdog.
+pub const FMU_HUNG: i32 = 9;
 
 /// The exit code for an error.
 pub fn exit_code(error: &Error) -> i32 {
     match error {
         Error::Fmu { .. } => FMU_FAILED,
         Error::Numeric(_) => NUMERICAL,
+        Error::FmuCrashed { .. } => FMU_CRASHED,
+        Error::FmuHung { .. } => FMU_HUNG,
         Error::Import { .. }
         | Error::Config { .. }
         | Error::FileFormat { .. }

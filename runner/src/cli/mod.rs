@@ -27,7 +27,9 @@ pub use exit::exit_code;
     after_help = "Exit codes: 0 success (iterate: the tolerance was reached), 1 bad input (rig file, drive \
                   file, FMU archive, argument, a resume that does not match the study's manifest), 2 usage \
                   error, 3 the FMU failed, 4 numerical failure; iterate also: 5 runs used up without reaching \
-                  the tolerance, 6 stopped by the divergence guard, 7 the rig refused a drive."
+                  the tolerance, 6 stopped by the divergence guard, 7 the rig refused a drive; 8 the FMU \
+                  crashed its host process (signal, abort, exit), 9 an FMI call hung past the watchdog, \
+                  130/143 stopped by SIGINT/SIGTERM."
 )]
 pub struct Cli {
     /// Print only errors and runner warnings: no summary lines, progress bars or FMU log messages.
@@ -88,6 +90,9 @@ pub enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// The isolated FMU host (started by the runner itself; protocol on stdin/stdout).
+    #[command(name = "fmu-host", hide = true)]
+    FmuHost,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -118,5 +123,6 @@ pub fn run(cli: Cli) -> Result<i32> {
         Command::Iterate(args) => iterate::run(&args, cli.quiet),
         Command::Convert(args) => done(convert::run(&args, cli.quiet)),
         Command::Run { script, set, out } => done(run::run(&script, &set, out.as_deref(), cli.quiet)),
+        Command::FmuHost => std::process::exit(crate::simulate::host::serve()),
     }
 }

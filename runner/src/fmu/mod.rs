@@ -3,16 +3,24 @@
 //! Safe against the hazards in DESIGN.md ("FMI facts worth knowing"): archive entries are
 //! checked before extraction, all 34 functions are bound at load time, and the callbacks are
 //! our own (NULL-tolerant, any status, no unwinding across FFI). `unsafe` is allowed only in
-//! the raw parts: binding the library, the callbacks, and the calls on an instance.
+//! the raw parts: binding the library, the callbacks, the calls on an instance, and the
+//! system calls of the isolated host (shared status page, pipes, exit hooks).
 
 mod archive;
 #[allow(unsafe_code)]
 mod binding;
 #[allow(unsafe_code)]
 mod callbacks;
+#[allow(unsafe_code)]
+pub mod cleanup;
 mod description;
+pub mod extraction;
 mod ffi;
+#[allow(unsafe_code)]
+pub mod host_os;
 mod import;
+#[allow(unsafe_code)]
+pub mod inflight;
 #[allow(unsafe_code)]
 mod instance;
 mod schema;
@@ -22,5 +30,5 @@ pub use callbacks::{LogVerbosity, log_verbosity, set_log_verbosity};
 pub use description::{
     Capabilities, Causality, DefaultExperiment, Initial, ModelDescription, Value, Variability, Variable,
 };
-pub use import::{Fmu, Inspection, binary_entry, inspect};
+pub use import::{Fmu, FmuFile, Inspection, binary_entry, inspect};
 pub use instance::Instance;
