@@ -14,6 +14,8 @@ use support::{Xml, compile_probe, probe_fmu, write_zip};
 
 const EXIT_FMU_CRASHED: i32 = 8;
 const EXIT_FMU_HUNG: i32 = 9;
+/// `iterate` used its runs (--tol 0).
+const EXIT_RUNS_USED_UP: i32 = 5;
 /// Step 3 of the first run, where the misbehaving probes misbehave (fs = 64 Hz).
 const CRASH_TIME: &str = "t = 0.046875 s";
 
@@ -375,7 +377,7 @@ fn study_killed_by_a_crash_at_run_5_resumes_to_the_uninterrupted_result() {
     };
     let reference = s.path().join("reference");
     let out = iterate(&good, &reference, false);
-    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(out.status.code(), Some(EXIT_RUNS_USED_UP), "{}", stderr(&out));
 
     let records = s.path().join("records");
     std::fs::copy(s.path().join("crashing.fmu"), s.path().join("rig.fmu")).unwrap();
@@ -391,7 +393,9 @@ fn study_killed_by_a_crash_at_run_5_resumes_to_the_uninterrupted_result() {
     // the vendor fixes the FMU: same GUID, working binary
     std::fs::copy(s.path().join("good.fmu"), s.path().join("rig.fmu")).unwrap();
     let resumed = iterate(&study, &records, true);
-    assert!(resumed.status.success(), "{}", stderr(&resumed));
+    let err = stderr(&resumed);
+    assert_eq!(resumed.status.code(), Some(EXIT_RUNS_USED_UP), "{err}");
+    assert!(err.contains("the FMU archive changed") && err.contains("GUID is the same"), "{err}");
     assert_eq!(convergence(&records), full);
     for record in ["drive_008.csv", "response_008.csv", "best_drive.csv"] {
         assert_eq!(

@@ -8,7 +8,9 @@
 //! runs, a tighter tolerance, a longer divergence guard: the records stay those of one
 //! uninterrupted study with the new rule, as the engine replays the stored runs through the same
 //! stop test) and the paths the rig, FMU and target were read from (their contents are compared
-//! by SHA-256). The report window is not in the manifest: it changes no record. A directory with
+//! by SHA-256). The FMU archive may change when its GUID does not (a vendor's fixed binary
+//! behind the same model description), with a warning. The report window is not in the
+//! manifest: it changes no record. A directory with
 //! records but no manifest (written by a runner before manifests) is refused: its settings
 //! cannot be checked.
 
@@ -355,6 +357,20 @@ impl Manifest {
         let mut differences = Vec::new();
         compare("", &stored, &current, &mut differences);
         differences.retain(|d| !MAY_CHANGE.contains(&d.field.as_str()));
+        // A vendor's fixed binary behind the same model description (same GUID) may replace a
+        // crashing one: the records before the crash stay valid (README, "Isolation").
+        if !differences.iter().any(|d| d.field == "fmu.guid")
+            && let Some(i) = differences.iter().position(|d| d.field == "fmu.sha256")
+        {
+            let d = differences.remove(i);
+            eprintln!(
+                "warning: {flag}: the FMU archive changed ({} says sha256 {}, now {}) but its GUID is the same; \
+                 continuing with the new archive",
+                path.display(),
+                d.stored,
+                d.current
+            );
+        }
         if differences.is_empty() {
             return Ok(());
         }
