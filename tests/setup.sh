@@ -1,11 +1,10 @@
 #!/usr/bin/env bash
-# Installs what the build and the tests need on a fresh Debian machine: libclang (bindgen in the
-# `fmi` crate), a C compiler, python3-venv; with --python also Chromium and a Python venv at .venv with pinned test packages.
+# Installs what the build and the tests need on a fresh Debian machine: a C compiler (the FMU
+# logger shim and the tests' probe FMUs), python3-venv; with --python also Chromium and a Python venv at .venv with pinned test packages.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 need=()
-dpkg -s libclang-dev >/dev/null 2>&1 || need+=(libclang-dev)
 command -v cc >/dev/null 2>&1 || need+=(gcc)
 python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need+=(python3-venv)
 # The report test renders HTML in a real browser.
