@@ -186,8 +186,8 @@ fn frf_writes_the_matrix_figure() {
 
 /// `--method sysid --ident sine` on the two-actuator FMU: the identification is the sine at
 /// 1.4 Hz moved to 45/32 Hz on both drives, the q coefficients are printed and in the report,
-/// and the report carries every figure (convergence, FRF matrix, target against achieved per
-/// response channel, the best drives) inlined, each also written as a valid SVG file.
+/// and the report carries every figure (convergence, FRF matrix, q_ij per drive and response,
+/// target against achieved per response channel, the best drives) inlined, each also written as a valid SVG file.
 #[test]
 fn sysid_with_a_sine_identification_and_every_report_figure() {
     if !built("two_actuator") {
@@ -201,13 +201,17 @@ fn sysid_with_a_sine_identification_and_every_report_figure() {
     let options = ["--band", "0.1:6", "--method", "sysid", "--ident", "sine", "--tol", "0"];
     let stdout = exits(iterate(&rig, &target, &out, &options), RUNS_USED_UP);
     println!("{stdout}");
-    assert!(stdout.contains("identification sine at 1.40625 Hz"), "{stdout}");
+    assert!(stdout.contains("identification sine: 1.4 Hz asked, 1.40625 Hz used"), "{stdout}");
     assert!(stdout.contains("drive_front") && stdout.contains("a3"), "{stdout}");
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
-    assert!(html.contains("Identified nonlinearity") && html.contains("sine amplitude 4.2426e-2 at 1.40625 Hz"));
+    assert!(html.contains("Identified nonlinearity") && html.contains("sine of amplitude 0.042426 at 1.40625 Hz"));
     let figures = [
         "convergence.svg",
         "frf.svg",
+        "nonlinearity_0_drive_front_0_y_front.svg",
+        "nonlinearity_0_drive_front_1_y_rear.svg",
+        "nonlinearity_1_drive_rear_0_y_front.svg",
+        "nonlinearity_1_drive_rear_1_y_rear.svg",
         "time_history_0_y_front.svg",
         "time_history_1_y_rear.svg",
         "time_history_drives.svg",

@@ -126,12 +126,12 @@ fn target_then_sysid_iteration_records_report_and_resume() {
     assert!(drv.channels[0].data.iter().zip(&best).all(|(a, b)| (a - b).abs() <= 0.5 * step * (1.0 + 1e-9)));
 
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
-    assert_eq!(html.matches("<figure").count(), 4, "convergence, FRF, nonlinearity, time history");
+    assert_eq!(html.matches("<figure").count(), 5, "convergence, FRF, nonlinearity, response, drive");
     for part in [
         "Configuration",
         "Versions",
         "Duffing",
-        "FirstOrder",
+        "first-order hold",
         "seed 1000",
         "a3",
         "fractional error",
@@ -143,13 +143,13 @@ fn target_then_sysid_iteration_records_report_and_resume() {
     ] {
         assert!(html.contains(part), "report lacks {part:?}");
     }
-    for svg in ["convergence.svg", "frf.svg", "nonlinearity.svg", "time_history.svg"] {
+    for svg in ["convergence.svg", "frf.svg", "nonlinearity.svg", "time_history_0_y.svg", "time_history_drives.svg"] {
         assert!(out.join(svg).exists(), "{svg}");
     }
 
     if let Some(dom) = rendered_dom(&out.join("report.html")) {
         assert!(
-            dom.contains("data-figures=\"4\"") && dom.contains("data-figures-rendered=\"4\""),
+            dom.contains("data-figures=\"5\"") && dom.contains("data-figures-rendered=\"5\""),
             "not every figure rendered"
         );
     }
@@ -219,7 +219,7 @@ fn noisy_sysid_and_conventional_runs() {
     let stdout = exits(iterate(&rig04, &target, &out, &["--method", "conventional"]), exit::DIVERGED);
     println!("{stdout}");
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
-    assert_eq!(html.matches("<figure").count(), 3, "no nonlinearity figure without identification");
+    assert_eq!(html.matches("<figure").count(), 4, "no nonlinearity figure without identification");
     assert!(html.contains("t.drive.csv"), "the FRF level comes from the drive beside the target");
 }
 
@@ -270,7 +270,10 @@ fn options_that_do_not_apply_are_refused_by_name() {
     let target = dir.path().join("not_read.csv");
     let out = dir.path().join("o");
     for (options, needles) in [
-        (&["--method", "sysid", "--sysid-rate-of", "y", "--fit-num", "9"][..], &["--sysid-rate-of", "has one"][..]),
+        (
+            &["--method", "conventional", "--sysid-rate-of", "y"][..],
+            &["--sysid-rate-of", "--method sysid", "conventional"][..],
+        ),
         (&["--method", "conventional", "--degree", "5"], &["--degree", "--method sysid", "conventional"]),
         (&["--method", "broyden", "--ident-repeats", "3"], &["--ident-repeats", "broyden"]),
         (&["--method", "sysid", "--ident-rms", "0.5"], &["--ident-rms", "sine", "default"]),

@@ -7,7 +7,7 @@ use runner::circulant_block::PseudoInverse;
 use runner::frf::{FitConfig, FrfMatrix};
 use runner::plot::frf_matrix::{FIT_LABEL, MARKED_LABEL};
 use runner::signal::Band;
-use runner::study::{MimoChannel, ill_conditioned_raw_bins, write_frf_matrix_svg};
+use runner::study::{ReportChannel, ill_conditioned_raw_bins, write_frf_matrix_svg};
 
 /// 2 × 2 at fs = 64 Hz, 256 samples (0.25 Hz bins), excited 1–10 Hz; H = a damped mode times a
 /// coupled matrix, with the second singular value 10⁻⁴ of the first at `weak` bins (condition
@@ -41,9 +41,10 @@ fn panels_units_and_marked_bins() {
     let marked = ill_conditioned_raw_bins(&frf, PseudoInverse::default());
     assert_eq!(marked, weak, "the bins whose second singular value the 1e-3 cutoff drops");
     let fit = frf.fit_rational(&FitConfig { num_order: 2, den_order: 2, ..FitConfig::default() }).unwrap();
-    let drives = [MimoChannel { name: "force_a", unit: Some("N") }, MimoChannel { name: "force_b", unit: Some("N") }];
+    let drives =
+        [ReportChannel { name: "force_a", unit: Some("N") }, ReportChannel { name: "force_b", unit: Some("N") }];
     let responses =
-        [MimoChannel { name: "acc_a", unit: Some("m/s2") }, MimoChannel { name: "acc_b", unit: Some("m/s2") }];
+        [ReportChannel { name: "acc_a", unit: Some("m/s2") }, ReportChannel { name: "acc_b", unit: Some("m/s2") }];
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("frf.svg");
     write_frf_matrix_svg(&path, &frf, Some(&fit), &drives, &responses, &marked).unwrap();

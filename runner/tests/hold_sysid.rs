@@ -39,7 +39,7 @@ fn sysid(system: &mut FmuSystem, hold: Option<AppliedHold>) -> (Vec<f64>, Vec<f6
     let mut setup = StudySetup::paper(Method::Sysid, band, PERIODIC, 1.0);
     setup.hold = hold;
     let mut built = build_strategy(system, N, &setup).unwrap();
-    let a = built.identification.as_ref().unwrap().nonlinearity.polynomial.coefficients.clone();
+    let a = built.identification.as_ref().unwrap().polynomial(0, 0).unwrap().coefficients.clone();
     let mut cfg = IterationConfig::new(band, PERIODIC);
     cfg.tolerance = 0.0;
     cfg.divergence_runs = usize::MAX;

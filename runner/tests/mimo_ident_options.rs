@@ -21,7 +21,7 @@ use runner::ident::RecordSelection;
 use runner::iterate::mimo::SysidStructure;
 use runner::native::NativeSystem;
 use runner::signal::Band;
-use runner::study::{IdentExcitation, Method, MimoSetup, build_mimo_strategy, mimo_ident_drive};
+use runner::study::{IdentExcitation, Method, StudySetup, build_strategy, ident_drive};
 use runner::system::RunMode;
 
 const FS: f64 = 64.0;
@@ -50,8 +50,8 @@ fn rig(kp_front: f64, kp_rear: f64) -> NativeSystem<two_actuator::TwoActuator> {
     .unwrap()
 }
 
-fn setup(ident: IdentExcitation) -> MimoSetup {
-    MimoSetup {
+fn setup(ident: IdentExcitation) -> StudySetup {
+    StudySetup {
         method: Method::Sysid,
         band: BAND,
         mode: PERIODIC,
@@ -62,10 +62,11 @@ fn setup(ident: IdentExcitation) -> MimoSetup {
         noise: None,
         ident,
         ident_repeats: 1,
-        ident_selection: RecordSelection::Full,
+        selection: RecordSelection::Full,
         degree: runner::ident::DegreeChoice::Fixed(3),
         pseudo_inverse: PseudoInverse::default(),
-        sysid_structure: SysidStructure::default(),
+        structure: SysidStructure::default(),
+        hold: None,
     }
 }
 
@@ -100,11 +101,11 @@ fn predicted_third_harmonic(y: &[Vec<f64>], f: f64, kp: [f64; 2]) -> [Complex64;
 fn sine_identification_recovers_each_corner_springs_cubic_coefficient() {
     let kp = [20.0, 10.0];
     let mut sys = rig(kp[0], kp[1]);
-    let built = build_mimo_strategy(&mut sys, N, &setup(SINE)).unwrap();
+    let built = build_strategy(&mut sys, N, &setup(SINE)).unwrap();
     let id = built.identification.expect("sysid identifies");
     let f = id.frequency_hz.expect("a sine reports its frequency");
     assert_eq!(f, 45.0 / 32.0, "1.4 Hz moved to whole periods in 2048 samples at 64 Hz");
-    let (x, _) = mimo_ident_drive(SINE, 2, N, FS, BAND).unwrap();
+    let (x, _) = ident_drive(SINE, 2, N, FS, BAND).unwrap();
     let y = sys.run(&x, PERIODIC).unwrap();
     let q = id.nonlinearity.as_ref().expect("static polynomials").eval(&y);
     let predicted = predicted_third_harmonic(&y, f, kp);
@@ -127,10 +128,10 @@ fn sine_identification_recovers_each_corner_springs_cubic_coefficient() {
 fn sine_identification_on_the_linear_rig_finds_no_cubic() {
     let third = |kp: f64| -> [f64; 2] {
         let mut sys = rig(kp, kp);
-        let built = build_mimo_strategy(&mut sys, N, &setup(SINE)).unwrap();
+        let built = build_strategy(&mut sys, N, &setup(SINE)).unwrap();
         let id = built.identification.unwrap();
         let f = id.frequency_hz.unwrap();
-        let (x, _) = mimo_ident_drive(SINE, 2, N, FS, BAND).unwrap();
+        let (x, _) = ident_drive(SINE, 2, N, FS, BAND).unwrap();
         let y = sys.run(&x, PERIODIC).unwrap();
         let q = id.nonlinearity.as_ref().expect("static polynomials").eval(&y);
         [0, 1].map(|i| harmonic(&q[i], 3.0 * f).norm())
@@ -146,13 +147,13 @@ fn sine_identification_on_the_linear_rig_finds_no_cubic() {
 /// random default gives channel c the noise of seed + c, as before.
 #[test]
 fn identification_drives() {
-    let (x, f) = mimo_ident_drive(SINE, 2, N, FS, BAND).unwrap();
+    let (x, f) = ident_drive(SINE, 2, N, FS, BAND).unwrap();
     let f = f.unwrap();
     let (a, b) = (harmonic(&x[0], f), harmonic(&x[1], f));
     assert!((a.norm() - 0.03 * 2f64.sqrt()).abs() < 1e-12 && (b.norm() - a.norm()).abs() < 1e-12);
     let phase = (b / a).arg().to_degrees();
     assert!((phase - 90.0).abs() < 1e-9, "rear leads front by {phase}°");
-    let (r, none) = mimo_ident_drive(IdentExcitation::Random { rms: 0.03, seed: 99 }, 2, N, FS, BAND).unwrap();
+    let (r, none) = ident_drive(IdentExcitation::Random { rms: 0.03, seed: 99 }, 2, N, FS, BAND).unwrap();
     assert!(none.is_none());
     let mut generator =
         runner::signal::PeriodicNoise::new(N, FS, &runner::signal::RandomSpec::white(0.1, 6.0, 0.03)).unwrap();

@@ -105,7 +105,7 @@ fn mimo_report_renders_every_figure() {
     use runner::native::NativeSystem;
     use runner::signal::Band;
     use runner::study::{
-        IdentExcitation, Method, MimoChannel, MimoReport, MimoSetup, build_mimo_strategy, make_target_per_channel,
+        IdentExcitation, Method, ReportChannel, StudyReport, StudySetup, build_strategy, make_target_per_channel,
     };
     use runner::system::RunMode;
 
@@ -118,7 +118,7 @@ fn mimo_report_renders_every_figure() {
     .unwrap();
     let (band, mode) = (Band { lo: 0.1, hi: 6.0 }, RunMode::Periodic { lead_in: 2 });
     let target = make_target_per_channel(&mut sys, 2048, band, 0.03, 1, mode).unwrap();
-    let setup = MimoSetup {
+    let setup = StudySetup {
         method: Method::Sysid,
         band,
         mode,
@@ -129,20 +129,21 @@ fn mimo_report_renders_every_figure() {
         noise: None,
         ident: IdentExcitation::Sine { amplitude: 0.042, frequency_hz: 1.4 },
         ident_repeats: 1,
-        ident_selection: RecordSelection::Full,
+        selection: RecordSelection::Full,
         degree: runner::ident::DegreeChoice::Fixed(3),
         pseudo_inverse: PseudoInverse::default(),
-        sysid_structure: SysidStructure::default(),
+        structure: SysidStructure::default(),
+        hold: None,
     };
-    let mut built = build_mimo_strategy(&mut sys, 2048, &setup).unwrap();
+    let mut built = build_strategy(&mut sys, 2048, &setup).unwrap();
     let mut config = IterationConfig::new(band, mode);
     config.max_runs = 3;
     let outcome = iterate_mimo(&mut sys, &target.response, built.strategy.as_mut(), &config).unwrap();
-    let channel = |name| MimoChannel { name, unit: Some("m") };
+    let channel = |name| ReportChannel { name, unit: Some("m") };
     let dir = tempfile::tempdir().unwrap();
-    let html = runner::study::write_mimo_report(
+    let html = runner::study::write_study_report(
         dir.path(),
-        &MimoReport {
+        &StudyReport {
             title: "MIMO browser check",
             configuration: vec![("rig".into(), "two_actuator (native)".into())],
             outcome: &outcome,
@@ -151,18 +152,18 @@ fn mimo_report_renders_every_figure() {
             target: &target.response,
             sample_rate: 64.0,
             window_s: (0.0, 8.0),
-            frf: &built.frf,
+            built: &built,
             frf_description: "10 frames at rms 0.003",
-            fit: built.fit.as_ref(),
-            ill_conditioned: &built.ill_conditioned,
-            identification: built.identification.as_ref(),
+            linear: None,
+            mass: None,
             fmu_name: "TwoActuator",
             fmu_guid: "{native}",
         },
     )
     .unwrap();
     let dom = rendered_dom(&html);
-    assert!(dom.contains("data-figures=\"5\""), "figures not counted: {}", &dom[..dom.len().min(400)]);
-    assert!(dom.contains("data-figures-rendered=\"5\""), "not every figure rendered");
+    // Convergence, the FRF matrix, q_ij for 2 × 2 terms, two responses and the drives.
+    assert!(dom.contains("data-figures=\"9\""), "figures not counted: {}", &dom[..dom.len().min(400)]);
+    assert!(dom.contains("data-figures-rendered=\"9\""), "not every figure rendered");
     assert!(dom.contains("Identified nonlinearity") && dom.contains("FRF matrix"));
 }

@@ -203,7 +203,7 @@ fn multichannel_mistakes_are_errors_naming_the_channel_or_type() {
         ),
         (
             "let t = simulate(r, x); iterate(r, t.y_front, conventional(measure_frf(r, #{}).frf))",
-            &["pass the target as a map"],
+            &["pass a map #{ channel: signal }"],
         ),
         (
             "let d = rig(RIG); let f = measure_frf(r, #{}).frf; identify(d, f, #{ drive: sine(d, #{ freq: 1.0 }) }, #{})",

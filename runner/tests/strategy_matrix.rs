@@ -11,14 +11,11 @@ use mimo_support::{QUARTER_CAR, Setup, TWO_ACTUATOR, quarter_car, target, two_ac
 use nalgebra::DMatrix;
 use runner::circulant_block::{BlockCirculant, PseudoInverse};
 use runner::frf::FitConfig;
-use runner::ident::{DegreeChoice, RecordSelection};
-use runner::iterate::mimo::SysidStructure;
+use runner::ident::RecordSelection;
 use runner::iterate::{Channels, IterationConfig, Strategy, iterate_mimo};
 use runner::native::NativeSystem;
 use runner::signal::Band;
-use runner::study::{
-    IdentExcitation, Method, MimoSetup, StudySetup, build_mimo_strategy, build_strategy, measure_frf_matrix,
-};
+use runner::study::{IdentExcitation, Method, StudySetup, build_strategy, measure_frf_matrix};
 use runner::{RunMode, System};
 
 const PERIODIC: RunMode = RunMode::Periodic { lead_in: 2 };
@@ -92,35 +89,23 @@ const MATRIX: [(&str, Method, Expect); 20] = [
     ("quarter car body_acc+travel", Method::Inverse, Below(0.05)),
 ];
 
-/// The strategy `runner iterate` builds for `method` on this rig (the CLI's defaults).
+/// The strategy `runner iterate` builds for `method` on this rig (the CLI's defaults): one
+/// setup for every channel count, the paper's sine identification on one channel, periodic
+/// noise on several.
 fn build(system: &mut dyn System, rig: &Rig, method: Method) -> Box<dyn Strategy> {
     let s = rig.setup;
-    if system.n_inputs() == 1 && system.n_outputs() == 1 {
-        let mut setup = StudySetup::paper(method, s.band, PERIODIC, s.level);
-        setup.fit_orders = rig.fit;
-        if method == Method::Sysid {
-            setup.frf_rms = 0.1 * s.level;
-            setup.ident = IdentExcitation::Sine { amplitude: 2.0 * s.level, frequency_hz: 1.4 };
-        }
-        return build_strategy(system, s.n, &setup).unwrap().strategy;
+    let mut setup = StudySetup::paper(method, s.band, PERIODIC, s.level);
+    setup.fit_orders = rig.fit;
+    if method == Method::Sysid {
+        setup.frf_rms = 0.1 * s.level;
     }
-    let setup = MimoSetup {
-        method,
-        band: s.band,
-        mode: PERIODIC,
-        frf_rms: if method == Method::Sysid { 0.1 * s.level } else { s.level },
-        frf_frames: 10,
-        frf_seed: 1000,
-        fit_orders: rig.fit,
-        noise: None,
-        ident: IdentExcitation::Random { rms: s.level, seed: 99 },
-        ident_repeats: 5,
-        ident_selection: RecordSelection::Full,
-        degree: DegreeChoice::Fixed(3),
-        sysid_structure: SysidStructure::default(),
-        pseudo_inverse: PseudoInverse::default(),
-    };
-    build_mimo_strategy(system, s.n, &setup).unwrap().strategy
+    if system.n_inputs() == 1 && system.n_outputs() == 1 {
+        setup.ident = IdentExcitation::Sine { amplitude: 2.0 * s.level, frequency_hz: 1.4 };
+    } else {
+        setup.ident = IdentExcitation::Random { rms: s.level, seed: 99 };
+        setup.selection = RecordSelection::Full;
+    }
+    build_strategy(system, s.n, &setup).unwrap().strategy
 }
 
 fn nine_runs(s: Setup) -> IterationConfig {

@@ -1,10 +1,10 @@
 //! The study layer on the native Duffing plant, as the CLI and the rhai engine use it:
-//! target → build_strategy → iterate_with_progress / resume_with_progress → report.
+//! target → build_strategy → the executor with progress / resumed → report, on the 1 × 1 rig.
 
-use runner::iterate::{IterationConfig, RunRecord, iterate_with_progress, resume_with_progress};
+use runner::iterate::{Executor, IterationConfig, MimoRunRecord};
 use runner::native::NativeSystem;
 use runner::signal::Band;
-use runner::study::{IterationReport, Method, StudySetup, build_strategy, make_target, write_iteration_report};
+use runner::study::{Method, ReportChannel, StudyReport, StudySetup, build_strategy, make_target, write_study_report};
 use runner::{RunMode, System};
 
 const FS: f64 = 64.0;
@@ -20,21 +20,26 @@ fn sysid_study_with_progress_resume_and_report() {
     let band = Band::new(0.1, 5.0).unwrap();
     let mut sys = rig(0.4);
     assert_eq!(sys.sample_rate(), FS);
-    let target = make_target(&mut sys, N, band, 1.0, 1, PERIODIC).unwrap().response.swap_remove(0);
+    let target = make_target(&mut sys, N, band, 1.0, 1, PERIODIC).unwrap().response;
     let setup = StudySetup::paper(Method::Sysid, band, PERIODIC, 1.0);
     assert_eq!(setup.frf_rms, 0.1);
     let mut built = build_strategy(&mut sys, N, &setup).unwrap();
     let ident = built.identification.as_ref().unwrap();
     assert_eq!(ident.frequency_hz, Some(45.0 / 32.0), "1.4 Hz moved to bin 45: whole periods");
-    let a = &ident.nonlinearity.polynomial.coefficients;
+    let a = &ident.polynomial(0, 0).unwrap().coefficients;
     assert!((a[3] / 0.4 - 1.0).abs() < 0.03 && a[0].abs() < 0.01 && a[2].abs() < 0.01, "{a:?}");
 
     let dir = tempfile::tempdir().unwrap();
     let mut cfg = IterationConfig::new(band, PERIODIC);
     cfg.tolerance = 0.0;
     cfg.out_dir = Some(dir.path().to_path_buf());
-    let mut seen: Vec<RunRecord> = Vec::new();
-    let out = iterate_with_progress(&mut sys, &target, built.strategy.as_mut(), &cfg, &mut |r| seen.push(*r)).unwrap();
+    let mut seen: Vec<MimoRunRecord> = Vec::new();
+    let mut on_run = |r: &MimoRunRecord| seen.push(r.clone());
+    let out = Executor::new(&mut sys, &target, built.strategy.as_mut(), &cfg)
+        .unwrap()
+        .with_progress(&mut on_run)
+        .run()
+        .unwrap();
     assert_eq!(
         seen.iter().map(|r| (r.run, r.error)).collect::<Vec<_>>(),
         out.runs.iter().map(|r| (r.run, r.error)).collect::<Vec<_>>()
@@ -44,30 +49,40 @@ fn sysid_study_with_progress_resume_and_report() {
     // Resume replays the 9 recorded runs through the callback and runs nothing new.
     let mut rebuilt = build_strategy(&mut rig(0.4), N, &setup).unwrap();
     let mut replayed = 0;
-    let again =
-        resume_with_progress(&mut rig(0.4), &target, rebuilt.strategy.as_mut(), &cfg, &mut |_| replayed += 1).unwrap();
+    let mut count = |_: &MimoRunRecord| replayed += 1;
+    let mut system = rig(0.4);
+    let again = Executor::new(&mut system, &target, rebuilt.strategy.as_mut(), &cfg)
+        .unwrap()
+        .with_progress(&mut count)
+        .resume()
+        .unwrap();
     assert_eq!(replayed, 9);
     assert_eq!(again.best_drive, out.best_drive);
 
-    let report = write_iteration_report(
+    let drives = [ReportChannel { name: "drive", unit: Some("m") }];
+    let responses = [ReportChannel { name: "y", unit: Some("m") }];
+    let report = write_study_report(
         dir.path(),
-        &IterationReport {
+        &StudyReport {
             title: "native sysid",
             configuration: vec![("rig".into(), "native Duffing k' = 0.4".into())],
             outcome: &out,
+            drives: &drives,
+            responses: &responses,
             target: &target,
             sample_rate: FS,
-            frf: &built.frf,
-            identification: built.identification.as_ref(),
+            window_s: (0.0, 8.0),
+            built: &built,
+            frf_description: "10 periodic frames at drive rms 0.1",
             linear: None,
             mass: Some(100.0),
             fmu_name: "native",
             fmu_guid: "-",
-            window_s: (0.0, 8.0),
         },
     )
     .unwrap();
     let html = std::fs::read_to_string(report).unwrap();
-    assert_eq!(html.matches("<figure").count(), 4);
+    // convergence, FRF, nonlinearity, the response and the drive.
+    assert_eq!(html.matches("<figure").count(), 5);
     assert!(html.contains("k [N/m]") && html.contains("a3"));
 }

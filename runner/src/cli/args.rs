@@ -69,19 +69,6 @@ pub fn read_record(path: &Path, what: &str, rig: &Rig) -> Result<Record> {
     Ok(record)
 }
 
-/// One channel of a record by name; the error lists the record's channels.
-pub fn channel<'a>(record: &'a Record, path: &Path, name: &str) -> Result<&'a [f64]> {
-    match record.names.iter().position(|n| n == name) {
-        Some(i) => Ok(&record.data[i]),
-        None => Err(Error::Config {
-            path: path.to_owned(),
-            line: Some(1),
-            column: None,
-            message: format!("no column '{name}' (columns: {})", record.names.join(", ")),
-        }),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -13,7 +13,7 @@ use crate::plot::frf::write_svg;
 use crate::signal::{Band, MeasurementNoise, RandomSpec};
 use crate::simulate::FmuSystem;
 use crate::study::{
-    DuffingLinear, MimoChannel, frf_fit_rows, ill_conditioned_raw_bins, mass_hint, measure_frf_matrix, rig_mass,
+    DuffingLinear, ReportChannel, frf_fit_rows, ill_conditioned_raw_bins, mass_hint, measure_frf_matrix, rig_mass,
     text_table, write_frf_matrix_csv, write_frf_matrix_svg,
 };
 
@@ -171,10 +171,10 @@ fn run_matrix(args: &FrfArgs, system: &mut FmuSystem, band: Band, frame_len: usi
     let fit =
         frf.fit_rational(&FitConfig { num_order: args.fit_num, den_order: args.fit_den, ..FitConfig::default() })?;
     let marked = ill_conditioned_raw_bins(&frf, PseudoInverse::default());
-    let drives: Vec<MimoChannel> =
-        rig.config.drive.iter().map(|c| MimoChannel { name: &c.name, unit: c.unit.as_deref() }).collect();
-    let responses: Vec<MimoChannel> =
-        rig.config.response.iter().map(|c| MimoChannel { name: &c.name, unit: c.unit.as_deref() }).collect();
+    let drives: Vec<ReportChannel> =
+        rig.config.drive.iter().map(|c| ReportChannel { name: &c.name, unit: c.unit.as_deref() }).collect();
+    let responses: Vec<ReportChannel> =
+        rig.config.response.iter().map(|c| ReportChannel { name: &c.name, unit: c.unit.as_deref() }).collect();
     let svg = args.out.with_extension("svg");
     write_frf_matrix_svg(&svg, &frf, Some(&fit), &drives, &responses, &marked)?;
     if quiet {

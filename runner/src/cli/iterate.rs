@@ -1,47 +1,25 @@
-//! `runner iterate`: measure what the method needs, iterate, write records, plots and a report.
-//! Rigs with one drive and one response take the SISO path here; others the MIMO path in
-//! [`mimo`].
-
-mod mimo;
-mod options;
+//! `runner iterate`: the study's options become one plan (`study::plan`), executed by
+//! `study::execute` on a rig of any channel count; this prints its tables.
 
 use std::path::{Path, PathBuf};
 
-use clap::{Args, ValueEnum};
+use clap::Args;
 
 use super::Mode;
-use super::args::{beside, channel, checked_band, parse_band, parse_degree, parse_window, positive, read_record};
+use super::args::{beside, parse_band, parse_degree, parse_window, read_record};
 use super::exit::outcome_code;
-use super::progress::{RunProgress, spinner};
+use super::progress::StudyBar;
 use crate::error::{Error, Result};
-use crate::ident::{DegreeChoice, RecordSelection};
-use crate::iterate::{GainPolicy, IterationConfig, iterate_with_progress, resume_with_progress};
-use crate::rig::StartValue;
-use crate::rpc3::{self, WriteOptions};
-use crate::signal::{Band, MeasurementNoise, rms};
+use crate::ident::DegreeChoice;
+use crate::iterate::Channels;
+use crate::rig::Rig;
+use crate::signal::Band;
 use crate::simulate::FmuSystem;
 use crate::study::{
-    DuffingLinear, IdentExcitation, IterationReport, Method, Settings, StudyInputs, StudySetup, build_strategy,
-    coefficient_rows, convergence_rows, rig_mass, study_manifest, text_table, write_iteration_report,
+    IdentExcitation, IdentKind, Method, PlanInputs, RecordKind, Spelling, StudyOptions, StudyResult, StudyRun,
+    check_options, check_resume, coefficient_rows, convergence_rows, execute, gain_policy_text, plan, text_table,
 };
 use crate::system::RunMode;
-use crate::time_history::{Channel, TimeHistory};
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum IdentArg {
-    /// A sine (--ident-amplitude, --ident-frequency moved to whole periods in the record).
-    Sine,
-    /// Band-limited periodic noise over the band (--ident-rms, --ident-seed).
-    Random,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum RecordArg {
-    /// Every sample.
-    Full,
-    /// 10% trimmed at each end (the paper's reduced record).
-    Reduced,
-}
 
 #[derive(Debug, Args)]
 pub struct IterateArgs {
@@ -93,11 +71,11 @@ pub struct IterateArgs {
     sysid_frf_rms: Option<f64>,
     #[arg(long, default_value_t = 10)]
     frf_frames: usize,
-    /// Numerator order of the rational fit smoothing the FRF (every entry of an FRF matrix)
-    /// [default: 1 on a one-channel rig (the paper's), 3 on others].
+    /// Numerator order of the rational fit smoothing every FRF entry [default: the
+    /// denominator's less one: 1 on a one-channel rig (the paper's), 3 on two responses].
     #[arg(long)]
     fit_num: Option<usize>,
-    /// Denominator order of that fit [default: 2 on a one-channel rig, 4 on others].
+    /// Denominator order of that fit [default: 2 × the response channels].
     #[arg(long)]
     fit_den: Option<usize>,
     #[arg(long, default_value_t = 1000)]
@@ -105,7 +83,7 @@ pub struct IterateArgs {
     /// Identification excitation for sysid [default: sine; MIMO: random]. On a rig with several
     /// drives, sine drives every channel at the same frequency, channel c at phase c·180°/drives.
     #[arg(long, value_enum)]
-    ident: Option<IdentArg>,
+    ident: Option<IdentKind>,
     /// Sine amplitude [default: 2.0; MIMO: √2 × the full level, so the sine's rms is the target
     /// drive's].
     #[arg(long)]
@@ -124,13 +102,14 @@ pub struct IterateArgs {
     ident_repeats: Option<usize>,
     /// Samples the nonlinearity is fitted on [default: reduced; MIMO: full].
     #[arg(long, value_enum)]
-    ident_record: Option<RecordArg>,
+    ident_record: Option<RecordKind>,
     /// Polynomial degree of q, or `auto` (lowest BIC up to 7) [default: 3].
     #[arg(long, value_parser = parse_degree)]
     degree: Option<DegreeChoice>,
-    /// MIMO sysid: fit q in the coordinates of this response channel and its rate (d/dt), each
+    /// Sysid: fit q in the coordinates of this response channel and its rate (d/dt), each
     /// shaped by the identity and a double integral, instead of static polynomials of every
-    /// response (e.g. `travel` on the quarter car, whose damper is a function of travel rate).
+    /// response (e.g. `travel` on the quarter car, whose damper is a function of travel rate;
+    /// `y` on a one-channel rig whose restoring force depends on velocity).
     #[arg(long, value_name = "CHANNEL")]
     sysid_rate_of: Option<String>,
     /// Time-history window T0:T1 in seconds for the report.
@@ -141,50 +120,56 @@ pub struct IterateArgs {
     out: PathBuf,
 }
 
-/// The full-level FRF rms: given, else the drive's beside the target, else the target's.
-fn full_level_rms(
-    args: &IterateArgs,
-    target: &[f64],
-    drive_name: &str,
-    rig: &crate::rig::Rig,
-) -> Result<(f64, String)> {
-    if let Some(r) = args.frf_rms {
-        return Ok((positive("--frf-rms", r)?, "--frf-rms".into()));
+impl IterateArgs {
+    /// The study's options as given.
+    fn options(&self) -> StudyOptions {
+        StudyOptions {
+            method: self.method,
+            gain: self.gain,
+            runs: self.runs,
+            tol: self.tol,
+            noise: self.noise,
+            noise_seed: self.noise_seed,
+            line_search: self.line_search,
+            divergence_runs: self.divergence_runs,
+            mode: match self.mode {
+                Mode::Periodic => RunMode::Periodic { lead_in: 2 },
+                Mode::Transient => RunMode::Transient,
+            },
+            band: self.band,
+            frf_rms: self.frf_rms,
+            sysid_frf_rms: self.sysid_frf_rms,
+            frf_frames: self.frf_frames,
+            frf_seed: self.frf_seed,
+            fit_num: self.fit_num,
+            fit_den: self.fit_den,
+            ident: self.ident,
+            ident_amplitude: self.ident_amplitude,
+            ident_frequency: self.ident_frequency,
+            ident_rms: self.ident_rms,
+            ident_seed: self.ident_seed,
+            ident_repeats: self.ident_repeats,
+            ident_record: self.ident_record,
+            degree: self.degree,
+            sysid_rate_of: self.sysid_rate_of.clone(),
+        }
     }
-    let drive_path = beside(&args.target, ".drive.csv");
-    if drive_path.exists() {
-        let record = read_record(&drive_path, "target drive", rig)?;
-        return Ok((rms(channel(&record, &drive_path, drive_name)?), format!("rms of {}", drive_path.display())));
-    }
-    Ok((rms(target), "rms of the target (no drive file beside it)".into()))
-}
-
-fn parameters_text(rig: &crate::rig::Rig) -> String {
-    let text: Vec<String> = rig
-        .config
-        .parameters
-        .iter()
-        .map(|(k, v)| match v {
-            StartValue::Number(x) => format!("{k} = {x}"),
-            StartValue::Boolean(b) => format!("{k} = {b}"),
-        })
-        .collect();
-    if text.is_empty() { "FMU start values".into() } else { text.join(", ") }
 }
 
 fn same_file(a: &Path, b: &Path) -> bool {
     matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
 }
 
-/// Runs the study and returns the exit code of its outcome ([`outcome_code`]).
+/// The record's columns of `channels`, in their order.
+fn read_channels(path: &Path, what: &str, rig: &Rig, channels: &[&str]) -> Result<Channels> {
+    read_record(path, what, rig)?.columns(path, channels)
+}
+
+/// Plans the study, executes it, prints its tables; returns the exit code of its outcome
+/// ([`outcome_code`]).
 pub fn run(args: &IterateArgs, quiet: bool) -> Result<i32> {
     let mut system = FmuSystem::from_rig_file(&args.rig)?;
     let rig = system.rig().clone();
-    let band = checked_band(args.band, &rig)?;
-    positive("--gain", args.gain)?;
-    if args.runs == 0 {
-        return Err(Error::invalid("--runs must be at least 1"));
-    }
     if same_file(&args.target, &args.out.join("target.csv")) {
         return Err(Error::invalid(format!(
             "--target {} is the record {} writes into --out; copy it elsewhere first",
@@ -192,218 +177,87 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<i32> {
             "target.csv"
         )));
     }
-    if args.resume && !args.out.join("convergence.csv").exists() {
-        return Err(Error::invalid(format!(
-            "--resume: {} holds no iteration records (no convergence.csv)",
-            args.out.display()
-        )));
-    }
-    let one_channel = rig.config.drive.len() == 1 && rig.config.response.len() == 1;
-    options::check_applicable(args, one_channel)?;
-    if !one_channel {
-        return mimo::run(args, system, band, quiet);
-    }
-    let (drive_ch, response_ch) = (&rig.config.drive[0], &rig.config.response[0]);
-    let record = read_record(&args.target, "target", &rig)?;
-    let target = channel(&record, &args.target, &response_ch.name)?.to_vec();
-    let n = target.len();
-    let fs = rig.config.sample_rate;
-    let mode = match args.mode {
-        Mode::Periodic => RunMode::Periodic { lead_in: 2 },
-        Mode::Transient => RunMode::Transient,
+    let options = args.options();
+    check_options(&options, &rig, Spelling::Cli)?;
+    check_resume(&args.out, args.resume, "--resume")?;
+    let responses: Vec<&str> = rig.config.response.iter().map(|c| c.name.as_str()).collect();
+    let drives: Vec<&str> = rig.config.drive.iter().map(|c| c.name.as_str()).collect();
+    let target = read_channels(&args.target, "target", &rig, &responses)?;
+    let drive_path = beside(&args.target, ".drive.csv");
+    let target_drive = match args.frf_rms {
+        None if drive_path.exists() => Some(read_channels(&drive_path, "target drive", &rig, &drives)?),
+        _ => None,
     };
-    let method = args.method;
-    let (full_rms, full_rms_source) = full_level_rms(args, &target, &drive_ch.name, &rig)?;
-    let noise =
-        args.noise.map(|level| MeasurementNoise { level, seed: args.noise_seed, reference_rms: Some(rms(&target)) });
-    let mut setup = StudySetup::paper(method, band, mode, full_rms);
-    if method == Method::Sysid {
-        setup.frf_rms = positive("--sysid-frf-rms", args.sysid_frf_rms.unwrap_or(0.1))?;
-    }
-    setup.frf_frames = args.frf_frames;
-    setup.frf_seed = args.frf_seed;
-    setup.noise = noise;
-    setup.fit_orders = (args.fit_num.unwrap_or(1), args.fit_den.unwrap_or(2));
-    setup.ident = match options::ident_arg(args, true) {
-        IdentArg::Sine => IdentExcitation::Sine {
-            amplitude: args.ident_amplitude.unwrap_or(2.0),
-            frequency_hz: args.ident_frequency.unwrap_or(1.4),
-        },
-        IdentArg::Random => {
-            IdentExcitation::Random { rms: args.ident_rms.unwrap_or(1.0), seed: args.ident_seed.unwrap_or(99) }
-        }
-    };
-    setup.ident_repeats = args.ident_repeats.unwrap_or(5);
-    setup.hold = Some(system.hold());
-    setup.degree = args.degree.unwrap_or(DegreeChoice::Fixed(3));
-    setup.selection = match args.ident_record.unwrap_or(RecordArg::Reduced) {
-        RecordArg::Full => RecordSelection::Full,
-        RecordArg::Reduced => RecordSelection::Trim { fraction: 0.1 },
-    };
-
-    let mut config = IterationConfig::new(band, mode);
-    config.gain = args.gain;
-    config.gain_policy =
-        if args.line_search { GainPolicy::Backtracking { min_gain: args.gain / 16.0 } } else { GainPolicy::Fixed };
-    config.max_runs = args.runs;
-    config.tolerance = args.tol;
-    config.divergence_runs = args.divergence_runs;
-    config.noise = noise;
-    config.drive_limit = Some(drive_ch.limits.peak);
-    config.out_dir = Some(args.out.clone());
-    begin_study(args, &system, std::slice::from_ref(&target), method.name(), &config, Settings::of_setup(&setup))?;
-
-    let what = if method == Method::Sysid {
-        "measuring the low-amplitude FRF and identifying the nonlinearity"
-    } else {
-        "measuring the FRF"
-    };
-    let progress = spinner(what, quiet);
-    let built = build_strategy(&mut system, n, &setup);
-    progress.finish_and_clear();
-    let mut built = built?;
-
-    let bar = RunProgress::new(args.runs, quiet);
-    let mut on_run = |r: &crate::iterate::RunRecord| bar.update(r);
-    let outcome = if args.resume {
-        resume_with_progress(&mut system, &target, built.strategy.as_mut(), &config, &mut on_run)
-    } else {
-        iterate_with_progress(&mut system, &target, built.strategy.as_mut(), &config, &mut on_run)
-    };
-    bar.finish();
-    let outcome = outcome?;
-
-    let drv = args.out.join("best_drive.drv");
-    let written = if outcome.improved() {
-        let history = TimeHistory::new(
-            1.0 / fs,
-            vec![Channel::new(&drive_ch.name, drive_ch.unit.clone().unwrap_or_default(), outcome.best_drive.clone())],
-        )?;
-        Some(rpc3::write(&drv, &history, &WriteOptions::default())?)
-    } else {
-        remove_stale(&drv)?;
-        None
-    };
-
-    let md = system.fmu().description();
-    let linear = DuffingLinear::of_rig(&rig, md);
-    let ident = built.identification.as_ref();
-    let mut configuration = vec![
-        ("rig".to_owned(), rig.path.display().to_string()),
-        ("FMU".to_owned(), format!("{} ({})", rig.fmu_path.display(), md.model_name)),
-        ("hold".to_owned(), format!("{:?}", system.hold())),
-        ("sample rate".to_owned(), format!("{fs} Hz")),
-        ("parameters".to_owned(), parameters_text(&rig)),
-        ("target".to_owned(), format!("{} ({n} samples, rms {:.4})", args.target.display(), rms(&target))),
-        ("mode".to_owned(), format!("{mode:?}")),
-        ("band".to_owned(), format!("{}–{} Hz", band.lo, band.hi)),
-        (
-            "method".to_owned(),
-            format!("{}{}", method.name(), if args.line_search { " with backtracking line search" } else { "" }),
-        ),
-        ("gain λ".to_owned(), args.gain.to_string()),
-        (
-            "runs, tolerance, divergence guard".to_owned(),
-            format!("{}, {}, {} growing runs", args.runs, args.tol, args.divergence_runs),
-        ),
-        ("resumed".to_owned(), args.resume.to_string()),
-        (
-            "FRF".to_owned(),
-            format!(
-                "{} periodic frames at drive rms {} ({}), seed {}",
-                setup.frf_frames,
-                setup.frf_rms,
-                if method == Method::Sysid { "low level" } else { full_rms_source.as_str() },
-                setup.frf_seed
-            ),
-        ),
-        (
-            "measurement noise".to_owned(),
-            noise.map_or("none".to_owned(), |z| format!("{} of the target rms, seed {}", z.level, z.seed)),
-        ),
-    ];
-    if let Some(id) = ident {
-        configuration.push((
-            "identification".to_owned(),
-            format!(
-                "{:?}, {} runs averaged, {:?}, degree {:?}",
-                id.excitation, setup.ident_repeats, id.options.selection, setup.degree
-            ),
-        ));
-        if let Some(f) = id.frequency_hz {
-            configuration
-                .push(("identification sine frequency".to_owned(), format!("{f} Hz (whole periods in {n} samples)")));
-        }
-    }
-    let report = write_iteration_report(
-        &args.out,
-        &IterationReport {
-            title: &format!("Drive iteration: {} on {}", method.name(), rig.path.display()),
-            configuration,
-            outcome: &outcome,
+    let plan = plan(
+        &options,
+        &PlanInputs {
+            rig: &rig,
+            hold: system.hold(),
             target: &target,
-            sample_rate: fs,
-            frf: &built.frf,
-            identification: ident,
-            linear,
-            mass: rig_mass(&rig, md),
-            fmu_name: &md.model_name,
-            fmu_guid: &md.guid,
+            target_drive: target_drive.as_deref().map(|d| (d, drive_path.display().to_string())),
+        },
+        Spelling::Cli,
+    )?;
+    let mut bar = StudyBar::new(args.runs, quiet);
+    let result = execute(
+        &mut system,
+        &StudyRun {
+            plan: &plan,
+            target: &target,
+            target_source: args.target.display().to_string(),
+            out_dir: &args.out,
+            resume: args.resume,
+            resume_option: "--resume",
             window_s: args.window,
         },
-    )?;
+        &mut bar,
+    );
+    bar.finish();
+    let StudyResult { built, outcome, best_drive, report } = result?;
     let code = outcome_code(&outcome.stop);
     if quiet {
         return Ok(code);
     }
-    if let Some(id) = ident {
-        if let Some(f) = id.frequency_hz {
-            println!(
-                "identification sine: {} Hz asked, {f} Hz used (whole periods in {n} samples)",
-                args.ident_frequency.unwrap_or(1.4)
-            );
-        }
-        println!("identified nonlinearity q(y) (paper Tables 1, 3):");
-        let (h, rows) = coefficient_rows(&id.nonlinearity);
-        print!("{}", text_table(&h, &rows));
+    let drive_names: Vec<String> = drives.iter().map(|&d| d.to_owned()).collect();
+    let response_names: Vec<String> = responses.iter().map(|&r| r.to_owned()).collect();
+    let n = target[0].len();
+    if !built.ill_conditioned.is_empty() {
+        eprintln!("warning: the pseudo-inverse regularised {} ill-conditioned bins", built.ill_conditioned.len());
     }
-    println!("convergence ({}, λ = {}, {:?}):", outcome.strategy, args.gain, mode);
-    let (h, rows) = convergence_rows(&outcome);
+    if let Some(id) = &built.identification {
+        if let (Some(f), IdentExcitation::Sine { frequency_hz, .. }) = (id.frequency_hz, id.excitation) {
+            println!("identification sine: {frequency_hz} Hz asked, {f} Hz used (whole periods in {n} samples)");
+        }
+        if let Some(q) = &id.nonlinearity {
+            println!("identified nonlinearity q_ij(y_j) (paper Tables 1, 3):");
+            let (h, rows) = coefficient_rows(q, &drive_names, &response_names);
+            print!("{}", text_table(&h, &rows));
+        }
+    }
+    println!(
+        "convergence ({}, {} × {}, λ = {}, {}):",
+        outcome.strategy,
+        responses.len(),
+        drives.len(),
+        args.gain,
+        gain_policy_text(outcome.gain_policy)
+    );
+    let (h, rows) = convergence_rows(&outcome, &response_names);
     print!("{}", text_table(&h, &rows));
     println!("{}", outcome.summary());
-    if let Some(written) = written {
-        let ch = &written.channels[0];
-        println!(
-            "best drive -> {} (16-bit, scale {:.4e}, quantisation max {:.3e}, rms {:.3e} {})",
-            drv.display(),
-            ch.scale,
-            ch.max_abs_error,
-            ch.rms_error,
-            drive_ch.unit.as_deref().unwrap_or("")
-        );
+    if let Some((drv, written)) = &best_drive {
+        for (ch, channel) in written.channels.iter().zip(&rig.config.drive) {
+            println!(
+                "best drive, channel {} -> {} (16-bit, scale {:.4e}, quantisation max {:.3e}, rms {:.3e} {})",
+                channel.name,
+                drv.display(),
+                ch.scale,
+                ch.max_abs_error,
+                ch.rms_error,
+                channel.unit.as_deref().unwrap_or("")
+            );
+        }
     }
     println!("records -> {}; report -> {}; exit code {code}", args.out.display(), report.display());
     Ok(code)
-}
-
-/// Writes the study manifest into --out, or with --resume checks the stored one first.
-fn begin_study(
-    args: &IterateArgs,
-    system: &FmuSystem,
-    target: &[Vec<f64>],
-    method: &str,
-    config: &IterationConfig,
-    settings: Settings,
-) -> Result<()> {
-    let target_source = args.target.display().to_string();
-    let manifest = study_manifest(StudyInputs { system, target, target_source, method, config, settings })?;
-    manifest.begin(&args.out, args.resume, "--resume")
-}
-
-/// Removes a best drive an earlier study left in --out: this study has none.
-fn remove_stale(path: &Path) -> Result<()> {
-    match std::fs::remove_file(path) {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(Error::io(path, e)),
-        _ => Ok(()),
-    }
 }

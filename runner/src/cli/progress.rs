@@ -5,7 +5,8 @@ use std::time::Duration;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::iterate::RunRecord;
+use crate::iterate::MimoRunRecord;
+use crate::study::StudyProgress;
 
 fn visible(quiet: bool) -> bool {
     !quiet && std::io::stderr().is_terminal()
@@ -21,13 +22,16 @@ pub fn spinner(message: impl Into<String>, quiet: bool) -> ProgressBar {
     bar
 }
 
-/// Run n of N with the current error.
-pub struct RunProgress {
+/// A study's progress on a terminal: a spinner while measuring, then run n of N with the
+/// current error.
+pub struct StudyBar {
+    quiet: bool,
+    spinner: Option<ProgressBar>,
     bar: ProgressBar,
 }
 
-impl RunProgress {
-    pub fn new(runs: usize, quiet: bool) -> RunProgress {
+impl StudyBar {
+    pub fn new(runs: usize, quiet: bool) -> StudyBar {
         let bar = if visible(quiet) { ProgressBar::new(runs as u64) } else { ProgressBar::hidden() };
         bar.set_style(
             ProgressStyle::with_template("{prefix} [{bar:30}] run {pos}/{len} {msg} ({elapsed})")
@@ -35,16 +39,29 @@ impl RunProgress {
                 .progress_chars("=> "),
         );
         bar.set_prefix("iterating");
-        RunProgress { bar }
-    }
-
-    pub fn update(&self, record: &RunRecord) {
-        self.bar.set_position(record.run as u64);
-        let true_error = record.true_error.map(|t| format!(", true {:.4}%", 100.0 * t)).unwrap_or_default();
-        self.bar.set_message(format!("error {:.4}%{true_error}", 100.0 * record.error));
+        StudyBar { quiet, spinner: None, bar }
     }
 
     pub fn finish(&self) {
+        if let Some(s) = &self.spinner {
+            s.finish_and_clear();
+        }
         self.bar.finish_and_clear();
+    }
+}
+
+impl StudyProgress for StudyBar {
+    fn measuring(&mut self, what: &str) {
+        self.spinner = Some(spinner(what.to_owned(), self.quiet));
+    }
+    fn measured(&mut self) {
+        if let Some(s) = self.spinner.take() {
+            s.finish_and_clear();
+        }
+    }
+    fn run(&mut self, record: &MimoRunRecord) {
+        self.bar.set_position(record.run as u64);
+        let true_error = record.true_error.map(|t| format!(", true {:.4}%", 100.0 * t)).unwrap_or_default();
+        self.bar.set_message(format!("error {:.4}%{true_error}", 100.0 * record.error));
     }
 }

@@ -11,6 +11,7 @@ use num_complex::Complex64;
 
 use super::fit::{FitConfig, fit_rational_points};
 use super::rational::RationalModel;
+use super::spectra::Frf;
 use crate::circulant::Spectral;
 use crate::error::{Error, Result};
 use crate::signal::{Band, MeasurementNoise, NoiseSource, PeriodicNoise, RandomSpec, signal_rng};
@@ -136,6 +137,20 @@ impl FrfMatrix {
         h.iter().all(|v| v.re.is_finite() && v.im.is_finite()).then_some(h)
     }
 
+    /// The spectra of a one-input, one-output measurement as a single-channel [`Frf`] (for its
+    /// figure and H2); `None` on a matrix of several entries.
+    pub fn single(&self) -> Option<Frf> {
+        (self.n_inputs() == 1 && self.n_outputs() == 1).then(|| Frf {
+            fs: self.fs,
+            frame_len: self.frame_len,
+            frames: self.frames,
+            band: Some(self.band),
+            sxx: self.sxx.iter().map(|s| s[(0, 0)].re).collect(),
+            syy: self.syy.iter().map(|s| s[(0, 0)].re).collect(),
+            sxy: self.syx.iter().map(|s| s[(0, 0)]).collect(),
+        })
+    }
+
     /// Multiple coherence of output i at bin l: the fraction of its power the inputs explain
     /// linearly, (Syx Sxx⁻¹ Sxy)_ii / Syy_ii, in [0, 1] (0 where H1 does not exist).
     pub fn multiple_coherence(&self, output: usize, l: usize) -> f64 {
@@ -174,6 +189,13 @@ impl FrfMatrix {
     /// Fits every entry H_ij over the band with `cfg` (orders, iterations), weighting each bin by
     /// the multiple coherence of output i.
     pub fn fit_rational(&self, cfg: &FitConfig) -> Result<RationalMatrix> {
+        self.fit_rational_divided(cfg, |_| Complex64::new(1.0, 0.0))
+    }
+
+    /// [`FrfMatrix::fit_rational`] of H/S, a known scalar factor S(f) (Hz) removed from every
+    /// entry: with S the rig's hold the models are the continuous-time plant (see
+    /// [`super::fit_rational_divided`]).
+    pub fn fit_rational_divided(&self, cfg: &FitConfig, divisor: impl Fn(f64) -> Complex64) -> Result<RationalMatrix> {
         let bins: Vec<usize> = self.band_bins().collect();
         let freq: Vec<f64> = bins.iter().map(|&l| self.frequency(l)).collect();
         let h: Vec<Option<DMatrix<Complex64>>> = bins.iter().map(|&l| self.h1_at(l)).collect();
@@ -185,8 +207,11 @@ impl FrfMatrix {
                 .map(|(&l, h)| if h.is_some() { self.multiple_coherence(i, l) } else { 0.0 })
                 .collect();
             for j in 0..self.n_inputs() {
-                let values: Vec<Complex64> =
-                    h.iter().map(|h| h.as_ref().map_or(Complex64::new(f64::NAN, 0.0), |h| h[(i, j)])).collect();
+                let values: Vec<Complex64> = h
+                    .iter()
+                    .zip(&freq)
+                    .map(|(h, &f)| h.as_ref().map_or(Complex64::new(f64::NAN, 0.0), |h| h[(i, j)] / divisor(f)))
+                    .collect();
                 let model = fit_rational_points(&freq, &values, &weights, cfg)
                     .map_err(|e| Error::Numeric(format!("rational fit of FRF entry (output {i}, input {j}): {e}")))?;
                 models.push(model);

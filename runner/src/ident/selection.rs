@@ -16,6 +16,17 @@ pub enum RecordSelection {
 }
 
 impl RecordSelection {
+    /// The selection in words, for reports and printouts.
+    pub fn describe(&self) -> String {
+        match *self {
+            RecordSelection::Full => "the full record".to_owned(),
+            RecordSelection::Trim { fraction } => {
+                format!("the reduced record ({}% trimmed at each end)", 100.0 * fraction)
+            }
+            RecordSelection::Window { taper } => format!("a Tukey window ({}% taper at each end)", 100.0 * taper),
+        }
+    }
+
     /// Least-squares weights for a record of `n` samples.
     pub fn weights(&self, n: usize) -> Result<Vec<f64>> {
         match *self {

@@ -12,6 +12,15 @@ use num_complex::Complex64;
 use super::AppliedHold;
 
 impl AppliedHold {
+    /// The hold in words, for reports and printouts.
+    pub fn describe(self) -> &'static str {
+        match self {
+            AppliedHold::FirstOrder => "first-order hold (input derivatives)",
+            AppliedHold::ZeroOrderCompensated => "zero-order hold, drive advanced by half a sample",
+            AppliedHold::ZeroOrder => "zero-order hold, uncompensated",
+        }
+    }
+
     /// S(f) at frequency `f_hz` for sample rate `fs`, with u = f/fs and sinc(u) = sin(πu)/(πu):
     /// sinc² for the first-order hold (linear interpolation), sinc for the zero-order hold of the
     /// half-sample-advanced drive, sinc·e^{−jπu} for the plain zero-order hold (held over the step

@@ -23,8 +23,7 @@ use serde_yaml::{Mapping, Value};
 use sha2::{Digest, Sha256};
 
 use super::method::Method;
-use super::mimo::{INVERSE_ESTIMATE_CUTOFF, MimoSetup};
-use super::setup::{IdentExcitation, StudySetup};
+use super::setup::{INVERSE_ESTIMATE_CUTOFF, IdentExcitation, StudySetup};
 use crate::error::{Error, Result};
 use crate::fs_util::write_atomic;
 use crate::ident::{DegreeChoice, RecordSelection};
@@ -54,24 +53,8 @@ impl Settings {
         self
     }
 
-    /// The settings `build_strategy` resolves for a rig with one drive and one response.
+    /// The settings `build_strategy` resolves from `setup`.
     pub fn of_setup(setup: &StudySetup) -> Settings {
-        let mut s = Settings::default();
-        s.set("frf_rms", setup.frf_rms).set("frf_frames", setup.frf_frames).set("frf_seed", setup.frf_seed);
-        // The inverse method uses 1/H2 of the measured bins, no fit.
-        if setup.method == Method::Inverse {
-            return s;
-        }
-        s.set("frf_fit", format!("{}/{}", setup.fit_orders.0, setup.fit_orders.1));
-        if setup.method == Method::Sysid {
-            s.identification(setup.ident, setup.ident_repeats, setup.selection, setup.degree);
-            s.set("hold_modelled", setup.hold.map_or("none".to_owned(), |h| format!("{h:?}")));
-        }
-        s
-    }
-
-    /// The settings `build_mimo_strategy` resolves for a rig with several channels.
-    pub fn of_mimo_setup(setup: &MimoSetup) -> Settings {
         let mut s = Settings::default();
         s.set("frf_rms", setup.frf_rms).set("frf_frames", setup.frf_frames).set("frf_seed", setup.frf_seed);
         if setup.method == Method::Inverse {
@@ -86,12 +69,13 @@ impl Settings {
             ]),
         );
         if setup.method == Method::Sysid {
-            s.identification(setup.ident, setup.ident_repeats, setup.ident_selection, setup.degree);
-            let structure = match &setup.sysid_structure {
+            s.identification(setup.ident, setup.ident_repeats, setup.selection, setup.degree);
+            let structure = match &setup.structure {
                 SysidStructure::Static(coupling) => format!("static polynomials ({coupling:?} coupling)"),
                 SysidStructure::Transformed(t) => format!("transformed coordinates, sha256 {}", debug_sha256(t)),
             };
             s.set("structure", structure);
+            s.set("hold_modelled", setup.hold.map_or("none".to_owned(), |h| format!("{h:?}")));
         }
         s
     }

@@ -1,47 +1,40 @@
-//! A drive-file iteration study assembled from the library's stages, so that the CLI
-//! (`runner frf | target | iterate`) and the rhai experiment engine share one procedure:
+//! A drive-file iteration study assembled from the library's stages, one pipeline for rigs of
+//! any channel count (a one-channel rig is the 1 × 1 case), shared by the CLI (`runner
+//! iterate`) and rhai (`study`):
 //!
-//! 1. [`make_target`]: the rig's response to band-limited periodic noise (the paper's target);
-//! 2. [`build_strategy`]: what the chosen [`Method`] needs — a smoothed FRF at the full level
-//!    (conventional, Broyden) or at low level plus an identified nonlinearity (sysid) — and the
-//!    strategy built from it;
-//! 3. `iterate::iterate` / `iterate::resume` (or their `_with_progress` forms) on that strategy;
-//! 4. [`write_iteration_report`]: figures and `report.html` in the output directory, with
-//!    [`convergence_rows`] and [`coefficient_rows`] for tables printed elsewhere
-//!    ([`text_table`] renders them for a terminal).
+//! 1. [`plan`]: the options as given become a validated [`StudyPlan`] (setup and iteration
+//!    configuration); an option that does not apply is an error naming it;
+//! 2. [`execute`]: the manifest ([`Manifest::begin`]: a resume refuses any difference), then
+//!    [`build_strategy`] — the FRF (matrix) at the full level (conventional, Broyden, inverse)
+//!    or at low level plus an identified nonlinearity (sysid) — the iteration, the best drive
+//!    and [`write_study_report`].
 //!
-//! Rigs with several drive or response channels use the MIMO counterparts in `mimo`
-//! ([`make_target_per_channel`], [`build_mimo_strategy`], [`write_mimo_report`]).
-//!
-//! Before the first run, [`study_manifest`] records the study's settings in the output
-//! directory, and a resume refuses any difference ([`Manifest::begin`]).
-//!
-//! [`DuffingLinear`] gives the analytic |H_lin| and the known mass when the rig's FMU is the
-//! bundled Duffing oscillator.
+//! [`make_target`] makes the paper's target; [`DuffingLinear`] gives the analytic |H_lin| and
+//! the known mass when the rig's FMU is the bundled Duffing oscillator.
 
 mod duffing;
+mod execute;
 mod manifest;
 mod mass;
 mod method;
-mod mimo;
+mod plan;
 mod report;
 mod setup;
 mod tables;
 mod target;
 
 pub use duffing::DuffingLinear;
+pub use execute::{BEST_DRIVE_DRV, Silent, StudyProgress, StudyResult, StudyRun, check_resume, execute};
 pub use manifest::{MANIFEST_FILE, MAY_CHANGE, Manifest, Settings, StudyInputs, debug_sha256, study_manifest};
 pub use mass::{mass_hint, mass_parameter, rig_mass};
 pub use method::Method;
-pub use mimo::{
-    BuiltMimoStrategy, INVERSE_ESTIMATE_CUTOFF, MimoChannel, MimoIdentification, MimoReport, MimoSetup,
-    build_mimo_strategy, ill_conditioned_raw_bins, measure_frf_matrix, mimo_coefficient_rows, mimo_convergence_rows,
-    mimo_ident_drive, write_frf_matrix_csv, write_frf_matrix_svg, write_mimo_report,
+pub use plan::{IdentKind, PlanInputs, RecordKind, Spelling, StudyOptions, StudyPlan, check_options, plan, pooled_rms};
+pub use report::{
+    ReportChannel, StudyReport, gain_policy_text, write_frf_matrix_csv, write_frf_matrix_svg, write_study_report,
 };
-pub use report::{IterationReport, write_iteration_report};
 pub use setup::{
-    BuiltStrategy, IdentExcitation, Identification, MeasuredFrf, StudySetup, build_strategy, identify,
-    measure_smoothed_frf, whole_period_frequency,
+    BuiltStrategy, INVERSE_ESTIMATE_CUTOFF, IdentExcitation, Identification, StudySetup, build_strategy, ident_drive,
+    ill_conditioned_raw_bins, measure_frf_matrix, whole_period_frequency,
 };
 pub use tables::{coefficient_rows, convergence_rows, frf_fit_rows, text_table};
 pub use target::{Target, make_target, make_target_per_channel};

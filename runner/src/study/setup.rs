@@ -1,43 +1,84 @@
-//! The measurements each iteration method needs, and the strategy built from them.
+//! The measurements each iteration method needs, and the strategy built from them, on a rig of
+//! any channel count: a one-channel rig is the 1 × 1 case of the same FRF matrix, fit,
+//! identification and strategy.
 
+use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 use super::method::Method;
-use crate::circulant_block::PseudoInverse;
-use crate::error::Result;
-use crate::frf::{FitConfig, Frf, FrfConfig, FrfMode, RationalModel, fit_rational_divided, measure};
-use crate::ident::{
-    DegreeChoice, IdentOptions, Nonlinearity, RecordSelection, averaged_response, held_drive, identify_nonlinearity,
+use crate::circulant_block::{BlockCirculant, IllConditionedBin, PseudoInverse, truncated_pseudo_inverse};
+use crate::error::{Error, Result};
+use crate::frf::{FitConfig, FrfMatrix, FrfMatrixConfig, RationalMatrix, measure_matrix};
+use crate::ident::{DegreeChoice, IdentOptions, Polynomial, RecordSelection, held_drive};
+use crate::iterate::mimo::{
+    ResponseNonlinearity, SysidStructure, averaged_response_mimo, identify_response_nonlinearity,
+    identify_transformed_nonlinearity, lowpassed,
 };
-use crate::iterate::{Strategy, SystemIdentification, one_by_one};
+use crate::iterate::{Channels, InverseNonlinearity, Strategy, SystemIdentification};
 use crate::signal::{Band, MeasurementNoise, PeriodicNoise, RandomSpec, signal_rng, sine};
 use crate::simulate::AppliedHold;
 use crate::system::{RunMode, System};
 
+/// Relative singular-value cutoff of the Syy pseudo-inverse in G = Sxy Syy⁺: far below the
+/// C_h⁺ cutoff, because with fewer inputs than outputs Syy is nearly rank-deficient and its small
+/// singular values carry the nonlinear part G must see. On one channel G is 1/H2.
+pub const INVERSE_ESTIMATE_CUTOFF: f64 = 1e-6;
+
 /// The excitation the nonlinearity is identified from (paper section 5).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum IdentExcitation {
-    /// A sine; its frequency is moved to the nearest DFT bin of the record
+    /// A sine on every drive; its frequency is moved to the nearest DFT bin of the record
     /// ([`whole_period_frequency`]) so the record holds whole periods and has no end outliers.
     Sine { amplitude: f64, frequency_hz: f64 },
-    /// Band-limited periodic noise over the study band.
+    /// Band-limited periodic noise over the study band; drive c uses seed + c.
     Random { rms: f64, seed: u64 },
 }
 
+impl IdentExcitation {
+    /// The excitation in words, for reports (`drives`: the rig's drive channel count).
+    pub fn describe(self, frequency_used: Option<f64>, drives: usize) -> String {
+        match self {
+            IdentExcitation::Sine { amplitude, frequency_hz } => {
+                let f = frequency_used.unwrap_or(frequency_hz);
+                let phases = if drives > 1 {
+                    format!(" on every drive, drive c at phase c·180°/{drives}")
+                } else {
+                    String::new()
+                };
+                format!(
+                    "sine of amplitude {} at {f} Hz (asked {frequency_hz} Hz, moved to whole periods in the record){phases}",
+                    significant(amplitude)
+                )
+            }
+            IdentExcitation::Random { rms, seed } => {
+                let per = if drives > 1 { " per drive, seed + channel" } else { "" };
+                format!("band-limited periodic noise of rms {}, seed {seed}{per}", significant(rms))
+            }
+        }
+    }
+}
+
+/// `x` to five significant digits, without trailing zeros (2, 0.042426, 1.2346e-7).
+pub fn significant(x: f64) -> String {
+    let rounded: f64 = format!("{x:.4e}").parse().unwrap_or(x);
+    if rounded == 0.0 || (1e-4..1e6).contains(&rounded.abs()) { rounded.to_string() } else { format!("{rounded:e}") }
+}
+
 /// Everything [`build_strategy`] needs beyond the rig and the record length.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct StudySetup {
     pub method: Method,
     /// The target's band: FRF excitation and fit band, and the iteration's drive band.
     pub band: Band,
     /// How identification runs are made (the iteration's mode).
     pub mode: RunMode,
-    /// Drive rms of the FRF measurement: the full level for conventional and Broyden, the low
-    /// level (paper: 0.1) for sysid.
+    /// Drive rms per input of the FRF measurement: the full level for conventional, Broyden and
+    /// inverse, the low level (paper: 0.1) for sysid.
     pub frf_rms: f64,
     pub frf_frames: usize,
+    /// Input c draws its phases from stream c of this seed.
     pub frf_seed: u64,
-    /// Numerator and denominator orders of the rational fit smoothing the FRF (paper: 1 and 2).
+    /// Numerator and denominator orders of the rational fit smoothing every FRF entry.
     pub fit_orders: (usize, usize),
     /// Measurement noise on every measured response; give `reference_rms` = the target's rms for
     /// the paper's convention (the same absolute noise at every level).
@@ -47,9 +88,12 @@ pub struct StudySetup {
     pub ident_repeats: usize,
     pub degree: DegreeChoice,
     pub selection: RecordSelection,
+    /// Static polynomials of the responses (`degree` applies) or of transformed coordinates.
+    pub structure: SysidStructure,
+    pub pseudo_inverse: PseudoInverse,
     /// The rig's hold, when known: sysid then fits the FRF without it (H1/S, the continuous-time
     /// plant), q to S·x − C̃y, and models x = S⁻¹(C̃y + q(y)) (see `ident::held_drive`). `None`:
-    /// the fit of H1 and the bare x, as before (right only when the hold is negligible).
+    /// the fit of H1 and the bare x (right only when the hold is negligible).
     pub hold: Option<AppliedHold>,
 }
 
@@ -71,6 +115,8 @@ impl StudySetup {
             ident_repeats: 5,
             degree: DegreeChoice::Fixed(3),
             selection: RecordSelection::Trim { fraction: 0.1 },
+            structure: SysidStructure::default(),
+            pseudo_inverse: PseudoInverse::default(),
             hold: None,
         }
     }
@@ -80,43 +126,51 @@ impl StudySetup {
     pub fn ident_lowpass_hz(&self, fs: f64) -> Option<f64> {
         self.noise.map(|_| (3.0 * self.band.hi).min(0.49 * fs))
     }
+
+    /// The hold the FRF fit and the sysid model account for: only sysid's model is
+    /// continuous-time (x = S⁻¹(C̃y + q(y))); C_h is the sampled FRF.
+    fn modelled_hold(&self) -> Option<AppliedHold> {
+        self.hold.filter(|_| self.method == Method::Sysid)
+    }
 }
 
-/// An FRF measured and smoothed, with the smoothed model at every DFT bin of the record.
-#[derive(Clone, Debug)]
-pub struct MeasuredFrf {
-    pub frf: Frf,
-    pub model: RationalModel,
-    /// The model at bins 0..=N/2 (DC included, DESIGN.md note 2).
-    pub bins: Vec<Complex64>,
-    pub rms: f64,
-}
-
-/// The identified nonlinearity with the data it came from (for the scatter figure).
+/// The identified nonlinearity with the data it came from (for the tables and the figure).
 #[derive(Clone, Debug)]
 pub struct Identification {
     pub excitation: IdentExcitation,
     /// For a sine: the frequency actually used (whole periods in the record).
     pub frequency_hz: Option<f64>,
-    pub drive: Vec<f64>,
-    /// The averaged response.
-    pub response: Vec<f64>,
+    /// The identification drive of every input.
+    pub drive: Channels,
+    /// The averaged response of every output.
+    pub response: Channels,
     pub options: IdentOptions,
     /// The hold the fit accounted for: q was fitted against S·drive.
     pub hold: Option<AppliedHold>,
-    pub nonlinearity: Nonlinearity,
+    /// The points q was fitted to (eq. 18, the paper's Figs. 6–8): the responses and
+    /// r_i = (S·x)_i − [C̃y]_i per drive, both low-passed as the fit saw them.
+    pub fit_response: Channels,
+    pub residual: Channels,
+    /// The static polynomials q_ij(y_j); `None` for transformed coordinates, whose curves are
+    /// not tabulated.
+    pub nonlinearity: Option<ResponseNonlinearity>,
 }
 
 impl Identification {
-    /// The drive the fit used: the held drive S·x with a hold, else x.
-    pub fn fitted_drive(&self) -> Result<Vec<f64>> {
+    /// The drive the fit used: S·x per channel with a hold, else x.
+    pub fn fitted_drive(&self) -> Result<Channels> {
         fitted_drive(&self.drive, self.hold, self.options.sample_rate)
+    }
+
+    /// q_ij, when the nonlinearity is a static polynomial that has that term.
+    pub fn polynomial(&self, drive: usize, response: usize) -> Option<&Polynomial> {
+        self.nonlinearity.as_ref()?.terms.get(drive)?.get(response)?.as_ref()
     }
 }
 
-fn fitted_drive(drive: &[f64], hold: Option<AppliedHold>, fs: f64) -> Result<Vec<f64>> {
+fn fitted_drive(drive: &[Vec<f64>], hold: Option<AppliedHold>, fs: f64) -> Result<Channels> {
     match hold {
-        Some(hold) => held_drive(drive, hold, fs),
+        Some(hold) => drive.iter().map(|x| held_drive(x, hold, fs)).collect(),
         None => Ok(drive.to_vec()),
     }
 }
@@ -124,7 +178,15 @@ fn fitted_drive(drive: &[f64], hold: Option<AppliedHold>, fs: f64) -> Result<Vec
 /// A strategy and what it was built from.
 pub struct BuiltStrategy {
     pub strategy: Box<dyn Strategy>,
-    pub frf: MeasuredFrf,
+    /// The measured spectra (H1, coherence, condition number per bin).
+    pub frf: FrfMatrix,
+    /// The rational fit of every entry (all methods but the direct inverse estimate); for
+    /// sysid with a hold, of H1/S.
+    pub fit: Option<RationalMatrix>,
+    /// The fit at bins 0..=N/2 (DC included, DESIGN.md note 2); empty without a fit.
+    pub bins: Vec<DMatrix<Complex64>>,
+    /// Bins the pseudo-inverse regularised or warned about.
+    pub ill_conditioned: Vec<IllConditionedBin>,
     pub identification: Option<Identification>,
 }
 
@@ -135,12 +197,35 @@ pub fn whole_period_frequency(f_hz: f64, n: usize, fs: f64) -> f64 {
     (f_hz / df).round().max(1.0) * df
 }
 
-/// H1 of `frames` periodic-noise frames of `n` samples over `band` at drive rms `rms` (two
-/// lead-in periods discarded), smoothed by the rational fit of `fit_orders` (numerator,
-/// denominator; the paper's 1/2) over the band. With a `hold` the fit is of H1/S: the
-/// continuous-time plant without the hold.
-#[allow(clippy::too_many_arguments)]
-pub fn measure_smoothed_frf(
+/// The identification drive of every input channel, with the sine frequency used. Random:
+/// channel c is the periodic noise of `seed + c`. Sine: every channel at the same frequency
+/// (moved to whole periods in the record, so a static q sees y'' = −ω² y), channel c at phase
+/// c·π/n_inputs (two drives: in quadrature), so the responses are not proportional and the
+/// additive fit can tell the channels apart.
+pub fn ident_drive(
+    excitation: IdentExcitation,
+    n_inputs: usize,
+    n: usize,
+    fs: f64,
+    band: Band,
+) -> Result<(Channels, Option<f64>)> {
+    match excitation {
+        IdentExcitation::Random { rms, seed } => {
+            let mut generator = PeriodicNoise::new(n, fs, &RandomSpec::white(band.lo, band.hi, rms))?;
+            Ok(((0..n_inputs).map(|c| generator.generate(&mut signal_rng(seed + c as u64))).collect(), None))
+        }
+        IdentExcitation::Sine { amplitude, frequency_hz } => {
+            let f = whole_period_frequency(frequency_hz, n, fs);
+            let phase = |c: usize| c as f64 * std::f64::consts::PI / n_inputs as f64;
+            let x = (0..n_inputs).map(|c| sine(n, fs, amplitude, f, phase(c))).collect::<Result<_>>()?;
+            Ok((x, Some(f)))
+        }
+    }
+}
+
+/// The FRF matrix from `frames` periodic frames (two lead-in periods each), every input driven
+/// at once with its own stream; on one channel, the ordinary H1 measurement.
+pub fn measure_frf_matrix(
     system: &mut dyn System,
     n: usize,
     band: Band,
@@ -148,111 +233,127 @@ pub fn measure_smoothed_frf(
     frames: usize,
     seed: u64,
     noise: Option<MeasurementNoise>,
-    hold: Option<AppliedHold>,
-    fit_orders: (usize, usize),
-) -> Result<MeasuredFrf> {
-    let cfg = FrfConfig {
+) -> Result<FrfMatrix> {
+    let cfg = FrfMatrixConfig {
         excitation: RandomSpec::white(band.lo, band.hi, rms),
         frame_len: n,
         frames,
-        mode: FrfMode::PeriodicRandom { lead_in: 2 },
+        lead_in: 2,
         seed,
         noise,
-        ..FrfConfig::default()
     };
-    let frf = measure(system, &cfg)?;
-    let fs = system.sample_rate();
-    let fit = FitConfig { num_order: fit_orders.0, den_order: fit_orders.1, ..FitConfig::default() };
-    let model = fit_rational_divided(&frf, &fit, |f| match hold {
-        Some(hold) => hold.transfer(f, fs),
-        None => Complex64::new(1.0, 0.0),
-    })?;
-    let bins = model.eval_bins(n, fs);
-    Ok(MeasuredFrf { frf, model, bins, rms })
+    measure_matrix(system, &cfg)
 }
 
-/// Identifies q from the setup's excitation: `ident_repeats` runs averaged, x − C̃y fitted on the
-/// setup's record selection, low-passed first under noise.
-pub fn identify(
+/// Excited bins whose raw H1 the truncated-SVD pseudo-inverse of `cfg` would regularise (a
+/// singular value cut) or warn about: what `runner frf` marks without building a strategy.
+pub fn ill_conditioned_raw_bins(frf: &FrfMatrix, cfg: PseudoInverse) -> Vec<usize> {
+    frf.band_bins()
+        .filter(|&l| {
+            frf.h1_at(l).is_some_and(|h| {
+                let (_, condition, rank) = truncated_pseudo_inverse(&h, cfg.relative_cutoff);
+                rank < h.nrows().min(h.ncols()) || condition > cfg.warn_condition
+            })
+        })
+        .collect()
+}
+
+/// Sysid of `c_tilde` and `q`, modelling `hold` when given.
+fn sysid<Q: InverseNonlinearity + 'static>(
+    c_tilde: BlockCirculant,
+    q: Q,
+    hold: Option<AppliedHold>,
+    fs: f64,
+) -> Result<Box<dyn Strategy>> {
+    let s = SystemIdentification::new(c_tilde, q)?;
+    Ok(match hold {
+        Some(h) => Box::new(s.with_hold(h, fs)?),
+        None => Box::new(s),
+    })
+}
+
+/// Runs the identification of `setup` and fits q against C̃ (which the transformed fit may
+/// refine): `ident_repeats` runs averaged, S·x − C̃y fitted on the record selection, low-passed
+/// first under noise.
+fn identify(
     system: &mut dyn System,
-    c_tilde_bins: &[Complex64],
+    mut c_tilde: BlockCirculant,
     n: usize,
     setup: &StudySetup,
-) -> Result<Identification> {
+) -> Result<(Box<dyn Strategy>, Identification)> {
     let fs = system.sample_rate();
-    let (drive, frequency_hz) = match setup.ident {
-        IdentExcitation::Sine { amplitude, frequency_hz } => {
-            let f = whole_period_frequency(frequency_hz, n, fs);
-            (sine(n, fs, amplitude, f, 0.0)?, Some(f))
-        }
-        IdentExcitation::Random { rms, seed } => {
-            let spec = RandomSpec::white(setup.band.lo, setup.band.hi, rms);
-            (PeriodicNoise::new(n, fs, &spec)?.generate(&mut signal_rng(seed)), None)
-        }
-    };
-    let response = averaged_response(system, &drive, setup.mode, setup.ident_repeats, setup.noise)?;
+    let (drive, frequency_hz) = ident_drive(setup.ident, system.n_inputs(), n, fs, setup.band)?;
+    let response = averaged_response_mimo(system, &drive, setup.mode, setup.ident_repeats, setup.noise)?;
     let options = IdentOptions {
         degree: setup.degree,
         selection: setup.selection,
         lowpass_hz: setup.ident_lowpass_hz(fs),
         sample_rate: fs,
     };
-    let fitted = fitted_drive(&drive, setup.hold, fs)?;
-    let nonlinearity = identify_nonlinearity(&fitted, &response, c_tilde_bins, &options)?;
-    Ok(Identification {
+    let hold = setup.modelled_hold();
+    let fitted = fitted_drive(&drive, hold, fs)?;
+    let (x_lp, fit_response) = lowpassed(&fitted, &response, &options, n)?;
+    let residual = c_tilde
+        .apply(&fit_response)
+        .iter()
+        .zip(&x_lp)
+        .map(|(cy, x)| x.iter().zip(cy).map(|(a, b)| a - b).collect())
+        .collect();
+    let (strategy, nonlinearity) = match &setup.structure {
+        SysidStructure::Static(coupling) => {
+            let q = identify_response_nonlinearity(&fitted, &response, &mut c_tilde, &options, *coupling)?;
+            (sysid(c_tilde, q.clone(), hold, fs)?, Some(q))
+        }
+        SysidStructure::Transformed(structure) => {
+            let q = identify_transformed_nonlinearity(&fitted, &response, &mut c_tilde, &options, structure)?;
+            (sysid(c_tilde, q, hold, fs)?, None)
+        }
+    };
+    let identification = Identification {
         excitation: setup.ident,
         frequency_hz,
         drive,
         response,
         options,
-        hold: setup.hold,
+        hold,
+        fit_response,
+        residual,
         nonlinearity,
-    })
-}
-
-/// G = Syx/Syy (1/H2) at the excited bins, zero elsewhere: the one-channel case of
-/// [`crate::frf::FrfMatrix::inverse_estimate_bins`] (the iteration band-limits every update).
-fn inverse_estimate(frf: &Frf, band: Band) -> Vec<Complex64> {
-    let excited = band.bins(frf.frame_len, frf.fs);
-    (0..frf.n_bins())
-        .map(|l| {
-            if excited.contains(&l) && frf.syy[l] > 0.0 { frf.sxy[l].conj() / frf.syy[l] } else { Complex64::default() }
-        })
-        .collect()
+    };
+    Ok((strategy, identification))
 }
 
 /// Measures what `setup.method` needs on `system` and builds the strategy for `n`-sample records.
 pub fn build_strategy(system: &mut dyn System, n: usize, setup: &StudySetup) -> Result<BuiltStrategy> {
-    setup.band.check_nyquist(system.sample_rate())?;
-    // Only sysid's model is continuous-time (x = S⁻¹(C̃y + q(y))); C_h is the sampled FRF.
-    let fit_hold = setup.hold.filter(|_| setup.method == Method::Sysid);
-    let frf = measure_smoothed_frf(
-        system,
-        n,
-        setup.band,
-        setup.frf_rms,
-        setup.frf_frames,
-        setup.frf_seed,
-        setup.noise,
-        fit_hold,
-        setup.fit_orders,
-    )?;
-    let (strategy, identification): (Box<dyn Strategy>, _) = match setup.method {
+    let fs = system.sample_rate();
+    setup.band.check_nyquist(fs)?;
+    if setup.ident_repeats == 0 {
+        return Err(Error::invalid("identification needs at least one repeat"));
+    }
+    let frf = measure_frf_matrix(system, n, setup.band, setup.frf_rms, setup.frf_frames, setup.frf_seed, setup.noise)?;
+    if setup.method.uses_inverse_estimate() {
+        let bins = frf.inverse_estimate_bins(INVERSE_ESTIMATE_CUTOFF);
+        let (strategy, ill_conditioned) = setup.method.frf_strategy(&bins, n, setup.pseudo_inverse)?;
+        return Ok(BuiltStrategy { strategy, frf, fit: None, bins: Vec::new(), ill_conditioned, identification: None });
+    }
+    let fit_config = FitConfig { num_order: setup.fit_orders.0, den_order: setup.fit_orders.1, ..FitConfig::default() };
+    let fit = frf.fit_rational_divided(&fit_config, |f| match setup.modelled_hold() {
+        Some(hold) => hold.transfer(f, fs),
+        None => Complex64::new(1.0, 0.0),
+    })?;
+    let bins = fit.eval_bins(n, fs);
+    let (strategy, ill_conditioned, identification) = match setup.method {
         Method::Sysid => {
-            let ident = identify(system, &frf.bins, n, setup)?;
-            let mut s = SystemIdentification::single_channel(&frf.bins, ident.nonlinearity.polynomial.clone(), n)?;
-            if let Some(hold) = setup.hold {
-                s = s.with_hold(hold, system.sample_rate())?;
-            }
-            (Box::new(s), Some(ident))
+            let inverted = BlockCirculant::new(&bins, n)?.pseudo_inverse(setup.pseudo_inverse)?;
+            let (strategy, identification) = identify(system, inverted.operator, n, setup)?;
+            (strategy, inverted.warnings, Some(identification))
         }
         method => {
-            let bins =
-                if method.uses_inverse_estimate() { inverse_estimate(&frf.frf, setup.band) } else { frf.bins.clone() };
-            (method.frf_strategy(&one_by_one(&bins), n, PseudoInverse::default())?.0, None)
+            let (strategy, warnings) = method.frf_strategy(&bins, n, setup.pseudo_inverse)?;
+            (strategy, warnings, None)
         }
     };
-    Ok(BuiltStrategy { strategy, frf, identification })
+    Ok(BuiltStrategy { strategy, frf, fit: Some(fit), bins, ill_conditioned, identification })
 }
 
 #[cfg(test)]

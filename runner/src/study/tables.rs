@@ -1,50 +1,76 @@
 //! The tables of a study (paper Tables 1–4), as header and rows of text cells, shared by the
-//! HTML report and the terminal.
+//! HTML report and the terminal; one layout for rigs of any channel count.
 
 use crate::frf::RationalModel;
-use crate::ident::Nonlinearity;
-use crate::iterate::IterationOutcome;
+use crate::iterate::MimoOutcome;
+use crate::iterate::mimo::ResponseNonlinearity;
 
 pub type Rows = (Vec<String>, Vec<Vec<String>>);
 
-/// `run, error %[, true error %]`, run 0 being the zero drive at 100% (paper Tables 2 and 4).
-pub fn convergence_rows(outcome: &IterationOutcome) -> Rows {
+/// `run, error %[, true error %][, <channel> %...]`, run 0 being the zero drive at 100% (paper
+/// Tables 2 and 4); the per-channel columns only when there are several response channels.
+pub fn convergence_rows(outcome: &MimoOutcome, response_names: &[String]) -> Rows {
     let errors = outcome.error_percent();
     let true_errors = outcome.true_error_percent();
     let mut header = vec!["run".to_owned(), "error %".to_owned()];
     if true_errors.is_some() {
         header.push("true error %".to_owned());
     }
-    let rows = errors
-        .iter()
-        .enumerate()
-        .map(|(run, e)| {
-            let mut row = vec![run.to_string(), format!("{e:.4}")];
+    let per: Vec<Vec<f64>> = if response_names.len() > 1 {
+        header.extend(response_names.iter().map(|n| format!("{n} %")));
+        (0..response_names.len()).map(|c| outcome.channel_error_percent(c)).collect()
+    } else {
+        Vec::new()
+    };
+    let rows = (0..errors.len())
+        .map(|run| {
+            let mut row = vec![run.to_string(), format!("{:.4}", errors[run])];
             if let Some(t) = &true_errors {
                 row.push(format!("{:.4}", t[run]));
             }
+            row.extend(per.iter().map(|p| format!("{:.4}", p[run])));
             row
         })
         .collect();
     (header, rows)
 }
 
-/// The identified polynomial's coefficients a0..ad (paper Tables 1 and 3), with the fit's
-/// residual rms and the samples used.
-pub fn coefficient_rows(nonlinearity: &Nonlinearity) -> Rows {
-    let header = vec!["coefficient".to_owned(), "value".to_owned()];
-    let mut rows: Vec<Vec<String>> = nonlinearity
-        .polynomial
-        .coefficients
-        .iter()
-        .enumerate()
-        .map(|(k, a)| vec![format!("a{k}"), format!("{a:.5}")])
-        .collect();
-    rows.push(vec!["residual rms".into(), format!("{:.3e}", nonlinearity.residual_rms)]);
-    rows.push(vec!["samples fitted".into(), nonlinearity.samples_used.to_string()]);
-    for s in &nonlinearity.scores {
-        rows.push(vec![format!("BIC, degree {}", s.degree), format!("{:.1}", s.bic)]);
+/// The identified polynomials' coefficients. One term (a one-channel rig): `coefficient,
+/// value` rows a0..ad with the residual rms, the samples fitted and the BIC per degree (paper
+/// Tables 1 and 3). Several: `drive, response, a0, a1, ..., residual rms` per q_ij, the
+/// residual once per drive channel.
+pub fn coefficient_rows(q: &ResponseNonlinearity, drive_names: &[String], response_names: &[String]) -> Rows {
+    let scores = q.scores.iter().map(|s| vec![format!("BIC, degree {}", s.degree), format!("{:.1}", s.bic)]);
+    if let [row] = &q.terms[..]
+        && let [Some(p)] = &row[..]
+    {
+        let header = vec!["coefficient".to_owned(), "value".to_owned()];
+        let mut rows: Vec<Vec<String>> =
+            p.coefficients.iter().enumerate().map(|(k, a)| vec![format!("a{k}"), format!("{a:.5}")]).collect();
+        rows.push(vec!["residual rms".into(), format!("{:.3e}", q.residual_rms[0])]);
+        rows.push(vec!["samples fitted".into(), q.samples_used.to_string()]);
+        rows.extend(scores);
+        return (header, rows);
     }
+    let degree = q.terms.iter().flatten().flatten().map(|p| p.coefficients.len()).max().unwrap_or(1);
+    let mut header = vec!["drive".to_owned(), "response".to_owned()];
+    header.extend((0..degree).map(|k| format!("a{k}")));
+    header.push("residual rms".to_owned());
+    let mut rows = Vec::new();
+    for (i, row) in q.terms.iter().enumerate() {
+        for (j, p) in row.iter().enumerate() {
+            let Some(p) = p else { continue };
+            let mut cells = vec![drive_names[i].clone(), response_names[j].clone()];
+            cells.extend((0..degree).map(|k| p.coefficients.get(k).map_or(String::new(), |a| format!("{a:.4e}"))));
+            cells.push(if j == 0 { format!("{:.3e}", q.residual_rms[i]) } else { String::new() });
+            rows.push(cells);
+        }
+    }
+    let width = header.len();
+    rows.extend(scores.map(|mut s| {
+        s.resize(width, String::new());
+        s
+    }));
     (header, rows)
 }
 

@@ -15,7 +15,7 @@ use nalgebra::{DMatrix, DVector};
 use crate::circulant::BandLimiter;
 use crate::circulant_block::BlockCirculant;
 use crate::error::{Error, Result};
-use crate::ident::{DegreeChoice, IdentOptions, Polynomial, fit_polynomial};
+use crate::ident::{DegreeChoice, DegreeScore, IdentOptions, Polynomial, fit_polynomial};
 use crate::iterate::Channels;
 use crate::iterate::{IDENT_STREAM_BASE, add_record_noise, noise_sigma};
 use crate::signal::{Band, MeasurementNoise};
@@ -36,6 +36,10 @@ pub struct ResponseNonlinearity {
     pub terms: Vec<Vec<Option<Polynomial>>>,
     /// Weighted rms of x_i − [C̃y]_i − q_i(y) per drive channel.
     pub residual_rms: Vec<f64>,
+    /// Samples with non-zero weight in the fit.
+    pub samples_used: usize,
+    /// Total BIC per candidate degree when the degree was chosen automatically.
+    pub scores: Vec<DegreeScore>,
 }
 
 impl ResponseNonlinearity {
@@ -110,6 +114,9 @@ pub fn identify_response_nonlinearity(
     let w = options.selection.weights(n)?;
     let weight_sum: f64 = w.iter().sum();
     let residuals: Vec<Vec<f64>> = (0..n_in).map(|i| x[i].iter().zip(&cy[i]).map(|(a, b)| a - b).collect()).collect();
+    let samples_used = w.iter().filter(|&&wi| wi > 0.0).count();
+    let automatic = matches!(options.degree, DegreeChoice::Bic { .. });
+    let mut scores = Vec::new();
     let mut best: Option<(f64, ResponseNonlinearity)> = None;
     for degree in degrees {
         let mut terms = Vec::with_capacity(n_in);
@@ -136,11 +143,16 @@ pub fn identify_response_nonlinearity(
             terms.push(row);
             residual_rms.push((rss / weight_sum).sqrt());
         }
+        if automatic {
+            scores.push(DegreeScore { degree, bic });
+        }
         if best.as_ref().is_none_or(|(b, _)| bic < *b) {
-            best = Some((bic, ResponseNonlinearity { terms, residual_rms }));
+            best = Some((bic, ResponseNonlinearity { terms, residual_rms, samples_used, scores: Vec::new() }));
         }
     }
-    Ok(best.expect("at least one degree tried").1)
+    let mut q = best.expect("at least one degree tried").1;
+    q.scores = scores;
+    Ok(q)
 }
 
 /// Checks the identification records: `n_in` drive and `n_out` response channels of `n` samples.
@@ -162,12 +174,7 @@ pub(super) fn check_identification_records(
 }
 
 /// Drive and response low-passed to `options.lowpass_hz` (DESIGN.md note 3), or as they are.
-pub(super) fn lowpassed(
-    x: &[Vec<f64>],
-    y: &[Vec<f64>],
-    options: &IdentOptions,
-    n: usize,
-) -> Result<(Channels, Channels)> {
+pub fn lowpassed(x: &[Vec<f64>], y: &[Vec<f64>], options: &IdentOptions, n: usize) -> Result<(Channels, Channels)> {
     Ok(match options.lowpass_hz {
         Some(cut) => {
             let mut lp = BandLimiter::new(Band::new(0.0, cut)?, n, options.sample_rate)?;

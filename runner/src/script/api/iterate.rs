@@ -1,36 +1,102 @@
-//! Strategies (conventional, Broyden, system identification) and the iteration itself, with
-//! its records in an output subdirectory.
+//! `iterate(rig, target, strategy[, options])`: the drive-file iteration of a strategy handle on
+//! a rig of any channel count, through the one channel-major executor, with its records in an
+//! output subdirectory. The target is a Signal on a one-channel rig, else a map of channels.
 
 use std::sync::Arc;
 
 use rhai::{Array, Dynamic, Engine, Map};
 
+use super::channels::{Side, channel_records, signal_map};
+use super::identify_mimo::check_channels;
 use super::{Counted, call, progress};
+use crate::circulant_block::BlockCirculant;
 use crate::error::{Error, Result};
 use crate::iterate::{
-    Broyden, Conventional, GainPolicy, IterationConfig, StopReason, Strategy, SystemIdentification, iterate, resume,
+    Broyden, ChannelNames, Column, Conventional, GainPolicy, IterationConfig, MimoOutcome, StopReason, Strategy,
+    SystemIdentification, iterate_mimo, resume_mimo,
 };
 use crate::script::context::Context;
 use crate::script::options::{MODE_KEYS, NOISE_KEYS, Options, keys};
-use crate::script::types::{FrfHandle, NonlinearityHandle, RigHandle, Signal, StrategyHandle};
+use crate::script::types::{MimoQ, MimoStrategyHandle, NonlinearityHandle, RigHandle, Signal, StrategyHandle};
 use crate::signal::Band;
 
-fn build(handle: &StrategyHandle, n: usize, fs: f64) -> Result<Box<dyn Strategy>> {
+/// The strategy of `handle` for `n`-sample records and the number of bins its pseudo-inverse
+/// regularised.
+fn build(handle: &StrategyHandle, n: usize, fs: f64) -> Result<(Box<dyn Strategy>, usize)> {
     Ok(match handle {
-        StrategyHandle::Conventional(f) => Box::new(Conventional::single_channel(&f.model.eval_bins(n, fs), n)?),
-        StrategyHandle::Broyden(f) => Box::new(Broyden::single_channel(&f.model.eval_bins(n, fs), n)?),
+        StrategyHandle::Conventional(f) => (Box::new(Conventional::single_channel(&f.model.eval_bins(n, fs), n)?), 0),
+        StrategyHandle::Broyden(f) => (Box::new(Broyden::single_channel(&f.model.eval_bins(n, fs), n)?), 0),
         // Sysid models the plant without the hold, x = S⁻¹(C̃y + q(y)), as `identify` fitted q.
-        StrategyHandle::Sysid(f, NonlinearityHandle::Polynomial(p)) => Box::new(
-            SystemIdentification::single_channel(&f.unheld.eval_bins(n, fs), p.clone(), n)?.with_hold(f.hold, fs)?,
+        StrategyHandle::Sysid(f, NonlinearityHandle::Polynomial(p)) => (
+            Box::new(
+                SystemIdentification::single_channel(&f.unheld.eval_bins(n, fs), p.clone(), n)?
+                    .with_hold(f.hold, fs)?,
+            ),
+            0,
         ),
-        StrategyHandle::Sysid(f, NonlinearityHandle::Model(m)) => Box::new(
-            SystemIdentification::single_channel(&f.unheld.eval_bins(n, fs), m.clone(), n)?.with_hold(f.hold, fs)?,
+        StrategyHandle::Sysid(f, NonlinearityHandle::Model(m)) => (
+            Box::new(
+                SystemIdentification::single_channel(&f.unheld.eval_bins(n, fs), m.clone(), n)?
+                    .with_hold(f.hold, fs)?,
+            ),
+            0,
         ),
-        StrategyHandle::Mimo(_) => return Err(Error::invalid("an FrfMatrix strategy iterates a target map")),
+        StrategyHandle::Mimo(MimoStrategyHandle::Conventional(f, p)) => {
+            let s = Conventional::new(&f.model.eval_bins(n, fs), n, *p)?;
+            let w = s.warnings().len();
+            (Box::new(s), w)
+        }
+        StrategyHandle::Mimo(MimoStrategyHandle::Broyden(f, p)) => {
+            let s = Broyden::new(&f.model.eval_bins(n, fs), n, *p)?;
+            let w = s.warnings().len();
+            (Box::new(s), w)
+        }
+        StrategyHandle::Mimo(MimoStrategyHandle::Sysid(f, nl)) => {
+            let inverted = BlockCirculant::new(&f.model.eval_bins(n, fs), n)?.pseudo_inverse(nl.pseudo_inverse)?;
+            let w = inverted.warnings.len();
+            let strategy: Box<dyn Strategy> = match &nl.q {
+                MimoQ::Static(q) => Box::new(SystemIdentification::new(inverted.operator, (**q).clone())?),
+                MimoQ::Transformed(q) => Box::new(SystemIdentification::new(inverted.operator, (**q).clone())?),
+            };
+            (strategy, w)
+        }
+        StrategyHandle::Mimo(MimoStrategyHandle::Inverse(f, cutoff)) => {
+            if f.raw.frame_len != n {
+                return Err(Error::invalid(format!(
+                    "the inverse strategy uses the measured bins: the FRF matrix has frames of {} samples, the \
+                     target {n} (measure it with n: {n})",
+                    f.raw.frame_len
+                )));
+            }
+            (Box::new(Conventional::from_inverse_bins(&f.raw.inverse_estimate_bins(*cutoff), n)?), 0)
+        }
     })
 }
 
-/// The iteration options both engines read (SISO here, MIMO in `iterate_mimo`).
+/// Refuses a strategy built for another rig than `rig`.
+fn check_strategy(o: &Options, rig: &RigHandle, strategy: &StrategyHandle) -> Result<()> {
+    match strategy {
+        StrategyHandle::Mimo(handle) => {
+            check_channels("iterate", rig, handle.frf())?;
+            if let MimoStrategyHandle::Sysid(_, nl) = handle
+                && (nl.inputs != rig.drives || nl.outputs != rig.responses)
+            {
+                return Err(o.invalid(format!("the nonlinearity was identified on another rig than {}", rig.path)));
+            }
+            Ok(())
+        }
+        _ if rig.is_multichannel() => Err(o.invalid(format!(
+            "the {} strategy was built from a one-channel Frf; rig {} has responses {}: build it from \
+             measure_frf(rig, ...).frf (an FrfMatrix)",
+            strategy.name(),
+            rig.path,
+            rig.responses.join(", ")
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// The iteration options `iterate` reads beside the run mode and noise.
 pub(super) const ITERATE_KEYS: [&str; 11] = [
     "gain",
     "runs",
@@ -104,70 +170,81 @@ pub(super) fn floats(v: &[f64]) -> Dynamic {
     v.iter().map(|&x| Dynamic::from_float(x)).collect::<Array>().into()
 }
 
-fn run(ctx: &Context, rig: &RigHandle, target: &Signal, strategy: &StrategyHandle, options: Map) -> Result<Map> {
+/// A record of the rig's `names`: a Signal on one channel, else a map of Signals.
+pub(super) fn signals_of(names: &[String], records: Vec<Vec<f64>>, fs: f64, band: Option<Band>) -> Dynamic {
+    if names.len() == 1 {
+        Dynamic::from(Signal::new(records.into_iter().next().unwrap_or_default(), fs, band))
+    } else {
+        signal_map(names, records, fs, band).into()
+    }
+}
+
+/// What `iterate` and `study` return about an iteration.
+pub(super) fn outcome_map(rig: &RigHandle, outcome: &MimoOutcome, band: Band, ill_conditioned: usize) -> Map {
+    let errors = outcome.error_percent();
+    let channel_errors: Map = rig
+        .responses
+        .iter()
+        .enumerate()
+        .map(|(c, name)| (name.as_str().into(), floats(&outcome.channel_error_percent(c))))
+        .collect();
+    let mut out = Map::new();
+    out.insert("errors".into(), floats(&errors));
+    out.insert("true_errors".into(), outcome.true_error_percent().map_or(Dynamic::UNIT, |t| floats(&t)));
+    out.insert("channel_errors".into(), channel_errors.into());
+    out.insert("gains".into(), floats(&outcome.runs.iter().map(|r| r.gain).collect::<Vec<_>>()));
+    insert_outcome(&mut out, &outcome.stop, outcome.improved());
+    out.insert("runs".into(), (outcome.runs.len() as i64).into());
+    out.insert("best_run".into(), (outcome.best_run as i64).into());
+    out.insert("best_error".into(), errors[outcome.best_run].into());
+    out.insert("best_drive".into(), signals_of(&rig.drives, outcome.best_drive.clone(), rig.fs, Some(band)));
+    out.insert("best_response".into(), signals_of(&rig.responses, outcome.best_response.clone(), rig.fs, Some(band)));
+    out.insert("ill_conditioned_bins".into(), (ill_conditioned as i64).into());
+    out
+}
+
+fn run(ctx: &Context, rig: &RigHandle, target: Dynamic, strategy: &StrategyHandle, options: Map) -> Result<Map> {
     let o = Options::new("iterate", options, &keys(&ITERATE_KEYS, &[&MODE_KEYS, &NOISE_KEYS]))?;
-    if rig.is_multichannel() {
-        return Err(o.invalid(format!(
-            "rig {} has responses {}: pass the target as a map #{{ channel: Signal }}",
-            rig.path,
-            rig.responses.join(", ")
-        )));
-    }
-    if let StrategyHandle::Mimo(_) = strategy {
-        return Err(o.invalid(format!(
-            "the {} strategy was built from an FrfMatrix; rig {} has one channel: build it from measure_frf(rig, ...).frf",
-            strategy.name(),
-            rig.path
-        )));
-    }
-    if target.fs != rig.fs {
-        return Err(o.invalid(format!("the target is sampled at {} Hz, the rig at {} Hz", target.fs, rig.fs)));
-    }
-    let study = setup(ctx, &o, target.band, strategy.name())?;
-    super::manifest::begin(&o, rig, std::slice::from_ref(&*target.data), strategy, &study)?;
+    check_strategy(&o, rig, strategy)?;
+    let target = channel_records("iterate", rig, Side::Response, &target, true)?;
+    let mut study = setup(ctx, &o, target.band, strategy.name())?;
+    // The run records name their columns by the rig's channels, as `runner iterate` does.
+    let columns = |names: &[String], units: &[Option<String>]| {
+        names.iter().zip(units).map(|(n, u)| Column::new(n, u.as_deref())).collect()
+    };
+    study.config.channel_names = Some(ChannelNames {
+        drives: columns(&rig.drives, &rig.drive_units),
+        responses: columns(&rig.responses, &rig.response_units),
+    });
+    super::manifest::begin(&o, rig, &target.records, strategy, &study)?;
     let Setup { config: cfg, out_dir, label, resume: resuming } = study;
-    let band = cfg.band;
-    let n = target.data.len();
-    let mut built = build(strategy, n, rig.fs)?;
+    let (mut built, ill_conditioned) = build(strategy, target.n, rig.fs).map_err(|e| o.invalid(e))?;
     let outcome = {
         let mut system = rig.system.lock().expect("not poisoned");
         let mut counted =
             Counted { inner: &mut *system, bar: progress(ctx, cfg.max_runs, &format!("iterate {label}")) };
         let outcome = if resuming {
-            resume(&mut counted, &target.data, built.as_mut(), &cfg)
+            resume_mimo(&mut counted, &target.records, built.as_mut(), &cfg)
         } else {
-            iterate(&mut counted, &target.data, built.as_mut(), &cfg)
+            iterate_mimo(&mut counted, &target.records, built.as_mut(), &cfg)
         };
         outcome.map_err(|e| o.invalid(e))?
     };
-    let mut out = Map::new();
-    out.insert("strategy".into(), outcome.strategy.into());
+    let mut out = outcome_map(rig, &outcome, cfg.band, ill_conditioned);
+    // The handle's name: G = Sxy Syy⁺ runs as the engine's conventional strategy.
+    out.insert("strategy".into(), strategy.name().into());
     out.insert("label".into(), label.into());
-    out.insert("errors".into(), floats(&outcome.error_percent()));
-    out.insert("true_errors".into(), outcome.true_error_percent().map_or(Dynamic::UNIT, |t| floats(&t)));
-    out.insert("gains".into(), floats(&outcome.runs.iter().map(|r| r.gain).collect::<Vec<_>>()));
-    insert_outcome(&mut out, &outcome.stop, outcome.improved());
-    out.insert("runs".into(), (outcome.runs.len() as i64).into());
-    out.insert("best_run".into(), (outcome.best_run as i64).into());
-    out.insert("best_error".into(), outcome.error_percent()[outcome.best_run].into());
-    out.insert("best_drive".into(), Dynamic::from(Signal::new(outcome.best_drive, rig.fs, Some(band))));
-    out.insert("best_response".into(), Dynamic::from(Signal::new(outcome.best_response, rig.fs, Some(band))));
     out.insert("dir".into(), out_dir.display().to_string().into());
     Ok(out)
 }
 
 pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
-    engine.register_type_with_name::<StrategyHandle>("Strategy");
-    engine.register_fn("conventional", |f: FrfHandle| StrategyHandle::Conventional(f));
-    engine.register_fn("broyden", |f: FrfHandle| StrategyHandle::Broyden(f));
-    engine.register_fn("sysid", |f: FrfHandle, nl: NonlinearityHandle| StrategyHandle::Sysid(f, nl));
     let c = ctx.clone();
-    engine.register_fn("iterate", move |r: &mut RigHandle, target: Signal, s: StrategyHandle, o: Map| {
-        call(&c, || run(&c, r, &target, &s, o))
+    engine.register_fn("iterate", move |r: &mut RigHandle, target: Dynamic, s: StrategyHandle, o: Map| {
+        call(&c, || run(&c, r, target, &s, o))
     });
     let c = ctx.clone();
-    engine.register_fn("iterate", move |r: &mut RigHandle, target: Signal, s: StrategyHandle| {
-        call(&c, || run(&c, r, &target, &s, Map::new()))
+    engine.register_fn("iterate", move |r: &mut RigHandle, target: Dynamic, s: StrategyHandle| {
+        call(&c, || run(&c, r, target, &s, Map::new()))
     });
-    engine.register_fn("to_string", |s: &mut StrategyHandle| format!("Strategy({})", s.name()));
 }

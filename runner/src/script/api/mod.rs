@@ -9,13 +9,14 @@ mod frf_matrix;
 mod identify;
 mod identify_mimo;
 mod iterate;
-mod iterate_mimo;
 mod manifest;
 mod plots;
 mod report;
 mod rig;
 mod scripts;
 mod signals;
+mod strategies;
+mod study;
 
 use std::io::IsTerminal;
 use std::sync::Arc;
@@ -35,11 +36,12 @@ pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
     identify::register(engine, ctx);
     identify_mimo::register(engine, ctx);
     iterate::register(engine, ctx);
-    iterate_mimo::register(engine, ctx);
+    strategies::register(engine, ctx);
     files::register(engine, ctx);
     plots::register(engine, ctx);
     report::register(engine, ctx);
     scripts::register(engine, ctx);
+    study::register(engine, ctx);
 }
 
 pub type ScriptResult<T> = std::result::Result<T, Box<EvalAltResult>>;

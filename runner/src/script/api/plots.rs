@@ -12,7 +12,7 @@ use crate::plot;
 use crate::script::context::Context;
 use crate::script::options::{Options, number};
 use crate::script::types::{FrfHandle, FrfMatrixHandle, NonlinearityHandle, Signal};
-use crate::study::{MimoChannel, ill_conditioned_raw_bins, write_frf_matrix_svg};
+use crate::study::{ReportChannel, ill_conditioned_raw_bins, write_frf_matrix_svg};
 
 fn field<T: Clone + 'static>(function: &str, map: &Map, key: &str, what: &str) -> Result<T> {
     let v = map.get(key).ok_or_else(|| Error::invalid(format!("{function}: entry lacks '{key}' ({what})")))?;
@@ -53,8 +53,8 @@ fn frf(ctx: &Context, file: &str, f: &FrfHandle) -> Result<String> {
     Ok(path.display().to_string())
 }
 
-fn labels(names: &[String]) -> Vec<MimoChannel<'_>> {
-    names.iter().map(|n| MimoChannel { name: n, unit: None }).collect()
+fn labels(names: &[String]) -> Vec<ReportChannel<'_>> {
+    names.iter().map(|n| ReportChannel { name: n, unit: None }).collect()
 }
 
 /// One panel per entry (raw H1 and fit), multiple coherence and condition number; bins the

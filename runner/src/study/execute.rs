@@ -1,0 +1,279 @@
+//! Executing a [`StudyPlan`]: the one procedure behind `runner iterate` and rhai's `study`.
+//! Manifest first, then the measurements the method needs, the iteration (from x⁽⁰⁾ or resumed
+//! from the records), the best drive as RPC III and the report.
+
+use std::path::{Path, PathBuf};
+
+use super::duffing::DuffingLinear;
+use super::manifest::{Settings, StudyInputs, study_manifest};
+use super::mass::rig_mass;
+use super::method::Method;
+use super::plan::{StudyPlan, pooled_rms};
+use super::report::{ReportChannel, StudyReport, gain_policy_text, write_study_report};
+use super::setup::{BuiltStrategy, build_strategy};
+use crate::error::{Error, Result};
+use crate::ident::DegreeChoice;
+use crate::iterate::mimo::SysidStructure;
+use crate::iterate::{Executor, MimoOutcome, MimoRunRecord};
+use crate::rig::StartValue;
+use crate::rpc3::{self, WriteOptions, WriteReport};
+use crate::simulate::FmuSystem;
+use crate::system::RunMode;
+use crate::time_history::{Channel, TimeHistory};
+
+/// The best drive's file name in the output directory.
+pub const BEST_DRIVE_DRV: &str = "best_drive.drv";
+
+/// Where and how a plan runs.
+pub struct StudyRun<'a> {
+    pub plan: &'a StudyPlan,
+    /// The target, channel-major in the rig's response order.
+    pub target: &'a [Vec<f64>],
+    /// Where the target came from (a path, or "a script's record").
+    pub target_source: String,
+    pub out_dir: &'a Path,
+    /// Continue from the last completed run recorded in `out_dir`.
+    pub resume: bool,
+    /// How the caller spells the resume option, for errors.
+    pub resume_option: &'a str,
+    /// Time-history window in seconds for the report.
+    pub window_s: (f64, f64),
+}
+
+/// What a caller shows while a study runs.
+pub trait StudyProgress {
+    /// Measuring (FRF, identification) starts; `what` says what.
+    fn measuring(&mut self, what: &str);
+    /// Measuring is done.
+    fn measured(&mut self);
+    /// A run completed (replayed runs on resume included).
+    fn run(&mut self, record: &MimoRunRecord);
+}
+
+/// A study that shows nothing.
+pub struct Silent;
+
+impl StudyProgress for Silent {
+    fn measuring(&mut self, _: &str) {}
+    fn measured(&mut self) {}
+    fn run(&mut self, _: &MimoRunRecord) {}
+}
+
+/// What a study produced.
+pub struct StudyResult {
+    pub built: BuiltStrategy,
+    pub outcome: MimoOutcome,
+    /// The best drive as RPC III with its quantisation, when a run beat the zero drive.
+    pub best_drive: Option<(PathBuf, WriteReport)>,
+    pub report: PathBuf,
+}
+
+/// A resume needs the records of a study in `out_dir` (callers check before reading inputs).
+pub fn check_resume(out_dir: &Path, resume: bool, option: &str) -> Result<()> {
+    if resume && !out_dir.join("convergence.csv").exists() {
+        return Err(Error::invalid(format!(
+            "{option}: {} holds no iteration records (no convergence.csv)",
+            out_dir.display()
+        )));
+    }
+    Ok(())
+}
+
+/// Runs the plan on `system`: see the module documentation.
+pub fn execute(system: &mut FmuSystem, run: &StudyRun, progress: &mut dyn StudyProgress) -> Result<StudyResult> {
+    let plan = run.plan;
+    let setup = &plan.setup;
+    check_resume(run.out_dir, run.resume, run.resume_option)?;
+    let n = run.target.first().map_or(0, Vec::len);
+    let mut config = plan.config.clone();
+    config.out_dir = Some(run.out_dir.to_path_buf());
+    let manifest = study_manifest(StudyInputs {
+        system,
+        target: run.target,
+        target_source: run.target_source.clone(),
+        method: setup.method.name(),
+        config: &config,
+        settings: Settings::of_setup(setup),
+    })?;
+    manifest.begin(run.out_dir, run.resume, run.resume_option)?;
+
+    let (n_in, n_out) = (system.rig().config.drive.len(), system.rig().config.response.len());
+    progress.measuring(&match setup.method {
+        Method::Sysid if n_in * n_out == 1 => "measuring the low-amplitude FRF and identifying the nonlinearity".into(),
+        Method::Sysid => {
+            format!("measuring the low-amplitude {n_out} × {n_in} FRF matrix and identifying the nonlinearity")
+        }
+        _ if n_in * n_out == 1 => "measuring the FRF".into(),
+        _ => format!("measuring the {n_out} × {n_in} FRF matrix"),
+    });
+    let built = build_strategy(system, n, setup);
+    progress.measured();
+    let mut built = built?;
+
+    let mut on_run = |r: &MimoRunRecord| progress.run(r);
+    let executor = Executor::new(system, run.target, built.strategy.as_mut(), &config)?.with_progress(&mut on_run);
+    let outcome = if run.resume { executor.resume() } else { executor.run() }?;
+
+    let rig = system.rig().clone();
+    let drv = run.out_dir.join(BEST_DRIVE_DRV);
+    let best_drive = if outcome.improved() {
+        let channels = rig
+            .config
+            .drive
+            .iter()
+            .zip(&outcome.best_drive)
+            .map(|(c, data)| Channel::new(&c.name, c.unit.clone().unwrap_or_default(), data.clone()))
+            .collect();
+        let written =
+            rpc3::write(&drv, &TimeHistory::new(1.0 / rig.config.sample_rate, channels)?, &WriteOptions::default())?;
+        Some((drv, written))
+    } else {
+        remove_stale(&drv)?;
+        None
+    };
+
+    let md = system.fmu().description();
+    let drives: Vec<ReportChannel> =
+        rig.config.drive.iter().map(|c| ReportChannel { name: &c.name, unit: c.unit.as_deref() }).collect();
+    let responses: Vec<ReportChannel> =
+        rig.config.response.iter().map(|c| ReportChannel { name: &c.name, unit: c.unit.as_deref() }).collect();
+    let frf_description = format!(
+        "{} periodic frames at drive rms {:.4e}{} ({}), seed {}",
+        setup.frf_frames,
+        setup.frf_rms,
+        if n_in > 1 { " per channel" } else { "" },
+        if setup.method == Method::Sysid { "the low level".to_owned() } else { plan.full_level.1.clone() },
+        setup.frf_seed
+    );
+    let report = write_study_report(
+        run.out_dir,
+        &StudyReport {
+            title: &format!("Drive iteration: {} on {}", setup.method.name(), rig.path.display()),
+            configuration: configuration(system, run, &built),
+            outcome: &outcome,
+            drives: &drives,
+            responses: &responses,
+            target: run.target,
+            sample_rate: rig.config.sample_rate,
+            window_s: run.window_s,
+            built: &built,
+            frf_description: &frf_description,
+            linear: DuffingLinear::of_rig(&rig, md),
+            mass: rig_mass(&rig, md),
+            fmu_name: &md.model_name,
+            fmu_guid: &md.guid,
+        },
+    )?;
+    Ok(StudyResult { built, outcome, best_drive, report })
+}
+
+/// Removes a best drive an earlier run of this study left: this one has none.
+fn remove_stale(path: &Path) -> Result<()> {
+    match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(Error::io(path, e)),
+        _ => Ok(()),
+    }
+}
+
+fn mode_text(mode: RunMode) -> String {
+    match mode {
+        RunMode::Periodic { lead_in } => format!("periodic steady state ({lead_in} lead-in periods)"),
+        RunMode::Transient => "transient from rest".to_owned(),
+    }
+}
+
+/// The report's configuration table, in words and units.
+fn configuration(system: &FmuSystem, run: &StudyRun, built: &BuiltStrategy) -> Vec<(String, String)> {
+    let rig = system.rig();
+    let md = system.fmu().description();
+    let plan = run.plan;
+    let setup = &plan.setup;
+    let o = &plan.options;
+    let fs = rig.config.sample_rate;
+    let n = run.target.first().map_or(0, Vec::len);
+    let parameters: Vec<String> = rig
+        .config
+        .parameters
+        .iter()
+        .map(|(k, v)| match v {
+            StartValue::Number(x) => format!("{k} = {x}"),
+            StartValue::Boolean(b) => format!("{k} = {b}"),
+        })
+        .collect();
+    let mut c = vec![
+        ("rig".to_owned(), rig.path.display().to_string()),
+        ("FMU".to_owned(), format!("{} ({})", rig.fmu_path.display(), md.model_name)),
+        ("hold".to_owned(), system.hold().describe().to_owned()),
+        ("sample rate".to_owned(), format!("{fs} Hz")),
+        (
+            "parameters".to_owned(),
+            if parameters.is_empty() { "FMU start values".into() } else { parameters.join(", ") },
+        ),
+        ("drive channels".to_owned(), rig.config.drive.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(", ")),
+        (
+            "response channels".to_owned(),
+            rig.config.response.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(", "),
+        ),
+        ("target".to_owned(), format!("{} ({n} samples, rms {:.4e})", run.target_source, pooled_rms(run.target))),
+        ("mode".to_owned(), mode_text(setup.mode)),
+        ("band".to_owned(), format!("{}–{} Hz", setup.band.lo, setup.band.hi)),
+        ("method".to_owned(), format!("{} ({})", setup.method.name(), gain_policy_text(plan.config.gain_policy))),
+        ("gain λ".to_owned(), plan.config.gain.to_string()),
+        (
+            "runs, tolerance, divergence guard".to_owned(),
+            format!("{}, {}, {} growing runs", o.runs, o.tol, o.divergence_runs),
+        ),
+        ("resumed".to_owned(), if run.resume { "yes" } else { "no" }.to_owned()),
+        (
+            "FRF".to_owned(),
+            format!(
+                "{} periodic frames at drive rms {:.4e}{} ({}), seed {} (input c: stream c); {}; {} ill-conditioned bins",
+                setup.frf_frames,
+                setup.frf_rms,
+                if rig.config.drive.len() > 1 { " per channel" } else { "" },
+                if setup.method == Method::Sysid { "the low level".to_owned() } else { plan.full_level.1.clone() },
+                setup.frf_seed,
+                match built.fit {
+                    Some(_) => format!("rational {}/{} fit per entry", setup.fit_orders.0, setup.fit_orders.1),
+                    None => "the inverse estimated directly, G = Sxy Syy⁺".to_owned(),
+                },
+                built.ill_conditioned.len()
+            ),
+        ),
+        (
+            "measurement noise".to_owned(),
+            setup.noise.map_or("none".to_owned(), |z| match z.reference_rms {
+                Some(r) => format!("{} of the target rms ({r:.4e}), seed {}", z.level, z.seed),
+                None => format!("{} of each measured response's rms, seed {}", z.level, z.seed),
+            }),
+        ),
+    ];
+    if let Some(id) = &built.identification {
+        c.push((
+            "identification".to_owned(),
+            format!(
+                "{}, {} runs averaged, {}, polynomial degree {}, {}{}",
+                id.excitation.describe(id.frequency_hz, rig.config.drive.len()),
+                setup.ident_repeats,
+                setup.selection.describe(),
+                match setup.degree {
+                    DegreeChoice::Fixed(d) => d.to_string(),
+                    DegreeChoice::Bic { max } => format!("chosen by BIC up to {max}"),
+                },
+                match (&setup.structure, &o.sysid_rate_of) {
+                    (SysidStructure::Transformed(_), Some(ch)) => {
+                        format!("polynomials of {ch} and d/dt {ch}, shaped by identity and double integral")
+                    }
+                    (SysidStructure::Transformed(_), None) => "polynomials of transformed coordinates".to_owned(),
+                    (SysidStructure::Static(coupling), _) =>
+                        format!("static polynomials of the responses ({coupling:?} coupling)").to_lowercase(),
+                },
+                match id.hold {
+                    Some(h) => format!("; the hold ({}) modelled", h.describe()),
+                    None => String::new(),
+                }
+            ),
+        ));
+    }
+    c
+}

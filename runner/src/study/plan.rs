@@ -1,0 +1,400 @@
+//! The one study plan: [`StudyOptions`] as given (by `runner iterate`'s flags or a rhai
+//! `study` options map) become a validated [`StudyPlan`] — setup and iteration configuration —
+//! for a rig of any channel count. An option that does not apply to the chosen method,
+//! excitation or rig is an error naming it, in the caller's spelling ([`Spelling`]).
+//!
+//! Defaults, one rule set (the paper's values on a one-channel rig):
+//! - full level: `frf_rms`, else the rms of the drive that made the target, else (one-channel
+//!   rigs only, where drive and response share units) the target's rms;
+//! - sysid's low level: 0.1 × the full level on rigs with several channels, 0.1 on one channel
+//!   (the paper's, whose target is made at drive rms 1);
+//! - rational fit: denominator 2 × the response channels, numerator one less (1/2 on one
+//!   channel, 3/4 on two);
+//! - identification: on a one-channel rig the paper's sine (amplitude 2.0, 1.4 Hz, the reduced
+//!   record); on others periodic noise (rms the full level, the full record), or a sine of
+//!   amplitude √2 × the full level, so its rms is the target drive's; 5 runs averaged, a cubic.
+
+use super::method::Method;
+use super::setup::{IdentExcitation, StudySetup};
+use crate::circulant_block::PseudoInverse;
+use crate::error::{Error, Result};
+use crate::ident::{DegreeChoice, RecordSelection};
+use crate::iterate::mimo::{SysidStructure, displacement_and_rate};
+use crate::iterate::{ChannelNames, Column, GainPolicy, IterationConfig};
+use crate::rig::Rig;
+use crate::signal::{Band, MeasurementNoise, rms};
+use crate::simulate::AppliedHold;
+use crate::system::RunMode;
+
+/// The identification excitation's kind.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum IdentKind {
+    /// A sine (amplitude, frequency moved to whole periods in the record).
+    Sine,
+    /// Band-limited periodic noise over the band (rms, seed).
+    Random,
+}
+
+/// The samples the nonlinearity is fitted on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum RecordKind {
+    /// Every sample.
+    Full,
+    /// 10% trimmed at each end (the paper's reduced record).
+    Reduced,
+}
+
+/// How option names are spelled in errors: `--ident-rms` for the CLI, `option 'ident_rms'` for
+/// rhai. Names are given in rhai's snake case.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Spelling {
+    Cli,
+    Script,
+}
+
+impl Spelling {
+    pub fn name(self, key: &str) -> String {
+        match self {
+            Spelling::Cli => format!("--{}", key.replace('_', "-")),
+            Spelling::Script => format!("option '{key}'"),
+        }
+    }
+
+    /// An option with its value: `--method sysid`, `method: "sysid"`.
+    pub fn with_value(self, key: &str, value: &str) -> String {
+        match self {
+            Spelling::Cli => format!("--{} {value}", key.replace('_', "-")),
+            Spelling::Script => format!("{key}: \"{value}\""),
+        }
+    }
+}
+
+/// A study's options as given; `None` is "not given" (the plan's defaults apply).
+#[derive(Clone, Debug, PartialEq)]
+pub struct StudyOptions {
+    pub method: Method,
+    pub gain: f64,
+    pub runs: usize,
+    pub tol: f64,
+    /// Measurement noise rms as a fraction of the target rms, on every measured response.
+    pub noise: Option<f64>,
+    pub noise_seed: u64,
+    pub line_search: bool,
+    pub divergence_runs: usize,
+    pub mode: RunMode,
+    pub band: Band,
+    pub frf_rms: Option<f64>,
+    pub sysid_frf_rms: Option<f64>,
+    pub frf_frames: usize,
+    pub frf_seed: u64,
+    pub fit_num: Option<usize>,
+    pub fit_den: Option<usize>,
+    pub ident: Option<IdentKind>,
+    pub ident_amplitude: Option<f64>,
+    pub ident_frequency: Option<f64>,
+    pub ident_rms: Option<f64>,
+    pub ident_seed: Option<u64>,
+    pub ident_repeats: Option<usize>,
+    pub ident_record: Option<RecordKind>,
+    pub degree: Option<DegreeChoice>,
+    /// Fit q in the coordinates of this response channel and its rate.
+    pub sysid_rate_of: Option<String>,
+}
+
+impl StudyOptions {
+    /// The CLI's defaults for everything not given.
+    pub fn new(method: Method) -> StudyOptions {
+        StudyOptions {
+            method,
+            gain: 0.5,
+            runs: 9,
+            tol: 1e-3,
+            noise: None,
+            noise_seed: 5,
+            line_search: false,
+            divergence_runs: 3,
+            mode: RunMode::Periodic { lead_in: 2 },
+            band: Band { lo: 0.1, hi: 5.0 },
+            frf_rms: None,
+            sysid_frf_rms: None,
+            frf_frames: 10,
+            frf_seed: 1000,
+            fit_num: None,
+            fit_den: None,
+            ident: None,
+            ident_amplitude: None,
+            ident_frequency: None,
+            ident_rms: None,
+            ident_seed: None,
+            ident_repeats: None,
+            ident_record: None,
+            degree: None,
+            sysid_rate_of: None,
+        }
+    }
+}
+
+/// What the plan is made for: the rig, its hold, the target and (when known) the drive that
+/// made it.
+pub struct PlanInputs<'a> {
+    pub rig: &'a Rig,
+    pub hold: AppliedHold,
+    pub target: &'a [Vec<f64>],
+    /// The drive the target was made with (`<stem>.drive.csv` beside a target file) and where
+    /// it came from.
+    pub target_drive: Option<(&'a [Vec<f64>], String)>,
+}
+
+/// A validated study: what to measure and build, and how to iterate.
+#[derive(Clone, Debug)]
+pub struct StudyPlan {
+    pub setup: StudySetup,
+    pub config: IterationConfig,
+    /// The full-level drive rms and where it came from.
+    pub full_level: (f64, String),
+    /// The options the plan was made from (for the report).
+    pub options: StudyOptions,
+}
+
+/// Rms over every sample of every channel.
+pub fn pooled_rms(channels: &[Vec<f64>]) -> f64 {
+    let (sum, count) = channels.iter().flatten().fold((0.0, 0usize), |(s, c), v| (s + v * v, c + 1));
+    if count == 0 { 0.0 } else { (sum / count as f64).sqrt() }
+}
+
+fn positive(spell: Spelling, key: &str, v: f64) -> Result<f64> {
+    if v > 0.0 && v.is_finite() {
+        Ok(v)
+    } else {
+        Err(Error::invalid(format!("{} must be positive and finite, got {v}", spell.name(key))))
+    }
+}
+
+/// The checks that need only the options and the rig (callers make them before reading any
+/// file): every option applies, and gain, runs, frames and band are valid on this rig.
+pub fn check_options(o: &StudyOptions, rig: &Rig, spell: Spelling) -> Result<()> {
+    let (n_drives, n_responses) = (rig.config.drive.len(), rig.config.response.len());
+    check_applicable(o, n_drives, n_responses, spell)?;
+    positive(spell, "gain", o.gain)?;
+    if o.runs == 0 {
+        return Err(Error::invalid(format!("{} must be at least 1", spell.name("runs"))));
+    }
+    if o.frf_frames < n_drives {
+        return Err(Error::invalid(format!(
+            "{} must be at least the rig's {n_drives} drive channels, got {}",
+            spell.name("frf_frames"),
+            o.frf_frames
+        )));
+    }
+    let fs = rig.config.sample_rate;
+    o.band.check_nyquist(fs).map_err(|_| {
+        Error::invalid(format!(
+            "{} {}:{} extends beyond the Nyquist frequency {} Hz of rig {} (sample rate {fs} Hz)",
+            spell.name("band"),
+            o.band.lo,
+            o.band.hi,
+            fs / 2.0,
+            rig.path.display(),
+        ))
+    })?;
+    Ok(())
+}
+
+/// Builds the plan, or the first error naming an option that is invalid or does not apply.
+pub fn plan(o: &StudyOptions, inputs: &PlanInputs, spell: Spelling) -> Result<StudyPlan> {
+    let rig = inputs.rig;
+    let fs = rig.config.sample_rate;
+    let (n_drives, n_responses) = (rig.config.drive.len(), rig.config.response.len());
+    let one_channel = n_drives == 1 && n_responses == 1;
+    check_options(o, rig, spell)?;
+    let target = inputs.target;
+    let full_level = match (o.frf_rms, &inputs.target_drive) {
+        (Some(r), _) => (positive(spell, "frf_rms", r)?, spell.name("frf_rms")),
+        (None, Some((drive, source))) => (pooled_rms(drive), format!("rms of {source}")),
+        (None, None) if one_channel => (rms(&target[0]), "rms of the target (no drive beside it)".to_owned()),
+        (None, None) => {
+            return Err(Error::invalid(format!(
+                "the drive that made the target is not known: give {} (the drive rms per channel)",
+                spell.name("frf_rms")
+            )));
+        }
+    };
+    let full = full_level.0;
+    let method = o.method;
+    let frf_rms = match method {
+        Method::Sysid => {
+            let default = if one_channel { 0.1 } else { 0.1 * full };
+            positive(spell, "sysid_frf_rms", o.sysid_frf_rms.unwrap_or(default))?
+        }
+        _ => full,
+    };
+    let den = o.fit_den.unwrap_or(2 * n_responses);
+    let num = o.fit_num.unwrap_or(den.saturating_sub(1));
+    let ident_kind = ident_kind(o, one_channel);
+    let ident = match ident_kind {
+        IdentKind::Sine => IdentExcitation::Sine {
+            amplitude: positive(
+                spell,
+                "ident_amplitude",
+                o.ident_amplitude.unwrap_or(if one_channel { 2.0 } else { 2f64.sqrt() * full }),
+            )?,
+            frequency_hz: positive(spell, "ident_frequency", o.ident_frequency.unwrap_or(1.4))?,
+        },
+        IdentKind::Random => IdentExcitation::Random {
+            rms: positive(spell, "ident_rms", o.ident_rms.unwrap_or(if one_channel { 1.0 } else { full }))?,
+            seed: o.ident_seed.unwrap_or(99),
+        },
+    };
+    let ident_repeats = o.ident_repeats.unwrap_or(5);
+    if ident_repeats == 0 {
+        return Err(Error::invalid(format!("{} must be at least 1", spell.name("ident_repeats"))));
+    }
+    let default_record = if one_channel { RecordKind::Reduced } else { RecordKind::Full };
+    let selection = match o.ident_record.unwrap_or(default_record) {
+        RecordKind::Full => RecordSelection::Full,
+        RecordKind::Reduced => RecordSelection::Trim { fraction: 0.1 },
+    };
+    let degree = o.degree.unwrap_or(DegreeChoice::Fixed(3));
+    let structure = match &o.sysid_rate_of {
+        None => SysidStructure::default(),
+        Some(name) => {
+            let names: Vec<&str> = rig.config.response.iter().map(|c| c.name.as_str()).collect();
+            let channel = names.iter().position(|r| r == name).ok_or_else(|| {
+                Error::invalid(format!(
+                    "{}: no response channel '{name}' (rig has {names:?})",
+                    spell.name("sysid_rate_of")
+                ))
+            })?;
+            let DegreeChoice::Fixed(degree) = degree else {
+                return Err(Error::invalid(format!(
+                    "{} auto does not apply to {}; give a degree",
+                    spell.name("degree"),
+                    spell.name("sysid_rate_of")
+                )));
+            };
+            SysidStructure::Transformed(displacement_and_rate(channel, n_responses, degree, o.band, fs)?)
+        }
+    };
+    let noise = o.noise.map(|level| MeasurementNoise {
+        level,
+        seed: o.noise_seed,
+        // The paper's convention on one channel: the same absolute noise at every level.
+        reference_rms: one_channel.then(|| rms(&target[0])),
+    });
+    let setup = StudySetup {
+        method,
+        band: o.band,
+        mode: o.mode,
+        frf_rms,
+        frf_frames: o.frf_frames,
+        frf_seed: o.frf_seed,
+        fit_orders: (num, den),
+        noise,
+        ident,
+        ident_repeats,
+        degree,
+        selection,
+        structure,
+        pseudo_inverse: PseudoInverse::default(),
+        hold: Some(inputs.hold),
+    };
+    let mut config = IterationConfig::new(o.band, o.mode);
+    config.gain = o.gain;
+    config.gain_policy =
+        if o.line_search { GainPolicy::Backtracking { min_gain: o.gain / 16.0 } } else { GainPolicy::Fixed };
+    config.max_runs = o.runs;
+    config.tolerance = o.tol;
+    config.divergence_runs = o.divergence_runs;
+    config.noise = noise;
+    config.drive_limit = rig.config.drive.iter().map(|c| c.limits.peak).reduce(f64::min);
+    config.channel_names = Some(ChannelNames {
+        drives: rig.config.drive.iter().map(|c| Column::new(&c.name, c.unit.as_deref())).collect(),
+        responses: rig.config.response.iter().map(|c| Column::new(&c.name, c.unit.as_deref())).collect(),
+    });
+    Ok(StudyPlan { setup, config, full_level, options: o.clone() })
+}
+
+/// The identification excitation the study uses: the given one, else a sine on a one-channel
+/// rig (the paper's) and random on others.
+fn ident_kind(o: &StudyOptions, one_channel: bool) -> IdentKind {
+    o.ident.unwrap_or(if one_channel { IdentKind::Sine } else { IdentKind::Random })
+}
+
+/// Refuses every given option that would not affect the study.
+fn check_applicable(o: &StudyOptions, n_drives: usize, n_responses: usize, spell: Spelling) -> Result<()> {
+    let method = o.method;
+    let given = |key: &'static str, set: bool| set.then_some(key);
+    let refuse = |key: &str, why: String| Err(Error::invalid(format!("{} does not apply: {why}", spell.name(key))));
+    if method != Method::Sysid {
+        let sysid_only = [
+            given("sysid_frf_rms", o.sysid_frf_rms.is_some()),
+            given("sysid_rate_of", o.sysid_rate_of.is_some()),
+            given("ident", o.ident.is_some()),
+            given("ident_amplitude", o.ident_amplitude.is_some()),
+            given("ident_frequency", o.ident_frequency.is_some()),
+            given("ident_rms", o.ident_rms.is_some()),
+            given("ident_seed", o.ident_seed.is_some()),
+            given("ident_repeats", o.ident_repeats.is_some()),
+            given("ident_record", o.ident_record.is_some()),
+            given("degree", o.degree.is_some()),
+        ];
+        if let Some(key) = sysid_only.into_iter().flatten().next() {
+            return refuse(
+                key,
+                format!(
+                    "it sets the identification of {}, this study is {}",
+                    spell.with_value("method", "sysid"),
+                    method.name()
+                ),
+            );
+        }
+    }
+    if method == Method::Inverse
+        && let Some(key) =
+            [given("fit_num", o.fit_num.is_some()), given("fit_den", o.fit_den.is_some())].into_iter().flatten().next()
+    {
+        return refuse(
+            key,
+            format!(
+                "{} estimates the inverse FRF directly, without a rational fit",
+                spell.with_value("method", "inverse")
+            ),
+        );
+    }
+    if n_drives == 1 && n_responses == 1 && method == Method::Sysid && o.frf_rms.is_some() {
+        return refuse(
+            "frf_rms",
+            format!(
+                "sysid on a one-channel rig measures only the low-level FRF ({}) and takes its defaults from the \
+                 paper, not from the full level",
+                spell.name("sysid_frf_rms")
+            ),
+        );
+    }
+    if method == Method::Sysid {
+        let kind = ident_kind(o, n_drives == 1 && n_responses == 1);
+        let (excitation, unused) = match kind {
+            IdentKind::Sine => {
+                ("sine", [given("ident_rms", o.ident_rms.is_some()), given("ident_seed", o.ident_seed.is_some())])
+            }
+            IdentKind::Random => (
+                "random",
+                [
+                    given("ident_amplitude", o.ident_amplitude.is_some()),
+                    given("ident_frequency", o.ident_frequency.is_some()),
+                ],
+            ),
+        };
+        if let Some(key) = unused.into_iter().flatten().next() {
+            let default = if o.ident.is_none() { ", the default on this rig" } else { "" };
+            return refuse(
+                key,
+                format!(
+                    "the identification excitation is {excitation} ({}{default})",
+                    spell.with_value("ident", excitation)
+                ),
+            );
+        }
+    }
+    Ok(())
+}

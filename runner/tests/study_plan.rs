@@ -1,0 +1,87 @@
+//! One study plan: `runner iterate` and rhai's `study` given the same options plan and execute
+//! the same study, so their run records, best drives and manifests' settings are byte-identical;
+//! on a one-channel and on a two-channel rig.
+
+mod cli_support;
+use cli_support::*;
+
+use std::path::Path;
+
+fn read(path: &Path) -> String {
+    std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// The manifest without the lines that name where the target came from.
+fn settings(dir: &Path) -> String {
+    read(&dir.join("manifest.yaml"))
+        .lines()
+        .filter(|l| !l.contains("source:") && !l.contains("path:"))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+fn same_study(rig: &str, target_args: &[&str], cli_options: &[&str], script_options: &str, files: &[&str]) {
+    let rig = models().join(rig);
+    let dir = tempfile::tempdir().unwrap();
+    let target = dir.path().join("t.csv");
+    let mut args: Vec<&dyn AsRef<std::ffi::OsStr>> = vec![&"target", &"--rig", &rig, &"--out", &target];
+    for a in target_args {
+        args.push(a);
+    }
+    succeed(runner(&args));
+    let cli = dir.path().join("cli");
+    let code = iterate(&rig, &target, &cli, cli_options).status.code();
+    let script = dir.path().join("study.rhai");
+    std::fs::write(
+        &script,
+        format!(
+            "let r = rig({rig:?});
+             let t = read_record({target:?});
+             let d = read_record({drive:?});
+             let target = if r.responses.len() == 1 {{ t[r.responses[0]] }} else {{ t }};
+             let drive = if r.drives.len() == 1 {{ d[r.drives[0]] }} else {{ d }};
+             let out = study(r, target, #{{ {script_options}, target_drive: drive, dir: \"rhai\" }});
+             print(`outcome=${{out.outcome}}`);",
+            drive = dir.path().join("t.drive.csv"),
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let o = runner(&[&"run", &script, &"--out", &out]);
+    let stdout = succeed(o);
+    assert!(stdout.contains("outcome="), "{stdout}");
+    let rhai = out.join("rhai");
+    assert!(code.is_some());
+    for f in files {
+        assert_eq!(read(&cli.join(f)), read(&rhai.join(f)), "{f} differs between runner iterate and study()");
+    }
+    assert_eq!(settings(&cli), settings(&rhai), "manifest settings differ");
+}
+
+#[test]
+fn cli_and_rhai_run_one_plan_on_the_duffing_rig() {
+    if !built("duffing") {
+        return;
+    }
+    same_study(
+        "duffing.yaml",
+        &[],
+        &["--method", "sysid", "--runs", "4", "--noise", "0.02"],
+        "method: \"sysid\", runs: 4, noise: 0.02",
+        &["convergence.csv", "drive_001.csv", "drive_004.csv", "response_004.csv", "best_drive.csv"],
+    );
+}
+
+#[test]
+fn cli_and_rhai_run_one_plan_on_the_two_actuator_rig() {
+    if !built("two_actuator") {
+        return;
+    }
+    same_study(
+        "two_actuator.yaml",
+        &["--band", "0.1:6", "--rms", "0.03"],
+        &["--band", "0.1:6", "--method", "broyden", "--runs", "3", "--line-search"],
+        "method: \"broyden\", band: [0.1, 6.0], runs: 3, line_search: true",
+        &["convergence.csv", "drive_001.csv", "drive_003.csv", "response_003.csv"],
+    );
+}
