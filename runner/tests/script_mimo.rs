@@ -340,3 +340,61 @@ fn the_quarter_car_example_runs_end_to_end() {
     }
     assert!(dir.path().join("report.html").exists());
 }
+
+/// A rhai restoring model per channel on the square two-actuator rig: `identify(..., #{ model:
+/// "polynomial", degree: 3 })` fits q_i(y_i) to each drive's residual, the same least squares as
+/// the diagonal static cubic (coefficients equal to 1e-6 relative), and `sysid` iterates with it
+/// to the same errors; on the quarter car (1 drive, 2 responses) the option is refused.
+#[test]
+fn rhai_models_per_channel_on_a_square_rig() {
+    if !built("two_actuator") || !built("quarter_car") {
+        return;
+    }
+    let model_file = root().join("scripts/nonlinearity/polynomial.rhai").display().to_string();
+    let models = [format!("TA={}", two_actuator()), format!("MODEL={model_file}")];
+    let run = run_named(
+        "models.rhai",
+        "let r = rig(TA);
+         let band = [0.1, 6.0];
+         let target = simulate(r, band_noise(r, #{ lo: 0.1, hi: 6.0, rms: 0.03, seed: 1 }));
+         let low = measure_frf(r, #{ lo: 0.1, hi: 6.0, rms: 0.003, seed: 1000 });
+         let x = band_noise(r, #{ lo: 0.1, hi: 6.0, rms: 0.03, seed: 99 });
+         let poly = identify(r, low.frf, x, #{ degree: 3, coupling: \"diagonal\" });
+         let model = identify(r, low.frf, x, #{ model: MODEL, degree: 3 });
+         let a = iterate(r, target, sysid(low.frf, poly.nonlinearity), #{ runs: 4, tol: 0.0, dir: \"poly\" });
+         let b = iterate(r, target, sysid(low.frf, model.nonlinearity), #{ runs: 4, tol: 0.0, dir: \"model\" });
+         #{ poly: poly.coefficients, model: model.coefficients, a: a.errors, b: b.errors,
+            q: q(model.nonlinearity, #{ y_front: 0.01, y_rear: -0.02 }) }",
+        &[&models[0], &models[1]],
+    )
+    .ok();
+    let (poly, model) = (map(&run, "poly"), map(&run, "model"));
+    for (drive, response) in [("drive_front", "y_front"), ("drive_rear", "y_rear")] {
+        let p: Vec<f64> = map(&poly, drive)[response].clone().into_typed_array().unwrap();
+        let m: Vec<f64> = model[drive].clone().into_typed_array().unwrap();
+        println!("{drive}: static {p:?}, model {m:?}");
+        for (a, b) in p.iter().zip(&m) {
+            assert!((a - b).abs() <= 1e-6 * p.iter().fold(0.0f64, |s, v| s.max(v.abs())), "{drive}: {p:?} vs {m:?}");
+        }
+    }
+    let errors = |k: &str| -> Vec<f64> { run[k].clone().into_typed_array().unwrap() };
+    let (a, b) = (errors("a"), errors("b"));
+    println!("sysid errors: static diagonal {a:.4?}, rhai model {b:.4?}");
+    assert_eq!(a.len(), 5);
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x - y).abs() <= 1e-6 * x, "{a:?} vs {b:?}");
+    }
+    assert!(b[4] < 0.1 * b[1], "the model iterates: {b:?}");
+    let q = map(&run, "q");
+    assert!(q.contains_key("drive_front") && q.contains_key("drive_rear"));
+
+    let qc = root().join("models/quarter_car.yaml").display().to_string();
+    let err = run_named(
+        "qc.rhai",
+        "let r = rig(QC); let low = measure_frf(r, #{ lo: 0.5, hi: 15.0, rms: 0.0005 });
+         identify(r, low.frf, band_noise(r, #{ lo: 0.5, hi: 15.0, rms: 0.005 }), #{ model: MODEL, degree: 3 })",
+        &[&format!("QC={qc}"), &models[1]],
+    )
+    .error();
+    assert!(err.contains("square rig") && err.contains("1 drives and 2 responses"), "{err}");
+}

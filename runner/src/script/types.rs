@@ -7,7 +7,7 @@ use crate::circulant_block::PseudoInverse;
 use crate::frf::{Frf, FrfMatrix, RationalMatrix, RationalModel};
 use crate::ident::Polynomial;
 use crate::iterate::mimo::{ResponseNonlinearity, TransformedNonlinearity};
-use crate::iterate::{FittedModel, Restoring};
+use crate::iterate::{FittedModel, PerChannel, Restoring};
 use crate::signal::Band;
 use crate::simulate::{AppliedHold, FmuSystem};
 
@@ -75,6 +75,8 @@ pub struct FrfMatrixHandle {
 pub enum MimoQ {
     Static(Arc<ResponseNonlinearity>),
     Transformed(Arc<TransformedNonlinearity>),
+    /// One rhai restoring model per channel of a square rig, q_i(y_i).
+    PerChannel(Arc<PerChannel<FittedModel>>),
 }
 
 /// An identified MIMO nonlinearity and the pseudo-inverse its C̃ was formed with, so `sysid`

@@ -21,7 +21,7 @@ use crate::script::types::{FrfHandle, NonlinearityHandle, RigHandle, Signal};
 /// Where model names without a path are looked up (relative to the working directory).
 pub const MODEL_DIR: &str = "scripts/nonlinearity";
 
-fn model_path(name: &str) -> PathBuf {
+pub(super) fn model_path(name: &str) -> PathBuf {
     if name.ends_with(".rhai") || name.contains('/') {
         PathBuf::from(name)
     } else {

@@ -1,6 +1,7 @@
 //! Identification on rigs with several channels: x = C̃y + q(y), q_i(y) = Σ_j q_ij(y_j) static
 //! polynomials of the responses ([`crate::iterate::mimo::ResponseNonlinearity`]), or with
-//! `rate_of` polynomials of one response and its rate ([`crate::iterate::mimo::displacement_and_rate`]);
+//! `rate_of` polynomials of one response and its rate ([`crate::iterate::mimo::displacement_and_rate`]),
+//! or with `model` one rhai restoring law per channel of a square rig (as on one channel);
 //! C̃ the per-bin pseudo-inverse of the smoothed linear FRF matrix.
 
 use std::sync::Arc;
@@ -8,15 +9,17 @@ use std::sync::Arc;
 use rhai::{Array, Dynamic, Engine, Map};
 
 use super::channels::{Side, channel_records};
-use super::identify::selection;
+use super::identify::{model_path, selection};
 use super::{Counted, call, progress};
 use crate::circulant_block::{BlockCirculant, PseudoInverse};
 use crate::error::{Error, Result};
-use crate::ident::{DegreeChoice, IdentOptions};
+use crate::ident::{DegreeChoice, IdentOptions, RecordSelection};
 use crate::iterate::mimo::{
     Coupling, averaged_response_mimo, displacement_and_rate, identify_response_nonlinearity,
-    identify_transformed_nonlinearity,
+    identify_transformed_nonlinearity, lowpassed,
 };
+use crate::iterate::{FittedModel, PerChannel, Restoring};
+use crate::nonlinearity::{self, Model};
 use crate::script::context::Context;
 use crate::script::options::{MODE_KEYS, NOISE_KEYS, Options, keys, number};
 use crate::script::types::{FrfMatrixHandle, MimoNonlinearityHandle, MimoQ, RigHandle};
@@ -57,12 +60,22 @@ fn identify(ctx: &Context, rig: &RigHandle, linear: &FrfMatrixHandle, drive: &Dy
         &[&MODE_KEYS, &NOISE_KEYS],
     );
     let o = Options::new("identify", options, &allowed)?;
-    if o.has("model") {
-        return Err(o.invalid(format!(
-            "option 'model' applies to one-channel rigs; on rig {} q is a sum of polynomials in the responses \
-             ('degree', or 'bic' to choose it)",
-            rig.path
-        )));
+    let model_name = o.opt_string("model")?;
+    if model_name.is_some() {
+        if let Some(key) = ["rate_of", "bic", "coupling"].into_iter().find(|k| o.has(k)) {
+            return Err(o.invalid(format!(
+                "option '{key}' does not apply with 'model': a model is fitted per channel, q_i(y_i)"
+            )));
+        }
+        if rig.drives.len() != rig.responses.len() {
+            return Err(o.invalid(format!(
+                "option 'model' fits one restoring law per channel, q_i(y_i), on a square rig; rig {} has {} drives \
+                 and {} responses (fit polynomials of every response instead: 'degree')",
+                rig.path,
+                rig.drives.len(),
+                rig.responses.len()
+            )));
+        }
     }
     check_channels("identify", rig, linear)?;
     let mode = o.mode()?;
@@ -106,6 +119,9 @@ fn identify(ctx: &Context, rig: &RigHandle, linear: &FrfMatrixHandle, drive: &Dy
         inputs: rig.drives.clone(),
         outputs: rig.responses.clone(),
     };
+    if let Some(name) = model_name {
+        return identify_models(&o, rig, &name, &x.records, &y, &mut c_tilde, &options, samples, handle);
+    }
     if let Some(name) = rate_of {
         let channel = rig.responses.iter().position(|r| *r == name).ok_or_else(|| {
             o.invalid(format!("option 'rate_of': '{name}' is not a response channel ({})", rig.responses.join(", ")))
@@ -159,6 +175,55 @@ fn identify(ctx: &Context, rig: &RigHandle, linear: &FrfMatrixHandle, drive: &Dy
     Ok(out)
 }
 
+/// One rhai restoring model per channel fitted to (y_i, x_i − [C̃y]_i) on the selected samples,
+/// after the low-pass when given.
+#[allow(clippy::too_many_arguments)]
+fn identify_models(
+    o: &Options,
+    rig: &RigHandle,
+    name: &str,
+    x: &[Vec<f64>],
+    y: &[Vec<f64>],
+    c_tilde: &mut BlockCirculant,
+    options: &IdentOptions,
+    samples: i64,
+    handle: impl Fn(MimoQ) -> MimoNonlinearityHandle,
+) -> Result<Map> {
+    if matches!(options.selection, RecordSelection::Window { .. }) {
+        return Err(o.invalid("a model script is fitted to the full or the reduced record, not a window"));
+    }
+    let n = x[0].len();
+    let (x, y) = lowpassed(x, y, options, n)?;
+    let cy = c_tilde.apply(&y);
+    let weights = options.selection.weights(n)?;
+    let kept: Vec<usize> = (0..n).filter(|&i| weights[i] > 0.0).collect();
+    let constants: Vec<(&str, Dynamic)> =
+        if o.has("degree") { vec![("degree", (o.usize("degree", 3)? as i64).into())] } else { Vec::new() };
+    let model = Arc::new(Model::load(&model_path(name), &constants)?);
+    let (mut laws, mut coefficients, mut residuals) = (Vec::new(), Map::new(), Vec::new());
+    for (c, drive) in rig.drives.iter().enumerate() {
+        let yk: Vec<f64> = kept.iter().map(|&i| y[c][i]).collect();
+        let rk: Vec<f64> = kept.iter().map(|&i| x[c][i] - cy[c][i]).collect();
+        let fit = nonlinearity::fit(&model, &yk, &rk).map_err(|e| o.invalid(format!("drive {drive}: {e}")))?;
+        coefficients
+            .insert(drive.as_str().into(), fit.theta.iter().map(|&a| Dynamic::from_float(a)).collect::<Array>().into());
+        residuals.push(fit.residual_rms);
+        laws.push(FittedModel::new(model.clone(), fit.theta)?);
+    }
+    let mut out = Map::new();
+    out.insert(
+        "names".into(),
+        model.parameter_names().iter().map(|s| Dynamic::from(s.clone())).collect::<Array>().into(),
+    );
+    out.insert("coefficients".into(), coefficients.into());
+    out.insert("residuals".into(), per_drive(rig, &residuals));
+    out.insert("residual".into(), residuals.iter().copied().fold(0.0, f64::max).into());
+    out.insert("structure".into(), format!("the model {} per channel, q_i(y_i)", model.origin().display()).into());
+    out.insert("samples".into(), samples.into());
+    out.insert("nonlinearity".into(), Dynamic::from(handle(MimoQ::PerChannel(Arc::new(PerChannel::new(laws)?)))));
+    Ok(out)
+}
+
 /// `#{ drive: value }` of one number per drive channel.
 fn per_drive(rig: &RigHandle, values: &[f64]) -> Dynamic {
     rig.drives.iter().zip(values).map(|(d, r)| (d.as_str().into(), Dynamic::from_float(*r))).collect::<Map>().into()
@@ -180,13 +245,17 @@ fn q_at(nl: &MimoNonlinearityHandle, y: &Map) -> Result<Map> {
                 .ok_or_else(|| Error::invalid(format!("q: response '{o}' must be a finite number, got {v}")))
         })
         .collect::<Result<Vec<_>>>()?;
-    let MimoQ::Static(q) = &nl.q else {
-        return Err(Error::invalid(
-            "q: a nonlinearity in a response and its rate acts on records (its rate needs the whole record), not on \
-             one point",
-        ));
+    let values: Vec<f64> = match &nl.q {
+        MimoQ::Static(q) => q.eval(&point).into_iter().map(|q| q[0]).collect(),
+        MimoQ::PerChannel(q) => q.laws.iter().zip(&point).map(|(law, y)| Ok(law.q(y)?[0])).collect::<Result<_>>()?,
+        MimoQ::Transformed(_) => {
+            return Err(Error::invalid(
+                "q: a nonlinearity in a response and its rate acts on records (its rate needs the whole record), not \
+                 on one point",
+            ));
+        }
     };
-    Ok(nl.inputs.iter().zip(q.eval(&point)).map(|(d, q)| (d.as_str().into(), Dynamic::from_float(q[0]))).collect())
+    Ok(nl.inputs.iter().zip(values).map(|(d, q)| (d.as_str().into(), Dynamic::from_float(q))).collect())
 }
 
 fn describe(nl: &mut MimoNonlinearityHandle) -> String {

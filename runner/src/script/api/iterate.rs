@@ -57,6 +57,7 @@ fn build(handle: &StrategyHandle, n: usize, fs: f64) -> Result<(Box<dyn Strategy
             let strategy: Box<dyn Strategy> = match &nl.q {
                 MimoQ::Static(q) => Box::new(SystemIdentification::new(inverted.operator, (**q).clone())?),
                 MimoQ::Transformed(q) => Box::new(SystemIdentification::new(inverted.operator, (**q).clone())?),
+                MimoQ::PerChannel(q) => Box::new(SystemIdentification::new(inverted.operator, (**q).clone())?),
             };
             (strategy, w)
         }

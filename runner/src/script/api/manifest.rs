@@ -53,6 +53,14 @@ fn settings(handle: &StrategyHandle) -> Settings {
                             "transformed coordinates, sha256 {}",
                             debug_sha256(&(&q.structure, &q.curves, &q.offset))
                         ),
+                        MimoQ::PerChannel(q) => {
+                            let laws: Vec<String> = q
+                                .laws
+                                .iter()
+                                .map(|m| format!("{} {:?}", m.model.origin().display(), m.theta))
+                                .collect();
+                            format!("rhai models per channel: {}", laws.join("; "))
+                        }
                     };
                     s.set("nonlinearity", q);
                 }
