@@ -56,9 +56,9 @@ fn benches(c: &mut Criterion) {
     cfg.max_runs = 10;
     cfg.tolerance = 0.0;
     cfg.divergence_runs = usize::MAX;
-    let out = iterate(&mut rig, &target, &mut broyden, &cfg).unwrap();
+    let out = iterate(&mut rig, std::slice::from_ref(&target), &mut broyden, &cfg).unwrap();
     assert_eq!(broyden.rank(), 9, "{:?}", out.stop);
-    let x11: Vec<f64> = out.best_drive.iter().zip(&limiter.apply(&e)).map(|(a, b)| a + 0.01 * b).collect();
+    let x11: Vec<f64> = out.best_drive[0].iter().zip(&limiter.apply(&e)).map(|(a, b)| a + 0.01 * b).collect();
     let y11 = rig.run(std::slice::from_ref(&x11), RunMode::Transient).unwrap().swap_remove(0);
     let e11 = [target.iter().zip(&y11).map(|(a, b)| a - b).collect::<Vec<f64>>()];
     let (x11, y11) = ([x11], [y11]);

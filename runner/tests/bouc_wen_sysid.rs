@@ -64,11 +64,11 @@ fn sysid_on_the_hysteretic_rig_is_measured() {
             nl.polynomial.coefficients, nl.residual_rms
         );
         let mut s = SystemIdentification::single_channel(&low, nl.polynomial, N).unwrap();
-        let out = iterate(&mut sys, &t, &mut s, &cfg).unwrap();
+        let out = iterate(&mut sys, std::slice::from_ref(&t), &mut s, &cfg).unwrap();
         println!("{}", table(&format!("  sysid        level {level}"), &out.error_percent()));
         let full = smoothed(&mut sys, level);
         let mut c = Conventional::single_channel(&full, N).unwrap();
-        let conv = iterate(&mut sys, &t, &mut c, &cfg).unwrap();
+        let conv = iterate(&mut sys, std::slice::from_ref(&t), &mut c, &cfg).unwrap();
         println!("{}", table(&format!("  conventional level {level}"), &conv.error_percent()));
         let (sysid9, conv9) = (out.runs[8].error, conv.runs[8].error);
         // Sysid still converges (the linear part and the cubic's softening are right), but

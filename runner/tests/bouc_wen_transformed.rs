@@ -47,7 +47,7 @@ fn run9(sys: &mut dyn System, t: &[Vec<f64>], s: &mut dyn Strategy) -> Vec<f64> 
     let mut cfg = IterationConfig::new(Band::new(0.1, 5.0).unwrap(), PERIODIC);
     cfg.tolerance = 0.0;
     cfg.divergence_runs = 9;
-    iterate_mimo(sys, t, s, &cfg).unwrap().error_percent()
+    iterate(sys, t, s, &cfg).unwrap().error_percent()
 }
 
 #[test]

@@ -83,9 +83,9 @@ fn run(kp: f64, target: &[f64], bins: &[Complex64], gain: f64, broyden: bool, ru
     cfg.divergence_runs = usize::MAX;
     let mut sys = rig(kp);
     let out = if broyden {
-        iterate(&mut sys, target, &mut Broyden::single_channel(bins, N).unwrap(), &cfg).unwrap()
+        iterate(&mut sys, &[target.to_vec()], &mut Broyden::single_channel(bins, N).unwrap(), &cfg).unwrap()
     } else {
-        iterate(&mut sys, target, &mut Conventional::single_channel(bins, N).unwrap(), &cfg).unwrap()
+        iterate(&mut sys, &[target.to_vec()], &mut Conventional::single_channel(bins, N).unwrap(), &cfg).unwrap()
     };
     out.error_percent()
 }

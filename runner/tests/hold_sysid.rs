@@ -43,7 +43,7 @@ fn sysid(system: &mut FmuSystem, hold: Option<AppliedHold>) -> (Vec<f64>, Vec<f6
     let mut cfg = IterationConfig::new(band, PERIODIC);
     cfg.tolerance = 0.0;
     cfg.divergence_runs = usize::MAX;
-    let e = iterate(system, &target, built.strategy.as_mut(), &cfg).unwrap().error_percent();
+    let e = iterate(system, std::slice::from_ref(&target), built.strategy.as_mut(), &cfg).unwrap().error_percent();
     let cells: Vec<String> = e.iter().map(|v| format!("{v:.4}")).collect();
     println!("hold {hold:?}: a = {a:.4?}; error % {}", cells.join(" "));
     (e, a)

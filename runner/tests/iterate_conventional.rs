@@ -50,9 +50,16 @@ fn run_with(
     cfg.divergence_runs = guard.unwrap_or(usize::MAX);
     let mut sys = rig(st.kp);
     let out = if broyden {
-        iterate(&mut sys, &st.target, &mut Broyden::single_channel(&st.frf, N).unwrap(), &cfg).unwrap()
+        iterate(&mut sys, std::slice::from_ref(&st.target), &mut Broyden::single_channel(&st.frf, N).unwrap(), &cfg)
+            .unwrap()
     } else {
-        iterate(&mut sys, &st.target, &mut Conventional::single_channel(&st.frf, N).unwrap(), &cfg).unwrap()
+        iterate(
+            &mut sys,
+            std::slice::from_ref(&st.target),
+            &mut Conventional::single_channel(&st.frf, N).unwrap(),
+            &cfg,
+        )
+        .unwrap()
     };
     println!(
         "{}  [{:?}]",
@@ -147,9 +154,9 @@ fn divergence_guard_stops_and_returns_the_best_drive() {
     assert!(out.runs.len() < 15);
     let best = out.runs.iter().min_by(|a, b| a.error.total_cmp(&b.error)).unwrap();
     assert_eq!(out.best_run, best.run);
-    assert!(out.best_drive.iter().all(|v| v.is_finite()));
+    assert!(out.best_drive[0].iter().all(|v| v.is_finite()));
     // The best drive really gives the best error.
-    let y = rig(0.4).run(std::slice::from_ref(&out.best_drive), PERIODIC).unwrap().swap_remove(0);
+    let y = rig(0.4).run(&out.best_drive, PERIODIC).unwrap().swap_remove(0);
     let e: f64 = y.iter().zip(&st.target).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
     let norm: f64 = st.target.iter().map(|v| v * v).sum::<f64>().sqrt();
     assert!((e / norm - best.error).abs() < 1e-12);

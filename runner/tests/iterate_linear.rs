@@ -43,7 +43,7 @@ fn exact_frf_gets_run_1_within_one_percent_for_every_strategy() {
         Box::new(SystemIdentification::single_channel(&h, q, N).unwrap()),
     ];
     for s in strategies.iter_mut() {
-        let out = iterate(&mut sys, &t, s.as_mut(), &config()).unwrap();
+        let out = iterate(&mut sys, std::slice::from_ref(&t), s.as_mut(), &config()).unwrap();
         println!("{}", table(&format!("linear exact FRF {}", out.strategy), &out.error_percent()));
         assert!(out.runs[0].error < 0.01, "{} run 1 error {}", out.strategy, out.runs[0].error);
         assert_eq!(out.stop, StopReason::Converged);
@@ -58,11 +58,19 @@ fn all_strategies_converge_with_a_mismatched_linear_model_and_sysid_coincides_wi
     let mut cfg = config();
     cfg.max_runs = 20;
     cfg.tolerance = 1e-4;
-    let conventional = iterate(&mut sys, &t, &mut Conventional::single_channel(&h, N).unwrap(), &cfg).unwrap();
-    let broyden = iterate(&mut sys, &t, &mut Broyden::single_channel(&h, N).unwrap(), &cfg).unwrap();
+    let conventional =
+        iterate(&mut sys, std::slice::from_ref(&t), &mut Conventional::single_channel(&h, N).unwrap(), &cfg).unwrap();
+    let broyden =
+        iterate(&mut sys, std::slice::from_ref(&t), &mut Broyden::single_channel(&h, N).unwrap(), &cfg).unwrap();
     // With q ≡ 0 the identified Jacobian is C̃ alone: the same operator as the conventional C_h.
     let zero_q = runner::ident::Polynomial::new(vec![0.0; 4]);
-    let sysid = iterate(&mut sys, &t, &mut SystemIdentification::single_channel(&h, zero_q, N).unwrap(), &cfg).unwrap();
+    let sysid = iterate(
+        &mut sys,
+        std::slice::from_ref(&t),
+        &mut SystemIdentification::single_channel(&h, zero_q, N).unwrap(),
+        &cfg,
+    )
+    .unwrap();
     for out in [&conventional, &broyden, &sysid] {
         println!("{}", table(&format!("linear mismatched FRF {}", out.strategy), &out.error_percent()));
         assert_eq!(out.stop, StopReason::Converged, "{}", out.strategy);

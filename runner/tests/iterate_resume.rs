@@ -69,18 +69,24 @@ fn drive_file(dir: &Path, run: usize) -> String {
 fn resume_after_interruption_is_identical_to_an_uninterrupted_run() {
     let (t, frf, noise) = setup();
     let whole = tempfile::tempdir().unwrap();
-    let reference =
-        iterate(&mut rig(0.3), &t, &mut Broyden::single_channel(&frf, N).unwrap(), &config(whole.path(), noise, 8))
-            .unwrap();
+    let reference = iterate(
+        &mut rig(0.3),
+        std::slice::from_ref(&t),
+        &mut Broyden::single_channel(&frf, N).unwrap(),
+        &config(whole.path(), noise, 8),
+    )
+    .unwrap();
 
     // The FMU fails in run 5 (as if killed): the iteration stops there with runs 1–4 recorded.
     let cut = tempfile::tempdir().unwrap();
     let cfg = config(cut.path(), noise, 8);
     let mut faulty = Faulty { inner: rig(0.3), runs: 0, fail_from: 5, nan: false };
-    let stopped = iterate(&mut faulty, &t, &mut Broyden::single_channel(&frf, N).unwrap(), &cfg).unwrap();
+    let stopped =
+        iterate(&mut faulty, std::slice::from_ref(&t), &mut Broyden::single_channel(&frf, N).unwrap(), &cfg).unwrap();
     assert!(matches!(stopped.stop, StopReason::FmuFailed(ref why) if why.starts_with("run 5: ")), "{:?}", stopped.stop);
     assert_eq!(stopped.runs.len(), 4);
-    let resumed = resume(&mut rig(0.3), &t, &mut Broyden::single_channel(&frf, N).unwrap(), &cfg).unwrap();
+    let resumed =
+        resume(&mut rig(0.3), std::slice::from_ref(&t), &mut Broyden::single_channel(&frf, N).unwrap(), &cfg).unwrap();
 
     println!("{}", table("uninterrupted", &reference.error_percent()));
     println!("{}", table("resumed      ", &resumed.error_percent()));
@@ -103,12 +109,28 @@ fn backtracking_state_survives_a_resume() {
         c
     };
     let whole = tempfile::tempdir().unwrap();
-    let reference =
-        iterate(&mut rig(0.3), &t, &mut Broyden::single_channel(&frf, N).unwrap(), &cfg(whole.path(), 8)).unwrap();
+    let reference = iterate(
+        &mut rig(0.3),
+        std::slice::from_ref(&t),
+        &mut Broyden::single_channel(&frf, N).unwrap(),
+        &cfg(whole.path(), 8),
+    )
+    .unwrap();
     let cut = tempfile::tempdir().unwrap();
-    iterate(&mut rig(0.3), &t, &mut Broyden::single_channel(&frf, N).unwrap(), &cfg(cut.path(), 4)).unwrap();
-    let resumed =
-        resume(&mut rig(0.3), &t, &mut Broyden::single_channel(&frf, N).unwrap(), &cfg(cut.path(), 8)).unwrap();
+    iterate(
+        &mut rig(0.3),
+        std::slice::from_ref(&t),
+        &mut Broyden::single_channel(&frf, N).unwrap(),
+        &cfg(cut.path(), 4),
+    )
+    .unwrap();
+    let resumed = resume(
+        &mut rig(0.3),
+        std::slice::from_ref(&t),
+        &mut Broyden::single_channel(&frf, N).unwrap(),
+        &cfg(cut.path(), 8),
+    )
+    .unwrap();
     assert!(reference.runs.iter().any(|r| r.gain < 0.5 && r.gain > 0.0), "no step was rejected");
     assert_eq!(reference.runs, resumed.runs);
     assert_eq!(reference.best_drive, resumed.best_drive);
@@ -122,17 +144,19 @@ fn a_run_recorded_but_not_committed_is_redone_identically() {
     let whole = tempfile::tempdir().unwrap();
     let sysid_q = runner::ident::Polynomial::new(vec![0.0, 0.0, 0.0, 0.3]);
     let strategy = || SystemIdentification::single_channel(&analytic_bins(N), sysid_q.clone(), N).unwrap();
-    let reference = iterate(&mut rig(0.3), &t, &mut strategy(), &config(whole.path(), noise, 6)).unwrap();
+    let reference =
+        iterate(&mut rig(0.3), std::slice::from_ref(&t), &mut strategy(), &config(whole.path(), noise, 6)).unwrap();
     let cut = tempfile::tempdir().unwrap();
     let cfg = config(cut.path(), noise, 3);
-    iterate(&mut rig(0.3), &t, &mut strategy(), &cfg).unwrap();
+    iterate(&mut rig(0.3), std::slice::from_ref(&t), &mut strategy(), &cfg).unwrap();
     let path = cut.path().join("convergence.csv");
     let (h, mut c) = read_columns(&path).unwrap();
     let cols: Vec<Vec<f64>> = h.iter().map(|name| column(&path, &h, &mut c, name).unwrap()[..3].to_vec()).collect();
     let refs: Vec<&[f64]> = cols.iter().map(|v| v.as_slice()).collect();
     let names: Vec<&str> = h.iter().map(String::as_str).collect();
     write_columns(&path, &names, &refs).unwrap();
-    let resumed = resume(&mut rig(0.3), &t, &mut strategy(), &config(cut.path(), noise, 6)).unwrap();
+    let resumed =
+        resume(&mut rig(0.3), std::slice::from_ref(&t), &mut strategy(), &config(cut.path(), noise, 6)).unwrap();
     assert_eq!(reference.runs, resumed.runs);
     assert_eq!(reference.best_drive, resumed.best_drive);
 }
@@ -142,14 +166,19 @@ fn resume_refuses_a_different_target_or_noise_setting() {
     let (t, frf, noise) = setup();
     let dir = tempfile::tempdir().unwrap();
     let cfg = config(dir.path(), noise, 2);
-    iterate(&mut rig(0.3), &t, &mut Conventional::single_channel(&frf, N).unwrap(), &cfg).unwrap();
+    iterate(&mut rig(0.3), std::slice::from_ref(&t), &mut Conventional::single_channel(&frf, N).unwrap(), &cfg)
+        .unwrap();
     let mut other = t.clone();
     other[5] += 1e-9;
-    let err = resume(&mut rig(0.3), &other, &mut Conventional::single_channel(&frf, N).unwrap(), &cfg).unwrap_err();
+    let err =
+        resume(&mut rig(0.3), std::slice::from_ref(&other), &mut Conventional::single_channel(&frf, N).unwrap(), &cfg)
+            .unwrap_err();
     assert!(err.to_string().contains("target differs"), "{err}");
     let mut quiet = cfg.clone();
     quiet.noise = None;
-    let err = resume(&mut rig(0.3), &t, &mut Conventional::single_channel(&frf, N).unwrap(), &quiet).unwrap_err();
+    let err =
+        resume(&mut rig(0.3), std::slice::from_ref(&t), &mut Conventional::single_channel(&frf, N).unwrap(), &quiet)
+            .unwrap_err();
     assert!(err.to_string().contains("noise"), "{err}");
 }
 
@@ -161,9 +190,13 @@ fn drive_limit_is_never_exceeded() {
     cfg.drive_limit = Some(1.5);
     cfg.out_dir = Some(dir.path().to_path_buf());
     let q = runner::ident::Polynomial::new(vec![0.0, 0.0, 0.0, 0.4]);
-    let out =
-        iterate(&mut rig(0.4), &t, &mut SystemIdentification::single_channel(&analytic_bins(N), q, N).unwrap(), &cfg)
-            .unwrap();
+    let out = iterate(
+        &mut rig(0.4),
+        std::slice::from_ref(&t),
+        &mut SystemIdentification::single_channel(&analytic_bins(N), q, N).unwrap(),
+        &cfg,
+    )
+    .unwrap();
     println!("{}", table("sysid with drive limit 1.5", &out.error_percent()));
     assert!(out.runs.iter().all(|r| r.clipped_samples > 0), "the limit should be active here");
     for r in &out.runs {
@@ -180,13 +213,17 @@ fn non_finite_response_stops_with_the_best_finite_drive() {
     let mut faulty = Faulty { inner: rig(0.4), runs: 0, fail_from: 3, nan: true };
     let q = runner::ident::Polynomial::new(vec![0.0, 0.0, 0.0, 0.4]);
     let cfg = IterationConfig::new(band(), PERIODIC);
-    let out =
-        iterate(&mut faulty, &t, &mut SystemIdentification::single_channel(&analytic_bins(N), q, N).unwrap(), &cfg)
-            .unwrap();
+    let out = iterate(
+        &mut faulty,
+        std::slice::from_ref(&t),
+        &mut SystemIdentification::single_channel(&analytic_bins(N), q, N).unwrap(),
+        &cfg,
+    )
+    .unwrap();
     assert!(matches!(out.stop, StopReason::Failed(_)), "{:?}", out.stop);
     assert_eq!(out.runs.len(), 2);
     assert_eq!(out.best_run, 2);
-    assert!(out.best_drive.iter().chain(&out.best_response).all(|v| v.is_finite()));
+    assert!(out.best_drive[0].iter().chain(&out.best_response[0]).all(|v| v.is_finite()));
 }
 
 #[test]
@@ -195,11 +232,12 @@ fn bad_arguments_are_named() {
     let h = analytic_bins(N);
     let mut cfg = IterationConfig::new(band(), PERIODIC);
     cfg.gain = -1.0;
-    let err = iterate(&mut rig(0.0), &t, &mut Conventional::single_channel(&h, N).unwrap(), &cfg).unwrap_err();
+    let err = iterate(&mut rig(0.0), std::slice::from_ref(&t), &mut Conventional::single_channel(&h, N).unwrap(), &cfg)
+        .unwrap_err();
     assert!(err.to_string().contains("gain"), "{err}");
     let err = iterate(
         &mut rig(0.0),
-        &t[..1024],
+        &[t[..1024].to_vec()],
         &mut Conventional::single_channel(&h, N).unwrap(),
         &IterationConfig::new(band(), PERIODIC),
     )

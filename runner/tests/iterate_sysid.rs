@@ -54,7 +54,7 @@ fn periodic_mode_reaches_0_2_percent_by_run_9() {
         let mut sys = rig(0.4);
         let t = target(&mut sys, PERIODIC, 1);
         let mut s = sysid(x, PERIODIC, selection, None);
-        let out = iterate(&mut sys, &t, &mut s, &nine_runs(PERIODIC)).unwrap();
+        let out = iterate(&mut sys, std::slice::from_ref(&t), &mut s, &nine_runs(PERIODIC)).unwrap();
         println!("{}", table(&format!("sysid periodic {label}"), &out.error_percent()));
         assert_eq!(out.runs.len(), 9);
         assert!(out.runs[8].error <= 0.002, "{label}: run 9 error {}", out.runs[8].error);
@@ -67,7 +67,7 @@ fn transient_mode_measured() {
     let mut sys = rig(0.4);
     let t = target(&mut sys, RunMode::Transient, 1);
     let mut s = sysid(&identification_sine(), RunMode::Transient, RecordSelection::Trim { fraction: 0.1 }, None);
-    let out = iterate(&mut sys, &t, &mut s, &nine_runs(RunMode::Transient)).unwrap();
+    let out = iterate(&mut sys, std::slice::from_ref(&t), &mut s, &nine_runs(RunMode::Transient)).unwrap();
     println!("{}", table("sysid transient (b) sine, reduced record", &out.error_percent()));
     // From rest the record is not periodic, so the circulant model is wrong near the start and
     // the iteration levels off instead of converging on (DESIGN.md note 4).
@@ -89,7 +89,7 @@ fn five_percent_noise_reaches_the_noise_floor_and_stays_there() {
         let mut cfg = nine_runs(PERIODIC);
         cfg.noise = Some(noise);
         cfg.max_runs = 12;
-        let out = iterate(&mut sys, &t, &mut s, &cfg).unwrap();
+        let out = iterate(&mut sys, std::slice::from_ref(&t), &mut s, &cfg).unwrap();
         println!("{}", table(&format!("sysid 5% noise {label}, measured"), &out.error_percent()));
         println!("{}", table(&format!("sysid 5% noise {label}, true    "), &out.true_error_percent().unwrap()));
         let first_at_floor = out.runs.iter().position(|r| r.error <= 1.3 * 0.05).map(|i| i + 1);
@@ -117,7 +117,7 @@ fn paper_pipeline_with_measured_low_amplitude_frf() {
         let mut s = sysid_with(&c_tilde, &x, PERIODIC, RecordSelection::Full, noise);
         let mut cfg = nine_runs(PERIODIC);
         cfg.noise = noise;
-        let out = iterate(&mut sys, &t, &mut s, &cfg).unwrap();
+        let out = iterate(&mut sys, std::slice::from_ref(&t), &mut s, &cfg).unwrap();
         println!("{}", table(&format!("sysid, measured C̃, noise {level}, measured"), &out.error_percent()));
         if let Some(true_error) = out.true_error_percent() {
             println!("{}", table(&format!("sysid, measured C̃, noise {level}, true    "), &true_error));
@@ -156,7 +156,7 @@ fn hold_aware_sysid() {
         if hold {
             s = s.with_hold(AppliedHold::FirstOrder, FS).unwrap();
         }
-        let out = iterate(&mut sys, &t, &mut s, &nine_runs(PERIODIC)).unwrap();
+        let out = iterate(&mut sys, std::slice::from_ref(&t), &mut s, &nine_runs(PERIODIC)).unwrap();
         println!("{}", table(&format!("sysid periodic (b) sine, {label}"), &out.error_percent()));
         run9.push((out.runs[0].error, out.runs[8].error));
     }

@@ -68,8 +68,8 @@ fn overlap_add_matches_the_whole_record() {
 
     // Whole iterations: the error tables agree.
     let cfg = nine_runs(s);
-    let whole_out = iterate_mimo(&mut sys, &t, &mut make(LongRecordMethod::WholeRecord), &cfg).unwrap();
-    let framed_out = iterate_mimo(&mut sys, &t, &mut make(LongRecordMethod::Framed { frame_len: 2048 }), &cfg).unwrap();
+    let whole_out = iterate(&mut sys, &t, &mut make(LongRecordMethod::WholeRecord), &cfg).unwrap();
+    let framed_out = iterate(&mut sys, &t, &mut make(LongRecordMethod::Framed { frame_len: 2048 }), &cfg).unwrap();
     println!("{}", table("whole record    ", &whole_out.error_percent()));
     println!("{}", table("overlap-add 2048", &framed_out.error_percent()));
     // Both converge on the same drive: the iteration corrects the framing error of x⁽⁰⁾.

@@ -24,17 +24,17 @@ fn study(outputs: &[&str], level: f64) -> Vec<(String, Vec<f64>)> {
     let cfg = nine_runs(s);
     let mut rows = Vec::new();
     let mut conv = Conventional::new(&full, s.n, PseudoInverse::default()).unwrap();
-    rows.push(("conventional".to_string(), iterate_mimo(&mut sys, &t, &mut conv, &cfg).unwrap().error_percent()));
+    rows.push(("conventional".to_string(), iterate(&mut sys, &t, &mut conv, &cfg).unwrap().error_percent()));
     let mut broyden = Broyden::new(&full, s.n, PseudoInverse::default()).unwrap();
-    rows.push(("broyden".to_string(), iterate_mimo(&mut sys, &t, &mut broyden, &cfg).unwrap().error_percent()));
+    rows.push(("broyden".to_string(), iterate(&mut sys, &t, &mut broyden, &cfg).unwrap().error_percent()));
     let g = frf_matrix(&mut sys, s, s.level).inverse_estimate_bins(1e-6);
     let mut direct = Conventional::from_inverse_bins(&g, s.n).unwrap();
     rows.push((
         "conventional, inverse FRF x on y".to_string(),
-        iterate_mimo(&mut sys, &t, &mut direct, &cfg).unwrap().error_percent(),
+        iterate(&mut sys, &t, &mut direct, &cfg).unwrap().error_percent(),
     ));
     let mut sysid_s = sysid(&mut sys, s, &low, Coupling::Full);
-    let out = iterate_mimo(&mut sys, &t, &mut sysid_s, &cfg).unwrap();
+    let out = iterate(&mut sys, &t, &mut sysid_s, &cfg).unwrap();
     for (c, name) in outputs.iter().enumerate() {
         println!("{}", table(&format!("  sysid {name}"), &out.channel_error_percent(c)));
     }

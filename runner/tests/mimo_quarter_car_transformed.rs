@@ -53,7 +53,7 @@ fn study(
     };
     let q = identify_response_nonlinearity(&x, &y, &mut c_tilde, &opts, Coupling::Full).unwrap();
     let mut stat = SystemIdentification::new(c_tilde.clone(), q).unwrap();
-    let stat = iterate_mimo(&mut sys, &t, &mut stat, &cfg).unwrap().error_percent();
+    let stat = iterate(&mut sys, &t, &mut stat, &cfg).unwrap().error_percent();
     let travel = outputs.iter().position(|o| *o == "travel").unwrap();
     let mut structure = displacement_and_rate(travel, outputs.len(), 3, s.band, s.fs).unwrap();
     let linear = |coordinate, shaping| TermSpec { coordinate, degree: 1, abs: false, hinges: 0, shaping };
@@ -81,7 +81,7 @@ fn study(
         }
     }
     let mut tr = SystemIdentification::new(c_tilde, q.clone()).unwrap();
-    let tr = iterate_mimo(&mut sys, &t, &mut tr, &cfg).unwrap().error_percent();
+    let tr = iterate(&mut sys, &t, &mut tr, &cfg).unwrap().error_percent();
     println!("{}", table(&format!("{outputs:?} level {level} sysid static     "), &stat));
     println!("{}", table(&format!("{outputs:?} level {level} sysid transformed, {}", variant.name()), &tr));
     (stat, tr, q, y)

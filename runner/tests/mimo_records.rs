@@ -75,16 +75,16 @@ fn resume_after_interruption_is_identical_to_an_uninterrupted_run() {
     let broyden = || Broyden::new(&full, s.n, PseudoInverse::default()).unwrap();
 
     let whole = tempfile::tempdir().unwrap();
-    let reference = iterate_mimo(&mut two_actuator(20.0), &t, &mut broyden(), &config(s, whole.path(), 7)).unwrap();
+    let reference = iterate(&mut two_actuator(20.0), &t, &mut broyden(), &config(s, whole.path(), 7)).unwrap();
 
     let cut = tempfile::tempdir().unwrap();
     let cfg = config(s, cut.path(), 7);
     let mut faulty = Faulty { inner: two_actuator(20.0), runs: 0, fail_from: 4 };
     // The FMU fails in run 4 (as if killed): the iteration stops with runs 1–3 recorded.
-    let stopped = iterate_mimo(&mut faulty, &t, &mut broyden(), &cfg).unwrap();
+    let stopped = iterate(&mut faulty, &t, &mut broyden(), &cfg).unwrap();
     assert!(matches!(stopped.stop, StopReason::FmuFailed(ref why) if why.starts_with("run 4: ")), "{:?}", stopped.stop);
     assert!(!cut.path().join("drive_004.csv").exists());
-    let resumed = resume_mimo(&mut two_actuator(20.0), &t, &mut broyden(), &cfg).unwrap();
+    let resumed = resume(&mut two_actuator(20.0), &t, &mut broyden(), &cfg).unwrap();
 
     println!("{}", table("uninterrupted", &reference.error_percent()));
     println!("{}", table("resumed      ", &resumed.error_percent()));
@@ -115,15 +115,15 @@ fn resume_refuses_foreign_records() {
     let conv = || Conventional::new(&full, s.n, PseudoInverse::default()).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let cfg = config(s, dir.path(), 2);
-    iterate_mimo(&mut two_actuator(20.0), &t, &mut conv(), &cfg).unwrap();
+    iterate(&mut two_actuator(20.0), &t, &mut conv(), &cfg).unwrap();
 
     let other = target(&mut two_actuator(20.0), s, 2);
-    let err = resume_mimo(&mut two_actuator(20.0), &other, &mut conv(), &cfg).unwrap_err().to_string();
+    let err = resume(&mut two_actuator(20.0), &other, &mut conv(), &cfg).unwrap_err().to_string();
     assert!(err.contains("target differs") && err.contains("target.csv"), "{err}");
     let mut renamed = cfg.clone();
     renamed.channel_names =
         Some(ChannelNames { responses: vec![Column::new("a", None), Column::new("b", None)], ..names() });
-    let err = resume_mimo(&mut two_actuator(20.0), &t, &mut conv(), &renamed).unwrap_err().to_string();
+    let err = resume(&mut two_actuator(20.0), &t, &mut conv(), &renamed).unwrap_err().to_string();
     assert!(err.contains("no column 'a'"), "{err}");
 }
 
@@ -140,11 +140,11 @@ fn line_search_keeps_a_diverging_mimo_sysid_iteration_at_its_best() {
     let mut fixed_cfg = nine_runs(s);
     fixed_cfg.divergence_runs = 3;
     let mut strategy = sysid(&mut sys, s, &low, Coupling::Full);
-    let fixed = iterate_mimo(&mut sys, &t, &mut strategy, &fixed_cfg).unwrap();
+    let fixed = iterate(&mut sys, &t, &mut strategy, &fixed_cfg).unwrap();
     let mut search_cfg = nine_runs(s);
     search_cfg.gain_policy = GainPolicy::Backtracking { min_gain: 0.5 / 16.0 };
     let mut strategy = sysid(&mut sys, s, &low, Coupling::Full);
-    let search = iterate_mimo(&mut sys, &t, &mut strategy, &search_cfg).unwrap();
+    let search = iterate(&mut sys, &t, &mut strategy, &search_cfg).unwrap();
     println!("{}", table("fixed λ 0.5 ", &fixed.error_percent()));
     println!("{}", table("line search ", &search.error_percent()));
     let gains: Vec<f64> = search.runs.iter().map(|r| r.gain).collect();
@@ -152,7 +152,7 @@ fn line_search_keeps_a_diverging_mimo_sysid_iteration_at_its_best() {
 
     assert_eq!(search.gain_policy, search_cfg.gain_policy);
     assert!(matches!(fixed.stop, StopReason::Diverged { .. }), "{:?}", fixed.stop);
-    let best = |o: &MimoOutcome| o.runs[o.best_run - 1].error;
+    let best = |o: &IterationOutcome| o.runs[o.best_run - 1].error;
     assert!(best(&search) < best(&fixed), "line search {} vs fixed {}", best(&search), best(&fixed));
     assert!(gains.iter().any(|&g| g < 0.5), "some run was rejected and the gain halved: {gains:?}");
     // After every rejected run the gain halves; after an accepted one it doubles back (≤ 0.5).

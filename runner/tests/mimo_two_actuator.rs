@@ -61,16 +61,16 @@ fn three_strategies_on_the_nonlinear_rig() {
     let cfg = nine_runs(s);
 
     let mut conv = Conventional::new(&full, s.n, PseudoInverse::default()).unwrap();
-    let conv_out = iterate_mimo(&mut sys, &t, &mut conv, &cfg).unwrap();
+    let conv_out = iterate(&mut sys, &t, &mut conv, &cfg).unwrap();
     println!("{}", table("conventional", &conv_out.error_percent()));
     assert!(conv_out.runs[8].error < 0.01, "conventional run 9: {}", conv_out.runs[8].error);
     let mut broyden = Broyden::new(&full, s.n, PseudoInverse::default()).unwrap();
-    let broyden_out = iterate_mimo(&mut sys, &t, &mut broyden, &cfg).unwrap();
+    let broyden_out = iterate(&mut sys, &t, &mut broyden, &cfg).unwrap();
     println!("{}", table("broyden     ", &broyden_out.error_percent()));
     assert!(broyden_out.runs[8].error < 0.01, "broyden run 9: {}", broyden_out.runs[8].error);
     for coupling in [Coupling::Diagonal, Coupling::Full] {
         let mut sysid_s = sysid(&mut sys, s, &low, coupling);
-        let out = iterate_mimo(&mut sys, &t, &mut sysid_s, &cfg).unwrap();
+        let out = iterate(&mut sys, &t, &mut sysid_s, &cfg).unwrap();
         println!("{}", table(&format!("sysid {coupling:?}"), &out.error_percent()));
         println!("{}", table("  y_front", &out.channel_error_percent(0)));
         println!("{}", table("  y_rear ", &out.channel_error_percent(1)));
@@ -89,7 +89,7 @@ fn linear_rig_error_halves_per_run() {
     let t = target(&mut sys, s, 1);
     let h = smoothed(&mut sys, s, s.level, 3, 4);
     let mut conv = Conventional::new(&h, s.n, PseudoInverse::default()).unwrap();
-    let out = iterate_mimo(&mut sys, &t, &mut conv, &nine_runs(s)).unwrap();
+    let out = iterate(&mut sys, &t, &mut conv, &nine_runs(s)).unwrap();
     println!("{}", table("linear conventional", &out.error_percent()));
     assert!(out.runs[0].error < 0.01, "run 1: {}", out.runs[0].error);
     for w in out.runs.windows(2) {
@@ -109,7 +109,7 @@ fn sysid_under_five_percent_noise_reaches_the_noise_floor() {
     let mut strategy = sysid(&mut sys, s, &low, Coupling::Full);
     let mut cfg = nine_runs(s);
     cfg.noise = Some(runner::signal::MeasurementNoise { level: 0.05, seed: 5, reference_rms: None });
-    let out = iterate_mimo(&mut sys, &t, &mut strategy, &cfg).unwrap();
+    let out = iterate(&mut sys, &t, &mut strategy, &cfg).unwrap();
     println!("{}", table("sysid 5% noise, measured", &out.error_percent()));
     let true_error: Vec<f64> =
         std::iter::once(100.0).chain(out.runs.iter().map(|r| 100.0 * r.true_error.unwrap())).collect();
@@ -128,14 +128,14 @@ fn mismatched_shapes_are_errors() {
     let t = target(&mut sys, s, 1);
     let h = smoothed(&mut sys, s, s.level, 3, 4);
     let mut conv = Conventional::new(&h, s.n, PseudoInverse::default()).unwrap();
-    let err = iterate_mimo(&mut sys, &t[..1], &mut conv, &nine_runs(s)).unwrap_err().to_string();
+    let err = iterate(&mut sys, &t[..1], &mut conv, &nine_runs(s)).unwrap_err().to_string();
     assert!(err.contains("2 channels"), "{err}");
     let mut one = quarter_car(&["travel"]);
-    let err = iterate_mimo(&mut one, &t[..1], &mut conv, &nine_runs(s)).unwrap_err().to_string();
+    let err = iterate(&mut one, &t[..1], &mut conv, &nine_runs(s)).unwrap_err().to_string();
     assert!(err.contains("2 × 2") && err.contains("1 × 1"), "{err}");
     let mut zero = t.clone();
     zero[1].iter_mut().for_each(|v| *v = 0.0);
-    assert!(iterate_mimo(&mut sys, &zero, &mut conv, &nine_runs(s)).unwrap_err().to_string().contains("channel 1"));
+    assert!(iterate(&mut sys, &zero, &mut conv, &nine_runs(s)).unwrap_err().to_string().contains("channel 1"));
 }
 
 /// At drive rms 0.04 m the static q(y) hurts: conventional (C_h⁺ of the full-level FRF) still
@@ -154,14 +154,14 @@ fn static_response_nonlinearity_fails_where_conventional_still_converges() {
     let low = smoothed(&mut sys, s, 0.1 * s.level, 3, 4);
     let cfg = nine_runs(s);
     let mut conv = Conventional::new(&full, s.n, PseudoInverse::default()).unwrap();
-    let conv_out = iterate_mimo(&mut sys, &t, &mut conv, &cfg).unwrap();
+    let conv_out = iterate(&mut sys, &t, &mut conv, &cfg).unwrap();
     println!("{}", table("0.04 conventional", &conv_out.error_percent()));
     let mut strategy = sysid(&mut sys, s, &low, Coupling::Full);
-    let sysid_out = iterate_mimo(&mut sys, &t, &mut strategy, &cfg).unwrap();
+    let sysid_out = iterate(&mut sys, &t, &mut strategy, &cfg).unwrap();
     println!("{}", table("0.04 sysid       ", &sysid_out.error_percent()));
     let g = frf_matrix(&mut sys, s, s.level).inverse_estimate_bins(1e-6);
     let mut direct = Conventional::from_inverse_bins(&g, s.n).unwrap();
-    let direct_out = iterate_mimo(&mut sys, &t, &mut direct, &cfg).unwrap();
+    let direct_out = iterate(&mut sys, &t, &mut direct, &cfg).unwrap();
     println!("{}", table("0.04 inverse x on y", &direct_out.error_percent()));
     assert!(conv_out.runs[8].error < 0.01 && direct_out.runs[8].error < 0.01);
     assert!(sysid_out.runs.last().unwrap().error > 0.3, "measured: sysid diverges at 0.04 m");

@@ -101,7 +101,7 @@ fn mimo_report_renders_every_figure() {
     use runner::circulant_block::PseudoInverse;
     use runner::ident::RecordSelection;
     use runner::iterate::IterationConfig;
-    use runner::iterate::iterate_mimo;
+    use runner::iterate::iterate;
     use runner::native::NativeSystem;
     use runner::signal::Band;
     use runner::study::{
@@ -138,7 +138,7 @@ fn mimo_report_renders_every_figure() {
     let mut built = build_strategy(&mut sys, 2048, &setup).unwrap();
     let mut config = IterationConfig::new(band, mode);
     config.max_runs = 3;
-    let outcome = iterate_mimo(&mut sys, &target.response, built.strategy.as_mut(), &config).unwrap();
+    let outcome = iterate(&mut sys, &target.response, built.strategy.as_mut(), &config).unwrap();
     let channel = |name| ReportChannel { name, unit: Some("m") };
     let dir = tempfile::tempdir().unwrap();
     let html = runner::study::write_study_report(

@@ -13,7 +13,7 @@ use runner::circulant_block::{BlockCirculant, PseudoInverse};
 use runner::frf::FitConfig;
 use runner::ident::{DegreeChoice, IdentOptions, RecordSelection};
 use runner::iterate::mimo::{Coupling, averaged_response_mimo, identify_response_nonlinearity};
-use runner::iterate::{Broyden, Conventional, Strategy, SystemIdentification, iterate_mimo};
+use runner::iterate::{Broyden, Conventional, Strategy, SystemIdentification, iterate};
 use runner::iterate::{GainPolicy, IterationConfig};
 use runner::rig::Rig;
 use runner::signal::{Band, MeasurementNoise, PeriodicNoise, RandomSpec, signal_rng};
@@ -103,7 +103,7 @@ fn script_iterations_equal_iterate_mimo_called_directly() {
     cfg.max_runs = 9;
     cfg.tolerance = 0.0;
     let full_bins = full_fit.eval_bins(n, 64.0);
-    let mut go = |s: &mut dyn Strategy| iterate_mimo(&mut sys, &target.response, s, &cfg).unwrap();
+    let mut go = |s: &mut dyn Strategy| iterate(&mut sys, &target.response, s, &cfg).unwrap();
     let conv = go(&mut Conventional::new(&full_bins, n, PseudoInverse::default()).unwrap());
     assert_same("conventional", &floats(&m, "c"), &conv.error_percent());
     let broyden = go(&mut Broyden::new(&full_bins, n, PseudoInverse::default()).unwrap());
@@ -116,7 +116,7 @@ fn script_iterations_equal_iterate_mimo_called_directly() {
     noisy_cfg.noise = Some(MeasurementNoise { level: 0.05, seed: 5, reference_rms: None });
     let g_bins = full.inverse_estimate_bins(INVERSE_ESTIMATE_CUTOFF);
     let noisy =
-        iterate_mimo(&mut sys, &target.response, &mut Conventional::from_inverse_bins(&g_bins, n).unwrap(), &noisy_cfg)
+        iterate(&mut sys, &target.response, &mut Conventional::from_inverse_bins(&g_bins, n).unwrap(), &noisy_cfg)
             .unwrap();
     assert_same("inverse, 5% noise", &floats(&m, "noisy"), &noisy.error_percent());
     let true_errors: Vec<f64> =
@@ -125,7 +125,7 @@ fn script_iterations_equal_iterate_mimo_called_directly() {
     let mut ls_cfg = cfg.clone();
     ls_cfg.max_runs = 6;
     ls_cfg.gain_policy = GainPolicy::Backtracking { min_gain: 0.5 / 16.0 };
-    let ls = iterate_mimo(
+    let ls = iterate(
         &mut sys,
         &target.response,
         &mut Broyden::new(&full_bins, n, PseudoInverse::default()).unwrap(),
@@ -169,8 +169,7 @@ fn script_iterations_equal_iterate_mimo_called_directly() {
     assert_eq!(float(&m, "bic_a1"), q_bic.terms[1][1].as_ref().unwrap().coefficients[1]);
     println!("identify with bic: 5 chose degree {bic_degree}");
     assert_eq!(float(&m, "q_rear"), q.eval(&[vec![0.05], vec![-0.02]])[1][0]);
-    let sysid =
-        iterate_mimo(&mut sys, &target.response, &mut SystemIdentification::new(c_tilde, q).unwrap(), &cfg).unwrap();
+    let sysid = iterate(&mut sys, &target.response, &mut SystemIdentification::new(c_tilde, q).unwrap(), &cfg).unwrap();
     assert_same("sysid", &floats(&m, "s"), &sysid.error_percent());
     assert_same("sysid y_front", &floats(&m, "s_front"), &sysid.channel_error_percent(0));
     assert_same("sysid y_rear", &floats(&m, "s_rear"), &sysid.channel_error_percent(1));

@@ -12,7 +12,7 @@ use nalgebra::DMatrix;
 use runner::circulant_block::{BlockCirculant, PseudoInverse};
 use runner::frf::FitConfig;
 use runner::ident::RecordSelection;
-use runner::iterate::{Channels, IterationConfig, Strategy, iterate_mimo};
+use runner::iterate::{Channels, IterationConfig, Strategy, iterate};
 use runner::native::NativeSystem;
 use runner::signal::Band;
 use runner::study::{IdentExcitation, Method, StudySetup, build_strategy, measure_frf_matrix};
@@ -117,7 +117,7 @@ fn nine_runs(s: Setup) -> IterationConfig {
 
 fn best_error(system: &mut dyn System, s: Setup, strategy: &mut dyn Strategy) -> (f64, Vec<f64>) {
     let t = target(system, s, 1);
-    let out = iterate_mimo(system, &t, strategy, &nine_runs(s)).unwrap();
+    let out = iterate(system, &t, strategy, &nine_runs(s)).unwrap();
     (out.runs[out.best_run - 1].error, out.error_percent())
 }
 

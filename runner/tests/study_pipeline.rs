@@ -1,7 +1,7 @@
 //! The study layer on the native Duffing plant, as the CLI and the rhai engine use it:
 //! target → build_strategy → the executor with progress / resumed → report, on the 1 × 1 rig.
 
-use runner::iterate::{Executor, IterationConfig, MimoRunRecord};
+use runner::iterate::{Executor, IterationConfig, RunRecord};
 use runner::native::NativeSystem;
 use runner::signal::Band;
 use runner::study::{Method, ReportChannel, StudyReport, StudySetup, build_strategy, make_target, write_study_report};
@@ -33,8 +33,8 @@ fn sysid_study_with_progress_resume_and_report() {
     let mut cfg = IterationConfig::new(band, PERIODIC);
     cfg.tolerance = 0.0;
     cfg.out_dir = Some(dir.path().to_path_buf());
-    let mut seen: Vec<MimoRunRecord> = Vec::new();
-    let mut on_run = |r: &MimoRunRecord| seen.push(r.clone());
+    let mut seen: Vec<RunRecord> = Vec::new();
+    let mut on_run = |r: &RunRecord| seen.push(r.clone());
     let out = Executor::new(&mut sys, &target, built.strategy.as_mut(), &cfg)
         .unwrap()
         .with_progress(&mut on_run)
@@ -49,7 +49,7 @@ fn sysid_study_with_progress_resume_and_report() {
     // Resume replays the 9 recorded runs through the callback and runs nothing new.
     let mut rebuilt = build_strategy(&mut rig(0.4), N, &setup).unwrap();
     let mut replayed = 0;
-    let mut count = |_: &MimoRunRecord| replayed += 1;
+    let mut count = |_: &RunRecord| replayed += 1;
     let mut system = rig(0.4);
     let again = Executor::new(&mut system, &target, rebuilt.strategy.as_mut(), &cfg)
         .unwrap()

@@ -5,7 +5,7 @@ use std::time::Duration;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::iterate::MimoRunRecord;
+use crate::iterate::RunRecord;
 use crate::study::StudyProgress;
 
 fn visible(quiet: bool) -> bool {
@@ -59,7 +59,7 @@ impl StudyProgress for StudyBar {
             s.finish_and_clear();
         }
     }
-    fn run(&mut self, record: &MimoRunRecord) {
+    fn run(&mut self, record: &RunRecord) {
         self.bar.set_position(record.run as u64);
         let true_error = record.true_error.map(|t| format!(", true {:.4}%", 100.0 * t)).unwrap_or_default();
         self.bar.set_message(format!("error {:.4}%{true_error}", 100.0 * record.error));

@@ -97,7 +97,7 @@ pub enum StopReason {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct MimoRunRecord {
+pub struct RunRecord {
     pub run: usize,
     /// Rms over response channels of the channel fractional errors (eq. 7 for one channel).
     pub error: f64,
@@ -111,10 +111,10 @@ pub struct MimoRunRecord {
 }
 
 #[derive(Clone, Debug)]
-pub struct MimoOutcome {
+pub struct IterationOutcome {
     pub strategy: &'static str,
     pub gain_policy: GainPolicy,
-    pub runs: Vec<MimoRunRecord>,
+    pub runs: Vec<RunRecord>,
     pub stop: StopReason,
     /// The run with the lowest measured error, its drive and measured response.
     pub best_run: usize,
@@ -122,7 +122,7 @@ pub struct MimoOutcome {
     pub best_response: Channels,
 }
 
-impl MimoOutcome {
+impl IterationOutcome {
     /// Error in percent per run, run 0 = 100% (the paper's tables).
     pub fn error_percent(&self) -> Vec<f64> {
         std::iter::once(100.0).chain(self.runs.iter().map(|r| 100.0 * r.error)).collect()
@@ -139,22 +139,22 @@ impl MimoOutcome {
 }
 
 /// Iterates from x⁽⁰⁾. Any records already in `config.out_dir` are overwritten.
-pub fn iterate_mimo(
+pub fn iterate(
     system: &mut dyn System,
     target: &[Vec<f64>],
     strategy: &mut dyn Strategy,
     config: &IterationConfig,
-) -> Result<MimoOutcome> {
+) -> Result<IterationOutcome> {
     Executor::new(system, target, strategy, config)?.run()
 }
 
 /// Continues an iteration from the last completed run recorded in `config.out_dir`.
-pub fn resume_mimo(
+pub fn resume(
     system: &mut dyn System,
     target: &[Vec<f64>],
     strategy: &mut dyn Strategy,
     config: &IterationConfig,
-) -> Result<MimoOutcome> {
+) -> Result<IterationOutcome> {
     Executor::new(system, target, strategy, config)?.resume()
 }
 
@@ -176,13 +176,13 @@ impl<'a> Executor<'a> {
 
     /// Calls `progress` after every completed run with its record, replayed ones included (for
     /// progress bars; results are the same with or without it).
-    pub fn with_progress(mut self, progress: &'a mut dyn FnMut(&MimoRunRecord)) -> Executor<'a> {
+    pub fn with_progress(mut self, progress: &'a mut dyn FnMut(&RunRecord)) -> Executor<'a> {
         self.engine.progress = Some(progress);
         self
     }
 
     /// Iterates from x⁽⁰⁾, overwriting any records in the output directory.
-    pub fn run(self) -> Result<MimoOutcome> {
+    pub fn run(self) -> Result<IterationOutcome> {
         self.engine.run(Vec::new())
     }
 
@@ -191,7 +191,7 @@ impl<'a> Executor<'a> {
     /// The strategy's state (Broyden's rank-one terms, sysid's last response) is rebuilt by
     /// replaying the stored drives and responses through `observe`: the records are exact, so
     /// the resumed iteration is bit-identical to an uninterrupted one.
-    pub fn resume(self) -> Result<MimoOutcome> {
+    pub fn resume(self) -> Result<IterationOutcome> {
         let files = self.engine.files.as_ref().ok_or_else(|| Error::invalid("resume needs an output directory"))?;
         let stored = load_runs(files, &self.engine.columns, self.engine.target, self.engine.config.noise.is_some())?;
         self.engine.run(stored)
@@ -279,11 +279,11 @@ struct Engine<'a> {
     band: BandLimiter,
     columns: RecordColumns,
     files: Option<RunFiles>,
-    runs: Vec<MimoRunRecord>,
+    runs: Vec<RunRecord>,
     best: Option<Best>,
     growing: usize,
     gain: f64,
-    progress: Option<&'a mut dyn FnMut(&MimoRunRecord)>,
+    progress: Option<&'a mut dyn FnMut(&RunRecord)>,
 }
 
 fn norm(x: &[f64]) -> f64 {
@@ -397,7 +397,7 @@ impl<'a> Engine<'a> {
         record.iter().map(|c| self.band.apply(c)).collect()
     }
 
-    fn run(mut self, stored: Vec<StoredRun>) -> Result<MimoOutcome> {
+    fn run(mut self, stored: Vec<StoredRun>) -> Result<IterationOutcome> {
         if stored.is_empty()
             && let Some(files) = &self.files
         {
@@ -515,7 +515,7 @@ impl<'a> Engine<'a> {
         let (error, channel_errors) = channel_errors(self.target, &self.target_norms, y);
         let true_error = y_true.map(|t| self::channel_errors(self.target, &self.target_norms, t).0);
         let previous = self.runs.last().map_or(1.0, |r| r.error);
-        self.runs.push(MimoRunRecord { run, error, channel_errors, true_error, clipped_samples: 0, gain: 0.0 });
+        self.runs.push(RunRecord { run, error, channel_errors, true_error, clipped_samples: 0, gain: 0.0 });
         self.strategy.observe(x, y)?;
         if self.best.as_ref().is_none_or(|b| error < b.error) {
             self.best = Some(Best { run, error, drive: x.to_vec(), response: y.to_vec() });
@@ -597,7 +597,7 @@ impl<'a> Engine<'a> {
     /// `run,error_percent[,true_error_percent][,<response>_error_percent...]`, run 0 = 100%.
     fn write_convergence(&self) -> Result<()> {
         let Some(files) = &self.files else { return Ok(()) };
-        let percent = |f: &dyn Fn(&MimoRunRecord) -> f64| -> Vec<f64> {
+        let percent = |f: &dyn Fn(&RunRecord) -> f64| -> Vec<f64> {
             std::iter::once(100.0).chain(self.runs.iter().map(|r| 100.0 * f(r))).collect()
         };
         let mut headers = vec!["run".to_owned(), "error_percent".to_owned()];
@@ -618,9 +618,9 @@ impl<'a> Engine<'a> {
         write_columns(&files.convergence(), &headers, &columns)
     }
 
-    fn finish(self, stop: StopReason) -> Result<MimoOutcome> {
+    fn finish(self, stop: StopReason) -> Result<IterationOutcome> {
         let best = self.best.ok_or_else(|| Error::Numeric("no run completed".into()))?;
-        Ok(MimoOutcome {
+        Ok(IterationOutcome {
             strategy: self.strategy.name(),
             gain_policy: self.config.gain_policy,
             runs: self.runs,

@@ -1,8 +1,8 @@
 //! Drive-file iteration (paper eqs. 3–8): one engine and one [`Strategy`] trait on channel-major
 //! records of any number of channels, with one implementation of each method (conventional,
 //! Broyden, sysid; the inverse method is the conventional iteration on a directly estimated
-//! inverse). A single-channel rig is their 1 × 1 case; [`iterate`] and [`resume`] take and give
-//! plain vectors for it.
+//! inverse). A single-channel rig is their 1 × 1 case: [`iterate`] and [`resume`] take and give
+//! channel-major records (`[channel][sample]`) on every rig.
 
 mod broyden;
 mod conventional;
@@ -10,7 +10,6 @@ mod engine;
 mod inverse_nonlinearity;
 pub mod mimo;
 mod noise;
-mod one_channel;
 mod outcome;
 pub mod records;
 mod restoring;
@@ -19,12 +18,9 @@ mod sysid;
 
 pub use broyden::Broyden;
 pub use conventional::Conventional;
-pub use engine::{
-    Executor, GainPolicy, IterationConfig, MimoOutcome, MimoRunRecord, StopReason, iterate_mimo, resume_mimo,
-};
+pub use engine::{Executor, GainPolicy, IterationConfig, IterationOutcome, RunRecord, StopReason, iterate, resume};
 pub use inverse_nonlinearity::{InverseNonlinearity, PerChannel};
 pub use noise::{IDENT_STREAM_BASE, add_record_noise, noise_sigma};
-pub use one_channel::{IterationOutcome, RunRecord, iterate, iterate_with_progress, resume, resume_with_progress};
 pub use outcome::{beats_zero_drive, summary};
 pub use records::{ChannelNames, Column};
 pub use restoring::{FittedModel, Restoring};

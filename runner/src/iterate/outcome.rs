@@ -1,8 +1,7 @@
 //! What an iteration's end means to its user: the words the CLI prints, the reports show and
 //! rhai's `iterate` returns, and whether any run beat the zero drive (run 0, 100% error).
 
-use super::engine::{MimoOutcome, StopReason};
-use super::one_channel::IterationOutcome;
+use super::engine::{IterationOutcome, StopReason};
 
 impl StopReason {
     /// The outcome in a word or two; [`StopReason::text`] starts with it.
@@ -48,21 +47,6 @@ pub fn summary(stop: &StopReason, runs: usize, best_run: usize, best_error: f64)
              it is not a result, and no best drive is written.",
             100.0 * best_error
         )
-    }
-}
-
-impl MimoOutcome {
-    /// The measured error of the best run (fraction).
-    pub fn best_error(&self) -> f64 {
-        self.runs[self.best_run - 1].error
-    }
-    /// Whether the best run beat the zero drive ([`beats_zero_drive`]).
-    pub fn improved(&self) -> bool {
-        beats_zero_drive(self.best_error())
-    }
-    /// [`summary`] of this iteration.
-    pub fn summary(&self) -> String {
-        summary(&self.stop, self.runs.len(), self.best_run, self.best_error())
     }
 }
 

@@ -14,7 +14,7 @@ use super::setup::{BuiltStrategy, build_strategy};
 use crate::error::{Error, Result};
 use crate::ident::DegreeChoice;
 use crate::iterate::mimo::SysidStructure;
-use crate::iterate::{Executor, MimoOutcome, MimoRunRecord};
+use crate::iterate::{Executor, IterationOutcome, RunRecord};
 use crate::rig::StartValue;
 use crate::rpc3::{self, WriteOptions, WriteReport};
 use crate::simulate::FmuSystem;
@@ -47,7 +47,7 @@ pub trait StudyProgress {
     /// Measuring is done.
     fn measured(&mut self);
     /// A run completed (replayed runs on resume included).
-    fn run(&mut self, record: &MimoRunRecord);
+    fn run(&mut self, record: &RunRecord);
 }
 
 /// A study that shows nothing.
@@ -56,13 +56,13 @@ pub struct Silent;
 impl StudyProgress for Silent {
     fn measuring(&mut self, _: &str) {}
     fn measured(&mut self) {}
-    fn run(&mut self, _: &MimoRunRecord) {}
+    fn run(&mut self, _: &RunRecord) {}
 }
 
 /// What a study produced.
 pub struct StudyResult {
     pub built: BuiltStrategy,
-    pub outcome: MimoOutcome,
+    pub outcome: IterationOutcome,
     /// The best drive as RPC III with its quantisation, when a run beat the zero drive.
     pub best_drive: Option<(PathBuf, WriteReport)>,
     pub report: PathBuf,
@@ -110,7 +110,7 @@ pub fn execute(system: &mut FmuSystem, run: &StudyRun, progress: &mut dyn StudyP
     progress.measured();
     let mut built = built?;
 
-    let mut on_run = |r: &MimoRunRecord| progress.run(r);
+    let mut on_run = |r: &RunRecord| progress.run(r);
     let executor = Executor::new(system, run.target, built.strategy.as_mut(), &config)?.with_progress(&mut on_run);
     let outcome = if run.resume { executor.resume() } else { executor.run() }?;
 

@@ -8,7 +8,7 @@ use super::setup::{BuiltStrategy, Identification};
 use super::tables::{Rows, coefficient_rows, convergence_rows, frf_fit_rows};
 use crate::error::{Error, Result};
 use crate::frf::{FrfMatrix, RationalMatrix};
-use crate::iterate::{GainPolicy, MimoOutcome};
+use crate::iterate::{GainPolicy, IterationOutcome};
 use crate::plot::convergence::{self, ConvergenceSeries};
 use crate::plot::frf as frf_plot;
 use crate::plot::frf_matrix::{self, ChannelLabel, FrfMatrixPlot};
@@ -39,7 +39,7 @@ pub struct StudyReport<'a> {
     pub title: &'a str,
     /// Settings in reading order: rig, FMU, hold, seeds, method, gain, ...
     pub configuration: Vec<(String, String)>,
-    pub outcome: &'a MimoOutcome,
+    pub outcome: &'a IterationOutcome,
     pub drives: &'a [ReportChannel<'a>],
     pub responses: &'a [ReportChannel<'a>],
     pub target: &'a [Vec<f64>],

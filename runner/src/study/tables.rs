@@ -2,14 +2,14 @@
 //! HTML report and the terminal; one layout for rigs of any channel count.
 
 use crate::frf::RationalModel;
-use crate::iterate::MimoOutcome;
+use crate::iterate::IterationOutcome;
 use crate::iterate::mimo::ResponseNonlinearity;
 
 pub type Rows = (Vec<String>, Vec<Vec<String>>);
 
 /// `run, error %[, true error %][, <channel> %...]`, run 0 being the zero drive at 100% (paper
 /// Tables 2 and 4); the per-channel columns only when there are several response channels.
-pub fn convergence_rows(outcome: &MimoOutcome, response_names: &[String]) -> Rows {
+pub fn convergence_rows(outcome: &IterationOutcome, response_names: &[String]) -> Rows {
     let errors = outcome.error_percent();
     let true_errors = outcome.true_error_percent();
     let mut header = vec!["run".to_owned(), "error %".to_owned()];

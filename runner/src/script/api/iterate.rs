@@ -12,8 +12,8 @@ use super::{Counted, call, progress};
 use crate::circulant_block::BlockCirculant;
 use crate::error::{Error, Result};
 use crate::iterate::{
-    Broyden, ChannelNames, Column, Conventional, GainPolicy, IterationConfig, MimoOutcome, StopReason, Strategy,
-    SystemIdentification, iterate_mimo, resume_mimo,
+    Broyden, ChannelNames, Column, Conventional, GainPolicy, IterationConfig, IterationOutcome, StopReason, Strategy,
+    SystemIdentification, iterate, resume,
 };
 use crate::script::context::Context;
 use crate::script::options::{MODE_KEYS, NOISE_KEYS, Options, keys};
@@ -181,7 +181,7 @@ pub(super) fn signals_of(names: &[String], records: Vec<Vec<f64>>, fs: f64, band
 }
 
 /// What `iterate` and `study` return about an iteration.
-pub(super) fn outcome_map(rig: &RigHandle, outcome: &MimoOutcome, band: Band, ill_conditioned: usize) -> Map {
+pub(super) fn outcome_map(rig: &RigHandle, outcome: &IterationOutcome, band: Band, ill_conditioned: usize) -> Map {
     let errors = outcome.error_percent();
     let channel_errors: Map = rig
         .responses
@@ -225,9 +225,9 @@ fn run(ctx: &Context, rig: &RigHandle, target: Dynamic, strategy: &StrategyHandl
         let mut counted =
             Counted { inner: &mut *system, bar: progress(ctx, cfg.max_runs, &format!("iterate {label}")) };
         let outcome = if resuming {
-            resume_mimo(&mut counted, &target.records, built.as_mut(), &cfg)
+            resume(&mut counted, &target.records, built.as_mut(), &cfg)
         } else {
-            iterate_mimo(&mut counted, &target.records, built.as_mut(), &cfg)
+            iterate(&mut counted, &target.records, built.as_mut(), &cfg)
         };
         outcome.map_err(|e| o.invalid(e))?
     };

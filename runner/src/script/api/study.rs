@@ -12,7 +12,7 @@ use super::iterate::outcome_map;
 use super::{call, progress};
 use crate::error::Result;
 use crate::ident::DegreeChoice;
-use crate::iterate::MimoRunRecord;
+use crate::iterate::RunRecord;
 use crate::script::context::Context;
 use crate::script::options::{Options, number};
 use crate::script::types::RigHandle;
@@ -128,7 +128,7 @@ struct Bar(indicatif::ProgressBar);
 impl StudyProgress for Bar {
     fn measuring(&mut self, _: &str) {}
     fn measured(&mut self) {}
-    fn run(&mut self, record: &MimoRunRecord) {
+    fn run(&mut self, record: &RunRecord) {
         self.0.set_position(record.run as u64);
     }
 }
