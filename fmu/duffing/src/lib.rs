@@ -18,25 +18,35 @@ pub const Y: Var = Var::output("y", 20).depends_on(&[]).unit("m").describe("Disp
 pub const V: Var = Var::output("v", 21).depends_on(&[]).unit("m/s").describe("Velocity");
 pub const A: Var = Var::output("a", 22).depends_on(&["drive"]).unit("m/s2").describe("Acceleration");
 
-/// Physical coefficients derived from the parameters.
+/// Physical coefficients derived from the parameters, with the ratios the equation of motion
+/// uses computed once (when the parameters are set or a state is restored), not per substep.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Coefficients {
     pub m: f64,
     pub c: f64,
     pub k: f64,
     pub kp: f64,
+    /// k/m = ω_n².
+    k_over_m: f64,
+    /// c/m = 2ζω_n.
+    c_over_m: f64,
 }
 
 impl Coefficients {
-    pub fn from_parameters(m: f64, fn_hz: f64, zeta: f64, kp: f64) -> Coefficients {
-        let k = m * (2.0 * std::f64::consts::PI * fn_hz).powi(2);
-        Coefficients { m, c: 2.0 * zeta * (k * m).sqrt(), k, kp }
+    pub fn new(m: f64, c: f64, k: f64, kp: f64) -> Coefficients {
+        Coefficients { m, c, k, kp, k_over_m: k / m, c_over_m: c / m }
     }
 
-    /// Acceleration for displacement y, velocity v and drive x.
+    pub fn from_parameters(m: f64, fn_hz: f64, zeta: f64, kp: f64) -> Coefficients {
+        let k = m * (2.0 * std::f64::consts::PI * fn_hz).powi(2);
+        Coefficients::new(m, 2.0 * zeta * (k * m).sqrt(), k, kp)
+    }
+
+    /// Acceleration for displacement y, velocity v and drive x:
+    /// (k/m)(x − y(1 + k′y²)) − (c/m)v, the same as (k(x − y(1 + k′y²)) − cv)/m up to rounding.
     #[inline]
     pub fn acceleration(&self, y: f64, v: f64, x: f64) -> f64 {
-        (self.k * (x - y * (1.0 + self.kp * y * y)) - self.c * v) / self.m
+        self.k_over_m * (x - y * (1.0 + self.kp * y * y)) - self.c_over_m * v
     }
 }
 
@@ -109,14 +119,14 @@ impl Plant for Duffing {
     }
 
     fn save(&self) -> Vec<f64> {
-        let Coefficients { m, c, k, kp } = self.coef;
+        let Coefficients { m, c, k, kp, .. } = self.coef;
         snapshot::save(&[self.y, self.v], &[m, c, k, kp], self.substeps)
     }
 
     fn restore(&mut self, s: &[f64]) -> Result<(), String> {
         let ([y, v], [m, c, k, kp], substeps) = snapshot::restore(Self::INFO.model_name, s)?;
         (self.y, self.v) = (y, v);
-        self.coef = Coefficients { m, c, k, kp };
+        self.coef = Coefficients::new(m, c, k, kp);
         self.substeps = substeps;
         Ok(())
     }
@@ -124,3 +134,54 @@ impl Plant for Duffing {
 
 #[cfg(feature = "export")]
 fmu_export::export_fmu!(Duffing);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The equation of motion as written before k/m and c/m were precomputed: one division per
+    /// evaluation.
+    fn dividing(c: &Coefficients, y: f64, v: f64, x: f64) -> f64 {
+        (c.k * (x - y * (1.0 + c.kp * y * y)) - c.c * v) / c.m
+    }
+
+    #[test]
+    fn precomputed_ratios_match_the_dividing_equation_to_rounding() {
+        // The benchmark's multi-sine (rms ≈ 1) at fs = 64 Hz, 2048 steps, and twice as large.
+        let fs = 64.0;
+        let n = 2048;
+        let drive = |i: usize| -> f64 {
+            let t = i as f64 / fs;
+            [0.3, 0.9, 1.7, 2.6, 4.1]
+                .iter()
+                .enumerate()
+                .map(|(j, f)| 0.63 * (2.0 * std::f64::consts::PI * f * t + j as f64).sin())
+                .sum()
+        };
+        for (kp, gain) in [(0.4, 1.0), (0.3, 1.0), (0.4, 2.0), (0.0, 1.0)] {
+            let coef = Coefficients::from_parameters(100.0, 1.0, 0.1, kp);
+            let mut new = Duffing { coef, substeps: 8, y: 0.0, v: 0.0 };
+            let mut old = [0.0, 0.0];
+            let (mut dy, mut dv, mut peak_y, mut peak_v) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+            for i in 0..n {
+                let (x0, x1) = (gain * drive(i), gain * drive(i + 1));
+                let dx = (x1 - x0) * fs;
+                new.advance(x0, dx, 1.0 / fs);
+                rk4(&mut old, 1.0 / fs, 8, |tau, s| [s[1], dividing(&coef, s[0], s[1], x0 + dx * tau)]);
+                dy = dy.max((new.y - old[0]).abs());
+                dv = dv.max((new.v - old[1]).abs());
+                peak_y = peak_y.max(old[0].abs());
+                peak_v = peak_v.max(old[1].abs());
+            }
+            println!(
+                "k' = {kp}, drive × {gain}: max |Δy| = {dy:.2e} m ({:.1e} of the peak {peak_y:.2} m), \
+                 max |Δv| = {dv:.2e} m/s ({:.1e} of the peak {peak_v:.2} m/s)",
+                dy / peak_y,
+                dv / peak_v
+            );
+            assert!(peak_y > 0.5, "the drive moves the rig ({peak_y})");
+            // rounding differences only: a few ulps, grown by the 2048 steps of a nonlinear rig
+            assert!(dy <= 1e-13 * peak_y && dv <= 1e-13 * peak_v, "k' = {kp}, × {gain}: {dy:e}, {dv:e}");
+        }
+    }
+}

@@ -10,7 +10,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use crate::description::Description;
 use crate::ffi::*;
 use crate::instance::{Call, Failure, Instance, Outcome, Phase, Snapshot};
-use crate::logger::Logger;
+use crate::logger::{Category, Logger};
 use crate::plant::Plant;
 use crate::variable::VarType;
 
@@ -63,8 +63,8 @@ unsafe fn call<P: Plant>(
     let Some(comp) = (unsafe { component::<P>(c) }) else { return FMI2_ERROR };
     let inst = &mut comp.instance;
     let result = catch_unwind(AssertUnwindSafe(|| {
-        if inst.logger.is_enabled("logCalls") {
-            inst.logger.log(FMI2_OK, "logCalls", name);
+        if inst.logger.calls_enabled() {
+            inst.logger.log(FMI2_OK, Category::CALLS, name);
         }
         inst.check(kind, name)?;
         body(inst)
@@ -77,7 +77,7 @@ unsafe fn call<P: Plant>(
         }
         Err(p) => {
             let msg = format!("{name}: internal error (panic: {})", panic_text(p.as_ref()));
-            let _ = catch_unwind(AssertUnwindSafe(|| inst.logger.log(FMI2_FATAL, "logStatusError", &msg)));
+            let _ = catch_unwind(AssertUnwindSafe(|| inst.logger.log(FMI2_FATAL, Category::STATUS_ERROR, &msg)));
             FMI2_FATAL
         }
     };
@@ -258,6 +258,7 @@ pub unsafe fn reset<P: Plant>(c: Fmi2Component) -> Fmi2Status {
     }
 }
 
+#[inline(always)]
 unsafe fn get<P: Plant, T>(
     c: Fmi2Component,
     name: &str,
@@ -265,17 +266,18 @@ unsafe fn get<P: Plant, T>(
     vr: *const u32,
     n: usize,
     out: *mut T,
-    conv: fn(f64) -> T,
+    conv: impl Fn(f64) -> T,
 ) -> Fmi2Status {
     unsafe {
         call::<P>(c, name, Call::Get, |inst| {
             let vrs = slice(vr, n, "vr")?;
             let out = slice_mut(out, n, "value")?;
-            inst.get(ty, vrs, &mut |i, v| out[i] = conv(v))
+            inst.get(ty, vrs, |i, v| out[i] = conv(v))
         })
     }
 }
 
+#[inline(always)]
 unsafe fn set<P: Plant, T: Copy>(
     c: Fmi2Component,
     name: &str,
@@ -283,13 +285,13 @@ unsafe fn set<P: Plant, T: Copy>(
     vr: *const u32,
     n: usize,
     values: *const T,
-    conv: fn(T) -> f64,
+    conv: impl Fn(T) -> f64,
 ) -> Fmi2Status {
     unsafe {
         call::<P>(c, name, Call::Set, |inst| {
             let vrs = slice(vr, n, "vr")?;
             let values = slice(values, n, "value")?;
-            inst.set(ty, vrs, &|i| conv(values[i]))
+            inst.set(ty, vrs, |i| conv(values[i]))
         })
     }
 }

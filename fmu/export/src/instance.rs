@@ -87,11 +87,40 @@ pub struct Snapshot {
     pub dirty: bool,
 }
 
+/// When a variable may be set, resolved once per variable from its declaration
+/// (FMI 2.0 sections 2.2.7 and 4.2.4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Access {
+    /// In the instantiated state and in initialization mode.
+    before_init: bool,
+    /// After initialization (inputs and tunable parameters).
+    after_init: bool,
+    /// A Real input: takes input derivatives.
+    real_input: bool,
+}
+
+impl Access {
+    fn of(var: &Var) -> Access {
+        let initial_settable = matches!(var.effective_initial(), Some(Initial::Exact | Initial::Approx));
+        let (before_init, after_init) = match (var.causality, var.variability) {
+            (_, Variability::Constant) => (false, false),
+            (Causality::Input, _) => (true, true),
+            (Causality::Parameter, Variability::Tunable) => (true, true),
+            (Causality::Parameter, _) => (true, false),
+            (Causality::Local, _) => (initial_settable, false),
+            _ => (false, false),
+        };
+        Access { before_init, after_init, real_input: var.causality == Causality::Input && var.ty == VarType::Real }
+    }
+}
+
 pub struct Instance<P: Plant> {
     pub logger: Logger,
     pub phase: Phase,
     plant: P,
     io: Io,
+    /// Per declared variable, in declaration order.
+    access: Box<[Access]>,
     time: f64,
     stop_time: Option<f64>,
     /// Inputs or parameters changed since the outputs were last computed.
@@ -105,6 +134,7 @@ impl<P: Plant> Instance<P> {
             phase: Phase::Instantiated,
             plant: P::new(),
             io: Io::new(P::VARIABLES),
+            access: P::VARIABLES.iter().map(Access::of).collect(),
             time: 0.0,
             stop_time: None,
             dirty: true,
@@ -151,7 +181,7 @@ impl<P: Plant> Instance<P> {
 
     pub fn reset(&mut self) {
         self.plant.reset();
-        self.io = Io::new(P::VARIABLES);
+        self.io.reset();
         self.time = 0.0;
         self.stop_time = None;
         self.dirty = true;
@@ -172,79 +202,83 @@ impl<P: Plant> Instance<P> {
         Ok(())
     }
 
-    fn lookup(&self, ty: VarType, vr: u32) -> Outcome<(usize, Var)> {
-        self.io
-            .position(ty, vr)
-            .map(|p| (p, P::VARIABLES[p]))
-            .ok_or_else(|| Failure::error(format!("unknown {ty:?} value reference {vr}")))
+    /// Position of a value reference of type `ty` in the declaration: a table lookup.
+    #[inline]
+    fn lookup(&self, ty: VarType, vr: u32) -> Outcome<usize> {
+        match self.io.position(ty, vr) {
+            Some(p) => Ok(p),
+            None => Err(unknown(ty, vr)),
+        }
     }
 
-    pub fn get(&mut self, ty: VarType, vrs: &[u32], out: &mut dyn FnMut(usize, f64)) -> Outcome {
+    #[inline]
+    pub fn get(&mut self, ty: VarType, vrs: &[u32], mut out: impl FnMut(usize, f64)) -> Outcome {
         self.refresh()?;
         for (i, &vr) in vrs.iter().enumerate() {
-            let (pos, _) = self.lookup(ty, vr)?;
+            let pos = self.lookup(ty, vr)?;
             out(i, self.io.value_at(pos));
         }
         Ok(())
     }
 
-    /// Whether `var` may be set in the current phase (FMI 2.0 sections 2.2.7 and 4.2.4).
-    fn settable(&self, var: &Var) -> Outcome {
-        let initial_settable = matches!(var.effective_initial(), Some(Initial::Exact | Initial::Approx));
-        let ok = match (var.causality, var.variability, self.phase) {
-            (_, Variability::Constant, _) => false,
-            (Causality::Input, _, _) => true,
-            (Causality::Parameter, Variability::Tunable, _) => true,
-            (Causality::Parameter, _, Phase::Instantiated | Phase::InitializationMode) => true,
-            (Causality::Local, _, Phase::Instantiated | Phase::InitializationMode) => initial_settable,
-            _ => false,
+    /// Whether the variable at `pos` may be set in the current phase.
+    #[inline]
+    fn settable(&self, pos: usize) -> Outcome {
+        let a = self.access[pos];
+        let ok = match self.phase {
+            Phase::Instantiated | Phase::InitializationMode => a.before_init,
+            _ => a.after_init,
         };
-        if ok {
-            Ok(())
-        } else {
-            Err(Failure::error(format!(
-                "variable '{}' ({:?}, {:?}) cannot be set in state {:?}",
-                var.name, var.causality, var.variability, self.phase
-            )))
-        }
+        if ok { Ok(()) } else { Err(self.not_settable(pos)) }
     }
 
-    pub fn set(&mut self, ty: VarType, vrs: &[u32], value: &dyn Fn(usize) -> f64) -> Outcome {
-        // Check everything first so a rejected call changes nothing.
-        let mut targets = Vec::with_capacity(vrs.len());
+    #[cold]
+    fn not_settable(&self, pos: usize) -> Failure {
+        let var = &P::VARIABLES[pos];
+        Failure::error(format!(
+            "variable '{}' ({:?}, {:?}) cannot be set in state {:?}",
+            var.name, var.causality, var.variability, self.phase
+        ))
+    }
+
+    /// Sets `vrs[i]` to `value(i)`. Everything is checked first, so a rejected call changes
+    /// nothing; the second pass only writes (no allocation: the lookups are repeated instead).
+    #[inline]
+    pub fn set(&mut self, ty: VarType, vrs: &[u32], value: impl Fn(usize) -> f64) -> Outcome {
         for (i, &vr) in vrs.iter().enumerate() {
-            let (pos, var) = self.lookup(ty, vr)?;
-            self.settable(&var)?;
+            let pos = self.lookup(ty, vr)?;
+            self.settable(pos)?;
             let v = value(i);
             if !v.is_finite() {
-                return Err(Failure::error(format!("variable '{}': value {v} is not finite", var.name)));
+                return Err(not_finite(&P::VARIABLES[pos], v));
             }
-            targets.push((pos, v));
         }
-        for (pos, v) in targets {
-            self.io.set_at(pos, v);
+        for (i, &vr) in vrs.iter().enumerate() {
+            let pos = self.lookup(ty, vr)?;
+            self.io.set_at(pos, value(i));
         }
         self.dirty = true;
         Ok(())
     }
 
+    /// As [`Instance::set`], for first-order input derivatives: checked first, then written.
+    #[inline]
     pub fn set_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Outcome {
-        let mut targets = Vec::with_capacity(vrs.len());
         for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
-            let (pos, var) = self.lookup(VarType::Real, vr)?;
-            if var.causality != Causality::Input {
-                return Err(Failure::error(format!("variable '{}' is not an input", var.name)));
+            let pos = self.lookup(VarType::Real, vr)?;
+            if !self.access[pos].real_input {
+                return Err(Failure::error(format!("variable '{}' is not an input", P::VARIABLES[pos].name)));
             }
             if order != 1 {
                 return Err(Failure::error(format!("input derivative order {order} is not supported (only 1)")));
             }
             if !value.is_finite() {
-                return Err(Failure::error(format!("input derivative of '{}' is not finite", var.name)));
+                return Err(Failure::error(format!("input derivative of '{}' is not finite", P::VARIABLES[pos].name)));
             }
-            targets.push((pos, value));
         }
-        for (pos, d) in targets {
-            self.io.set_derivative_at(pos, d);
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let pos = self.lookup(VarType::Real, vr)?;
+            self.io.set_derivative_at(pos, value);
         }
         Ok(())
     }
@@ -300,6 +334,16 @@ impl<P: Plant> Instance<P> {
         self.dirty = s.dirty;
         Ok(())
     }
+}
+
+#[cold]
+fn unknown(ty: VarType, vr: u32) -> Failure {
+    Failure::error(format!("unknown {ty:?} value reference {vr}"))
+}
+
+#[cold]
+fn not_finite(var: &Var, v: f64) -> Failure {
+    Failure::error(format!("variable '{}': value {v} is not finite", var.name))
 }
 
 const MAGIC: &[u8; 8] = b"RIGFMUS1";

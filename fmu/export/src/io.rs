@@ -1,11 +1,80 @@
 //! Variable storage owned by the exporter and read and written by the plant through [`Var`] handles.
 
+use std::sync::Arc;
+
 use crate::variable::{Causality, Var, VarType};
+
+/// Marks a value reference that no variable of the type has, in a dense table.
+const NONE: u32 = u32::MAX;
+
+/// Value reference → position in the declaration, for one type.
+#[derive(Debug, PartialEq)]
+enum Lookup {
+    /// Indexed by the value reference itself (the usual case: small value references).
+    Dense(Box<[u32]>),
+    /// (value reference, position), sorted by value reference, for sparse large references.
+    Sorted(Box<[(u32, u32)]>),
+}
+
+impl Lookup {
+    fn new(vars: &[Var], ty: VarType) -> Lookup {
+        let mut entries: Vec<(u32, u32)> =
+            vars.iter().enumerate().filter(|(_, v)| v.ty == ty).map(|(p, v)| (v.vr, p as u32)).collect();
+        // Stable sort, then keep the first of equal value references: the first declaration wins,
+        // as in a linear search (a declaration with duplicates is refused at instantiation anyway).
+        entries.sort_by_key(|e| e.0);
+        entries.dedup_by_key(|e| e.0);
+        match entries.last() {
+            Some(&(max, _)) if max as usize <= 8 * entries.len() + 64 => {
+                let mut dense = vec![NONE; max as usize + 1].into_boxed_slice();
+                entries.iter().for_each(|&(vr, p)| dense[vr as usize] = p);
+                Lookup::Dense(dense)
+            }
+            _ => Lookup::Sorted(entries.into_boxed_slice()),
+        }
+    }
+
+    #[inline]
+    fn get(&self, vr: u32) -> Option<usize> {
+        match self {
+            Lookup::Dense(t) => t.get(vr as usize).copied().filter(|&p| p != NONE).map(|p| p as usize),
+            Lookup::Sorted(t) => t.binary_search_by_key(&vr, |e| e.0).ok().map(|i| t[i].1 as usize),
+        }
+    }
+}
+
+/// Where the declared variables live, resolved once from the declaration: one lookup table per
+/// type, and the positions of the real inputs (moved along their slopes after every step).
+#[derive(Debug, PartialEq)]
+struct Layout {
+    by_type: [Lookup; 3],
+    real_inputs: Box<[usize]>,
+}
+
+impl Layout {
+    fn new(vars: &[Var]) -> Layout {
+        Layout {
+            by_type: [VarType::Real, VarType::Integer, VarType::Boolean].map(|ty| Lookup::new(vars, ty)),
+            real_inputs: (0..vars.len())
+                .filter(|&i| vars[i].causality == Causality::Input && vars[i].ty == VarType::Real)
+                .collect(),
+        }
+    }
+}
+
+const fn type_index(ty: VarType) -> usize {
+    match ty {
+        VarType::Real => 0,
+        VarType::Integer => 1,
+        VarType::Boolean => 2,
+    }
+}
 
 /// Current values of all declared variables, plus first-order input derivatives.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Io {
     vars: &'static [Var],
+    layout: Arc<Layout>,
     values: Vec<f64>,
     derivatives: Vec<f64>,
 }
@@ -13,71 +82,97 @@ pub struct Io {
 impl Io {
     /// Storage holding every variable's start value (0 where there is none).
     pub fn new(vars: &'static [Var]) -> Io {
-        Io { vars, values: vars.iter().map(|v| v.start.unwrap_or(0.0)).collect(), derivatives: vec![0.0; vars.len()] }
+        Io {
+            vars,
+            layout: Arc::new(Layout::new(vars)),
+            values: vars.iter().map(|v| v.start.unwrap_or(0.0)).collect(),
+            derivatives: vec![0.0; vars.len()],
+        }
+    }
+
+    /// Back to every start value and zero derivatives, keeping the storage and the lookup tables.
+    pub fn reset(&mut self) {
+        for (x, v) in self.values.iter_mut().zip(self.vars) {
+            *x = v.start.unwrap_or(0.0);
+        }
+        self.derivatives.fill(0.0);
     }
 
     pub fn vars(&self) -> &'static [Var] {
         self.vars
     }
 
-    /// Position of a variable in the declaration, by type and value reference.
+    /// Position of a variable in the declaration, by type and value reference (a table lookup).
+    #[inline]
     pub fn position(&self, ty: VarType, vr: u32) -> Option<usize> {
-        self.vars.iter().position(|v| v.vr == vr && v.ty == ty)
+        self.layout.by_type[type_index(ty)].get(vr)
     }
 
+    #[inline]
     fn pos(&self, var: Var) -> usize {
         // A handle not in this plant's declaration is a programming error in the plant.
-        self.position(var.ty, var.vr).unwrap_or_else(|| panic!("variable '{}' is not declared", var.name))
+        match self.position(var.ty, var.vr) {
+            Some(p) => p,
+            None => undeclared(var.name),
+        }
     }
 
     /// Value of a Real or Integer variable.
+    #[inline]
     pub fn get(&self, var: Var) -> f64 {
         self.values[self.pos(var)]
     }
 
+    #[inline]
     pub fn get_integer(&self, var: Var) -> i32 {
         self.values[self.pos(var)] as i32
     }
 
+    #[inline]
     pub fn get_bool(&self, var: Var) -> bool {
         self.values[self.pos(var)] != 0.0
     }
 
     /// Writes a value (outputs and locals from the plant).
+    #[inline]
     pub fn set(&mut self, var: Var, value: f64) {
         let p = self.pos(var);
         self.values[p] = value;
     }
 
     /// A real input's value at `t + tau` within a step, from its value and first derivative.
+    #[inline]
     pub fn input_at(&self, var: Var, tau: f64) -> f64 {
         let p = self.pos(var);
         self.values[p] + self.derivatives[p] * tau
     }
 
     /// A real input's first time derivative over the current step (0 without interpolation).
+    #[inline]
     pub fn input_derivative(&self, var: Var) -> f64 {
         self.derivatives[self.pos(var)]
     }
 
+    #[inline]
     pub fn value_at(&self, pos: usize) -> f64 {
         self.values[pos]
     }
 
+    #[inline]
     pub fn set_at(&mut self, pos: usize, value: f64) {
         self.values[pos] = value;
     }
 
+    #[inline]
     pub fn set_derivative_at(&mut self, pos: usize, der: f64) {
         self.derivatives[pos] = der;
     }
 
     /// Moves every real input along its derivative to the end of a step of length `h`.
+    #[inline]
     pub fn advance_inputs(&mut self, h: f64) {
-        for (i, v) in self.vars.iter().enumerate() {
-            if v.causality == Causality::Input && v.ty == VarType::Real {
-                self.values[i] += self.derivatives[i] * h;
-            }
+        for &i in self.layout.real_inputs.iter() {
+            self.values[i] += self.derivatives[i] * h;
         }
     }
 
@@ -92,5 +187,62 @@ impl Io {
         self.values.copy_from_slice(values);
         self.derivatives.copy_from_slice(derivatives);
         true
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn undeclared(name: &str) -> ! {
+    panic!("variable '{name}' is not declared")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const A: Var = Var::parameter("a", 3, 1.0);
+    const N: Var = Var::integer_parameter("n", 3, 4);
+    const U: Var = Var::input("u", 0, 0.5);
+    const Y: Var = Var::output("y", 1);
+    const FAR: Var = Var::output("far", 4_000_000_000);
+    const NEAR: Var = Var::output("near", 7);
+
+    #[test]
+    fn positions_by_type_and_value_reference_dense_and_sparse() {
+        let io = Io::new(&[A, N, U, Y]);
+        assert_eq!(io.position(VarType::Real, 3), Some(0));
+        assert_eq!(io.position(VarType::Integer, 3), Some(1));
+        assert_eq!(io.position(VarType::Real, 0), Some(2));
+        assert_eq!(io.position(VarType::Real, 1), Some(3));
+        assert_eq!(io.position(VarType::Real, 2), None);
+        assert_eq!(io.position(VarType::Boolean, 3), None);
+        assert_eq!(io.position(VarType::Real, u32::MAX), None);
+        assert!(matches!(io.layout.by_type[0], Lookup::Dense(_)));
+
+        let io = Io::new(&[FAR, NEAR, U]);
+        assert!(matches!(io.layout.by_type[0], Lookup::Sorted(_)));
+        assert_eq!(io.position(VarType::Real, 4_000_000_000), Some(0));
+        assert_eq!(io.position(VarType::Real, 7), Some(1));
+        assert_eq!(io.position(VarType::Real, 0), Some(2));
+        assert_eq!(io.position(VarType::Real, 8), None);
+        assert_eq!(io.position(VarType::Integer, 0), None);
+    }
+
+    #[test]
+    fn inputs_advance_and_reset_restores_the_start_values() {
+        let mut io = Io::new(&[A, N, U, Y]);
+        io.set_derivative_at(2, 2.0);
+        io.set(Y, 9.0);
+        io.advance_inputs(0.25);
+        assert_eq!(io.get(U), 1.0);
+        assert_eq!(io.get(A), 1.0);
+        io.reset();
+        assert_eq!(io, Io::new(&[A, N, U, Y]));
+    }
+
+    #[test]
+    #[should_panic(expected = "variable 'near' is not declared")]
+    fn an_undeclared_handle_is_a_plant_bug() {
+        Io::new(&[A, U]).get(NEAR);
     }
 }
