@@ -51,9 +51,11 @@ unsafe fn component<'a, P: Plant>(c: Fmi2Component) -> Option<&'a mut Component<
 }
 
 /// Runs one FMI call on an instance: state-machine check, panic guard, logging, error state.
+/// The success path is inlined into each entry point; failures are handled out of line.
 ///
 /// # Safety
 /// As for [`component`]; `body` must only dereference pointers that the caller has checked.
+#[inline(always)]
 unsafe fn call<P: Plant>(
     c: Fmi2Component,
     name: &str,
@@ -64,16 +66,33 @@ unsafe fn call<P: Plant>(
     let inst = &mut comp.instance;
     let result = catch_unwind(AssertUnwindSafe(|| {
         if inst.logger.calls_enabled() {
-            inst.logger.log(FMI2_OK, Category::CALLS, name);
+            log_call(inst, name);
         }
         inst.check(kind, name)?;
         body(inst)
     }));
+    match result {
+        Ok(Ok(())) => FMI2_OK,
+        failed => fail(inst, name, failed),
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn log_call<P: Plant>(inst: &Instance<P>, name: &str) {
+    inst.logger.log(FMI2_OK, Category::CALLS, name);
+}
+
+/// A failed or panicking call: logs it, moves the instance to the error or fatal state and
+/// returns the status.
+#[cold]
+#[inline(never)]
+fn fail<P: Plant>(inst: &mut Instance<P>, name: &str, result: std::thread::Result<Outcome>) -> Fmi2Status {
     let status = match result {
         Ok(Ok(())) => return FMI2_OK,
         Ok(Err(f)) => {
-            let _ = catch_unwind(AssertUnwindSafe(|| inst.logger.error(&format!("{name}: {}", f.message))));
-            f.status
+            let _ = catch_unwind(AssertUnwindSafe(|| inst.logger.error(&format!("{name}: {}", f.message()))));
+            f.status()
         }
         Err(p) => {
             let msg = format!("{name}: internal error (panic: {})", panic_text(p.as_ref()));
@@ -95,10 +114,10 @@ unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Outcome<&'a [T]> {
         return Ok(&[]);
     }
     if p.is_null() {
-        return Err(Failure::error(format!("{what} is NULL but its length is {n}")));
+        return Err(Failure::error_fmt(format_args!("{what} is NULL but its length is {n}")));
     }
     if n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
-        return Err(Failure::error(format!("{what}: length {n} is impossible")));
+        return Err(Failure::error_fmt(format_args!("{what}: length {n} is impossible")));
     }
     // SAFETY: the importer promises `n` readable elements at `p` (FMI 2.0 calling convention).
     Ok(unsafe { std::slice::from_raw_parts(p, n) })
@@ -109,10 +128,10 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Outcome<&'a mut [
         return Ok(&mut []);
     }
     if p.is_null() {
-        return Err(Failure::error(format!("{what} is NULL but its length is {n}")));
+        return Err(Failure::error_fmt(format_args!("{what} is NULL but its length is {n}")));
     }
     if n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
-        return Err(Failure::error(format!("{what}: length {n} is impossible")));
+        return Err(Failure::error_fmt(format_args!("{what}: length {n} is impossible")));
     }
     // SAFETY: the importer promises `n` writable elements at `p`.
     Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })

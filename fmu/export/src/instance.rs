@@ -58,19 +58,32 @@ impl Call {
     }
 }
 
-/// A failed call: the status to return and the message to log.
+/// A failed call: the status to return and the message to log. Boxed, so that an [`Outcome`]
+/// is one pointer (null for success) and returns in a register on every call.
 #[derive(Debug)]
-pub struct Failure {
-    pub status: Fmi2Status,
-    pub message: String,
-}
+pub struct Failure(Box<(Fmi2Status, String)>);
 
 impl Failure {
+    #[cold]
     pub fn error(message: impl Into<String>) -> Failure {
-        Failure { status: FMI2_ERROR, message: message.into() }
+        Failure(Box::new((FMI2_ERROR, message.into())))
     }
+    #[cold]
     pub fn discard(message: impl Into<String>) -> Failure {
-        Failure { status: FMI2_DISCARD, message: message.into() }
+        Failure(Box::new((FMI2_DISCARD, message.into())))
+    }
+    /// [`Failure::error`] from `format_args!`, formatted out of line: the call sites on the fast
+    /// paths stay small.
+    #[cold]
+    #[inline(never)]
+    pub fn error_fmt(args: std::fmt::Arguments) -> Failure {
+        Failure::error(args.to_string())
+    }
+    pub fn status(&self) -> Fmi2Status {
+        self.0.0
+    }
+    pub fn message(&self) -> &str {
+        &self.0.1
     }
 }
 
@@ -145,12 +158,14 @@ impl<P: Plant> Instance<P> {
         self.plant.load_resources(dir)
     }
 
+    #[inline]
     pub fn check(&self, call: Call, name: &str) -> Outcome {
-        if call.allowed_in(self.phase) {
-            Ok(())
-        } else {
-            Err(Failure::error(format!("{name} is not allowed in state {:?}", self.phase)))
-        }
+        if call.allowed_in(self.phase) { Ok(()) } else { Err(self.not_allowed(name)) }
+    }
+
+    #[cold]
+    fn not_allowed(&self, name: &str) -> Failure {
+        Failure::error(format!("{name} is not allowed in state {:?}", self.phase))
     }
 
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Outcome {
@@ -267,13 +282,18 @@ impl<P: Plant> Instance<P> {
         for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
             let pos = self.lookup(VarType::Real, vr)?;
             if !self.access[pos].real_input {
-                return Err(Failure::error(format!("variable '{}' is not an input", P::VARIABLES[pos].name)));
+                return Err(Failure::error_fmt(format_args!("variable '{}' is not an input", P::VARIABLES[pos].name)));
             }
             if order != 1 {
-                return Err(Failure::error(format!("input derivative order {order} is not supported (only 1)")));
+                return Err(Failure::error_fmt(format_args!(
+                    "input derivative order {order} is not supported (only 1)"
+                )));
             }
             if !value.is_finite() {
-                return Err(Failure::error(format!("input derivative of '{}' is not finite", P::VARIABLES[pos].name)));
+                return Err(Failure::error_fmt(format_args!(
+                    "input derivative of '{}' is not finite",
+                    P::VARIABLES[pos].name
+                )));
             }
         }
         for (&vr, &value) in vrs.iter().zip(values) {
@@ -283,20 +303,26 @@ impl<P: Plant> Instance<P> {
         Ok(())
     }
 
+    #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> Outcome {
-        if !(h > 0.0 && h.is_finite()) {
-            return Err(Failure::error(format!("communication step size must be positive, got {h}")));
+        if !(h > 0.0 && h < f64::INFINITY) {
+            return Err(Failure::error_fmt(format_args!("communication step size must be positive, got {h}")));
         }
         let tol = 1e-9 * self.time.abs().max(h).max(1.0);
         if (t - self.time).abs() > tol {
-            return Err(Failure::error(format!("communication point {t} does not match the FMU time {}", self.time)));
+            return Err(Failure::error_fmt(format_args!(
+                "communication point {t} does not match the FMU time {}",
+                self.time
+            )));
         }
         if let Some(stop) = self.stop_time {
             if t + h > stop + tol {
-                return Err(Failure::error(format!("step to {} goes past the stop time {stop}", t + h)));
+                return Err(Failure::error_fmt(format_args!("step to {} goes past the stop time {stop}", t + h)));
             }
         }
-        self.plant.do_step(&self.io, t, h).map_err(|e| Failure::error(format!("step at t = {t}: {e}")))?;
+        if let Err(e) = self.plant.do_step(&self.io, t, h) {
+            return Err(Failure::error_fmt(format_args!("step at t = {t}: {e}")));
+        }
         self.io.advance_inputs(h);
         self.time = t + h;
         self.dirty = true;

@@ -19,12 +19,15 @@ pub fn substeps(io: &crate::Io, var: crate::Var) -> Result<u32, String> {
 
 /// Checks a plant's state after a step: a diverged integration is an error naming the state
 /// variables (`names`, in the order of `state`) rather than NaN outputs.
+#[inline]
 pub fn finite_state(names: &str, state: &[f64]) -> Result<(), String> {
-    if state.iter().all(|x| x.is_finite()) {
-        Ok(())
-    } else {
-        Err(format!("state became non-finite ({names} = {state:?})"))
-    }
+    if state.iter().all(|x| x.is_finite()) { Ok(()) } else { Err(non_finite(names, state)) }
+}
+
+#[cold]
+#[inline(never)]
+fn non_finite(names: &str, state: &[f64]) -> String {
+    format!("state became non-finite ({names} = {state:?})")
 }
 
 /// Advances `state` by `h` in `substeps` RK4 steps; `f(tau, x)` is dx/dt at `tau` into the step.

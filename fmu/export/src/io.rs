@@ -1,19 +1,18 @@
 //! Variable storage owned by the exporter and read and written by the plant through [`Var`] handles.
 
-use std::sync::Arc;
-
 use crate::variable::{Causality, Var, VarType};
 
 /// Marks a value reference that no variable of the type has, in a dense table.
 const NONE: u32 = u32::MAX;
 
-/// Value reference → position in the declaration, for one type.
-#[derive(Debug, PartialEq)]
-enum Lookup {
-    /// Indexed by the value reference itself (the usual case: small value references).
-    Dense(Box<[u32]>),
-    /// (value reference, position), sorted by value reference, for sparse large references.
-    Sorted(Box<[(u32, u32)]>),
+/// Value reference → position in the declaration, for one type: a table indexed by the value
+/// reference for the small ones (the usual case), a sorted list for any beyond it.
+#[derive(Clone, Debug, PartialEq)]
+struct Lookup {
+    /// `dense[vr]` is the position, or [`NONE`].
+    dense: Box<[u32]>,
+    /// (value reference, position) for value references past `dense`, sorted.
+    sparse: Box<[(u32, u32)]>,
 }
 
 impl Lookup {
@@ -24,41 +23,27 @@ impl Lookup {
         // as in a linear search (a declaration with duplicates is refused at instantiation anyway).
         entries.sort_by_key(|e| e.0);
         entries.dedup_by_key(|e| e.0);
-        match entries.last() {
-            Some(&(max, _)) if max as usize <= 8 * entries.len() + 64 => {
-                let mut dense = vec![NONE; max as usize + 1].into_boxed_slice();
-                entries.iter().for_each(|&(vr, p)| dense[vr as usize] = p);
-                Lookup::Dense(dense)
-            }
-            _ => Lookup::Sorted(entries.into_boxed_slice()),
-        }
+        // the dense part covers value references below a bound proportional to the count
+        let limit = 8 * entries.len() + 64;
+        let split = entries.partition_point(|e| (e.0 as usize) < limit);
+        let len = entries[..split].last().map_or(0, |e| e.0 as usize + 1);
+        let mut dense = vec![NONE; len].into_boxed_slice();
+        entries[..split].iter().for_each(|&(vr, p)| dense[vr as usize] = p);
+        Lookup { dense, sparse: entries[split..].into() }
     }
 
     #[inline]
     fn get(&self, vr: u32) -> Option<usize> {
-        match self {
-            Lookup::Dense(t) => t.get(vr as usize).copied().filter(|&p| p != NONE).map(|p| p as usize),
-            Lookup::Sorted(t) => t.binary_search_by_key(&vr, |e| e.0).ok().map(|i| t[i].1 as usize),
+        match self.dense.get(vr as usize) {
+            Some(&p) if p != NONE => Some(p as usize),
+            Some(_) => None,
+            None => self.sparse(vr),
         }
     }
-}
 
-/// Where the declared variables live, resolved once from the declaration: one lookup table per
-/// type, and the positions of the real inputs (moved along their slopes after every step).
-#[derive(Debug, PartialEq)]
-struct Layout {
-    by_type: [Lookup; 3],
-    real_inputs: Box<[usize]>,
-}
-
-impl Layout {
-    fn new(vars: &[Var]) -> Layout {
-        Layout {
-            by_type: [VarType::Real, VarType::Integer, VarType::Boolean].map(|ty| Lookup::new(vars, ty)),
-            real_inputs: (0..vars.len())
-                .filter(|&i| vars[i].causality == Causality::Input && vars[i].ty == VarType::Real)
-                .collect(),
-        }
+    #[inline(never)]
+    fn sparse(&self, vr: u32) -> Option<usize> {
+        self.sparse.binary_search_by_key(&vr, |e| e.0).ok().map(|i| self.sparse[i].1 as usize)
     }
 }
 
@@ -70,11 +55,14 @@ const fn type_index(ty: VarType) -> usize {
     }
 }
 
-/// Current values of all declared variables, plus first-order input derivatives.
+/// Current values of all declared variables, plus first-order input derivatives, and where each
+/// declared variable lives, resolved once from the declaration: one lookup table per type (held
+/// inline, one load away from a call) and the positions of the real inputs.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Io {
     vars: &'static [Var],
-    layout: Arc<Layout>,
+    by_type: [Lookup; 3],
+    real_inputs: Box<[usize]>,
     values: Vec<f64>,
     derivatives: Vec<f64>,
 }
@@ -84,7 +72,10 @@ impl Io {
     pub fn new(vars: &'static [Var]) -> Io {
         Io {
             vars,
-            layout: Arc::new(Layout::new(vars)),
+            by_type: [VarType::Real, VarType::Integer, VarType::Boolean].map(|ty| Lookup::new(vars, ty)),
+            real_inputs: (0..vars.len())
+                .filter(|&i| vars[i].causality == Causality::Input && vars[i].ty == VarType::Real)
+                .collect(),
             values: vars.iter().map(|v| v.start.unwrap_or(0.0)).collect(),
             derivatives: vec![0.0; vars.len()],
         }
@@ -105,7 +96,7 @@ impl Io {
     /// Position of a variable in the declaration, by type and value reference (a table lookup).
     #[inline]
     pub fn position(&self, ty: VarType, vr: u32) -> Option<usize> {
-        self.layout.by_type[type_index(ty)].get(vr)
+        self.by_type[type_index(ty)].get(vr)
     }
 
     #[inline]
@@ -171,7 +162,7 @@ impl Io {
     /// Moves every real input along its derivative to the end of a step of length `h`.
     #[inline]
     pub fn advance_inputs(&mut self, h: f64) {
-        for &i in self.layout.real_inputs.iter() {
+        for &i in self.real_inputs.iter() {
             self.values[i] += self.derivatives[i] * h;
         }
     }
@@ -217,10 +208,11 @@ mod tests {
         assert_eq!(io.position(VarType::Real, 2), None);
         assert_eq!(io.position(VarType::Boolean, 3), None);
         assert_eq!(io.position(VarType::Real, u32::MAX), None);
-        assert!(matches!(io.layout.by_type[0], Lookup::Dense(_)));
+        assert_eq!(io.by_type[0].dense.len(), 4);
+        assert!(io.by_type[0].sparse.is_empty());
 
         let io = Io::new(&[FAR, NEAR, U]);
-        assert!(matches!(io.layout.by_type[0], Lookup::Sorted(_)));
+        assert_eq!((io.by_type[0].dense.len(), io.by_type[0].sparse.len()), (8, 1));
         assert_eq!(io.position(VarType::Real, 4_000_000_000), Some(0));
         assert_eq!(io.position(VarType::Real, 7), Some(1));
         assert_eq!(io.position(VarType::Real, 0), Some(2));
