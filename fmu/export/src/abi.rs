@@ -10,7 +10,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use crate::description::Description;
 use crate::ffi::*;
 use crate::instance::{Call, Failure, Instance, Outcome, Phase, Snapshot};
-use crate::logger::Logger;
+use crate::logger::{Category, Logger};
 use crate::plant::Plant;
 use crate::variable::VarType;
 
@@ -51,9 +51,11 @@ unsafe fn component<'a, P: Plant>(c: Fmi2Component) -> Option<&'a mut Component<
 }
 
 /// Runs one FMI call on an instance: state-machine check, panic guard, logging, error state.
+/// The success path is inlined into each entry point; failures are handled out of line.
 ///
 /// # Safety
 /// As for [`component`]; `body` must only dereference pointers that the caller has checked.
+#[inline(always)]
 unsafe fn call<P: Plant>(
     c: Fmi2Component,
     name: &str,
@@ -63,21 +65,38 @@ unsafe fn call<P: Plant>(
     let Some(comp) = (unsafe { component::<P>(c) }) else { return FMI2_ERROR };
     let inst = &mut comp.instance;
     let result = catch_unwind(AssertUnwindSafe(|| {
-        if inst.logger.is_enabled("logCalls") {
-            inst.logger.log(FMI2_OK, "logCalls", name);
+        if inst.logger.calls_enabled() {
+            log_call(inst, name);
         }
         inst.check(kind, name)?;
         body(inst)
     }));
+    match result {
+        Ok(Ok(())) => FMI2_OK,
+        failed => fail(inst, name, failed),
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn log_call<P: Plant>(inst: &Instance<P>, name: &str) {
+    inst.logger.log(FMI2_OK, Category::CALLS, name);
+}
+
+/// A failed or panicking call: logs it, moves the instance to the error or fatal state and
+/// returns the status.
+#[cold]
+#[inline(never)]
+fn fail<P: Plant>(inst: &mut Instance<P>, name: &str, result: std::thread::Result<Outcome>) -> Fmi2Status {
     let status = match result {
         Ok(Ok(())) => return FMI2_OK,
         Ok(Err(f)) => {
-            let _ = catch_unwind(AssertUnwindSafe(|| inst.logger.error(&format!("{name}: {}", f.message))));
-            f.status
+            let _ = catch_unwind(AssertUnwindSafe(|| inst.logger.error(&format!("{name}: {}", f.message()))));
+            f.status()
         }
         Err(p) => {
             let msg = format!("{name}: internal error (panic: {})", panic_text(p.as_ref()));
-            let _ = catch_unwind(AssertUnwindSafe(|| inst.logger.log(FMI2_FATAL, "logStatusError", &msg)));
+            let _ = catch_unwind(AssertUnwindSafe(|| inst.logger.log(FMI2_FATAL, Category::STATUS_ERROR, &msg)));
             FMI2_FATAL
         }
     };
@@ -95,10 +114,10 @@ unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Outcome<&'a [T]> {
         return Ok(&[]);
     }
     if p.is_null() {
-        return Err(Failure::error(format!("{what} is NULL but its length is {n}")));
+        return Err(Failure::error_fmt(format_args!("{what} is NULL but its length is {n}")));
     }
     if n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
-        return Err(Failure::error(format!("{what}: length {n} is impossible")));
+        return Err(Failure::error_fmt(format_args!("{what}: length {n} is impossible")));
     }
     // SAFETY: the importer promises `n` readable elements at `p` (FMI 2.0 calling convention).
     Ok(unsafe { std::slice::from_raw_parts(p, n) })
@@ -109,10 +128,10 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Outcome<&'a mut [
         return Ok(&mut []);
     }
     if p.is_null() {
-        return Err(Failure::error(format!("{what} is NULL but its length is {n}")));
+        return Err(Failure::error_fmt(format_args!("{what} is NULL but its length is {n}")));
     }
     if n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
-        return Err(Failure::error(format!("{what}: length {n} is impossible")));
+        return Err(Failure::error_fmt(format_args!("{what}: length {n} is impossible")));
     }
     // SAFETY: the importer promises `n` writable elements at `p`.
     Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
@@ -258,6 +277,7 @@ pub unsafe fn reset<P: Plant>(c: Fmi2Component) -> Fmi2Status {
     }
 }
 
+#[inline(always)]
 unsafe fn get<P: Plant, T>(
     c: Fmi2Component,
     name: &str,
@@ -265,17 +285,18 @@ unsafe fn get<P: Plant, T>(
     vr: *const u32,
     n: usize,
     out: *mut T,
-    conv: fn(f64) -> T,
+    conv: impl Fn(f64) -> T,
 ) -> Fmi2Status {
     unsafe {
         call::<P>(c, name, Call::Get, |inst| {
             let vrs = slice(vr, n, "vr")?;
             let out = slice_mut(out, n, "value")?;
-            inst.get(ty, vrs, &mut |i, v| out[i] = conv(v))
+            inst.get(ty, vrs, |i, v| out[i] = conv(v))
         })
     }
 }
 
+#[inline(always)]
 unsafe fn set<P: Plant, T: Copy>(
     c: Fmi2Component,
     name: &str,
@@ -283,13 +304,13 @@ unsafe fn set<P: Plant, T: Copy>(
     vr: *const u32,
     n: usize,
     values: *const T,
-    conv: fn(T) -> f64,
+    conv: impl Fn(T) -> f64,
 ) -> Fmi2Status {
     unsafe {
         call::<P>(c, name, Call::Set, |inst| {
             let vrs = slice(vr, n, "vr")?;
             let values = slice(values, n, "value")?;
-            inst.set(ty, vrs, &|i| conv(values[i]))
+            inst.set(ty, vrs, |i| conv(values[i]))
         })
     }
 }
