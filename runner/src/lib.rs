@@ -15,6 +15,7 @@ pub mod longrecord;
 pub mod native;
 pub mod nonlinearity;
 pub mod plot;
+pub mod record_io;
 pub mod report;
 pub mod rig;
 pub mod rpc3;
@@ -24,6 +25,7 @@ pub mod simulate;
 pub mod study;
 pub mod system;
 pub mod time_history;
+pub mod units;
 
 pub use error::{Error, Result};
 pub use system::{RunMode, System};

@@ -1,6 +1,6 @@
 //! The `runner` command line: argument definitions and dispatch.
 
-mod args;
+pub mod args;
 mod convert;
 pub mod exit;
 mod frf;
@@ -58,10 +58,12 @@ pub enum Command {
         /// Rig YAML (FMU, channels, sample rate, start values, limits).
         #[arg(long)]
         rig: PathBuf,
-        /// Drive CSV: `time` then one column per drive channel of the rig.
+        /// Drive file: CSV (`time` then one column per drive channel, units in brackets, converted
+        /// to the channels' units) or RPC III (.drv, .rsp, .rpc, .tim), by extension.
         #[arg(long)]
         drive: PathBuf,
-        /// Response CSV to write: `time` then one column per response channel.
+        /// Response file to write, CSV or RPC III by extension: `time` then one column per
+        /// response channel.
         #[arg(long)]
         out: PathBuf,
         /// Transient from rest, or periodic steady state.
@@ -70,6 +72,8 @@ pub enum Command {
         /// Periodic mode: repetitions of the record run and discarded before the one returned.
         #[arg(long, default_value_t = 2)]
         lead_in: usize,
+        #[command(flatten)]
+        output: args::OutputFormat,
     },
     /// Measure a rig's FRF (H1, coherence), smooth it by a rational fit, write CSV and SVG.
     Frf(frf::FrfArgs),
@@ -115,8 +119,8 @@ pub fn run(cli: Cli) -> Result<i32> {
     match cli.command {
         Command::Info { fmu } => done(info::run(&fmu)),
         Command::Init(args) => done(init::run(&args, cli.quiet)),
-        Command::Simulate { rig, drive, out, mode, lead_in } => {
-            done(simulate::run(&rig, &drive, &out, mode, lead_in, cli.quiet))
+        Command::Simulate { rig, drive, out, mode, lead_in, output } => {
+            done(simulate::run(&rig, &drive, &out, mode, lead_in, &output, cli.quiet))
         }
         Command::Frf(args) => done(frf::run(&args, cli.quiet)),
         Command::Target(args) => done(target::run(&args, cli.quiet)),

@@ -5,10 +5,12 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::Mode;
-use super::args::{beside, checked_band, parse_band, positive};
+use super::args::{OutputFormat, checked_band, drive_beside, parse_band, positive};
 use super::progress::spinner;
 use crate::csv_io::Record;
 use crate::error::{Error, Result};
+use crate::record_io;
+use crate::rig::RigUnits;
 use crate::signal::{Band, rms};
 use crate::simulate::FmuSystem;
 use crate::study::{make_target, make_target_per_channel};
@@ -34,15 +36,19 @@ pub struct TargetArgs {
     /// Samples [default: the rig's record_length].
     #[arg(long)]
     record_length: Option<usize>,
-    /// Target CSV to write (time + response channels); the drive goes beside it as
-    /// <stem>.drive.csv.
+    /// Target file to write (time + response channels), CSV or RPC III (.rsp, .drv, .rpc, .tim)
+    /// by extension; the drive goes beside it as <stem>.drive.csv, or <stem>.drive.drv beside
+    /// an RPC III target.
     #[arg(long)]
     out: PathBuf,
+    #[command(flatten)]
+    output: OutputFormat,
 }
 
 pub fn run(args: &TargetArgs, quiet: bool) -> Result<()> {
     let mut system = FmuSystem::from_rig_file(&args.rig)?;
     let rig = system.rig().clone();
+    let units = RigUnits::new(&rig, system.fmu().description())?;
     let band = checked_band(args.band, &rig)?;
     positive("--rms", args.rms)?;
     let n = args.record_length.unwrap_or(rig.config.record_length);
@@ -63,37 +69,47 @@ pub fn run(args: &TargetArgs, quiet: bool) -> Result<()> {
     progress.finish_and_clear();
     let target = target?;
     let fs = rig.config.sample_rate;
+    let unit_of = |name: &str| units.channel(name).and_then(|c| c.unit.clone());
     let time: Vec<f64> = (0..n).map(|i| i as f64 / fs).collect();
     let response = Record {
-        names: rig.config.response.iter().map(|c| c.name.clone()).collect(),
-        units: rig.config.response.iter().map(|c| c.unit.clone()).collect(),
+        names: args.output.names(rig.config.response.iter().map(|c| (c.name.as_str(), c.variable.as_str()))),
+        units: rig.config.response.iter().map(|c| unit_of(&c.name)).collect(),
         time: time.clone(),
         data: target.response,
     };
     let drive = Record {
-        names: rig.config.drive.iter().map(|c| c.name.clone()).collect(),
-        units: rig.config.drive.iter().map(|c| c.unit.clone()).collect(),
+        names: args.output.names(rig.config.drive.iter().map(|c| (c.name.as_str(), c.variable.as_str()))),
+        units: rig.config.drive.iter().map(|c| unit_of(&c.name)).collect(),
         time,
         data: target.drive,
     };
-    let drive_path = beside(&args.out, ".drive.csv");
-    response.write(&args.out)?;
-    drive.write(&drive_path)?;
+    let drive_path = drive_beside(&args.out);
+    let options = args.output.options();
+    let written_response = record_io::write(&args.out, &response, &options)?;
+    let written_drive = record_io::write(&drive_path, &drive, &options)?;
     if !quiet {
         let rms_of = |r: &Record| {
             r.names.iter().zip(&r.data).map(|(n, d)| format!("{n} {:.4}", rms(d))).collect::<Vec<_>>().join(", ")
         };
         println!(
-            "target: {n} samples at {fs} Hz, {:?}, drive band {}–{} Hz rms {} seed {} through {}",
-            args.mode,
+            "target: {n} samples at {fs} Hz, {}, drive band {}–{} Hz rms {} seed {} through {}",
+            match args.mode {
+                Mode::Periodic => "periodic steady state (2 lead-in periods)",
+                Mode::Transient => "transient from rest",
+            },
             band.lo,
             band.hi,
             args.rms,
             args.seed,
             rig.path.display()
         );
-        println!("response rms: {} -> {}", rms_of(&response), args.out.display());
-        println!("drive rms: {} -> {}", rms_of(&drive), drive_path.display());
+        println!(
+            "response rms: {} -> {}{}",
+            rms_of(&response),
+            args.out.display(),
+            args.output.describe(&written_response)
+        );
+        println!("drive rms: {} -> {}{}", rms_of(&drive), drive_path.display(), args.output.describe(&written_drive));
     }
     Ok(())
 }

@@ -16,6 +16,7 @@ use std::str::FromStr;
 use roxmltree::{Document, Node};
 
 use super::schema::{self, is_fmi};
+use crate::units::{BASE_UNITS, DisplayUnit, Unit, UnitDefinition};
 
 /// A variable's type and start value.
 #[derive(Clone, Debug, PartialEq)]
@@ -167,6 +168,9 @@ pub struct ModelDescription {
     pub capabilities: Capabilities,
     pub default_experiment: Option<DefaultExperiment>,
     pub variables: Vec<Variable>,
+    /// `<UnitDefinitions>`: the FMU's own units, which take precedence over the runner's table
+    /// (see [`crate::units`]).
+    pub unit_definitions: Vec<UnitDefinition>,
     /// What was tolerated: parts outside the schema, a modelIdentifier that is not a C identifier.
     pub warnings: Vec<String>,
 }
@@ -317,6 +321,7 @@ impl ModelDescription {
             None => None,
         };
         let types = simple_types(&doc, child("TypeDefinitions"), ns)?;
+        let unit_definitions = unit_definitions(&doc, child("UnitDefinitions"), ns)?;
         let Some(model_variables) = child("ModelVariables") else {
             return Err(format!("{INVALID}: <fmiModelDescription> has no <ModelVariables> element (required)"));
         };
@@ -345,12 +350,18 @@ impl ModelDescription {
             capabilities,
             default_experiment,
             variables,
+            unit_definitions,
             warnings,
         })
     }
 
     pub fn variable(&self, name: &str) -> Option<&Variable> {
         self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// The FMU's definition of unit `name`, if it has one.
+    pub fn unit_definition(&self, name: &str) -> Option<&UnitDefinition> {
+        self.unit_definitions.iter().find(|u| u.name == name)
     }
 
     pub fn with_causality(&self, causality: Causality) -> impl Iterator<Item = &Variable> {
@@ -374,6 +385,49 @@ fn check_model_identifier(id: &str, warnings: &mut Vec<String>) -> Result<(), St
         ));
     }
     Ok(())
+}
+
+/// `<UnitDefinitions>`: each `<Unit name>` with its optional `<BaseUnit>` (integer exponents of
+/// kg, m, s, A, K, mol, cd, rad; `factor`, default 1, nonzero; `offset`, default 0) and its
+/// `<DisplayUnit>`s. A malformed one is refused naming the element and line, since a wrong unit
+/// would convert drive files wrongly.
+fn unit_definitions(doc: &Document, definitions: Option<Node>, ns: Option<&str>) -> Result<Vec<UnitDefinition>, String> {
+    let mut units: Vec<UnitDefinition> = Vec::new();
+    for node in definitions.into_iter().flat_map(|d| d.children()).filter(|n| is_fmi(*n, ns) && n.has_tag_name("Unit")) {
+        let a = Attrs { doc, node };
+        let name = a.required("name")?.to_owned();
+        if units.iter().any(|u| u.name == name) {
+            return Err(format!("{}: the unit is defined twice in <UnitDefinitions>", describe(doc, node)));
+        }
+        let finite = |attrs: &Attrs, key: &str, default: f64| -> Result<f64, String> {
+            let v = attrs.f64(key)?.unwrap_or(default);
+            if v.is_finite() && (key != "factor" || v != 0.0) {
+                Ok(v)
+            } else {
+                Err(format!("{}: {key}=\"{v}\" must be a finite{} number", describe(doc, attrs.node), if key == "factor" { ", nonzero" } else { "" }))
+            }
+        };
+        let mut base = None;
+        let mut display_units = Vec::new();
+        for child in node.children().filter(|n| is_fmi(*n, ns)) {
+            let c = Attrs { doc, node: child };
+            if child.has_tag_name("BaseUnit") {
+                let mut exponents = [0i32; 8];
+                for (e, key) in exponents.iter_mut().zip(BASE_UNITS) {
+                    *e = c.i32(key)?.unwrap_or(0);
+                }
+                base = Some(Unit::new(exponents, finite(&c, "factor", 1.0)?, finite(&c, "offset", 0.0)?));
+            } else if child.has_tag_name("DisplayUnit") {
+                display_units.push(DisplayUnit {
+                    name: c.required("name")?.to_owned(),
+                    factor: finite(&c, "factor", 1.0)?,
+                    offset: finite(&c, "offset", 0.0)?,
+                });
+            }
+        }
+        units.push(UnitDefinition { name, base, display_units });
+    }
+    Ok(units)
 }
 
 /// `<SimpleType>` name → (base type, unit), for declaredType checks and inherited units.
@@ -652,5 +706,38 @@ mod tests {
             err.contains("<ScalarVariable name=\"u\"> (line 8): causality=\"inpt\" is not one of: parameter, calculatedParameter, input, output, local, independent"),
             "{err}"
         );
+    }
+
+    #[test]
+    fn unit_definitions_as_in_the_standard() {
+        // FMI 2.0, section 2.2.2
+        let xml = XML.replace(
+            "<TypeDefinitions>",
+            r#"<UnitDefinitions>
+    <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
+    <Unit name="rad/s"><BaseUnit s="-1" rad="1"/><DisplayUnit name="deg/s" factor="57.29577951308232"/></Unit>
+    <Unit name="bar"><BaseUnit kg="1" m="-1" s="-2" factor="100000"/></Unit>
+    <Unit name="degC"><BaseUnit K="1" offset="273.15"/><DisplayUnit name="degF" factor="1.8" offset="32"/></Unit>
+    <Unit name="m"/>
+  </UnitDefinitions>
+  <TypeDefinitions>"#,
+        );
+        let md = ModelDescription::parse(&xml).unwrap();
+        assert!(md.warnings.is_empty(), "{:?}", md.warnings);
+        let bar = md.unit_definition("bar").unwrap().base.unwrap();
+        assert_eq!((bar.exponents, bar.factor, bar.offset), ([1, -1, -2, 0, 0, 0, 0, 0], 1e5, 0.0));
+        let deg_c = md.unit_definition("degC").unwrap();
+        assert_eq!(deg_c.base.unwrap().offset, 273.15);
+        assert_eq!(deg_c.display_units[0].name, "degF");
+        assert_eq!((deg_c.display_units[0].factor, deg_c.display_units[0].offset), (1.8, 32.0));
+        assert_eq!(md.unit_definition("m").unwrap().base, None);
+        let units = crate::units::Units::with_definitions(&md.unit_definitions);
+        let c = crate::units::Conversion::between(&units.parse("degF").unwrap(), &units.parse("K").unwrap()).unwrap();
+        assert!((c.apply(212.0) - 373.15).abs() < 1e-9);
+        // malformed: a fractional exponent, a zero factor
+        let bad = xml.replace(r#"kg="1" m="-1""#, r#"kg="1.5" m="-1""#);
+        assert!(ModelDescription::parse(&bad).unwrap_err().contains("kg=\"1.5\" is not a 32-bit integer"));
+        let bad = xml.replace(r#"factor="100000""#, r#"factor="0""#);
+        assert!(ModelDescription::parse(&bad).unwrap_err().contains("factor=\"0\" must be a finite, nonzero number"));
     }
 }

@@ -34,6 +34,13 @@ pub fn nearest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) ->
 
 impl ResolvedRig {
     pub fn new(rig: &Rig, md: &ModelDescription) -> Result<ResolvedRig> {
+        let resolved = ResolvedRig::map(rig, md)?;
+        // the rig file's units must agree with the FMU's (refused otherwise, never ignored)
+        super::RigUnits::new(rig, md)?;
+        Ok(resolved)
+    }
+
+    fn map(rig: &Rig, md: &ModelDescription) -> Result<ResolvedRig> {
         let fail = |message: String| Error::Config { path: rig.path.clone(), line: None, column: None, message };
         let fmu = rig.fmu_path.display();
         let find = |what: &str, channel: &str, variable: &str, causality: Causality| -> Result<&Variable> {

@@ -22,6 +22,7 @@ mod channels;
 mod fill_in;
 mod limits;
 mod skeleton;
+mod units;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -33,6 +34,7 @@ use crate::error::{Error, Result};
 pub use channels::{ResolvedRig, Start, nearest};
 pub use limits::{LimitReport, enforce_limits};
 pub use skeleton::skeleton;
+pub use units::{ChannelUnit, RigUnits, Role, UnitSource, described};
 
 /// How the drive is interpolated over a communication step (DESIGN.md note 1).
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
