@@ -165,6 +165,16 @@ fn time_unit_scale(path: &Path, unit: Option<&str>) -> Result<f64> {
     }
 }
 
+/// `x` to 9 significant digits, trailing zeros dropped: `0.00333333335`, `300`.
+fn short(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let decimals = (8 - x.abs().log10().floor() as i32).max(0) as usize;
+    let text = format!("{x:.decimals$}");
+    if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.').to_owned() } else { text }
+}
+
 /// The sample interval of a time column that is uniform to the precision it was printed
 /// with: each time may differ from the least-squares line `t0 + i·dt` by its printed
 /// resolution plus the column's typical one, or by 1% of a sample, whichever is larger. With `fs`, the column's rate must be
@@ -218,10 +228,11 @@ pub fn check_time_column(path: &Path, time: &[f64], resolution: &[f64], lines: &
             path,
             line(i),
             format!(
-                "time {} is {:.3}% of a sample off the uniform spacing of {dt} s (row {i} of {n}): the time column is \
+                "time {} is {:.3}% of a sample off the uniform spacing of {} s (row {i} of {n}): the time column is \
                  irregular beyond its printed precision (± {:.1e} s) and 1% of a sample",
                 time[i],
                 100.0 * off / dt,
+                short(dt),
                 printed
             ),
         ));
@@ -236,8 +247,9 @@ pub fn check_time_column(path: &Path, time: &[f64], resolution: &[f64], lines: &
                     path,
                     None,
                     format!(
-                        "the time column advances by {dt} s a sample ({} Hz), not at the rig's sample rate {fs} Hz (every {h} s)",
-                        1.0 / dt
+                        "the time column advances by {} s a sample ({} Hz), not at the rig's sample rate {fs} Hz (every {h} s)",
+                        short(dt),
+                        short(1.0 / dt)
                     ),
                 ));
             }
