@@ -234,3 +234,49 @@ def test_truncated_file_is_rejected_by_both_with_a_clear_message(tool, tmp_path)
     result = run(tool, "read", cut, tmp_path / "out.tsv", ok=False)
     assert result.returncode != 0
     assert "cut.rsp" in result.stderr and "truncated data" in result.stderr
+
+
+def test_files_the_runner_commands_write_read_correctly_with_rpc3_file(tmp_path):
+    """`runner target --out t.rsp` (target and t.drive.drv) and the best_drive.drv of `runner
+    iterate`, read with rpc3-file: names, units, dt, and values within half a count of the CSV
+    records the same commands write."""
+    target_dir = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+    runner = pathlib.Path(os.environ.get("RUNNER_BIN", target_dir / "release" / "runner"))
+    fmu = ROOT / "models" / "duffing.fmu"
+    if not fmu.exists():
+        pytest.skip("models/duffing.fmu not built")
+    rig = tmp_path / "duffing.yaml"
+    rig.write_text(
+        f"fmu: {fmu}\nsample_rate: 64\nrecord_length: 512\n"
+        "drive:\n  - { name: drive, variable: drive, unit: m, limits: { peak: 10.0, rate: 200.0 } }\n"
+        "response:\n  - { name: y, variable: y, unit: m }\nparameters:\n  kp: 0.4\n"
+    )
+
+    def cli(*args, codes=(0,)):
+        out = subprocess.run([str(runner), "--quiet", *map(str, args)], capture_output=True, text=True)
+        assert out.returncode in codes, out.stderr
+        return out
+
+    def csv_column(path, index=1):
+        lines = pathlib.Path(path).read_text().splitlines()[1:]
+        return np.array([float(line.split(",")[index]) for line in lines])
+
+    def check(rpc_path, csv_values, name, unit, time_type):
+        theirs, params = rpc3.read(str(rpc_path))
+        assert [(c.name, c.unit, c.dt) for c in theirs] == [(name, unit, 1.0 / 64)]
+        assert params["TIME_TYPE"] == time_type
+        back = np.asarray(theirs[0].data, dtype=np.float64)
+        scale = float(params["SCALE.CHAN_1"])
+        f32 = np.max(np.abs(csv_values)) * F32_EPS
+        assert len(back) == len(csv_values)
+        assert np.max(np.abs(back - csv_values)) <= scale / 2 + f32
+
+    cli("target", "--rig", rig, "--out", tmp_path / "t.csv")
+    cli("target", "--rig", rig, "--out", tmp_path / "t.rsp")
+    check(tmp_path / "t.rsp", csv_column(tmp_path / "t.csv"), "y", "m", "RESPONSE")
+    check(tmp_path / "t.drive.drv", csv_column(tmp_path / "t.drive.csv"), "drive", "m", "DRIVE")
+
+    out = tmp_path / "study"
+    cli("iterate", "--rig", rig, "--target", tmp_path / "t.csv", "--method", "conventional", "--runs", "3",
+        "--out", out, codes=(0, 5))
+    check(out / "best_drive.drv", csv_column(out / "best_drive.csv"), "drive", "m", "DRIVE")
