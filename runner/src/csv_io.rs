@@ -83,10 +83,7 @@ pub fn read_csv(path: &Path) -> Result<CsvFile> {
             ),
         ));
     }
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_reader(bytes.as_slice());
+    let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).comment(Some(b'#')).from_reader(bytes.as_slice());
     let header = reader.headers().map_err(|e| csv_error(path, e))?.clone();
     let mut cells: Vec<(String, Option<String>)> = header.iter().map(split_header).collect();
     if !cells.first().is_some_and(|c| c.0.eq_ignore_ascii_case("time")) {
@@ -189,7 +186,11 @@ pub fn check_time_column(path: &Path, time: &[f64], resolution: &[f64], lines: &
             return Err(config_error(
                 path,
                 line(i),
-                format!("time {} does not advance (the row before has {}): the time column must increase", time[i], time[i - 1]),
+                format!(
+                    "time {} does not advance (the row before has {}): the time column must increase",
+                    time[i],
+                    time[i - 1]
+                ),
             ));
         }
     }
@@ -347,7 +348,9 @@ impl Record {
             text.push('\n');
         }
         let file = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        let mut note = format!("# Units of the columns of {file} (fmpy-style CSV: plain header names), one 'column = unit' a line.\ntime = s\n");
+        let mut note = format!(
+            "# Units of the columns of {file} (fmpy-style CSV: plain header names), one 'column = unit' a line.\ntime = s\n"
+        );
         for (name, unit) in self.names.iter().zip(&self.units) {
             note.push_str(&format!("{name} = {}\n", unit.as_deref().unwrap_or("")));
         }

@@ -70,11 +70,7 @@ pub struct Loaded {
 }
 
 fn missing(path: &Path, what: &str) -> Result<()> {
-    if path.exists() {
-        Ok(())
-    } else {
-        Err(Error::invalid(format!("{what} file {} does not exist", path.display())))
-    }
+    if path.exists() { Ok(()) } else { Err(Error::invalid(format!("{what} file {} does not exist", path.display()))) }
 }
 
 /// Reads a CSV or RPC III time history (by extension) on its own time base.
@@ -116,7 +112,11 @@ fn read_at(path: &Path, role: &str, fs: Option<f64>) -> Result<Loaded> {
             let n = history.len();
             let record = Record {
                 names: history.channels.iter().map(|c| c.name.clone()).collect(),
-                units: history.channels.iter().map(|c| Some(c.unit.trim().to_owned()).filter(|u| !u.is_empty())).collect(),
+                units: history
+                    .channels
+                    .iter()
+                    .map(|c| Some(c.unit.trim().to_owned()).filter(|u| !u.is_empty()))
+                    .collect(),
                 time: (0..n).map(|i| i as f64 * dt).collect(),
                 data: history.channels.into_iter().map(|c| c.data).collect(),
             };

@@ -243,9 +243,9 @@ impl<'a> Units<'a> {
                 // SI = f_u · x_u + o_u and x_d = f_d · x_u + o_d, so SI = (f_u / f_d) · x_d + o_u − f_u o_d / f_d
                 let parent = match d.base {
                     Some(b) => b,
-                    None => Units::table().parse(&d.name).map_err(|e| {
-                        UnitError(format!("display unit '{text}' of the FMU's unit '{}': {e}", d.name))
-                    })?,
+                    None => Units::table()
+                        .parse(&d.name)
+                        .map_err(|e| UnitError(format!("display unit '{text}' of the FMU's unit '{}': {e}", d.name)))?,
                 };
                 if du.factor == 0.0 || !du.factor.is_finite() {
                     return Err(UnitError(format!("display unit '{text}' has factor {}", du.factor)));
@@ -343,11 +343,7 @@ impl Parser<'_, '_> {
         }
         let symbol = &self.text[start..self.at];
         if symbol.is_empty() {
-            return Err(UnitError(format!(
-                "unit '{}': expected a unit name at '{}'",
-                self.text,
-                &self.text[start..]
-            )));
+            return Err(UnitError(format!("unit '{}': expected a unit name at '{}'", self.text, &self.text[start..])));
         }
         let unit = self.units.symbol(symbol)?;
         let exponent = self.exponent()?;
@@ -442,7 +438,11 @@ impl Conversion {
             Scale::Multiply(k) => format!("× {k}"),
             Scale::Divide(k) => format!("÷ {k}"),
         };
-        if self.shift == 0.0 { scale } else { format!("{scale} {} {}", if self.shift < 0.0 { "−" } else { "+" }, self.shift.abs()) }
+        if self.shift == 0.0 {
+            scale
+        } else {
+            format!("{scale} {} {}", if self.shift < 0.0 { "−" } else { "+" }, self.shift.abs())
+        }
     }
 }
 
@@ -463,13 +463,21 @@ mod tests {
     fn standard_definitions() -> Vec<UnitDefinition> {
         let base = |e, factor, offset| Some(Unit::new(e, factor, offset));
         vec![
-            UnitDefinition { name: "N".into(), base: base(dim(1, 1, -2, 0, 0, 0, 0, 0), 1.0, 0.0), display_units: vec![] },
+            UnitDefinition {
+                name: "N".into(),
+                base: base(dim(1, 1, -2, 0, 0, 0, 0, 0), 1.0, 0.0),
+                display_units: vec![],
+            },
             UnitDefinition {
                 name: "rad/s".into(),
                 base: base(dim(0, 0, -1, 0, 0, 0, 0, 1), 1.0, 0.0),
                 display_units: vec![DisplayUnit { name: "deg/s".into(), factor: 57.295_779_513_082_32, offset: 0.0 }],
             },
-            UnitDefinition { name: "bar".into(), base: base(dim(1, -1, -2, 0, 0, 0, 0, 0), 1e5, 0.0), display_units: vec![] },
+            UnitDefinition {
+                name: "bar".into(),
+                base: base(dim(1, -1, -2, 0, 0, 0, 0, 0), 1e5, 0.0),
+                display_units: vec![],
+            },
             UnitDefinition {
                 name: "km/h".into(),
                 base: base(dim(0, 1, -1, 0, 0, 0, 0, 0), 0.277_777_777_777_777_8, 0.0),
@@ -547,7 +555,10 @@ mod tests {
             Units::table().parse("degC/s").unwrap_err().to_string(),
             "unit 'degC/s': 'degC' has an offset (a temperature scale) and cannot be part of a compound unit"
         );
-        assert_eq!(Units::table().parse("furlong").unwrap_err().to_string(), "'furlong' is not a unit the runner knows");
+        assert_eq!(
+            Units::table().parse("furlong").unwrap_err().to_string(),
+            "'furlong' is not a unit the runner knows"
+        );
     }
 
     #[test]

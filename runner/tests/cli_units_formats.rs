@@ -39,7 +39,8 @@ fn drive_m(n: usize, fs: f64) -> Vec<f64> {
     (0..n)
         .map(|i| {
             let t = i as f64 / fs;
-            1.5 * (2.0 * std::f64::consts::PI * 0.7 * t).sin() + 0.5 * (2.0 * std::f64::consts::PI * 2.3 * t + 1.0).sin()
+            1.5 * (2.0 * std::f64::consts::PI * 0.7 * t).sin()
+                + 0.5 * (2.0 * std::f64::consts::PI * 2.3 * t + 1.0).sin()
         })
         .collect()
 }
@@ -53,7 +54,8 @@ fn write_drive(path: &Path, unit: Option<&str>, data: Vec<f64>, fs: f64) {
 
 /// `runner simulate` of `drive` on `rig`; returns (response y, stderr).
 fn simulate(rig: &Path, drive: &Path, out: &Path, extra: &[&str]) -> (Vec<f64>, String) {
-    let mut args: Vec<&dyn AsRef<std::ffi::OsStr>> = vec![&"simulate", &"--rig", &rig, &"--drive", &drive, &"--out", &out];
+    let mut args: Vec<&dyn AsRef<std::ffi::OsStr>> =
+        vec![&"simulate", &"--rig", &rig, &"--drive", &drive, &"--out", &out];
     args.extend(extra.iter().map(|a| a as &dyn AsRef<std::ffi::OsStr>));
     let output = runner(&args);
     let stderr = text(&output.stderr);
@@ -92,7 +94,8 @@ fn drives_in_mm_inches_or_without_a_unit_are_converted_to_the_rigs_metres() {
     write_drive(&mm, Some("mm"), x.iter().map(|v| v * 1000.0).collect(), 64.0);
     let (y_mm, stderr) = simulate(&rig, &mm, &dir.path().join("y_mm.csv"), &[]);
     assert!(max_diff(&y_mm, &y_m) <= 1e-12, "mm drive: {}", max_diff(&y_mm, &y_m));
-    let note = format!("note: {}: column 'drive' converted from mm to m (÷ 1000), the drive channel's unit", mm.display());
+    let note =
+        format!("note: {}: column 'drive' converted from mm to m (÷ 1000), the drive channel's unit", mm.display());
     assert!(stderr.contains(&note), "{stderr}");
     assert!(!stderr.contains("clipped"), "a mm drive must not be clipped as if it were metres: {stderr}");
 
@@ -109,7 +112,8 @@ fn drives_in_mm_inches_or_without_a_unit_are_converted_to_the_rigs_metres() {
     let note = format!("note: {}: column 'drive' has no unit; taken as the drive channel's unit 'm'", bare.display());
     assert!(stderr.contains(&note), "{stderr}");
     // --quiet keeps notes off
-    let out = runner(&[&"--quiet", &"simulate", &"--rig", &rig, &"--drive", &bare, &"--out", &dir.path().join("q.csv")]);
+    let out =
+        runner(&[&"--quiet", &"simulate", &"--rig", &rig, &"--drive", &bare, &"--out", &dir.path().join("q.csv")]);
     assert!(text(&out.stderr).is_empty(), "{}", text(&out.stderr));
 
     // the response file carries the channel's unit
@@ -199,7 +203,8 @@ fn simulate_and_target_read_and_write_rpc3_by_extension() {
     // a 32-bit drive file in mm, as a controller might hold it: converted, and the response
     // is the CSV one to float rounding; out as 16-bit .rsp, to its quantisation
     let drv = d.join("drive_mm.drv");
-    let history = TimeHistory::new(1.0 / 64.0, vec![Channel::new("drive", "mm", x.iter().map(|v| v * 1e3).collect())]).unwrap();
+    let history =
+        TimeHistory::new(1.0 / 64.0, vec![Channel::new("drive", "mm", x.iter().map(|v| v * 1e3).collect())]).unwrap();
     runner::rpc3::write(
         &drv,
         &history,
@@ -228,7 +233,10 @@ fn simulate_and_target_read_and_write_rpc3_by_extension() {
     for (rpc, csv, name) in [("t.rsp", "t.csv", "y"), ("t.drive.drv", "t.drive.csv", "drive")] {
         let stored = runner::rpc3::read(d.join(rpc)).unwrap();
         let want = Record::read(&d.join(csv)).unwrap();
-        assert_eq!((stored.len(), stored.channels[0].name.as_str(), stored.channels[0].unit.as_str()), (256, name, "m"));
+        assert_eq!(
+            (stored.len(), stored.channels[0].name.as_str(), stored.channels[0].unit.as_str()),
+            (256, name, "m")
+        );
         let half_count = 0.5 * peak(&want.data[0]) / f64::from(runner::rpc3::INT_FULL_SCALE);
         assert!(max_diff(&stored.channels[0].data, &want.data[0]) <= half_count * (1.0 + 1e-9), "{rpc}");
     }
@@ -318,7 +326,9 @@ fn time_columns_printed_to_their_precision_are_accepted_and_irregular_ones_refus
     }
     // one time 3% of a sample off: refused naming its line
     let irregular = d.join("irregular.csv");
-    write_printed(&irregular, 300, 64.0, 0.0, |t| if (t * 64.0 - 150.0).abs() < 1e-9 { format!("{:.6}", t + 0.03 / 64.0) } else { format!("{t:.6}") });
+    write_printed(&irregular, 300, 64.0, 0.0, |t| {
+        if (t * 64.0 - 150.0).abs() < 1e-9 { format!("{:.6}", t + 0.03 / 64.0) } else { format!("{t:.6}") }
+    });
     let err = fail(runner(&[&"simulate", &"--rig", &rig64, &"--drive", &irregular, &"--out", &d.join("o.csv")]));
     let want = format!("{}:152: time 2.344219 is ", irregular.display());
     assert!(err.contains(&want) && err.contains("irregular beyond its printed precision"), "{err}");
@@ -340,7 +350,8 @@ fn fmpy_style_csv_has_plain_names_and_a_units_side_note_the_runner_reads_back() 
     let drive = d.join("drive.csv");
     write_drive(&drive, Some("mm"), drive_m(128, 64.0).iter().map(|v| v * 1e3).collect(), 64.0);
     let out = d.join("y.csv");
-    let stdout = succeed(runner(&[&"simulate", &"--rig", &rig, &"--drive", &drive, &"--out", &out, &"--csv-style", &"fmpy"]));
+    let stdout =
+        succeed(runner(&[&"simulate", &"--rig", &rig, &"--drive", &drive, &"--out", &out, &"--csv-style", &"fmpy"]));
     assert!(stdout.contains("(fmpy-style CSV, units in"), "{stdout}");
     let text = std::fs::read_to_string(&out).unwrap();
     assert!(text.starts_with("time,y\n0e0,0e0\n"), "{text}");

@@ -33,7 +33,8 @@ pub enum CsvStyleArg {
 
 impl OutputFormat {
     pub fn options(&self) -> record_io::WriteOptions {
-        let data_type = if self.float { crate::rpc3::DataType::FloatingPoint } else { crate::rpc3::DataType::ShortInteger };
+        let data_type =
+            if self.float { crate::rpc3::DataType::FloatingPoint } else { crate::rpc3::DataType::ShortInteger };
         record_io::WriteOptions {
             csv: match self.csv_style {
                 CsvStyleArg::Units => record_io::CsvStyle::Units,

@@ -6,13 +6,13 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 
 use super::Mode;
-use super::args::{beside, parse_band, parse_degree, parse_window, read_record};
+use super::args::{find_drive_beside, parse_band, parse_degree, parse_window, read_record_with};
 use super::exit::outcome_code;
 use super::progress::StudyBar;
 use crate::error::{Error, Result};
 use crate::ident::DegreeChoice;
 use crate::iterate::Channels;
-use crate::rig::Rig;
+use crate::rig::{Rig, RigUnits};
 use crate::signal::Band;
 use crate::simulate::FmuSystem;
 use crate::study::{
@@ -160,9 +160,9 @@ fn same_file(a: &Path, b: &Path) -> bool {
     matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
 }
 
-/// The record's columns of `channels`, in their order.
-fn read_channels(path: &Path, what: &str, rig: &Rig, channels: &[&str]) -> Result<Channels> {
-    read_record(path, what, rig)?.columns(path, channels)
+/// The record's columns of `channels`, in their order and the rig's units.
+fn read_channels(path: &Path, what: &str, rig: &Rig, units: &RigUnits, channels: &[&str]) -> Result<Channels> {
+    read_record_with(path, what, rig, units)?.columns(path, channels)
 }
 
 /// Plans the study, executes it, prints its tables; returns the exit code of its outcome
@@ -182,10 +182,11 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<i32> {
     check_resume(&args.out, args.resume, "--resume")?;
     let responses: Vec<&str> = rig.config.response.iter().map(|c| c.name.as_str()).collect();
     let drives: Vec<&str> = rig.config.drive.iter().map(|c| c.name.as_str()).collect();
-    let target = read_channels(&args.target, "target", &rig, &responses)?;
-    let drive_path = beside(&args.target, ".drive.csv");
-    let target_drive = match args.frf_rms {
-        None if drive_path.exists() => Some(read_channels(&drive_path, "target drive", &rig, &drives)?),
+    let units = RigUnits::new(&rig, system.fmu().description())?;
+    let target = read_channels(&args.target, "target", &rig, &units, &responses)?;
+    let drive_path = find_drive_beside(&args.target);
+    let target_drive = match (args.frf_rms, &drive_path) {
+        (None, Some(path)) => Some(read_channels(path, "target drive", &rig, &units, &drives)?),
         _ => None,
     };
     let plan = plan(
@@ -194,7 +195,7 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<i32> {
             rig: &rig,
             hold: system.hold(),
             target: &target,
-            target_drive: target_drive.as_deref().map(|d| (d, drive_path.display().to_string())),
+            target_drive: target_drive.as_deref().zip(drive_path.map(|p| p.display().to_string())),
         },
         Spelling::Cli,
     )?;

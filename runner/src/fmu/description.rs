@@ -391,9 +391,14 @@ fn check_model_identifier(id: &str, warnings: &mut Vec<String>) -> Result<(), St
 /// kg, m, s, A, K, mol, cd, rad; `factor`, default 1, nonzero; `offset`, default 0) and its
 /// `<DisplayUnit>`s. A malformed one is refused naming the element and line, since a wrong unit
 /// would convert drive files wrongly.
-fn unit_definitions(doc: &Document, definitions: Option<Node>, ns: Option<&str>) -> Result<Vec<UnitDefinition>, String> {
+fn unit_definitions(
+    doc: &Document,
+    definitions: Option<Node>,
+    ns: Option<&str>,
+) -> Result<Vec<UnitDefinition>, String> {
     let mut units: Vec<UnitDefinition> = Vec::new();
-    for node in definitions.into_iter().flat_map(|d| d.children()).filter(|n| is_fmi(*n, ns) && n.has_tag_name("Unit")) {
+    for node in definitions.into_iter().flat_map(|d| d.children()).filter(|n| is_fmi(*n, ns) && n.has_tag_name("Unit"))
+    {
         let a = Attrs { doc, node };
         let name = a.required("name")?.to_owned();
         if units.iter().any(|u| u.name == name) {
@@ -404,7 +409,11 @@ fn unit_definitions(doc: &Document, definitions: Option<Node>, ns: Option<&str>)
             if v.is_finite() && (key != "factor" || v != 0.0) {
                 Ok(v)
             } else {
-                Err(format!("{}: {key}=\"{v}\" must be a finite{} number", describe(doc, attrs.node), if key == "factor" { ", nonzero" } else { "" }))
+                Err(format!(
+                    "{}: {key}=\"{v}\" must be a finite{} number",
+                    describe(doc, attrs.node),
+                    if key == "factor" { ", nonzero" } else { "" }
+                ))
             }
         };
         let mut base = None;

@@ -15,11 +15,12 @@ use crate::error::{Error, Result};
 use crate::ident::DegreeChoice;
 use crate::iterate::mimo::SysidStructure;
 use crate::iterate::{Executor, IterationOutcome, RunRecord};
+use crate::record_io::{self, WriteOptions, channel_record};
+use crate::rig::RigUnits;
 use crate::rig::StartValue;
-use crate::rpc3::{self, WriteOptions, WriteReport};
+use crate::rpc3::WriteReport;
 use crate::simulate::FmuSystem;
 use crate::system::RunMode;
-use crate::time_history::{Channel, TimeHistory};
 
 /// The best drive's file name in the output directory.
 pub const BEST_DRIVE_DRV: &str = "best_drive.drv";
@@ -117,16 +118,13 @@ pub fn execute(system: &mut FmuSystem, run: &StudyRun, progress: &mut dyn StudyP
     let rig = system.rig().clone();
     let drv = run.out_dir.join(BEST_DRIVE_DRV);
     let best_drive = if outcome.improved() {
-        let channels = rig
-            .config
-            .drive
-            .iter()
-            .zip(&outcome.best_drive)
-            .map(|(c, data)| Channel::new(&c.name, c.unit.clone().unwrap_or_default(), data.clone()))
-            .collect();
-        let written =
-            rpc3::write(&drv, &TimeHistory::new(1.0 / rig.config.sample_rate, channels)?, &WriteOptions::default())?;
-        Some((drv, written))
+        let units = RigUnits::new(&rig, system.fmu().description())?;
+        let names: Vec<&str> = rig.config.drive.iter().map(|c| c.name.as_str()).collect();
+        let record = channel_record(&names, &units, rig.config.sample_rate, outcome.best_drive.clone());
+        let written = record_io::write(&drv, &record, &WriteOptions::default())?;
+        let report =
+            written.rpc3.ok_or_else(|| Error::Numeric(format!("{} was not written as RPC III", drv.display())))?;
+        Some((drv, report))
     } else {
         remove_stale(&drv)?;
         None
