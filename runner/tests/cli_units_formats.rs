@@ -273,7 +273,7 @@ fn simulate_of_the_best_drive_drv_reproduces_the_recorded_best_response() {
     let best = (1..errors.len()).min_by(|a, b| errors[*a].total_cmp(&errors[*b])).unwrap();
     let recorded = out.join(format!("response_{best:03}.csv"));
     let (h, mut c) = read_columns(&recorded).unwrap();
-    let recorded = column(&recorded, &h, &mut c, "response").unwrap();
+    let recorded = column(&recorded, &h, &mut c, "y").unwrap();
 
     let periodic = ["--mode", "periodic", "--lead-in", "2"];
     // the CSV best drive reproduces it exactly, the 16-bit .drv to its quantisation

@@ -212,15 +212,14 @@ fn multichannel_mistakes_are_errors_naming_the_channel_or_type() {
             "let d = rig(RIG); let f = measure_frf(d, #{}).frf; let t = simulate(r, x); iterate(r, t, conventional(f))",
             &["one-channel Frf", "FrfMatrix"],
         ),
-        ("let d = rig(RIG); inverse(measure_frf(d, #{}).frf)", &["inverse: G = Sxy Syy⁺ needs an FrfMatrix"]),
         (
             "conventional(measure_frf(r, #{}).frf, #{ cutof: 1e-4 })",
             &["unknown option 'cutof'", "did you mean 'cutoff'?"],
         ),
         ("measure_frf(r, #{ mass: 500.0 })", &["option 'mass' applies to one-channel rigs"]),
         (
-            "identify(r, measure_frf(r, #{}).frf, x, #{ model: \"tanh\" })",
-            &["option 'model' applies to one-channel rigs"],
+            "identify(r, measure_frf(r, #{}).frf, x, #{ model: \"tanh\", coupling: \"full\" })",
+            &["option 'coupling' does not apply with 'model'"],
         ),
         (
             "identify(r, measure_frf(r, #{}).frf, x, #{ rate_of: \"y_middle\" })",

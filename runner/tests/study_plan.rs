@@ -85,3 +85,43 @@ fn cli_and_rhai_run_one_plan_on_the_two_actuator_rig() {
         &["convergence.csv", "drive_001.csv", "drive_003.csv", "response_003.csv"],
     );
 }
+
+/// The building blocks and the whole study agree: on the Duffing rig `iterate(r, target,
+/// inverse(measure_frf(r, ...).frf))` (1/H2 of the one-channel spectra) and `study(r, target,
+/// #{ method: "inverse" })` (the 1 × 1 FRF matrix's Sxy Syy⁺) give the same errors to 1e-9
+/// relative (the two FRF measurements differ in FFT arithmetic only).
+#[test]
+fn rhai_inverse_on_one_channel_equals_the_studys() {
+    if !built("duffing") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let script = dir.path().join("inverse.rhai");
+    std::fs::write(
+        &script,
+        format!(
+            "let r = rig({:?});
+             let drive = band_noise(r, #{{ rms: 1.0, seed: 1 }});
+             let target = simulate(r, drive, #{{ mode: \"periodic\", lead_in: 2 }});
+             let f = measure_frf(r, #{{ rms: 1.0, seed: 1000 }});
+             let a = iterate(r, target, inverse(f.frf), #{{ band: [0.1, 5.0], runs: 4, tol: 0.0, dir: \"blocks\" }});
+             let b = study(r, target, #{{ method: \"inverse\", target_drive: drive, runs: 4, tol: 0.0, dir: \"study\" }});
+             print(`blocks=${{a.errors}}`);
+             print(`study=${{b.errors}}`);",
+            models().join("duffing.yaml")
+        ),
+    )
+    .unwrap();
+    let stdout = succeed(runner(&[&"run", &script, &"--out", &dir.path().join("out")]));
+    let errors = |key: &str| -> Vec<f64> {
+        let line = stdout.lines().find(|l| l.starts_with(key)).unwrap_or_else(|| panic!("{stdout}"));
+        line[key.len()..].trim_matches(|c| c == '[' || c == ']').split(',').map(|v| v.trim().parse().unwrap()).collect()
+    };
+    let (a, b) = (errors("blocks="), errors("study="));
+    println!("inverse: blocks {a:?}, study {b:?}");
+    assert_eq!(a.len(), 5);
+    assert!(a[4] < 200.0, "{a:?}");
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x - y).abs() <= 1e-9 * x, "{a:?} vs {b:?}");
+    }
+}

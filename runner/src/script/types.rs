@@ -112,6 +112,8 @@ pub enum StrategyHandle {
     Conventional(FrfHandle),
     Broyden(FrfHandle),
     Sysid(FrfHandle, NonlinearityHandle),
+    /// 1/H2 of the measured spectra, the one-channel G = Sxy Syy⁺.
+    Inverse(FrfHandle),
     Mimo(MimoStrategyHandle),
 }
 
@@ -142,6 +144,7 @@ impl StrategyHandle {
             StrategyHandle::Conventional(_) => "conventional",
             StrategyHandle::Broyden(_) => "broyden",
             StrategyHandle::Sysid(..) => "sysid",
+            StrategyHandle::Inverse(_) => "inverse",
             StrategyHandle::Mimo(MimoStrategyHandle::Conventional(..)) => "conventional",
             StrategyHandle::Mimo(MimoStrategyHandle::Broyden(..)) => "broyden",
             StrategyHandle::Mimo(MimoStrategyHandle::Sysid(..)) => "sysid",

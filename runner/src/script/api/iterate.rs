@@ -13,12 +13,13 @@ use crate::circulant_block::BlockCirculant;
 use crate::error::{Error, Result};
 use crate::iterate::{
     Broyden, ChannelNames, Column, Conventional, GainPolicy, IterationConfig, IterationOutcome, StopReason, Strategy,
-    SystemIdentification, iterate, resume,
+    SystemIdentification, iterate, one_by_one, resume,
 };
 use crate::script::context::Context;
 use crate::script::options::{MODE_KEYS, NOISE_KEYS, Options, keys};
 use crate::script::types::{MimoQ, MimoStrategyHandle, NonlinearityHandle, RigHandle, Signal, StrategyHandle};
 use crate::signal::Band;
+use num_complex::Complex64;
 
 /// The strategy of `handle` for `n`-sample records and the number of bins its pseudo-inverse
 /// regularised.
@@ -41,6 +42,25 @@ fn build(handle: &StrategyHandle, n: usize, fs: f64) -> Result<(Box<dyn Strategy
             ),
             0,
         ),
+        StrategyHandle::Inverse(f) => {
+            let frf = &f.raw;
+            if frf.frame_len != n {
+                return Err(Error::invalid(format!(
+                    "the inverse strategy uses the measured bins: the FRF has frames of {} samples, the target {n} \
+                     (measure it with n: {n})",
+                    frf.frame_len
+                )));
+            }
+            // G = Syx*/Syy (1/H2) at the excited bins, zero elsewhere (every update is band-limited).
+            let excited = frf.band.map(|b| b.bins(frf.frame_len, frf.fs));
+            let g: Vec<Complex64> = (0..frf.n_bins())
+                .map(|l| match &excited {
+                    Some(bins) if bins.contains(&l) && frf.syy[l] > 0.0 => frf.sxy[l].conj() / frf.syy[l],
+                    _ => Complex64::default(),
+                })
+                .collect();
+            (Box::new(Conventional::from_inverse_bins(&one_by_one(&g), n)?), 0)
+        }
         StrategyHandle::Mimo(MimoStrategyHandle::Conventional(f, p)) => {
             let s = Conventional::new(&f.model.eval_bins(n, fs), n, *p)?;
             let w = s.warnings().len();

@@ -18,6 +18,10 @@ fn settings(handle: &StrategyHandle) -> Settings {
     let mut s = Settings::default();
     match handle {
         StrategyHandle::Conventional(f) | StrategyHandle::Broyden(f) => frf(&mut s, f),
+        // 1/H2 uses the measured spectra, not a fit.
+        StrategyHandle::Inverse(f) => {
+            s.set("frf_frames", f.raw.frames).set("frf_measured", debug_sha256(&*f.raw));
+        }
         StrategyHandle::Sysid(f, nl) => {
             // Sysid models the plant without the hold: C̃ comes from the unheld fit.
             s.set("frf_frames", f.raw.frames)

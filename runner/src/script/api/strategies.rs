@@ -62,16 +62,9 @@ pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
     engine.register_fn("sysid", |f: FrfMatrixHandle, nl: MimoNonlinearityHandle| {
         StrategyHandle::Mimo(MimoStrategyHandle::Sysid(f, nl))
     });
+    // On one channel: 1/H2 of the measured spectra.
+    engine.register_fn("inverse", |f: FrfHandle| StrategyHandle::Inverse(f));
     // Mixed one-channel and matrix arguments: errors that say which is which.
-    let c = ctx.clone();
-    engine.register_fn("inverse", move |_: FrfHandle| {
-        call(&c, || -> Result<StrategyHandle> {
-            Err(Error::invalid(
-                "inverse: G = Sxy Syy⁺ needs an FrfMatrix (measure_frf on a rig with several channels); on a \
-                 one-channel rig use conventional(frf)",
-            ))
-        })
-    });
     let c = ctx.clone();
     engine.register_fn("sysid", move |_: FrfHandle, _: MimoNonlinearityHandle| {
         call(&c, || -> Result<StrategyHandle> {
