@@ -35,6 +35,10 @@ pub fn write_svg(path: &Path, title: &str, series: &[ConvergenceSeries]) -> Resu
         .x_desc("run")
         .y_desc("error |y_D - y| / |y_D| [%]")
         .x_labels(runs + 1)
+        // Runs are counted: 0, 1, 2, never 0.0 or 1.5.
+        .x_label_formatter(&|x| {
+            if (x - x.round()).abs() < 1e-6 { format!("{}", x.round() as i64) } else { String::new() }
+        })
         .draw()
         .map_err(|e| plot_error(path, e))?;
     for (i, s) in series.iter().enumerate() {
@@ -55,8 +59,10 @@ pub fn write_svg(path: &Path, title: &str, series: &[ConvergenceSeries]) -> Resu
             .draw_series(points.into_iter().map(|p| Circle::new(p, 3, color.filled())))
             .map_err(|e| plot_error(path, e))?;
     }
+    // Lower left stays clear: every iteration starts at 100% at run 0.
     chart
         .configure_series_labels()
+        .position(SeriesLabelPosition::LowerLeft)
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
         .draw()
