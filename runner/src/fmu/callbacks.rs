@@ -91,7 +91,9 @@ impl LogSink {
     /// Marks the end of one FMI call: what is logged from now on belongs to the next.
     #[inline]
     pub fn end_call(&self) {
-        self.calls.fetch_add(1, Ordering::Relaxed);
+        // Only the instance's own thread advances the count (the logger callback reads it), so a
+        // load and a store do what a read-modify-write would, without its locked instruction.
+        self.calls.store(self.calls.load(Ordering::Relaxed).wrapping_add(1), Ordering::Relaxed);
     }
 
     fn push(&self, message: LogMessage) {

@@ -89,12 +89,18 @@ impl Instance {
     /// Turns a call's status into a result, quoting what the FMU logged during the call.
     #[inline]
     fn check(&mut self, function: &str, status: ffi::Status) -> Result<()> {
+        // The per-step path: fmi2OK costs a compare and the end-of-call mark, nothing else.
+        if status == ffi::OK {
+            self.sink.end_call();
+            return Ok(());
+        }
         let result = self.check_status(function, status);
         self.sink.end_call();
         result
     }
 
-    #[inline]
+    #[cold]
+    #[inline(never)]
     fn check_status(&mut self, function: &str, status: ffi::Status) -> Result<()> {
         match status {
             ffi::OK => Ok(()),
