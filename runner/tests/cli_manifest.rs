@@ -127,3 +127,67 @@ fn a_multichannel_resume_with_another_method_or_fit_is_refused() {
     exits(iterate(&rig, &target, &out, &with(&["--runs", "3", "--resume"])), 5);
     assert_eq!(cli_support::convergence(&out).len(), 4, "runs 0–3");
 }
+
+/// Every file of `dir`, name and bytes.
+fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| {
+            let e = e.unwrap();
+            (e.file_name().to_string_lossy().into_owned(), std::fs::read(e.path()).unwrap())
+        })
+        .collect();
+    files.sort();
+    files
+}
+
+/// Output directories lose nothing: another study in a used directory is refused, naming what
+/// differs and the files there, and the first study's files are byte-identical afterwards; a
+/// directory with a user's file and no manifest is refused; the same study started again
+/// removes its own earlier records (no drive_004 left from a longer run); a target inside
+/// --out under a name the study writes is refused before anything is written.
+#[test]
+fn a_used_output_directory_is_refused_unless_it_holds_the_same_study() {
+    if !built("duffing") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let rig = duffing_copy(dir.path(), "0.4");
+    let target = dir.path().join("target.csv");
+    succeed(runner(&[&"target", &"--rig", &rig, &"--seed", &"1", &"--out", &target]));
+    let out = dir.path().join("study");
+    exits(iterate(&rig, &target, &out, &["--method", "sysid", "--tol", "0", "--runs", "5"]), 5);
+    let before = snapshot(&out);
+    assert!(before.iter().any(|(n, _)| n == "drive_005.csv"));
+
+    assert_fails(
+        &iterate(&rig, &target, &out, &["--method", "conventional"]),
+        1,
+        &["holds another study", "method differs", "says sysid, this study is conventional", "drive_001.csv"],
+    );
+    assert_eq!(snapshot(&out), before, "the refused study changed the first one's files");
+
+    let mine = dir.path().join("mine");
+    std::fs::create_dir(&mine).unwrap();
+    std::fs::write(mine.join("notes.txt"), "rig log").unwrap();
+    assert_fails(
+        &iterate(&rig, &target, &mine, &["--method", "sysid"]),
+        1,
+        &["is not empty and holds no study manifest", "notes.txt"],
+    );
+    assert_eq!(std::fs::read_to_string(mine.join("notes.txt")).unwrap(), "rig log");
+
+    exits(iterate(&rig, &target, &out, &["--method", "sysid", "--tol", "0", "--runs", "3"]), 5);
+    let names: Vec<String> = snapshot(&out).into_iter().map(|(n, _)| n).collect();
+    assert!(names.contains(&"drive_003.csv".to_owned()) && !names.contains(&"drive_004.csv".to_owned()), "{names:?}");
+
+    let inside = out.join("response_002.csv");
+    std::fs::copy(&target, &inside).unwrap();
+    let kept = std::fs::read(&inside).unwrap();
+    assert_fails(
+        &iterate(&rig, &inside, &out, &["--method", "sysid"]),
+        1,
+        &["is a file the study writes into --out", "copy it elsewhere first"],
+    );
+    assert_eq!(std::fs::read(&inside).unwrap(), kept);
+}

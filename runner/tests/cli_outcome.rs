@@ -59,7 +59,9 @@ fn the_exit_code_tells_converged_runs_used_up_diverged_and_refused_apart() {
     );
 
     // Conventional at k' = 0.4, λ = 0.5 (paper Fig. 4): 127.6, 130.0, 127.2, 134.7, 148.7, 171.4%.
-    // Into the same directory: the sysid study's best drive must not survive as this one's.
+    // (Another study may not reuse the sysid study's directory: tests/cli_manifest.rs.)
+    let out = dir.path().join("conventional");
+    let best = |f: &str| out.join(f).exists();
     let stdout = outcome(
         iterate(&rig, &target, &out, &["--method", "conventional"]),
         exit::DIVERGED,
@@ -80,7 +82,7 @@ fn the_exit_code_tells_converged_runs_used_up_diverged_and_refused_apart() {
         iterate(
             &rig,
             &target,
-            &out,
+            &dir.path().join("broyden"),
             &["--method", "broyden", "--runs", "15", "--tol", "0", "--divergence-runs", "100"],
         ),
         exit::DRIVE_REFUSED,

@@ -18,6 +18,7 @@ use crate::simulate::FmuSystem;
 use crate::study::{
     IdentExcitation, IdentKind, Method, PlanInputs, RecordKind, Spelling, StudyOptions, StudyResult, StudyRun,
     check_options, check_resume, coefficient_rows, convergence_rows, execute, gain_policy_text, plan, text_table,
+    written_by_a_study,
 };
 use crate::system::RunMode;
 
@@ -156,8 +157,19 @@ impl IterateArgs {
     }
 }
 
-fn same_file(a: &Path, b: &Path) -> bool {
-    matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
+/// A target inside `--out` under a name the study writes there (`target.csv`, `response_003.csv`)
+/// would be overwritten or removed: refused before anything is read or written.
+fn refuse_input_in_out(target: &Path, out: &Path) -> Result<()> {
+    let (Ok(file), Ok(dir)) = (target.canonicalize(), out.canonicalize()) else { return Ok(()) };
+    let name = file.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    if file.parent() == Some(dir.as_path()) && written_by_a_study(&name) {
+        return Err(Error::invalid(format!(
+            "--target {} is a file the study writes into --out {} ({name}); copy it elsewhere first",
+            target.display(),
+            out.display()
+        )));
+    }
+    Ok(())
 }
 
 /// The record's columns of `channels`, in their order and the rig's units.
@@ -170,13 +182,7 @@ fn read_channels(path: &Path, what: &str, rig: &Rig, units: &RigUnits, channels:
 pub fn run(args: &IterateArgs, quiet: bool) -> Result<i32> {
     let mut system = FmuSystem::from_rig_file(&args.rig)?;
     let rig = system.rig().clone();
-    if same_file(&args.target, &args.out.join("target.csv")) {
-        return Err(Error::invalid(format!(
-            "--target {} is the record {} writes into --out; copy it elsewhere first",
-            args.target.display(),
-            "target.csv"
-        )));
-    }
+    refuse_input_in_out(&args.target, &args.out)?;
     let options = args.options();
     check_options(&options, &rig, Spelling::Cli)?;
     check_resume(&args.out, args.resume, "--resume")?;

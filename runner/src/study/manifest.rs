@@ -310,12 +310,89 @@ impl Manifest {
         let path = dir.join(MANIFEST_FILE);
         if resume {
             self.check(&path, flag)?;
+        } else {
+            self.check_fresh(dir, flag)?;
         }
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
         let text = serde_yaml::to_string(self).map_err(|e| Error::invalid(format!("{}: {e}", path.display())))?;
         let header = "# The study in this directory, written by runner before its first run; a resume must match it\n\
                       # (only runs, tolerance, divergence_runs and the paths may change).\n";
         write_atomic(&path, format!("{header}{text}").as_bytes())
+    }
+
+    /// A study starts afresh only in a new or empty directory, or in one holding the same study
+    /// (its manifest matches but for [`MAY_CHANGE`]), whose earlier records are then removed so
+    /// none is left behind; another study's directory, or one with files but no manifest, is
+    /// refused with what is there, and nothing is written.
+    fn check_fresh(&self, dir: &Path, flag: &str) -> Result<()> {
+        let entries = match std::fs::read_dir(dir) {
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+            Err(e) => return Err(Error::io(dir, e)),
+            Ok(entries) => entries,
+        };
+        let mut names: Vec<String> = entries
+            .map(|e| e.map(|e| e.file_name().to_string_lossy().into_owned()).map_err(|e| Error::io(dir, e)))
+            .collect::<Result<_>>()?;
+        if names.is_empty() {
+            return Ok(());
+        }
+        names.sort();
+        let listed = |names: &[String]| {
+            let shown: Vec<&str> = names.iter().take(8).map(String::as_str).collect();
+            let more = if names.len() > 8 { format!(", and {} more", names.len() - 8) } else { String::new() };
+            format!("{} file{}: {}{more}", names.len(), if names.len() == 1 { "" } else { "s" }, shown.join(", "))
+        };
+        let path = dir.join(MANIFEST_FILE);
+        if !path.exists() {
+            return Err(Error::invalid(format!(
+                "{} is not empty and holds no study manifest ({}); a study writes into a new or empty directory, \
+                 or one holding the same study: give another output directory",
+                dir.display(),
+                listed(&names)
+            )));
+        }
+        let differences = self.differences(&path)?;
+        if !differences.is_empty() {
+            let mut text: Vec<String> = differences
+                .iter()
+                .take(3)
+                .map(|d| {
+                    format!("{} differs ({} says {}, this study is {})", d.field, MANIFEST_FILE, d.stored, d.current)
+                })
+                .collect();
+            if differences.len() > 3 {
+                text.push(format!("{} more differences", differences.len() - 3));
+            }
+            return Err(Error::invalid(format!(
+                "{} holds another study ({}; {}): give a new or empty output directory ({flag} continues only \
+                 the same study)",
+                dir.display(),
+                text.join("; "),
+                listed(&names)
+            )));
+        }
+        // The same study from its start: its earlier records go, so none outlives this run.
+        for name in names.iter().filter(|n| written_by_a_study(n)) {
+            let file = dir.join(name);
+            std::fs::remove_file(&file).map_err(|e| Error::io(&file, e))?;
+        }
+        Ok(())
+    }
+
+    /// The stored manifest's fields that differ from this one's, but for [`MAY_CHANGE`].
+    fn differences(&self, path: &Path) -> Result<Vec<Difference>> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let stored: Value = serde_yaml::from_str(&text).map_err(|e| Error::Config {
+            path: path.to_path_buf(),
+            line: e.location().map(|l| l.line()),
+            column: e.location().map(|l| l.column()),
+            message: format!("not a study manifest: {e}"),
+        })?;
+        let current = serde_yaml::to_value(self).map_err(|e| Error::invalid(format!("{}: {e}", path.display())))?;
+        let mut differences = Vec::new();
+        compare("", &stored, &current, &mut differences);
+        differences.retain(|d| !MAY_CHANGE.contains(&d.field.as_str()));
+        Ok(differences)
     }
 
     fn check(&self, path: &Path, flag: &str) -> Result<()> {
@@ -364,6 +441,20 @@ impl Manifest {
             .collect();
         Err(Error::invalid(format!("{flag}: {}", text.join("; "))))
     }
+}
+
+/// Whether a file name is one a study writes into its directory (records, best drive,
+/// figures, report), and so may be removed when the same study starts again.
+pub fn written_by_a_study(name: &str) -> bool {
+    let numbered = |prefix: &str| {
+        name.strip_prefix(prefix)
+            .and_then(|rest| rest.strip_suffix(".csv"))
+            .is_some_and(|n| n.len() >= 3 && n.bytes().all(|b| b.is_ascii_digit()))
+    };
+    numbered("drive_")
+        || numbered("response_")
+        || matches!(name, "convergence.csv" | "best_drive.csv" | "best_drive.drv" | "target.csv" | "report.html")
+        || (name.ends_with(".svg") && !name.contains('/'))
 }
 
 /// One field whose stored and current values differ, both rendered.

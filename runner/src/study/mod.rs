@@ -25,7 +25,9 @@ mod target;
 
 pub use duffing::DuffingLinear;
 pub use execute::{BEST_DRIVE_DRV, Silent, StudyProgress, StudyResult, StudyRun, check_resume, execute};
-pub use manifest::{MANIFEST_FILE, MAY_CHANGE, Manifest, Settings, StudyInputs, debug_sha256, study_manifest};
+pub use manifest::{
+    MANIFEST_FILE, MAY_CHANGE, Manifest, Settings, StudyInputs, debug_sha256, study_manifest, written_by_a_study,
+};
 pub use mass::{mass_hint, mass_parameter, rig_mass};
 pub use method::Method;
 pub use plan::{IdentKind, PlanInputs, RecordKind, Spelling, StudyOptions, StudyPlan, check_options, plan, pooled_rms};
