@@ -60,10 +60,13 @@ fn frf_on_the_linear_rig_recovers_fn_and_zeta_and_writes_csv_and_svg() {
     let mut lines = table.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "frequency_hz,raw_magnitude,raw_phase_deg,smoothed_magnitude,smoothed_phase_deg,coherence"
+        "frequency_hz,raw_magnitude,raw_phase_deg,smoothed_magnitude,smoothed_phase_deg,coherence,excited"
     );
     let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
     assert_eq!(rows.len(), 1024);
+    // The default band 0.1–5 Hz drives bins 4..=160 (1/32 Hz apart); the rest are marked.
+    let excited: Vec<f64> = rows.iter().map(|r| r[6]).collect();
+    assert!(excited[2] == 0.0 && excited[3] == 1.0 && excited[159] == 1.0 && excited[160] == 0.0, "{excited:?}");
     // bin 32 is 1 Hz, the resonance: |H| = 1/(2ζ) = 5 (times the hold's sinc², 0.9992).
     assert_eq!(rows[31][0], 1.0);
     assert!((rows[31][1] - 5.0 * 0.9992).abs() < 0.01, "{:?}", rows[31]);
