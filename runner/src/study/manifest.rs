@@ -396,28 +396,15 @@ impl Manifest {
     }
 
     fn check(&self, path: &Path, flag: &str) -> Result<()> {
-        let dir = path.parent().unwrap_or(Path::new("."));
-        let text = match std::fs::read_to_string(path) {
-            Ok(t) => t,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-                return Err(Error::invalid(format!(
-                    "{flag}: {} holds run records but no {MANIFEST_FILE} (written by a runner before study manifests), \
-                     so its settings cannot be checked against this study; run it afresh without {flag}",
-                    dir.display()
-                )));
-            }
-            Err(e) => return Err(Error::io(path, e)),
-        };
-        let stored: Value = serde_yaml::from_str(&text).map_err(|e| Error::Config {
-            path: path.to_path_buf(),
-            line: e.location().map(|l| l.line()),
-            column: e.location().map(|l| l.column()),
-            message: format!("not a study manifest: {e}"),
-        })?;
-        let current = serde_yaml::to_value(self).map_err(|e| Error::invalid(format!("{}: {e}", path.display())))?;
-        let mut differences = Vec::new();
-        compare("", &stored, &current, &mut differences);
-        differences.retain(|d| !MAY_CHANGE.contains(&d.field.as_str()));
+        if !path.exists() {
+            let dir = path.parent().unwrap_or(Path::new("."));
+            return Err(Error::invalid(format!(
+                "{flag}: {} holds run records but no {MANIFEST_FILE} (written by a runner before study manifests), \
+                 so its settings cannot be checked against this study; run it afresh without {flag}",
+                dir.display()
+            )));
+        }
+        let mut differences = self.differences(path)?;
         // A vendor's fixed binary behind the same model description (same GUID) may replace a
         // crashing one: the records before the crash stay valid (README, "Isolation").
         if !differences.iter().any(|d| d.field == "fmu.guid")
