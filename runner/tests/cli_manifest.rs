@@ -72,10 +72,11 @@ fn a_resume_of_another_study_is_refused_by_field_and_the_same_study_resumes_exac
     }
     let other_target = dir.path().join("other.csv");
     succeed(runner(&[&"target", &"--rig", &rig, &"--seed", &"2", &"--out", &other_target]));
+    // its own band (the default follows the target: 0.09–5 Hz here) differs first
     assert_fails(
         &iterate(&rig, &other_target, &cut, &with(&["--runs", "6", "--resume"])),
         1,
-        &["--resume: target.sha256 differs: ", &shown],
+        &["--resume: band differs: ", "says [0.1, 5.0], this study is [0.09, 5.0]", "target.sha256 differs: ", &shown],
     );
     assert_eq!(read(&cut, "convergence.csv"), before, "a refused resume leaves the records alone");
 

@@ -102,8 +102,20 @@ fn an_fmu_failure_mid_iteration_exits_3_with_the_best_drive_so_far() {
     let target = dir.path().join("target.csv");
     succeed(runner(&[&"target", &"--rig", &rig, &"--seed", &"1", &"--rms", &"0.35", &"--out", &target]));
     let out = dir.path().join("soft");
-    let options =
-        ["--method", "conventional", "--gain", "1.8", "--frf-rms", "0.05", "--tol", "0", "--divergence-runs", "100"];
+    let options = [
+        "--method",
+        "conventional",
+        "--gain",
+        "1.8",
+        "--frf-rms",
+        "0.05",
+        "--tol",
+        "0",
+        "--divergence-runs",
+        "100",
+        "--band",
+        "0.1:5",
+    ];
     outcome(
         iterate(&rig, &target, &out, &[&options[..], &["--runs", "30"]].concat()),
         exit::FMU_FAILED,

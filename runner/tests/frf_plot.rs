@@ -15,11 +15,19 @@ fn svg_has_raw_smoothed_and_analytic_series_and_csv_has_every_bin() {
 
     let svg_path = dir.path().join("frf.svg");
     let analytic: &dyn Fn(f64) -> Complex64 = &h_lin;
-    write_svg(&svg_path, &frf, Some(&model), Some(analytic)).unwrap();
+    write_svg(&svg_path, &frf, Some(&model), Some(analytic), (Some("m"), Some("m"))).unwrap();
     let svg = std::fs::read_to_string(&svg_path).unwrap();
     assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
-    for text in [RAW_LABEL, SMOOTHED_LABEL, ANALYTIC_LABEL, "FRF magnitude", "FRF phase", "coherence", "frequency [Hz]"]
-    {
+    for text in [
+        RAW_LABEL,
+        SMOOTHED_LABEL,
+        ANALYTIC_LABEL,
+        "FRF magnitude",
+        "FRF phase",
+        "coherence",
+        "frequency [Hz]",
+        "|H| [m/m]",
+    ] {
         assert!(svg.contains(&text.replace('&', "&amp;")), "SVG lacks '{text}'");
     }
     // Raw H1 is one solid blue polyline per panel (magnitude, phase; coherence too); the
@@ -30,7 +38,7 @@ fn svg_has_raw_smoothed_and_analytic_series_and_csv_has_every_bin() {
     assert!(strokes("#FF0000", 2) > 50, "smoothed dashes: {}", strokes("#FF0000", 2));
     assert!(strokes("#000000", 2) > 50, "analytic dashes: {}", strokes("#000000", 2));
     let raw_only = dir.path().join("raw.svg");
-    write_svg(&raw_only, &frf, None, None).unwrap();
+    write_svg(&raw_only, &frf, None, None, (None, None)).unwrap();
     let svg_raw = std::fs::read_to_string(&raw_only).unwrap();
     assert!(svg_raw.contains(RAW_LABEL) && !svg_raw.contains(SMOOTHED_LABEL) && !svg_raw.contains(ANALYTIC_LABEL));
     assert!(svg_raw.len() < svg.len());
@@ -45,6 +53,7 @@ fn svg_has_raw_smoothed_and_analytic_series_and_csv_has_every_bin() {
     assert!((at_1hz[1] - frf.h1()[32].norm()).abs() < 1e-12 && (at_1hz[3] - model.eval(1.0).norm()).abs() < 1e-12);
     assert!(at_1hz[5] > 0.99 && at_1hz[5] <= 1.0);
 
-    let bad = write_svg(&dir.path().join("no/such/dir/frf.svg"), &frf, None, None).unwrap_err().to_string();
+    let bad =
+        write_svg(&dir.path().join("no/such/dir/frf.svg"), &frf, None, None, (None, None)).unwrap_err().to_string();
     assert!(bad.contains("no/such/dir/frf.svg"), "{bad}");
 }

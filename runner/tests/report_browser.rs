@@ -63,6 +63,7 @@ fn report_renders_in_a_real_browser_with_every_figure() {
         "nonlinearity",
         &[scatter::ScatterSet { label: "full record", y: &y, residual: &r }],
         Some(("fit", &|v: f64| 0.4 * v * v * v)),
+        ("y [m]", "x - C~ y [m]"),
     )
     .unwrap();
     let target: Vec<f64> = (0..640).map(|i| (i as f64 * 0.1).sin()).collect();

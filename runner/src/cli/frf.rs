@@ -1,6 +1,6 @@
 //! `runner frf`: measure a rig's FRF, smooth it, write the table and the plot.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 
@@ -8,13 +8,14 @@ use super::args::{checked_band, parse_band, positive};
 use super::progress::spinner;
 use crate::circulant_block::PseudoInverse;
 use crate::error::{Error, Result};
-use crate::frf::{FitConfig, FrfConfig, FrfMode, fit_rational, measure, write_csv};
+use crate::frf::{FitConfig, FrfConfig, FrfMatrix, FrfMode, fit_rational, measure, write_csv};
 use crate::plot::frf::write_svg;
+use crate::rig::RigUnits;
 use crate::signal::{Band, MeasurementNoise, RandomSpec};
 use crate::simulate::FmuSystem;
 use crate::study::{
-    DuffingLinear, ReportChannel, frf_fit_rows, ill_conditioned_raw_bins, mass_hint, measure_frf_matrix, rig_mass,
-    text_table, write_frf_matrix_csv, write_frf_matrix_svg,
+    DuffingLinear, ReportChannel, frf_fit_rows, ill_conditioned_raw_bins, mass_hint, measure_frf_matrix, provenance,
+    rig_mass, text_table, write_frf_matrix_csv, write_frf_matrix_svg,
 };
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -62,9 +63,15 @@ pub struct FrfArgs {
     /// FRF table to write (CSV); the plot goes beside it with extension .svg. On a rig with
     /// several channels: the FRF matrix table (|H| and phase per entry, multiple coherence per
     /// output, condition number) and the FRF-matrix figure (|H_ij| raw and fitted per entry,
-    /// coherence, condition number, bins the pseudo-inverse would regularise marked).
+    /// coherence, condition number, bins the pseudo-inverse would regularise marked). The
+    /// spectra go beside it as `<stem>.frf.json`, for `runner iterate --frf`.
     #[arg(long)]
     out: PathBuf,
+}
+
+/// The spectra file beside the table: `frf.csv` → `frf.frf.json`.
+fn spectra_path(out: &Path) -> PathBuf {
+    out.with_extension("frf.json")
 }
 
 pub fn run(args: &FrfArgs, quiet: bool) -> Result<()> {
@@ -97,14 +104,26 @@ pub fn run(args: &FrfArgs, quiet: bool) -> Result<()> {
     let frf = measure(&mut system, &cfg);
     progress.finish_and_clear();
     let frf = frf?;
+    let spectra = spectra_path(&args.out);
+    let matrix = FrfMatrix::from_single(&frf).ok_or_else(|| Error::invalid("the FRF has no band"))?;
+    let measurement = format!(
+        "{} {:?} frames of {frame_len} samples, seed {}{}",
+        args.frames,
+        args.mode,
+        args.seed,
+        args.noise.map(|z| format!(", measurement noise {z} seed {}", args.noise_seed)).unwrap_or_default()
+    );
+    let units = RigUnits::new(&rig, system.fmu().description())?;
+    matrix.write_spectra(&spectra, &provenance(&system, &units, args.rms, measurement))?;
     let model = fit_rational(&frf, &FitConfig::default())?;
     write_csv(&args.out, &frf, Some(&model))?;
     let svg = args.out.with_extension("svg");
     let md = system.fmu().description();
     let linear = DuffingLinear::of_rig(&rig, md);
+    let units = (rig.config.response[0].unit.as_deref(), rig.config.drive[0].unit.as_deref());
     match linear {
-        Some(lin) => write_svg(&svg, &frf, Some(&model), Some(&lin.sampled_frf(rig.config.sample_rate)))?,
-        None => write_svg(&svg, &frf, Some(&model), None)?,
+        Some(lin) => write_svg(&svg, &frf, Some(&model), Some(&lin.sampled_frf(rig.config.sample_rate)), units)?,
+        None => write_svg(&svg, &frf, Some(&model), None, units)?,
     }
     if quiet {
         return Ok(());
@@ -120,7 +139,7 @@ pub fn run(args: &FrfArgs, quiet: bool) -> Result<()> {
         band.hi,
         args.noise.map(|n| format!(", noise {n}")).unwrap_or_default()
     );
-    println!("wrote {} and {}", args.out.display(), svg.display());
+    println!("wrote {}, {} and {} (iterate --frf reuses it)", args.out.display(), svg.display(), spectra.display());
     let mass = rig_mass(&rig, md);
     let (header, rows) = frf_fit_rows(&model, mass);
     print!("{}", text_table(&header, &rows));
@@ -168,6 +187,15 @@ fn run_matrix(args: &FrfArgs, system: &mut FmuSystem, band: Band, frame_len: usi
     progress.finish_and_clear();
     let frf = frf?;
     write_frf_matrix_csv(&args.out, &frf, &inputs, &outputs)?;
+    let spectra = spectra_path(&args.out);
+    let measurement = format!(
+        "{} periodic-noise frames of {frame_len} samples (2 lead-in periods), seed {} (drive c: stream c){}",
+        args.frames,
+        args.seed,
+        args.noise.map(|z| format!(", measurement noise {z} seed {}", args.noise_seed)).unwrap_or_default()
+    );
+    let units = RigUnits::new(&rig, system.fmu().description())?;
+    frf.write_spectra(&spectra, &provenance(system, &units, args.rms, measurement))?;
     let fit =
         frf.fit_rational(&FitConfig { num_order: args.fit_num, den_order: args.fit_den, ..FitConfig::default() })?;
     let marked = ill_conditioned_raw_bins(&frf, PseudoInverse::default());
@@ -204,6 +232,6 @@ fn run_matrix(args: &FrfArgs, system: &mut FmuSystem, band: Band, frame_len: usi
          from 100) would regularise or warn about",
         marked.len()
     );
-    println!("wrote {} and {}", args.out.display(), svg.display());
+    println!("wrote {}, {} and {} (iterate --frf reuses it)", args.out.display(), svg.display(), spectra.display());
     Ok(())
 }

@@ -17,8 +17,8 @@ use crate::signal::Band;
 use crate::simulate::FmuSystem;
 use crate::study::{
     IdentExcitation, IdentKind, Method, PlanInputs, RecordKind, Spelling, StudyOptions, StudyResult, StudyRun,
-    check_options, check_resume, coefficient_rows, convergence_rows, execute, gain_policy_text, plan, text_table,
-    written_by_a_study,
+    band_text, check_options, check_resume, coefficient_rows, convergence_rows, execute, gain_policy_text, plan,
+    read_kept_frf, text_table, written_by_a_study,
 };
 use crate::system::RunMode;
 
@@ -60,9 +60,10 @@ pub struct IterateArgs {
     /// Continue from the last completed run recorded in --out.
     #[arg(long)]
     resume: bool,
-    /// The target's band LO:HI in Hz: FRF excitation and fit, drive band.
-    #[arg(long, default_value = "0.1:5", value_parser = parse_band)]
-    band: Band,
+    /// The drive band LO:HI in Hz: FRF excitation and fit, drive band [default: the band
+    /// holding 99.9% of the target's power, rounded outwards to one significant digit].
+    #[arg(long, value_parser = parse_band)]
+    band: Option<Band>,
     /// FRF drive rms for conventional and Broyden [default: the rms of the drive beside the
     /// target (<stem>.drive.csv), else the target's rms]; sysid always uses --sysid-frf-rms.
     #[arg(long)]
@@ -70,8 +71,9 @@ pub struct IterateArgs {
     /// The low-amplitude FRF level of sysid [default: 0.1; MIMO: 0.1 × the full level].
     #[arg(long)]
     sysid_frf_rms: Option<f64>,
-    #[arg(long, default_value_t = 10)]
-    frf_frames: usize,
+    /// FRF frames averaged [default: 10].
+    #[arg(long)]
+    frf_frames: Option<usize>,
     /// Numerator order of the rational fit smoothing every FRF entry [default: the
     /// denominator's less one: 1 on a one-channel rig (the paper's), 3 on two responses].
     #[arg(long)]
@@ -79,8 +81,14 @@ pub struct IterateArgs {
     /// Denominator order of that fit [default: 2 × the response channels].
     #[arg(long)]
     fit_den: Option<usize>,
-    #[arg(long, default_value_t = 1000)]
-    frf_seed: u64,
+    /// Seed of the FRF excitation (drive c: stream c) [default: 1000].
+    #[arg(long)]
+    frf_seed: Option<u64>,
+    /// An FRF spectra file written by `runner frf` (`<stem>.frf.json`) or kept by a study
+    /// (`frf_spectra.json`), reused instead of measuring: it must come from this rig's FMU, channels
+    /// and sample rate and cover the drive band (for sysid, measure it at the low level).
+    #[arg(long, value_name = "FILE")]
+    frf: Option<PathBuf>,
     /// Identification excitation for sysid [default: sine; MIMO: random]. On a rig with several
     /// drives, sine drives every channel at the same frequency, channel c at phase c·180°/drives.
     #[arg(long, value_enum)]
@@ -153,6 +161,7 @@ impl IterateArgs {
             ident_record: self.ident_record,
             degree: self.degree,
             sysid_rate_of: self.sysid_rate_of.clone(),
+            frf_file: self.frf.clone(),
         }
     }
 }
@@ -190,6 +199,7 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<i32> {
     let drives: Vec<&str> = rig.config.drive.iter().map(|c| c.name.as_str()).collect();
     let units = RigUnits::new(&rig, system.fmu().description())?;
     let target = read_channels(&args.target, "target", &rig, &units, &responses)?;
+    let kept_frf = args.frf.as_deref().map(|p| read_kept_frf(p, "--frf", &system, &units)).transpose()?;
     let drive_path = find_drive_beside(&args.target);
     let target_drive = match (args.frf_rms, &drive_path) {
         (None, Some(path)) => Some(read_channels(path, "target drive", &rig, &units, &drives)?),
@@ -202,6 +212,7 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<i32> {
             hold: system.hold(),
             target: &target,
             target_drive: target_drive.as_deref().zip(drive_path.map(|p| p.display().to_string())),
+            kept_frf,
         },
         Spelling::Cli,
     )?;
@@ -220,7 +231,7 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<i32> {
         &mut bar,
     );
     bar.finish();
-    let StudyResult { built, outcome, best_drive, report } = result?;
+    let StudyResult { built, outcome, best_drive, report, .. } = result?;
     let code = outcome_code(&outcome.stop);
     if quiet {
         return Ok(code);
@@ -228,6 +239,7 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<i32> {
     let drive_names: Vec<String> = drives.iter().map(|&d| d.to_owned()).collect();
     let response_names: Vec<String> = responses.iter().map(|&r| r.to_owned()).collect();
     let n = target[0].len();
+    println!("drive band {}, {}", band_text(plan.setup.band), plan.band_source);
     if !built.ill_conditioned.is_empty() {
         eprintln!("warning: the pseudo-inverse regularised {} ill-conditioned bins", built.ill_conditioned.len());
     }

@@ -64,4 +64,8 @@ impl StudyProgress for StudyBar {
         let true_error = record.true_error.map(|t| format!(", true {:.4}%", 100.0 * t)).unwrap_or_default();
         self.bar.set_message(format!("error {:.4}%{true_error}", 100.0 * record.error));
     }
+    fn warn(&mut self, message: &str) {
+        // warnings show even with --quiet (as the runner's other warnings do)
+        self.bar.suspend(|| eprintln!("warning: {message}"));
+    }
 }

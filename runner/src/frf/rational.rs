@@ -127,6 +127,25 @@ impl RationalModel {
         (0..=n / 2).map(|l| self.eval(l as f64 * fs / n as f64)).collect()
     }
 
+    /// The roots of the denominator in rad/s: the eigenvalues of its companion matrix (in the
+    /// scaled variable, where the coefficients are O(1), then scaled back).
+    pub fn poles(&self) -> Vec<Complex64> {
+        let n = self.den.len() - 1;
+        if n == 0 {
+            return Vec::new();
+        }
+        let companion = nalgebra::DMatrix::from_fn(n, n, |i, j| {
+            if i == 0 {
+                -self.den[n - 1 - j]
+            } else if i == j + 1 {
+                1.0
+            } else {
+                0.0
+            }
+        });
+        companion.complex_eigenvalues().iter().map(|p| p * self.omega_ref).collect()
+    }
+
     /// H(0).
     pub fn static_gain(&self) -> f64 {
         self.num[0] / self.den[0]
@@ -192,5 +211,11 @@ mod tests {
         assert!((so.natural_frequency_hz - (k / m).sqrt() / (2.0 * PI)).abs() < 1e-12);
         assert!((so.damping_ratio - c / (2.0 * (k * m).sqrt())).abs() < 1e-12);
         assert!(scaled.mass_spring_damper(-1.0).is_err());
+        // poles of m s² + c s + k: −c/2m ± j√(k/m − (c/2m)²)
+        let (sigma, wd) = (c / (2.0 * m), (k / m - (c / (2.0 * m)).powi(2)).sqrt());
+        let mut poles = scaled.poles();
+        poles.sort_by(|a, b| a.im.total_cmp(&b.im));
+        assert!((poles[0] - Complex64::new(-sigma, -wd)).norm() < 1e-9 * wd, "{poles:?}");
+        assert!((poles[1] - Complex64::new(-sigma, wd)).norm() < 1e-9 * wd, "{poles:?}");
     }
 }

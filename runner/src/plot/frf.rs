@@ -6,6 +6,7 @@ use std::path::Path;
 use num_complex::Complex64;
 use plotters::prelude::*;
 
+use super::ratio_unit;
 use crate::error::{Error, Result};
 use crate::frf::{Frf, RationalModel};
 
@@ -19,11 +20,13 @@ const SMOOTH_POINTS: usize = 400;
 /// Writes the plot over the FRF's excitation band (all bins above DC when it has none).
 /// `analytic` is the reference FRF, e.g. [`crate::frf::sampled_mass_spring_damper`] for the
 /// bundled Duffing rig.
+/// `units` are the response's and the drive's, for the magnitude axis (`|H| [m/m]`).
 pub fn write_svg(
     path: &Path,
     frf: &Frf,
     model: Option<&RationalModel>,
     analytic: Option<&dyn Fn(f64) -> Complex64>,
+    units: (Option<&str>, Option<&str>),
 ) -> Result<()> {
     let plot_err = |e: &dyn std::fmt::Display| Error::io(path, std::io::Error::other(format!("SVG plot: {e}")));
     let bins = match frf.band {
@@ -63,7 +66,12 @@ pub fn write_svg(
             (lo / 1.5..hi * 1.5).log_scale().with_key_points(decade_ticks(&(lo / 1.5..hi * 1.5))),
         )
         .map_err(|e| plot_err(&e))?;
-    chart.configure_mesh().x_desc("frequency [Hz]").y_desc("|H|").draw().map_err(|e| plot_err(&e))?;
+    chart
+        .configure_mesh()
+        .x_desc("frequency [Hz]")
+        .y_desc(format!("|H|{}", ratio_unit(units.0, units.1)))
+        .draw()
+        .map_err(|e| plot_err(&e))?;
     let styles = series_styles(smoothed.is_some(), reference.is_some());
     for (series, (label, color, dashed)) in all.iter().zip(&styles) {
         draw_line(&mut chart, series.iter().map(|p| (p.0, p.1.norm())), *color, *dashed, label)

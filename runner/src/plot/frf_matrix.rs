@@ -8,7 +8,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::frf::{RAW_LABEL, decade_ticks, draw_line};
-use super::{PALETTE, plot_error};
+use super::{PALETTE, plot_error, ratio_unit};
 use crate::error::{Error, Result};
 use crate::frf::{FrfMatrix, RationalMatrix};
 
@@ -35,17 +35,6 @@ pub struct FrfMatrixPlot<'a> {
     pub fit: Option<&'a RationalMatrix>,
     /// Bins (of the FRF's frame length) the pseudo-inverse regularised or warned about.
     pub marked_bins: &'a [usize],
-}
-
-/// `[out/in]` from the channel units, parenthesised where a unit is itself a ratio.
-fn ratio_unit(out: Option<&str>, input: Option<&str>) -> String {
-    let wrap = |u: &str| if u.contains('/') { format!("({u})") } else { u.to_owned() };
-    match (out, input) {
-        (Some(o), Some(i)) => format!(" [{}/{}]", wrap(o), wrap(i)),
-        (Some(o), None) => format!(" [{o}]"),
-        (None, Some(i)) => format!(" [1/{}]", wrap(i)),
-        (None, None) => String::new(),
-    }
 }
 
 /// Log-axis ticks: 1-2-5 per decade over up to three decades, powers of ten (at most about

@@ -34,3 +34,14 @@ pub(crate) fn finite_range(values: impl Iterator<Item = f64>) -> Option<(f64, f6
     let pad = if hi > lo { 0.05 * (hi - lo) } else { lo.abs().max(1.0) * 0.1 };
     Some((lo - pad, hi + pad))
 }
+
+/// `[out/in]` from the channel units, parenthesised where a unit is itself a ratio.
+pub(crate) fn ratio_unit(out: Option<&str>, input: Option<&str>) -> String {
+    let wrap = |u: &str| if u.contains('/') { format!("({u})") } else { u.to_owned() };
+    match (out, input) {
+        (Some(o), Some(i)) => format!(" [{}/{}]", wrap(o), wrap(i)),
+        (Some(o), None) => format!(" [{o}]"),
+        (None, Some(i)) => format!(" [1/{}]", wrap(i)),
+        (None, None) => String::new(),
+    }
+}

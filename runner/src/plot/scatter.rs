@@ -15,12 +15,14 @@ pub struct ScatterSet<'a> {
     pub residual: &'a [f64],
 }
 
-/// `fitted` maps y to the fitted q(y); it is drawn over the span of the data.
+/// `fitted` maps y to the fitted q(y); it is drawn over the span of the data. `axes` label the
+/// response (horizontal) and the residual (vertical), with units where known.
 pub fn write_svg(
     path: &Path,
     title: &str,
     sets: &[ScatterSet],
     fitted: Option<(&str, &dyn Fn(f64) -> f64)>,
+    axes: (&str, &str),
 ) -> Result<()> {
     if sets.iter().all(|s| s.y.is_empty()) {
         return Err(Error::invalid("nonlinearity plot: no points"));
@@ -47,7 +49,7 @@ pub fn write_svg(
         .y_label_area_size(60)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|e| plot_error(path, e))?;
-    chart.configure_mesh().x_desc("y").y_desc("x - C~ y").draw().map_err(|e| plot_error(path, e))?;
+    chart.configure_mesh().x_desc(axes.0).y_desc(axes.1).draw().map_err(|e| plot_error(path, e))?;
     for (i, s) in sets.iter().enumerate() {
         let color = PALETTE[(i + 1) % PALETTE.len()];
         chart

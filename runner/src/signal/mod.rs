@@ -2,17 +2,21 @@
 
 mod band;
 mod measurement_noise;
+mod power_band;
 mod random;
 mod rng;
 mod sine;
 mod window;
+mod wrap;
 
 pub use band::Band;
 pub use measurement_noise::{MeasurementNoise, NoiseSource};
+pub use power_band::PowerSpectrum;
 pub use random::{PeriodicNoise, RandomSpec, Spectrum};
 pub use rng::{SignalRng, signal_rng};
 pub use sine::{Sweep, sine, swept_sine};
 pub use window::{Window, hann};
+pub use wrap::wrap_mismatch;
 
 /// Root-mean-square value of a record (0 for an empty one).
 pub fn rms(x: &[f64]) -> f64 {

@@ -5,13 +5,16 @@
 use std::path::{Path, PathBuf};
 
 use super::duffing::DuffingLinear;
+use super::kept::{FRF_SPECTRA, IDENT_RESPONSE, provenance, read_kept, write_kept};
 use super::manifest::{Settings, StudyInputs, study_manifest};
 use super::mass::rig_mass;
 use super::method::Method;
 use super::plan::{StudyPlan, pooled_rms};
 use super::report::{ReportChannel, StudyReport, gain_policy_text, write_study_report};
-use super::setup::{BuiltStrategy, build_strategy};
+use super::setup::{BuiltStrategy, build_from, measure};
+use super::target_checks::band_text;
 use crate::error::{Error, Result};
+use crate::frf::unphysical;
 use crate::ident::DegreeChoice;
 use crate::iterate::mimo::SysidStructure;
 use crate::iterate::{Executor, IterationOutcome, RunRecord};
@@ -49,6 +52,9 @@ pub trait StudyProgress {
     fn measured(&mut self);
     /// A run completed (replayed runs on resume included).
     fn run(&mut self, record: &RunRecord);
+    /// Something the user must know that does not stop the study (the plan's and the fit's
+    /// warnings, in the order found).
+    fn warn(&mut self, message: &str);
 }
 
 /// A study that shows nothing.
@@ -58,6 +64,7 @@ impl StudyProgress for Silent {
     fn measuring(&mut self, _: &str) {}
     fn measured(&mut self) {}
     fn run(&mut self, _: &RunRecord) {}
+    fn warn(&mut self, _: &str) {}
 }
 
 /// What a study produced.
@@ -67,6 +74,8 @@ pub struct StudyResult {
     /// The best drive as RPC III with its quantisation, when a run beat the zero drive.
     pub best_drive: Option<(PathBuf, WriteReport)>,
     pub report: PathBuf,
+    /// Every warning the study gave (also in the report).
+    pub warnings: Vec<String>,
 }
 
 /// A resume needs the records of a study in `out_dir` (callers check before reading inputs).
@@ -88,7 +97,9 @@ pub fn execute(system: &mut FmuSystem, run: &StudyRun, progress: &mut dyn StudyP
     let n = run.target.first().map_or(0, Vec::len);
     let mut config = plan.config.clone();
     config.out_dir = Some(run.out_dir.to_path_buf());
-    let manifest = study_manifest(StudyInputs {
+    let units = RigUnits::new(system.rig(), system.fmu().description())?;
+    let kept = if run.resume { read_kept(run.out_dir, system, &units, setup)? } else { (None, None) };
+    let mut manifest = study_manifest(StudyInputs {
         system,
         target: run.target,
         target_source: run.target_source.clone(),
@@ -96,29 +107,64 @@ pub fn execute(system: &mut FmuSystem, run: &StudyRun, progress: &mut dyn StudyP
         config: &config,
         settings: Settings::of_setup(setup),
     })?;
+    if kept.0.is_some() {
+        manifest.reused.push(format!("the FRF kept in {FRF_SPECTRA}"));
+    }
+    if kept.1.is_some() {
+        manifest.reused.push(format!("the identification response kept in {IDENT_RESPONSE}"));
+    }
     manifest.begin(run.out_dir, run.resume, run.resume_option)?;
+    let mut warnings = plan.warnings.clone();
+    warnings.iter().for_each(|w| progress.warn(w));
 
     let (n_in, n_out) = (system.rig().config.drive.len(), system.rig().config.response.len());
-    progress.measuring(&match setup.method {
-        Method::Sysid if n_in * n_out == 1 => "measuring the low-amplitude FRF and identifying the nonlinearity".into(),
-        Method::Sysid => {
-            format!("measuring the low-amplitude {n_out} × {n_in} FRF matrix and identifying the nonlinearity")
-        }
-        _ if n_in * n_out == 1 => "measuring the FRF".into(),
-        _ => format!("measuring the {n_out} × {n_in} FRF matrix"),
-    });
-    let built = build_strategy(system, n, setup);
+    let given_frf = setup.frf_file.as_ref().map(|k| (*k.frf).clone()).or(kept.0);
+    let frf_what = match (&given_frf, setup.method, n_in * n_out) {
+        (Some(_), ..) => None,
+        (None, Method::Sysid, 1) => Some("the low-amplitude FRF".to_owned()),
+        (None, Method::Sysid, _) => Some(format!("the low-amplitude {n_out} × {n_in} FRF matrix")),
+        (None, _, 1) => Some("the FRF".to_owned()),
+        (None, ..) => Some(format!("the {n_out} × {n_in} FRF matrix")),
+    };
+    let ident_what = (setup.method == Method::Sysid && kept.1.is_none()).then_some("identifying the nonlinearity");
+    let what = match (frf_what, ident_what) {
+        (Some(f), Some(i)) => format!("measuring {f} and {i}"),
+        (Some(f), None) => format!("measuring {f}"),
+        (None, Some(i)) => i.to_owned(),
+        (None, None) => "fitting the kept measurements".to_owned(),
+    };
+    progress.measuring(&what);
+    let measured = measure(system, n, setup, (given_frf, kept.1));
     progress.measured();
-    let mut built = built?;
+    let mut built = build_from(measured?, n, system.rig().config.sample_rate, setup)?;
+    let own_frf = setup.frf_file.is_none().then(|| {
+        let measurement = format!(
+            "{} periodic-noise frames of {n} samples (2 lead-in periods), seed {} (drive c: stream c){}",
+            setup.frf_frames,
+            setup.frf_seed,
+            setup.noise.map(|z| format!(", measurement noise {} seed {}", z.level, z.seed)).unwrap_or_default()
+        );
+        provenance(system, &units, setup.frf_rms, measurement)
+    });
+    write_kept(run.out_dir, system.rig(), &units, &built, own_frf.as_ref())?;
+    let rig = system.rig().clone();
+    if let Some(fit) = &built.fit {
+        for (i, response) in rig.config.response.iter().enumerate() {
+            for (j, drive) in rig.config.drive.iter().enumerate() {
+                for w in unphysical(fit.entry(i, j), setup.band, &format!("{}/{}", response.name, drive.name)) {
+                    progress.warn(&w);
+                    warnings.push(w);
+                }
+            }
+        }
+    }
 
     let mut on_run = |r: &RunRecord| progress.run(r);
     let executor = Executor::new(system, run.target, built.strategy.as_mut(), &config)?.with_progress(&mut on_run);
     let outcome = if run.resume { executor.resume() } else { executor.run() }?;
 
-    let rig = system.rig().clone();
     let drv = run.out_dir.join(BEST_DRIVE_DRV);
     let best_drive = if outcome.improved() {
-        let units = RigUnits::new(&rig, system.fmu().description())?;
         let names: Vec<&str> = rig.config.drive.iter().map(|c| c.name.as_str()).collect();
         let record = channel_record(&names, &units, rig.config.sample_rate, outcome.best_drive.clone());
         let written = record_io::write(&drv, &record, &WriteOptions::default())?;
@@ -147,7 +193,7 @@ pub fn execute(system: &mut FmuSystem, run: &StudyRun, progress: &mut dyn StudyP
         run.out_dir,
         &StudyReport {
             title: &format!("Drive iteration: {} on {}", setup.method.name(), rig.path.display()),
-            configuration: configuration(system, run, &built),
+            configuration: configuration(system, run, &built, &warnings),
             outcome: &outcome,
             drives: &drives,
             responses: &responses,
@@ -162,7 +208,7 @@ pub fn execute(system: &mut FmuSystem, run: &StudyRun, progress: &mut dyn StudyP
             fmu_guid: &md.guid,
         },
     )?;
-    Ok(StudyResult { built, outcome, best_drive, report })
+    Ok(StudyResult { built, outcome, best_drive, report, warnings })
 }
 
 /// Removes a best drive an earlier run of this study left: this one has none.
@@ -181,7 +227,12 @@ fn mode_text(mode: RunMode) -> String {
 }
 
 /// The report's configuration table, in words and units.
-fn configuration(system: &FmuSystem, run: &StudyRun, built: &BuiltStrategy) -> Vec<(String, String)> {
+fn configuration(
+    system: &FmuSystem,
+    run: &StudyRun,
+    built: &BuiltStrategy,
+    warnings: &[String],
+) -> Vec<(String, String)> {
     let rig = system.rig();
     let md = system.fmu().description();
     let plan = run.plan;
@@ -214,7 +265,7 @@ fn configuration(system: &FmuSystem, run: &StudyRun, built: &BuiltStrategy) -> V
         ),
         ("target".to_owned(), format!("{} ({n} samples, rms {:.4e})", run.target_source, pooled_rms(run.target))),
         ("mode".to_owned(), mode_text(setup.mode)),
-        ("band".to_owned(), format!("{}–{} Hz", setup.band.lo, setup.band.hi)),
+        ("band".to_owned(), format!("{}, {}", band_text(setup.band), plan.band_source)),
         ("method".to_owned(), format!("{} ({})", setup.method.name(), gain_policy_text(plan.config.gain_policy))),
         ("gain λ".to_owned(), plan.config.gain.to_string()),
         (
@@ -273,5 +324,6 @@ fn configuration(system: &FmuSystem, run: &StudyRun, built: &BuiltStrategy) -> V
             ),
         ));
     }
+    c.extend(warnings.iter().map(|w| ("warning".to_owned(), w.clone())));
     c
 }

@@ -38,7 +38,8 @@ pub const MANIFEST_FILE: &str = "manifest.yaml";
 
 /// Fields a resume may change (see the module documentation); the manifest is rewritten with
 /// the new values.
-pub const MAY_CHANGE: [&str; 6] = ["runs", "tolerance", "divergence_runs", "rig.path", "fmu.path", "target.path"];
+pub const MAY_CHANGE: [&str; 8] =
+    ["runs", "tolerance", "divergence_runs", "rig.path", "fmu.path", "target.path", "strategy.frf.path", "reused"];
 
 /// The method's own settings, in the order they are written: the FRF the strategy is built
 /// from, the identification, the pseudo-inverse. Only settings that change the records belong
@@ -56,7 +57,13 @@ impl Settings {
     /// The settings `build_strategy` resolves from `setup`.
     pub fn of_setup(setup: &StudySetup) -> Settings {
         let mut s = Settings::default();
-        s.set("frf_rms", setup.frf_rms).set("frf_frames", setup.frf_frames).set("frf_seed", setup.frf_seed);
+        match &setup.frf_file {
+            Some(kept) => s.set(
+                "frf",
+                mapping([("path", kept.path.display().to_string().into()), ("sha256", kept.sha256.clone().into())]),
+            ),
+            None => s.set("frf_rms", setup.frf_rms).set("frf_frames", setup.frf_frames).set("frf_seed", setup.frf_seed),
+        };
         if setup.method == Method::Inverse {
             s.set("inverse_cutoff", INVERSE_ESTIMATE_CUTOFF);
             return s;
@@ -150,6 +157,9 @@ pub struct Manifest {
     pub rig: RigEntry,
     pub fmu: FmuEntry,
     pub target: TargetEntry,
+    /// Measurements taken from files instead of rig runs (a resume's kept FRF and
+    /// identification response); empty when everything was measured.
+    pub reused: Vec<String>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -183,7 +193,7 @@ pub struct TargetEntry {
 }
 
 /// SHA-256 of a file's bytes, in hex.
-fn file_sha256(path: &Path) -> Result<String> {
+pub fn file_sha256(path: &Path) -> Result<String> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     Ok(hex(&Sha256::digest(&bytes)))
 }
@@ -299,6 +309,7 @@ pub fn study_manifest(inputs: StudyInputs) -> Result<Manifest> {
             samples: inputs.target.first().map_or(0, Vec::len),
             sha256: record_sha256(inputs.target),
         },
+        reused: Vec::new(),
     })
 }
 
@@ -440,7 +451,17 @@ pub fn written_by_a_study(name: &str) -> bool {
     };
     numbered("drive_")
         || numbered("response_")
-        || matches!(name, "convergence.csv" | "best_drive.csv" | "best_drive.drv" | "target.csv" | "report.html")
+        || matches!(
+            name,
+            "convergence.csv"
+                | "best_drive.csv"
+                | "best_drive.drv"
+                | "target.csv"
+                | "report.html"
+                | super::kept::FRF_SPECTRA
+                | super::kept::IDENT_RESPONSE
+                | super::kept::MODEL_JSON
+        )
         || (name.ends_with(".svg") && !name.contains('/'))
 }
 

@@ -14,6 +14,7 @@
 
 mod duffing;
 mod execute;
+mod kept;
 mod manifest;
 mod mass;
 mod method;
@@ -22,9 +23,11 @@ mod report;
 mod setup;
 mod tables;
 mod target;
+mod target_checks;
 
 pub use duffing::DuffingLinear;
 pub use execute::{BEST_DRIVE_DRV, Silent, StudyProgress, StudyResult, StudyRun, check_resume, execute};
+pub use kept::{FRF_SPECTRA, IDENT_RESPONSE, KeptFrf, MODEL_JSON, provenance, read_kept_frf};
 pub use manifest::{
     MANIFEST_FILE, MAY_CHANGE, Manifest, Settings, StudyInputs, debug_sha256, study_manifest, written_by_a_study,
 };
@@ -35,8 +38,11 @@ pub use report::{
     ReportChannel, StudyReport, gain_policy_text, write_frf_matrix_csv, write_frf_matrix_svg, write_study_report,
 };
 pub use setup::{
-    BuiltStrategy, INVERSE_ESTIMATE_CUTOFF, IdentExcitation, Identification, StudySetup, build_strategy, ident_drive,
-    ill_conditioned_raw_bins, measure_frf_matrix, whole_period_frequency,
+    BuiltStrategy, INVERSE_ESTIMATE_CUTOFF, IdentExcitation, Identification, Measurements, StudySetup, build_from,
+    build_strategy, ident_drive, ill_conditioned_raw_bins, measure, measure_frf_matrix, whole_period_frequency,
 };
 pub use tables::{coefficient_rows, convergence_rows, frf_fit_rows, text_table};
 pub use target::{Target, make_target, make_target_per_channel};
+pub use target_checks::{
+    DEFAULT_BAND_LEFT_OUT, OUTSIDE_POWER_WARNING, TargetChecks, WRAP_WARNING, band_text, check_target,
+};

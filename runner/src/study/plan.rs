@@ -4,6 +4,8 @@
 //! excitation or rig is an error naming it, in the caller's spelling ([`Spelling`]).
 //!
 //! Defaults, one rule set (the paper's values on a one-channel rig):
+//! - band: the band holding 99.9% of the target's power, rounded outwards to one significant
+//!   digit (0.1–5 Hz for the paper's target; `target_checks`);
 //! - full level: `frf_rms`, else the rms of the drive that made the target, else (one-channel
 //!   rigs only, where drive and response share units) the target's rms;
 //! - sysid's low level: 0.1 × the full level on rigs with several channels, 0.1 on one channel
@@ -14,8 +16,12 @@
 //!   record); on others periodic noise (rms the full level, the full record), or a sine of
 //!   amplitude √2 × the full level, so its rms is the target drive's; 5 runs averaged, a cubic.
 
+use std::path::PathBuf;
+
+use super::kept::{KeptFrf, check_kept_for};
 use super::method::Method;
 use super::setup::{IdentExcitation, StudySetup};
+use super::target_checks::check_target;
 use crate::circulant_block::PseudoInverse;
 use crate::error::{Error, Result};
 use crate::ident::{DegreeChoice, RecordSelection};
@@ -82,11 +88,14 @@ pub struct StudyOptions {
     pub line_search: bool,
     pub divergence_runs: usize,
     pub mode: RunMode,
-    pub band: Band,
+    /// The drive band; `None`: from the target's spectrum.
+    pub band: Option<Band>,
     pub frf_rms: Option<f64>,
     pub sysid_frf_rms: Option<f64>,
-    pub frf_frames: usize,
-    pub frf_seed: u64,
+    /// FRF frames averaged [default: 10].
+    pub frf_frames: Option<usize>,
+    /// Seed of the FRF excitation [default: 1000].
+    pub frf_seed: Option<u64>,
     pub fit_num: Option<usize>,
     pub fit_den: Option<usize>,
     pub ident: Option<IdentKind>,
@@ -99,6 +108,8 @@ pub struct StudyOptions {
     pub degree: Option<DegreeChoice>,
     /// Fit q in the coordinates of this response channel and its rate.
     pub sysid_rate_of: Option<String>,
+    /// An FRF measured before (`runner frf`), reused instead of measuring one.
+    pub frf_file: Option<PathBuf>,
 }
 
 impl StudyOptions {
@@ -114,11 +125,11 @@ impl StudyOptions {
             line_search: false,
             divergence_runs: 3,
             mode: RunMode::Periodic { lead_in: 2 },
-            band: Band { lo: 0.1, hi: 5.0 },
+            band: None,
             frf_rms: None,
             sysid_frf_rms: None,
-            frf_frames: 10,
-            frf_seed: 1000,
+            frf_frames: None,
+            frf_seed: None,
             fit_num: None,
             fit_den: None,
             ident: None,
@@ -130,6 +141,7 @@ impl StudyOptions {
             ident_record: None,
             degree: None,
             sysid_rate_of: None,
+            frf_file: None,
         }
     }
 }
@@ -143,6 +155,8 @@ pub struct PlanInputs<'a> {
     /// The drive the target was made with (`<stem>.drive.csv` beside a target file) and where
     /// it came from.
     pub target_drive: Option<(&'a [Vec<f64>], String)>,
+    /// The FRF of `frf_file`, read and checked against the rig ([`super::read_kept_frf`]).
+    pub kept_frf: Option<KeptFrf>,
 }
 
 /// A validated study: what to measure and build, and how to iterate.
@@ -152,6 +166,11 @@ pub struct StudyPlan {
     pub config: IterationConfig,
     /// The full-level drive rms and where it came from.
     pub full_level: (f64, String),
+    /// Where the band came from, in words.
+    pub band_source: String,
+    /// What the target and options get wrong without being invalid (power outside the band, a
+    /// target that does not wrap in periodic mode), with their figures.
+    pub warnings: Vec<String>,
     /// The options the plan was made from (for the report).
     pub options: StudyOptions,
 }
@@ -179,24 +198,27 @@ pub fn check_options(o: &StudyOptions, rig: &Rig, spell: Spelling) -> Result<()>
     if o.runs == 0 {
         return Err(Error::invalid(format!("{} must be at least 1", spell.name("runs"))));
     }
-    if o.frf_frames < n_drives {
+    if let Some(frames) = o.frf_frames
+        && frames < n_drives
+    {
         return Err(Error::invalid(format!(
-            "{} must be at least the rig's {n_drives} drive channels, got {}",
+            "{} must be at least the rig's {n_drives} drive channels, got {frames}",
             spell.name("frf_frames"),
-            o.frf_frames
         )));
     }
     let fs = rig.config.sample_rate;
-    o.band.check_nyquist(fs).map_err(|_| {
-        Error::invalid(format!(
-            "{} {}:{} extends beyond the Nyquist frequency {} Hz of rig {} (sample rate {fs} Hz)",
-            spell.name("band"),
-            o.band.lo,
-            o.band.hi,
-            fs / 2.0,
-            rig.path.display(),
-        ))
-    })?;
+    if let Some(band) = o.band {
+        band.check_nyquist(fs).map_err(|_| {
+            Error::invalid(format!(
+                "{} {}:{} extends beyond the Nyquist frequency {} Hz of rig {} (sample rate {fs} Hz)",
+                spell.name("band"),
+                band.lo,
+                band.hi,
+                fs / 2.0,
+                rig.path.display(),
+            ))
+        })?;
+    }
     Ok(())
 }
 
@@ -208,7 +230,17 @@ pub fn plan(o: &StudyOptions, inputs: &PlanInputs, spell: Spelling) -> Result<St
     let one_channel = n_drives == 1 && n_responses == 1;
     check_options(o, rig, spell)?;
     let target = inputs.target;
+    let names: Vec<&str> = rig.config.response.iter().map(|c| c.name.as_str()).collect();
+    let checks = check_target(target, &names, fs, o.band, o.mode, spell)?;
+    let band = checks.band;
+    let kept = &inputs.kept_frf;
+    // a kept FRF leaves the full level to sysid's identification defaults on several channels
+    let level_unused = kept.is_some() && (one_channel || o.method != Method::Sysid);
     let full_level = match (o.frf_rms, &inputs.target_drive) {
+        _ if level_unused => {
+            let k = kept.as_ref().expect("kept");
+            (k.provenance.drive_rms, format!("the level of {}", k.path.display()))
+        }
         (Some(r), _) => (positive(spell, "frf_rms", r)?, spell.name("frf_rms")),
         (None, Some((drive, source))) => (pooled_rms(drive), format!("rms of {source}")),
         (None, None) if one_channel => (rms(&target[0]), "rms of the target (no drive beside it)".to_owned()),
@@ -222,6 +254,7 @@ pub fn plan(o: &StudyOptions, inputs: &PlanInputs, spell: Spelling) -> Result<St
     let full = full_level.0;
     let method = o.method;
     let frf_rms = match method {
+        _ if kept.is_some() => kept.as_ref().expect("kept").provenance.drive_rms,
         Method::Sysid => {
             let default = if one_channel { 0.1 } else { 0.1 * full };
             positive(spell, "sysid_frf_rms", o.sysid_frf_rms.unwrap_or(default))?
@@ -272,7 +305,7 @@ pub fn plan(o: &StudyOptions, inputs: &PlanInputs, spell: Spelling) -> Result<St
                     spell.name("sysid_rate_of")
                 )));
             };
-            SysidStructure::Transformed(displacement_and_rate(channel, n_responses, degree, o.band, fs)?)
+            SysidStructure::Transformed(displacement_and_rate(channel, n_responses, degree, band, fs)?)
         }
     };
     let noise = o.noise.map(|level| MeasurementNoise {
@@ -281,13 +314,17 @@ pub fn plan(o: &StudyOptions, inputs: &PlanInputs, spell: Spelling) -> Result<St
         // The paper's convention on one channel: the same absolute noise at every level.
         reference_rms: one_channel.then(|| rms(&target[0])),
     });
+    if let Some(k) = kept {
+        check_kept_for(k, &spell.name("frf"), method, band, target.first().map_or(0, Vec::len))?;
+    }
     let setup = StudySetup {
         method,
-        band: o.band,
+        band,
         mode: o.mode,
         frf_rms,
-        frf_frames: o.frf_frames,
-        frf_seed: o.frf_seed,
+        frf_frames: kept.as_ref().map_or(o.frf_frames.unwrap_or(10), |k| k.frf.frames),
+        frf_seed: o.frf_seed.unwrap_or(1000),
+        frf_file: kept.clone(),
         fit_orders: (num, den),
         noise,
         ident,
@@ -298,7 +335,7 @@ pub fn plan(o: &StudyOptions, inputs: &PlanInputs, spell: Spelling) -> Result<St
         pseudo_inverse: PseudoInverse::default(),
         hold: Some(inputs.hold),
     };
-    let mut config = IterationConfig::new(o.band, o.mode);
+    let mut config = IterationConfig::new(band, o.mode);
     config.gain = o.gain;
     config.gain_policy =
         if o.line_search { GainPolicy::Backtracking { min_gain: o.gain / 16.0 } } else { GainPolicy::Fixed };
@@ -311,7 +348,14 @@ pub fn plan(o: &StudyOptions, inputs: &PlanInputs, spell: Spelling) -> Result<St
         drives: rig.config.drive.iter().map(|c| Column::new(&c.name, c.unit.as_deref())).collect(),
         responses: rig.config.response.iter().map(|c| Column::new(&c.name, c.unit.as_deref())).collect(),
     });
-    Ok(StudyPlan { setup, config, full_level, options: o.clone() })
+    Ok(StudyPlan {
+        setup,
+        config,
+        full_level,
+        band_source: checks.band_source,
+        warnings: checks.warnings,
+        options: o.clone(),
+    })
 }
 
 /// The identification excitation the study uses: the given one, else a sine on a one-channel
@@ -325,6 +369,18 @@ fn check_applicable(o: &StudyOptions, n_drives: usize, n_responses: usize, spell
     let method = o.method;
     let given = |key: &'static str, set: bool| set.then_some(key);
     let refuse = |key: &str, why: String| Err(Error::invalid(format!("{} does not apply: {why}", spell.name(key))));
+    if o.frf_file.is_some() {
+        let several = n_drives * n_responses > 1;
+        let measuring = [
+            given("frf_frames", o.frf_frames.is_some()),
+            given("frf_seed", o.frf_seed.is_some()),
+            given("sysid_frf_rms", o.sysid_frf_rms.is_some()),
+            given("frf_rms", o.frf_rms.is_some() && !(method == Method::Sysid && several)),
+        ];
+        if let Some(key) = measuring.into_iter().flatten().next() {
+            return refuse(key, format!("{} gives the FRF, none is measured", spell.name("frf")));
+        }
+    }
     if method != Method::Sysid {
         let sysid_only = [
             given("sysid_frf_rms", o.sysid_frf_rms.is_some()),

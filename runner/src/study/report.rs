@@ -163,6 +163,7 @@ fn frf_section(report: &mut Report, dir: &Path, r: &StudyReport) -> Result<()> {
     report.push(Block::Heading("Frequency response".into()));
     if let Some(frf) = built.frf.single() {
         let model = fit.map(|f| f.entry(0, 0));
+        let units = (r.responses[0].unit, r.drives[0].unit);
         if let Some(model) = model {
             let (num, den) = (model.numerator_order(), model.denominator_order());
             report.push(table(
@@ -173,9 +174,9 @@ fn frf_section(report: &mut Report, dir: &Path, r: &StudyReport) -> Result<()> {
         match r.linear {
             Some(lin) => {
                 let h = lin.sampled_frf(r.sample_rate);
-                frf_plot::write_svg(&path, &frf, model, Some(&h))?
+                frf_plot::write_svg(&path, &frf, model, Some(&h), units)?
             }
-            None => frf_plot::write_svg(&path, &frf, model, None)?,
+            None => frf_plot::write_svg(&path, &frf, model, None, units)?,
         }
         report.figure_from_file(
             format!(
@@ -266,7 +267,12 @@ fn nonlinearity_section(report: &mut Report, dir: &Path, r: &StudyReport, ident:
                 )
             };
             let path = dir.join(file);
-            scatter::write_svg(&path, &title, &sets, Some(("fitted q(y)", &|v| p.eval(v))))?;
+            let residual_axis = match drive.unit {
+                Some(u) => format!("x - C~ y [{u}]"),
+                None => "x - C~ y".to_owned(),
+            };
+            let axes = (response.label(), residual_axis);
+            scatter::write_svg(&path, &title, &sets, Some(("fitted q(y)", &|v| p.eval(v))), (&axes.0, &axes.1))?;
             report.figure_from_file(
                 if single {
                     "Nonlinearity: x − C̃y against y with the fitted curve (paper Figs. 6–8, 10).".to_owned()

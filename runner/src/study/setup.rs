@@ -5,6 +5,7 @@
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
+use super::kept::KeptFrf;
 use super::method::Method;
 use crate::circulant_block::{BlockCirculant, IllConditionedBin, PseudoInverse, truncated_pseudo_inverse};
 use crate::error::{Error, Result};
@@ -78,6 +79,9 @@ pub struct StudySetup {
     pub frf_frames: usize,
     /// Input c draws its phases from stream c of this seed.
     pub frf_seed: u64,
+    /// An FRF measured before and reused: `frf_rms`, `frf_frames` and `frf_seed` then describe
+    /// it, and none is measured.
+    pub frf_file: Option<KeptFrf>,
     /// Numerator and denominator orders of the rational fit smoothing every FRF entry.
     pub fit_orders: (usize, usize),
     /// Measurement noise on every measured response; give `reference_rms` = the target's rms for
@@ -109,6 +113,7 @@ impl StudySetup {
             frf_rms: if method == Method::Sysid { 0.1 } else { full_level_rms },
             frf_frames: 10,
             frf_seed: 1000,
+            frf_file: None,
             fit_orders: (1, 2),
             noise: None,
             ident: IdentExcitation::Sine { amplitude: 2.0, frequency_hz: 1.4 },
@@ -272,18 +277,17 @@ fn sysid<Q: InverseNonlinearity + 'static>(
     })
 }
 
-/// Runs the identification of `setup` and fits q against C̃ (which the transformed fit may
-/// refine): `ident_repeats` runs averaged, S·x − C̃y fitted on the record selection, low-passed
-/// first under noise.
+/// Fits q of `setup` against C̃ (which the transformed fit may refine) to the averaged
+/// identification `response`: S·x − C̃y fitted on the record selection, low-passed first under
+/// noise.
 fn identify(
-    system: &mut dyn System,
+    response: Channels,
     mut c_tilde: BlockCirculant,
     n: usize,
+    fs: f64,
     setup: &StudySetup,
 ) -> Result<(Box<dyn Strategy>, Identification)> {
-    let fs = system.sample_rate();
-    let (drive, frequency_hz) = ident_drive(setup.ident, system.n_inputs(), n, fs, setup.band)?;
-    let response = averaged_response_mimo(system, &drive, setup.mode, setup.ident_repeats, setup.noise)?;
+    let (drive, frequency_hz) = ident_drive(setup.ident, c_tilde.rows(), n, fs, setup.band)?;
     let options = IdentOptions {
         degree: setup.degree,
         selection: setup.selection,
@@ -323,14 +327,53 @@ fn identify(
     Ok((strategy, identification))
 }
 
-/// Measures what `setup.method` needs on `system` and builds the strategy for `n`-sample records.
-pub fn build_strategy(system: &mut dyn System, n: usize, setup: &StudySetup) -> Result<BuiltStrategy> {
+/// What a strategy is built from: every rig run of a study before its iteration.
+#[derive(Clone, Debug)]
+pub struct Measurements {
+    pub frf: FrfMatrix,
+    /// Sysid: the identification drive's averaged response (the drive follows from the setup).
+    pub ident_response: Option<Channels>,
+}
+
+/// Measures on `system` what `setup.method` needs for `n`-sample records; the FRF only when
+/// none is `given` (a kept one), the identification response only when none is given either.
+pub fn measure(
+    system: &mut dyn System,
+    n: usize,
+    setup: &StudySetup,
+    given: (Option<FrfMatrix>, Option<Channels>),
+) -> Result<Measurements> {
     let fs = system.sample_rate();
     setup.band.check_nyquist(fs)?;
     if setup.ident_repeats == 0 {
         return Err(Error::invalid("identification needs at least one repeat"));
     }
-    let frf = measure_frf_matrix(system, n, setup.band, setup.frf_rms, setup.frf_frames, setup.frf_seed, setup.noise)?;
+    let frf = match given.0 {
+        Some(frf) => frf,
+        None => {
+            measure_frf_matrix(system, n, setup.band, setup.frf_rms, setup.frf_frames, setup.frf_seed, setup.noise)?
+        }
+    };
+    let ident_response = match (setup.method, given.1) {
+        (Method::Sysid, Some(response)) => Some(response),
+        (Method::Sysid, None) => {
+            let (drive, _) = ident_drive(setup.ident, system.n_inputs(), n, fs, setup.band)?;
+            Some(averaged_response_mimo(system, &drive, setup.mode, setup.ident_repeats, setup.noise)?)
+        }
+        _ => None,
+    };
+    Ok(Measurements { frf, ident_response })
+}
+
+/// Measures what `setup.method` needs on `system` and builds the strategy for `n`-sample records.
+pub fn build_strategy(system: &mut dyn System, n: usize, setup: &StudySetup) -> Result<BuiltStrategy> {
+    let fs = system.sample_rate();
+    build_from(measure(system, n, setup, (None, None))?, n, fs, setup)
+}
+
+/// Builds the strategy of `setup` for `n`-sample records at `fs` from its measurements.
+pub fn build_from(measured: Measurements, n: usize, fs: f64, setup: &StudySetup) -> Result<BuiltStrategy> {
+    let Measurements { frf, ident_response } = measured;
     if setup.method.uses_inverse_estimate() {
         let bins = frf.inverse_estimate_bins(INVERSE_ESTIMATE_CUTOFF);
         let (strategy, ill_conditioned) = setup.method.frf_strategy(&bins, n, setup.pseudo_inverse)?;
@@ -345,7 +388,8 @@ pub fn build_strategy(system: &mut dyn System, n: usize, setup: &StudySetup) -> 
     let (strategy, ill_conditioned, identification) = match setup.method {
         Method::Sysid => {
             let inverted = BlockCirculant::new(&bins, n)?.pseudo_inverse(setup.pseudo_inverse)?;
-            let (strategy, identification) = identify(system, inverted.operator, n, setup)?;
+            let response = ident_response.ok_or_else(|| Error::invalid("sysid needs the identification response"))?;
+            let (strategy, identification) = identify(response, inverted.operator, n, fs, setup)?;
             (strategy, inverted.warnings, Some(identification))
         }
         method => {

@@ -49,7 +49,7 @@ fn convergence(ctx: &Context, file: &str, title: &str, series: Array) -> Result<
 
 fn frf(ctx: &Context, file: &str, f: &FrfHandle) -> Result<String> {
     let path = ctx.out_path(file)?;
-    plot::frf::write_svg(&path, &f.raw, Some(&f.model), None)?;
+    plot::frf::write_svg(&path, &f.raw, Some(&f.model), None, (None, None))?;
     Ok(path.display().to_string())
 }
 
@@ -74,7 +74,7 @@ fn scatter(ctx: &Context, file: &str, title: &str, ident: Map) -> Result<String>
     let nl: NonlinearityHandle = field("plot_scatter", &ident, "nonlinearity", "a Nonlinearity (an identify result)")?;
     let q = move |v: f64| nl.eval(&[v]).ok().and_then(|q| q.first().copied()).unwrap_or(f64::NAN);
     let sets = [plot::scatter::ScatterSet { label: "x - C~ y", y: &y.data, residual: &r.data }];
-    plot::scatter::write_svg(&path, title, &sets, Some(("fitted q(y)", &q)))?;
+    plot::scatter::write_svg(&path, title, &sets, Some(("fitted q(y)", &q)), ("y", "x - C~ y"))?;
     Ok(path.display().to_string())
 }
 

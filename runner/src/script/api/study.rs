@@ -3,6 +3,7 @@
 //! iterate`, so a script and the CLI given the same options make the same records, manifest,
 //! best drive and report. The option names are the CLI's flags in snake case.
 
+use std::path::PathBuf;
 use std::sync::Arc;
 
 use rhai::{Dynamic, Engine, Map};
@@ -13,16 +14,18 @@ use super::{call, progress};
 use crate::error::Result;
 use crate::ident::DegreeChoice;
 use crate::iterate::RunRecord;
+use crate::rig::RigUnits;
 use crate::script::context::Context;
 use crate::script::options::{Options, number};
 use crate::script::types::RigHandle;
 use crate::study::{
     IdentKind, Method, PlanInputs, RecordKind, Spelling, StudyOptions, StudyProgress, StudyRun, execute, plan,
+    read_kept_frf,
 };
 use crate::system::RunMode;
 
 /// Every option `study` reads.
-pub(super) const STUDY_KEYS: [&str; 30] = [
+pub(super) const STUDY_KEYS: [&str; 31] = [
     "method",
     "gain",
     "runs",
@@ -48,6 +51,7 @@ pub(super) const STUDY_KEYS: [&str; 30] = [
     "ident_record",
     "degree",
     "sysid_rate_of",
+    "frf",
     "target_drive",
     "dir",
     "resume",
@@ -92,11 +96,12 @@ fn study_options(o: &Options) -> Result<StudyOptions> {
     s.divergence_runs = o.usize("divergence_runs", s.divergence_runs)?;
     s.mode = choice(o, "mode", &[("periodic", RunMode::Periodic { lead_in: 2 }), ("transient", RunMode::Transient)])?
         .unwrap_or(s.mode);
-    s.band = o.opt_band("band")?.unwrap_or(s.band);
+    s.band = o.opt_band("band")?;
     s.frf_rms = o.opt_f64("frf_rms")?;
     s.sysid_frf_rms = o.opt_f64("sysid_frf_rms")?;
-    s.frf_frames = o.usize("frf_frames", s.frf_frames)?;
-    s.frf_seed = o.usize("frf_seed", s.frf_seed as usize)? as u64;
+    s.frf_frames = opt_usize(o, "frf_frames")?;
+    s.frf_seed = opt_usize(o, "frf_seed")?.map(|v| v as u64);
+    s.frf_file = o.opt_string("frf")?.map(PathBuf::from);
     s.fit_num = opt_usize(o, "fit_num")?;
     s.fit_den = opt_usize(o, "fit_den")?;
     s.ident = choice(o, "ident", &[("sine", IdentKind::Sine), ("random", IdentKind::Random)])?;
@@ -131,6 +136,9 @@ impl StudyProgress for Bar {
     fn run(&mut self, record: &RunRecord) {
         self.0.set_position(record.run as u64);
     }
+    fn warn(&mut self, message: &str) {
+        self.0.suspend(|| eprintln!("warning: study: {message}"));
+    }
 }
 
 fn run(ctx: &Context, rig: &RigHandle, target: Dynamic, options: Map) -> Result<Map> {
@@ -153,6 +161,13 @@ fn run(ctx: &Context, rig: &RigHandle, target: Dynamic, options: Map) -> Result<
     let label = o.string("label", &format!("{method} λ={}", options.gain))?;
     let mut system = rig.system.lock().expect("not poisoned");
     let rig_config = system.rig().clone();
+    let kept_frf = match &options.frf_file {
+        Some(path) => {
+            let units = RigUnits::new(&rig_config, system.fmu().description()).map_err(|e| o.invalid(e))?;
+            Some(read_kept_frf(path, "option 'frf'", &system, &units).map_err(|e| o.invalid(e))?)
+        }
+        None => None,
+    };
     let plan = plan(
         &options,
         &PlanInputs {
@@ -160,6 +175,7 @@ fn run(ctx: &Context, rig: &RigHandle, target: Dynamic, options: Map) -> Result<
             hold: system.hold(),
             target: &target.records,
             target_drive: target_drive.as_deref().map(|d| (d, "option 'target_drive'".to_owned())),
+            kept_frf,
         },
         Spelling::Script,
     )
@@ -186,6 +202,7 @@ fn run(ctx: &Context, rig: &RigHandle, target: Dynamic, options: Map) -> Result<
     out.insert("label".into(), label.into());
     out.insert("dir".into(), out_dir.display().to_string().into());
     out.insert("report".into(), result.report.display().to_string().into());
+    out.insert("warnings".into(), result.warnings.into_iter().map(Dynamic::from).collect::<rhai::Array>().into());
     Ok(out)
 }
 
