@@ -72,11 +72,10 @@ fn a_resume_of_another_study_is_refused_by_field_and_the_same_study_resumes_exac
     }
     let other_target = dir.path().join("other.csv");
     succeed(runner(&[&"target", &"--rig", &rig, &"--seed", &"2", &"--out", &other_target]));
-    // its own band (the default follows the target: 0.09–5 Hz here) differs first
     assert_fails(
         &iterate(&rig, &other_target, &cut, &with(&["--runs", "6", "--resume"])),
         1,
-        &["--resume: band differs: ", "says [0.1, 5.0], this study is [0.09, 5.0]", "target.sha256 differs: ", &shown],
+        &["--resume: target.sha256 differs: ", &shown],
     );
     assert_eq!(read(&cut, "convergence.csv"), before, "a refused resume leaves the records alone");
 
@@ -191,4 +190,24 @@ fn a_used_output_directory_is_refused_unless_it_holds_the_same_study() {
         &["is a file the study writes into --out", "copy it elsewhere first"],
     );
     assert_eq!(std::fs::read(&inside).unwrap(), kept);
+    std::fs::remove_file(&inside).unwrap();
+
+    // --force replaces another study, removing only what a study writes
+    std::fs::write(out.join("notes.txt"), "rig log").unwrap();
+    exits(iterate(&rig, &target, &out, &["--method", "conventional", "--runs", "2", "--tol", "0", "--force"]), 5);
+    let names: Vec<String> = snapshot(&out).into_iter().map(|(n, _)| n).collect();
+    assert!(!names.contains(&"drive_003.csv".to_owned()), "the sysid study's run 3 is gone: {names:?}");
+    assert!(!names.contains(&"ident_response.csv".to_owned()), "and its identification: {names:?}");
+    assert_eq!(std::fs::read_to_string(out.join("notes.txt")).unwrap(), "rig log", "a user's file stays");
+    assert!(std::fs::read_to_string(out.join("manifest.yaml")).unwrap().contains("method: conventional"));
+    assert_fails(
+        &iterate(&rig, &target, &mine, &["--method", "sysid", "--force"]),
+        1,
+        &["holds no study manifest", "--force removes only a study's own files"],
+    );
+    assert_fails(
+        &iterate(&rig, &target, &out, &["--method", "sysid", "--force", "--resume"]),
+        2,
+        &["cannot be used with"],
+    );
 }

@@ -9,7 +9,8 @@ use std::path::Path;
 
 use cli_support::{assert_fails, built, convergence, exits, iterate, models, runner, succeed, text};
 
-/// The paper's target (seed 1) with `extra`(t) added to it, written as `name` with its drive.
+/// The paper's target (seed 1) with `extra`(t) added to it, written as `name` without a drive
+/// beside it (it is no rig's response to a known drive).
 fn target_with(dir: &Path, name: &str, extra: impl Fn(f64) -> f64) -> std::path::PathBuf {
     let base = dir.join("base.csv");
     if !base.exists() {
@@ -25,7 +26,6 @@ fn target_with(dir: &Path, name: &str, extra: impl Fn(f64) -> f64) -> std::path:
     }
     let path = dir.join(name);
     std::fs::write(&path, out).unwrap();
-    std::fs::copy(dir.join("base.drive.csv"), path.with_extension("drive.csv")).unwrap();
     path
 }
 
@@ -61,9 +61,14 @@ fn power_outside_the_band_is_named_and_the_default_band_follows_the_target() {
     assert!(!text(&chosen.stderr).contains("outside the drive band"), "{}", text(&chosen.stderr));
     let report = std::fs::read_to_string(dir.path().join("given/report.html")).unwrap();
     assert!(report.contains("0.463% of the target&#39;s power") || report.contains("0.463% of the target's power"));
-    // the paper's own target: 0.1–5 Hz, no warning
+    // the paper's own target, its drive beside it: the drive's band 0.1–5 Hz, no warning
     let paper = iterate(&rig, &dir.path().join("base.csv"), &dir.path().join("paper"), &["--method", "sysid"]);
-    assert!(text(&paper.stdout).contains("drive band 0.1–5 Hz, the band holding 99.9%"));
+    assert!(
+        text(&paper.stdout)
+            .contains("drive band 0.1–5 Hz, the band holding 99.9% of the power of the drive that made the target"),
+        "{}",
+        text(&paper.stdout)
+    );
     assert!(!text(&paper.stderr).contains("warning"), "{}", text(&paper.stderr));
 }
 

@@ -60,6 +60,11 @@ pub struct IterateArgs {
     /// Continue from the last completed run recorded in --out.
     #[arg(long)]
     resume: bool,
+    /// Start afresh in an --out holding another study: its files (records, figures, report,
+    /// best drive, kept measurements, manifest) are removed first; files no study writes stay,
+    /// and a directory without a study manifest is still refused.
+    #[arg(long, conflicts_with = "resume")]
+    force: bool,
     /// The drive band LO:HI in Hz: FRF excitation and fit, drive band [default: the band
     /// holding 99.9% of the target's power, rounded outwards to one significant digit].
     #[arg(long, value_parser = parse_band)]
@@ -226,6 +231,7 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<i32> {
             out_dir: &args.out,
             resume: args.resume,
             resume_option: "--resume",
+            force: (args.force, "--force"),
             window_s: args.window,
         },
         &mut bar,

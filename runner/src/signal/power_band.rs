@@ -54,7 +54,8 @@ impl PowerSpectrum {
 
     /// The narrowest band leaving out at most `fraction` of the power, half below and half
     /// above, with its edges rounded outwards to one significant digit (0.125 → 0.1 Hz,
-    /// 4.47 → 5 Hz) and the top kept at or below `nyquist`.
+    /// 4.47 → 5 Hz) and the top kept at or below `nyquist`; a band of one frequency (a single
+    /// tone) widens to the one-digit steps around it (1 Hz → 0.9–2 Hz).
     pub fn band_holding(&self, fraction: f64, nyquist: f64) -> Band {
         let cut = fraction / 2.0;
         let mut below = 0.0;
@@ -68,9 +69,12 @@ impl PowerSpectrum {
             above > cut
         });
         let frequency = |i: usize| (i + 1) as f64 * self.df;
-        let lo = round_one_digit(frequency(lo_index.unwrap_or(0)), false);
-        let hi = round_one_digit(frequency(hi_index.unwrap_or(self.power.len() - 1)), true).min(nyquist);
-        Band { lo: lo.min(hi), hi }
+        let (mut lo, mut hi) = (frequency(lo_index.unwrap_or(0)), frequency(hi_index.unwrap_or(self.power.len() - 1)));
+        if lo >= hi {
+            (lo, hi) = (lo * (1.0 - 1e-6), hi * (1.0 + 1e-6));
+        }
+        let hi = round_one_digit(hi, true).min(nyquist);
+        Band { lo: round_one_digit(lo, false).min(hi * (1.0 - 1e-6)), hi }
     }
 
     fn frequencies(&self) -> impl Iterator<Item = f64> + '_ {
@@ -125,6 +129,12 @@ mod tests {
         let s = PowerSpectrum::of(&[a, b], 32.0).unwrap();
         assert!((s.fraction_outside(Band { lo: 0.1, hi: 5.0 }) - 0.5).abs() < 1e-12);
         assert_eq!(s.band_holding(1e-3, 16.0), Band { lo: 1.0, hi: 7.0 });
+    }
+
+    #[test]
+    fn a_single_tone_gets_a_band_around_it() {
+        let x = tones(&[(1.0, 1.0)], 2048, 64.0);
+        assert_eq!(PowerSpectrum::of(&[x], 64.0).unwrap().band_holding(1e-3, 32.0), Band { lo: 0.9, hi: 2.0 });
     }
 
     #[test]

@@ -40,6 +40,8 @@ pub struct StudyRun<'a> {
     pub resume: bool,
     /// How the caller spells the resume option, for errors.
     pub resume_option: &'a str,
+    /// Replace another study's files in `out_dir` (given, and how the caller spells it).
+    pub force: (bool, &'a str),
     /// Time-history window in seconds for the report.
     pub window_s: (f64, f64),
 }
@@ -113,7 +115,7 @@ pub fn execute(system: &mut FmuSystem, run: &StudyRun, progress: &mut dyn StudyP
     if kept.1.is_some() {
         manifest.reused.push(format!("the identification response kept in {IDENT_RESPONSE}"));
     }
-    manifest.begin(run.out_dir, run.resume, run.resume_option)?;
+    manifest.begin(run.out_dir, run.resume, run.resume_option, run.force)?;
     let mut warnings = plan.warnings.clone();
     warnings.iter().for_each(|w| progress.warn(w));
 

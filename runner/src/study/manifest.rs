@@ -316,13 +316,14 @@ pub fn study_manifest(inputs: StudyInputs) -> Result<Manifest> {
 impl Manifest {
     /// Starts the study in `dir`: writes the manifest for a new study; on resume first checks it
     /// against the stored one and refuses any difference outside [`MAY_CHANGE`], naming every
-    /// differing field with both values. `flag` names the resume option in messages.
-    pub fn begin(&self, dir: &Path, resume: bool, flag: &str) -> Result<()> {
+    /// differing field with both values. `flag` names the resume option in messages; `force`
+    /// (given, and its name) lets a new study replace another one's files.
+    pub fn begin(&self, dir: &Path, resume: bool, flag: &str, force: (bool, &str)) -> Result<()> {
         let path = dir.join(MANIFEST_FILE);
         if resume {
             self.check(&path, flag)?;
         } else {
-            self.check_fresh(dir, flag)?;
+            self.check_fresh(dir, flag, force)?;
         }
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
         let text = serde_yaml::to_string(self).map_err(|e| Error::invalid(format!("{}: {e}", path.display())))?;
@@ -334,8 +335,10 @@ impl Manifest {
     /// A study starts afresh only in a new or empty directory, or in one holding the same study
     /// (its manifest matches but for [`MAY_CHANGE`]), whose earlier records are then removed so
     /// none is left behind; another study's directory, or one with files but no manifest, is
-    /// refused with what is there, and nothing is written.
-    fn check_fresh(&self, dir: &Path, flag: &str) -> Result<()> {
+    /// refused with what is there, and nothing is written. With `force`, another study's
+    /// directory is accepted and its files go (only those a study writes: [`written_by_a_study`]
+    /// and the manifest); a directory without a manifest is refused all the same.
+    fn check_fresh(&self, dir: &Path, flag: &str, (force, force_flag): (bool, &str)) -> Result<()> {
         let entries = match std::fs::read_dir(dir) {
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
             Err(e) => return Err(Error::io(dir, e)),
@@ -355,15 +358,18 @@ impl Manifest {
         };
         let path = dir.join(MANIFEST_FILE);
         if !path.exists() {
+            let forced =
+                force.then(|| format!(" ({force_flag} removes only a study's own files, named by its manifest)"));
             return Err(Error::invalid(format!(
                 "{} is not empty and holds no study manifest ({}); a study writes into a new or empty directory, \
-                 or one holding the same study: give another output directory",
+                 or one holding the same study: give another output directory{}",
                 dir.display(),
-                listed(&names)
+                listed(&names),
+                forced.unwrap_or_default()
             )));
         }
         let differences = self.differences(&path)?;
-        if !differences.is_empty() {
+        if !differences.is_empty() && !force {
             let mut text: Vec<String> = differences
                 .iter()
                 .take(3)
@@ -376,14 +382,15 @@ impl Manifest {
             }
             return Err(Error::invalid(format!(
                 "{} holds another study ({}; {}): give a new or empty output directory ({flag} continues only \
-                 the same study)",
+                 the same study; {force_flag} replaces it, removing only its own files)",
                 dir.display(),
                 text.join("; "),
                 listed(&names)
             )));
         }
-        // The same study from its start: its earlier records go, so none outlives this run.
-        for name in names.iter().filter(|n| written_by_a_study(n)) {
+        // The same study from its start (or, forced, another): its earlier records go, so none
+        // outlives this run; files no study writes stay.
+        for name in names.iter().filter(|n| written_by_a_study(n) || n.as_str() == MANIFEST_FILE) {
             let file = dir.join(name);
             std::fs::remove_file(&file).map_err(|e| Error::io(&file, e))?;
         }

@@ -4,8 +4,9 @@
 //! excitation or rig is an error naming it, in the caller's spelling ([`Spelling`]).
 //!
 //! Defaults, one rule set (the paper's values on a one-channel rig):
-//! - band: the band holding 99.9% of the target's power, rounded outwards to one significant
-//!   digit (0.1–5 Hz for the paper's target; `target_checks`);
+//! - band: the band holding 99.9% of the power of the drive that made the target, when known,
+//!   else of the target, rounded outwards to one significant digit (0.1–5 Hz for the paper's
+//!   target either way; `target_checks`);
 //! - full level: `frf_rms`, else the rms of the drive that made the target, else (one-channel
 //!   rigs only, where drive and response share units) the target's rms;
 //! - sysid's low level: 0.1 × the full level on rigs with several channels, 0.1 on one channel
@@ -231,7 +232,8 @@ pub fn plan(o: &StudyOptions, inputs: &PlanInputs, spell: Spelling) -> Result<St
     check_options(o, rig, spell)?;
     let target = inputs.target;
     let names: Vec<&str> = rig.config.response.iter().map(|c| c.name.as_str()).collect();
-    let checks = check_target(target, &names, fs, o.band, o.mode, spell)?;
+    let drive = inputs.target_drive.as_ref().map(|(d, source)| (*d, source.as_str()));
+    let checks = check_target(target, &names, fs, o.band, drive, o.mode, spell)?;
     let band = checks.band;
     let kept = &inputs.kept_frf;
     // a kept FRF leaves the full level to sysid's identification defaults on several channels

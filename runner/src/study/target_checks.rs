@@ -1,6 +1,12 @@
 //! What the target tells a study before anything runs: the drive band when none is given, and
 //! the traps a target sets for the chosen options (power outside the band, a record that does
 //! not wrap in periodic mode), reported as warnings with their figures.
+//!
+//! The default band is the band holding 99.9% of the power of the drive that made the target
+//! when that drive is known (`<stem>.drive.csv` beside it), else of the target itself; edges
+//! rounded outwards to one significant digit. The drive's band is the better guess where it
+//! is known: a rig's responses hold power the rig makes outside the drive's band (harmonics,
+//! and accelerations weigh high frequencies up), which a wider drive band would only excite.
 
 use super::plan::Spelling;
 use crate::error::{Error, Result};
@@ -31,12 +37,13 @@ pub fn band_text(band: Band) -> String {
 }
 
 /// Checks `target` (channel-major, response `names`) at rate `fs` against the given band (or
-/// chooses it) and the run mode.
+/// chooses it, from `drive` when the drive that made the target is known) and the run mode.
 pub fn check_target(
     target: &[Vec<f64>],
     names: &[&str],
     fs: f64,
     given: Option<Band>,
+    drive: Option<(&[Vec<f64>], &str)>,
     mode: RunMode,
     spell: Spelling,
 ) -> Result<TargetChecks> {
@@ -44,15 +51,26 @@ pub fn check_target(
     let holding = spectrum.band_holding(DEFAULT_BAND_LEFT_OUT, fs / 2.0);
     let percent = 100.0 * (1.0 - DEFAULT_BAND_LEFT_OUT);
     let mut warnings = Vec::new();
-    let (band, band_source) = match given {
-        None => (
+    let (band, band_source) = match (given, drive) {
+        (None, Some((drive, source))) => {
+            let spectrum = PowerSpectrum::of(drive, fs).map_err(|e| Error::invalid(format!("{source}: {e}")))?;
+            (
+                spectrum.band_holding(DEFAULT_BAND_LEFT_OUT, fs / 2.0),
+                format!(
+                    "the band holding {percent}% of the power of the drive that made the target ({source}), rounded \
+                     outwards ({} not given)",
+                    spell.name("band")
+                ),
+            )
+        }
+        (None, None) => (
             holding,
             format!(
                 "the band holding {percent}% of the target's power, rounded outwards ({} not given)",
                 spell.name("band")
             ),
         ),
-        Some(band) => {
+        (Some(band), _) => {
             let outside = spectrum.fraction_outside(band);
             if outside > OUTSIDE_POWER_WARNING {
                 warnings.push(format!(
@@ -98,11 +116,13 @@ mod tests {
     fn band_from_the_target_and_a_warning_for_power_outside() {
         let (n, fs) = (2048, 64.0);
         let target: Vec<f64> = tone(1.0, n, fs).iter().zip(tone(7.0, n, fs)).map(|(a, b)| a + 0.5 * b).collect();
-        let chosen = check_target(&[target.clone()], &["y"], fs, None, RunMode::Transient, Spelling::Cli).unwrap();
+        let chosen =
+            check_target(&[target.clone()], &["y"], fs, None, None, RunMode::Transient, Spelling::Cli).unwrap();
         assert_eq!(chosen.band, Band { lo: 1.0, hi: 7.0 });
         assert!(chosen.warnings.is_empty(), "{:?}", chosen.warnings);
         let given = Band { lo: 0.1, hi: 5.0 };
-        let checked = check_target(&[target], &["y"], fs, Some(given), RunMode::Transient, Spelling::Cli).unwrap();
+        let checked =
+            check_target(&[target.clone()], &["y"], fs, Some(given), None, RunMode::Transient, Spelling::Cli).unwrap();
         assert_eq!(checked.band, given);
         // 0.25 of 1.25 of the power is at 7 Hz
         assert!(
@@ -111,6 +131,17 @@ mod tests {
         );
         assert!(checked.warnings[0].contains("below about 44.72% (its square root)"), "{}", checked.warnings[0]);
         assert!(checked.warnings[0].contains("lies in 1–7 Hz"), "{}", checked.warnings[0]);
+        // the drive that made it, when known, sets the default band
+        let drive: Vec<f64> = tone(1.0, n, fs).iter().zip(tone(3.0, n, fs)).map(|(a, b)| a + b).collect();
+        let from_drive =
+            check_target(&[target], &["y"], fs, None, Some((&[drive], "d.csv")), RunMode::Transient, Spelling::Cli)
+                .unwrap();
+        assert_eq!(from_drive.band, Band { lo: 1.0, hi: 3.0 });
+        assert!(
+            from_drive.band_source.contains("the drive that made the target (d.csv)"),
+            "{}",
+            from_drive.band_source
+        );
     }
 
     #[test]
@@ -119,10 +150,15 @@ mod tests {
         let whole = tone(1.0, n, fs);
         let cut = tone(1.01, n, fs);
         let mode = RunMode::Periodic { lead_in: 2 };
-        assert!(check_target(&[whole], &["y"], fs, None, mode, Spelling::Cli).unwrap().warnings.is_empty());
-        let w = check_target(&[cut.clone()], &["y"], fs, None, mode, Spelling::Script).unwrap().warnings;
+        assert!(check_target(&[whole], &["y"], fs, None, None, mode, Spelling::Cli).unwrap().warnings.is_empty());
+        let w = check_target(&[cut.clone()], &["y"], fs, None, None, mode, Spelling::Script).unwrap().warnings;
         assert!(w[0].starts_with("the target's channel y does not wrap around"), "{w:?}");
         assert!(w[0].ends_with("mode: \"transient\""), "{w:?}");
-        assert!(check_target(&[cut], &["y"], fs, None, RunMode::Transient, Spelling::Cli).unwrap().warnings.is_empty());
+        assert!(
+            check_target(&[cut], &["y"], fs, None, None, RunMode::Transient, Spelling::Cli)
+                .unwrap()
+                .warnings
+                .is_empty()
+        );
     }
 }

@@ -97,5 +97,5 @@ pub(super) fn begin(
             settings: settings(strategy),
         })?
     };
-    manifest.begin(&setup.out_dir, setup.resume, "option 'resume'").map_err(|e| o.invalid(e))
+    manifest.begin(&setup.out_dir, setup.resume, "option 'resume'", (false, "option 'force'")).map_err(|e| o.invalid(e))
 }

@@ -25,7 +25,7 @@ use crate::study::{
 use crate::system::RunMode;
 
 /// Every option `study` reads.
-pub(super) const STUDY_KEYS: [&str; 31] = [
+pub(super) const STUDY_KEYS: [&str; 32] = [
     "method",
     "gain",
     "runs",
@@ -55,6 +55,7 @@ pub(super) const STUDY_KEYS: [&str; 31] = [
     "target_drive",
     "dir",
     "resume",
+    "force",
     "window",
     "label",
 ];
@@ -190,6 +191,7 @@ fn run(ctx: &Context, rig: &RigHandle, target: Dynamic, options: Map) -> Result<
             out_dir: &out_dir,
             resume,
             resume_option: "option 'resume'",
+            force: (o.bool("force", false)?, "option 'force'"),
             window_s: window(&o)?,
         },
         &mut bar,
