@@ -43,6 +43,11 @@ pub enum Error {
     #[error("{path}: {message}")]
     FileFormat { path: PathBuf, message: String },
 
+    /// SIGINT or SIGTERM asked a stoppable section to stop (`crate::stop`): the work in hand
+    /// was given up; what was recorded before it stays.
+    #[error("interrupted by {0}")]
+    Interrupted(crate::stop::Signal),
+
     #[error("{path}: {source}")]
     Io {
         path: PathBuf,

@@ -22,6 +22,7 @@ pub mod rpc3;
 pub mod script;
 pub mod signal;
 pub mod simulate;
+pub mod stop;
 pub mod study;
 pub mod system;
 pub mod time_history;

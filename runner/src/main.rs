@@ -33,5 +33,7 @@ fn main() {
         shown = text;
         source = cause.source();
     }
-    std::process::exit(exit_code(&error));
+    // A stopped study ends with the signal's code, also when a script reported the stop as
+    // its own error.
+    std::process::exit(runner::stop::requested().map_or_else(|| exit_code(&error), |s| s.exit_code()));
 }

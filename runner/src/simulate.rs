@@ -184,7 +184,9 @@ impl System for FmuSystem {
     }
 
     /// Runs one record of any length (the rig's `record_length` is the default for callers).
+    /// After a stop request (`crate::stop`) it runs nothing and returns `Error::Interrupted`.
     fn run(&mut self, drive: &[Vec<f64>], mode: RunMode) -> Result<Vec<Vec<f64>>> {
+        crate::stop::check()?;
         let names = self.rig.drive_names().iter().map(|s| s.to_string()).collect::<Vec<_>>();
         check_drive(drive, &names)?;
         let periodic = matches!(mode, RunMode::Periodic { .. });

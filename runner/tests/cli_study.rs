@@ -97,7 +97,9 @@ fn target_then_sysid_iteration_records_report_and_resume() {
     let out = dir.path().join("sysid");
     let options = ["--method", "sysid", "--gain", "0.5", "--runs", "9"];
     let result = iterate(&rig04, &target, &out, &options);
-    assert!(!text(&result.stderr).contains("run 1/9"), "progress bar drawn although stderr is not a terminal");
+    let log = text(&result.stderr);
+    assert!(!log.contains("iterating ["), "progress bar drawn although stderr is not a terminal: {log}");
+    assert!(log.contains("identifying the nonlinearity ... done in ") && log.contains("run 1/9: error "), "{log}");
     let stdout = succeed(result);
     println!("{stdout}");
     assert!(stdout.contains("45/32") || stdout.contains("1.40625 Hz used"), "sine moved to whole periods: {stdout}");

@@ -25,6 +25,7 @@ const ALLOWED: &[(&str, &str)] = &[
     ("fmu/*/tests/abi.rs", "tests: a plant's exported C ABI"),
     ("fmu/export/tests/plant_contract.rs", "tests: the exporter's C ABI"),
     ("runner/tests/pythonfmu.rs", "tests: loads libpython for pythonfmu FMUs"),
+    ("runner/tests/cli_interrupt.rs", "tests: kill(2) sends SIGINT and SIGTERM to a running study"),
 ];
 
 fn workspace() -> PathBuf {

@@ -34,6 +34,7 @@ pub fn exit_code(error: &Error) -> i32 {
         Error::Numeric(_) => NUMERICAL,
         Error::FmuCrashed { .. } => FMU_CRASHED,
         Error::FmuHung { .. } => FMU_HUNG,
+        Error::Interrupted(signal) => signal.exit_code(),
         Error::Import { .. }
         | Error::Config { .. }
         | Error::FileFormat { .. }
@@ -42,9 +43,11 @@ pub fn exit_code(error: &Error) -> i32 {
     }
 }
 
-/// The exit code for how an iteration ended.
+/// The exit code for how an iteration ended; an interrupted one ends as the signal's
+/// (130, 143), never as success or divergence.
 pub fn outcome_code(stop: &StopReason) -> i32 {
     match stop {
+        StopReason::Interrupted { signal, .. } => signal.exit_code(),
         StopReason::Converged => SUCCESS,
         StopReason::MaxRuns => RUNS_USED_UP,
         StopReason::Diverged { .. } => DIVERGED,
@@ -57,6 +60,7 @@ pub fn outcome_code(stop: &StopReason) -> i32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::stop::Signal;
 
     #[test]
     fn every_outcome_has_its_own_code_apart_from_the_input_and_usage_codes() {
@@ -67,13 +71,16 @@ mod tests {
             StopReason::DriveRefused(String::new()),
             StopReason::FmuFailed(String::new()),
             StopReason::Failed(String::new()),
+            StopReason::Interrupted { signal: Signal::Interrupt, run: 2 },
+            StopReason::Interrupted { signal: Signal::Terminate, run: 2 },
         ];
         let mut codes: Vec<i32> = stops.iter().map(outcome_code).collect();
-        codes.extend([BAD_INPUT, USAGE]);
+        codes.extend([BAD_INPUT, USAGE, FMU_CRASHED, FMU_HUNG]);
         let mut unique = codes.clone();
         unique.sort_unstable();
         unique.dedup();
         assert_eq!(unique.len(), codes.len(), "{codes:?}");
         assert_eq!(outcome_code(&StopReason::Converged), 0);
+        assert_eq!(exit_code(&Error::Interrupted(Signal::Terminate)), 143);
     }
 }

@@ -1,5 +1,6 @@
 //! `runner iterate`: the study's options become one plan (`study::plan`), executed by
-//! `study::execute` on a rig of any channel count; this prints its tables.
+//! `study::execute` on a rig of any channel count; this prints its tables, or with `--json` its
+//! `summary.json`, and says so on stderr when a signal stopped it.
 
 use std::path::{Path, PathBuf};
 
@@ -7,18 +8,18 @@ use clap::Args;
 
 use super::Mode;
 use super::args::{find_drive_beside, parse_band, parse_degree, parse_window, read_record_with};
-use super::exit::outcome_code;
 use super::progress::StudyBar;
 use crate::error::{Error, Result};
 use crate::ident::DegreeChoice;
-use crate::iterate::Channels;
+use crate::iterate::{Channels, IterationOutcome, StopReason};
 use crate::rig::{Rig, RigUnits};
+use crate::rpc3::WriteReport;
 use crate::signal::Band;
 use crate::simulate::FmuSystem;
 use crate::study::{
-    IdentExcitation, IdentKind, Method, PlanInputs, RecordKind, Spelling, StudyOptions, StudyResult, StudyRun,
-    check_options, check_resume, coefficient_rows, convergence_rows, execute, gain_policy_text, plan, text_table,
-    written_by_a_study,
+    BuiltStrategy, IdentExcitation, IdentKind, Method, PlanInputs, RecordKind, Spelling, StudyOptions, StudyResult, StudyRun,
+    check_options, check_resume, coefficient_rows, convergence_rows, execute, gain_policy_text, interrupted_message,
+    plan, text_table, written_by_a_study,
 };
 use crate::system::RunMode;
 
@@ -116,9 +117,14 @@ pub struct IterateArgs {
     /// Time-history window T0:T1 in seconds for the report.
     #[arg(long, default_value = "0:8", value_parser = parse_window)]
     window: (f64, f64),
-    /// Output directory: run records, convergence.csv, best_drive.drv, figures, report.html.
+    /// Output directory: run records, convergence.csv, best_drive.drv, figures, report.html,
+    /// summary.json.
     #[arg(long)]
     out: PathBuf,
+    /// Print summary.json (outcome, errors per run, best run, files, exit code) on stdout
+    /// instead of the tables.
+    #[arg(long)]
+    json: bool,
 }
 
 impl IterateArgs {
@@ -177,8 +183,8 @@ fn read_channels(path: &Path, what: &str, rig: &Rig, units: &RigUnits, channels:
     read_record_with(path, what, rig, units)?.columns(path, channels)
 }
 
-/// Plans the study, executes it, prints its tables; returns the exit code of its outcome
-/// ([`outcome_code`]).
+/// Plans the study, executes it, prints its tables (or its summary as JSON); returns the exit
+/// code of its outcome (`exit::outcome_code`; 130 / 143 when a signal stopped it).
 pub fn run(args: &IterateArgs, quiet: bool) -> Result<i32> {
     let mut system = FmuSystem::from_rig_file(&args.rig)?;
     let rig = system.rig().clone();
@@ -220,17 +226,49 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<i32> {
         &mut bar,
     );
     bar.finish();
-    let StudyResult { built, outcome, best_drive, report } = result?;
-    let code = outcome_code(&outcome.stop);
-    if quiet {
-        return Ok(code);
-    }
-    let drive_names: Vec<String> = drives.iter().map(|&d| d.to_owned()).collect();
-    let response_names: Vec<String> = responses.iter().map(|&r| r.to_owned()).collect();
-    let n = target[0].len();
-    if !built.ill_conditioned.is_empty() {
+    let StudyResult { built, outcome, best_drive, report, summary } = match result {
+        Err(Error::Interrupted(signal)) => {
+            eprintln!("{}", interrupted_message(signal, None, &args.out, "--resume", args.resume, &[]));
+            return Ok(signal.exit_code());
+        }
+        result => result?,
+    };
+    let code = summary.exit_code;
+    let interrupted = match outcome.stop {
+        StopReason::Interrupted { signal, run } => {
+            Some(interrupted_message(signal, Some(run), &args.out, "--resume", args.resume, &summary.files.written()))
+        }
+        _ => None,
+    };
+    if !quiet && !built.ill_conditioned.is_empty() {
         eprintln!("warning: the pseudo-inverse regularised {} ill-conditioned bins", built.ill_conditioned.len());
     }
+    if args.json {
+        println!("{}", summary.to_json());
+    } else if !quiet {
+        print_tables(&built, &outcome, best_drive.as_ref(), &report, args, &rig, code);
+    }
+    if let Some(message) = interrupted {
+        eprintln!("{message}");
+    }
+    Ok(code)
+}
+
+/// The identification, convergence and best-drive tables and the closing line.
+fn print_tables(
+    built: &BuiltStrategy,
+    outcome: &IterationOutcome,
+    best_drive: Option<&(PathBuf, WriteReport)>,
+    report: &Path,
+    args: &IterateArgs,
+    rig: &Rig,
+    code: i32,
+) {
+    let responses: Vec<&str> = rig.config.response.iter().map(|c| c.name.as_str()).collect();
+    let drives: Vec<&str> = rig.config.drive.iter().map(|c| c.name.as_str()).collect();
+    let drive_names: Vec<String> = drives.iter().map(|&d| d.to_owned()).collect();
+    let response_names: Vec<String> = responses.iter().map(|&r| r.to_owned()).collect();
+    let n = outcome.best_drive[0].len();
     if let Some(id) = &built.identification {
         if let (Some(f), IdentExcitation::Sine { frequency_hz, .. }) = (id.frequency_hz, id.excitation) {
             println!("identification sine: {frequency_hz} Hz asked, {f} Hz used (whole periods in {n} samples)");
@@ -249,10 +287,10 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<i32> {
         args.gain,
         gain_policy_text(outcome.gain_policy)
     );
-    let (h, rows) = convergence_rows(&outcome, &response_names);
+    let (h, rows) = convergence_rows(outcome, &response_names);
     print!("{}", text_table(&h, &rows));
     println!("{}", outcome.summary());
-    if let Some((drv, written)) = &best_drive {
+    if let Some((drv, written)) = best_drive {
         for (ch, channel) in written.channels.iter().zip(&rig.config.drive) {
             println!(
                 "best drive, channel {} -> {} (16-bit, scale {:.4e}, quantisation max {:.3e}, rms {:.3e} {})",
@@ -266,5 +304,4 @@ pub fn run(args: &IterateArgs, quiet: bool) -> Result<i32> {
         }
     }
     println!("records -> {}; report -> {}; exit code {code}", args.out.display(), report.display());
-    Ok(code)
 }

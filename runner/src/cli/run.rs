@@ -17,6 +17,8 @@ pub fn run(script: &Path, set: &[String], out: Option<&Path>, quiet: bool) -> Re
     let started = std::time::Instant::now();
     // The script's final value is not output: scripts print what they report.
     let _value = run_file(script, RunOptions { settings, out_dir: out_dir.clone(), progress: !quiet })?;
+    // A script that caught its study's interruption and then ended still ends interrupted.
+    crate::stop::check()?;
     if !quiet {
         eprintln!(
             "{}: done in {:.1} s, output in {}",

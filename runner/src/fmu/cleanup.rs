@@ -1,8 +1,9 @@
 //! Cleanup on every exit path: extraction directories removed and FMU host processes killed
 //! at a normal exit (an `atexit` hook, so `std::process::exit` is covered too), and on SIGINT
-//! and SIGTERM once [`install_signal_cleanup`] has run (the CLI does so). A runner killed
-//! outright leaves directories that `extraction::reap_stale` removes at the next start, and
-//! hosts that notice their parent is gone and exit.
+//! and SIGTERM once [`install_signal_cleanup`] has run (the CLI does so), unless the signal
+//! becomes a study's stop request (`crate::stop`), after which the study exits normally. A
+//! runner killed outright leaves directories that `extraction::reap_stale` removes at the next
+//! start, and hosts that notice their parent is gone and exit.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -66,18 +67,27 @@ extern "C" fn at_exit() {
     let _ = std::panic::catch_unwind(cleanup_now);
 }
 
-/// On SIGINT or SIGTERM: clean up, then exit with 128 + the signal number (130, 143).
-/// A thread waits for the signals, so the cleanup runs as ordinary code, not in a handler.
+/// On SIGINT or SIGTERM: the first one while a study runs is its stop request
+/// ([`crate::stop::request`]); any other cleans up, then exits with 128 + the signal number
+/// (130, 143). A thread waits for the signals, so the cleanup runs as ordinary code, not in a
+/// handler.
 pub fn install_signal_cleanup() -> std::io::Result<()> {
     use signal_hook::consts::{SIGINT, SIGTERM};
     let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM])?;
     std::thread::Builder::new().name("signal-cleanup".into()).spawn(move || {
-        if let Some(signal) = signals.forever().next() {
-            let name = if signal == SIGINT { "SIGINT" } else { "SIGTERM" };
+        for number in signals.forever() {
+            let Some(signal) = crate::stop::Signal::from_number(number) else { continue };
+            if crate::stop::request(signal) {
+                eprintln!(
+                    "runner: {signal} received; stopping the study and writing what it has (a second SIGINT or \
+                     SIGTERM stops at once)"
+                );
+                continue;
+            }
             STOPPING.store(true, Ordering::Release);
-            eprintln!("runner: {name} received; removing temporary FMU directories and stopping");
+            eprintln!("runner: {signal} received; removing temporary FMU directories and stopping");
             cleanup_now();
-            std::process::exit(128 + signal);
+            std::process::exit(signal.exit_code());
         }
     })?;
     Ok(())

@@ -26,11 +26,15 @@ pub fn take_protocol_stdio() -> std::io::Result<(File, File)> {
     Ok((File::from(input), File::from(output)))
 }
 
-/// In the host process: Ctrl-C reaches the whole process group; the runner handles it and
-/// ends the host, which must not die first and look like a crash.
+/// In the host process: Ctrl-C reaches the whole process group, and so does a scheduler's
+/// SIGTERM sent to the group; the runner handles them and ends the host, which must not die
+/// first and look like a crash (it still exits once its parent is gone).
 pub fn ignore_interrupts() {
     // SAFETY: setting a signal's disposition to ignore is always sound.
-    unsafe { libc::signal(libc::SIGINT, libc::SIG_IGN) };
+    unsafe {
+        libc::signal(libc::SIGINT, libc::SIG_IGN);
+        libc::signal(libc::SIGTERM, libc::SIG_IGN);
+    }
 }
 
 /// Waits until `fd` can be read (data or end of file) or `timeout` passes; true if readable.

@@ -10,6 +10,11 @@
 //! √(mean_c (|y^D_c − y_c| / |y^D_c|)²), so channels in different units (m/s² and m) count alike;
 //! for one channel it is eq. 7. The drive limit applies to every drive channel. Measurement noise
 //! on response channel c of run n uses stream n + c·2²⁰ (channel 0: stream n).
+//!
+//! A stop request (`crate::stop`: SIGINT, SIGTERM) is checked before every run, and a system
+//! may give up the run in flight (`Error::Interrupted`): the iteration then ends as
+//! [`StopReason::Interrupted`] with the runs completed, which are recorded, so a resume
+//! continues at the run that was stopped.
 
 use std::path::PathBuf;
 
@@ -19,6 +24,7 @@ use super::strategy::{Channels, Strategy};
 use crate::circulant::BandLimiter;
 use crate::error::{Error, Result};
 use crate::signal::{Band, MeasurementNoise};
+use crate::stop::{self, Signal};
 use crate::system::{RunMode, System};
 
 /// How the gain λ is set from run to run.
@@ -94,6 +100,12 @@ pub enum StopReason {
     FmuFailed(String),
     /// A run or the next step failed numerically (non-finite response or step).
     Failed(String),
+    /// A signal asked the process to stop before this run completed (`crate::stop`); the runs
+    /// before it are recorded, and a resume starts again at it.
+    Interrupted {
+        signal: Signal,
+        run: usize,
+    },
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -430,9 +442,13 @@ impl<'a> Engine<'a> {
         }
         while run < self.config.max_runs {
             run += 1;
+            if let Some(signal) = stop::requested() {
+                return self.interrupted(signal, run);
+            }
             let clipped = self.clip(&mut x);
             let y_true = match self.system.run(&x, self.config.mode) {
                 Ok(y) => y,
+                Err(Error::Interrupted(signal)) => return self.interrupted(signal, run),
                 Err(Error::Numeric(msg)) if self.best.is_some() => {
                     return self.finish(StopReason::Failed(format!("run {run}: {msg}")));
                 }
@@ -616,6 +632,15 @@ impl<'a> Engine<'a> {
         let headers: Vec<&str> = headers.iter().map(String::as_str).collect();
         let columns: Vec<&[f64]> = columns.iter().map(Vec::as_slice).collect();
         write_columns(&files.convergence(), &headers, &columns)
+    }
+
+    /// Stopped by `signal` before run `run` completed: an outcome once a run has completed,
+    /// else the interruption as an error.
+    fn interrupted(self, signal: Signal, run: usize) -> Result<IterationOutcome> {
+        if self.best.is_none() {
+            return Err(Error::Interrupted(signal));
+        }
+        self.finish(StopReason::Interrupted { signal, run })
     }
 
     fn finish(self, stop: StopReason) -> Result<IterationOutcome> {

@@ -13,6 +13,20 @@ impl StopReason {
             StopReason::DriveRefused(_) => "drive refused",
             StopReason::FmuFailed(_) => "FMU failed",
             StopReason::Failed(_) => "numerical failure",
+            StopReason::Interrupted { .. } => "interrupted",
+        }
+    }
+
+    /// The outcome as an identifier, for machine-readable summaries (`summary.json`).
+    pub fn id(&self) -> &'static str {
+        match self {
+            StopReason::Converged => "converged",
+            StopReason::MaxRuns => "runs_used_up",
+            StopReason::Diverged { .. } => "diverged",
+            StopReason::DriveRefused(_) => "drive_refused",
+            StopReason::FmuFailed(_) => "fmu_failed",
+            StopReason::Failed(_) => "numerical_failure",
+            StopReason::Interrupted { .. } => "interrupted",
         }
     }
 
@@ -24,6 +38,7 @@ impl StopReason {
             StopReason::Diverged { growing_runs } => format!("the error grew {growing_runs} runs in a row"),
             StopReason::DriveRefused(why) => format!("the rig refused the drive of {why}"),
             StopReason::FmuFailed(why) | StopReason::Failed(why) => why.clone(),
+            StopReason::Interrupted { signal, run } => format!("{signal} stopped the study at run {run}"),
         };
         format!("{}: {what}", self.kind())
     }
@@ -78,6 +93,9 @@ mod tests {
         );
         assert_eq!(StopReason::Diverged { growing_runs: 3 }.text(), "diverged: the error grew 3 runs in a row");
         assert_eq!(StopReason::MaxRuns.kind(), "runs used up");
+        let stopped = StopReason::Interrupted { signal: crate::stop::Signal::Terminate, run: 4 };
+        assert_eq!(stopped.text(), "interrupted: SIGTERM stopped the study at run 4");
+        assert_eq!(summary(&stopped, 3, 3, 0.02), "interrupted: SIGTERM stopped the study at run 4 (3 runs completed); best run 3 at 2.0000% error.");
         let worse = summary(&StopReason::Diverged { growing_runs: 3 }, 6, 3, 1.272);
         assert!(worse.contains("No run beat the zero drive") && worse.contains("run 3, is at 127.2000%"), "{worse}");
         assert!(summary(&StopReason::Converged, 6, 6, 6.4e-4).ends_with("best run 6 at 0.0640% error."));

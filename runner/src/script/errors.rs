@@ -18,13 +18,17 @@ fn innermost(e: EvalAltResult) -> (String, Position) {
         EvalAltResult::ErrorTooManyOperations(pos) => {
             (format!("stopped after {MAX_OPERATIONS} operations (an endless loop?)"), pos)
         }
-        EvalAltResult::ErrorTerminated(_, pos) => (
-            format!(
-                "stopped: the script computed for more than {} s without calling the API (an endless loop?)",
-                MAX_SCRIPT_TIME.as_secs_f64()
+        // `on_progress` terminates with the signal on a stop request, else for the wall clock.
+        EvalAltResult::ErrorTerminated(token, pos) => match token.try_cast::<crate::stop::Signal>() {
+            Some(signal) => (format!("interrupted by {signal}"), pos),
+            None => (
+                format!(
+                    "stopped: the script computed for more than {} s without calling the API (an endless loop?)",
+                    MAX_SCRIPT_TIME.as_secs_f64()
+                ),
+                pos,
             ),
-            pos,
-        ),
+        },
         EvalAltResult::ErrorStackOverflow(pos) => {
             (format!("too many nested function calls (at most {MAX_CALL_LEVELS})"), pos)
         }

@@ -34,6 +34,10 @@ pub fn engine(ctx: &Arc<Context>) -> Engine {
     engine.on_debug(|s, _, pos| eprintln!("debug {pos}: {s}"));
     let guard = ctx.clone();
     engine.on_progress(move |ops| {
+        // A stop request ends the script too, also one that caught its study's error.
+        if ops % 1024 == 0 && let Some(signal) = crate::stop::requested() {
+            return Some(Dynamic::from(signal));
+        }
         // Checking the clock every 1024 operations costs nothing measurable.
         if ops % 1024 == 0 && guard.script_time() > MAX_SCRIPT_TIME {
             return Some(Dynamic::from(WALL_CLOCK_TOKEN));

@@ -132,6 +132,8 @@ impl LocalSimulator {
     }
 
     /// One pass over the record starting at sample index `k0`; `out` receives the responses.
+    /// A stop request (`crate::stop`) abandons it within 1024 steps: a long record may take
+    /// minutes, and an abandoned run is never recorded.
     fn pass(
         &mut self,
         drive: &[Vec<f64>],
@@ -145,6 +147,9 @@ impl LocalSimulator {
         let (first_order, zero_slope) = (self.plan.first_order, self.plan.zero_slope);
         let instance = self.instance.as_mut().expect("initialize made an instance");
         for i in 0..n {
+            if i % 1024 == 0 {
+                crate::stop::check()?;
+            }
             for (c, d) in drive.iter().enumerate() {
                 self.x[c] = d[i];
                 self.dx[c] = if i + 1 < n { (d[i + 1] - d[i]) * fs } else { wrap_slope[c] };

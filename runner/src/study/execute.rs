@@ -1,6 +1,10 @@
 //! Executing a [`StudyPlan`]: the one procedure behind `runner iterate` and rhai's `study`.
 //! Manifest first, then the measurements the method needs, the iteration (from x⁽⁰⁾ or resumed
-//! from the records), the best drive as RPC III and the report.
+//! from the records), the best drive as RPC III, the report and `summary.json`.
+//!
+//! The whole procedure is a stoppable section (`crate::stop`): SIGINT or SIGTERM abandons a
+//! measurement or the run in flight, and an iteration with completed runs then ends as
+//! `StopReason::Interrupted` with its best drive, report and summary written as for any outcome.
 
 use std::path::{Path, PathBuf};
 
@@ -11,6 +15,7 @@ use super::method::Method;
 use super::plan::{StudyPlan, pooled_rms};
 use super::report::{ReportChannel, StudyReport, gain_policy_text, write_study_report};
 use super::setup::{BuiltStrategy, build_strategy};
+use super::summary::{Files, Summary};
 use crate::error::{Error, Result};
 use crate::ident::DegreeChoice;
 use crate::iterate::mimo::SysidStructure;
@@ -18,6 +23,7 @@ use crate::iterate::{Executor, IterationOutcome, RunRecord};
 use crate::record_io::{self, WriteOptions, channel_record};
 use crate::rig::RigUnits;
 use crate::rig::StartValue;
+use crate::iterate::IterationConfig;
 use crate::rpc3::WriteReport;
 use crate::simulate::FmuSystem;
 use crate::system::RunMode;
@@ -45,7 +51,7 @@ pub struct StudyRun<'a> {
 pub trait StudyProgress {
     /// Measuring (FRF, identification) starts; `what` says what.
     fn measuring(&mut self, what: &str);
-    /// Measuring is done.
+    /// Measuring is done (not called when it failed or was stopped).
     fn measured(&mut self);
     /// A run completed (replayed runs on resume included).
     fn run(&mut self, record: &RunRecord);
@@ -67,6 +73,8 @@ pub struct StudyResult {
     /// The best drive as RPC III with its quantisation, when a run beat the zero drive.
     pub best_drive: Option<(PathBuf, WriteReport)>,
     pub report: PathBuf,
+    /// What `summary.json` says.
+    pub summary: Summary,
 }
 
 /// A resume needs the records of a study in `out_dir` (callers check before reading inputs).
@@ -80,12 +88,13 @@ pub fn check_resume(out_dir: &Path, resume: bool, option: &str) -> Result<()> {
     Ok(())
 }
 
-/// Runs the plan on `system`: see the module documentation.
+/// Runs the plan on `system`: see the module documentation. Once the manifest is written, an
+/// error still leaves a `summary.json` that says so.
 pub fn execute(system: &mut FmuSystem, run: &StudyRun, progress: &mut dyn StudyProgress) -> Result<StudyResult> {
+    let _stoppable = crate::stop::stoppable();
     let plan = run.plan;
-    let setup = &plan.setup;
     check_resume(run.out_dir, run.resume, run.resume_option)?;
-    let n = run.target.first().map_or(0, Vec::len);
+    let setup = &plan.setup;
     let mut config = plan.config.clone();
     config.out_dir = Some(run.out_dir.to_path_buf());
     let manifest = study_manifest(StudyInputs {
@@ -97,22 +106,40 @@ pub fn execute(system: &mut FmuSystem, run: &StudyRun, progress: &mut dyn StudyP
         settings: Settings::of_setup(setup),
     })?;
     manifest.begin(run.out_dir, run.resume, run.resume_option)?;
-
-    let (n_in, n_out) = (system.rig().config.drive.len(), system.rig().config.response.len());
-    progress.measuring(&match setup.method {
-        Method::Sysid if n_in * n_out == 1 => "measuring the low-amplitude FRF and identifying the nonlinearity".into(),
-        Method::Sysid => {
-            format!("measuring the low-amplitude {n_out} × {n_in} FRF matrix and identifying the nonlinearity")
+    study(system, run, &config, progress).inspect_err(|e| {
+        if let Err(w) = Summary::of_error(e, run.out_dir, config.max_runs).write() {
+            eprintln!("warning: {w}");
         }
-        _ if n_in * n_out == 1 => "measuring the FRF".into(),
-        _ => format!("measuring the {n_out} × {n_in} FRF matrix"),
+    })
+}
+
+/// What follows the manifest: measurements, iteration, best drive, report, summary.
+fn study(
+    system: &mut FmuSystem,
+    run: &StudyRun,
+    config: &IterationConfig,
+    progress: &mut dyn StudyProgress,
+) -> Result<StudyResult> {
+    let plan = run.plan;
+    let setup = &plan.setup;
+    let n = run.target.first().map_or(0, Vec::len);
+    let (n_in, n_out) = (system.rig().config.drive.len(), system.rig().config.response.len());
+    let frames = setup.frf_frames;
+    progress.measuring(&match setup.method {
+        Method::Sysid if n_in * n_out == 1 => {
+            format!("measuring the low-amplitude FRF ({frames} frames) and identifying the nonlinearity")
+        }
+        Method::Sysid => format!(
+            "measuring the low-amplitude {n_out} × {n_in} FRF matrix ({frames} frames) and identifying the nonlinearity"
+        ),
+        _ if n_in * n_out == 1 => format!("measuring the FRF ({frames} frames)"),
+        _ => format!("measuring the {n_out} × {n_in} FRF matrix ({frames} frames)"),
     });
-    let built = build_strategy(system, n, setup);
+    let mut built = build_strategy(system, n, setup)?;
     progress.measured();
-    let mut built = built?;
 
     let mut on_run = |r: &RunRecord| progress.run(r);
-    let executor = Executor::new(system, run.target, built.strategy.as_mut(), &config)?.with_progress(&mut on_run);
+    let executor = Executor::new(system, run.target, built.strategy.as_mut(), config)?.with_progress(&mut on_run);
     let outcome = if run.resume { executor.resume() } else { executor.run() }?;
 
     let rig = system.rig().clone();
@@ -162,7 +189,14 @@ pub fn execute(system: &mut FmuSystem, run: &StudyRun, progress: &mut dyn StudyP
             fmu_guid: &md.guid,
         },
     )?;
-    Ok(StudyResult { built, outcome, best_drive, report })
+    let files = Files {
+        best_drive: best_drive.as_ref().map(|(drv, _)| drv.display().to_string()),
+        report: Some(report.display().to_string()),
+        ..Files::present(run.out_dir)
+    };
+    let summary = Summary::of_outcome(&outcome, config.max_runs, files);
+    summary.write()?;
+    Ok(StudyResult { built, outcome, best_drive, report, summary })
 }
 
 /// Removes a best drive an earlier run of this study left: this one has none.

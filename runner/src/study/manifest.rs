@@ -431,7 +431,7 @@ impl Manifest {
 }
 
 /// Whether a file name is one a study writes into its directory (records, best drive,
-/// figures, report), and so may be removed when the same study starts again.
+/// figures, report, summary), and so may be removed when the same study starts again.
 pub fn written_by_a_study(name: &str) -> bool {
     let numbered = |prefix: &str| {
         name.strip_prefix(prefix)
@@ -440,7 +440,7 @@ pub fn written_by_a_study(name: &str) -> bool {
     };
     numbered("drive_")
         || numbered("response_")
-        || matches!(name, "convergence.csv" | "best_drive.csv" | "best_drive.drv" | "target.csv" | "report.html")
+        || matches!(name, "convergence.csv" | "best_drive.csv" | "best_drive.drv" | "target.csv" | "report.html" | "summary.json")
         || (name.ends_with(".svg") && !name.contains('/'))
 }
 

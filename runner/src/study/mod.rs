@@ -6,8 +6,8 @@
 //!    configuration); an option that does not apply is an error naming it;
 //! 2. [`execute`]: the manifest ([`Manifest::begin`]: a resume refuses any difference), then
 //!    [`build_strategy`] — the FRF (matrix) at the full level (conventional, Broyden, inverse)
-//!    or at low level plus an identified nonlinearity (sysid) — the iteration, the best drive
-//!    and [`write_study_report`].
+//!    or at low level plus an identified nonlinearity (sysid) — the iteration, the best drive,
+//!    [`write_study_report`] and the [`Summary`] (`summary.json`).
 //!
 //! [`make_target`] makes the paper's target; [`DuffingLinear`] gives the analytic |H_lin| and
 //! the known mass when the rig's FMU is the bundled Duffing oscillator.
@@ -20,6 +20,7 @@ mod method;
 mod plan;
 mod report;
 mod setup;
+mod summary;
 mod tables;
 mod target;
 
@@ -38,5 +39,6 @@ pub use setup::{
     BuiltStrategy, INVERSE_ESTIMATE_CUTOFF, IdentExcitation, Identification, StudySetup, build_strategy, ident_drive,
     ill_conditioned_raw_bins, measure_frf_matrix, whole_period_frequency,
 };
+pub use summary::{Files, SUMMARY_FILE, Summary, interrupted_message};
 pub use tables::{coefficient_rows, convergence_rows, frf_fit_rows, text_table};
 pub use target::{Target, make_target, make_target_per_channel};

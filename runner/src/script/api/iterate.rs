@@ -1,6 +1,8 @@
 //! `iterate(rig, target, strategy[, options])`: the drive-file iteration of a strategy handle on
 //! a rig of any channel count, through the one channel-major executor, with its records in an
-//! output subdirectory. The target is a Signal on a one-channel rig, else a map of channels.
+//! output subdirectory, ending with its `summary.json` as a study does. The target is a Signal on
+//! a one-channel rig, else a map of channels. SIGINT or SIGTERM stops it as it stops a study
+//! (`crate::stop`): the script then ends with an error saying where.
 
 use std::sync::Arc;
 
@@ -19,6 +21,7 @@ use crate::script::context::Context;
 use crate::script::options::{MODE_KEYS, NOISE_KEYS, Options, keys};
 use crate::script::types::{MimoQ, MimoStrategyHandle, NonlinearityHandle, RigHandle, Signal, StrategyHandle};
 use crate::signal::Band;
+use crate::study::{Files, Summary, interrupted_message};
 use num_complex::Complex64;
 
 /// The strategy of `handle` for `n`-sample records and the number of bins its pseudo-inverse
@@ -225,6 +228,7 @@ pub(super) fn outcome_map(rig: &RigHandle, outcome: &IterationOutcome, band: Ban
 }
 
 fn run(ctx: &Context, rig: &RigHandle, target: Dynamic, strategy: &StrategyHandle, options: Map) -> Result<Map> {
+    let _stoppable = crate::stop::stoppable();
     let o = Options::new("iterate", options, &keys(&ITERATE_KEYS, &[&MODE_KEYS, &NOISE_KEYS]))?;
     check_strategy(&o, rig, strategy)?;
     let target = channel_records("iterate", rig, Side::Response, &target, true)?;
@@ -240,7 +244,7 @@ fn run(ctx: &Context, rig: &RigHandle, target: Dynamic, strategy: &StrategyHandl
     super::manifest::begin(&o, rig, &target.records, strategy, &study)?;
     let Setup { config: cfg, out_dir, label, resume: resuming } = study;
     let (mut built, ill_conditioned) = build(strategy, target.n, rig.fs).map_err(|e| o.invalid(e))?;
-    let outcome = {
+    let (outcome, summary) = {
         let mut system = rig.system.lock().expect("not poisoned");
         let mut counted =
             Counted { inner: &mut *system, bar: progress(ctx, cfg.max_runs, &format!("iterate {label}")) };
@@ -249,8 +253,23 @@ fn run(ctx: &Context, rig: &RigHandle, target: Dynamic, strategy: &StrategyHandl
         } else {
             iterate(&mut counted, &target.records, built.as_mut(), &cfg)
         };
-        outcome.map_err(|e| o.invalid(e))?
+        let summary = match &outcome {
+            Ok(outcome) => Summary::of_outcome(outcome, cfg.max_runs, Files::present(&out_dir)),
+            Err(e) => Summary::of_error(e, &out_dir, cfg.max_runs),
+        };
+        summary.write().map_err(|e| o.invalid(e))?;
+        let outcome = outcome.map_err(|e| match e {
+            Error::Interrupted(signal) => {
+                o.invalid(interrupted_message(signal, None, &out_dir, "option 'resume'", resuming, &[]))
+            }
+            e => o.invalid(e),
+        })?;
+        (outcome, summary)
     };
+    if let StopReason::Interrupted { signal, run } = outcome.stop {
+        let written = summary.files.written();
+        return Err(o.invalid(interrupted_message(signal, Some(run), &out_dir, "option 'resume'", resuming, &written)));
+    }
     let mut out = outcome_map(rig, &outcome, cfg.band, ill_conditioned);
     // The handle's name: G = Sxy Syy⁺ runs as the engine's conventional strategy.
     out.insert("strategy".into(), strategy.name().into());

@@ -12,12 +12,13 @@ use super::iterate::outcome_map;
 use super::{call, progress};
 use crate::error::Result;
 use crate::ident::DegreeChoice;
-use crate::iterate::RunRecord;
+use crate::iterate::{RunRecord, StopReason};
 use crate::script::context::Context;
 use crate::script::options::{Options, number};
 use crate::script::types::RigHandle;
 use crate::study::{
-    IdentKind, Method, PlanInputs, RecordKind, Spelling, StudyOptions, StudyProgress, StudyRun, execute, plan,
+    IdentKind, Method, PlanInputs, RecordKind, Spelling, StudyOptions, StudyProgress, StudyRun, execute,
+    interrupted_message, plan,
 };
 use crate::system::RunMode;
 
@@ -178,8 +179,18 @@ fn run(ctx: &Context, rig: &RigHandle, target: Dynamic, options: Map) -> Result<
         },
         &mut bar,
     )
-    .map_err(|e| o.invalid(e))?;
+    .map_err(|e| match e {
+        crate::Error::Interrupted(signal) => {
+            o.invalid(interrupted_message(signal, None, &out_dir, "option 'resume'", resume, &[]))
+        }
+        e => o.invalid(e),
+    })?;
     bar.0.finish_and_clear();
+    // A stopped study has written what it has; the script ends with where it stopped.
+    if let StopReason::Interrupted { signal, run } = result.outcome.stop {
+        let written = result.summary.files.written();
+        return Err(o.invalid(interrupted_message(signal, Some(run), &out_dir, "option 'resume'", resume, &written)));
+    }
     let mut out = outcome_map(rig, &result.outcome, plan.setup.band, result.built.ill_conditioned.len());
     out.insert("strategy".into(), result.outcome.strategy.into());
     out.insert("method".into(), method.into());

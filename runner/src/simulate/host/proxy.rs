@@ -1,5 +1,6 @@
 //! The runner's side of an isolated host: starts it, sends records, watches every FMI call,
 //! and turns the host's death into an error naming the FMU, the call, the time and the signal.
+//! A stop request (`crate::stop`) ends the host in the middle of its record: the run is abandoned.
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, ChildStdout, Command, ExitStatus, Stdio};
@@ -150,6 +151,9 @@ impl HostProxy {
                     Ok(false) => {}
                     Err(e) => return Err(self.broken(&format!("cannot wait for the host: {e}"))),
                 }
+                if let Some(signal) = crate::stop::requested() {
+                    return Err(self.abandoned(signal));
+                }
                 let now = host.status.read();
                 if now.seq != last.seq {
                     (last, since) = (now, Instant::now());
@@ -180,6 +184,14 @@ impl HostProxy {
             None => "closed its pipe and did not exit; it was killed".to_owned(),
         };
         self.error_at(snapshot, |fmu, function, time| Error::FmuCrashed { fmu, function, time, how })
+    }
+
+    /// Kills the host amid its record; the next run starts a new one.
+    fn abandoned(&mut self, signal: crate::stop::Signal) -> Error {
+        if let Some(mut host) = self.host.take() {
+            let _ = host.child.kill();
+        }
+        Error::Interrupted(signal)
     }
 
     fn hung(&mut self, snapshot: Snapshot) -> Error {
