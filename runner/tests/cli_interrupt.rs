@@ -28,7 +28,19 @@ fn rig(dir: &Path, n: usize) -> PathBuf {
 fn target(dir: &Path, rig: &Path, n: usize) -> PathBuf {
     let path = dir.join(format!("target_{n}.csv"));
     let n = n.to_string();
-    succeed(runner(&[&"target", &"--rig", &rig, &"--rms", &"1.0", &"--seed", &"3", &"--record-length", &n, &"--out", &path]));
+    succeed(runner(&[
+        &"target",
+        &"--rig",
+        &rig,
+        &"--rms",
+        &"1.0",
+        &"--seed",
+        &"3",
+        &"--record-length",
+        &n,
+        &"--out",
+        &path,
+    ]));
     path
 }
 
@@ -100,7 +112,10 @@ fn sigint_stops_with_records_best_drive_report_and_summary_and_resume_completes_
         assert!(stopped.join(file).exists(), "{file} missing");
     }
     let s = summary(&stopped);
-    assert_eq!((s["outcome"].as_str(), s["exit_code"].as_i64(), s["signal"].as_str()), (Some("interrupted"), Some(130), Some("SIGINT")));
+    assert_eq!(
+        (s["outcome"].as_str(), s["exit_code"].as_i64(), s["signal"].as_str()),
+        (Some("interrupted"), Some(130), Some("SIGINT"))
+    );
     assert_eq!(s["runs"].as_u64(), Some(runs as u64));
     assert_eq!(s["errors_percent"].as_array().unwrap().len(), runs + 1);
     let report = std::fs::read_to_string(stopped.join("report.html")).unwrap();
@@ -168,22 +183,21 @@ fn json_prints_the_summary_of_a_converged_study() {
     assert!(!stdout.contains("convergence ("), "the tables are not printed with --json");
 }
 
-/// A script that catches its study's interruption and then computes forever is still stopped
-/// (the engine's progress hook checks the stop request) and exits 130.
-#[test]
-fn a_stopped_script_study_ends_the_script_with_130() {
-    if !built("duffing") {
-        return;
-    }
+/// Runs a script whose study (in `st`, 40 runs) is followed by `after`, sends SIGINT once the
+/// study has recorded 2 runs, and returns the exit code, stderr and the time the script took
+/// to end after the signal.
+fn stop_a_script_study(around: (&str, &str), after: &str) -> (Option<i32>, String, Duration) {
     let dir = tempfile::tempdir().unwrap();
     let n = 65536;
     let rig = rig(dir.path(), n);
     let target = target(dir.path(), &rig, n);
     let script = dir.path().join("stopped.rhai");
+    let study = "study(r, target, #{ method: \"sysid\", runs: 40, tol: 1e-12, noise: 0.05, dir: \"st\" });";
     std::fs::write(
         &script,
         format!(
-            "let r = rig({rig:?});\nlet target = read_channel({target:?}, \"y\");\ntry {{\n  study(r, target, #{{ method: \"sysid\", runs: 40, tol: 1e-12, noise: 0.05, dir: \"st\" }});\n}} catch (e) {{\n  print(`caught: ${{e}}`);\n}}\nlet i = 0;\nloop {{ i += 1; }}\n"
+            "let r = rig({rig:?});\nlet target = read_channel({target:?}, \"y\");\n{}{study}{}\n{after}\n",
+            around.0, around.1
         ),
     )
     .unwrap();
@@ -193,7 +207,7 @@ fn a_stopped_script_study_ends_the_script_with_130() {
         .arg(&script)
         .arg("--out")
         .arg(&out)
-        .stdout(Stdio::piped())
+        .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
@@ -206,11 +220,32 @@ fn a_stopped_script_study_ends_the_script_with_130() {
     assert_eq!(unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) }, 0);
     let started = Instant::now();
     let output = child.wait_with_output().unwrap();
-    let (stdout, stderr) = (text(&output.stdout), text(&output.stderr));
-    assert_eq!(output.status.code(), Some(130), "stdout: {stdout}\nstderr: {stderr}");
-    assert!(started.elapsed() < Duration::from_secs(30), "the script kept computing");
-    assert!(stdout.contains("caught: ") && stdout.contains("study: interrupted at run "), "{stdout}");
-    assert!(stdout.contains("option 'resume' continues"), "{stdout}");
-    assert!(stderr.contains("interrupted by SIGINT"), "{stderr}");
+    let took = started.elapsed();
     assert_eq!(summary(&out.join("st"))["outcome"].as_str(), Some("interrupted"));
+    (output.status.code(), text(&output.stderr), took)
+}
+
+/// The study's error ends the script, saying where it stopped and how to continue.
+#[test]
+fn a_stopped_script_study_ends_the_script_with_130() {
+    if !built("duffing") {
+        return;
+    }
+    let (code, stderr, _) = stop_a_script_study(("", ""), "print(\"not reached\");");
+    assert_eq!(code, Some(130), "{stderr}");
+    assert!(stderr.contains("study: interrupted at run ") && stderr.contains("option 'resume' continues"), "{stderr}");
+}
+
+/// A script that catches its study's interruption and then computes forever is still stopped:
+/// the engine's progress hook checks the stop request.
+#[test]
+fn a_script_that_catches_the_stop_and_loops_is_stopped_too() {
+    if !built("duffing") {
+        return;
+    }
+    let (code, stderr, took) = stop_a_script_study(("try { ", " } catch (e) { }"), "let i = 0;\nloop { i += 1; }");
+    assert_eq!(code, Some(130), "{stderr}");
+    // the study's own message says "interrupted at run k by SIGINT"; the wall-clock guard "stopped: ..."
+    assert!(stderr.contains("interrupted by SIGINT") && !stderr.contains("stopped: the script"), "{stderr}");
+    assert!(took < Duration::from_secs(30), "the script kept computing for {took:?}");
 }

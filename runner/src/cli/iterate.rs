@@ -17,9 +17,9 @@ use crate::rpc3::WriteReport;
 use crate::signal::Band;
 use crate::simulate::FmuSystem;
 use crate::study::{
-    BuiltStrategy, IdentExcitation, IdentKind, Method, PlanInputs, RecordKind, Spelling, StudyOptions, StudyResult, StudyRun,
-    check_options, check_resume, coefficient_rows, convergence_rows, execute, gain_policy_text, interrupted_message,
-    plan, text_table, written_by_a_study,
+    BuiltStrategy, IdentExcitation, IdentKind, Method, PlanInputs, RecordKind, Spelling, StudyOptions, StudyResult,
+    StudyRun, check_options, check_resume, coefficient_rows, convergence_rows, execute, gain_policy_text,
+    interrupted_message, plan, text_table, written_by_a_study,
 };
 use crate::system::RunMode;
 

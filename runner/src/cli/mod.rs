@@ -29,7 +29,8 @@ pub use exit::exit_code;
                   error, 3 the FMU failed, 4 numerical failure; iterate also: 5 runs used up without reaching \
                   the tolerance, 6 stopped by the divergence guard, 7 the rig refused a drive; 8 the FMU \
                   crashed its host process (signal, abort, exit), 9 an FMI call hung past the watchdog, \
-                  130/143 stopped by SIGINT/SIGTERM."
+                  130/143 stopped by SIGINT/SIGTERM (a study first writes its completed runs, best drive, \
+                  report and summary.json; --resume continues; a second signal stops at once)."
 )]
 pub struct Cli {
     /// Print only errors and runner warnings: no summary lines, progress bars or FMU log messages.

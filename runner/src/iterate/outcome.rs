@@ -95,7 +95,10 @@ mod tests {
         assert_eq!(StopReason::MaxRuns.kind(), "runs used up");
         let stopped = StopReason::Interrupted { signal: crate::stop::Signal::Terminate, run: 4 };
         assert_eq!(stopped.text(), "interrupted: SIGTERM stopped the study at run 4");
-        assert_eq!(summary(&stopped, 3, 3, 0.02), "interrupted: SIGTERM stopped the study at run 4 (3 runs completed); best run 3 at 2.0000% error.");
+        assert_eq!(
+            summary(&stopped, 3, 3, 0.02),
+            "interrupted: SIGTERM stopped the study at run 4 (3 runs completed); best run 3 at 2.0000% error."
+        );
         let worse = summary(&StopReason::Diverged { growing_runs: 3 }, 6, 3, 1.272);
         assert!(worse.contains("No run beat the zero drive") && worse.contains("run 3, is at 127.2000%"), "{worse}");
         assert!(summary(&StopReason::Converged, 6, 6, 6.4e-4).ends_with("best run 6 at 0.0640% error."));

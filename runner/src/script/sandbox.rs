@@ -35,7 +35,7 @@ pub fn engine(ctx: &Arc<Context>) -> Engine {
     let guard = ctx.clone();
     engine.on_progress(move |ops| {
         // A stop request ends the script too, also one that caught its study's error.
-        if ops % 1024 == 0 && let Some(signal) = crate::stop::requested() {
+        if let Some(signal) = crate::stop::requested() {
             return Some(Dynamic::from(signal));
         }
         // Checking the clock every 1024 operations costs nothing measurable.

@@ -440,7 +440,10 @@ pub fn written_by_a_study(name: &str) -> bool {
     };
     numbered("drive_")
         || numbered("response_")
-        || matches!(name, "convergence.csv" | "best_drive.csv" | "best_drive.drv" | "target.csv" | "report.html" | "summary.json")
+        || matches!(
+            name,
+            "convergence.csv" | "best_drive.csv" | "best_drive.drv" | "target.csv" | "report.html" | "summary.json"
+        )
         || (name.ends_with(".svg") && !name.contains('/'))
 }
 
@@ -491,6 +494,17 @@ mod tests {
 
     fn value(yaml: &str) -> Value {
         serde_yaml::from_str(yaml).unwrap()
+    }
+
+    #[test]
+    fn the_files_a_study_writes_are_told_from_others() {
+        for name in ["drive_001.csv", "response_012.csv", "convergence.csv", "best_drive.drv", "report.html"] {
+            assert!(written_by_a_study(name), "{name}");
+        }
+        assert!(written_by_a_study("summary.json") && written_by_a_study("frf.svg"));
+        for name in ["drive_1.csv", "notes.txt", "summary.json.bak", MANIFEST_FILE] {
+            assert!(!written_by_a_study(name), "{name}");
+        }
     }
 
     #[test]

@@ -184,7 +184,9 @@ pub fn interrupted_message(
             format!("interrupted at run {run} by {signal}: {runs} recorded in {dir}{files}; {resume_option} continues")
         }
         None if resumed => {
-            format!("interrupted by {signal} before a new run completed: the runs recorded in {dir} stay; {resume_option} continues")
+            format!(
+                "interrupted by {signal} before a new run completed: the runs recorded in {dir} stay; {resume_option} continues"
+            )
         }
         None => format!(
             "interrupted by {signal} before the first run completed: no run is recorded in {dir}; run the study \
@@ -208,7 +210,10 @@ mod tests {
         std::fs::write(dir.path().join("report.html"), "").unwrap();
         let crashed = Summary::of_error(&Error::Numeric("x".into()), dir.path(), 9);
         assert_eq!((crashed.outcome.as_str(), crashed.exit_code, crashed.runs), ("error", 4, 3));
-        assert_eq!((crashed.best_run, crashed.best_error_percent, crashed.final_error_percent), (Some(2), Some(10.0), Some(20.0)));
+        assert_eq!(
+            (crashed.best_run, crashed.best_error_percent, crashed.final_error_percent),
+            (Some(2), Some(10.0), Some(20.0))
+        );
         assert!(crashed.improved && crashed.true_errors_percent.is_none());
         assert_eq!(crashed.files.report, Some(shown(&dir.path().join("report.html"))));
         assert_eq!(crashed.files.written(), ["report.html", "summary.json"]);
@@ -232,7 +237,11 @@ mod tests {
             interrupted_message(Signal::Terminate, Some(2), dir, "option 'resume'", true, &["summary.json"]),
             "interrupted at run 2 by SIGTERM: run 1 is recorded in it, with summary.json; option 'resume' continues"
         );
-        assert!(interrupted_message(Signal::Interrupt, None, dir, "--resume", true, &[]).ends_with("--resume continues"));
-        assert!(interrupted_message(Signal::Interrupt, None, dir, "--resume", false, &[]).contains("no run is recorded"));
+        assert!(
+            interrupted_message(Signal::Interrupt, None, dir, "--resume", true, &[]).ends_with("--resume continues")
+        );
+        assert!(
+            interrupted_message(Signal::Interrupt, None, dir, "--resume", false, &[]).contains("no run is recorded")
+        );
     }
 }
