@@ -8,7 +8,7 @@ mod cli_support;
 
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
-use std::process::{Command, ExitStatus, Stdio};
+use std::process::{Child, Command, ExitStatus, Stdio};
 use std::time::{Duration, Instant};
 
 use cli_support::{built, exits, models, runner, succeed, text};
@@ -58,24 +58,38 @@ fn study(rig: &Path, target: &Path, out: &Path, extra: &[&str]) -> Command {
     c
 }
 
+fn send(child: &Child, signal: i32) {
+    // SAFETY: kill(2) on the pid of a child this test has not yet waited for.
+    assert_eq!(unsafe { libc::kill(child.id() as libc::pid_t, signal) }, 0);
+}
+
+/// The runner's temporary FMU directories left in `tmp`.
+fn leftovers(tmp: &Path) -> Vec<String> {
+    let names = std::fs::read_dir(tmp).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned());
+    names.filter(|n| n.starts_with("runner-fmu-")).collect()
+}
+
 /// Runs `command` with stderr piped, sends `signal` once stderr reports run 2 (the progress
-/// lines a log gets when stderr is not a terminal), and returns the status and all of stderr.
+/// lines a log gets when stderr is not a terminal), and returns the status and all of stderr;
+/// checks that no temporary FMU directory is left.
 fn signal_after_run_2(mut command: Command, signal: i32) -> (ExitStatus, String) {
-    let mut child = command.stdout(Stdio::null()).stderr(Stdio::piped()).spawn().unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let mut child = command.env("TMPDIR", tmp.path()).stdout(Stdio::null()).stderr(Stdio::piped()).spawn().unwrap();
     let mut log = String::new();
     let mut sent = false;
     for line in BufReader::new(child.stderr.take().unwrap()).lines() {
         let line = line.unwrap();
         if !sent && line.starts_with("run 2/12: error ") {
-            // SAFETY: kill(2) on the pid of a child this test has not yet waited for.
-            assert_eq!(unsafe { libc::kill(child.id() as libc::pid_t, signal) }, 0);
+            send(&child, signal);
             sent = true;
         }
         log.push_str(&line);
         log.push('\n');
     }
     assert!(sent, "run 2 was never reported:\n{log}");
-    (child.wait().unwrap(), log)
+    let status = child.wait().unwrap();
+    assert_eq!(leftovers(tmp.path()), Vec::<String>::new(), "{log}");
+    (status, log)
 }
 
 fn summary(dir: &Path) -> serde_json::Value {
@@ -155,6 +169,51 @@ fn sigterm_stops_the_study_with_exit_code_143() {
     assert_eq!(summary(&out)["outcome"].as_str(), Some("interrupted"));
 }
 
+/// Stopped while measuring (once the manifest is written, before the FRF is done): no run is
+/// recorded, the summary says so, and the same command starts the study again.
+#[test]
+fn sigint_while_measuring_records_no_run_and_the_study_starts_again() {
+    if !built("duffing") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let n = 65536;
+    let rig = rig(dir.path(), n);
+    let target = target(dir.path(), &rig, n);
+    let out = dir.path().join("stopped");
+    let tmp = tempfile::tempdir().unwrap();
+    let child = study(&rig, &target, &out, &[])
+        .env("TMPDIR", tmp.path())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let deadline = Instant::now() + Duration::from_secs(60);
+    while !out.join("manifest.yaml").exists() {
+        assert!(Instant::now() < deadline, "the study never wrote its manifest");
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    send(&child, libc::SIGINT);
+    let output = child.wait_with_output().unwrap();
+    let log = text(&output.stderr);
+    assert_eq!(output.status.code(), Some(130), "{log}");
+    assert!(
+        log.contains("interrupted by SIGINT before the first run completed: no run is recorded in ")
+            && log.contains("run the study again to start it"),
+        "{log}"
+    );
+    assert!(!log.contains("run 1/12") && !log.contains("... done in"), "the measurement was not abandoned:\n{log}");
+    assert_eq!(leftovers(tmp.path()), Vec::<String>::new());
+    let s = summary(&out);
+    assert_eq!(
+        (s["outcome"].as_str(), s["exit_code"].as_i64(), s["runs"].as_u64()),
+        (Some("interrupted"), Some(130), Some(0))
+    );
+    assert!(s["best_run"].is_null() && !out.join("convergence.csv").exists());
+    exits(study(&rig, &target, &out, &["-q"]).output().unwrap(), exit::RUNS_USED_UP);
+    assert_eq!(summary(&out)["runs"].as_u64(), Some(12));
+}
+
 #[test]
 fn json_prints_the_summary_of_a_converged_study() {
     if !built("duffing") {
@@ -216,8 +275,7 @@ fn stop_a_script_study(around: (&str, &str), after: &str) -> (Option<i32>, Strin
         assert!(Instant::now() < deadline, "the script's study never reached run 2");
         std::thread::sleep(Duration::from_millis(2));
     }
-    // SAFETY: kill(2) on the pid of a child this test has not yet waited for.
-    assert_eq!(unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) }, 0);
+    send(&child, libc::SIGINT);
     let started = Instant::now();
     let output = child.wait_with_output().unwrap();
     let took = started.elapsed();
