@@ -1,6 +1,10 @@
 //! Executing a [`StudyPlan`]: the one procedure behind `runner iterate` and rhai's `study`.
 //! Manifest first, then the measurements the method needs, the iteration (from x⁽⁰⁾ or resumed
-//! from the records), the best drive as RPC III and the report.
+//! from the records), the best drive as RPC III, the report and `summary.json`.
+//!
+//! The whole procedure is a stoppable section (`crate::stop`): SIGINT or SIGTERM abandons a
+//! measurement or the run in flight, and an iteration with completed runs then ends as
+//! `StopReason::Interrupted` with its best drive, report and summary written as for any outcome.
 
 use std::path::{Path, PathBuf};
 
@@ -12,12 +16,13 @@ use super::method::Method;
 use super::plan::{StudyPlan, pooled_rms};
 use super::report::{ReportChannel, StudyReport, gain_policy_text, write_study_report};
 use super::setup::{BuiltStrategy, build_from, measure};
+use super::summary::{Files, Summary};
 use super::target_checks::band_text;
 use crate::error::{Error, Result};
-use crate::frf::unphysical;
+use crate::frf::{FrfMatrix, unphysical};
 use crate::ident::DegreeChoice;
 use crate::iterate::mimo::SysidStructure;
-use crate::iterate::{Executor, IterationOutcome, RunRecord};
+use crate::iterate::{Channels, Executor, IterationConfig, IterationOutcome, RunRecord};
 use crate::record_io::{self, WriteOptions, channel_record};
 use crate::rig::RigUnits;
 use crate::rig::StartValue;
@@ -50,7 +55,7 @@ pub struct StudyRun<'a> {
 pub trait StudyProgress {
     /// Measuring (FRF, identification) starts; `what` says what.
     fn measuring(&mut self, what: &str);
-    /// Measuring is done.
+    /// Measuring is done (not called when it failed or was stopped).
     fn measured(&mut self);
     /// A run completed (replayed runs on resume included).
     fn run(&mut self, record: &RunRecord);
@@ -78,6 +83,8 @@ pub struct StudyResult {
     pub report: PathBuf,
     /// Every warning the study gave (also in the report).
     pub warnings: Vec<String>,
+    /// What `summary.json` says.
+    pub summary: Summary,
 }
 
 /// A resume needs the records of a study in `out_dir` (callers check before reading inputs).
@@ -91,12 +98,13 @@ pub fn check_resume(out_dir: &Path, resume: bool, option: &str) -> Result<()> {
     Ok(())
 }
 
-/// Runs the plan on `system`: see the module documentation.
+/// Runs the plan on `system`: see the module documentation. Once the manifest is written, an
+/// error still leaves a `summary.json` that says so.
 pub fn execute(system: &mut FmuSystem, run: &StudyRun, progress: &mut dyn StudyProgress) -> Result<StudyResult> {
+    let _stoppable = crate::stop::stoppable();
     let plan = run.plan;
-    let setup = &plan.setup;
     check_resume(run.out_dir, run.resume, run.resume_option)?;
-    let n = run.target.first().map_or(0, Vec::len);
+    let setup = &plan.setup;
     let mut config = plan.config.clone();
     config.out_dir = Some(run.out_dir.to_path_buf());
     let units = RigUnits::new(system.rig(), system.fmu().description())?;
@@ -116,17 +124,38 @@ pub fn execute(system: &mut FmuSystem, run: &StudyRun, progress: &mut dyn StudyP
         manifest.reused.push(format!("the identification response kept in {IDENT_RESPONSE}"));
     }
     manifest.begin(run.out_dir, run.resume, run.resume_option, run.force)?;
+    study(system, run, &config, &units, kept, progress).inspect_err(|e| {
+        if let Err(w) = Summary::of_error(e, run.out_dir, config.max_runs).write() {
+            eprintln!("warning: {w}");
+        }
+    })
+}
+
+/// What follows the manifest: measurements (reusing those `kept`), iteration, best drive,
+/// report, summary.
+fn study(
+    system: &mut FmuSystem,
+    run: &StudyRun,
+    config: &IterationConfig,
+    units: &RigUnits,
+    kept: (Option<FrfMatrix>, Option<Channels>),
+    progress: &mut dyn StudyProgress,
+) -> Result<StudyResult> {
+    let plan = run.plan;
+    let setup = &plan.setup;
+    let n = run.target.first().map_or(0, Vec::len);
     let mut warnings = plan.warnings.clone();
     warnings.iter().for_each(|w| progress.warn(w));
 
     let (n_in, n_out) = (system.rig().config.drive.len(), system.rig().config.response.len());
     let given_frf = setup.frf_file.as_ref().map(|k| (*k.frf).clone()).or(kept.0);
+    let frames = setup.frf_frames;
     let frf_what = match (&given_frf, setup.method, n_in * n_out) {
         (Some(_), ..) => None,
-        (None, Method::Sysid, 1) => Some("the low-amplitude FRF".to_owned()),
-        (None, Method::Sysid, _) => Some(format!("the low-amplitude {n_out} × {n_in} FRF matrix")),
-        (None, _, 1) => Some("the FRF".to_owned()),
-        (None, ..) => Some(format!("the {n_out} × {n_in} FRF matrix")),
+        (None, Method::Sysid, 1) => Some(format!("the low-amplitude FRF ({frames} frames)")),
+        (None, Method::Sysid, _) => Some(format!("the low-amplitude {n_out} × {n_in} FRF matrix ({frames} frames)")),
+        (None, _, 1) => Some(format!("the FRF ({frames} frames)")),
+        (None, ..) => Some(format!("the {n_out} × {n_in} FRF matrix ({frames} frames)")),
     };
     let ident_what = (setup.method == Method::Sysid && kept.1.is_none()).then_some("identifying the nonlinearity");
     let what = match (frf_what, ident_what) {
@@ -136,9 +165,9 @@ pub fn execute(system: &mut FmuSystem, run: &StudyRun, progress: &mut dyn StudyP
         (None, None) => "fitting the kept measurements".to_owned(),
     };
     progress.measuring(&what);
-    let measured = measure(system, n, setup, (given_frf, kept.1));
+    let measured = measure(system, n, setup, (given_frf, kept.1))?;
+    let mut built = build_from(measured, n, system.rig().config.sample_rate, setup)?;
     progress.measured();
-    let mut built = build_from(measured?, n, system.rig().config.sample_rate, setup)?;
     let own_frf = setup.frf_file.is_none().then(|| {
         let measurement = format!(
             "{} periodic-noise frames of {n} samples (2 lead-in periods), seed {} (drive c: stream c){}",
@@ -146,9 +175,9 @@ pub fn execute(system: &mut FmuSystem, run: &StudyRun, progress: &mut dyn StudyP
             setup.frf_seed,
             setup.noise.map(|z| format!(", measurement noise {} seed {}", z.level, z.seed)).unwrap_or_default()
         );
-        provenance(system, &units, setup.frf_rms, measurement)
+        provenance(system, units, setup.frf_rms, measurement)
     });
-    write_kept(run.out_dir, system.rig(), &units, &built, own_frf.as_ref())?;
+    write_kept(run.out_dir, system.rig(), units, &built, own_frf.as_ref())?;
     let rig = system.rig().clone();
     if let Some(fit) = &built.fit {
         for (i, response) in rig.config.response.iter().enumerate() {
@@ -162,7 +191,7 @@ pub fn execute(system: &mut FmuSystem, run: &StudyRun, progress: &mut dyn StudyP
     }
 
     let mut on_run = |r: &RunRecord| progress.run(r);
-    let executor = Executor::new(system, run.target, built.strategy.as_mut(), &config)?.with_progress(&mut on_run);
+    let executor = Executor::new(system, run.target, built.strategy.as_mut(), config)?.with_progress(&mut on_run);
     let outcome = if run.resume { executor.resume() } else { executor.run() }?;
 
     let drv = run.out_dir.join(BEST_DRIVE_DRV);
@@ -183,14 +212,7 @@ pub fn execute(system: &mut FmuSystem, run: &StudyRun, progress: &mut dyn StudyP
         rig.config.drive.iter().map(|c| ReportChannel { name: &c.name, unit: c.unit.as_deref() }).collect();
     let responses: Vec<ReportChannel> =
         rig.config.response.iter().map(|c| ReportChannel { name: &c.name, unit: c.unit.as_deref() }).collect();
-    let frf_description = format!(
-        "{} periodic frames at drive rms {:.4e}{} ({}), seed {}",
-        setup.frf_frames,
-        setup.frf_rms,
-        if n_in > 1 { " per channel" } else { "" },
-        if setup.method == Method::Sysid { "the low level".to_owned() } else { plan.full_level.1.clone() },
-        setup.frf_seed
-    );
+    let frf_description = frf_text(plan, n_in);
     let report = write_study_report(
         run.out_dir,
         &StudyReport {
@@ -210,7 +232,36 @@ pub fn execute(system: &mut FmuSystem, run: &StudyRun, progress: &mut dyn StudyP
             fmu_guid: &md.guid,
         },
     )?;
-    Ok(StudyResult { built, outcome, best_drive, report, warnings })
+    let files = Files {
+        best_drive: best_drive.as_ref().map(|(drv, _)| drv.display().to_string()),
+        report: Some(report.display().to_string()),
+        ..Files::present(run.out_dir)
+    };
+    let summary = Summary::of_outcome(&outcome, config.max_runs, files);
+    summary.write()?;
+    Ok(StudyResult { built, outcome, best_drive, report, warnings, summary })
+}
+
+/// How the FRF was measured, in words: by this study, or the file it came from.
+fn frf_text(plan: &StudyPlan, n_in: usize) -> String {
+    let setup = &plan.setup;
+    match &setup.frf_file {
+        Some(kept) => format!(
+            "from {} ({}, drive rms {:.4e}{})",
+            kept.path.display(),
+            kept.provenance.measurement,
+            kept.provenance.drive_rms,
+            if n_in > 1 { " per channel" } else { "" }
+        ),
+        None => format!(
+            "{} periodic frames at drive rms {:.4e}{} ({}), seed {}",
+            setup.frf_frames,
+            setup.frf_rms,
+            if n_in > 1 { " per channel" } else { "" },
+            if setup.method == Method::Sysid { "the low level".to_owned() } else { plan.full_level.1.clone() },
+            setup.frf_seed
+        ),
+    }
 }
 
 /// Removes a best drive an earlier run of this study left: this one has none.
@@ -278,12 +329,8 @@ fn configuration(
         (
             "FRF".to_owned(),
             format!(
-                "{} periodic frames at drive rms {:.4e}{} ({}), seed {} (input c: stream c); {}; {} ill-conditioned bins",
-                setup.frf_frames,
-                setup.frf_rms,
-                if rig.config.drive.len() > 1 { " per channel" } else { "" },
-                if setup.method == Method::Sysid { "the low level".to_owned() } else { plan.full_level.1.clone() },
-                setup.frf_seed,
+                "{}; {}; {} ill-conditioned bins",
+                frf_text(plan, rig.config.drive.len()),
                 match built.fit {
                     Some(_) => format!("rational {}/{} fit per entry", setup.fit_orders.0, setup.fit_orders.1),
                     None => "the inverse estimated directly, G = Sxy Syy⁺".to_owned(),

@@ -449,7 +449,7 @@ impl Manifest {
 }
 
 /// Whether a file name is one a study writes into its directory (records, best drive,
-/// figures, report), and so may be removed when the same study starts again.
+/// figures, report, summary), and so may be removed when the same study starts again.
 pub fn written_by_a_study(name: &str) -> bool {
     let numbered = |prefix: &str| {
         name.strip_prefix(prefix)
@@ -465,6 +465,7 @@ pub fn written_by_a_study(name: &str) -> bool {
                 | "best_drive.drv"
                 | "target.csv"
                 | "report.html"
+                | "summary.json"
                 | super::kept::FRF_SPECTRA
                 | super::kept::IDENT_RESPONSE
                 | super::kept::MODEL_JSON
@@ -519,6 +520,17 @@ mod tests {
 
     fn value(yaml: &str) -> Value {
         serde_yaml::from_str(yaml).unwrap()
+    }
+
+    #[test]
+    fn the_files_a_study_writes_are_told_from_others() {
+        for name in ["drive_001.csv", "response_012.csv", "convergence.csv", "best_drive.drv", "report.html"] {
+            assert!(written_by_a_study(name), "{name}");
+        }
+        assert!(written_by_a_study("summary.json") && written_by_a_study("frf.svg"));
+        for name in ["drive_1.csv", "notes.txt", "summary.json.bak", MANIFEST_FILE] {
+            assert!(!written_by_a_study(name), "{name}");
+        }
     }
 
     #[test]
