@@ -1,19 +1,9 @@
-//! The sandbox: endless loops stopped, writes confined to the output directory, located syntax
-//! and runtime errors, clear messages for bad arguments, no import.
+//! The sandbox: writes confined to the output directory (by where a path leads, through
+//! symlinks), located syntax and runtime errors, clear messages for bad arguments, no import.
+//! The limits on operations, record sizes and memory are in `script_limits.rs`.
 
 mod script_support;
 use script_support::*;
-
-#[test]
-fn an_endless_loop_is_stopped_within_a_second_with_a_clear_error() {
-    let started = std::time::Instant::now();
-    let run = run_src("let x = 0;\nloop {\n    x += 1;\n}\n");
-    let elapsed = started.elapsed();
-    let e = run.error();
-    assert!(e.contains("test.rhai:3:") && e.contains("without calling the API (an endless loop?)"), "{e}");
-    assert!(e.contains("x += 1;") && e.contains('^'), "{e}");
-    assert!(elapsed.as_secs_f64() < 1.0, "stopped after {elapsed:?}");
-}
 
 #[test]
 fn writes_outside_the_output_directory_are_refused() {
@@ -28,10 +18,86 @@ fn writes_outside_the_output_directory_are_refused() {
         "let s = signal([1.0, 2.0], 64.0);\nplot_convergence(\"../c.svg\", \"t\", [#{ label: \"a\", errors: [100.0, 50.0] }]);",
     );
     assert!(run.error().contains("is not a path inside the output directory"));
-    // Inside is fine, subdirectories are created.
-    let run = run_src("let s = signal([1.0, 2.0, 3.0], 64.0);\nwrite_record(\"a/b/s.csv\", #{ s: s })");
+    // Inside is fine, subdirectories are created; `..` that stays inside is inside.
+    let run = run_src(
+        "let s = signal([1.0, 2.0, 3.0], 64.0);\nwrite_record(\"a/b/s.csv\", #{ s: s });\n\
+         write_record(\"a/../c.csv\", #{ s: s })",
+    );
     assert!(run.result.is_ok(), "{:?}", run.result.err());
-    assert!(run.out().join("a/b/s.csv").exists());
+    assert!(run.out().join("a/b/s.csv").exists() && run.out().join("c.csv").exists());
+}
+
+/// A temporary directory with `out/` and `elsewhere/` (holding `victim.csv`) side by side.
+#[cfg(unix)]
+fn out_beside_elsewhere() -> (tempfile::TempDir, std::path::PathBuf, std::path::PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let (out, elsewhere) = (dir.path().join("out"), dir.path().join("elsewhere"));
+    std::fs::create_dir(&out).unwrap();
+    std::fs::create_dir(&elsewhere).unwrap();
+    std::fs::write(elsewhere.join("victim.csv"), "keep me").unwrap();
+    (dir, out, elsewhere)
+}
+
+#[cfg(unix)]
+#[test]
+fn symlinks_inside_the_output_directory_do_not_lead_writes_outside() {
+    use std::os::unix::fs::symlink;
+    let (dir, out, elsewhere) = out_beside_elsewhere();
+    symlink(&elsewhere, out.join("linked_dir")).unwrap();
+    symlink(elsewhere.join("victim.csv"), out.join("linked_file.csv")).unwrap();
+    symlink(elsewhere.join("created.csv"), out.join("dangling.csv")).unwrap();
+    std::fs::create_dir(out.join("real")).unwrap();
+    symlink(out.join("real"), out.join("alias")).unwrap();
+    let writes = [
+        "write_record(\"linked_dir/x.csv\", #{ s: s })",
+        "write_record(\"linked_dir/victim.csv\", #{ s: s })",
+        "write_record(\"linked_file.csv\", #{ s: s })",
+        "write_record(\"dangling.csv\", #{ s: s })",
+        "write_record(\"real/../linked_dir/y.csv\", #{ s: s })",
+        "plot_convergence(\"linked_dir/c.svg\", \"t\", [#{ label: \"a\", errors: [100.0, 50.0] }])",
+        "out_path(\"linked_dir/z.csv\")",
+    ];
+    let mut dir = Some(dir);
+    for write in writes {
+        let run = run_in(
+            dir.take().unwrap(),
+            "test.rhai",
+            &format!("let s = signal([1.0, 2.0, 3.0], 64.0);\n{write}"),
+            &[],
+            Default::default(),
+        );
+        let e = run.error();
+        assert!(e.contains("is not a path inside the output directory") && e.contains("leads to"), "{write}: {e}");
+        assert!(e.contains(&elsewhere.canonicalize().unwrap().display().to_string()), "{write}: {e}");
+        assert!(e.contains("test.rhai:2:"), "{write}: {e}");
+        dir = Some(run.dir);
+    }
+    let mut names: Vec<String> =
+        std::fs::read_dir(&elsewhere).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into()).collect();
+    names.sort();
+    assert_eq!(names, ["victim.csv"], "a write reached the outside directory");
+    assert_eq!(std::fs::read_to_string(elsewhere.join("victim.csv")).unwrap(), "keep me");
+    // A link that stays inside is followed: the file lands in the directory it points to.
+    let run = run_in(
+        dir.take().unwrap(),
+        "test.rhai",
+        "let s = signal([1.0, 2.0, 3.0], 64.0);\nwrite_record(\"alias/x.csv\", #{ s: s })",
+        &[],
+        Default::default(),
+    );
+    assert!(run.result.is_ok(), "{:?}", run.result.err());
+    assert!(out.join("real/x.csv").exists());
+}
+
+#[cfg(unix)]
+#[test]
+fn the_report_replaces_a_link_in_its_place_instead_of_writing_through_it() {
+    let (dir, out, elsewhere) = out_beside_elsewhere();
+    std::os::unix::fs::symlink(elsewhere.join("victim.csv"), out.join("report.html")).unwrap();
+    let run = run_in(dir, "test.rhai", "heading(\"h\");\nwrite_report(\"t\")", &[], Default::default());
+    assert!(run.result.is_ok(), "{:?}", run.result.err());
+    assert_eq!(std::fs::read_to_string(elsewhere.join("victim.csv")).unwrap(), "keep me");
+    assert!(std::fs::read_to_string(out.join("report.html")).unwrap().contains("<h2>h</h2>"));
 }
 
 #[test]
@@ -95,6 +161,18 @@ fn import_is_disabled_and_run_script_stays_in_the_script_directory() {
     assert!(run.error().contains("already running"), "{}", run.error());
 }
 
+#[cfg(unix)]
+#[test]
+fn run_script_refuses_a_link_leading_out_of_the_script_directory() {
+    let dir = tempfile::tempdir().unwrap();
+    let elsewhere = tempfile::tempdir().unwrap();
+    std::fs::write(elsewhere.path().join("other.rhai"), "42").unwrap();
+    std::os::unix::fs::symlink(elsewhere.path().join("other.rhai"), dir.path().join("other.rhai")).unwrap();
+    let run = run_in(dir, "test.rhai", "run_script(\"other.rhai\")", &[], Default::default());
+    let e = run.error();
+    assert!(e.contains("run_script: 'other.rhai' leads to") && e.contains("outside the script directory"), "{e}");
+}
+
 #[test]
 fn nested_scripts_share_settings_and_report_and_errors_name_both_files() {
     let dir = tempfile::tempdir().unwrap();
@@ -106,7 +184,7 @@ fn nested_scripts_share_settings_and_report_and_errors_name_both_files() {
     let out = dir.path().join("out");
     let v = runner::script::run_file(
         &dir.path().join("main.rhai"),
-        runner::script::RunOptions { settings, out_dir: out.clone(), progress: false },
+        runner::script::RunOptions { settings, out_dir: out.clone(), progress: false, limits: Default::default() },
     )
     .unwrap();
     assert_eq!(v.try_cast::<rhai::Map>().unwrap()["got"].as_int().unwrap(), 42);
@@ -114,7 +192,7 @@ fn nested_scripts_share_settings_and_report_and_errors_name_both_files() {
     std::fs::write(dir.path().join("main.rhai"), "\nrun_script(\"broken.rhai\");").unwrap();
     let e = runner::script::run_file(
         &dir.path().join("main.rhai"),
-        runner::script::RunOptions { settings: vec![], out_dir: out, progress: false },
+        runner::script::RunOptions { settings: vec![], out_dir: out, progress: false, limits: Default::default() },
     )
     .unwrap_err()
     .to_string();

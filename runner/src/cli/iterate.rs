@@ -10,6 +10,7 @@ use super::args::{find_drive_beside, parse_band, parse_degree, parse_window, rea
 use super::exit::outcome_code;
 use super::progress::StudyBar;
 use crate::error::{Error, Result};
+use crate::fs_util::resolve;
 use crate::ident::DegreeChoice;
 use crate::iterate::Channels;
 use crate::rig::{Rig, RigUnits};
@@ -158,9 +159,10 @@ impl IterateArgs {
 }
 
 /// A target inside `--out` under a name the study writes there (`target.csv`, `response_003.csv`)
-/// would be overwritten or removed: refused before anything is read or written.
+/// would be overwritten or removed: refused before anything is read or written. Where the paths
+/// lead is compared (through symlinks, also to a directory not made yet), not their text.
 fn refuse_input_in_out(target: &Path, out: &Path) -> Result<()> {
-    let (Ok(file), Ok(dir)) = (target.canonicalize(), out.canonicalize()) else { return Ok(()) };
+    let (Ok(file), Ok(dir)) = (resolve(target), resolve(out)) else { return Ok(()) };
     let name = file.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     if file.parent() == Some(dir.as_path()) && written_by_a_study(&name) {
         return Err(Error::invalid(format!(

@@ -93,6 +93,8 @@ pub enum Command {
         /// Directory every file the script writes goes into (default: out/<script name>).
         #[arg(long)]
         out: Option<PathBuf>,
+        #[command(flatten)]
+        limits: run::LimitArgs,
     },
     /// The isolated FMU host (started by the runner itself; protocol on stdin/stdout).
     #[command(name = "fmu-host", hide = true)]
@@ -126,7 +128,7 @@ pub fn run(cli: Cli) -> Result<i32> {
         Command::Target(args) => done(target::run(&args, cli.quiet)),
         Command::Iterate(args) => iterate::run(&args, cli.quiet),
         Command::Convert(args) => done(convert::run(&args, cli.quiet)),
-        Command::Run { script, set, out } => done(run::run(&script, &set, out.as_deref(), cli.quiet)),
+        Command::Run { script, set, out, limits } => done(run::run(&script, &set, out.as_deref(), &limits, cli.quiet)),
         Command::FmuHost => std::process::exit(crate::simulate::host::serve()),
     }
 }

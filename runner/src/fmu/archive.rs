@@ -53,7 +53,7 @@ impl ArchiveLimits {
 }
 
 /// `1048576`, `512K`, `64M`, `2G` (binary multiples; an optional `iB`/`B` is accepted).
-fn parse_size(text: &str) -> Option<u64> {
+pub(crate) fn parse_size(text: &str) -> Option<u64> {
     let t = text.trim();
     let t = t.strip_suffix("iB").or_else(|| t.strip_suffix('B')).unwrap_or(t);
     let (digits, shift) = match t.char_indices().last()? {

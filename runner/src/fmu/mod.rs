@@ -25,6 +25,7 @@ pub mod inflight;
 mod instance;
 mod schema;
 
+pub(crate) use archive::parse_size;
 pub use binding::REQUIRED as REQUIRED_FUNCTIONS;
 pub use callbacks::{LogVerbosity, log_verbosity, set_log_verbosity};
 pub use description::{

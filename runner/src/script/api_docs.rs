@@ -155,7 +155,8 @@ impl std::fmt::Display for Documented {
 
 /// Every function the script API registers, from the engine's metadata.
 fn registered() -> Vec<Registered> {
-    let ctx = Arc::new(Context::new(std::env::temp_dir(), Path::new(".").into(), Vec::new(), false));
+    let ctx =
+        Arc::new(Context::new(std::env::temp_dir(), Path::new(".").into(), Vec::new(), false, Default::default()));
     let mut engine = rhai::Engine::new_raw();
     api::register(&mut engine, &ctx);
     engine

@@ -1,11 +1,15 @@
 //! What one `runner run` shares between the API functions and nested scripts: the output
-//! directory, the report being assembled, the settings, and the wall-clock guard's clock.
+//! directory, the report being assembled, the settings, the limits with the records held
+//! against them, and the operations guard's mark of the last API call.
 
-use std::path::{Component, Path, PathBuf};
-use std::sync::Mutex;
-use std::time::{Duration, Instant};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
 
+use super::limits::Limits;
+use super::records::Records;
 use crate::error::{Error, Result};
+use crate::fs_util::resolve;
 use crate::report::Block;
 
 pub struct Context {
@@ -17,13 +21,19 @@ pub struct Context {
     pub settings: Vec<(String, rhai::Dynamic)>,
     /// Progress bars on a terminal unless quiet.
     pub progress: bool,
+    pub limits: Limits,
+    /// The records the script holds, counted against `limits`.
+    pub records: Arc<Records>,
     pub blocks: Mutex<Vec<Block>>,
     /// FMU name and GUID of the first rig loaded, for the report's versions table.
     pub fmu: Mutex<Option<(String, String)>>,
     /// Iterations run so far: names default output subdirectories.
     pub iterations: Mutex<usize>,
-    /// When the last API call returned (or the script started).
-    last_api: Mutex<Instant>,
+    /// API calls returned so far; the guard notices a new one by the count changing.
+    api_calls: AtomicU64,
+    /// The count of API calls the guard last saw, and rhai's operation count when it saw it.
+    seen_calls: AtomicU64,
+    operations_at_call: AtomicU64,
     /// Scripts currently running, outermost first (for messages and recursion checks).
     pub stack: Mutex<Vec<PathBuf>>,
 }
@@ -34,50 +44,86 @@ impl Context {
         script_dir: PathBuf,
         settings: Vec<(String, rhai::Dynamic)>,
         progress: bool,
+        limits: Limits,
     ) -> Context {
         Context {
             out_dir,
             script_dir,
             settings,
             progress,
+            limits,
+            records: Arc::new(Records::new(limits.samples, limits.memory)),
             blocks: Mutex::new(Vec::new()),
             fmu: Mutex::new(None),
             iterations: Mutex::new(0),
-            last_api: Mutex::new(Instant::now()),
+            api_calls: AtomicU64::new(0),
+            seen_calls: AtomicU64::new(0),
+            operations_at_call: AtomicU64::new(0),
             stack: Mutex::new(Vec::new()),
         }
     }
 
-    /// Pure script time since the last API call returned.
-    pub fn script_time(&self) -> Duration {
-        self.last_api.lock().expect("not poisoned").elapsed()
+    /// Script operations since the last API call returned, from rhai's running count `ops` (a
+    /// nested script counts from 0 again; it starts with an API call, so the mark moves too).
+    /// Plain loads and stores: this runs at every operation.
+    pub fn operations_since_api(&self, ops: u64) -> u64 {
+        let calls = self.api_calls.load(Ordering::Relaxed);
+        if calls != self.seen_calls.load(Ordering::Relaxed) {
+            self.seen_calls.store(calls, Ordering::Relaxed);
+            self.operations_at_call.store(ops, Ordering::Relaxed);
+        }
+        ops.saturating_sub(self.operations_at_call.load(Ordering::Relaxed))
     }
 
-    /// Marks the end of an API call: script time counts from here.
+    /// Marks the end of an API call: the guard counts operations from here.
     pub fn api_returned(&self) {
-        *self.last_api.lock().expect("not poisoned") = Instant::now();
+        self.api_calls.fetch_add(1, Ordering::Relaxed);
     }
 
     pub fn push_block(&self, block: Block) {
         self.blocks.lock().expect("not poisoned").push(block);
     }
 
-    /// `relative` inside the output directory, its parent directories created. Absolute paths,
-    /// `..` and empty names are refused: scripts write only where the command said.
+    /// `relative` inside the output directory, its parent directories created. Where the path
+    /// leads is checked, not its text: a symlink inside pointing outside, or `..` leaving the
+    /// directory, is refused, and the path returned is the resolved one (what a write opens).
     pub fn out_path(&self, relative: &str) -> Result<PathBuf> {
-        let p = Path::new(relative);
-        let ok = !relative.is_empty() && p.components().all(|c| matches!(c, Component::Normal(_) | Component::CurDir));
-        if !ok {
-            return Err(Error::invalid(format!(
-                "'{relative}' is not a path inside the output directory {} (absolute paths and '..' are refused)",
+        let refused = |why: String| {
+            Error::invalid(format!(
+                "'{relative}' is not a path inside the output directory {} ({why}): scripts write only below --out",
                 self.out_dir.display()
-            )));
+            ))
+        };
+        if relative.is_empty() {
+            return Err(refused("an empty name".into()));
         }
-        let path = self.out_dir.join(p);
+        let root = resolve(&self.out_dir).map_err(|e| Error::io(&self.out_dir, e))?;
+        let wanted = self.out_dir.join(relative);
+        let resolved = resolve(&wanted).map_err(|e| Error::io(&wanted, e))?;
+        let Ok(inside) = resolved.strip_prefix(&root) else {
+            return Err(refused(format!("it leads to {}", resolved.display())));
+        };
+        let path = self.out_dir.join(inside);
         if let Some(parent) = path.parent() {
             std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
         }
         Ok(path)
+    }
+
+    /// The script `name` of the script directory, resolved: a symlink there leading elsewhere is
+    /// refused as `..` is (the caller has checked that `name` is a plain file name).
+    pub fn script_path(&self, name: &str) -> Result<PathBuf> {
+        let wanted = self.script_dir.join(name);
+        let root = resolve(&self.script_dir).map_err(|e| Error::io(&self.script_dir, e))?;
+        let resolved = resolve(&wanted).map_err(|e| Error::io(&wanted, e))?;
+        if !resolved.starts_with(&root) {
+            return Err(Error::invalid(format!(
+                "run_script: '{name}' leads to {}, outside the script directory {}",
+                resolved.display(),
+                self.script_dir.display()
+            )));
+        }
+        Ok(wanted)
     }
 
     /// The next default output subdirectory for an iteration, e.g. `iterations/03-sysid`.
@@ -85,5 +131,49 @@ impl Context {
         let mut n = self.iterations.lock().expect("not poisoned");
         *n += 1;
         format!("iterations/{:02}-{strategy}", *n)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use super::*;
+
+    fn context(out: &Path) -> Context {
+        Context::new(out.to_path_buf(), out.to_path_buf(), Vec::new(), false, Limits::default())
+    }
+
+    #[test]
+    fn the_guard_counts_operations_from_the_last_api_call() {
+        let ctx = context(Path::new("."));
+        assert_eq!(ctx.operations_since_api(500), 500);
+        ctx.api_returned();
+        assert_eq!(ctx.operations_since_api(600), 0);
+        assert_eq!(ctx.operations_since_api(650), 50);
+        // A nested script's count starts at 0 after its first API call.
+        ctx.api_returned();
+        assert_eq!(ctx.operations_since_api(3), 0);
+        assert_eq!(ctx.operations_since_api(10), 7);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn out_paths_are_checked_where_they_lead() {
+        let dir = tempfile::tempdir().unwrap();
+        let (out, outside) = (dir.path().join("out"), dir.path().join("elsewhere"));
+        std::fs::create_dir_all(&out).unwrap();
+        std::fs::create_dir(&outside).unwrap();
+        std::os::unix::fs::symlink(&outside, out.join("link")).unwrap();
+        let ctx = context(&out);
+        let e = ctx.out_path("link/x.csv").unwrap_err().to_string();
+        assert!(e.contains("'link/x.csv' is not a path inside the output directory") && e.contains("leads to"), "{e}");
+        assert!(!outside.join("x.csv").exists());
+        assert!(ctx.out_path("../x.csv").is_err());
+        assert!(ctx.out_path("").unwrap_err().to_string().contains("an empty name"));
+        assert_eq!(ctx.out_path("a/../b.csv").unwrap(), out.join("b.csv"));
+        // An absolute path that leads inside is the same file as the relative one.
+        assert_eq!(ctx.out_path(&out.join("c.csv").display().to_string()).unwrap(), out.join("c.csv"));
+        assert!(ctx.out_path("/tmp/x.csv").is_err());
     }
 }

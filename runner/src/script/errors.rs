@@ -4,24 +4,31 @@ use std::path::Path;
 
 use rhai::{EvalAltResult, Position};
 
-use super::sandbox::{MAX_CALL_LEVELS, MAX_OPERATIONS, MAX_SCRIPT_TIME};
+use super::limits::Limits;
+use super::sandbox::{MAX_CALL_LEVELS, OPERATIONS_TOKEN};
 use crate::error::Error;
 use crate::nonlinearity::sandbox::located;
 
 /// The innermost error of a chain through script functions, its message and position.
-fn innermost(e: EvalAltResult) -> (String, Position) {
+fn innermost(e: EvalAltResult, limits: &Limits) -> (String, Position) {
     match e {
         EvalAltResult::ErrorInFunctionCall(name, _, inner, _) => {
-            let (m, p) = innermost(*inner);
+            let (m, p) = innermost(*inner, limits);
             (format!("in fn {name}: {m}"), p)
         }
-        EvalAltResult::ErrorTooManyOperations(pos) => {
-            (format!("stopped after {MAX_OPERATIONS} operations (an endless loop?)"), pos)
-        }
-        EvalAltResult::ErrorTerminated(_, pos) => (
+        EvalAltResult::ErrorTooManyOperations(pos) => (
             format!(
-                "stopped: the script computed for more than {} s without calling the API (an endless loop?)",
-                MAX_SCRIPT_TIME.as_secs_f64()
+                "stopped by the total operations limit: {} script operations in this script; runner run \
+                 --max-total-operations N raises it (0 = no limit)",
+                limits.total_operations
+            ),
+            pos,
+        ),
+        EvalAltResult::ErrorTerminated(token, pos) if token.to_string() == OPERATIONS_TOKEN => (
+            format!(
+                "stopped by the operations guard: {} script operations without an API call (an endless loop?); \
+                 runner run --max-operations N raises the limit (0 = no limit)",
+                limits.operations
             ),
             pos,
         ),
@@ -43,9 +50,10 @@ fn innermost(e: EvalAltResult) -> (String, Position) {
     }
 }
 
-/// A runtime error located in `source` (the script at `origin`).
-pub fn runtime(origin: &Path, source: &str, e: EvalAltResult) -> Error {
-    let (message, pos) = innermost(e);
+/// A runtime error located in `source` (the script at `origin`), a limit's message naming its
+/// option.
+pub fn runtime(origin: &Path, source: &str, e: EvalAltResult, limits: &Limits) -> Error {
+    let (message, pos) = innermost(e, limits);
     located(origin, source, pos, &message)
 }
 

@@ -3,8 +3,9 @@
 //! One engine per run, with the API registered once ([`api`]): rigs, signals, simulation, FRFs,
 //! identification, iteration, files, plots and the HTML report; on rigs with several channels
 //! the same functions take and return maps of channels, FRF matrices and the MIMO strategies. Scripts run in a sandbox
-//! ([`sandbox`]): no `import`/`eval`, limits on operations, call depth and container sizes, a
-//! wall-clock guard against endless loops, and writes only inside the output directory.
+//! ([`sandbox`]): no `import`/`eval`, limits on call depth and container sizes, an operations
+//! guard against endless loops, writes only inside the output directory; records the API makes
+//! are limited in size and in the memory a script holds ([`Limits`]).
 //! Errors name the file, line and column with the source line and a caret. The API is
 //! documented with an example per function in `scripts/README.md`.
 
@@ -13,7 +14,9 @@ mod api;
 mod api_docs;
 mod context;
 mod errors;
+mod limits;
 mod options;
+mod records;
 mod run;
 pub mod sandbox;
 mod types;
@@ -24,6 +27,7 @@ use std::sync::Arc;
 use rhai::Dynamic;
 
 pub use context::Context;
+pub use limits::{DEFAULT_MEMORY, DEFAULT_OPERATIONS, DEFAULT_SAMPLES, Limits};
 pub use types::{
     FrfHandle, FrfMatrixHandle, MimoNonlinearityHandle, MimoStrategyHandle, NonlinearityHandle, RigHandle, Signal,
     StrategyHandle,
@@ -59,13 +63,14 @@ pub struct RunOptions {
     pub out_dir: PathBuf,
     /// Progress bars (on a terminal only).
     pub progress: bool,
+    pub limits: Limits,
 }
 
 /// Runs the experiment script at `path`, creating the output directory first.
 pub fn run_file(path: &Path, options: RunOptions) -> Result<Dynamic> {
     std::fs::create_dir_all(&options.out_dir).map_err(|e| Error::io(&options.out_dir, e))?;
     let script_dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new(".")).to_path_buf();
-    let ctx = Arc::new(Context::new(options.out_dir, script_dir, options.settings, options.progress));
+    let ctx = Arc::new(Context::new(options.out_dir, script_dir, options.settings, options.progress, options.limits));
     let mut engine = sandbox::engine(&ctx);
     api::register(&mut engine, &ctx);
     run::run_in(&engine, &ctx, path)

@@ -18,6 +18,18 @@ pub fn number(d: &Dynamic) -> Option<f64> {
     d.as_float().ok().or_else(|| d.as_int().ok().map(|i| i as f64))
 }
 
+/// A count from a rhai value: an integer, or a float holding a whole number (`n: 1e6`). NaN,
+/// infinities, negative and fractional values and those beyond the integers' range (2^63) are
+/// refused: a float never wraps or saturates into a count.
+fn count(d: &Dynamic) -> Option<usize> {
+    if let Ok(i) = d.as_int() {
+        return usize::try_from(i).ok();
+    }
+    let f = d.as_float().ok()?;
+    // i64::MAX as f64 is 2^63, itself out of range; every whole float below it converts exactly.
+    (f >= 0.0 && f.fract() == 0.0 && f < i64::MAX as f64).then_some(f as u64).and_then(|v| usize::try_from(v).ok())
+}
+
 impl Options {
     pub fn new(function: &'static str, map: Map, allowed: &[&str]) -> Result<Options> {
         for key in map.keys() {
@@ -68,13 +80,11 @@ impl Options {
         Ok(v)
     }
 
+    /// A count (see [`count`]).
     pub fn usize(&self, key: &str, default: usize) -> Result<usize> {
         match self.map.get(key) {
             None => Ok(default),
-            Some(d) => match d.as_int() {
-                Ok(i) if i >= 0 => Ok(i as usize),
-                _ => Err(self.bad(key, "a non-negative integer", d)),
-            },
+            Some(d) => count(d).ok_or_else(|| self.bad(key, "a non-negative whole number", d)),
         }
     }
 
@@ -146,4 +156,24 @@ pub const MODE_KEYS: [&str; 2] = ["mode", "lead_in"];
 /// `keys` followed by groups of shared keys, for [`Options::new`].
 pub fn keys(own: &[&'static str], groups: &[&[&'static str]]) -> Vec<&'static str> {
     own.iter().copied().chain(groups.iter().flat_map(|g| g.iter().copied())).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn counts_are_whole_non_negative_numbers_and_never_wrap() {
+        assert_eq!(count(&Dynamic::from_int(12)), Some(12));
+        assert_eq!(count(&Dynamic::from_float(1e8)), Some(100_000_000));
+        assert_eq!(count(&Dynamic::from_float(4e9)), Some(4_000_000_000));
+        for bad in [-1.0, 1.5, f64::NAN, f64::INFINITY, -f64::INFINITY, 1e20, 2f64.powi(63)] {
+            assert_eq!(count(&Dynamic::from_float(bad)), None, "{bad}");
+        }
+        assert_eq!(count(&Dynamic::from_int(-3)), None);
+        assert_eq!(count(&Dynamic::from("12".to_owned())), None);
+        let o = Options::new("sine", Map::from_iter([("n".into(), Dynamic::from_float(2.5))]), &["n"]).unwrap();
+        let e = o.usize("n", 0).unwrap_err().to_string();
+        assert!(e.contains("sine: option 'n' must be a non-negative whole number, got f64 (2.5)"), "{e}");
+    }
 }

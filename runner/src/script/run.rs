@@ -22,5 +22,5 @@ pub fn run_in(engine: &Engine, ctx: &Arc<Context>, path: &Path) -> Result<Dynami
     ctx.api_returned();
     let result = engine.eval_ast_with_scope::<Dynamic>(&mut scope, &ast);
     ctx.stack.lock().expect("not poisoned").pop();
-    result.map_err(|e| errors::runtime(path, &source, *e))
+    result.map_err(|e| errors::runtime(path, &source, *e, &ctx.limits))
 }

@@ -1,31 +1,27 @@
 //! The engine experiment scripts run in: the nonlinearity models' sandbox (no `import`, no
 //! `eval`, so no file access but through the API), with limits sized for whole experiments and
-//! a wall-clock guard against endless loops.
+//! an operations guard against endless loops. The guard counts work, not time: a loop over a
+//! long record is as legitimate on a slow machine as on a fast one.
 
 use std::sync::Arc;
-use std::time::Duration;
 
 use rhai::{Dynamic, Engine};
 
 use super::context::Context;
 use crate::nonlinearity::sandbox;
 
-/// Operations a whole experiment script may take (an API call costs a few, whatever it does).
-pub const MAX_OPERATIONS: u64 = 200_000_000;
-/// Longest stretch of pure script computation between two API calls.
-pub const MAX_SCRIPT_TIME: Duration = Duration::from_millis(500);
 pub const MAX_CALL_LEVELS: usize = 64;
 pub const MAX_STRING_SIZE: usize = 1_000_000;
 pub const MAX_ARRAY_SIZE: usize = 1_000_000;
 pub const MAX_MAP_SIZE: usize = 10_000;
 
-/// The value `on_progress` terminates a script with when the guard trips.
-pub const WALL_CLOCK_TOKEN: &str = "wall-clock guard";
+/// The value `on_progress` terminates a script with when the operations guard trips.
+pub const OPERATIONS_TOKEN: &str = "operations guard";
 
-/// The sandboxed engine with printing to stdout and the guard bound to `ctx`.
+/// The sandboxed engine with printing to stdout and the guard bound to `ctx` and its limits.
 pub fn engine(ctx: &Arc<Context>) -> Engine {
     let mut engine = sandbox::engine();
-    engine.set_max_operations(MAX_OPERATIONS);
+    engine.set_max_operations(ctx.limits.total_operations);
     engine.set_max_call_levels(MAX_CALL_LEVELS);
     engine.set_max_string_size(MAX_STRING_SIZE);
     engine.set_max_array_size(MAX_ARRAY_SIZE);
@@ -33,10 +29,10 @@ pub fn engine(ctx: &Arc<Context>) -> Engine {
     engine.on_print(|s| println!("{s}"));
     engine.on_debug(|s, _, pos| eprintln!("debug {pos}: {s}"));
     let guard = ctx.clone();
+    let max = ctx.limits.operations;
     engine.on_progress(move |ops| {
-        // Checking the clock every 1024 operations costs nothing measurable.
-        if ops % 1024 == 0 && guard.script_time() > MAX_SCRIPT_TIME {
-            return Some(Dynamic::from(WALL_CLOCK_TOKEN));
+        if max > 0 && guard.operations_since_api(ops) > max {
+            return Some(Dynamic::from(OPERATIONS_TOKEN));
         }
         None
     });

@@ -3,6 +3,7 @@
 
 use std::sync::{Arc, Mutex};
 
+use super::records::Held;
 use crate::circulant_block::PseudoInverse;
 use crate::frf::{Frf, FrfMatrix, RationalMatrix, RationalModel};
 use crate::ident::Polynomial;
@@ -12,17 +13,20 @@ use crate::signal::Band;
 use crate::simulate::{AppliedHold, FmuSystem};
 
 /// A sampled record: one channel at `fs`, with the band it was made in when known (a target
-/// inherits its drive's band, which the iteration then limits every drive update to).
+/// inherits its drive's band, which the iteration then limits every drive update to). Made by
+/// [`Records::signal`](super::records::Records::signal), which counts it as held.
 #[derive(Clone, Debug)]
 pub struct Signal {
     pub data: Arc<Vec<f64>>,
     pub fs: f64,
     pub band: Option<Band>,
+    /// Its share of the records held, given back with the last copy.
+    _held: Arc<Held>,
 }
 
 impl Signal {
-    pub fn new(data: Vec<f64>, fs: f64, band: Option<Band>) -> Signal {
-        Signal { data: Arc::new(data), fs, band }
+    pub(super) fn new(data: Vec<f64>, fs: f64, band: Option<Band>, held: Held) -> Signal {
+        Signal { data: Arc::new(data), fs, band, _held: Arc::new(held) }
     }
 }
 

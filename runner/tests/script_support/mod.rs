@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use rhai::{Dynamic, Map};
-use runner::script::{RunOptions, parse_setting, run_file};
+use runner::script::{Limits, RunOptions, parse_setting, run_file};
 
 pub fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
@@ -48,13 +48,22 @@ impl Run {
 
 /// Writes `source` as `<dir>/name` and runs it with `RIG` and `settings`, output in `<dir>/out`.
 pub fn run_named(name: &str, source: &str, settings: &[&str]) -> Run {
-    let dir = tempfile::tempdir().unwrap();
+    run_limited(name, source, settings, Limits::default())
+}
+
+/// [`run_named`] within `limits`.
+pub fn run_limited(name: &str, source: &str, settings: &[&str], limits: Limits) -> Run {
+    run_in(tempfile::tempdir().unwrap(), name, source, settings, limits)
+}
+
+/// [`run_limited`] in `dir`, which the test may have prepared (`<dir>/out` with links in it).
+pub fn run_in(dir: tempfile::TempDir, name: &str, source: &str, settings: &[&str], limits: Limits) -> Run {
     let path = dir.path().join(name);
     std::fs::write(&path, source).unwrap();
     let mut parsed = vec![("RIG".to_owned(), Dynamic::from(rig_path()))];
     parsed.extend(settings.iter().map(|s| parse_setting(s).unwrap()));
-    let result = run_file(&path, RunOptions { settings: parsed, out_dir: dir.path().join("out"), progress: false });
-    Run { dir, result }
+    let options = RunOptions { settings: parsed, out_dir: dir.path().join("out"), progress: false, limits };
+    Run { dir, result: run_file(&path, options) }
 }
 
 pub fn run_src(source: &str) -> Run {

@@ -5,6 +5,7 @@ use rhai::{Dynamic, Map};
 
 use crate::error::{Error, Result};
 use crate::rig::nearest;
+use crate::script::context::Context;
 use crate::script::types::{RigHandle, Signal};
 use crate::signal::Band;
 
@@ -112,9 +113,14 @@ pub fn channel_records(function: &str, rig: &RigHandle, side: Side, value: &Dyna
     Ok(Channels { records, n, band })
 }
 
-/// `#{ channel: Signal }` from records in the order of `names`.
-pub fn signal_map(names: &[String], records: Vec<Vec<f64>>, fs: f64, band: Option<Band>) -> Map {
-    names.iter().zip(records).map(|(n, r)| (n.as_str().into(), Dynamic::from(Signal::new(r, fs, band)))).collect()
+/// `#{ channel: Signal }` from records in the order of `names` (checked against the limits by
+/// the caller before they were made).
+pub fn signal_map(ctx: &Context, names: &[String], records: Vec<Vec<f64>>, fs: f64, band: Option<Band>) -> Map {
+    names
+        .iter()
+        .zip(records)
+        .map(|(n, r)| (n.as_str().into(), Dynamic::from(ctx.records.signal(r, fs, band))))
+        .collect()
 }
 
 /// A map's Signals in the order of its keys, for functions not tied to a rig.

@@ -79,32 +79,42 @@ fn write_record(ctx: &Context, file: &str, map: Map) -> Result<String> {
     Ok(path.display().to_string())
 }
 
-fn read_all(file: &str) -> Result<Vec<(String, Signal)>> {
+/// A file's channels by name, as read, before they become Signals.
+type Named = Vec<(String, Vec<f64>)>;
+
+/// The channels of `file` and its sample rate.
+fn read_all(file: &str) -> Result<(f64, Named)> {
     let path = Path::new(file);
     match format_of(path)? {
         Format::Csv => {
             let record = Record::read(path)?;
             let fs = 1.0 / (record.time[1] - record.time[0]);
             record.check_sample_rate(path, fs)?;
-            Ok(record.names.into_iter().zip(record.data).map(|(n, d)| (n, Signal::new(d, fs, None))).collect())
+            Ok((fs, record.names.into_iter().zip(record.data).collect()))
         }
         Format::Rpc3 => {
             let history = rpc3::read(path)?;
-            let fs = 1.0 / history.dt;
-            Ok(history.channels.into_iter().map(|c| (c.name, Signal::new(c.data, fs, None))).collect())
+            Ok((1.0 / history.dt, history.channels.into_iter().map(|c| (c.name, c.data)).collect()))
         }
     }
 }
 
-fn read_record(file: &str) -> Result<Map> {
-    Ok(read_all(file)?.into_iter().map(|(n, s)| (n.into(), Dynamic::from(s))).collect())
+fn read_record(ctx: &Context, file: &str) -> Result<Map> {
+    let (fs, all) = read_all(file)?;
+    let n = all.first().map_or(0, |(_, d)| d.len());
+    ctx.records.check("read_record", all.len(), n)?;
+    Ok(all.into_iter().map(|(name, d)| (name.into(), Dynamic::from(ctx.records.signal(d, fs, None)))).collect())
 }
 
-fn read_channel(file: &str, channel: &str) -> Result<Signal> {
-    let all = read_all(file)?;
+fn read_channel(ctx: &Context, file: &str, channel: &str) -> Result<Signal> {
+    let (fs, mut all) = read_all(file)?;
     let names: Vec<&str> = all.iter().map(|(n, _)| n.as_str()).collect();
-    match all.iter().position(|(n, _)| n == channel) {
-        Some(i) => Ok(all[i].1.clone()),
+    match names.iter().position(|n| *n == channel) {
+        Some(i) => {
+            let (_, data) = all.swap_remove(i);
+            ctx.records.check("read_channel", 1, data.len())?;
+            Ok(ctx.records.signal(data, fs, None))
+        }
         None => {
             let hint =
                 nearest(channel, names.iter().copied()).map(|n| format!("; did you mean '{n}'?")).unwrap_or_default();
@@ -120,9 +130,9 @@ pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
     let c = ctx.clone();
     engine.register_fn("write_record", move |file: &str, map: Map| call(&c, || write_record(&c, file, map)));
     let c = ctx.clone();
-    engine.register_fn("read_record", move |file: &str| call(&c, || read_record(file)));
+    engine.register_fn("read_record", move |file: &str| call(&c, || read_record(&c, file)));
     let c = ctx.clone();
-    engine.register_fn("read_channel", move |file: &str, channel: &str| call(&c, || read_channel(file, channel)));
+    engine.register_fn("read_channel", move |file: &str, channel: &str| call(&c, || read_channel(&c, file, channel)));
     let c = ctx.clone();
     engine.register_fn("out_path", move |file: &str| call(&c, || c.out_path(file).map(|p| p.display().to_string())));
 }

@@ -37,6 +37,7 @@ fn measure_frf(ctx: &Context, rig: &RigHandle, options: Map) -> Result<Map> {
         input: 0,
         output: 0,
     };
+    ctx.records.check_samples("measure_frf", cfg.frame_len)?;
     let fit =
         FitConfig { num_order: o.usize("num_order", 1)?, den_order: o.usize("den_order", 2)?, ..FitConfig::default() };
     let mass = o.opt_f64("mass")?;

@@ -49,6 +49,7 @@ pub fn measure(ctx: &Context, rig: &RigHandle, options: Map) -> Result<Map> {
         seed: o.usize("seed", 1)? as u64,
         noise: o.noise()?,
     };
+    ctx.records.check_samples("measure_frf", cfg.frame_len)?;
     let fit =
         FitConfig { num_order: o.usize("num_order", 3)?, den_order: o.usize("den_order", 4)?, ..FitConfig::default() };
     let raw = {

@@ -69,6 +69,8 @@ fn identify(ctx: &Context, rig: &RigHandle, linear: &FrfHandle, x: &Signal, opti
         return Err(o.invalid(format!("the drive is sampled at {} Hz, the rig at {} Hz", x.fs, rig.fs)));
     }
     let n = x.data.len();
+    // The points (y, x − C̃y) returned: two records of at most n samples.
+    ctx.records.check("identify", 2, n)?;
     // The plant without the rig's hold, against the held drive S·x (x − C̃y would be biased by it).
     let bins = linear.unheld.eval_bins(n, rig.fs);
     let held = held_drive(&x.data, linear.hold, rig.fs)?;
@@ -120,8 +122,8 @@ fn identify(ctx: &Context, rig: &RigHandle, linear: &FrfHandle, x: &Signal, opti
         }
     };
     out.insert("samples".into(), (kept.len() as i64).into());
-    out.insert("y".into(), Dynamic::from(Signal::new(kept.iter().map(|&i| ys[i]).collect(), rig.fs, None)));
-    out.insert("r".into(), Dynamic::from(Signal::new(kept.iter().map(|&i| rs[i]).collect(), rig.fs, None)));
+    out.insert("y".into(), Dynamic::from(ctx.records.signal(kept.iter().map(|&i| ys[i]).collect(), rig.fs, None)));
+    out.insert("r".into(), Dynamic::from(ctx.records.signal(kept.iter().map(|&i| rs[i]).collect(), rig.fs, None)));
     out.insert("nonlinearity".into(), Dynamic::from(handle));
     Ok(out)
 }

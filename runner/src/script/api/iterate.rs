@@ -17,7 +17,7 @@ use crate::iterate::{
 };
 use crate::script::context::Context;
 use crate::script::options::{MODE_KEYS, NOISE_KEYS, Options, keys};
-use crate::script::types::{MimoQ, MimoStrategyHandle, NonlinearityHandle, RigHandle, Signal, StrategyHandle};
+use crate::script::types::{MimoQ, MimoStrategyHandle, NonlinearityHandle, RigHandle, StrategyHandle};
 use crate::signal::Band;
 use num_complex::Complex64;
 
@@ -192,16 +192,28 @@ pub(super) fn floats(v: &[f64]) -> Dynamic {
 }
 
 /// A record of the rig's `names`: a Signal on one channel, else a map of Signals.
-pub(super) fn signals_of(names: &[String], records: Vec<Vec<f64>>, fs: f64, band: Option<Band>) -> Dynamic {
+fn signals_of(ctx: &Context, names: &[String], records: Vec<Vec<f64>>, fs: f64, band: Option<Band>) -> Dynamic {
     if names.len() == 1 {
-        Dynamic::from(Signal::new(records.into_iter().next().unwrap_or_default(), fs, band))
+        Dynamic::from(ctx.records.signal(records.into_iter().next().unwrap_or_default(), fs, band))
     } else {
-        signal_map(names, records, fs, band).into()
+        signal_map(ctx, names, records, fs, band).into()
     }
 }
 
+/// Refuses an iteration of `n`-sample records whose best drive and response (what
+/// [`outcome_map`] returns) the limits would refuse, before any run.
+pub(super) fn check_outcome(ctx: &Context, function: &str, rig: &RigHandle, n: usize) -> Result<()> {
+    ctx.records.check(function, rig.drives.len() + rig.responses.len(), n)
+}
+
 /// What `iterate` and `study` return about an iteration.
-pub(super) fn outcome_map(rig: &RigHandle, outcome: &IterationOutcome, band: Band, ill_conditioned: usize) -> Map {
+pub(super) fn outcome_map(
+    ctx: &Context,
+    rig: &RigHandle,
+    outcome: &IterationOutcome,
+    band: Band,
+    ill_conditioned: usize,
+) -> Map {
     let errors = outcome.error_percent();
     let channel_errors: Map = rig
         .responses
@@ -218,8 +230,11 @@ pub(super) fn outcome_map(rig: &RigHandle, outcome: &IterationOutcome, band: Ban
     out.insert("runs".into(), (outcome.runs.len() as i64).into());
     out.insert("best_run".into(), (outcome.best_run as i64).into());
     out.insert("best_error".into(), errors[outcome.best_run].into());
-    out.insert("best_drive".into(), signals_of(&rig.drives, outcome.best_drive.clone(), rig.fs, Some(band)));
-    out.insert("best_response".into(), signals_of(&rig.responses, outcome.best_response.clone(), rig.fs, Some(band)));
+    out.insert("best_drive".into(), signals_of(ctx, &rig.drives, outcome.best_drive.clone(), rig.fs, Some(band)));
+    out.insert(
+        "best_response".into(),
+        signals_of(ctx, &rig.responses, outcome.best_response.clone(), rig.fs, Some(band)),
+    );
     out.insert("ill_conditioned_bins".into(), (ill_conditioned as i64).into());
     out
 }
@@ -228,6 +243,7 @@ fn run(ctx: &Context, rig: &RigHandle, target: Dynamic, strategy: &StrategyHandl
     let o = Options::new("iterate", options, &keys(&ITERATE_KEYS, &[&MODE_KEYS, &NOISE_KEYS]))?;
     check_strategy(&o, rig, strategy)?;
     let target = channel_records("iterate", rig, Side::Response, &target, true)?;
+    check_outcome(ctx, "iterate", rig, target.n)?;
     let mut study = setup(ctx, &o, target.band, strategy.name())?;
     // The run records name their columns by the rig's channels, as `runner iterate` does.
     let columns = |names: &[String], units: &[Option<String>]| {
@@ -251,7 +267,7 @@ fn run(ctx: &Context, rig: &RigHandle, target: Dynamic, strategy: &StrategyHandl
         };
         outcome.map_err(|e| o.invalid(e))?
     };
-    let mut out = outcome_map(rig, &outcome, cfg.band, ill_conditioned);
+    let mut out = outcome_map(ctx, rig, &outcome, cfg.band, ill_conditioned);
     // The handle's name: G = Sxy Syy⁺ runs as the engine's conventional strategy.
     out.insert("strategy".into(), strategy.name().into());
     out.insert("label".into(), label.into());

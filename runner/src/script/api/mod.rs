@@ -1,6 +1,6 @@
 //! The script API, registered once per engine. Each file registers one area; every host
 //! function goes through [`call`], which turns a runner error into a script error (located at
-//! the call by rhai) and restarts the wall-clock guard's clock.
+//! the call by rhai) and restarts the operations guard's count.
 
 mod channels;
 mod files;
@@ -51,7 +51,7 @@ pub fn script_error(e: Error) -> Box<EvalAltResult> {
     Box::new(EvalAltResult::ErrorRuntime(e.to_string().into(), Position::NONE))
 }
 
-/// Runs a host function body: errors become script errors, and script time restarts.
+/// Runs a host function body: errors become script errors, and the guard counts from here.
 pub fn call<T>(ctx: &Context, f: impl FnOnce() -> Result<T>) -> ScriptResult<T> {
     let r = f();
     ctx.api_returned();

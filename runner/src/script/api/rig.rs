@@ -11,7 +11,7 @@ use crate::error::{Error, Result};
 use crate::rig::{Rig, StartValue};
 use crate::script::context::Context;
 use crate::script::options::{MODE_KEYS, Options, number};
-use crate::script::types::{RigHandle, Signal};
+use crate::script::types::RigHandle;
 use crate::simulate::FmuSystem;
 use crate::system::System;
 
@@ -51,17 +51,18 @@ fn load(ctx: &Context, path: &str, overrides: Map) -> Result<RigHandle> {
     Ok(handle)
 }
 
-fn simulate(rig: &RigHandle, drive: Dynamic, options: Map) -> Result<Dynamic> {
+fn simulate(ctx: &Context, rig: &RigHandle, drive: Dynamic, options: Map) -> Result<Dynamic> {
     let o = Options::new("simulate", options, &MODE_KEYS)?;
     let mode = o.mode()?;
     // Channels left out of a drive map are held at zero.
     let drive = channel_records("simulate", rig, Side::Drive, &drive, false)?;
+    ctx.records.check("simulate", rig.responses.len(), drive.n)?;
     // One run is quick: no progress bar.
     let mut responses = rig.system.lock().expect("not poisoned").run(&drive.records, mode)?;
     if responses.len() == 1 {
-        return Ok(Dynamic::from(Signal::new(responses.remove(0), rig.fs, drive.band)));
+        return Ok(Dynamic::from(ctx.records.signal(responses.remove(0), rig.fs, drive.band)));
     }
-    Ok(Dynamic::from_map(signal_map(&rig.responses, responses, rig.fs, drive.band)))
+    Ok(Dynamic::from_map(signal_map(ctx, &rig.responses, responses, rig.fs, drive.band)))
 }
 
 pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
@@ -71,10 +72,13 @@ pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
     let c = ctx.clone();
     engine.register_fn("rig", move |path: &str, overrides: Map| call(&c, || load(&c, path, overrides)));
     let c = ctx.clone();
-    engine
-        .register_fn("simulate", move |r: &mut RigHandle, drive: Dynamic| call(&c, || simulate(r, drive, Map::new())));
+    engine.register_fn("simulate", move |r: &mut RigHandle, drive: Dynamic| {
+        call(&c, || simulate(&c, r, drive, Map::new()))
+    });
     let c = ctx.clone();
-    engine.register_fn("simulate", move |r: &mut RigHandle, drive: Dynamic, o: Map| call(&c, || simulate(r, drive, o)));
+    engine.register_fn("simulate", move |r: &mut RigHandle, drive: Dynamic, o: Map| {
+        call(&c, || simulate(&c, r, drive, o))
+    });
     engine.register_get("fs", |r: &mut RigHandle| r.fs);
     engine.register_get("n", |r: &mut RigHandle| r.n as i64);
     engine.register_get("path", |r: &mut RigHandle| r.path.clone());

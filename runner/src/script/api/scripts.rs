@@ -21,7 +21,7 @@ fn run_script(ncx: &NativeCallContext, ctx: &Arc<Context>, name: &str) -> Script
         ));
         return Err(script_error(e));
     }
-    let path = ctx.script_dir.join(p);
+    let path = ctx.script_path(name).map_err(script_error)?;
     if ctx.stack.lock().expect("not poisoned").contains(&path) {
         return Err(script_error(Error::invalid(format!(
             "run_script: {} is already running (recursion)",

@@ -10,13 +10,14 @@ use crate::error::{Error, Result};
 use crate::rig::nearest;
 use crate::script::context::Context;
 use crate::script::options::{Options, number};
+use crate::script::sandbox::MAX_ARRAY_SIZE;
 use crate::script::types::{RigHandle, Signal};
 use crate::signal::{self, Band, PeriodicNoise, RandomSpec, Spectrum, Sweep};
 
 /// One Signal, or with `per_channel` (default: the rig has several drives) a map with one
 /// realisation per drive channel, channel c seeded `seed + c` as `runner target` and
 /// [`crate::study::make_target_per_channel`] do.
-fn random(rig: &RigHandle, options: Map, function: &'static str, spectrum: Spectrum) -> Result<Dynamic> {
+fn random(ctx: &Context, rig: &RigHandle, options: Map, function: &'static str, spectrum: Spectrum) -> Result<Dynamic> {
     let o = Options::new(function, options, &["lo", "hi", "rms", "seed", "n", "per_channel"])?;
     let (lo, hi) = (o.f64("lo", 0.1)?, o.f64("hi", 5.0)?);
     let band = Band::new(lo, hi).map_err(|e| o.invalid(e))?;
@@ -24,37 +25,42 @@ fn random(rig: &RigHandle, options: Map, function: &'static str, spectrum: Spect
     let n = o.usize("n", rig.n)?;
     let seed = o.usize("seed", 1)? as u64;
     let per_channel = o.bool("per_channel", rig.drives.len() > 1)?;
+    ctx.records.check(function, if per_channel { rig.drives.len() } else { 1 }, n)?;
     let mut generator = PeriodicNoise::new(n, rig.fs, &spec).map_err(|e| o.invalid(e))?;
     if !per_channel {
-        return Ok(Dynamic::from(Signal::new(generator.generate(&mut signal::signal_rng(seed)), rig.fs, Some(band))));
+        let data = generator.generate(&mut signal::signal_rng(seed));
+        return Ok(Dynamic::from(ctx.records.signal(data, rig.fs, Some(band))));
     }
     let records = (0..rig.drives.len()).map(|c| generator.generate(&mut signal::signal_rng(seed + c as u64))).collect();
-    Ok(Dynamic::from_map(signal_map(&rig.drives, records, rig.fs, Some(band))))
+    Ok(Dynamic::from_map(signal_map(ctx, &rig.drives, records, rig.fs, Some(band))))
 }
 
-fn sine(rig: &RigHandle, options: Map) -> Result<Signal> {
+fn sine(ctx: &Context, rig: &RigHandle, options: Map) -> Result<Signal> {
     let o = Options::new("sine", options, &["amplitude", "freq", "phase", "n"])?;
     let n = o.usize("n", rig.n)?;
     let freq = o.opt_f64("freq")?.ok_or_else(|| o.invalid("option 'freq' (Hz) is required"))?;
+    ctx.records.check("sine", 1, n)?;
     let data =
         signal::sine(n, rig.fs, o.f64("amplitude", 1.0)?, freq, o.f64("phase", 0.0)?).map_err(|e| o.invalid(e))?;
-    Ok(Signal::new(data, rig.fs, None))
+    Ok(ctx.records.signal(data, rig.fs, None))
 }
 
-fn sweep(rig: &RigHandle, options: Map) -> Result<Signal> {
+fn sweep(ctx: &Context, rig: &RigHandle, options: Map) -> Result<Signal> {
     let o = Options::new("sweep", options, &["amplitude", "f0", "f1", "log", "n"])?;
     let n = o.usize("n", rig.n)?;
     let (f0, f1) = (o.f64("f0", 0.1)?, o.f64("f1", 5.0)?);
     let kind = if o.bool("log", false)? { Sweep::Logarithmic } else { Sweep::Linear };
+    ctx.records.check("sweep", 1, n)?;
     let data = signal::swept_sine(n, rig.fs, o.f64("amplitude", 1.0)?, f0, f1, kind).map_err(|e| o.invalid(e))?;
     let band = Band::new(f0.min(f1), f0.max(f1)).ok();
-    Ok(Signal::new(data, rig.fs, band))
+    Ok(ctx.records.signal(data, rig.fs, band))
 }
 
-fn from_array(values: Array, fs: f64) -> Result<Signal> {
+fn from_array(ctx: &Context, values: Array, fs: f64) -> Result<Signal> {
     if !(fs > 0.0 && fs.is_finite()) {
         return Err(Error::invalid(format!("signal: sample rate must be positive, got {fs}")));
     }
+    ctx.records.check("signal", 1, values.len())?;
     let data = values
         .iter()
         .enumerate()
@@ -67,10 +73,11 @@ fn from_array(values: Array, fs: f64) -> Result<Signal> {
     if data.is_empty() {
         return Err(Error::invalid("signal: no samples"));
     }
-    Ok(Signal::new(data, fs, None))
+    Ok(ctx.records.signal(data, fs, None))
 }
 
-fn combine(a: &Signal, b: &Signal, op: &str, f: impl Fn(f64, f64) -> f64) -> Result<Signal> {
+/// Two records of one length and rate, or an error naming the operation.
+fn same_shape(a: &Signal, b: &Signal, op: &str) -> Result<()> {
     if a.data.len() != b.data.len() || a.fs != b.fs {
         return Err(Error::invalid(format!(
             "signal {op}: records differ ({} samples at {} Hz vs {} at {} Hz)",
@@ -80,7 +87,31 @@ fn combine(a: &Signal, b: &Signal, op: &str, f: impl Fn(f64, f64) -> f64) -> Res
             b.fs
         )));
     }
-    Ok(Signal::new(a.data.iter().zip(b.data.iter()).map(|(x, y)| f(*x, *y)).collect(), a.fs, a.band.or(b.band)))
+    Ok(())
+}
+
+fn combine(ctx: &Context, a: &Signal, b: &Signal, op: &str, f: impl Fn(f64, f64) -> f64) -> Result<Signal> {
+    same_shape(a, b, op)?;
+    ctx.records.check(&format!("signal {op}"), 1, a.data.len())?;
+    let data = a.data.iter().zip(b.data.iter()).map(|(x, y)| f(*x, *y)).collect();
+    Ok(ctx.records.signal(data, a.fs, a.band.or(b.band)))
+}
+
+fn scaled(ctx: &Context, a: &Signal, k: f64) -> Result<Signal> {
+    ctx.records.check("signal *", 1, a.data.len())?;
+    Ok(ctx.records.signal(a.data.iter().map(|x| x * k).collect(), a.fs, a.band))
+}
+
+/// The samples as a rhai array, refused beyond rhai's array limit before it is built.
+fn to_array(s: &Signal) -> Result<Array> {
+    if s.data.len() > MAX_ARRAY_SIZE {
+        return Err(Error::invalid(format!(
+            "to_array: {} samples is beyond the limit of {MAX_ARRAY_SIZE} elements per array; index the signal \
+             instead (s[i])",
+            s.data.len()
+        )));
+    }
+    Ok(s.data.iter().map(|&v| Dynamic::from_float(v)).collect())
 }
 
 /// 100 |y^D − y| / |y^D|: the paper's fractional error in percent.
@@ -88,14 +119,15 @@ fn error_percent(target: &Signal, y: &Signal) -> Result<f64> {
     fraction("error_percent", target, y).map(|e| 100.0 * e)
 }
 
+/// |target − y| / |target|, without making the difference record.
 fn fraction(function: &str, target: &Signal, y: &Signal) -> Result<f64> {
-    let d = combine(target, y, function, |a, b| a - b)?;
-    let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
-    let t = norm(&target.data);
+    same_shape(target, y, function)?;
+    let t = target.data.iter().map(|x| x * x).sum::<f64>().sqrt();
     if t == 0.0 {
         return Err(Error::invalid(format!("{function}: the target is identically zero")));
     }
-    Ok(norm(&d.data) / t)
+    let d = target.data.iter().zip(y.data.iter()).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
+    Ok(d / t)
 }
 
 /// Channel fractional errors of two maps over the same channels (each channel's record pair
@@ -141,18 +173,18 @@ pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
     engine.register_type_with_name::<Signal>("Signal");
     let c = ctx.clone();
     engine.register_fn("band_noise", move |r: &mut RigHandle, o: Map| {
-        call(&c, || random(r, o, "band_noise", Spectrum::White))
+        call(&c, || random(&c, r, o, "band_noise", Spectrum::White))
     });
     let c = ctx.clone();
     engine.register_fn("pink_noise", move |r: &mut RigHandle, o: Map| {
-        call(&c, || random(r, o, "pink_noise", Spectrum::Pink))
+        call(&c, || random(&c, r, o, "pink_noise", Spectrum::Pink))
     });
     let c = ctx.clone();
-    engine.register_fn("sine", move |r: &mut RigHandle, o: Map| call(&c, || sine(r, o)));
+    engine.register_fn("sine", move |r: &mut RigHandle, o: Map| call(&c, || sine(&c, r, o)));
     let c = ctx.clone();
-    engine.register_fn("sweep", move |r: &mut RigHandle, o: Map| call(&c, || sweep(r, o)));
+    engine.register_fn("sweep", move |r: &mut RigHandle, o: Map| call(&c, || sweep(&c, r, o)));
     let c = ctx.clone();
-    engine.register_fn("signal", move |a: Array, fs: f64| call(&c, || from_array(a, fs)));
+    engine.register_fn("signal", move |a: Array, fs: f64| call(&c, || from_array(&c, a, fs)));
     let c = ctx.clone();
     engine.register_fn("error_percent", move |t: &mut Signal, y: Signal| call(&c, || error_percent(t, &y)));
     let c = ctx.clone();
@@ -160,11 +192,13 @@ pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
     let c = ctx.clone();
     engine.register_fn("channel_errors", move |t: &mut Map, y: Map| call(&c, || channel_errors(t, &y)));
     let c = ctx.clone();
-    engine.register_fn("+", move |a: Signal, b: Signal| call(&c, || combine(&a, &b, "+", |x, y| x + y)));
+    engine.register_fn("+", move |a: Signal, b: Signal| call(&c, || combine(&c, &a, &b, "+", |x, y| x + y)));
     let c = ctx.clone();
-    engine.register_fn("-", move |a: Signal, b: Signal| call(&c, || combine(&a, &b, "-", |x, y| x - y)));
-    engine.register_fn("*", |a: Signal, k: f64| Signal::new(a.data.iter().map(|x| x * k).collect(), a.fs, a.band));
-    engine.register_fn("*", |k: f64, a: Signal| Signal::new(a.data.iter().map(|x| x * k).collect(), a.fs, a.band));
+    engine.register_fn("-", move |a: Signal, b: Signal| call(&c, || combine(&c, &a, &b, "-", |x, y| x - y)));
+    let c = ctx.clone();
+    engine.register_fn("*", move |a: Signal, k: f64| call(&c, || scaled(&c, &a, k)));
+    let c = ctx.clone();
+    engine.register_fn("*", move |k: f64, a: Signal| call(&c, || scaled(&c, &a, k)));
     engine.register_get("len", |s: &mut Signal| s.data.len() as i64);
     engine.register_get("fs", |s: &mut Signal| s.fs);
     engine.register_get("rms", |s: &mut Signal| signal::rms(&s.data));
@@ -173,7 +207,8 @@ pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
         Some(b) => Dynamic::from_array(vec![b.lo.into(), b.hi.into()]),
         None => Dynamic::UNIT,
     });
-    engine.register_fn("to_array", |s: &mut Signal| s.data.iter().map(|&v| Dynamic::from_float(v)).collect::<Array>());
+    let c = ctx.clone();
+    engine.register_fn("to_array", move |s: &mut Signal| call(&c, || to_array(s)));
     let c = ctx.clone();
     engine.register_indexer_get(move |s: &mut Signal, i: i64| {
         call(&c, || {

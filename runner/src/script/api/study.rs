@@ -8,7 +8,7 @@ use std::sync::Arc;
 use rhai::{Dynamic, Engine, Map};
 
 use super::channels::{Side, channel_records};
-use super::iterate::outcome_map;
+use super::iterate::{check_outcome, outcome_map};
 use super::{call, progress};
 use crate::error::Result;
 use crate::ident::DegreeChoice;
@@ -136,6 +136,7 @@ impl StudyProgress for Bar {
 fn run(ctx: &Context, rig: &RigHandle, target: Dynamic, options: Map) -> Result<Map> {
     let o = Options::new("study", options, &STUDY_KEYS)?;
     let target = channel_records("study", rig, Side::Response, &target, true)?;
+    check_outcome(ctx, "study", rig, target.n)?;
     let target_drive = match o.get("target_drive") {
         Some(d) => Some(channel_records("study", rig, Side::Drive, d, true)?.records),
         None => None,
@@ -180,7 +181,7 @@ fn run(ctx: &Context, rig: &RigHandle, target: Dynamic, options: Map) -> Result<
     )
     .map_err(|e| o.invalid(e))?;
     bar.0.finish_and_clear();
-    let mut out = outcome_map(rig, &result.outcome, plan.setup.band, result.built.ill_conditioned.len());
+    let mut out = outcome_map(ctx, rig, &result.outcome, plan.setup.band, result.built.ill_conditioned.len());
     out.insert("strategy".into(), result.outcome.strategy.into());
     out.insert("method".into(), method.into());
     out.insert("label".into(), label.into());
