@@ -191,6 +191,16 @@ fn a_used_output_directory_is_refused_unless_it_holds_the_same_study() {
     );
     assert_eq!(std::fs::read(&inside).unwrap(), kept);
     std::fs::remove_file(&inside).unwrap();
+    // the same file under another path (a hard link) is the study's file all the same
+    let linked = dir.path().join("linked.csv");
+    std::fs::hard_link(out.join("response_001.csv"), &linked).unwrap();
+    let before = std::fs::read(&linked).unwrap();
+    assert_fails(
+        &iterate(&rig, &linked, &out, &["--method", "sysid"]),
+        1,
+        &["--target", "linked.csv is a file the study writes into --out", "(response_001.csv)"],
+    );
+    assert_eq!(std::fs::read(&linked).unwrap(), before);
 
     // --force replaces another study, removing only what a study writes
     std::fs::write(out.join("notes.txt"), "rig log").unwrap();

@@ -2,6 +2,7 @@
 //! `study::execute` on a rig of any channel count; this prints its tables, or with `--json` its
 //! `summary.json`, and says so on stderr when a signal stopped it.
 
+use std::os::unix::fs::MetadataExt;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
@@ -178,18 +179,35 @@ impl IterateArgs {
     }
 }
 
-/// A target inside `--out` under a name the study writes there (`target.csv`, `response_003.csv`)
-/// would be overwritten or removed: refused before anything is read or written. Where the paths
-/// lead is compared (through symlinks, also to a directory not made yet), not their text.
-fn refuse_input_in_out(target: &Path, out: &Path) -> Result<()> {
-    let (Ok(file), Ok(dir)) = (resolve(target), resolve(out)) else { return Ok(()) };
-    let name = file.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    if file.parent() == Some(dir.as_path()) && written_by_a_study(&name) {
-        return Err(Error::invalid(format!(
-            "--target {} is a file the study writes into --out {} ({name}); copy it elsewhere first",
-            target.display(),
-            out.display()
-        )));
+/// An input inside `--out` under a name the study writes there (`target.csv`,
+/// `response_003.csv`) would be overwritten or removed: refused before anything is read or
+/// written. Where the paths lead is compared (through symlinks, also to a directory not made
+/// yet), not their text, and so is the file itself (a hard link in `--out` under such a name is
+/// the same file by another path).
+fn refuse_inputs_in_out(inputs: &[(&str, &Path)], out: &Path) -> Result<()> {
+    let Ok(dir) = resolve(out) else { return Ok(()) };
+    let written: Vec<(String, std::fs::Metadata)> = std::fs::read_dir(&dir)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .map(|e| (e.file_name().to_string_lossy().into_owned(), e.path()))
+        .filter(|(name, _)| written_by_a_study(name))
+        .filter_map(|(name, path)| std::fs::metadata(path).ok().map(|m| (name, m)))
+        .collect();
+    for &(option, input) in inputs {
+        let Ok(file) = resolve(input) else { continue };
+        let name = file.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let by_path = (file.parent() == Some(dir.as_path()) && written_by_a_study(&name)).then_some(name);
+        let by_identity = std::fs::metadata(&file).ok().and_then(|m| {
+            written.iter().find(|(_, w)| w.dev() == m.dev() && w.ino() == m.ino()).map(|(n, _)| n.clone())
+        });
+        if let Some(name) = by_path.or(by_identity) {
+            return Err(Error::invalid(format!(
+                "{option} {} is a file the study writes into --out {} ({name}); copy it elsewhere first",
+                input.display(),
+                out.display()
+            )));
+        }
     }
     Ok(())
 }
@@ -204,7 +222,11 @@ fn read_channels(path: &Path, what: &str, rig: &Rig, units: &RigUnits, channels:
 pub fn run(args: &IterateArgs, quiet: bool) -> Result<i32> {
     let mut system = FmuSystem::from_rig_file(&args.rig)?;
     let rig = system.rig().clone();
-    refuse_input_in_out(&args.target, &args.out)?;
+    let drive_beside = find_drive_beside(&args.target);
+    let mut inputs = vec![("--target", args.target.as_path())];
+    inputs.extend(drive_beside.as_deref().map(|d| ("the target's drive", d)));
+    inputs.extend(args.frf.as_deref().map(|f| ("--frf", f)));
+    refuse_inputs_in_out(&inputs, &args.out)?;
     let options = args.options();
     check_options(&options, &rig, Spelling::Cli)?;
     check_resume(&args.out, args.resume, "--resume")?;
