@@ -58,6 +58,7 @@ fn setup(ident: IdentExcitation) -> StudySetup {
         frf_rms: 0.003,
         frf_frames: 10,
         frf_seed: 1000,
+        frf_file: None,
         fit_orders: (3, 4),
         noise: None,
         ident,

@@ -126,6 +126,7 @@ fn mimo_report_renders_every_figure() {
         frf_rms: 0.003,
         frf_frames: 10,
         frf_seed: 1000,
+        frf_file: None,
         fit_orders: (3, 4),
         noise: None,
         ident: IdentExcitation::Sine { amplitude: 0.042, frequency_hz: 1.4 },
