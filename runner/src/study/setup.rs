@@ -12,8 +12,8 @@ use crate::error::{Error, Result};
 use crate::frf::{FitConfig, FrfMatrix, FrfMatrixConfig, RationalMatrix, measure_matrix};
 use crate::ident::{DegreeChoice, IdentOptions, Polynomial, RecordSelection, held_drive};
 use crate::iterate::mimo::{
-    ResponseNonlinearity, SysidStructure, averaged_response_mimo, identify_response_nonlinearity,
-    identify_transformed_nonlinearity, lowpassed,
+    ResponseNonlinearity, SysidStructure, averaged_response_mimo, fit_points, identify_response_nonlinearity,
+    identify_transformed_nonlinearity,
 };
 use crate::iterate::{Channels, InverseNonlinearity, Strategy, SystemIdentification};
 use crate::signal::{Band, MeasurementNoise, PeriodicNoise, RandomSpec, signal_rng, sine};
@@ -296,13 +296,7 @@ fn identify(
     };
     let hold = setup.modelled_hold();
     let fitted = fitted_drive(&drive, hold, fs)?;
-    let (x_lp, fit_response) = lowpassed(&fitted, &response, &options, n)?;
-    let residual = c_tilde
-        .apply(&fit_response)
-        .iter()
-        .zip(&x_lp)
-        .map(|(cy, x)| x.iter().zip(cy).map(|(a, b)| a - b).collect())
-        .collect();
+    let (fit_response, residual) = fit_points(&fitted, &response, &mut c_tilde, &options, n)?;
     let (strategy, nonlinearity) = match &setup.structure {
         SysidStructure::Static(coupling) => {
             let q = identify_response_nonlinearity(&fitted, &response, &mut c_tilde, &options, *coupling)?;

@@ -117,12 +117,21 @@ mod tests {
         let (n, fs) = (2048, 64.0);
         let target: Vec<f64> = tone(1.0, n, fs).iter().zip(tone(7.0, n, fs)).map(|(a, b)| a + 0.5 * b).collect();
         let chosen =
-            check_target(std::slice::from_ref(&target), &["y"], fs, None, None, RunMode::Transient, Spelling::Cli).unwrap();
+            check_target(std::slice::from_ref(&target), &["y"], fs, None, None, RunMode::Transient, Spelling::Cli)
+                .unwrap();
         assert_eq!(chosen.band, Band { lo: 1.0, hi: 7.0 });
         assert!(chosen.warnings.is_empty(), "{:?}", chosen.warnings);
         let given = Band { lo: 0.1, hi: 5.0 };
-        let checked =
-            check_target(std::slice::from_ref(&target), &["y"], fs, Some(given), None, RunMode::Transient, Spelling::Cli).unwrap();
+        let checked = check_target(
+            std::slice::from_ref(&target),
+            &["y"],
+            fs,
+            Some(given),
+            None,
+            RunMode::Transient,
+            Spelling::Cli,
+        )
+        .unwrap();
         assert_eq!(checked.band, given);
         // 0.25 of 1.25 of the power is at 7 Hz
         assert!(
@@ -151,7 +160,8 @@ mod tests {
         let cut = tone(1.01, n, fs);
         let mode = RunMode::Periodic { lead_in: 2 };
         assert!(check_target(&[whole], &["y"], fs, None, None, mode, Spelling::Cli).unwrap().warnings.is_empty());
-        let w = check_target(std::slice::from_ref(&cut), &["y"], fs, None, None, mode, Spelling::Script).unwrap().warnings;
+        let w =
+            check_target(std::slice::from_ref(&cut), &["y"], fs, None, None, mode, Spelling::Script).unwrap().warnings;
         assert!(w[0].starts_with("the target's channel y does not wrap around"), "{w:?}");
         assert!(w[0].ends_with("mode: \"transient\""), "{w:?}");
         assert!(

@@ -109,11 +109,9 @@ pub fn identify_response_nonlinearity(
     if coupling == Coupling::Diagonal && n_in != n_out {
         return Err(Error::invalid(format!("diagonal coupling needs a square rig, this one is {n_out} × {n_in}")));
     }
-    let (x, y) = lowpassed(x, y, options, n)?;
-    let cy = c_tilde.apply(&y);
+    let (y, residuals) = fit_points(x, y, c_tilde, options, n)?;
     let w = options.selection.weights(n)?;
     let weight_sum: f64 = w.iter().sum();
-    let residuals: Vec<Vec<f64>> = (0..n_in).map(|i| x[i].iter().zip(&cy[i]).map(|(a, b)| a - b).collect()).collect();
     let samples_used = w.iter().filter(|&&wi| wi > 0.0).count();
     let automatic = matches!(options.degree, DegreeChoice::Bic { .. });
     let mut scores = Vec::new();
@@ -173,8 +171,23 @@ pub(super) fn check_identification_records(
     Ok(())
 }
 
+/// The points every fit of q works on (eq. 18): the responses y and the residuals
+/// r_i = x_i − [C̃y]_i, both low-passed as the fit sees them ([`lowpassed`]).
+pub fn fit_points(
+    x: &[Vec<f64>],
+    y: &[Vec<f64>],
+    c_tilde: &mut BlockCirculant,
+    options: &IdentOptions,
+    n: usize,
+) -> Result<(Channels, Channels)> {
+    let (x, y) = lowpassed(x, y, options, n)?;
+    let cy = c_tilde.apply(&y);
+    let r = x.iter().zip(&cy).map(|(x, cy)| x.iter().zip(cy).map(|(a, b)| a - b).collect()).collect();
+    Ok((y, r))
+}
+
 /// Drive and response low-passed to `options.lowpass_hz` (DESIGN.md note 3), or as they are.
-pub fn lowpassed(x: &[Vec<f64>], y: &[Vec<f64>], options: &IdentOptions, n: usize) -> Result<(Channels, Channels)> {
+fn lowpassed(x: &[Vec<f64>], y: &[Vec<f64>], options: &IdentOptions, n: usize) -> Result<(Channels, Channels)> {
     Ok(match options.lowpass_hz {
         Some(cut) => {
             let mut lp = BandLimiter::new(Band::new(0.0, cut)?, n, options.sample_rate)?;

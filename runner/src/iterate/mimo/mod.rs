@@ -6,7 +6,9 @@ mod identify;
 mod transform;
 mod transformed;
 
-pub use identify::{Coupling, ResponseNonlinearity, averaged_response_mimo, identify_response_nonlinearity, lowpassed};
+pub use identify::{
+    Coupling, ResponseNonlinearity, averaged_response_mimo, fit_points, identify_response_nonlinearity,
+};
 pub use transform::{Coordinate, Operator, OperatorBank, TermSpec};
 pub use transformed::{
     Curve, SysidStructure, TransformedNonlinearity, TransformedStructure, displacement_and_rate,

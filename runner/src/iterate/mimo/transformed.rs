@@ -12,7 +12,7 @@
 
 use nalgebra::DMatrix;
 
-use super::identify::{check_identification_records, lowpassed};
+use super::identify::{check_identification_records, fit_points};
 use super::transform::{Coordinate, Operator, OperatorBank, TermSpec};
 use crate::circulant::BandLimiter;
 use crate::circulant_block::BlockCirculant;
@@ -242,14 +242,13 @@ pub fn identify_transformed_nonlinearity(
     let (n_in, n_out, n) = (c_tilde.rows(), c_tilde.cols(), c_tilde.len());
     check_identification_records(x, y, n_in, n_out, n)?;
     structure.check(n_out)?;
-    let (x, y) = lowpassed(x, y, options, n)?;
-    let cy = c_tilde.apply(&y);
+    let (y, r) = fit_points(x, y, c_tilde, options, n)?;
     let mut fit_pass = structure.fit_band.map(|b| BandLimiter::new(b, n, options.sample_rate)).transpose()?;
     let mut project = |v: Vec<f64>| match fit_pass.as_mut() {
         Some(p) => p.apply(&v),
         None => v,
     };
-    let r: Channels = x.iter().zip(&cy).map(|(a, b)| project(a.iter().zip(b).map(|(u, v)| u - v).collect())).collect();
+    let r: Channels = r.into_iter().map(&mut project).collect();
     let w = options.selection.weights(n)?;
     let used: Vec<usize> = (0..n).filter(|&i| w[i] > 0.0).collect();
     let zero = |t: &TermSpec| vec![Curve::new(vec![0.0; t.degree + 1], 0.0); t.shaping.len()];

@@ -15,8 +15,8 @@ use crate::circulant_block::{BlockCirculant, PseudoInverse};
 use crate::error::{Error, Result};
 use crate::ident::{DegreeChoice, IdentOptions, RecordSelection};
 use crate::iterate::mimo::{
-    Coupling, averaged_response_mimo, displacement_and_rate, identify_response_nonlinearity,
-    identify_transformed_nonlinearity, lowpassed,
+    Coupling, averaged_response_mimo, displacement_and_rate, fit_points, identify_response_nonlinearity,
+    identify_transformed_nonlinearity,
 };
 use crate::iterate::{FittedModel, PerChannel, Restoring};
 use crate::nonlinearity::{self, Model};
@@ -193,8 +193,7 @@ fn identify_models(
         return Err(o.invalid("a model script is fitted to the full or the reduced record, not a window"));
     }
     let n = x[0].len();
-    let (x, y) = lowpassed(x, y, options, n)?;
-    let cy = c_tilde.apply(&y);
+    let (y, r) = fit_points(x, y, c_tilde, options, n)?;
     let weights = options.selection.weights(n)?;
     let kept: Vec<usize> = (0..n).filter(|&i| weights[i] > 0.0).collect();
     let constants: Vec<(&str, Dynamic)> =
@@ -203,7 +202,7 @@ fn identify_models(
     let (mut laws, mut coefficients, mut residuals) = (Vec::new(), Map::new(), Vec::new());
     for (c, drive) in rig.drives.iter().enumerate() {
         let yk: Vec<f64> = kept.iter().map(|&i| y[c][i]).collect();
-        let rk: Vec<f64> = kept.iter().map(|&i| x[c][i] - cy[c][i]).collect();
+        let rk: Vec<f64> = kept.iter().map(|&i| r[c][i]).collect();
         let fit = nonlinearity::fit(&model, &yk, &rk).map_err(|e| o.invalid(format!("drive {drive}: {e}")))?;
         coefficients
             .insert(drive.as_str().into(), fit.theta.iter().map(|&a| Dynamic::from_float(a)).collect::<Array>().into());
