@@ -4,6 +4,7 @@
 //! a one-channel rig, else a map of channels. SIGINT or SIGTERM stops it as it stops a study
 //! (`crate::stop`): the script then ends with an error saying where.
 
+use std::path::PathBuf;
 use std::sync::Arc;
 
 use rhai::{Array, Dynamic, Engine, Map};
@@ -145,6 +146,24 @@ pub(super) struct Setup {
 }
 
 /// Reads the iteration options; `band` is the target's band unless the option gives one.
+/// The directory a script's iteration or study writes its records into, made: option `dir`
+/// inside the output directory, else the next `iterations/NN-<name>`; with `resume: true` it
+/// must be given and hold records.
+pub(super) fn records_dir(ctx: &Context, o: &Options, name: &str) -> Result<(PathBuf, bool)> {
+    let resume = o.bool("resume", false)?;
+    let dir = match o.opt_string("dir")? {
+        Some(d) => d,
+        None if resume => return Err(o.invalid("option 'resume' needs the 'dir' of the records to continue")),
+        None => ctx.next_iteration_dir(name),
+    };
+    let out_dir = ctx.out_path(&dir)?;
+    if resume && !out_dir.join("convergence.csv").exists() {
+        return Err(o.invalid(format!("option 'resume': {} holds no iteration records", out_dir.display())));
+    }
+    std::fs::create_dir_all(&out_dir).map_err(|e| Error::io(&out_dir, e))?;
+    Ok((out_dir, resume))
+}
+
 pub(super) fn setup(ctx: &Context, o: &Options, band: Option<Band>, strategy: &str) -> Result<Setup> {
     let band = match o.opt_band("band")?.or(band) {
         Some(b) => b,
@@ -166,17 +185,7 @@ pub(super) fn setup(ctx: &Context, o: &Options, band: Option<Band>, strategy: &s
         return Err(o.invalid("option 'min_gain' needs line_search: true"));
     }
     cfg.noise = o.noise()?;
-    let resume = o.bool("resume", false)?;
-    let dir = match o.opt_string("dir")? {
-        Some(d) => d,
-        None if resume => return Err(o.invalid("option 'resume' needs the 'dir' of the records to continue")),
-        None => ctx.next_iteration_dir(strategy),
-    };
-    let out_dir = ctx.out_path(&dir)?;
-    if resume && !out_dir.join("convergence.csv").exists() {
-        return Err(o.invalid(format!("option 'resume': {} holds no iteration records", out_dir.display())));
-    }
-    std::fs::create_dir_all(&out_dir).map_err(|e| Error::io(&out_dir, e))?;
+    let (out_dir, resume) = records_dir(ctx, o, strategy)?;
     cfg.out_dir = Some(out_dir.clone());
     let label = o.string("label", &format!("{strategy} λ={}", cfg.gain))?;
     Ok(Setup { config: cfg, out_dir, label, resume })

@@ -9,7 +9,7 @@ use std::sync::Arc;
 use rhai::{Dynamic, Engine, Map};
 
 use super::channels::{Side, channel_records};
-use super::iterate::{check_outcome, outcome_map};
+use super::iterate::{check_outcome, outcome_map, records_dir};
 use super::{call, progress};
 use crate::error::Result;
 use crate::ident::DegreeChoice;
@@ -152,14 +152,7 @@ fn run(ctx: &Context, rig: &RigHandle, target: Dynamic, options: Map) -> Result<
     };
     let options = study_options(&o)?;
     let method = options.method.name();
-    let resume = o.bool("resume", false)?;
-    let dir = match o.opt_string("dir")? {
-        Some(d) => d,
-        None if resume => return Err(o.invalid("option 'resume' needs the 'dir' of the study to continue")),
-        None => ctx.next_iteration_dir(method),
-    };
-    let out_dir = ctx.out_path(&dir)?;
-    std::fs::create_dir_all(&out_dir).map_err(|e| crate::Error::io(&out_dir, e))?;
+    let (out_dir, resume) = records_dir(ctx, &o, method)?;
     let label = o.string("label", &format!("{method} λ={}", options.gain))?;
     let mut system = rig.system.lock().expect("not poisoned");
     let rig_config = system.rig().clone();
