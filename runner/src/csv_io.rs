@@ -275,15 +275,6 @@ impl Record {
         read_csv(path).map(|f| f.record)
     }
 
-    /// Checks that time advances by 1/fs from its first value, to the precision the times are
-    /// written with (see [`check_time_column`]; the precision of each time is that of its
-    /// shortest decimal form, which is what was printed unless it had trailing zeros).
-    pub fn check_sample_rate(&self, path: &Path, fs: f64) -> Result<()> {
-        let resolution: Vec<f64> = self.time.iter().map(|t| printed_resolution(&format!("{t}"), *t)).collect();
-        let lines: Vec<u64> = (0..self.time.len() as u64).map(|i| i + 2).collect();
-        check_time_column(path, &self.time, &resolution, &lines, Some(fs)).map(|_| ())
-    }
-
     /// The columns for `channels`, in that order; an unknown or missing name is an error.
     pub fn columns(&self, path: &Path, channels: &[&str]) -> Result<Vec<Vec<f64>>> {
         for name in &self.names {
@@ -314,6 +305,12 @@ impl Record {
 
     /// Writes the record atomically (temporary file, then rename).
     pub fn write(&self, path: &Path) -> Result<()> {
+        crate::fs_util::write_atomic(path, &self.to_csv(path)?)
+    }
+
+    /// The CSV text: `time [s]` and `name [unit]` headers, numbers in Rust's shortest
+    /// round-trip form (`{:e}`), so a record reloads bit-exactly. `path` names errors.
+    pub fn to_csv(&self, path: &Path) -> Result<Vec<u8>> {
         let mut writer = csv::Writer::from_writer(Vec::new());
         let mut header = vec!["time [s]".to_owned()];
         header.extend(self.names.iter().zip(&self.units).map(|(n, u)| match u {
@@ -325,8 +322,7 @@ impl Record {
             let row = std::iter::once(*t).chain(self.data.iter().map(|c| c[i])).map(|v| format!("{v:e}"));
             writer.write_record(row).map_err(|e| csv_error(path, e))?;
         }
-        let bytes = writer.into_inner().map_err(|e| Error::io(path, e.into_error()))?;
-        crate::fs_util::write_atomic(path, &bytes)
+        writer.into_inner().map_err(|e| Error::io(path, e.into_error()))
     }
 
     /// Writes the record as fmpy reads CSV (`fmpy.util.read_csv`, and so `simulate_fmu`'s input):
@@ -334,6 +330,14 @@ impl Record {
     /// note `<file>.units` (`name = unit` lines) that [`Record::read`] takes them from. Returns
     /// the side note's path.
     pub fn write_fmpy(&self, path: &Path) -> Result<std::path::PathBuf> {
+        let (text, note_path, note) = self.to_fmpy(path);
+        crate::fs_util::write_atomic(path, &text)?;
+        crate::fs_util::write_atomic(&note_path, &note)?;
+        Ok(note_path)
+    }
+
+    /// The fmpy-style text of [`Record::write_fmpy`], the side note's path and its text.
+    pub fn to_fmpy(&self, path: &Path) -> (Vec<u8>, std::path::PathBuf, Vec<u8>) {
         let mut text = String::from("time");
         for name in &self.names {
             text.push(',');
@@ -354,10 +358,7 @@ impl Record {
         for (name, unit) in self.names.iter().zip(&self.units) {
             note.push_str(&format!("{name} = {}\n", unit.as_deref().unwrap_or("")));
         }
-        let note_path = side_note_path(path);
-        crate::fs_util::write_atomic(path, text.as_bytes())?;
-        crate::fs_util::write_atomic(&note_path, note.as_bytes())?;
-        Ok(note_path)
+        (text.into_bytes(), side_note_path(path), note.into_bytes())
     }
 }
 
@@ -395,8 +396,6 @@ mod tests {
         assert_eq!(back.names, rec.names);
         assert_eq!(back.units, rec.units);
         assert_eq!(back.data, rec.data);
-        back.check_sample_rate(&path, 2.0).unwrap();
-        assert!(back.check_sample_rate(&path, 4.0).unwrap_err().to_string().contains("sample rate 4 Hz"));
         assert_eq!(back.columns(&path, &["a", "b"]).unwrap(), vec![rec.data[1].clone(), rec.data[0].clone()]);
         let err = back.columns(&path, &["a", "bb"]).unwrap_err().to_string();
         assert!(err.contains("column 'b' is not a drive channel") && err.contains("did you mean 'bb'?"), "{err}");

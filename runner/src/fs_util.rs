@@ -8,8 +8,21 @@ use std::path::{Component, Path, PathBuf};
 use crate::error::{Error, Result};
 
 /// Writes `bytes` to a temporary file in the same directory, syncs it, then renames it over
-/// `path`: readers see the old file or the new one, never a torn one (also after kill -9).
+/// `path`: readers see the old file or the new one, never a torn one (also after kill -9 and,
+/// the file being synced first, after a system crash).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    put(path, bytes, true)
+}
+
+/// [`write_atomic`] without the sync: the file appears whole under `path` or not at all, also
+/// after kill -9 (a dead process's writes are in the kernel already), but a system crash before
+/// the kernel writes it back may leave it empty. For files written often whose loss a reader
+/// detects (the run records, see `iterate::records`).
+pub fn write_renamed(path: &Path, bytes: &[u8]) -> Result<()> {
+    put(path, bytes, false)
+}
+
+fn put(path: &Path, bytes: &[u8], sync: bool) -> Result<()> {
     let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(|e| Error::io(dir, e))?;
     tmp.write_all(bytes).map_err(|e| Error::io(path, e))?;
@@ -19,7 +32,9 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         use std::os::unix::fs::PermissionsExt;
         tmp.as_file().set_permissions(std::fs::Permissions::from_mode(0o644)).map_err(|e| Error::io(path, e))?;
     }
-    tmp.as_file().sync_all().map_err(|e| Error::io(path, e))?;
+    if sync {
+        tmp.as_file().sync_all().map_err(|e| Error::io(path, e))?;
+    }
     tmp.persist(path).map_err(|e| Error::io(path, e.error))?;
     Ok(())
 }
@@ -77,7 +92,7 @@ pub fn resolve(path: &Path) -> std::io::Result<PathBuf> {
 mod tests {
     use std::path::Path;
 
-    use super::{resolve, write_atomic};
+    use super::{resolve, write_atomic, write_renamed};
 
     #[test]
     fn replaces_the_file_whole_and_leaves_no_temporary_behind() {
@@ -86,6 +101,8 @@ mod tests {
         write_atomic(&path, b"old").unwrap();
         write_atomic(&path, b"new contents").unwrap();
         assert_eq!(std::fs::read(&path).unwrap(), b"new contents");
+        write_renamed(&path, b"newer").unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"newer");
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
         #[cfg(unix)]
         {

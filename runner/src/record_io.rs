@@ -16,6 +16,7 @@ use std::path::{Path, PathBuf};
 
 use crate::csv_io::{Record, check_time_column, read_csv};
 use crate::error::{Error, Result};
+use crate::fs_util::write_atomic;
 use crate::rig::{Rig, RigUnits, described};
 use crate::rpc3;
 use crate::time_history::{Channel, TimeHistory};
@@ -243,18 +244,36 @@ pub struct Written {
     pub side_note: Option<PathBuf>,
 }
 
-/// Writes `record` to `path` in the format its extension names. RPC III keeps the sample
-/// interval, not the start time; the interval is the record's (its times must be uniform).
+/// Writes `record` to `path` in the format its extension names, atomically (each file synced
+/// and renamed into place). RPC III keeps the sample interval, not the start time; the interval
+/// is the record's (its times must be uniform).
 pub fn write(path: &Path, record: &Record, options: &WriteOptions) -> Result<Written> {
+    let encoded = encode(path, record, options)?;
+    for (file, bytes) in &encoded.files {
+        write_atomic(file, bytes)?;
+    }
+    Ok(encoded.written)
+}
+
+/// What [`write`] would put on disk: every file (the record, and an fmpy-style CSV's side note)
+/// with its bytes, for callers that decide themselves when to sync (the run records).
+pub struct Encoded {
+    pub files: Vec<(PathBuf, Vec<u8>)>,
+    pub written: Written,
+}
+
+/// Encodes `record` for `path` as [`write`] would, writing nothing.
+pub fn encode(path: &Path, record: &Record, options: &WriteOptions) -> Result<Encoded> {
+    let csv = Written { format: Some(Format::Csv), ..Written::default() };
     match Format::of_file(path, "output")? {
         Format::Csv => match options.csv {
-            CsvStyle::Units => {
-                record.write(path)?;
-                Ok(Written { format: Some(Format::Csv), ..Written::default() })
-            }
+            CsvStyle::Units => Ok(Encoded { files: vec![(path.to_owned(), record.to_csv(path)?)], written: csv }),
             CsvStyle::Fmpy => {
-                let note = record.write_fmpy(path)?;
-                Ok(Written { format: Some(Format::Csv), side_note: Some(note), ..Written::default() })
+                let (text, note_path, note) = record.to_fmpy(path);
+                Ok(Encoded {
+                    files: vec![(path.to_owned(), text), (note_path.clone(), note)],
+                    written: Written { side_note: Some(note_path), ..csv },
+                })
             }
         },
         Format::Rpc3 => {
@@ -267,8 +286,11 @@ pub fn write(path: &Path, record: &Record, options: &WriteOptions) -> Result<Wri
                 .map(|((n, u), d)| Channel::new(n.clone(), u.clone().unwrap_or_default(), d.clone()))
                 .collect();
             let history = TimeHistory::new(dt, channels)?;
-            let report = rpc3::write(path, &history, &options.rpc3)?;
-            Ok(Written { format: Some(Format::Rpc3), rpc3: Some(report), ..Written::default() })
+            let (bytes, report) = rpc3::encode(path, &history, &options.rpc3)?;
+            Ok(Encoded {
+                files: vec![(path.to_owned(), bytes)],
+                written: Written { format: Some(Format::Rpc3), rpc3: Some(report), ..Written::default() },
+            })
         }
     }
 }

@@ -331,7 +331,7 @@ fn resume_and_line_search_on_the_two_actuator_rig() {
     for file in ["convergence.csv", "drive_009.csv", "response_009.csv", "best_drive.csv"] {
         assert_eq!(read(&whole, file), read(&cut, file), "{file}");
     }
-    assert!(read(&cut, "drive_001.csv").starts_with("time,drive_front [m],drive_rear [m]\n"));
+    assert!(read(&cut, "drive_001.csv").starts_with("time [s],drive_front [m],drive_rear [m]\n"));
     assert!(read(&cut, "report.html").contains("resumed"));
 
     let searched = dir.path().join("search");

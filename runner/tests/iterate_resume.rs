@@ -162,6 +162,35 @@ fn a_run_recorded_but_not_committed_is_redone_identically() {
 }
 
 #[test]
+fn a_committed_run_whose_file_did_not_reach_the_disk_is_refused_naming_it() {
+    // Run records are not synced (a kill -9 loses nothing): after a system crash a committed
+    // run's file may be empty or short. The resume reads it back in full and refuses it.
+    let (t, frf, noise) = setup();
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = config(dir.path(), noise, 3);
+    iterate(&mut rig(0.3), std::slice::from_ref(&t), &mut Conventional::single_channel(&frf, N).unwrap(), &cfg)
+        .unwrap();
+    let resume_err = || {
+        resume(&mut rig(0.3), std::slice::from_ref(&t), &mut Conventional::single_channel(&frf, N).unwrap(), &cfg)
+            .unwrap_err()
+            .to_string()
+    };
+    let drive = dir.path().join("drive_002.csv");
+    let whole = std::fs::read(&drive).unwrap();
+    std::fs::write(&drive, "").unwrap();
+    let err = resume_err();
+    assert!(err.contains("the drive of run 2") && err.contains("drive_002.csv"), "{err}");
+    std::fs::write(&drive, whole).unwrap();
+    // Cut at a line end: the rows left parse, but there are too few.
+    let response = dir.path().join("response_003.csv");
+    let text = std::fs::read_to_string(&response).unwrap();
+    let cut = text[..text.len() / 2].rfind('\n').unwrap() + 1;
+    std::fs::write(&response, &text[..cut]).unwrap();
+    let err = resume_err();
+    assert!(err.contains("run 3") && err.contains("response_003.csv"), "{err}");
+}
+
+#[test]
 fn resume_refuses_a_different_target_or_noise_setting() {
     let (t, frf, noise) = setup();
     let dir = tempfile::tempdir().unwrap();

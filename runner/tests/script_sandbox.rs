@@ -133,7 +133,7 @@ fn bad_arguments_give_clear_script_errors() {
         ("measure_frf(r, #{ frames: 0 })", "frames must be at least 1"),
         ("simulate(r, band_noise(r, #{}), #{ mode: \"steady\" })", "must be \"periodic\" or \"transient\""),
         ("rig(RIG, #{ kq: 0.4 })", "did you mean 'kp'"),
-        ("read_channel(`${RIG}`, \"y\")", "unknown file type"),
+        ("read_channel(`${RIG}`, \"y\")", "cannot tell the format from the extension"),
         ("iterate(r, simulate(r, sine(r, #{ freq: 1.0 })), conventional(measure_frf(r, #{}).frf))", "carries no band"),
     ];
     for (call, expected) in cases {

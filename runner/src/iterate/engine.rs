@@ -19,7 +19,9 @@
 use std::path::PathBuf;
 
 use super::noise::{add_record_noise, noise_sigma};
-use super::records::{ChannelNames, Column, RecordColumns, RunFiles, column, read_columns, write_columns};
+use super::records::{
+    ChannelNames, Column, RecordColumns, RunFiles, column, read_columns, read_record, record, write_columns, write_record,
+};
 use super::strategy::{Channels, Strategy};
 use crate::circulant::BandLimiter;
 use crate::error::{Error, Result};
@@ -205,7 +207,9 @@ impl<'a> Executor<'a> {
     /// the resumed iteration is bit-identical to an uninterrupted one.
     pub fn resume(self) -> Result<IterationOutcome> {
         let files = self.engine.files.as_ref().ok_or_else(|| Error::invalid("resume needs an output directory"))?;
-        let stored = load_runs(files, &self.engine.columns, self.engine.target, self.engine.config.noise.is_some())?;
+        let engine = &self.engine;
+        let fs = engine.system.sample_rate();
+        let stored = load_runs(files, &engine.columns, engine.target, fs, engine.config.noise.is_some())?;
         self.engine.run(stored)
     }
 }
@@ -216,29 +220,28 @@ struct StoredRun {
     response_true: Option<Channels>,
 }
 
-fn read_record(path: &std::path::Path, names: &[Column], len: usize, what: &str, run: usize) -> Result<Channels> {
-    let (h, mut c) = read_columns(path)?;
-    let record: Channels = names.iter().map(|col| column(path, &h, &mut c, &col.name)).collect::<Result<_>>()?;
-    if let Some(bad) = record.iter().find(|r| r.len() != len) {
-        return Err(Error::invalid(format!(
-            "resume: run {run} {what} {} has {} samples, the target {len}",
-            path.display(),
-            bad.len()
-        )));
-    }
-    Ok(record)
+/// The run's record `path` as the resume needs it; a failure says which run and file.
+fn stored(path: &std::path::Path, columns: &[Column], len: usize, fs: f64, what: &str, run: usize) -> Result<Channels> {
+    read_record(path, columns, len, fs).map_err(|e| {
+        Error::invalid(format!(
+            "resume: the {what} of run {run}, which convergence.csv lists, does not read back: {e} (a system crash \
+             before the kernel wrote it back can leave a run's file short; see the records' durability)"
+        ))
+    })
 }
 
-fn load_runs(files: &RunFiles, columns: &RecordColumns, target: &[Vec<f64>], noisy: bool) -> Result<Vec<StoredRun>> {
+fn load_runs(
+    files: &RunFiles,
+    columns: &RecordColumns,
+    target: &[Vec<f64>],
+    fs: f64,
+    noisy: bool,
+) -> Result<Vec<StoredRun>> {
+    let len = target[0].len();
     let path = files.target();
-    let (h, mut c) = read_columns(&path)?;
-    for (col, t) in columns.target.iter().zip(target) {
-        if column(&path, &h, &mut c, &col.name)? != *t {
-            return Err(Error::invalid(format!(
-                "resume: the target differs from the one recorded in {}",
-                path.display()
-            )));
-        }
+    let recorded = read_record(&path, &columns.target, len, fs).map_err(|e| Error::invalid(format!("resume: {e}")))?;
+    if recorded != target {
+        return Err(Error::invalid(format!("resume: the target differs from the one recorded in {}", path.display())));
     }
     let path = files.convergence();
     let (h, mut c) = read_columns(&path)?;
@@ -251,13 +254,12 @@ fn load_runs(files: &RunFiles, columns: &RecordColumns, target: &[Vec<f64>], noi
             if noisy { "with" } else { "without" }
         )));
     }
-    let len = target[0].len();
     (1..=completed)
         .map(|run| {
-            let drive = read_record(&files.drive(run), &columns.drive, len, "drive", run)?;
-            let response = read_record(&files.response(run), &columns.response, len, "response", run)?;
+            let drive = stored(&files.drive(run), &columns.drive, len, fs, "drive", run)?;
+            let response = stored(&files.response(run), &columns.response, len, fs, "response", run)?;
             let response_true = if noisy {
-                Some(read_record(&files.response(run), &columns.response_true, len, "response", run)?)
+                Some(stored(&files.response(run), &columns.response_true, len, fs, "response", run)?)
             } else {
                 None
             };
@@ -590,24 +592,15 @@ impl<'a> Engine<'a> {
         ))
     }
 
-    /// Writes `time` + one column per channel (+ the noise-free channels) atomically.
+    /// Writes `time` + one column per channel (+ the noise-free channels), see [`super::records`].
     fn write_record(
         &self,
         path: &std::path::Path,
         names: &[Column],
-        record: &[Vec<f64>],
+        data: &[Vec<f64>],
         truth: Option<(&[Column], &[Vec<f64>])>,
     ) -> Result<()> {
-        let mut headers: Vec<String> = vec!["time".into()];
-        let mut columns: Vec<&[f64]> = vec![&self.time];
-        headers.extend(names.iter().map(Column::header));
-        columns.extend(record.iter().map(Vec::as_slice));
-        if let Some((names, record)) = truth {
-            headers.extend(names.iter().map(Column::header));
-            columns.extend(record.iter().map(Vec::as_slice));
-        }
-        let headers: Vec<&str> = headers.iter().map(String::as_str).collect();
-        write_columns(path, &headers, &columns)
+        write_record(path, &record(&self.time, names, data, truth))
     }
 
     /// `run,error_percent[,true_error_percent][,<response>_error_percent...]`, run 0 = 100%.

@@ -1,26 +1,39 @@
-//! Per-run records of an iteration on disk, written so a kill -9 never leaves a torn file.
+//! Per-run records of an iteration on disk, written so that a kill -9 never leaves a torn file
+//! and a resume continues bit-exactly.
 //!
-//! Layout of the output directory (column names: see [`RecordColumns`]):
-//! Every record has a `time` column (seconds) first, so drive files load like any drive CSV.
+//! Layout of the output directory (column names: see [`RecordColumns`]). The time histories are
+//! written and read by [`crate::record_io`], like every drive and response file: `time [s]` then
+//! `name [unit]` columns, numbers in Rust's shortest round-trip form, so they reload bit-exactly.
 //! - `target.csv`: the target y^D (checked on resume).
 //! - `drive_NNN.csv`: the drive of run NNN, as applied (band-limited, clipped).
 //! - `response_NNN.csv`: the measured response and, when noise is added, the noise-free one.
 //! - `convergence.csv`: `run,error_percent[,true_error_percent]`, and with several response
 //!   channels `<channel>_error_percent` each; run 0 is the zero drive, whose response is zero, so
-//!   its error is 100% (the paper's tables start so).
+//!   its error is 100% (the paper's tables start so). A table, not a time history.
 //! - `best_drive.csv`: the drive with the lowest measured error so far, once a run beats the
 //!   zero drive (error below 100%); without such a run there is no file.
 //!
-//! Every file is written to a temporary name in the same directory and renamed into place.
-//! `convergence.csv` is written last for each run: it is the commit point that resume reads.
-//! Numbers are written in Rust's shortest round-trip form, so records reload bit-exactly.
+//! **Durability.** Every file is written to a temporary name in the same directory and renamed
+//! into place, in this order for each run: drive, response, best drive, then `convergence.csv`,
+//! the commit point: a resume takes the runs it lists, and their files are in place before it
+//! lists them. Nothing is synced per run ([`crate::fs_util::write_renamed`]). That is enough for
+//! what a resume must survive, the runner dying (kill -9, a crash, the OOM killer, a lost
+//! terminal): a write that returned is in the kernel's page cache, which outlives the process,
+//! and a rename is atomic, so the directory holds whole files and a commit point that names only
+//! runs whose files are whole. A sync would only add survival of a crash of the operating system
+//! or a power cut, at one disk flush per file (four per run); after one, a run's file may be empty
+//! or short, and the resume refuses it naming the file (it reads every recorded sample, with the
+//! sample count checked), so it is never silently inexact. The study's results (manifest,
+//! `best_drive.drv`, report, `summary.json`) are still synced each, once per study.
 
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use crate::csv_io::split_header;
+use super::strategy::Channels;
+use crate::csv_io::{Record, split_header};
 use crate::error::{Error, Result};
-use crate::fs_util::write_atomic;
+use crate::fs_util::write_renamed;
+use crate::record_io::{self, WriteOptions};
 
 /// One channel column of a record: its name and unit, written `name [unit]` as drive CSVs are.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -151,7 +164,78 @@ impl RunFiles {
     }
 }
 
-/// Writes equal-length numeric columns with a header row, atomically (temp file + rename).
+/// A record file: `time` then one column per channel, and the noise-free channels after them.
+pub fn record(time: &[f64], columns: &[Column], data: &[Vec<f64>], truth: Option<(&[Column], &[Vec<f64>])>) -> Record {
+    let mut record = Record { names: Vec::new(), units: Vec::new(), time: time.to_vec(), data: Vec::new() };
+    for (columns, data) in std::iter::once((columns, data)).chain(truth) {
+        record.names.extend(columns.iter().map(|c| c.name.clone()));
+        record.units.extend(columns.iter().map(|c| c.unit.clone()));
+        record.data.extend(data.iter().cloned());
+    }
+    record
+}
+
+/// Writes a record file through [`record_io`] in the format its extension names, renamed into
+/// place unsynced (see the module comment).
+pub fn write_record(path: &Path, record: &Record) -> Result<()> {
+    for (file, bytes) in record_io::encode(path, record, &WriteOptions::default())?.files {
+        write_renamed(&file, &bytes)?;
+    }
+    Ok(())
+}
+
+/// The channels `columns` of a record file read through [`record_io`], each of `len` samples at
+/// `fs` Hz; any failure names the file and says what was expected.
+pub fn read_record(path: &Path, columns: &[Column], len: usize, fs: f64) -> Result<Channels> {
+    let loaded = record_io::read(path)?;
+    let mut record = loaded.record;
+    if ((1.0 / loaded.dt) - fs).abs() > 1e-9 * fs {
+        return Err(Error::invalid(format!(
+            "{}: {} Hz, the iteration runs at {fs} Hz",
+            path.display(),
+            1.0 / loaded.dt
+        )));
+    }
+    columns
+        .iter()
+        .map(|col| {
+            let i = record.names.iter().position(|n| *n == col.name).ok_or_else(|| {
+                Error::invalid(format!(
+                    "{}: no column '{}' (columns: {})",
+                    path.display(),
+                    col.name,
+                    record.names.join(", ")
+                ))
+            })?;
+            if record.units[i] != col.unit {
+                return Err(Error::invalid(format!(
+                    "{}: column '{}' is in {}, the iteration's channel in {}",
+                    path.display(),
+                    col.name,
+                    unit_text(record.units[i].as_deref()),
+                    unit_text(col.unit.as_deref())
+                )));
+            }
+            let data = std::mem::take(&mut record.data[i]);
+            if data.len() != len {
+                return Err(Error::invalid(format!(
+                    "{}: column '{}' has {} samples, the target {len}",
+                    path.display(),
+                    col.name,
+                    data.len()
+                )));
+            }
+            Ok(data)
+        })
+        .collect()
+}
+
+fn unit_text(unit: Option<&str>) -> String {
+    unit.map_or("no unit".to_owned(), |u| format!("'{u}'"))
+}
+
+/// Writes equal-length numeric columns with a header row (the convergence table), renamed into
+/// place unsynced (see the module comment).
 pub fn write_columns(path: &Path, headers: &[&str], columns: &[&[f64]]) -> Result<()> {
     let rows = columns.first().map_or(0, |c| c.len());
     if headers.len() != columns.len() || columns.iter().any(|c| c.len() != rows) {
@@ -171,7 +255,7 @@ pub fn write_columns(path: &Path, headers: &[&str], columns: &[&[f64]]) -> Resul
     };
     render(&mut w).map_err(|e| Error::io(path, std::io::Error::other(e)))?;
     let bytes = w.into_inner().map_err(|e| Error::io(path, e.into_error()))?;
-    write_atomic(path, &bytes)
+    write_renamed(path, &bytes)
 }
 
 /// Reads a numeric CSV with a header row into its headers and columns.

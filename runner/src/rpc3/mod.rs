@@ -31,4 +31,4 @@ mod write;
 pub use quantise::INT_FULL_SCALE;
 pub use read::{ChannelInfo, FileInfo, read, read_with_info};
 pub use sample::{ByteOrder, DataType};
-pub use write::{ChannelReport, TimeType, WriteOptions, WriteReport, write};
+pub use write::{ChannelReport, TimeType, WriteOptions, WriteReport, encode, write};

@@ -101,7 +101,9 @@ pub fn write(path: impl AsRef<Path>, history: &TimeHistory, options: &WriteOptio
     Ok(report)
 }
 
-fn encode(path: &Path, history: &TimeHistory, options: &WriteOptions) -> Result<(Vec<u8>, WriteReport)> {
+/// The bytes [`write`] would write, and its report; `path` chooses the TIME_TYPE (by extension,
+/// unless the options give it) and names errors.
+pub fn encode(path: &Path, history: &TimeHistory, options: &WriteOptions) -> Result<(Vec<u8>, WriteReport)> {
     let invalid = |msg: String| Error::invalid(format!("writing {}: {msg}", path.display()));
     history.validate().map_err(|e| invalid(e.to_string()))?;
     if history.is_empty() {

@@ -1,6 +1,7 @@
-//! Drive, target and response files: CSV (`time` + one column per channel) or RPC III
-//! (`.drv`, `.rsp`, `.tim`, `.rpc`), chosen by extension. Writes go only into the output
-//! directory; reads are relative to the working directory.
+//! Drive, target and response files, read and written by [`crate::record_io`] as every command
+//! does: CSV (`time` + one column per channel) or RPC III (`.drv`, `.rsp`, `.tim`, `.rpc`),
+//! chosen by extension. Writes go only into the output directory (`Context::out_path`); reads
+//! are relative to the working directory.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -10,27 +11,10 @@ use rhai::{Dynamic, Engine, Map};
 use super::call;
 use crate::csv_io::Record;
 use crate::error::{Error, Result};
+use crate::record_io::{self, WriteOptions};
 use crate::rig::nearest;
-use crate::rpc3;
 use crate::script::context::Context;
 use crate::script::types::Signal;
-use crate::time_history::{Channel, TimeHistory};
-
-enum Format {
-    Csv,
-    Rpc3,
-}
-
-fn format_of(path: &Path) -> Result<Format> {
-    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-        Some("csv") => Ok(Format::Csv),
-        Some("drv" | "rsp" | "tim" | "rpc") => Ok(Format::Rpc3),
-        _ => Err(Error::invalid(format!(
-            "{}: unknown file type; use .csv or an RPC III extension (.drv, .rsp, .tim, .rpc)",
-            path.display()
-        ))),
-    }
-}
 
 /// Channels of a map `#{ name: signal }` in the map's (alphabetical) order, all of one length and rate.
 fn channels(function: &str, map: &Map) -> Result<(f64, Vec<(String, Signal)>)> {
@@ -55,27 +39,15 @@ fn channels(function: &str, map: &Map) -> Result<(f64, Vec<(String, Signal)>)> {
 
 fn write_record(ctx: &Context, file: &str, map: Map) -> Result<String> {
     let path = ctx.out_path(file)?;
-    let format = format_of(&path)?;
     let (fs, chans) = channels("write_record", &map)?;
-    match format {
-        Format::Csv => {
-            let n = chans[0].1.data.len();
-            let record = Record {
-                names: chans.iter().map(|(n, _)| n.clone()).collect(),
-                units: vec![None; chans.len()],
-                time: (0..n).map(|i| i as f64 / fs).collect(),
-                data: chans.iter().map(|(_, s)| s.data.to_vec()).collect(),
-            };
-            record.write(&path)?;
-        }
-        Format::Rpc3 => {
-            let history = TimeHistory::new(
-                1.0 / fs,
-                chans.iter().map(|(n, s)| Channel::new(n.clone(), "", s.data.to_vec())).collect(),
-            )?;
-            rpc3::write(&path, &history, &rpc3::WriteOptions::default())?;
-        }
-    }
+    let n = chans[0].1.data.len();
+    let record = Record {
+        names: chans.iter().map(|(n, _)| n.clone()).collect(),
+        units: vec![None; chans.len()],
+        time: (0..n).map(|i| i as f64 / fs).collect(),
+        data: chans.iter().map(|(_, s)| s.data.to_vec()).collect(),
+    };
+    record_io::write(&path, &record, &WriteOptions::default())?;
     Ok(path.display().to_string())
 }
 
@@ -84,19 +56,8 @@ type Named = Vec<(String, Vec<f64>)>;
 
 /// The channels of `file` and its sample rate.
 fn read_all(file: &str) -> Result<(f64, Named)> {
-    let path = Path::new(file);
-    match format_of(path)? {
-        Format::Csv => {
-            let record = Record::read(path)?;
-            let fs = 1.0 / (record.time[1] - record.time[0]);
-            record.check_sample_rate(path, fs)?;
-            Ok((fs, record.names.into_iter().zip(record.data).collect()))
-        }
-        Format::Rpc3 => {
-            let history = rpc3::read(path)?;
-            Ok((1.0 / history.dt, history.channels.into_iter().map(|c| (c.name, c.data)).collect()))
-        }
-    }
+    let loaded = record_io::read(Path::new(file))?;
+    Ok((1.0 / loaded.dt, loaded.record.names.into_iter().zip(loaded.record.data).collect()))
 }
 
 fn read_record(ctx: &Context, file: &str) -> Result<Map> {
