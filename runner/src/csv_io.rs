@@ -67,6 +67,9 @@ pub fn printed_resolution(text: &str, value: f64) -> f64 {
 /// side note `<file>.units` (fmpy-style CSV) gives them.
 pub fn read_csv(path: &Path) -> Result<CsvFile> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    if bytes.is_empty() {
+        return Err(config_error(path, None, "the file is empty".into()));
+    }
     if let Err(e) = std::str::from_utf8(&bytes) {
         let rpc = bytes.starts_with(b"FORMAT");
         return Err(config_error(

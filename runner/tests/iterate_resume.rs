@@ -179,7 +179,7 @@ fn a_committed_run_whose_file_did_not_reach_the_disk_is_refused_naming_it() {
     let whole = std::fs::read(&drive).unwrap();
     std::fs::write(&drive, "").unwrap();
     let err = resume_err();
-    assert!(err.contains("the drive of run 2") && err.contains("drive_002.csv"), "{err}");
+    assert!(err.contains("the drive of run 2") && err.contains("drive_002.csv: the file is empty"), "{err}");
     std::fs::write(&drive, whole).unwrap();
     // Cut at a line end: the rows left parse, but there are too few.
     let response = dir.path().join("response_003.csv");

@@ -102,7 +102,9 @@ fn resume_after_interruption_is_identical_to_an_uninterrupted_run() {
         "{convergence}"
     );
     assert!(read(cut.path(), "drive_001.csv").starts_with("time [s],drive_front [m],drive_rear [m]\n"));
-    assert!(read(cut.path(), "response_001.csv").starts_with("time [s],y_front [m],y_rear,y_front_true [m],y_rear_true\n"));
+    assert!(
+        read(cut.path(), "response_001.csv").starts_with("time [s],y_front [m],y_rear,y_front_true [m],y_rear_true\n")
+    );
     assert!(read(cut.path(), "target.csv").starts_with("time [s],y_front [m],y_rear\n"));
 }
 

@@ -280,3 +280,50 @@ def test_files_the_runner_commands_write_read_correctly_with_rpc3_file(tmp_path)
     cli("iterate", "--rig", rig, "--target", tmp_path / "t.csv", "--method", "conventional", "--runs", "3",
         "--out", out, codes=(0, 5))
     check(out / "best_drive.drv", csv_column(out / "best_drive.csv"), "drive", "m", "DRIVE")
+
+
+@pytest.fixture(scope="session")
+def runner_bin(tool):
+    """The runner binary beside the rpc3_tool example (built by the same release build)."""
+    path = tool.parent.parent / "runner"
+    if not path.exists():
+        subprocess.run(["cargo", "build", "--release", "-q", "-p", "runner", "--bin", "runner"], cwd=ROOT, check=True)
+    return path
+
+
+def read_record_csv(path):
+    """A run record as `runner iterate` writes it: `time [s]`, then `name [unit]` columns."""
+    lines = path.read_text(encoding="utf-8").splitlines()
+    header = lines[0].split(",")
+    data = np.array([[float(v) for v in line.split(",")] for line in lines[1:]]).T
+    return header, data
+
+
+def test_iterate_records_and_best_drive_read_with_rpc3_file(runner_bin, tmp_path):
+    # A short sysid study on the bundled Duffing rig; its best drive goes to RPC III (16-bit).
+    rig = ROOT / "models" / "duffing.yaml"
+    target = tmp_path / "target.csv"
+    run(runner_bin, "target", "--rig", rig, "--band", "0.1:5", "--rms", "1.0", "--seed", "1", "-q", "--out", target)
+    out = tmp_path / "study"
+    study = run(runner_bin, "iterate", "--rig", rig, "--target", target, "--method", "sysid", "--runs", "3",
+                "--tol", "0", "-q", "--out", out, ok=False)
+    assert study.returncode == 5, study.stderr  # runs used up: --tol 0 is never reached
+
+    header, best = read_record_csv(out / "best_drive.csv")
+    assert header[0] == "time [s]" and header[1].startswith("drive")
+    assert np.array_equal(best[0], np.arange(best.shape[1]) / 64.0)
+    convergence = np.loadtxt(out / "convergence.csv", delimiter=",", skiprows=1)
+    best_run = int(convergence[1:, 0][np.argmin(convergence[1:, 1])])
+    _, drive = read_record_csv(out / f"drive_{best_run:03d}.csv")
+    assert np.array_equal(drive[1], best[1]), "best_drive.csv is the best run's drive, as recorded"
+
+    theirs, params = rpc3.read(str(out / "best_drive.drv"))
+    assert params["TIME_TYPE"] == "DRIVE" and params["CHANNELS"] == 1
+    (channel,) = theirs
+    assert channel.dt == 1.0 / 64.0 and channel.unit == "m"
+    back = np.asarray(channel.data, dtype=np.float64)
+    assert len(back) == best.shape[1]
+    scale = float(params["SCALE.CHAN_1"])
+    assert scale == np.max(np.abs(best[1])) / FULL_SCALE
+    # Half a count of 16-bit storage, plus rpc3-file's float32 rounding.
+    assert np.max(np.abs(back - best[1])) <= scale / 2 + np.max(np.abs(best[1])) * F32_EPS

@@ -20,7 +20,8 @@ use std::path::PathBuf;
 
 use super::noise::{add_record_noise, noise_sigma};
 use super::records::{
-    ChannelNames, Column, RecordColumns, RunFiles, column, read_columns, read_record, record, write_columns, write_record,
+    ChannelNames, Column, RecordColumns, RunFiles, column, read_columns, read_record, record, write_columns,
+    write_record,
 };
 use super::strategy::{Channels, Strategy};
 use crate::circulant::BandLimiter;
