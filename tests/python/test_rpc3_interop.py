@@ -327,3 +327,32 @@ def test_iterate_records_and_best_drive_read_with_rpc3_file(runner_bin, tmp_path
     assert scale == np.max(np.abs(best[1])) / FULL_SCALE
     # Half a count of 16-bit storage, plus rpc3-file's float32 rounding.
     assert np.max(np.abs(back - best[1])) <= scale / 2 + np.max(np.abs(best[1])) * F32_EPS
+
+
+def test_iterate_rpc3_records_are_the_csv_records_as_float32(runner_bin, tmp_path):
+    # `--records rpc3`: every run record also as RPC III 32-bit floats; the CSV ones stay exact.
+    rig = ROOT / "models" / "duffing.yaml"
+    target = tmp_path / "target.csv"
+    run(runner_bin, "target", "--rig", rig, "--band", "0.1:5", "--rms", "1.0", "--seed", "1", "-q", "--out", target)
+    out = tmp_path / "study"
+    args = ["iterate", "--rig", rig, "--target", target, "--method", "sysid", "--tol", "0", "-q", "--out", out]
+    study = run(runner_bin, *args, "--runs", "2", "--records", "rpc3", ok=False)
+    assert study.returncode == 5, study.stderr
+    # A resume continues only with the same records.
+    refused = run(runner_bin, *args, "--runs", "3", "--resume", ok=False)
+    assert refused.returncode == 1 and "records differs" in refused.stderr, refused.stderr
+    study = run(runner_bin, *args, "--runs", "3", "--resume", "--records", "rpc3", ok=False)
+    assert study.returncode == 5, study.stderr
+
+    for csv_name, rpc_name, time_type in [("target.csv", "target.rsp", "RESPONSE")] + [
+        (f"{kind}_{n:03d}.csv", f"{kind}_{n:03d}.{ext}", tt)
+        for n in (1, 2, 3)
+        for kind, ext, tt in [("drive", "drv", "DRIVE"), ("response", "rsp", "RESPONSE")]
+    ]:
+        header, data = read_record_csv(out / csv_name)
+        theirs, params = rpc3.read(str(out / rpc_name))
+        assert params["TIME_TYPE"] == time_type and params["DATA_TYPE"] == "FLOATING_POINT", rpc_name
+        assert [f"{c.name} [{c.unit}]" for c in theirs] == header[1:], rpc_name
+        for c, column in zip(theirs, data[1:]):
+            assert c.dt == 1.0 / 64.0
+            assert np.array_equal(np.asarray(c.data, dtype=np.float64), column.astype(np.float32).astype(np.float64))

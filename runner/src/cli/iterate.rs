@@ -12,7 +12,7 @@ use super::progress::StudyBar;
 use crate::error::{Error, Result};
 use crate::fs_util::resolve;
 use crate::ident::DegreeChoice;
-use crate::iterate::{Channels, IterationOutcome, StopReason};
+use crate::iterate::{Channels, IterationOutcome, RecordFormat, StopReason};
 use crate::rig::{Rig, RigUnits};
 use crate::rpc3::WriteReport;
 use crate::signal::Band;
@@ -62,6 +62,10 @@ pub struct IterateArgs {
     /// Continue from the last completed run recorded in --out.
     #[arg(long)]
     resume: bool,
+    /// Run records as CSV, or CSV and RPC III 32-bit float copies (target.rsp, drive_NNN.drv,
+    /// response_NNN.rsp) for other tools; a resume reads the CSV ones, which are exact.
+    #[arg(long, value_enum, default_value_t = RecordFormat::Csv)]
+    records: RecordFormat,
     /// Start afresh in an --out holding another study: its files (records, figures, report,
     /// best drive, kept measurements, manifest) are removed first; files no study writes stay,
     /// and a directory without a study manifest is still refused.
@@ -153,6 +157,7 @@ impl IterateArgs {
             noise_seed: self.noise_seed,
             line_search: self.line_search,
             divergence_runs: self.divergence_runs,
+            records: self.records,
             mode: match self.mode {
                 Mode::Periodic => RunMode::Periodic { lead_in: 2 },
                 Mode::Transient => RunMode::Transient,

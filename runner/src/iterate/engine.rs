@@ -20,8 +20,8 @@ use std::path::PathBuf;
 
 use super::noise::{add_record_noise, noise_sigma};
 use super::records::{
-    ChannelNames, Column, RecordColumns, RunFiles, column, read_columns, read_record, record, write_columns,
-    write_record,
+    ChannelNames, Column, RecordColumns, RecordFormat, RunFiles, column, read_columns, read_record, record,
+    write_columns, write_record,
 };
 use super::strategy::{Channels, Strategy};
 use crate::circulant::BandLimiter;
@@ -67,6 +67,8 @@ pub struct IterationConfig {
     /// Column names of the records. Without them one channel is `drive`/`response`/`target` and
     /// channel c of several is `drive_c`/`response_c`.
     pub channel_names: Option<ChannelNames>,
+    /// CSV records, or CSV and their RPC III copies.
+    pub records: RecordFormat,
 }
 
 impl IterationConfig {
@@ -84,6 +86,7 @@ impl IterationConfig {
             noise: None,
             out_dir: None,
             channel_names: None,
+            records: RecordFormat::Csv,
         }
     }
 }
@@ -386,7 +389,7 @@ impl<'a> Engine<'a> {
                 / n_out as f64)
                 .sqrt();
         let columns = RecordColumns::new(n_in, n_out, config.channel_names.as_ref())?;
-        let files = config.out_dir.as_deref().map(RunFiles::create).transpose()?;
+        let files = config.out_dir.as_deref().map(|d| RunFiles::create(d, config.records)).transpose()?;
         let time = (0..n).map(|i| i as f64 / system.sample_rate()).collect();
         Ok(Engine {
             time,
@@ -601,7 +604,12 @@ impl<'a> Engine<'a> {
         data: &[Vec<f64>],
         truth: Option<(&[Column], &[Vec<f64>])>,
     ) -> Result<()> {
-        write_record(path, &record(&self.time, names, data, truth))
+        let record = record(&self.time, names, data, truth);
+        write_record(path, &record)?;
+        match self.files.as_ref().and_then(|f| f.rpc3_copy(path)) {
+            Some(copy) => write_record(&copy, &record),
+            None => Ok(()),
+        }
     }
 
     /// `run,error_percent[,true_error_percent][,<response>_error_percent...]`, run 0 = 100%.

@@ -22,7 +22,7 @@ pub use engine::{Executor, GainPolicy, IterationConfig, IterationOutcome, RunRec
 pub use inverse_nonlinearity::{InverseNonlinearity, PerChannel};
 pub use noise::{IDENT_STREAM_BASE, add_record_noise, noise_sigma};
 pub use outcome::{beats_zero_drive, summary};
-pub use records::{ChannelNames, Column};
+pub use records::{ChannelNames, Column, RecordFormat};
 pub use restoring::{FittedModel, Restoring};
 pub use strategy::{Channels, Strategy, one_by_one};
 pub use sysid::SystemIdentification;

@@ -12,9 +12,14 @@
 //!   its error is 100% (the paper's tables start so). A table, not a time history.
 //! - `best_drive.csv`: the drive with the lowest measured error so far, once a run beats the
 //!   zero drive (error below 100%); without such a run there is no file.
+//! - With [`RecordFormat::Rpc3`] also `target.rsp`, `drive_NNN.drv` and `response_NNN.rsp`: the
+//!   same records as RPC III 32-bit floats, for rig software and other tools. They keep f32
+//!   only, so the CSV records stay the resume's exact source: a resume never reads a rounded
+//!   drive, and continues bit-identically.
 //!
 //! **Durability.** Every file is written to a temporary name in the same directory and renamed
-//! into place, in this order for each run: drive, response, best drive, then `convergence.csv`,
+//! into place, in this order for each run: drive, response (and their RPC III copies), best
+//! drive, then `convergence.csv`,
 //! the commit point: a resume takes the runs it lists, and their files are in place before it
 //! lists them. Nothing is synced per run ([`crate::fs_util::write_renamed`]). That is enough for
 //! what a resume must survive, the runner dying (kill -9, a crash, the OOM killer, a lost
@@ -34,6 +39,26 @@ use crate::csv_io::{Record, split_header};
 use crate::error::{Error, Result};
 use crate::fs_util::write_renamed;
 use crate::record_io::{self, WriteOptions};
+use crate::rpc3;
+
+/// The formats the run records are written in.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum RecordFormat {
+    /// CSV only.
+    #[default]
+    Csv,
+    /// CSV and RPC III 32-bit float copies (`target.rsp`, `drive_NNN.drv`, `response_NNN.rsp`).
+    Rpc3,
+}
+
+impl RecordFormat {
+    pub fn name(self) -> &'static str {
+        match self {
+            RecordFormat::Csv => "csv",
+            RecordFormat::Rpc3 => "rpc3",
+        }
+    }
+}
 
 /// One channel column of a record: its name and unit, written `name [unit]` as drive CSVs are.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -136,12 +161,28 @@ impl RecordColumns {
 
 pub struct RunFiles {
     dir: PathBuf,
+    format: RecordFormat,
 }
 
 impl RunFiles {
-    pub fn create(dir: &Path) -> Result<RunFiles> {
+    pub fn create(dir: &Path, format: RecordFormat) -> Result<RunFiles> {
         fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-        Ok(RunFiles { dir: dir.to_path_buf() })
+        Ok(RunFiles { dir: dir.to_path_buf(), format })
+    }
+
+    /// The RPC III copy of the target or a run's record (`.drv` for drives, `.rsp` for the
+    /// target and responses) when the records are written in RPC III too; the best drive has
+    /// none (the study writes `best_drive.drv`).
+    pub fn rpc3_copy(&self, csv: &Path) -> Option<PathBuf> {
+        let stem = csv.file_stem()?.to_str()?;
+        let extension = if stem.starts_with("drive_") {
+            "drv"
+        } else if stem == "target" || stem.starts_with("response_") {
+            "rsp"
+        } else {
+            return None;
+        };
+        (self.format == RecordFormat::Rpc3).then(|| csv.with_extension(extension))
     }
 
     pub fn dir(&self) -> &Path {
@@ -175,10 +216,13 @@ pub fn record(time: &[f64], columns: &[Column], data: &[Vec<f64>], truth: Option
     record
 }
 
-/// Writes a record file through [`record_io`] in the format its extension names, renamed into
-/// place unsynced (see the module comment).
+/// Writes a record file through [`record_io`] in the format its extension names (RPC III as
+/// 32-bit floats, the closest it comes to the values), renamed into place unsynced (see the
+/// module comment).
 pub fn write_record(path: &Path, record: &Record) -> Result<()> {
-    for (file, bytes) in record_io::encode(path, record, &WriteOptions::default())?.files {
+    let rpc3 = rpc3::WriteOptions { data_type: rpc3::DataType::FloatingPoint, ..rpc3::WriteOptions::default() };
+    let options = WriteOptions { rpc3, ..WriteOptions::default() };
+    for (file, bytes) in record_io::encode(path, record, &options)?.files {
         write_renamed(&file, &bytes)?;
     }
     Ok(())

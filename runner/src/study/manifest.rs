@@ -28,7 +28,7 @@ use crate::error::{Error, Result};
 use crate::fs_util::write_atomic;
 use crate::ident::{DegreeChoice, RecordSelection};
 use crate::iterate::mimo::SysidStructure;
-use crate::iterate::{GainPolicy, IterationConfig};
+use crate::iterate::{GainPolicy, IterationConfig, RecordFormat};
 use crate::rig::StartValue;
 use crate::simulate::FmuSystem;
 use crate::system::RunMode;
@@ -153,6 +153,10 @@ pub struct Manifest {
     pub runs: usize,
     pub tolerance: f64,
     pub divergence_runs: usize,
+    /// `rpc3` when the run records have RPC III copies; absent for CSV alone (as before the
+    /// option), so a resume with another `--records` is refused as a difference.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub records: Option<String>,
     pub strategy: Settings,
     pub rig: RigEntry,
     pub fmu: FmuEntry,
@@ -288,6 +292,7 @@ pub fn study_manifest(inputs: StudyInputs) -> Result<Manifest> {
         runs: cfg.max_runs,
         tolerance: cfg.tolerance,
         divergence_runs: cfg.divergence_runs,
+        records: (cfg.records != RecordFormat::Csv).then(|| cfg.records.name().to_owned()),
         strategy: inputs.settings,
         rig: RigEntry {
             parameters,
@@ -451,19 +456,20 @@ impl Manifest {
 /// Whether a file name is one a study writes into its directory (records, best drive,
 /// figures, report, summary), and so may be removed when the same study starts again.
 pub fn written_by_a_study(name: &str) -> bool {
-    let numbered = |prefix: &str| {
+    let numbered = |prefix: &str, extensions: &[&str]| {
         name.strip_prefix(prefix)
-            .and_then(|rest| rest.strip_suffix(".csv"))
+            .and_then(|rest| extensions.iter().find_map(|e| rest.strip_suffix(e)))
             .is_some_and(|n| n.len() >= 3 && n.bytes().all(|b| b.is_ascii_digit()))
     };
-    numbered("drive_")
-        || numbered("response_")
+    numbered("drive_", &[".csv", ".drv"])
+        || numbered("response_", &[".csv", ".rsp"])
         || matches!(
             name,
             "convergence.csv"
                 | "best_drive.csv"
                 | "best_drive.drv"
                 | "target.csv"
+                | "target.rsp"
                 | "report.html"
                 | "summary.json"
                 | super::kept::FRF_SPECTRA
@@ -524,11 +530,16 @@ mod tests {
 
     #[test]
     fn the_files_a_study_writes_are_told_from_others() {
-        for name in ["drive_001.csv", "response_012.csv", "convergence.csv", "best_drive.drv", "report.html"] {
+        let rpc3 = ["drive_001.drv", "response_012.rsp", "target.rsp"];
+        for name in ["drive_001.csv", "response_012.csv", "convergence.csv", "best_drive.drv", "report.html"]
+            .iter()
+            .chain(&rpc3)
+        {
             assert!(written_by_a_study(name), "{name}");
         }
         assert!(written_by_a_study("summary.json") && written_by_a_study("frf.svg"));
-        for name in ["drive_1.csv", "notes.txt", "summary.json.bak", MANIFEST_FILE] {
+        for name in ["drive_1.csv", "drive_001.rsp", "response_001.drv", "notes.txt", "summary.json.bak", MANIFEST_FILE]
+        {
             assert!(!written_by_a_study(name), "{name}");
         }
     }

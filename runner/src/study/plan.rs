@@ -27,7 +27,7 @@ use crate::circulant_block::PseudoInverse;
 use crate::error::{Error, Result};
 use crate::ident::{DegreeChoice, RecordSelection};
 use crate::iterate::mimo::{SysidStructure, displacement_and_rate};
-use crate::iterate::{ChannelNames, Column, GainPolicy, IterationConfig};
+use crate::iterate::{ChannelNames, Column, GainPolicy, IterationConfig, RecordFormat};
 use crate::rig::Rig;
 use crate::signal::{Band, MeasurementNoise, rms};
 use crate::simulate::AppliedHold;
@@ -111,6 +111,8 @@ pub struct StudyOptions {
     pub sysid_rate_of: Option<String>,
     /// An FRF measured before (`runner frf`), reused instead of measuring one.
     pub frf_file: Option<PathBuf>,
+    /// CSV run records, or CSV and RPC III copies.
+    pub records: RecordFormat,
 }
 
 impl StudyOptions {
@@ -143,6 +145,7 @@ impl StudyOptions {
             degree: None,
             sysid_rate_of: None,
             frf_file: None,
+            records: RecordFormat::Csv,
         }
     }
 }
@@ -344,6 +347,7 @@ pub fn plan(o: &StudyOptions, inputs: &PlanInputs, spell: Spelling) -> Result<St
     config.max_runs = o.runs;
     config.tolerance = o.tol;
     config.divergence_runs = o.divergence_runs;
+    config.records = o.records;
     config.noise = noise;
     config.drive_limit = rig.config.drive.iter().map(|c| c.limits.peak).reduce(f64::min);
     config.channel_names = Some(ChannelNames {
