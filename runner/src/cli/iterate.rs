@@ -81,6 +81,12 @@ pub struct IterateArgs {
     /// FRF frames averaged [default: 10].
     #[arg(long)]
     frf_frames: Option<usize>,
+    /// Samples per FRF frame [default: the target's length]. Shorter frames measure the FRF of
+    /// a long record in a fraction of the rig time: conventional, Broyden and sysid evaluate the
+    /// rational fit at the record's bins (sysid still identifies q on the whole record); refused
+    /// with --method inverse, which inverts the raw bins.
+    #[arg(long, value_name = "N")]
+    frf_frame_len: Option<usize>,
     /// Numerator order of the rational fit smoothing every FRF entry [default: the
     /// denominator's less one: 1 on a one-channel rig (the paper's), 3 on two responses].
     #[arg(long)]
@@ -161,6 +167,7 @@ impl IterateArgs {
             frf_rms: self.frf_rms,
             sysid_frf_rms: self.sysid_frf_rms,
             frf_frames: self.frf_frames,
+            frf_frame_len: self.frf_frame_len,
             frf_seed: self.frf_seed,
             fit_num: self.fit_num,
             fit_den: self.fit_den,

@@ -1,5 +1,7 @@
 //! FRF plot in the style of the paper's Figs. 2 and 5: raw and smoothed |H| with the analytic
-//! |H_lin| on log axes, with phase and coherence panels below.
+//! |H_lin| on log axes, with phase and coherence panels below. A long record's raw bins are
+//! thinned to log-spaced ones ([`super::thin::log_spaced`]; the legend says how many are
+//! drawn), the axes spanning every bin.
 
 use std::path::Path;
 
@@ -7,6 +9,7 @@ use num_complex::Complex64;
 use plotters::prelude::*;
 
 use super::ratio_unit;
+use super::thin::{FRF_BINS, label, log_spaced};
 use crate::error::{Error, Result};
 use crate::frf::{Frf, RationalModel};
 
@@ -72,10 +75,16 @@ pub fn write_svg(
         .y_desc(format!("|H|{}", ratio_unit(units.0, units.1)))
         .draw()
         .map_err(|e| plot_err(&e))?;
-    let styles = series_styles(smoothed.is_some(), reference.is_some());
-    for (series, (label, color, dashed)) in all.iter().zip(&styles) {
-        draw_line(&mut chart, series.iter().map(|p| (p.0, p.1.norm())), *color, *dashed, label)
-            .map_err(|e| plot_err(&e))?;
+    let frequencies: Vec<f64> = raw.iter().map(|p| p.0).collect();
+    let keep = log_spaced(&frequencies, FRF_BINS);
+    // The raw series drawn at the kept bins only; the fitted curves are already a 400-point grid.
+    let drawn = |i: usize, n: usize| -> Vec<usize> { if i == 0 { keep.clone() } else { (0..n).collect() } };
+    let mut styles = series_styles(smoothed.is_some(), reference.is_some());
+    let raw_label = label(RAW_LABEL, keep.len(), raw.len(), "bins");
+    styles[0].0 = &raw_label;
+    for (i, (series, (label, color, dashed))) in all.iter().zip(&styles).enumerate() {
+        let points = drawn(i, series.len()).into_iter().map(|k| (series[k].0, series[k].1.norm()));
+        draw_line(&mut chart, points, *color, *dashed, label).map_err(|e| plot_err(&e))?;
     }
     chart
         .configure_series_labels()
@@ -103,8 +112,9 @@ pub fn write_svg(
         )
         .map_err(|e| plot_err(&e))?;
     chart.configure_mesh().x_desc("frequency [Hz]").y_desc("phase [deg]").draw().map_err(|e| plot_err(&e))?;
-    for (series, (label, color, dashed)) in phases.iter().zip(&styles) {
-        draw_line(&mut chart, series.iter().copied(), *color, *dashed, label).map_err(|e| plot_err(&e))?;
+    for (i, (series, (label, color, dashed))) in phases.iter().zip(&styles).enumerate() {
+        let points = drawn(i, series.len()).into_iter().map(|k| series[k]);
+        draw_line(&mut chart, points, *color, *dashed, label).map_err(|e| plot_err(&e))?;
     }
 
     // Coherence.
@@ -116,7 +126,8 @@ pub fn write_svg(
         .build_cartesian_2d(f_range.clone().log_scale().with_key_points(decade_ticks(&f_range)), 0.0..1.05)
         .map_err(|e| plot_err(&e))?;
     chart.configure_mesh().x_desc("frequency [Hz]").y_desc("coherence γ²").draw().map_err(|e| plot_err(&e))?;
-    draw_line(&mut chart, bins.map(|l| (frf.frequency(l), coherence[l])), BLUE, false, "coherence")
+    let bins: Vec<usize> = bins.collect();
+    draw_line(&mut chart, keep.iter().map(|&k| (frf.frequency(bins[k]), coherence[bins[k]])), BLUE, false, "coherence")
         .map_err(|e| plot_err(&e))?;
 
     root.present().map_err(|e| plot_err(&e))
@@ -133,7 +144,7 @@ pub(super) fn decade_ticks(range: &std::ops::Range<f64>) -> Vec<f64> {
 }
 
 /// (label, colour, dashed) for raw, then smoothed and analytic when present.
-fn series_styles(smoothed: bool, analytic: bool) -> Vec<(&'static str, RGBColor, bool)> {
+fn series_styles<'a>(smoothed: bool, analytic: bool) -> Vec<(&'a str, RGBColor, bool)> {
     let mut s = vec![(RAW_LABEL, BLUE, false)];
     if smoothed {
         s.push((SMOOTHED_LABEL, RED, true));

@@ -1,13 +1,15 @@
 //! The FRF matrix of a rig with several channels: one log-log |H_ij| panel per (output, input)
 //! entry with the raw H1 and its rational fit, and a strip below with the multiple coherence
 //! per output and the condition number per bin, the bins the pseudo-inverse regularised or
-//! warned about marked.
+//! warned about marked. A long record's bins are thinned to log-spaced ones for the lines
+//! ([`super::thin::log_spaced`]; the legend says how many are drawn); every marked bin is drawn.
 
 use std::path::Path;
 
 use plotters::prelude::*;
 
 use super::frf::{RAW_LABEL, decade_ticks, draw_line};
+use super::thin::{FRF_BINS, label, log_spaced};
 use super::{PALETTE, plot_error, ratio_unit};
 use crate::error::{Error, Result};
 use crate::frf::{FrfMatrix, RationalMatrix};
@@ -92,6 +94,8 @@ pub fn write_svg(path: &Path, frf: &FrfMatrix, p: &FrfMatrixPlot) -> Result<()> 
         return Err(Error::invalid("FRF-matrix plot: no excited bin with an invertible Sxx"));
     };
     let h1: Vec<_> = bins.iter().map(|&l| frf.h1_at(l).expect("filtered above")).collect();
+    let keep = log_spaced(&bins.iter().map(|&l| frf.frequency(l)).collect::<Vec<_>>(), FRF_BINS);
+    let raw_label = label(RAW_LABEL, keep.len(), bins.len(), "bins");
     let f_range = frf.frequency(first)..frf.frequency(last).max(frf.frequency(first) * 1.01);
     let grid: Vec<f64> = (0..FIT_POINTS)
         .map(|i| f_range.start * (f_range.end / f_range.start).powf(i as f64 / (FIT_POINTS - 1) as f64))
@@ -126,7 +130,8 @@ pub fn write_svg(path: &Path, frf: &FrfMatrix, p: &FrfMatrixPlot) -> Result<()> 
             .y_label_formatter(&|v| compact(*v))
             .draw()
             .map_err(|e| plot_error(path, e))?;
-        draw_line(&mut chart, raw.into_iter(), BLUE, false, RAW_LABEL).map_err(|e| plot_error(path, e))?;
+        draw_line(&mut chart, keep.iter().map(|&k| raw[k]), BLUE, false, &raw_label)
+            .map_err(|e| plot_error(path, e))?;
         if let Some(fit) = fit {
             draw_line(&mut chart, fit.into_iter(), RED, true, FIT_LABEL).map_err(|e| plot_error(path, e))?;
         }
@@ -151,7 +156,7 @@ pub fn write_svg(path: &Path, frf: &FrfMatrix, p: &FrfMatrixPlot) -> Result<()> 
         .map_err(|e| plot_error(path, e))?;
     chart.configure_mesh().x_desc("frequency [Hz]").y_desc("coherence γ²").draw().map_err(|e| plot_error(path, e))?;
     for (o, out) in p.outputs.iter().enumerate() {
-        let points = bins.iter().map(|&l| (frf.frequency(l), frf.multiple_coherence(o, l)));
+        let points = keep.iter().map(|&k| (frf.frequency(bins[k]), frf.multiple_coherence(o, bins[k])));
         draw_line(&mut chart, points, PALETTE[o % PALETTE.len()], false, out.name).map_err(|e| plot_error(path, e))?;
     }
     chart
@@ -180,7 +185,8 @@ pub fn write_svg(path: &Path, frf: &FrfMatrix, p: &FrfMatrixPlot) -> Result<()> 
         .y_label_formatter(&|v| compact(*v))
         .draw()
         .map_err(|e| plot_error(path, e))?;
-    draw_line(&mut chart, condition.iter().copied(), BLACK, false, "condition").map_err(|e| plot_error(path, e))?;
+    draw_line(&mut chart, keep.iter().map(|&k| condition[k]), BLACK, false, "condition")
+        .map_err(|e| plot_error(path, e))?;
     let marked: Vec<(f64, f64)> = condition
         .iter()
         .zip(&bins)

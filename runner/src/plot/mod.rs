@@ -4,6 +4,7 @@ pub mod convergence;
 pub mod frf;
 pub mod frf_matrix;
 pub mod scatter;
+pub mod thin;
 pub mod time_history;
 
 use std::path::Path;

@@ -1,10 +1,13 @@
 //! Nonlinearity scatter like the paper's Figs. 6, 7, 8 and 10: the residual x − C̃y against y,
-//! with the fitted restoring curve. Full and reduced records are drawn in separate colours.
+//! with the fitted restoring curve. Full and reduced records are drawn in separate colours; a
+//! long record's points are thinned ([`super::thin::strided`], the legend says how many are
+//! drawn), its axes spanning every point.
 
 use std::path::Path;
 
 use plotters::prelude::*;
 
+use super::thin::{SCATTER_POINTS, label, strided};
 use super::{PALETTE, finite_range, plot_error};
 use crate::error::{Error, Result};
 
@@ -52,15 +55,16 @@ pub fn write_svg(
     chart.configure_mesh().x_desc(axes.0).y_desc(axes.1).draw().map_err(|e| plot_error(path, e))?;
     for (i, s) in sets.iter().enumerate() {
         let color = PALETTE[(i + 1) % PALETTE.len()];
+        let keep = strided(s.y.len(), SCATTER_POINTS, &[s.y, s.residual]);
         chart
             .draw_series(
-                s.y.iter()
-                    .zip(s.residual)
+                keep.iter()
+                    .map(|&k| (s.y[k], s.residual[k]))
                     .filter(|(a, b)| a.is_finite() && b.is_finite())
-                    .map(|(a, b)| Circle::new((*a, *b), 2, color.mix(0.6).filled())),
+                    .map(|p| Circle::new(p, 2, color.mix(0.6).filled())),
             )
             .map_err(|e| plot_error(path, e))?
-            .label(s.label)
+            .label(label(s.label, keep.len(), s.y.len(), "points"))
             .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.filled()));
     }
     if let (Some(points), Some((label, _))) = (curve, fitted) {

@@ -1,10 +1,13 @@
 //! Time histories like the paper's Figs. 1 and 12: target against achieved response, and the
-//! drive, over a chosen window, in two stacked panels.
+//! drive, over a chosen window, in two stacked panels. A window of more samples than pixel
+//! columns draws each column's minimum and maximum ([`super::thin::min_max`]: peaks stay), and
+//! the legend says so.
 
 use std::path::Path;
 
 use plotters::prelude::*;
 
+use super::thin::{TIME_COLUMNS, label, min_max};
 use super::{PALETTE, finite_range, plot_error};
 use crate::error::{Error, Result};
 
@@ -59,7 +62,10 @@ pub fn write_svg(
         for (k, t) in traces.iter().enumerate() {
             let color = PALETTE[k % PALETTE.len()];
             let style = if t.dashed { color.stroke_width(1) } else { color.stroke_width(2) };
-            let pts: Vec<(f64, f64)> = (i0..i1.min(t.data.len())).map(|i| (i as f64 / fs, t.data[i])).collect();
+            let keep = min_max(t.data, i0..i1, TIME_COLUMNS);
+            let total = i1.min(t.data.len()).saturating_sub(i0);
+            let pts: Vec<(f64, f64)> = keep.iter().map(|&i| (i as f64 / fs, t.data[i])).collect();
+            let name = label(t.label, keep.len(), total, "samples");
             let series = if t.dashed {
                 // Dashes: draw every other short segment.
                 let segs: Vec<PathElement<(f64, f64)>> =
@@ -68,7 +74,7 @@ pub fn write_svg(
             } else {
                 chart.draw_series(LineSeries::new(pts, style)).map_err(|e| plot_error(path, e))?
             };
-            series.label(t.label).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+            series.label(name).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
         }
         chart
             .configure_series_labels()

@@ -149,13 +149,16 @@ fn study(
 
     let (n_in, n_out) = (system.rig().config.drive.len(), system.rig().config.response.len());
     let given_frf = setup.frf_file.as_ref().map(|k| (*k.frf).clone()).or(kept.0);
-    let frames = setup.frf_frames;
+    let frames = match setup.frf_frame_len {
+        Some(len) => format!("{} frames of {len} samples", setup.frf_frames),
+        None => format!("{} frames", setup.frf_frames),
+    };
     let frf_what = match (&given_frf, setup.method, n_in * n_out) {
         (Some(_), ..) => None,
-        (None, Method::Sysid, 1) => Some(format!("the low-amplitude FRF ({frames} frames)")),
-        (None, Method::Sysid, _) => Some(format!("the low-amplitude {n_out} × {n_in} FRF matrix ({frames} frames)")),
-        (None, _, 1) => Some(format!("the FRF ({frames} frames)")),
-        (None, ..) => Some(format!("the {n_out} × {n_in} FRF matrix ({frames} frames)")),
+        (None, Method::Sysid, 1) => Some(format!("the low-amplitude FRF ({frames})")),
+        (None, Method::Sysid, _) => Some(format!("the low-amplitude {n_out} × {n_in} FRF matrix ({frames})")),
+        (None, _, 1) => Some(format!("the FRF ({frames})")),
+        (None, ..) => Some(format!("the {n_out} × {n_in} FRF matrix ({frames})")),
     };
     let ident_what = (setup.method == Method::Sysid && kept.1.is_none()).then_some("identifying the nonlinearity");
     let what = match (frf_what, ident_what) {
@@ -170,8 +173,9 @@ fn study(
     progress.measured();
     let own_frf = setup.frf_file.is_none().then(|| {
         let measurement = format!(
-            "{} periodic-noise frames of {n} samples (2 lead-in periods), seed {} (drive c: stream c){}",
+            "{} periodic-noise frames of {} samples (2 lead-in periods), seed {} (drive c: stream c){}",
             setup.frf_frames,
+            setup.frf_frame_len.unwrap_or(n),
             setup.frf_seed,
             setup.noise.map(|z| format!(", measurement noise {} seed {}", z.level, z.seed)).unwrap_or_default()
         );
@@ -254,8 +258,11 @@ fn frf_text(plan: &StudyPlan, n_in: usize) -> String {
             if n_in > 1 { " per channel" } else { "" }
         ),
         None => format!(
-            "{} periodic frames at drive rms {:.4e}{} ({}), seed {}",
+            "{} periodic frames{} at drive rms {:.4e}{} ({}), seed {}",
             setup.frf_frames,
+            setup.frf_frame_len.map_or(String::new(), |len| format!(
+                " of {len} samples (shorter than the record; the fit is evaluated at the record's bins)"
+            )),
             setup.frf_rms,
             if n_in > 1 { " per channel" } else { "" },
             if setup.method == Method::Sysid { "the low level".to_owned() } else { plan.full_level.1.clone() },

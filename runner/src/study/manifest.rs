@@ -64,6 +64,10 @@ impl Settings {
             ),
             None => s.set("frf_rms", setup.frf_rms).set("frf_frames", setup.frf_frames).set("frf_seed", setup.frf_seed),
         };
+        // Only when it differs from the record's, so manifests of full-length frames stay as they were.
+        if let (None, Some(len)) = (&setup.frf_file, setup.frf_frame_len) {
+            s.set("frf_frame_len", len);
+        }
         if setup.method == Method::Inverse {
             s.set("inverse_cutoff", INVERSE_ESTIMATE_CUTOFF);
             return s;

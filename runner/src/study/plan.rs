@@ -13,6 +13,9 @@
 //!   (the paper's, whose target is made at drive rms 1);
 //! - rational fit: denominator 2 × the response channels, numerator one less (1/2 on one
 //!   channel, 3/4 on two);
+//! - FRF frames: 10 of the target's length; `frf_frame_len` shortens them for long records
+//!   (conventional, Broyden, sysid: the rational fit is evaluated at the record's bins; not
+//!   inverse, which uses the raw bins);
 //! - identification: on a one-channel rig the paper's sine (amplitude 2.0, 1.4 Hz, the reduced
 //!   record); on others periodic noise (rms the full level, the full record), or a sine of
 //!   amplitude √2 × the full level, so its rms is the target drive's; 5 runs averaged, a cubic.
@@ -95,6 +98,8 @@ pub struct StudyOptions {
     pub sysid_frf_rms: Option<f64>,
     /// FRF frames averaged [default: 10].
     pub frf_frames: Option<usize>,
+    /// Samples per FRF frame [default: the target's length].
+    pub frf_frame_len: Option<usize>,
     /// Seed of the FRF excitation [default: 1000].
     pub frf_seed: Option<u64>,
     pub fit_num: Option<usize>,
@@ -130,6 +135,7 @@ impl StudyOptions {
             frf_rms: None,
             sysid_frf_rms: None,
             frf_frames: None,
+            frf_frame_len: None,
             frf_seed: None,
             fit_num: None,
             fit_den: None,
@@ -325,6 +331,7 @@ pub fn plan(o: &StudyOptions, inputs: &PlanInputs, spell: Spelling) -> Result<St
         mode: o.mode,
         frf_rms,
         frf_frames: kept.as_ref().map_or(o.frf_frames.unwrap_or(10), |k| k.frf.frames),
+        frf_frame_len: frame_len(o, band, fs, target.first().map_or(0, Vec::len), spell)?,
         frf_seed: o.frf_seed.unwrap_or(1000),
         frf_file: kept.clone(),
         fit_orders: (num, den),
@@ -360,6 +367,32 @@ pub fn plan(o: &StudyOptions, inputs: &PlanInputs, spell: Spelling) -> Result<St
     })
 }
 
+/// The FRF frame length when it differs from the record's `n` (`None`: frames of the record).
+/// Only a rational fit can be evaluated at another record's bins, so the inverse estimate is
+/// refused; a frame must resolve the band's low edge, or the fit would have no bin below it.
+fn frame_len(o: &StudyOptions, band: Band, fs: f64, n: usize, spell: Spelling) -> Result<Option<usize>> {
+    let Some(len) = o.frf_frame_len.filter(|&len| len != n) else { return Ok(None) };
+    let name = spell.name("frf_frame_len");
+    if o.method.uses_inverse_estimate() {
+        return Err(Error::invalid(format!(
+            "{name} {len} does not apply to {}: it inverts the raw FRF bins, which must be those of the target's \
+             {n} samples; leave {name} out (or use a method that fits a rational model: conventional, broyden, sysid)",
+            spell.with_value("method", o.method.name())
+        )));
+    }
+    let shortest = if band.lo > 0.0 { (fs / band.lo).ceil() as usize } else { 4 };
+    if len < shortest.max(4) {
+        return Err(Error::invalid(format!(
+            "{name} {len} is too short: its bins are {} Hz apart, coarser than the band's low edge {} Hz; give at \
+             least {} samples",
+            fs / len as f64,
+            band.lo,
+            shortest.max(4)
+        )));
+    }
+    Ok(Some(len))
+}
+
 /// The identification excitation the study uses: the given one, else a sine on a one-channel
 /// rig (the paper's) and random on others.
 fn ident_kind(o: &StudyOptions, one_channel: bool) -> IdentKind {
@@ -375,6 +408,7 @@ fn check_applicable(o: &StudyOptions, n_drives: usize, n_responses: usize, spell
         let several = n_drives * n_responses > 1;
         let measuring = [
             given("frf_frames", o.frf_frames.is_some()),
+            given("frf_frame_len", o.frf_frame_len.is_some()),
             given("frf_seed", o.frf_seed.is_some()),
             given("sysid_frf_rms", o.sysid_frf_rms.is_some()),
             given("frf_rms", o.frf_rms.is_some() && !(method == Method::Sysid && several)),

@@ -188,7 +188,11 @@ fn frf_section(report: &mut Report, dir: &Path, r: &StudyReport) -> Result<()> {
         )?;
         return Ok(());
     }
-    let marked: Vec<usize> = built.ill_conditioned.iter().map(|w| w.bin).collect();
+    // The strategy's bins are the record's; the figure's are the FRF frame's (shorter with
+    // --frf-frame-len): each marked at the nearest frame bin.
+    let (n, frame) = (r.target[0].len().max(1), built.frf.frame_len);
+    let mut marked: Vec<usize> = built.ill_conditioned.iter().map(|w| (w.bin * frame + n / 2) / n).collect();
+    marked.dedup();
     write_frf_matrix_svg(&path, &built.frf, fit, r.drives, r.responses, &marked)?;
     report.figure_from_file(
         format!(
@@ -255,7 +259,7 @@ fn nonlinearity_section(report: &mut Report, dir: &Path, r: &StudyReport, ident:
             let (y_out, r_out) = pick(false);
             let mut sets = vec![ScatterSet { label: "fitted samples", y: &y_in, residual: &r_in }];
             if !y_out.is_empty() {
-                sets.insert(0, ScatterSet { label: "record ends (not fitted)", y: &y_out, residual: &r_out });
+                sets.insert(0, ScatterSet { label: "record ends, not fitted", y: &y_out, residual: &r_out });
             }
             let (drive, response) = (&r.drives[i], &r.responses[j]);
             let (file, title) = if single {

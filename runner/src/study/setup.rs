@@ -77,6 +77,10 @@ pub struct StudySetup {
     /// inverse, the low level (paper: 0.1) for sysid.
     pub frf_rms: f64,
     pub frf_frames: usize,
+    /// Samples per FRF frame when they differ from the record's (`None`: the record length).
+    /// Sound for the methods that fit a rational model, which is evaluated at the record's
+    /// bins whatever the frame; a long record then needs far fewer simulated samples.
+    pub frf_frame_len: Option<usize>,
     /// Input c draws its phases from stream c of this seed.
     pub frf_seed: u64,
     /// An FRF measured before and reused: `frf_rms`, `frf_frames` and `frf_seed` then describe
@@ -112,6 +116,7 @@ impl StudySetup {
             mode,
             frf_rms: if method == Method::Sysid { 0.1 } else { full_level_rms },
             frf_frames: 10,
+            frf_frame_len: None,
             frf_seed: 1000,
             frf_file: None,
             fit_orders: (1, 2),
@@ -335,7 +340,8 @@ pub struct Measurements {
     pub ident_response: Option<Channels>,
 }
 
-/// Measures on `system` what `setup.method` needs for `n`-sample records; the FRF only when
+/// Measures on `system` what `setup.method` needs for `n`-sample records (the FRF in frames of
+/// `setup.frf_frame_len` when given; the identification always on the whole record); the FRF only when
 /// none is `given` (a kept one), the identification response only when none is given either.
 pub fn measure(
     system: &mut dyn System,
@@ -351,7 +357,16 @@ pub fn measure(
     let frf = match given.0 {
         Some(frf) => frf,
         None => {
-            measure_frf_matrix(system, n, setup.band, setup.frf_rms, setup.frf_frames, setup.frf_seed, setup.noise)?
+            let frame_len = setup.frf_frame_len.unwrap_or(n);
+            measure_frf_matrix(
+                system,
+                frame_len,
+                setup.band,
+                setup.frf_rms,
+                setup.frf_frames,
+                setup.frf_seed,
+                setup.noise,
+            )?
         }
     };
     let ident_response = match (setup.method, given.1) {
@@ -375,6 +390,13 @@ pub fn build_strategy(system: &mut dyn System, n: usize, setup: &StudySetup) -> 
 pub fn build_from(measured: Measurements, n: usize, fs: f64, setup: &StudySetup) -> Result<BuiltStrategy> {
     let Measurements { frf, ident_response } = measured;
     if setup.method.uses_inverse_estimate() {
+        if frf.frame_len != n {
+            return Err(Error::invalid(format!(
+                "the inverse method uses the raw FRF bins and needs frames of the record's {n} samples; the FRF has \
+                 frames of {}",
+                frf.frame_len
+            )));
+        }
         let bins = frf.inverse_estimate_bins(INVERSE_ESTIMATE_CUTOFF);
         let (strategy, ill_conditioned) = setup.method.frf_strategy(&bins, n, setup.pseudo_inverse)?;
         return Ok(BuiltStrategy { strategy, frf, fit: None, bins: Vec::new(), ill_conditioned, identification: None });

@@ -25,7 +25,7 @@ use crate::study::{
 use crate::system::RunMode;
 
 /// Every option `study` reads.
-pub(super) const STUDY_KEYS: [&str; 32] = [
+pub(super) const STUDY_KEYS: [&str; 33] = [
     "method",
     "gain",
     "runs",
@@ -39,6 +39,7 @@ pub(super) const STUDY_KEYS: [&str; 32] = [
     "frf_rms",
     "sysid_frf_rms",
     "frf_frames",
+    "frf_frame_len",
     "frf_seed",
     "fit_num",
     "fit_den",
@@ -101,6 +102,7 @@ fn study_options(o: &Options) -> Result<StudyOptions> {
     s.frf_rms = o.opt_f64("frf_rms")?;
     s.sysid_frf_rms = o.opt_f64("sysid_frf_rms")?;
     s.frf_frames = opt_usize(o, "frf_frames")?;
+    s.frf_frame_len = opt_usize(o, "frf_frame_len")?;
     s.frf_seed = opt_usize(o, "frf_seed")?.map(|v| v as u64);
     s.frf_file = o.opt_string("frf")?.map(PathBuf::from);
     s.fit_num = opt_usize(o, "fit_num")?;
