@@ -58,6 +58,7 @@ fn setup(ident: IdentExcitation) -> StudySetup {
         frf_rms: 0.003,
         frf_frames: 10,
         frf_frame_len: None,
+        frf_file: None,
         frf_seed: 1000,
         fit_orders: (3, 4),
         noise: None,

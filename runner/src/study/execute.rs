@@ -201,7 +201,7 @@ fn study(
     let drv = run.out_dir.join(BEST_DRIVE_DRV);
     let best_drive = if outcome.improved() {
         let names: Vec<&str> = rig.config.drive.iter().map(|c| c.name.as_str()).collect();
-        let record = channel_record(&names, &units, rig.config.sample_rate, outcome.best_drive.clone());
+        let record = channel_record(&names, units, rig.config.sample_rate, outcome.best_drive.clone());
         let written = record_io::write(&drv, &record, &WriteOptions::default())?;
         let report =
             written.rpc3.ok_or_else(|| Error::Numeric(format!("{} was not written as RPC III", drv.display())))?;
@@ -261,7 +261,7 @@ fn frf_text(plan: &StudyPlan, n_in: usize) -> String {
             "{} periodic frames{} at drive rms {:.4e}{} ({}), seed {}",
             setup.frf_frames,
             setup.frf_frame_len.map_or(String::new(), |len| format!(
-                " of {len} samples (shorter than the record; the fit is evaluated at the record's bins)"
+                " of {len} samples (not the record's: the fit is evaluated at the record's bins)"
             )),
             setup.frf_rms,
             if n_in > 1 { " per channel" } else { "" },

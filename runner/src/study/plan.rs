@@ -380,14 +380,13 @@ fn frame_len(o: &StudyOptions, band: Band, fs: f64, n: usize, spell: Spelling) -
             spell.with_value("method", o.method.name())
         )));
     }
-    let shortest = if band.lo > 0.0 { (fs / band.lo).ceil() as usize } else { 4 };
-    if len < shortest.max(4) {
+    let shortest = if band.lo > 0.0 { (fs / band.lo).ceil() as usize } else { 0 }.max(4);
+    if len < shortest {
         return Err(Error::invalid(format!(
             "{name} {len} is too short: its bins are {} Hz apart, coarser than the band's low edge {} Hz; give at \
-             least {} samples",
+             least {shortest} samples",
             fs / len as f64,
             band.lo,
-            shortest.max(4)
         )));
     }
     Ok(Some(len))

@@ -186,7 +186,7 @@ fn run(ctx: &Context, rig: &RigHandle, target: Dynamic, options: Map) -> Result<
     .map_err(|e| o.invalid(e))?;
     let mut bar = Bar(progress(ctx, options.runs, &format!("study {label}")));
     let result = execute(
-        &mut *system,
+        &mut system,
         &StudyRun {
             plan: &plan,
             target: &target.records,
