@@ -74,6 +74,26 @@ fn a_scatter_of_2_20_points_stays_small_and_draws_its_extremes_on_the_same_axes(
     assert_eq!(ticks(&thinned), ticks(&reference), "axis tick labels");
 }
 
+/// The vertical pixel extent of the data lines of one colour (polylines of three points or
+/// more: the legend's sample line has two).
+fn line_extent(svg: &str, color: &str) -> (i64, i64) {
+    let ys: Vec<i64> = svg
+        .split("<polyline")
+        .skip(1)
+        .filter(|p| p.contains(&format!("stroke=\"{color}\"")))
+        .map(|p| {
+            let at = p.find("points=\"").unwrap() + 8;
+            p[at..at + p[at..].find('"').unwrap()]
+                .split_whitespace()
+                .map(|xy| xy.split(',').nth(1).unwrap().parse().unwrap())
+                .collect::<Vec<i64>>()
+        })
+        .filter(|ys| ys.len() >= 3)
+        .flatten()
+        .collect();
+    (*ys.iter().min().unwrap(), *ys.iter().max().unwrap())
+}
+
 #[test]
 fn a_time_history_of_2_20_samples_stays_small_and_keeps_its_peaks() {
     let (y, r) = record();
@@ -82,18 +102,23 @@ fn a_time_history_of_2_20_samples_stays_small_and_keeps_its_peaks() {
     let path = dir.path().join("th.svg");
     let window = (0.0, N as f64 / fs);
     let traces =
-        [Trace { label: "target", data: &y, dashed: false }, Trace { label: "achieved", data: &r, dashed: true }];
+        [Trace { label: "target", data: &y, dashed: false }, Trace { label: "achieved", data: &r, dashed: false }];
     time_history::write_svg(&path, "y: target against achieved", fs, window, &traces, &[]).unwrap();
     let size = std::fs::metadata(&path).unwrap().len();
     let thinned = svg(&path);
     assert!(size < BOUND, "time history of {N} samples: {size} bytes");
     assert!(thinned.contains("target (") && thinned.contains(" of 1,048,576 samples drawn)"), "legend");
 
-    // A record of only the peaks spans the same response range: the tick labels agree.
-    let peaks: Vec<f64> = vec![4.0, -3.5, 9.0, -6.0];
+    // Records of only the peaks span the same response range: the same tick labels, and each
+    // line reaches its peaks' pixels.
+    let (target_peaks, achieved_peaks) = ([4.0, -3.5, 0.0], [9.0, -6.0, 0.0]);
     let reference = dir.path().join("peaks.svg");
-    let short = [Trace { label: "target", data: &peaks, dashed: false }];
-    time_history::write_svg(&reference, "y: target against achieved", 4.0, (0.0, 1.0), &short, &[]).unwrap();
+    let short = [
+        Trace { label: "target", data: &target_peaks, dashed: false },
+        Trace { label: "achieved", data: &achieved_peaks, dashed: false },
+    ];
+    time_history::write_svg(&reference, "y: target against achieved", 3.0, (0.0, 1.0), &short, &[]).unwrap();
+    let reference = svg(&reference);
     let y_ticks = |s: &str| {
         // y tick labels are right-anchored; the time axis's are centred
         s.split("<text")
@@ -105,5 +130,8 @@ fn a_time_history_of_2_20_samples_stays_small_and_keeps_its_peaks() {
             })
             .collect::<BTreeSet<_>>()
     };
-    assert_eq!(y_ticks(&thinned), y_ticks(&svg(&reference)), "response axis tick labels");
+    assert_eq!(y_ticks(&thinned), y_ticks(&reference), "response axis tick labels");
+    for color in ["#1F77B4", "#D62728"] {
+        assert_eq!(line_extent(&thinned, color), line_extent(&reference, color), "peaks of the {color} line");
+    }
 }
