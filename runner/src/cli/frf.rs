@@ -14,8 +14,8 @@ use crate::rig::RigUnits;
 use crate::signal::{Band, MeasurementNoise, RandomSpec};
 use crate::simulate::FmuSystem;
 use crate::study::{
-    DuffingLinear, ReportChannel, frf_fit_rows, ill_conditioned_raw_bins, mass_hint, measure_frf_matrix, provenance,
-    rig_mass, text_table, write_frf_matrix_csv, write_frf_matrix_svg,
+    DuffingLinear, ReportChannel, frf_fit_rows, ill_conditioned_raw_bins, mass_hint, measure_frf_matrix,
+    periodic_measurement, provenance, rig_mass, text_table, write_frf_matrix_csv, write_frf_matrix_svg,
 };
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -188,12 +188,7 @@ fn run_matrix(args: &FrfArgs, system: &mut FmuSystem, band: Band, frame_len: usi
     let frf = frf?;
     write_frf_matrix_csv(&args.out, &frf, &inputs, &outputs)?;
     let spectra = spectra_path(&args.out);
-    let measurement = format!(
-        "{} periodic-noise frames of {frame_len} samples (2 lead-in periods), seed {} (drive c: stream c){}",
-        args.frames,
-        args.seed,
-        args.noise.map(|z| format!(", measurement noise {z} seed {}", args.noise_seed)).unwrap_or_default()
-    );
+    let measurement = periodic_measurement(args.frames, frame_len, args.seed, args.noise.map(|z| (z, args.noise_seed)));
     let units = RigUnits::new(&rig, system.fmu().description())?;
     frf.write_spectra(&spectra, &provenance(system, &units, args.rms, measurement))?;
     let fit =

@@ -9,7 +9,7 @@
 use std::path::{Path, PathBuf};
 
 use super::duffing::DuffingLinear;
-use super::kept::{FRF_SPECTRA, IDENT_RESPONSE, provenance, read_kept, write_kept};
+use super::kept::{FRF_SPECTRA, IDENT_RESPONSE, periodic_measurement, provenance, read_kept, write_kept};
 use super::manifest::{Settings, StudyInputs, study_manifest};
 use super::mass::rig_mass;
 use super::method::Method;
@@ -172,12 +172,11 @@ fn study(
     let mut built = build_from(measured, n, system.rig().config.sample_rate, setup)?;
     progress.measured();
     let own_frf = setup.frf_file.is_none().then(|| {
-        let measurement = format!(
-            "{} periodic-noise frames of {} samples (2 lead-in periods), seed {} (drive c: stream c){}",
+        let measurement = periodic_measurement(
             setup.frf_frames,
             setup.frf_frame_len.unwrap_or(n),
             setup.frf_seed,
-            setup.noise.map(|z| format!(", measurement noise {} seed {}", z.level, z.seed)).unwrap_or_default()
+            setup.noise.map(|z| (z.level, z.seed)),
         );
         provenance(system, units, setup.frf_rms, measurement)
     });

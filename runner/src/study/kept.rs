@@ -42,6 +42,15 @@ impl PartialEq for KeptFrf {
     }
 }
 
+/// How a periodic-noise FRF was measured, in words, for a spectra file: `frames` frames of
+/// `frame_len` samples from `seed`, with the measurement noise (level, seed) when added.
+pub fn periodic_measurement(frames: usize, frame_len: usize, seed: u64, noise: Option<(f64, u64)>) -> String {
+    format!(
+        "{frames} periodic-noise frames of {frame_len} samples (2 lead-in periods), seed {seed} (drive c: stream c){}",
+        noise.map(|(level, seed)| format!(", measurement noise {level} seed {seed}")).unwrap_or_default()
+    )
+}
+
 /// What the FRF of `system` is measured on, for a spectra file.
 pub fn provenance(system: &FmuSystem, units: &RigUnits, drive_rms: f64, measurement: String) -> FrfProvenance {
     let rig = system.rig();

@@ -28,7 +28,7 @@ mod target_checks;
 
 pub use duffing::DuffingLinear;
 pub use execute::{BEST_DRIVE_DRV, Silent, StudyProgress, StudyResult, StudyRun, check_resume, execute};
-pub use kept::{FRF_SPECTRA, IDENT_RESPONSE, KeptFrf, MODEL_JSON, provenance, read_kept_frf};
+pub use kept::{FRF_SPECTRA, IDENT_RESPONSE, KeptFrf, MODEL_JSON, periodic_measurement, provenance, read_kept_frf};
 pub use manifest::{
     MANIFEST_FILE, MAY_CHANGE, Manifest, Settings, StudyInputs, debug_sha256, study_manifest, written_by_a_study,
 };
