@@ -110,29 +110,35 @@ fn fail<P: Plant>(inst: &mut Instance<P>, name: &str, result: std::thread::Resul
 }
 
 /// A slice from a C array; null is accepted only for length zero.
-pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Outcome<&'a [T]> {
+pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize, what: &'static str) -> Outcome<&'a [T]> {
     if n == 0 {
         return Ok(&[]);
     }
-    if p.is_null() {
-        return Err(Failure::error_fmt(format_args!("{what} is NULL but its length is {n}")));
-    }
-    if n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
-        return Err(Failure::error_fmt(format_args!("{what}: length {n} is impossible")));
+    if p.is_null() || n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
+        return Err(bad_array(what, n, p.is_null()));
     }
     // SAFETY: the importer promises `n` readable elements at `p` (FMI 2.0 calling convention).
     Ok(unsafe { std::slice::from_raw_parts(p, n) })
 }
 
-pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Outcome<&'a mut [T]> {
+/// An array argument that cannot be read: built out of line from plain values, so the callers'
+/// fast paths keep their arguments in registers.
+#[cold]
+#[inline(never)]
+fn bad_array(what: &'static str, n: usize, null: bool) -> Failure {
+    if null {
+        Failure::error_fmt(format_args!("{what} is NULL but its length is {n}"))
+    } else {
+        Failure::error_fmt(format_args!("{what}: length {n} is impossible"))
+    }
+}
+
+pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &'static str) -> Outcome<&'a mut [T]> {
     if n == 0 {
         return Ok(&mut []);
     }
-    if p.is_null() {
-        return Err(Failure::error_fmt(format_args!("{what} is NULL but its length is {n}")));
-    }
-    if n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
-        return Err(Failure::error_fmt(format_args!("{what}: length {n} is impossible")));
+    if p.is_null() || n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
+        return Err(bad_array(what, n, p.is_null()));
     }
     // SAFETY: the importer promises `n` writable elements at `p`.
     Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })

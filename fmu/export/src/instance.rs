@@ -289,19 +289,39 @@ impl<P: Plant> Instance<P> {
     }
 
     /// Sets `vrs[i]` to `value(i)`. Everything is checked first, so a rejected call changes
-    /// nothing; the second pass only writes (no allocation: the lookups are repeated instead).
+    /// nothing; the second pass only writes, at the positions the first found (no allocation:
+    /// beyond [`KEPT_POSITIONS`] references the lookups are repeated instead).
     #[inline]
     pub fn set(&mut self, ty: VarType, vrs: &[u32], value: impl Fn(usize) -> f64) -> Outcome {
+        if let &[vr] = vrs {
+            // One reference, the per-step case: checked and written at once.
+            let pos = self.lookup(ty, vr)?;
+            self.settable(pos)?;
+            let v = value(0);
+            if !v.is_finite() {
+                return Err(not_finite(pos, v, P::VARIABLES));
+            }
+            self.io.set_at(pos, v);
+            self.dirty = true;
+            return Ok(());
+        }
+        let mut kept = [0usize; KEPT_POSITIONS];
         for (i, &vr) in vrs.iter().enumerate() {
             let pos = self.lookup(ty, vr)?;
             self.settable(pos)?;
             let v = value(i);
             if !v.is_finite() {
-                return Err(not_finite(&P::VARIABLES[pos], v));
+                return Err(not_finite(pos, v, P::VARIABLES));
+            }
+            if let Some(k) = kept.get_mut(i) {
+                *k = pos;
             }
         }
         for (i, &vr) in vrs.iter().enumerate() {
-            let pos = self.lookup(ty, vr)?;
+            let pos = match kept.get(i) {
+                Some(&pos) => pos,
+                None => self.lookup(ty, vr)?,
+            };
             self.io.set_at(pos, value(i));
         }
         self.dirty = true;
@@ -311,25 +331,29 @@ impl<P: Plant> Instance<P> {
     /// As [`Instance::set`], for first-order input derivatives: checked first, then written.
     #[inline]
     pub fn set_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Outcome {
-        for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
+        if let (&[vr], &[order], &[value]) = (vrs, orders, values) {
             let pos = self.lookup(VarType::Real, vr)?;
-            if !self.access[pos].real_input {
-                return Err(Failure::error_fmt(format_args!("variable '{}' is not an input", P::VARIABLES[pos].name)));
+            if !self.access[pos].real_input || order != 1 || !value.is_finite() {
+                return Err(bad_input_derivative(pos, order, self.access[pos].real_input, P::VARIABLES));
             }
-            if order != 1 {
-                return Err(Failure::error_fmt(format_args!(
-                    "input derivative order {order} is not supported (only 1)"
-                )));
+            self.io.set_derivative_at(pos, value);
+            return Ok(());
+        }
+        let mut kept = [0usize; KEPT_POSITIONS];
+        for (i, ((&vr, &order), &value)) in vrs.iter().zip(orders).zip(values).enumerate() {
+            let pos = self.lookup(VarType::Real, vr)?;
+            if !self.access[pos].real_input || order != 1 || !value.is_finite() {
+                return Err(bad_input_derivative(pos, order, self.access[pos].real_input, P::VARIABLES));
             }
-            if !value.is_finite() {
-                return Err(Failure::error_fmt(format_args!(
-                    "input derivative of '{}' is not finite",
-                    P::VARIABLES[pos].name
-                )));
+            if let Some(k) = kept.get_mut(i) {
+                *k = pos;
             }
         }
-        for (&vr, &value) in vrs.iter().zip(values) {
-            let pos = self.lookup(VarType::Real, vr)?;
+        for (i, (&vr, &value)) in vrs.iter().zip(values).enumerate() {
+            let pos = match kept.get(i) {
+                Some(&pos) => pos,
+                None => self.lookup(VarType::Real, vr)?,
+            };
             self.io.set_derivative_at(pos, value);
         }
         Ok(())
@@ -388,7 +412,7 @@ impl<P: Plant> Instance<P> {
                 (None, None) => return Err(unknown(ty, vr)),
             };
             if !v.is_finite() {
-                return Err(not_finite(&P::VARIABLES[pos], v));
+                return Err(not_finite(pos, v, P::VARIABLES));
             }
         }
         for (i, &vr) in vrs.iter().enumerate() {
@@ -408,23 +432,14 @@ impl<P: Plant> Instance<P> {
 
     #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> Outcome {
-        if !(h > 0.0 && h < f64::INFINITY) {
-            return Err(Failure::error_fmt(format_args!("communication step size must be positive, got {h}")));
-        }
         let tol = 1e-9 * self.time.abs().max(h).max(1.0);
-        if (t - self.time).abs() > tol {
-            return Err(Failure::error_fmt(format_args!(
-                "communication point {t} does not match the FMU time {}",
-                self.time
-            )));
-        }
-        if let Some(stop) = self.stop_time {
-            if t + h > stop + tol {
-                return Err(Failure::error_fmt(format_args!("step to {} goes past the stop time {stop}", t + h)));
-            }
+        let past_stop = self.stop_time.is_some_and(|stop| t + h > stop + tol);
+        // h > 0 and finite, spelled as comparisons (a class test compiles to much longer code)
+        if !(h > 0.0 && h <= f64::MAX) || (t - self.time).abs() > tol || past_stop {
+            return Err(bad_step(t, h, self.time, self.stop_time));
         }
         if let Err(e) = self.plant.do_step(&self.io, t, h) {
-            return Err(Failure::error_fmt(format_args!("step at t = {t}: {e}")));
+            return Err(step_failed(t, e));
         }
         self.io.advance_inputs(h);
         self.time = t + h;
@@ -470,9 +485,49 @@ fn unknown(ty: VarType, vr: u32) -> Failure {
     Failure::error(format!("unknown {ty:?} value reference {vr}"))
 }
 
+/// Positions [`Instance::set`] keeps from its check pass for the write pass: plants' calls set
+/// a few variables at a time.
+const KEPT_POSITIONS: usize = 8;
+
+// The failures of the per-step calls, built out of line from plain values: a hot path that
+// formats in place keeps its arguments on the stack for the formatter.
+
 #[cold]
-fn not_finite(var: &Var, v: f64) -> Failure {
-    Failure::error(format!("variable '{}': value {v} is not finite", var.name))
+#[inline(never)]
+fn not_finite(pos: usize, v: f64, variables: &[Var]) -> Failure {
+    Failure::error(format!("variable '{}': value {v} is not finite", variables[pos].name))
+}
+
+#[cold]
+#[inline(never)]
+fn bad_input_derivative(pos: usize, order: i32, input: bool, variables: &[Var]) -> Failure {
+    let name = variables[pos].name;
+    if !input {
+        Failure::error(format!("variable '{name}' is not an input"))
+    } else if order != 1 {
+        Failure::error(format!("input derivative order {order} is not supported (only 1)"))
+    } else {
+        Failure::error(format!("input derivative of '{name}' is not finite"))
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn bad_step(t: f64, h: f64, time: f64, stop: Option<f64>) -> Failure {
+    let tol = 1e-9 * time.abs().max(h).max(1.0);
+    if !(h > 0.0 && h.is_finite()) {
+        Failure::error(format!("communication step size must be positive, got {h}"))
+    } else if (t - time).abs() > tol {
+        Failure::error(format!("communication point {t} does not match the FMU time {time}"))
+    } else {
+        Failure::error(format!("step to {} goes past the stop time {}", t + h, stop.unwrap_or(f64::NAN)))
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn step_failed(t: f64, e: String) -> Failure {
+    Failure::error(format!("step at t = {t}: {e}"))
 }
 
 const MAGIC: &[u8; 8] = b"RIGFMUS1";

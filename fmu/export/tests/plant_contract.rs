@@ -111,6 +111,72 @@ fn first_order_hold_input_is_linear_over_the_step() {
 }
 
 #[test]
+fn a_rejected_set_changes_nothing_with_one_reference_or_many() {
+    // One reference takes the exporter's single-value path, ten the general one, which keeps
+    // eight positions from its check pass and looks the rest up again.
+    let read_u = |c| {
+        let mut u = f64::NAN;
+        assert_eq!(unsafe { fmi2GetReal(c, &U.vr, 1, &mut u) }, FMI2_OK);
+        u
+    };
+    for n in [1usize, 10] {
+        let (c, _cb) = instance();
+        let vrs = vec![U.vr; n];
+        let ones = vec![1.0; n];
+        unsafe {
+            assert_eq!(fmi2SetReal(c, vrs.as_ptr(), n, ones.as_ptr()), FMI2_OK);
+            let mut bad = vec![3.0; n];
+            bad[n - 1] = f64::NAN;
+            assert_eq!(fmi2SetReal(c, vrs.as_ptr(), n, bad.as_ptr()), FMI2_ERROR, "n = {n}");
+            assert_eq!(read_u(c), 1.0, "n = {n}: a NaN among the values left u changed");
+            fmi2FreeInstance(c);
+        }
+        // An output is not settable; placed last, nothing before it is written either.
+        let (c, _cb) = instance();
+        let mut mixed = vec![U.vr; n];
+        mixed[n - 1] = Y.vr;
+        unsafe {
+            assert_eq!(fmi2SetReal(c, vrs.as_ptr(), n, ones.as_ptr()), FMI2_OK);
+            let twos = vec![2.0; n];
+            assert_eq!(fmi2SetReal(c, mixed.as_ptr(), n, twos.as_ptr()), FMI2_ERROR, "n = {n}");
+            assert_eq!(read_u(c), 1.0, "n = {n}: a rejected output left u changed");
+            fmi2FreeInstance(c);
+        }
+        // Input derivatives: an order other than 1 or a non-finite slope anywhere rejects all.
+        for (order, slope) in [(2, 4.0), (1, f64::INFINITY)] {
+            let (c, _cb) = instance();
+            let (mut orders, mut slopes) = (vec![1; n], vec![4.0; n]);
+            orders[n - 1] = order;
+            slopes[n - 1] = slope;
+            unsafe {
+                assert_eq!(fmi2SetReal(c, &U.vr, 1, &1.0), FMI2_OK);
+                assert_eq!(fmi2SetRealInputDerivatives(c, vrs.as_ptr(), n, orders.as_ptr(), slopes.as_ptr()), FMI2_ERROR);
+                fmi2FreeInstance(c);
+            }
+        }
+        // The slope of an output is refused, on either path.
+        let (c, _cb) = instance();
+        unsafe {
+            let (orders, slopes) = (vec![1; n], vec![4.0; n]);
+            assert_eq!(fmi2SetRealInputDerivatives(c, mixed.as_ptr(), n, orders.as_ptr(), slopes.as_ptr()), FMI2_ERROR);
+            fmi2FreeInstance(c);
+        }
+    }
+    // The slopes of ten references are all written: the step integrates the last one set.
+    let (c, _cb) = instance();
+    let (vrs, orders, slopes) = (vec![U.vr; 10], vec![1; 10], vec![4.0; 10]);
+    let mut y = 0.0;
+    unsafe {
+        assert_eq!(fmi2SetReal(c, vrs.as_ptr(), 10, vec![1.0; 10].as_ptr()), FMI2_OK);
+        assert_eq!(fmi2SetRealInputDerivatives(c, vrs.as_ptr(), 10, orders.as_ptr(), slopes.as_ptr()), FMI2_OK);
+        assert_eq!(fmi2DoStep(c, 0.0, 0.5, 1), FMI2_OK);
+        assert_eq!(fmi2GetReal(c, &Y.vr, 1, &mut y), FMI2_OK);
+        assert!((y - 2.0).abs() < 1e-12, "y = {y}");
+        fmi2FreeInstance(c);
+    }
+}
+
+#[test]
 fn a_tunable_parameter_can_change_between_steps_and_variable_steps_work() {
     let (c, _cb) = instance();
     let (u, g) = (1.0, 10.0);

@@ -3,7 +3,8 @@
 //!
 //! In the host process the record lives in a file mapped by both processes, so it survives
 //! the host's death however it dies (a signal handler in a corrupted process could not be
-//! trusted to report). Writing it costs two plain atomic stores per call.
+//! trusted to report). Writing it costs a few plain stores per call; in the runner's own
+//! process, where no parent could read it, nothing is written.
 
 use std::fs::OpenOptions;
 use std::path::Path;
@@ -111,53 +112,40 @@ pub struct Status {
 const MAGIC: u64 = 0x7275_6e6e_6572_6831; // "runnerh1"
 const PAGE: usize = 4096;
 
-impl Status {
-    const fn new() -> Status {
-        Status {
-            magic: AtomicU64::new(MAGIC),
-            seq: AtomicU64::new(0),
-            call: AtomicU32::new(0),
-            _pad: 0,
-            time_bits: AtomicU64::new(0),
-        }
-    }
-}
-
-/// Used when no shared record is attached (in-process simulation): the stores are as cheap.
-static LOCAL: Status = Status::new();
 static CURRENT: AtomicPtr<Status> = AtomicPtr::new(std::ptr::null_mut());
 
+/// The attached record, if any: in the runner's own process (`isolation: in-process`) nobody
+/// could read one, so no call is recorded there.
 #[inline]
-fn current() -> &'static Status {
+fn current() -> Option<&'static Status> {
     let p = CURRENT.load(Ordering::Relaxed);
-    if p.is_null() {
-        &LOCAL
-    } else {
-        // SAFETY: a non-null pointer is a page mapped by `attach` and never unmapped.
-        unsafe { &*p }
-    }
+    // SAFETY: a non-null pointer is a page mapped by `attach` and never unmapped.
+    (!p.is_null()).then(|| unsafe { &*p })
 }
 
 /// Marks `call` as running at simulation time `time`, until the guard drops.
 #[inline]
 pub fn busy(call: Call, time: f64) -> Busy {
     let s = current();
-    s.time_bits.store(time.to_bits(), Ordering::Relaxed);
-    s.call.store(call as u32, Ordering::Relaxed);
-    // single writer: a plain increment, published with the fields above
-    s.seq.store(s.seq.load(Ordering::Relaxed).wrapping_add(1), Ordering::Release);
-    Busy
+    if let Some(s) = s {
+        s.time_bits.store(time.to_bits(), Ordering::Relaxed);
+        s.call.store(call as u32, Ordering::Relaxed);
+        // single writer: a plain increment, published with the fields above
+        s.seq.store(s.seq.load(Ordering::Relaxed).wrapping_add(1), Ordering::Release);
+    }
+    Busy(s)
 }
 
 #[must_use]
-pub struct Busy;
+pub struct Busy(Option<&'static Status>);
 
 impl Drop for Busy {
     #[inline]
     fn drop(&mut self) {
-        let s = current();
-        s.call.store(Call::Idle as u32, Ordering::Relaxed);
-        s.seq.store(s.seq.load(Ordering::Relaxed).wrapping_add(1), Ordering::Release);
+        if let Some(s) = self.0 {
+            s.call.store(Call::Idle as u32, Ordering::Relaxed);
+            s.seq.store(s.seq.load(Ordering::Relaxed).wrapping_add(1), Ordering::Release);
+        }
     }
 }
 

@@ -7,7 +7,7 @@
 use std::ffi::CString;
 use std::sync::Arc;
 
-use fmi3_types::{FMI3_FALSE, FMI3_TRUE};
+use fmi3_types::{FMI3_FALSE, FMI3_TRUE, Fmi3DoStepFn, Fmi3Float64, Fmi3GetFn, Fmi3SetFn};
 
 use super::callbacks::{LogSink, LogVerbosity, callbacks, log_message3, log_verbosity};
 use super::ffi;
@@ -15,8 +15,44 @@ use super::import::{Api, Loaded};
 use super::inflight::{self, Call};
 use crate::error::{Error, Result};
 
+/// The functions called at every communication step, copied out of the bound library when the
+/// instance is made: the per-step path is then one indirect call each, with no look through
+/// the shared handle, in whichever FMI version the FMU has.
+#[derive(Clone, Copy)]
+enum StepCalls {
+    Fmi2 {
+        set_real: ffi::SetReal,
+        set_slopes: ffi::SetRealInputDerivatives,
+        get_real: ffi::GetReal,
+        do_step: ffi::DoStep,
+    },
+    Fmi3 {
+        set_float64: Fmi3SetFn<Fmi3Float64>,
+        get_float64: Fmi3GetFn<Fmi3Float64>,
+        do_step: Fmi3DoStepFn,
+    },
+}
+
+impl StepCalls {
+    fn of(api: &Api) -> StepCalls {
+        match api {
+            Api::Fmi2(f) => StepCalls::Fmi2 {
+                set_real: f.set_real,
+                set_slopes: f.set_real_input_derivatives,
+                get_real: f.get_real,
+                do_step: f.do_step,
+            },
+            Api::Fmi3(f) => {
+                StepCalls::Fmi3 { set_float64: f.set_float64, get_float64: f.get_float64, do_step: f.do_step }
+            }
+        }
+    }
+}
+
 pub struct Instance {
+    /// Keeps the library loaded: `step` points into it.
     loaded: Arc<Loaded>,
+    step: StepCalls,
     component: ffi::Component,
     fmu: String,
     time: f64,
@@ -45,12 +81,8 @@ impl Instance {
     ) -> Result<Instance> {
         let fmi3 = matches!(loaded.api, Api::Fmi3(_));
         let instantiate = if fmi3 { "fmi3InstantiateCoSimulation" } else { "fmi2Instantiate" };
-        let fail = |message: String| Error::Fmu {
-            fmu: fmu.to_owned(),
-            function: instantiate.into(),
-            time: 0.0,
-            message,
-        };
+        let fail =
+            |message: String| Error::Fmu { fmu: fmu.to_owned(), function: instantiate.into(), time: 0.0, message };
         let c = |s: &str| CString::new(s).map_err(|_| fail(format!("string {s:?} contains a NUL byte")));
         let (name, guid_c, uri) = (c(instance_name)?, c(guid)?, c(&loaded.resource_uri)?);
         let sink = Box::new(LogSink::new(fmu, echo_log, fmi3));
@@ -95,6 +127,7 @@ impl Instance {
             return Err(fail(format!("returned NULL ({token} {guid}){}", log_text(&sink))));
         }
         Ok(Instance {
+            step: StepCalls::of(&loaded.api),
             loaded,
             component,
             fmu: fmu.to_owned(),
@@ -118,7 +151,7 @@ impl Instance {
     }
 
     /// Turns a call's status into a result, quoting what the FMU logged during the call.
-    #[inline]
+    #[inline(always)]
     fn check(&mut self, function: &str, status: ffi::Status) -> Result<()> {
         // The per-step path: fmi2OK costs a compare and the end-of-call mark, nothing else.
         if status == ffi::OK {
@@ -167,11 +200,13 @@ impl Instance {
     }
 
     /// Whether the FMU is FMI 3.0 (its function names are `fmi3*`).
+    #[inline]
     fn fmi3(&self) -> bool {
-        matches!(self.loaded.api, Api::Fmi3(_))
+        matches!(self.step, StepCalls::Fmi3 { .. })
     }
 
     /// The function's name in this FMU's version: `fmi2SetReal` or `fmi3SetFloat64`.
+    #[inline]
     fn name(&self, fmi2: &'static str, fmi3: &'static str) -> &'static str {
         if self.fmi3() { fmi3 } else { fmi2 }
     }
@@ -265,33 +300,37 @@ impl Instance {
     }
 
     /// Sets Real (FMI 3.0: Float64) variables.
-    #[inline]
+    #[inline(always)]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
         assert_eq!(vrs.len(), values.len());
         let _busy = inflight::busy(Call::SetReal, self.time);
         let (n, vr, v) = (vrs.len(), vrs.as_ptr(), values.as_ptr());
-        let status = match &self.loaded.api {
+        let (status, name) = match self.step {
             // SAFETY: both slices have vrs.len() elements.
-            Api::Fmi2(f) => unsafe { (f.set_real)(self.component, vr, n, v) },
+            StepCalls::Fmi2 { set_real, .. } => (unsafe { set_real(self.component, vr, n, v) }, "fmi2SetReal"),
             // SAFETY: as above; scalars, so nValues = nValueReferences.
-            Api::Fmi3(f) => unsafe { ffi::Status((f.set_float64)(self.component, vr, n, v, n).0) },
+            StepCalls::Fmi3 { set_float64, .. } => {
+                (ffi::Status(unsafe { set_float64(self.component, vr, n, v, n) }.0), "fmi3SetFloat64")
+            }
         };
-        self.check(self.name("fmi2SetReal", "fmi3SetFloat64"), status)
+        self.check(name, status)
     }
 
     /// Reads Real (FMI 3.0: Float64) variables.
-    #[inline]
+    #[inline(always)]
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<()> {
         assert_eq!(vrs.len(), values.len());
         let _busy = inflight::busy(Call::GetReal, self.time);
         let (n, vr, v) = (vrs.len(), vrs.as_ptr(), values.as_mut_ptr());
-        let status = match &self.loaded.api {
+        let (status, name) = match self.step {
             // SAFETY: both slices have vrs.len() elements.
-            Api::Fmi2(f) => unsafe { (f.get_real)(self.component, vr, n, v) },
+            StepCalls::Fmi2 { get_real, .. } => (unsafe { get_real(self.component, vr, n, v) }, "fmi2GetReal"),
             // SAFETY: as above.
-            Api::Fmi3(f) => unsafe { ffi::Status((f.get_float64)(self.component, vr, n, v, n).0) },
+            StepCalls::Fmi3 { get_float64, .. } => {
+                (ffi::Status(unsafe { get_float64(self.component, vr, n, v, n) }.0), "fmi3GetFloat64")
+            }
         };
-        self.check(self.name("fmi2GetReal", "fmi3GetFloat64"), status)
+        self.check(name, status)
     }
 
     /// Sets Integer (FMI 3.0: Int32) variables.
@@ -331,44 +370,50 @@ impl Instance {
     /// The first-order hold: the slope of each real input over the coming step. FMI 2.0:
     /// fmi2SetRealInputDerivatives (order 1) on `vrs`; FMI 3.0: fmi3SetFloat64 on the inputs'
     /// slope variables `slope_vrs` (the description's `derivative` inputs).
-    #[inline]
+    #[inline(always)]
     pub fn set_input_slopes(&mut self, vrs: &[u32], slope_vrs: &[u32], orders: &[i32], values: &[f64]) -> Result<()> {
         assert!(vrs.len() == values.len() && vrs.len() == orders.len());
-        if self.fmi3() {
-            assert_eq!(slope_vrs.len(), values.len());
-            return self.set_real(slope_vrs, values);
+        match self.step {
+            StepCalls::Fmi3 { .. } => {
+                assert_eq!(slope_vrs.len(), values.len());
+                self.set_real(slope_vrs, values)
+            }
+            StepCalls::Fmi2 { set_slopes, .. } => {
+                let _busy = inflight::busy(Call::SetRealInputDerivatives, self.time);
+                // SAFETY: all slices have vrs.len() elements.
+                let status =
+                    unsafe { set_slopes(self.component, vrs.as_ptr(), vrs.len(), orders.as_ptr(), values.as_ptr()) };
+                self.check("fmi2SetRealInputDerivatives", status)
+            }
         }
-        let Api::Fmi2(f) = &self.loaded.api else { unreachable!("checked above") };
-        let _busy = inflight::busy(Call::SetRealInputDerivatives, self.time);
-        // SAFETY: all slices have vrs.len() elements.
-        let status = unsafe {
-            (f.set_real_input_derivatives)(self.component, vrs.as_ptr(), vrs.len(), orders.as_ptr(), values.as_ptr())
-        };
-        self.check("fmi2SetRealInputDerivatives", status)
     }
 
     /// One communication step from `t` to `t + h`. An FMI 3.0 step must reach `t + h`: the
     /// runner asks for no early return and has no event mode, so a step that ends early, asks
     /// for event handling or to terminate is an error.
-    #[inline]
+    #[inline(always)]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<()> {
         self.time = t;
         let busy = inflight::busy(Call::DoStep, t);
-        let mut flags = [FMI3_FALSE; 3];
-        let mut last = f64::NAN;
-        let status = match &self.loaded.api {
-            // SAFETY: valid instance.
-            Api::Fmi2(f) => unsafe { (f.do_step)(self.component, t, h, ffi::FMI2_TRUE) },
-            // SAFETY: valid instance; four writable output arguments.
-            Api::Fmi3(f) => unsafe {
+        match self.step {
+            StepCalls::Fmi2 { do_step, .. } => {
+                // SAFETY: valid instance.
+                let status = unsafe { do_step(self.component, t, h, ffi::FMI2_TRUE) };
+                drop(busy);
+                self.check("fmi2DoStep", status)?;
+            }
+            StepCalls::Fmi3 { do_step, .. } => {
+                let mut flags = [FMI3_FALSE; 3];
+                let mut last = f64::NAN;
                 let [event, terminate, early] = &mut flags;
-                ffi::Status((f.do_step)(self.component, t, h, FMI3_TRUE, event, terminate, early, &mut last).0)
-            },
-        };
-        drop(busy);
-        self.check(self.name("fmi2DoStep", "fmi3DoStep"), status)?;
-        if self.fmi3() && flags != [FMI3_FALSE; 3] {
-            return Err(self.do_step_flags(flags, t + h, last));
+                // SAFETY: valid instance; four writable output arguments.
+                let status = unsafe { do_step(self.component, t, h, FMI3_TRUE, event, terminate, early, &mut last) };
+                drop(busy);
+                self.check("fmi3DoStep", ffi::Status(status.0))?;
+                if flags != [FMI3_FALSE; 3] {
+                    return Err(self.do_step_flags(flags, t + h, last));
+                }
+            }
         }
         self.time = t + h;
         Ok(())

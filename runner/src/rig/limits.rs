@@ -46,17 +46,20 @@ pub fn enforce_limits(
     let mut out = Vec::with_capacity(drive.len());
     let mut wrap_slope = Vec::with_capacity(drive.len());
     for (c, (x, lim)) in drive.iter().zip(limits).enumerate() {
-        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+        // One pass that the compiler can vectorise: clip, count and note any non-finite sample
+        // (found again only to name it).
+        let (mut clipped, mut finite) = (0usize, true);
+        let mut y = vec![0.0; x.len()];
+        for (out, &v) in y.iter_mut().zip(x) {
+            finite &= v.is_finite();
+            *out = v.clamp(-lim.peak, lim.peak);
+            clipped += usize::from(*out != v);
+        }
+        if !finite {
+            let i = x.iter().position(|v| !v.is_finite()).unwrap_or_default();
             return Err(Error::invalid(format!("drive channel '{}' sample {i} is {}", names[c], x[i])));
         }
-        let mut y: Vec<f64> = x
-            .iter()
-            .map(|&v| {
-                let clipped = v.clamp(-lim.peak, lim.peak);
-                report.peak_clipped[c] += usize::from(clipped != v);
-                clipped
-            })
-            .collect();
+        report.peak_clipped[c] = clipped;
         let n = y.len();
         let mut wrap = (y[0] - y[n - 1]) * fs;
         if let Some(rate) = lim.rate {

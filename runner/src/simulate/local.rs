@@ -184,7 +184,7 @@ impl LocalSimulator {
                     out[c][i] = *v;
                 }
             }
-            instance.do_step((k0 + i - start) as f64 * h, h)?;
+            instance.do_step((k0 + i - start) as i64 as f64 * h, h)?;
         }
         Ok(())
     }
