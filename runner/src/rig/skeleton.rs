@@ -6,6 +6,7 @@
 use std::fmt::Write;
 
 use crate::fmu::{Causality, ModelDescription, Value, Variable};
+use crate::simulate::host::DEFAULT_WATCHDOG_S;
 use crate::study::mass_parameter;
 
 use super::fill_in::MARKER;
@@ -66,6 +67,21 @@ pub fn skeleton(md: &ModelDescription, fmu: &str) -> String {
         if md.capabilities.can_interpolate_inputs { "this one can" } else { "this one cannot" }
     );
     let _ = writeln!(w, "hold: auto");
+    let _ = writeln!(
+        w,
+        "# process: the FMU runs in a host process of its own, so a crash or a hang in it ends the run\n\
+         # with a message naming the call, not the runner; in-process: in the runner's process, a\n\
+         # little faster, without the watchdog (for FMUs you trust)."
+    );
+    let _ = writeln!(w, "isolation: process");
+    let _ = writeln!(w, "# seconds one FMI call may take before the host is stopped (isolation: process only).");
+    let _ = writeln!(w, "watchdog: {}", number(DEFAULT_WATCHDOG_S));
+    let _ = writeln!(
+        w,
+        "# seconds after which the rig has forgotten its start (the responses to one drive from any two\n\
+         # starts agree): caps each periodic run's lead-in on long records. Unset: whole records (two).\n\
+         # settling_time: 60"
+    );
 
     let real = |v: &&Variable| matches!(v.value, Value::Real(_));
     // an FMI 3.0 FMU's slope inputs (der(x)) carry the hold of their drive: not drives themselves
@@ -254,6 +270,11 @@ mod tests {
         assert_eq!(rig.config.drive[0].unit.as_deref(), Some("N"));
         assert_eq!(rig.config.response[0].unit.as_deref(), Some("1"));
         assert_eq!(rig.config.record_length, DEFAULT_RECORD_LENGTH);
+        // the isolation keys are written out, with the defaults the loader would take
+        assert!(text.contains("\nisolation: process\n") && text.contains("\n# settling_time: 60\n"), "{text}");
+        assert_eq!(rig.config.isolation, Some(crate::rig::Isolation::Process));
+        assert_eq!(rig.watchdog_s(), DEFAULT_WATCHDOG_S);
+        assert_eq!(rig.config.settling_time, None);
         // unfilled, the loader names the fields
         let err = Rig::parse(Path::new("vendor.yaml"), &text).unwrap_err().to_string();
         assert!(err.contains("vendor.yaml") && err.contains("sample_rate, drive 'force[1]' limits.peak"), "{err}");
