@@ -8,7 +8,7 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 use runner::circulant_block::{BlockCirculant, PseudoInverse};
 use runner::ident::*;
-use runner::iterate::mimo::{Coupling, ResponseNonlinearity};
+use runner::iterate::mimo::{Coupling, ResponseNonlinearity, fit_points};
 use runner::iterate::*;
 use runner::signal::MeasurementNoise;
 
@@ -93,7 +93,9 @@ fn continuation_raises_the_aim_to_the_full_target_by_run_n() {
 
 /// Sysid of the Duffing rig at k′ = 0.4 with q fitted to the paper's sine (5 runs averaged,
 /// under `noise` low-passed to 15 Hz): C̃ the exact sampled linear inverse.
-fn identified(noise: Option<MeasurementNoise>) -> (BlockCirculant, ResponseNonlinearity, Vec<f64>, Vec<f64>, IdentOptions) {
+fn identified(
+    noise: Option<MeasurementNoise>,
+) -> (BlockCirculant, ResponseNonlinearity, Vec<f64>, Vec<f64>, IdentOptions) {
     let mut sys = rig(0.4);
     let x = identification_sine();
     let y = averaged_response(&mut sys, &x, PERIODIC, 5, noise).unwrap();
@@ -104,7 +106,11 @@ fn identified(noise: Option<MeasurementNoise>) -> (BlockCirculant, ResponseNonli
         sample_rate: FS,
     };
     let nl = identify_nonlinearity(&x, &y, &analytic_bins(N), &options).unwrap();
-    let c_tilde = BlockCirculant::new(&one_by_one(&analytic_bins(N)), N).unwrap().pseudo_inverse(PseudoInverse::default()).unwrap().operator;
+    let c_tilde = BlockCirculant::new(&one_by_one(&analytic_bins(N)), N)
+        .unwrap()
+        .pseudo_inverse(PseudoInverse::default())
+        .unwrap()
+        .operator;
     let q = ResponseNonlinearity {
         terms: vec![vec![Some(nl.polynomial)]],
         residual_rms: vec![nl.residual_rms],
@@ -112,6 +118,17 @@ fn identified(noise: Option<MeasurementNoise>) -> (BlockCirculant, ResponseNonli
         scores: Vec::new(),
     };
     (c_tilde, q, x, y, options)
+}
+
+/// The hybrid's identification points: y, r = x − C̃y and the selection's weights.
+fn ident_points(
+    c_tilde: &BlockCirculant,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    options: &IdentOptions,
+) -> (Vec<Vec<f64>>, Vec<Vec<f64>>, Vec<f64>) {
+    let (ys, rs) = fit_points(&[x], &[y], &mut c_tilde.clone(), options, N).unwrap();
+    (ys, rs, options.selection.weights(N).unwrap())
 }
 
 fn with_a3(q: &ResponseNonlinearity, a3: f64) -> ResponseNonlinearity {
@@ -135,8 +152,8 @@ fn the_hybrid_refit_repairs_a_wrong_nonlinearity_after_one_run() {
     let cfg = config(GainPolicy::Fixed);
     let mut sysid = SystemIdentification::new(c_tilde.clone(), wrong.clone()).unwrap();
     let plain = iterate(&mut sys, &yd, &mut sysid, &cfg).unwrap();
-    let (xs, ys) = (vec![x], vec![y]);
-    let mut hybrid = Hybrid::new(c_tilde, wrong, (xs.as_slice(), ys.as_slice()), options, Coupling::Diagonal, None).unwrap();
+    let points = ident_points(&c_tilde, x, y, &options);
+    let mut hybrid = Hybrid::new(c_tilde, wrong, points, options, Coupling::Diagonal, None).unwrap();
     let out = iterate(&mut sys, &yd, &mut hybrid, &cfg).unwrap();
     println!("{}\n{}", table("sysid, a3 = 0.2", &plain.error_percent()), table("hybrid", &out.error_percent()));
     let a3 = hybrid.nonlinearity().terms[0][0].as_ref().unwrap().coefficients[3];
@@ -192,8 +209,8 @@ fn the_settling_tail_makes_transient_records_converge_like_periodic_ones() {
     let mut cfg = IterationConfig::new(band(), transient);
     cfg.tolerance = 0.0;
     cfg.divergence_runs = 9;
-    let (xs, ys) = (vec![x], vec![y]);
-    let plain = Hybrid::new(c_tilde.clone(), q.clone(), (xs.as_slice(), ys.as_slice()), options, Coupling::Diagonal, None).unwrap();
+    let points = ident_points(&c_tilde, x, y, &options);
+    let plain = Hybrid::new(c_tilde.clone(), q.clone(), points, options, Coupling::Diagonal, None).unwrap();
     let c_2n = BlockCirculant::new(&one_by_one(&analytic_bins(2 * N)), 2 * N)
         .unwrap()
         .pseudo_inverse(PseudoInverse::default())
@@ -202,13 +219,27 @@ fn the_settling_tail_makes_transient_records_converge_like_periodic_ones() {
     let mut tailed = plain.clone().with_settling_tail(c_2n, 640, None).unwrap();
     let without = iterate(&mut sys, &yd, &mut plain.clone(), &cfg).unwrap();
     let with = iterate(&mut sys, &yd, &mut tailed, &cfg).unwrap();
-    println!("{}\n{}", table("hybrid, circulant", &without.error_percent()), table("hybrid, settling tail", &with.error_percent()));
+    println!(
+        "{}\n{}",
+        table("hybrid, circulant", &without.error_percent()),
+        table("hybrid, settling tail", &with.error_percent())
+    );
     let r = ratios(&with);
     for (run, r) in r.iter().enumerate() {
         assert!((0.4..=0.6).contains(r), "with the tail, run {} / run {}: {r}", run + 2, run + 1);
     }
-    assert!(with.runs[0].error < 0.25 * without.runs[0].error, "x⁽⁰⁾: {} vs {}", with.runs[0].error, without.runs[0].error);
-    assert!(with.runs[8].error < 1e-3 && without.runs[8].error > 1e-3, "{} vs {}", with.runs[8].error, without.runs[8].error);
+    assert!(
+        with.runs[0].error < 0.25 * without.runs[0].error,
+        "x⁽⁰⁾: {} vs {}",
+        with.runs[0].error,
+        without.runs[0].error
+    );
+    assert!(
+        with.runs[8].error < 1e-3 && without.runs[8].error > 1e-3,
+        "{} vs {}",
+        with.runs[8].error,
+        without.runs[8].error
+    );
     let err = plain.with_settling_tail(c_tilde, 640, None).err().unwrap().to_string();
     assert!(err.contains("at 4096 samples"), "{err}");
 }

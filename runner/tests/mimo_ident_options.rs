@@ -64,6 +64,7 @@ fn setup(ident: IdentExcitation) -> StudySetup {
         noise: None,
         ident,
         ident_repeats: 1,
+        ident_frame_len: None,
         selection: RecordSelection::Full,
         degree: runner::ident::DegreeChoice::Fixed(3),
         pseudo_inverse: PseudoInverse::default(),

@@ -101,8 +101,8 @@ pub struct IterateArgs {
     frf_frames: Option<usize>,
     /// Samples per FRF frame [default: the target's length]. Shorter frames measure the FRF of
     /// a long record in a fraction of the rig time: conventional, Broyden and sysid evaluate the
-    /// rational fit at the record's bins (sysid still identifies q on the whole record); refused
-    /// with --method inverse, which inverts the raw bins.
+    /// rational fit at the record's bins; refused with --method inverse, which inverts the raw
+    /// bins.
     #[arg(long, value_name = "N")]
     frf_frame_len: Option<usize>,
     /// Numerator order of the rational fit smoothing every FRF entry [default: the
@@ -140,6 +140,12 @@ pub struct IterateArgs {
     /// Identification runs averaged [default: 5].
     #[arg(long)]
     ident_repeats: Option<usize>,
+    /// Samples per identification run (sysid, hybrid) [default: the FRF frame when shorter
+    /// than the target, else the target's length]. q is fitted with C̃ evaluated at these
+    /// samples' bins, so a long record's identification runs need not be long; refused with
+    /// --sysid-rate-of, whose fit refines the record's C̃ itself.
+    #[arg(long, value_name = "N")]
+    ident_frame_len: Option<usize>,
     /// Samples the nonlinearity is fitted on [default: reduced; MIMO: full].
     #[arg(long, value_enum)]
     ident_record: Option<RecordKind>,
@@ -190,6 +196,7 @@ impl IterateArgs {
             sysid_frf_rms: self.sysid_frf_rms,
             frf_frames: self.frf_frames,
             frf_frame_len: self.frf_frame_len,
+            ident_frame_len: self.ident_frame_len,
             frf_seed: self.frf_seed,
             fit_num: self.fit_num,
             fit_den: self.fit_den,
@@ -343,7 +350,8 @@ fn print_tables(
     let n = outcome.best_drive[0].len();
     if let Some(id) = &built.identification {
         if let (Some(f), IdentExcitation::Sine { frequency_hz, .. }) = (id.frequency_hz, id.excitation) {
-            println!("identification sine: {frequency_hz} Hz asked, {f} Hz used (whole periods in {n} samples)");
+            let len = id.drive.first().map_or(n, Vec::len);
+            println!("identification sine: {frequency_hz} Hz asked, {f} Hz used (whole periods in {len} samples)");
         }
         if let Some(q) = &id.nonlinearity {
             println!("identified nonlinearity q_ij(y_j) (paper Tables 1, 3):");

@@ -82,7 +82,8 @@ impl SettlingTail {
     }
 }
 
-/// The points q is fitted to, growing by one record per run.
+/// The points q is fitted to, growing by one record per run: records of any lengths end to end
+/// (the identification's may be shorter than the runs'), each with its own selection weights.
 #[derive(Clone)]
 struct Refit {
     options: IdentOptions,
@@ -94,13 +95,14 @@ struct Refit {
 }
 
 impl Hybrid {
-    /// `c_tilde` and `q` as sysid's; `ident` the identification record (drive as the plant saw
-    /// it, S·x with a modelled hold, and its averaged response) whose points the refits keep;
-    /// `options` and `coupling` those q was identified with.
+    /// `c_tilde` and `q` as sysid's; `ident` the identification record's fit points (y, r, w):
+    /// the responses, r = S·x − C̃y as `fit_points` forms them with the C̃ of that record's
+    /// length, and its selection weights, which the refits keep; `options` and `coupling` those q
+    /// was identified with. The identification record may be shorter than the runs'.
     pub fn new(
         c_tilde: BlockCirculant,
         q: ResponseNonlinearity,
-        ident: (&[Vec<f64>], &[Vec<f64>]),
+        ident: (Channels, Channels, Vec<f64>),
         options: IdentOptions,
         coupling: Coupling,
         hold: Option<(AppliedHold, f64)>,
@@ -116,13 +118,17 @@ impl Hybrid {
         if !finite(&q) {
             return Err(Error::invalid("nonlinearity coefficients must be finite"));
         }
-        let mut c = c_tilde;
-        let (y, r) = fit_points(ident.0, ident.1, &mut c, &options, n)?;
-        let w = options.selection.weights(n)?;
+        let (y, r, w) = ident;
+        if y.len() != n_out || r.len() != n_in || y.iter().chain(&r).any(|c| c.len() != w.len()) {
+            return Err(Error::invalid(format!(
+                "the identification's fit points must be {n_out} responses and {n_in} residuals of its {} weights",
+                w.len()
+            )));
+        }
         let hold = hold.map(|(h, fs)| Circulant::new(&h.bins(n, fs), n)).transpose()?;
         let degree = q.degree();
         Ok(Hybrid {
-            c_tilde: c,
+            c_tilde,
             hold,
             q,
             refit: Refit { options, coupling, degree, y, r, w },
@@ -143,7 +149,10 @@ impl Hybrid {
         hold: Option<(AppliedHold, f64)>,
     ) -> Result<Hybrid> {
         let n = self.c_tilde.len();
-        if c_tilde_2n.len() != 2 * n || c_tilde_2n.rows() != self.c_tilde.rows() || c_tilde_2n.cols() != self.c_tilde.cols() {
+        if c_tilde_2n.len() != 2 * n
+            || c_tilde_2n.rows() != self.c_tilde.rows()
+            || c_tilde_2n.cols() != self.c_tilde.cols()
+        {
             return Err(Error::invalid(format!(
                 "the settling tail's linear inverse must be {} × {} at {} samples",
                 self.c_tilde.rows(),
@@ -330,11 +339,17 @@ mod tests {
         x
     }
 
+    fn options() -> IdentOptions {
+        IdentOptions { selection: RecordSelection::Full, ..IdentOptions::new(1.0) }
+    }
+
+    /// The hybrid on `n`-sample runs, its identification record `ident` (x, y) of its own length.
     fn hybrid(n: usize, q: ResponseNonlinearity, ident: (&Channels, &Channels)) -> Hybrid {
+        let len = ident.1[0].len();
+        let mut c_ident = BlockCirculant::new(&bins(len), len).unwrap();
+        let (y, r) = fit_points(ident.0, ident.1, &mut c_ident, &options(), len).unwrap();
         let c = BlockCirculant::new(&bins(n), n).unwrap();
-        let mut options = IdentOptions::new(1.0);
-        options.selection = RecordSelection::Full;
-        Hybrid::new(c, q, (ident.0, ident.1), options, Coupling::Diagonal, None).unwrap()
+        Hybrid::new(c, q, (y, r, vec![1.0; len]), options(), Coupling::Diagonal, None).unwrap()
     }
 
     #[test]
@@ -350,6 +365,27 @@ mod tests {
         h.observe(&plant_inverse(&mut c, &y1), &y1).unwrap();
         let a = &h.nonlinearity().terms[0][0].as_ref().unwrap().coefficients;
         assert!((a[3] - 0.4).abs() < 1e-9 && a[1].abs() < 1e-9, "{a:?}");
+    }
+
+    #[test]
+    fn the_refit_pools_a_shorter_identification_record_with_the_runs() {
+        // Identification on 32 samples (its points formed with C̃ at 32 bins), runs on 64: the
+        // refit fits both records end to end, and their exact points recover a3 = 0.4.
+        let (n, len) = (64, 32);
+        let mut c_ident = BlockCirculant::new(&bins(len), len).unwrap();
+        let y_ident = record(len, 0.3, 0.5);
+        let x_ident = plant_inverse(&mut c_ident, &y_ident);
+        let mut h = hybrid(n, cubic(0.0, 0.1), (&x_ident, &y_ident));
+        let mut c = BlockCirculant::new(&bins(n), n).unwrap();
+        let y1 = record(n, 0.2, 1.5);
+        h.observe(&plant_inverse(&mut c, &y1), &y1).unwrap();
+        assert!(h.refit.y[0].len() == len + n && h.refit.r[0].len() == len + n && h.refit.w.len() == len + n);
+        let a = &h.nonlinearity().terms[0][0].as_ref().unwrap().coefficients;
+        assert!((a[3] - 0.4).abs() < 1e-9 && a[1].abs() < 1e-9, "{a:?}");
+        // Points and weights of different lengths are refused, not fitted misaligned.
+        let points = (y_ident.clone(), x_ident, vec![1.0; n]);
+        let err = Hybrid::new(c, cubic(0.0, 0.1), points, options(), Coupling::Diagonal, None).err().unwrap();
+        assert!(err.to_string().contains("of its 64 weights"), "{err}");
     }
 
     #[test]

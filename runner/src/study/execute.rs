@@ -9,7 +9,9 @@
 use std::path::{Path, PathBuf};
 
 use super::duffing::DuffingLinear;
-use super::kept::{FRF_SPECTRA, IDENT_RESPONSE, periodic_measurement, provenance, read_kept, write_kept};
+use super::kept::{
+    FRF_SPECTRA, IDENT_RESPONSE, check_kept_ident, periodic_measurement, provenance, read_kept, write_kept,
+};
 use super::manifest::{Settings, StudyInputs, study_manifest};
 use super::mass::rig_mass;
 use super::method::Method;
@@ -144,6 +146,7 @@ fn study(
     let plan = run.plan;
     let setup = &plan.setup;
     let n = run.target.first().map_or(0, Vec::len);
+    check_kept_ident(run.out_dir, kept.1.as_ref(), setup.ident_len(n))?;
     let mut warnings = plan.warnings.clone();
     warnings.iter().for_each(|w| progress.warn(w));
 
@@ -156,15 +159,20 @@ fn study(
     let frf_what = match (&given_frf, setup.method, n_in * n_out) {
         (Some(_), ..) => None,
         (None, Method::Sysid | Method::Hybrid, 1) => Some(format!("the low-amplitude FRF ({frames})")),
-        (None, Method::Sysid | Method::Hybrid, _) => Some(format!("the low-amplitude {n_out} × {n_in} FRF matrix ({frames})")),
+        (None, Method::Sysid | Method::Hybrid, _) => {
+            Some(format!("the low-amplitude {n_out} × {n_in} FRF matrix ({frames})"))
+        }
         (None, _, 1) => Some(format!("the FRF ({frames})")),
         (None, ..) => Some(format!("the {n_out} × {n_in} FRF matrix ({frames})")),
     };
-    let ident_what = (setup.method.identifies() && kept.1.is_none()).then_some("identifying the nonlinearity");
+    let ident_what = (setup.method.identifies() && kept.1.is_none()).then(|| match setup.ident_frame_len {
+        Some(len) => format!("identifying the nonlinearity ({} runs of {len} samples)", setup.ident_repeats),
+        None => "identifying the nonlinearity".to_owned(),
+    });
     let what = match (frf_what, ident_what) {
         (Some(f), Some(i)) => format!("measuring {f} and {i}"),
         (Some(f), None) => format!("measuring {f}"),
-        (None, Some(i)) => i.to_owned(),
+        (None, Some(i)) => i,
         (None, None) => "fitting the kept measurements".to_owned(),
     };
     progress.measuring(&what);
@@ -359,9 +367,12 @@ fn configuration(
         c.push((
             "identification".to_owned(),
             format!(
-                "{}, {} runs averaged, {}, polynomial degree {}, {}{}",
+                "{}, {} runs{} averaged, {}, polynomial degree {}, {}{}",
                 id.excitation.describe(id.frequency_hz, rig.config.drive.len()),
                 setup.ident_repeats,
+                setup.ident_frame_len.map_or(String::new(), |len| format!(
+                    " of {len} samples (not the record's: q fitted with C̃ at their bins)"
+                )),
                 setup.selection.describe(),
                 match setup.degree {
                     DegreeChoice::Fixed(d) => d.to_string(),

@@ -154,6 +154,20 @@ pub fn read_kept(
     Ok((frf, ident))
 }
 
+/// A kept identification response must have the identification record's `len` samples (the
+/// manifest refuses a resume with another `ident_frame_len` first; this catches a file edited or
+/// left by another runner, which would otherwise be fitted with C̃ of the wrong length).
+pub fn check_kept_ident(dir: &Path, response: Option<&Channels>, len: usize) -> Result<()> {
+    match response.and_then(|r| r.first()).map(Vec::len) {
+        Some(got) if got != len => Err(Error::invalid(format!(
+            "{}: the kept identification response has {got} samples, this study identifies on {len} (the \
+             identification record, ident_frame_len or the target's length); remove the file to measure it again",
+            dir.join(IDENT_RESPONSE).display()
+        ))),
+        _ => Ok(()),
+    }
+}
+
 /// Keeps the study's measurements in `dir`; the FRF only when it is the study's own (one
 /// given by a file stays where it is, named in the manifest).
 pub fn write_kept(

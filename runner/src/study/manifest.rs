@@ -81,6 +81,10 @@ impl Settings {
         );
         if setup.method.identifies() {
             s.identification(setup.ident, setup.ident_repeats, setup.selection, setup.degree);
+            // Only when it differs from the record's, as `frf_frame_len`.
+            if let Some(len) = setup.ident_frame_len {
+                s.set("ident_frame_len", len);
+            }
             let structure = match &setup.structure {
                 SysidStructure::Static(coupling) => format!("static polynomials ({coupling:?} coupling)"),
                 SysidStructure::Transformed(t) => format!("transformed coordinates, sha256 {}", debug_sha256(t)),
@@ -296,11 +300,9 @@ pub fn study_manifest(inputs: StudyInputs) -> Result<Manifest> {
             GainPolicy::Backtracking { min_gain } => mapping([("min_gain", min_gain.into())]),
         },
         adaptive_gain: match cfg.gain_policy {
-            GainPolicy::PerBand { bands, min_gain, max_gain } => Some(mapping([
-                ("bands", bands.into()),
-                ("min_gain", min_gain.into()),
-                ("max_gain", max_gain.into()),
-            ])),
+            GainPolicy::PerBand { bands, min_gain, max_gain } => {
+                Some(mapping([("bands", bands.into()), ("min_gain", min_gain.into()), ("max_gain", max_gain.into())]))
+            }
             _ => None,
         },
         band_limited_update: cfg.band_limited_update.then_some(true),

@@ -19,7 +19,9 @@
 //!   `frf_frame_len` chooses another;
 //! - identification: on a one-channel rig the paper's sine (amplitude 2.0, 1.4 Hz, the reduced
 //!   record); on others periodic noise (rms the full level, the full record), or a sine of
-//!   amplitude √2 × the full level, so its rms is the target drive's; 5 runs averaged, a cubic.
+//!   amplitude √2 × the full level, so its rms is the target drive's; 5 runs averaged, a cubic;
+//!   on records of the FRF frame when that is shorter than the target (`ident_frame_len`
+//!   chooses another; not for transformed coordinates), else of the target.
 
 use std::path::PathBuf;
 
@@ -112,6 +114,9 @@ pub struct StudyOptions {
     pub frf_frames: Option<usize>,
     /// Samples per FRF frame [default: the target's length].
     pub frf_frame_len: Option<usize>,
+    /// Samples per identification record [default: the FRF frame when shorter than the
+    /// target, else the target's length].
+    pub ident_frame_len: Option<usize>,
     /// Seed of the FRF excitation [default: 1000].
     pub frf_seed: Option<u64>,
     pub fit_num: Option<usize>,
@@ -153,6 +158,7 @@ impl StudyOptions {
             sysid_frf_rms: None,
             frf_frames: None,
             frf_frame_len: None,
+            ident_frame_len: None,
             frf_seed: None,
             fit_num: None,
             fit_den: None,
@@ -350,16 +356,19 @@ pub fn plan(o: &StudyOptions, inputs: &PlanInputs, spell: Spelling) -> Result<St
         // The paper's convention on one channel: the same absolute noise at every level.
         reference_rms: one_channel.then(|| rms(&target[0])),
     });
+    let n = target.first().map_or(0, Vec::len);
     if let Some(k) = kept {
-        check_kept_for(k, &spell.name("frf"), method, band, target.first().map_or(0, Vec::len))?;
+        check_kept_for(k, &spell.name("frf"), method, band, n)?;
     }
+    let frf_frame_len = frame_len(o, band, fs, n, spell)?;
     let setup = StudySetup {
         method,
         band,
         mode: o.mode,
         frf_rms,
         frf_frames: kept.as_ref().map_or(o.frf_frames.unwrap_or(10), |k| k.frf.frames),
-        frf_frame_len: frame_len(o, band, fs, target.first().map_or(0, Vec::len), spell)?,
+        frf_frame_len,
+        ident_frame_len: ident_frame_len(o, band, fs, n, frf_frame_len, spell)?,
         frf_seed: o.frf_seed.unwrap_or(1000),
         frf_file: kept.clone(),
         fit_orders: (num, den),
@@ -421,6 +430,12 @@ fn frame_len(o: &StudyOptions, band: Band, fs: f64, n: usize, spell: Spelling) -
             spell.with_value("method", o.method.name())
         )));
     }
+    check_resolves_band(&name, len, band, fs)?;
+    Ok(Some(len))
+}
+
+/// A record of `len` samples must resolve the band's low edge (`name`: the option giving it).
+fn check_resolves_band(name: &str, len: usize, band: Band, fs: f64) -> Result<()> {
     let shortest = if band.lo > 0.0 { (fs / band.lo).ceil() as usize } else { 0 }.max(4);
     if len < shortest {
         return Err(Error::invalid(format!(
@@ -430,6 +445,29 @@ fn frame_len(o: &StudyOptions, band: Band, fs: f64, n: usize, spell: Spelling) -
             band.lo,
         )));
     }
+    Ok(())
+}
+
+/// The identification record's length when it differs from the record's `n` (`None`: the
+/// record). q is fitted with C̃ evaluated at the identification's own bins, so its length is
+/// free; the record must resolve the band's low edge, where the sine or noise drives. Unset, it
+/// follows a shorter FRF frame (`frf_frame_len`: a long record whose FRF needs no whole record
+/// needs none for q either), except for transformed coordinates, whose fit refines C̃ itself
+/// on the identification record (refused there by [`check_applicable`]).
+fn ident_frame_len(
+    o: &StudyOptions,
+    band: Band,
+    fs: f64,
+    n: usize,
+    frf_frame_len: Option<usize>,
+    spell: Spelling,
+) -> Result<Option<usize>> {
+    if !o.method.identifies() || o.sysid_rate_of.is_some() {
+        return Ok(None);
+    }
+    let Some(given) = o.ident_frame_len else { return Ok(frf_frame_len.filter(|&len| len < n)) };
+    let Some(len) = Some(given).filter(|&len| len != n) else { return Ok(None) };
+    check_resolves_band(&spell.name("ident_frame_len"), len, band, fs)?;
     Ok(Some(len))
 }
 
@@ -485,6 +523,7 @@ fn check_applicable(o: &StudyOptions, n_drives: usize, n_responses: usize, spell
             given("ident_seed", o.ident_seed.is_some()),
             given("ident_repeats", o.ident_repeats.is_some()),
             given("ident_record", o.ident_record.is_some()),
+            given("ident_frame_len", o.ident_frame_len.is_some()),
             given("degree", o.degree.is_some()),
         ];
         if let Some(key) = sysid_only.into_iter().flatten().next() {
@@ -497,6 +536,17 @@ fn check_applicable(o: &StudyOptions, n_drives: usize, n_responses: usize, spell
                 ),
             );
         }
+    }
+    if o.ident_frame_len.is_some() && o.sysid_rate_of.is_some() {
+        return refuse(
+            "ident_frame_len",
+            format!(
+                "with {} the fit of q refines C̃ itself on the identification record, so that record must be the \
+                 target's; leave {} out",
+                spell.name("sysid_rate_of"),
+                spell.name("ident_frame_len")
+            ),
+        );
     }
     if method == Method::Inverse
         && let Some(key) =

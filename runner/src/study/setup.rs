@@ -94,6 +94,11 @@ pub struct StudySetup {
     pub ident: IdentExcitation,
     /// Identification runs averaged (paper: 5).
     pub ident_repeats: usize,
+    /// Samples of the identification record when they differ from the record's (`None`: the
+    /// record length). q is fitted with C̃ evaluated at this record's bins, so a long record's
+    /// identification runs need not be long; the strategy's C̃ stays at the record's bins. Not
+    /// for transformed coordinates, whose fit refines the strategy's C̃ itself.
+    pub ident_frame_len: Option<usize>,
     pub degree: DegreeChoice,
     pub selection: RecordSelection,
     /// Static polynomials of the responses (`degree` applies) or of transformed coordinates.
@@ -123,6 +128,7 @@ impl StudySetup {
             noise: None,
             ident: IdentExcitation::Sine { amplitude: 2.0, frequency_hz: 1.4 },
             ident_repeats: 5,
+            ident_frame_len: None,
             degree: DegreeChoice::Fixed(3),
             selection: RecordSelection::Trim { fraction: 0.1 },
             structure: SysidStructure::default(),
@@ -141,6 +147,11 @@ impl StudySetup {
     /// continuous-time (x = S⁻¹(C̃y + q(y))); C_h is the sampled FRF.
     fn modelled_hold(&self) -> Option<AppliedHold> {
         self.hold.filter(|_| self.method.identifies())
+    }
+
+    /// Samples of the identification record for `n`-sample records.
+    pub fn ident_len(&self, n: usize) -> usize {
+        self.ident_frame_len.unwrap_or(n)
     }
 }
 
@@ -282,18 +293,30 @@ fn sysid<Q: InverseNonlinearity + 'static>(
     })
 }
 
-/// Fits q of `setup` against C̃ (which the transformed fit may refine) to the averaged
-/// identification `response`: S·x − C̃y fitted on the record selection, low-passed first under
-/// noise.
+/// Fits q of `setup` to the averaged identification `response`: S·x − C̃y fitted on the record
+/// selection, low-passed first under noise, with C̃ = `framed` (the same inverse at the
+/// identification record's bins, [`StudySetup::ident_frame_len`]) or else `c_tilde` (which the
+/// transformed fit may refine). The strategy uses `c_tilde`, at the `n` bins of the record.
 fn identify(
     response: Channels,
     mut c_tilde: BlockCirculant,
+    mut framed: Option<BlockCirculant>,
     tail: Option<BlockCirculant>,
     n: usize,
     fs: f64,
     setup: &StudySetup,
 ) -> Result<(Box<dyn Strategy>, Identification)> {
-    let (drive, frequency_hz) = ident_drive(setup.ident, c_tilde.rows(), n, fs, setup.band)?;
+    let len = setup.ident_len(n);
+    let (drive, frequency_hz) = ident_drive(setup.ident, c_tilde.rows(), len, fs, setup.band)?;
+    if response.len() != c_tilde.cols() || response.iter().any(|c| c.len() != len) {
+        return Err(Error::invalid(format!(
+            "the identification response must have {} channels of {len} samples (the identification record), got \
+             {} channels of {} samples",
+            c_tilde.cols(),
+            response.len(),
+            response.first().map_or(0, Vec::len)
+        )));
+    }
     let options = IdentOptions {
         degree: setup.degree,
         selection: setup.selection,
@@ -302,12 +325,13 @@ fn identify(
     };
     let hold = setup.modelled_hold();
     let fitted = fitted_drive(&drive, hold, fs)?;
-    let (fit_response, residual) = fit_points(&fitted, &response, &mut c_tilde, &options, n)?;
+    let ident_op = framed.as_mut().unwrap_or(&mut c_tilde);
+    let (fit_response, residual) = fit_points(&fitted, &response, ident_op, &options, len)?;
     let (strategy, nonlinearity) = match &setup.structure {
         SysidStructure::Static(coupling) if setup.method == Method::Hybrid => {
-            let q = identify_response_nonlinearity(&fitted, &response, &mut c_tilde, &options, *coupling)?;
-            let mut hybrid =
-                Hybrid::new(c_tilde, q.clone(), (&fitted, &response), options, *coupling, hold.map(|h| (h, fs)))?;
+            let q = identify_response_nonlinearity(&fitted, &response, ident_op, &options, *coupling)?;
+            let points = (fit_response.clone(), residual.clone(), options.selection.weights(len)?);
+            let mut hybrid = Hybrid::new(c_tilde, q.clone(), points, options, *coupling, hold.map(|h| (h, fs)))?;
             if let Some(c_tilde_2n) = tail {
                 // A tail decaying over one period of the band's lowest frequency: smooth on the
                 // band's scale (its content lies below the band), at most the record.
@@ -323,8 +347,14 @@ fn identify(
             ));
         }
         SysidStructure::Static(coupling) => {
-            let q = identify_response_nonlinearity(&fitted, &response, &mut c_tilde, &options, *coupling)?;
+            let q = identify_response_nonlinearity(&fitted, &response, ident_op, &options, *coupling)?;
             (sysid(c_tilde, q.clone(), hold, fs)?, Some(q))
+        }
+        SysidStructure::Transformed(_) if framed.is_some() => {
+            return Err(Error::invalid(
+                "the transformed coordinates (--sysid-rate-of) refine the strategy's C̃ on the identification \
+                 record, which must then be the target's length: leave the identification frame length out",
+            ));
         }
         SysidStructure::Transformed(structure) => {
             let q = identify_transformed_nonlinearity(&fitted, &response, &mut c_tilde, &options, structure)?;
@@ -354,8 +384,9 @@ pub struct Measurements {
 }
 
 /// Measures on `system` what `setup.method` needs for `n`-sample records (the FRF in frames of
-/// `setup.frf_frame_len` when given; the identification always on the whole record); the FRF only when
-/// none is `given` (a kept one), the identification response only when none is given either.
+/// `setup.frf_frame_len`, the identification on records of `setup.ident_frame_len`, each the
+/// whole record when not given); the FRF only when none is `given` (a kept one), the
+/// identification response only when none is given either.
 pub fn measure(
     system: &mut dyn System,
     n: usize,
@@ -385,7 +416,7 @@ pub fn measure(
     let ident_response = match (setup.method, given.1) {
         (Method::Sysid | Method::Hybrid, Some(response)) => Some(response),
         (Method::Sysid | Method::Hybrid, None) => {
-            let (drive, _) = ident_drive(setup.ident, system.n_inputs(), n, fs, setup.band)?;
+            let (drive, _) = ident_drive(setup.ident, system.n_inputs(), setup.ident_len(n), fs, setup.band)?;
             Some(averaged_response_mimo(system, &drive, setup.mode, setup.ident_repeats, setup.noise)?)
         }
         _ => None,
@@ -431,7 +462,15 @@ pub fn build_from(measured: Measurements, n: usize, fs: f64, setup: &StudySetup)
             } else {
                 None
             };
-            let (strategy, identification) = identify(response, inverted.operator, tail, n, fs, setup)?;
+            // The identification's own C̃ when its record is shorter (or longer); the strategy's
+            // bins are the record's, and their warnings are the ones reported.
+            let framed = match setup.ident_frame_len.filter(|&len| len != n) {
+                Some(len) => Some(
+                    BlockCirculant::new(&fit.eval_bins(len, fs), len)?.pseudo_inverse(setup.pseudo_inverse)?.operator,
+                ),
+                None => None,
+            };
+            let (strategy, identification) = identify(response, inverted.operator, framed, tail, n, fs, setup)?;
             (strategy, inverted.warnings, Some(identification))
         }
         method => {

@@ -25,7 +25,7 @@ use crate::study::{
 use crate::system::RunMode;
 
 /// Every option `study` reads.
-pub(super) const STUDY_KEYS: [&str; 36] = [
+pub(super) const STUDY_KEYS: [&str; 37] = [
     "method",
     "gain",
     "runs",
@@ -53,6 +53,7 @@ pub(super) const STUDY_KEYS: [&str; 36] = [
     "ident_seed",
     "ident_repeats",
     "ident_record",
+    "ident_frame_len",
     "degree",
     "sysid_rate_of",
     "frf",
@@ -119,6 +120,7 @@ fn study_options(o: &Options) -> Result<StudyOptions> {
     s.ident_rms = o.opt_f64("ident_rms")?;
     s.ident_seed = opt_usize(o, "ident_seed")?.map(|v| v as u64);
     s.ident_repeats = opt_usize(o, "ident_repeats")?;
+    s.ident_frame_len = opt_usize(o, "ident_frame_len")?;
     s.ident_record = choice(o, "ident_record", &[("full", RecordKind::Full), ("reduced", RecordKind::Reduced)])?;
     s.degree = degree(o)?;
     s.sysid_rate_of = o.opt_string("sysid_rate_of")?;
