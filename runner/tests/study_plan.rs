@@ -102,6 +102,34 @@ fn cli_and_rhai_measure_the_frf_in_the_same_short_frames() {
     );
 }
 
+/// `ident_frame_len` is the CLI's `--ident-frame-len`: sysid on a record four times the rig's,
+/// identified on records of the rig's length, the same records, kept identification response
+/// and manifest settings.
+#[test]
+fn cli_and_rhai_identify_on_the_same_short_records() {
+    if !built("two_actuator") {
+        return;
+    }
+    same_study(
+        "two_actuator.yaml",
+        &["--band", "0.1:6", "--rms", "0.03", "--record-length", "8192"],
+        &[
+            "--band",
+            "0.1:6",
+            "--method",
+            "sysid",
+            "--runs",
+            "3",
+            "--frf-frame-len",
+            "2048",
+            "--ident-frame-len",
+            "2048",
+        ],
+        "method: \"sysid\", band: [0.1, 6.0], runs: 3, frf_frame_len: 2048, ident_frame_len: 2048",
+        &["convergence.csv", "drive_001.csv", "drive_003.csv", "response_003.csv", "ident_response.csv"],
+    );
+}
+
 /// The building blocks and the whole study agree: on the Duffing rig `iterate(r, target,
 /// inverse(measure_frf(r, ...).frf))` (1/H2 of the one-channel spectra) and `study(r, target,
 /// #{ method: "inverse" })` (the 1 × 1 FRF matrix's Sxy Syy⁺) give the same errors to 1e-9
