@@ -597,3 +597,37 @@ fn check_applicable(o: &StudyOptions, n_drives: usize, n_responses: usize, spell
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const BAND: Band = Band { lo: 0.1, hi: 6.0 };
+
+    fn resolve(method: Method, given: Option<usize>, rate_of: bool, n: usize) -> Result<Option<usize>> {
+        let mut o = StudyOptions::new(method);
+        o.ident_frame_len = given;
+        o.sysid_rate_of = rate_of.then(|| "y".to_owned());
+        let frf = frame_len(&o, BAND, 64.0, n, Spelling::Cli)?;
+        ident_frame_len(&o, BAND, 64.0, n, frf, Spelling::Cli)
+    }
+
+    #[test]
+    fn the_identification_follows_a_shorter_frf_frame_unless_told_otherwise() {
+        // A long record: the FRF's default frame (8192 at 64 Hz for 0.1 Hz), for both methods
+        // that identify; the paper's 2048 samples keep the whole record, as before the option.
+        for method in [Method::Sysid, Method::Hybrid] {
+            assert_eq!(resolve(method, None, false, 307_200).unwrap(), Some(8192));
+        }
+        assert_eq!(resolve(Method::Sysid, None, false, 2048).unwrap(), None);
+        assert_eq!(resolve(Method::Conventional, None, false, 307_200).unwrap(), None);
+        // Given: its value, the record's own length meaning none; a record that does not
+        // resolve the band's low edge is refused by name.
+        assert_eq!(resolve(Method::Sysid, Some(4096), false, 307_200).unwrap(), Some(4096));
+        assert_eq!(resolve(Method::Sysid, Some(307_200), false, 307_200).unwrap(), None);
+        let short = resolve(Method::Sysid, Some(512), false, 307_200).unwrap_err().to_string();
+        assert!(short.contains("--ident-frame-len 512 is too short") && short.contains("at least 640"), "{short}");
+        // Transformed coordinates refine C̃ on the identification record: the whole record.
+        assert_eq!(resolve(Method::Sysid, None, true, 307_200).unwrap(), None);
+    }
+}
