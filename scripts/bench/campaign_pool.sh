@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Benchmark (not a test): a campaign of 64 Duffing studies (k' = 0.4, conventional and sysid,
 # 16 targets at drive rms 0.6 and 1.0) run by the worker pool on 2 workers against the same
-# studies one after another (--workers 1), timed side by side by farm-bench (A/B pair by
-# pair). Prints the machine's load before and after.
+# studies one after another (--workers 1), timed side by side by scripts/bench/ab.py (A B A B ...,
+# A/B pair by pair). Prints the machine's load before and after.
 # Usage: [BENCH_DIR=/dev/shm] bash scripts/bench/campaign_pool.sh [RUNS]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -23,8 +23,7 @@ grids:
 YAML
 "$runner" -q campaign run "$work/c.yaml" --out "$work/check" --workers 2
 studies=$(($(wc -l <"$work/check/results.csv") - 1))
-echo "campaign: $studies studies; load before: $(uptime)"
-farm-bench -n "$runs" --timeout 1800 \
-  --vs "sh -c \"rm -rf '$work/b' && exec '$runner' -q campaign run '$work/c.yaml' --out '$work/b' --workers 1\"" \
-  -- sh -c "rm -rf '$work/a' && exec '$runner' -q campaign run '$work/c.yaml' --out '$work/a' --workers 2"
-echo "load after: $(uptime)"
+echo "campaign: $studies studies"
+python3 scripts/bench/ab.py -n "$runs" \
+  --a "rm -rf '$work/a' && exec '$runner' -q campaign run '$work/c.yaml' --out '$work/a' --workers 2" \
+  --b "rm -rf '$work/b' && exec '$runner' -q campaign run '$work/c.yaml' --out '$work/b' --workers 1"

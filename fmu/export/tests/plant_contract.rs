@@ -150,7 +150,10 @@ fn a_rejected_set_changes_nothing_with_one_reference_or_many() {
             slopes[n - 1] = slope;
             unsafe {
                 assert_eq!(fmi2SetReal(c, &U.vr, 1, &1.0), FMI2_OK);
-                assert_eq!(fmi2SetRealInputDerivatives(c, vrs.as_ptr(), n, orders.as_ptr(), slopes.as_ptr()), FMI2_ERROR);
+                assert_eq!(
+                    fmi2SetRealInputDerivatives(c, vrs.as_ptr(), n, orders.as_ptr(), slopes.as_ptr()),
+                    FMI2_ERROR
+                );
                 fmi2FreeInstance(c);
             }
         }

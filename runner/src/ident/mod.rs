@@ -3,6 +3,7 @@
 mod identify;
 mod polynomial;
 mod selection;
+mod tall_least_squares;
 
 pub use identify::{
     DegreeChoice, DegreeScore, IdentOptions, Nonlinearity, averaged_response, held_drive, identify_nonlinearity,
@@ -10,3 +11,4 @@ pub use identify::{
 };
 pub use polynomial::{Polynomial, PolynomialFit, fit_polynomial};
 pub use selection::RecordSelection;
+pub use tall_least_squares::TallLeastSquares;

@@ -1,8 +1,7 @@
 //! The polynomial nonlinearity q(y) = a0 + a1 y + … + ad y^d (paper eq. 19) and its weighted
 //! least-squares fit.
 
-use nalgebra::{DMatrix, DVector};
-
+use super::TallLeastSquares;
 use crate::error::{Error, Result};
 
 /// Coefficients in ascending powers: `coefficients[k]` multiplies y^k.
@@ -40,8 +39,9 @@ pub struct PolynomialFit {
 
 /// Weighted least squares of `r ≈ q(y)` with weights `w` (zero weight drops a sample).
 ///
-/// The abscissa is scaled to [-1, 1] before the Vandermonde matrix is formed and solved by SVD,
-/// which keeps the fit well conditioned for the degrees used here.
+/// The abscissa is scaled to [-1, 1] before the Vandermonde rows are formed and solved
+/// ([`TallLeastSquares`]: an SVD of their triangular factor), which keeps the fit well conditioned
+/// for the degrees used here.
 pub fn fit_polynomial(y: &[f64], r: &[f64], w: &[f64], degree: usize) -> Result<PolynomialFit> {
     if y.len() != r.len() || y.len() != w.len() {
         return Err(Error::invalid(format!(
@@ -66,16 +66,14 @@ pub fn fit_polynomial(y: &[f64], r: &[f64], w: &[f64], degree: usize) -> Result<
     if scale == 0.0 {
         return Err(Error::Numeric("response is identically zero: nothing to fit".into()));
     }
-    let a = DMatrix::from_fn(used.len(), degree + 1, |row, col| {
-        let i = used[row];
-        w[i].sqrt() * (y[i] / scale).powi(col as i32)
-    });
-    let b = DVector::from_iterator(used.len(), used.iter().map(|&i| w[i].sqrt() * r[i]));
-    let svd = a.clone().svd(true, true);
-    let c = svd.solve(&b, 1e-12).map_err(|e| Error::Numeric(format!("polynomial least squares: {e}")))?;
-    let resid = &a * &c - &b;
+    let mut ls = TallLeastSquares::new(degree + 1);
+    for &i in &used {
+        let (sw, t) = (w[i].sqrt(), y[i] / scale);
+        ls.push((0..=degree).map(|k| sw * t.powi(k as i32)), sw * r[i]);
+    }
+    let (c, weighted_rss) = ls.solve().map_err(|e| Error::Numeric(format!("polynomial {e}")))?;
     let coefficients = (0..=degree).map(|k| c[k] / scale.powi(k as i32)).collect();
-    Ok(PolynomialFit { polynomial: Polynomial::new(coefficients), weighted_rss: resid.norm_squared() })
+    Ok(PolynomialFit { polynomial: Polynomial::new(coefficients), weighted_rss })
 }
 
 #[cfg(test)]

@@ -10,12 +10,10 @@
 //! Jacobian is C̃ + [diag q_ij′(y_j)]: a block-circulant plus one diagonal per block, O(N log N).
 //! Cross products y_j y_k are not modelled.
 
-use nalgebra::{DMatrix, DVector};
-
 use crate::circulant::BandLimiter;
 use crate::circulant_block::BlockCirculant;
 use crate::error::{Error, Result};
-use crate::ident::{DegreeChoice, DegreeScore, IdentOptions, Polynomial, fit_polynomial};
+use crate::ident::{DegreeChoice, DegreeScore, IdentOptions, Polynomial, TallLeastSquares, fit_polynomial};
 use crate::iterate::Channels;
 use crate::iterate::{IDENT_STREAM_BASE, add_record_noise, noise_sigma};
 use crate::signal::{Band, MeasurementNoise};
@@ -236,23 +234,14 @@ fn fit_additive(
     if let Some(k) = scales.iter().position(|&s| !(s > 0.0 && s.is_finite())) {
         return Err(Error::Numeric(format!("response channel {} is zero or non-finite: nothing to fit", channels[k])));
     }
-    let a = DMatrix::from_fn(used.len(), cols, |row, col| {
-        let i = used[row];
-        let value = if col == 0 {
-            1.0
-        } else {
-            let (c, k) = ((col - 1) / degree, (col - 1) % degree + 1);
-            (y[channels[c]][i] / scales[c]).powi(k as i32)
-        };
-        w[i].sqrt() * value
-    });
-    let b = DVector::from_iterator(used.len(), used.iter().map(|&i| w[i].sqrt() * r[i]));
-    let c = a
-        .clone()
-        .svd(true, true)
-        .solve(&b, 1e-12)
-        .map_err(|e| Error::Numeric(format!("nonlinearity least squares: {e}")))?;
-    let rss = (&a * &c - &b).norm_squared();
+    let mut ls = TallLeastSquares::new(cols);
+    for &i in &used {
+        let sw = w[i].sqrt();
+        let powers =
+            channels.iter().zip(&scales).flat_map(|(&j, s)| (1..=degree).map(move |k| (y[j][i] / s).powi(k as i32)));
+        ls.push(std::iter::once(sw).chain(powers.map(|v| sw * v)), sw * r[i]);
+    }
+    let (c, rss) = ls.solve().map_err(|e| Error::Numeric(format!("nonlinearity {e}")))?;
     let polys = channels
         .iter()
         .enumerate()
