@@ -123,24 +123,40 @@ fn current() -> Option<&'static Status> {
     (!p.is_null()).then(|| unsafe { &*p })
 }
 
+/// Where this process records its calls, fixed when an instance is made (a host attaches its
+/// record before it loads the FMU): per call, the guard then needs no look at the global.
+#[derive(Clone, Copy)]
+pub struct Recorder(Option<&'static Status>);
+
+impl Recorder {
+    pub fn current() -> Recorder {
+        Recorder(current())
+    }
+
+    /// Marks `call` as running at simulation time `time`, until the guard drops.
+    #[inline(always)]
+    pub fn busy(self, call: Call, time: f64) -> Busy {
+        if let Some(s) = self.0 {
+            s.time_bits.store(time.to_bits(), Ordering::Relaxed);
+            s.call.store(call as u32, Ordering::Relaxed);
+            // single writer: a plain increment, published with the fields above
+            s.seq.store(s.seq.load(Ordering::Relaxed).wrapping_add(1), Ordering::Release);
+        }
+        Busy(self.0)
+    }
+}
+
 /// Marks `call` as running at simulation time `time`, until the guard drops.
 #[inline]
 pub fn busy(call: Call, time: f64) -> Busy {
-    let s = current();
-    if let Some(s) = s {
-        s.time_bits.store(time.to_bits(), Ordering::Relaxed);
-        s.call.store(call as u32, Ordering::Relaxed);
-        // single writer: a plain increment, published with the fields above
-        s.seq.store(s.seq.load(Ordering::Relaxed).wrapping_add(1), Ordering::Release);
-    }
-    Busy(s)
+    Recorder::current().busy(call, time)
 }
 
 #[must_use]
 pub struct Busy(Option<&'static Status>);
 
 impl Drop for Busy {
-    #[inline]
+    #[inline(always)]
     fn drop(&mut self) {
         if let Some(s) = self.0 {
             s.call.store(Call::Idle as u32, Ordering::Relaxed);

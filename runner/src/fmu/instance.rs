@@ -12,7 +12,7 @@ use fmi3_types::{FMI3_FALSE, FMI3_TRUE, Fmi3DoStepFn, Fmi3Float64, Fmi3GetFn, Fm
 use super::callbacks::{LogSink, LogVerbosity, callbacks, log_message3, log_verbosity};
 use super::ffi;
 use super::import::{Api, Loaded};
-use super::inflight::{self, Call};
+use super::inflight::{Call, Recorder};
 use crate::error::{Error, Result};
 
 /// The functions called at every communication step, copied out of the bound library when the
@@ -53,6 +53,7 @@ pub struct Instance {
     /// Keeps the library loaded: `step` points into it.
     loaded: Arc<Loaded>,
     step: StepCalls,
+    recorder: Recorder,
     component: ffi::Component,
     fmu: String,
     time: f64,
@@ -88,7 +89,8 @@ impl Instance {
         let sink = Box::new(LogSink::new(fmu, echo_log, fmi3));
         let cb = Box::new(callbacks(&sink));
         let debug = log_verbosity() >= LogVerbosity::Debug;
-        let busy = inflight::busy(Call::Instantiate, 0.0);
+        let recorder = Recorder::current();
+        let busy = recorder.busy(Call::Instantiate, 0.0);
         let component = match &loaded.api {
             // SAFETY: all strings are NUL-terminated and live across the call; the callbacks and
             // the sink are boxed and outlive the instance.
@@ -128,6 +130,7 @@ impl Instance {
         }
         Ok(Instance {
             step: StepCalls::of(&loaded.api),
+            recorder,
             loaded,
             component,
             fmu: fmu.to_owned(),
@@ -229,7 +232,7 @@ impl Instance {
             Some(t) => (ffi::FMI2_TRUE, t),
             None => (ffi::FMI2_FALSE, 0.0),
         };
-        let busy = inflight::busy(Call::SetupExperiment, self.time);
+        let busy = self.recorder.busy(Call::SetupExperiment, self.time);
         // SAFETY: valid instance; plain values.
         let status = unsafe { f(self.component, on, tol, start_time, ffi::FMI2_FALSE, 0.0) };
         drop(busy);
@@ -237,7 +240,7 @@ impl Instance {
     }
 
     pub fn enter_initialization_mode(&mut self) -> Result<()> {
-        let busy = inflight::busy(Call::EnterInitializationMode, self.time);
+        let busy = self.recorder.busy(Call::EnterInitializationMode, self.time);
         let (tolerance, start) = self.experiment;
         let status = match &self.loaded.api {
             // SAFETY: valid instance.
@@ -254,7 +257,7 @@ impl Instance {
 
     /// Leaves initialisation; an FMI 3.0 FMU without event mode is then in Step Mode.
     pub fn exit_initialization_mode(&mut self) -> Result<()> {
-        let busy = inflight::busy(Call::ExitInitializationMode, self.time);
+        let busy = self.recorder.busy(Call::ExitInitializationMode, self.time);
         let status = match &self.loaded.api {
             // SAFETY: valid instance.
             Api::Fmi2(f) => unsafe { (f.exit_initialization_mode)(self.component) },
@@ -269,7 +272,7 @@ impl Instance {
 
     /// Back to the instantiated state with start values, without unloading anything.
     pub fn reset(&mut self) -> Result<()> {
-        let busy = inflight::busy(Call::Reset, self.time);
+        let busy = self.recorder.busy(Call::Reset, self.time);
         let status = match &self.loaded.api {
             // SAFETY: valid instance.
             Api::Fmi2(f) => unsafe { (f.reset)(self.component) },
@@ -283,7 +286,7 @@ impl Instance {
     }
 
     pub fn terminate(&mut self) -> Result<()> {
-        let busy = inflight::busy(Call::Terminate, self.time);
+        let busy = self.recorder.busy(Call::Terminate, self.time);
         let status = self.raw_terminate();
         drop(busy);
         self.initialized = false;
@@ -303,7 +306,7 @@ impl Instance {
     #[inline(always)]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
         assert_eq!(vrs.len(), values.len());
-        let _busy = inflight::busy(Call::SetReal, self.time);
+        let _busy = self.recorder.busy(Call::SetReal, self.time);
         let (n, vr, v) = (vrs.len(), vrs.as_ptr(), values.as_ptr());
         let (status, name) = match self.step {
             // SAFETY: both slices have vrs.len() elements.
@@ -320,7 +323,7 @@ impl Instance {
     #[inline(always)]
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<()> {
         assert_eq!(vrs.len(), values.len());
-        let _busy = inflight::busy(Call::GetReal, self.time);
+        let _busy = self.recorder.busy(Call::GetReal, self.time);
         let (n, vr, v) = (vrs.len(), vrs.as_ptr(), values.as_mut_ptr());
         let (status, name) = match self.step {
             // SAFETY: both slices have vrs.len() elements.
@@ -336,7 +339,7 @@ impl Instance {
     /// Sets Integer (FMI 3.0: Int32) variables.
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<()> {
         assert_eq!(vrs.len(), values.len());
-        let _busy = inflight::busy(Call::SetInteger, self.time);
+        let _busy = self.recorder.busy(Call::SetInteger, self.time);
         let (n, vr, v) = (vrs.len(), vrs.as_ptr(), values.as_ptr());
         let status = match &self.loaded.api {
             // SAFETY: both slices have vrs.len() elements.
@@ -349,7 +352,7 @@ impl Instance {
 
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<()> {
         assert_eq!(vrs.len(), values.len());
-        let _busy = inflight::busy(Call::SetBoolean, self.time);
+        let _busy = self.recorder.busy(Call::SetBoolean, self.time);
         let n = vrs.len();
         let status = match &self.loaded.api {
             Api::Fmi2(f) => {
@@ -379,7 +382,7 @@ impl Instance {
                 self.set_real(slope_vrs, values)
             }
             StepCalls::Fmi2 { set_slopes, .. } => {
-                let _busy = inflight::busy(Call::SetRealInputDerivatives, self.time);
+                let _busy = self.recorder.busy(Call::SetRealInputDerivatives, self.time);
                 // SAFETY: all slices have vrs.len() elements.
                 let status =
                     unsafe { set_slopes(self.component, vrs.as_ptr(), vrs.len(), orders.as_ptr(), values.as_ptr()) };
@@ -394,7 +397,7 @@ impl Instance {
     #[inline(always)]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<()> {
         self.time = t;
-        let busy = inflight::busy(Call::DoStep, t);
+        let busy = self.recorder.busy(Call::DoStep, t);
         match self.step {
             StepCalls::Fmi2 { do_step, .. } => {
                 // SAFETY: valid instance.
@@ -438,11 +441,11 @@ impl Instance {
 impl Drop for Instance {
     fn drop(&mut self) {
         if self.initialized && !self.fatal {
-            let _busy = inflight::busy(Call::Terminate, self.time);
+            let _busy = self.recorder.busy(Call::Terminate, self.time);
             // the status no longer matters
             self.raw_terminate();
         }
-        let _busy = inflight::busy(Call::FreeInstance, self.time);
+        let _busy = self.recorder.busy(Call::FreeInstance, self.time);
         match &self.loaded.api {
             // SAFETY: the component came from the instantiate call and is freed exactly once.
             Api::Fmi2(f) => unsafe { (f.free_instance)(self.component) },
