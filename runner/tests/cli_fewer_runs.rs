@@ -41,6 +41,19 @@ fn hybrid_with_a_gain_per_band_reaches_the_tolerance_in_three_runs_and_resumes_e
     assert!(!manifest.contains("continuation") && !manifest.contains("band_limited_update"), "{manifest}");
     let report = read(&fast, "report.html");
     assert!(report.contains("adaptive gain in 6 bands"), "the report names the gain's policy");
+    // model.json keeps the identified q and, for the hybrid, the q its last step used: refitted
+    // to the identification's points and those of its 3 runs.
+    let model = |dir: &Path| -> serde_json::Value { serde_json::from_str(&read(dir, "model.json")).unwrap() };
+    assert!(model(&sysid).get("nonlinearity_refitted").is_none(), "sysid keeps the identified q");
+    let hybrid = model(&fast);
+    let refitted = &hybrid["nonlinearity_refitted"];
+    assert_eq!(refitted["runs"], 3, "{refitted}");
+    let coefficients = |v: &serde_json::Value| v[0]["coefficients"].as_array().unwrap().clone();
+    let (identified, last) = (coefficients(&hybrid["nonlinearity"]), coefficients(&refitted["polynomials"]));
+    assert_eq!((identified.len(), last.len()), (4, 4), "cubics: {identified:?} {last:?}");
+    assert_ne!(identified, last, "the refits moved q");
+    assert!(report.contains("q after its last refit") && report.contains("its first 3 run(s)"), "the report shows it");
+    assert!(!read(&sysid, "report.html").contains("after its last refit"));
 
     // A resume with another gain policy or update is another study.
     let cut = dir.path().join("cut");
@@ -48,12 +61,22 @@ fn hybrid_with_a_gain_per_band_reaches_the_tolerance_in_three_runs_and_resumes_e
     exits(iterate(&rig, &target, &cut, &[&all[..], &["--runs", "3"]].concat()), 5);
     let shown = cut.join("manifest.yaml").display().to_string();
     assert_fails(
-        &iterate(&rig, &target, &cut, &["--method", "hybrid", "--band-limited-update", "--tol", "0", "--runs", "6", "--resume"]),
+        &iterate(
+            &rig,
+            &target,
+            &cut,
+            &["--method", "hybrid", "--band-limited-update", "--tol", "0", "--runs", "6", "--resume"],
+        ),
         1,
         &[&format!("adaptive_gain differs: {shown} says")],
     );
     assert_fails(
-        &iterate(&rig, &target, &cut, &["--method", "hybrid", "--adaptive-gain", "--tol", "0", "--runs", "6", "--resume"]),
+        &iterate(
+            &rig,
+            &target,
+            &cut,
+            &["--method", "hybrid", "--adaptive-gain", "--tol", "0", "--runs", "6", "--resume"],
+        ),
         1,
         &["band_limited_update differs: ", "says true, this study is absent"],
     );
@@ -63,9 +86,12 @@ fn hybrid_with_a_gain_per_band_reaches_the_tolerance_in_three_runs_and_resumes_e
     exits(iterate(&rig, &target, &cut, &[&all[..], &["--runs", "6", "--resume"]].concat()), 5);
     assert_eq!(read(&cut, "convergence.csv"), read(&whole, "convergence.csv"));
     assert_eq!(read(&cut, "drive_006.csv"), read(&whole, "drive_006.csv"));
+    assert_eq!(read(&cut, "model.json"), read(&whole, "model.json"), "the resumed refits end at the same q");
+    assert_eq!(model(&whole)["nonlinearity_refitted"]["runs"], 6);
 
     // Two gain policies at once are refused before anything runs.
-    let out = iterate(&rig, &target, &dir.path().join("both"), &["--method", "sysid", "--line-search", "--adaptive-gain"]);
+    let out =
+        iterate(&rig, &target, &dir.path().join("both"), &["--method", "sysid", "--line-search", "--adaptive-gain"]);
     assert_fails(&out, 2, &["--line-search", "--adaptive-gain"]);
     let out = iterate(&rig, &target, &dir.path().join("zero"), &["--method", "sysid", "--continuation", "0"]);
     assert_fails(&out, 1, &["--continuation must be at least 1"]);

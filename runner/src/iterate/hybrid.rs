@@ -47,6 +47,9 @@ pub struct Hybrid {
     latest_inverse: Option<Channels>,
     /// Transient mode: the model applied to the record with a settling tail.
     tail: Option<SettlingTail>,
+    /// Runs observed, and how many of them the current q was fitted to (0: the identification's q).
+    observed: usize,
+    fitted_to: usize,
 }
 
 /// The model of a record from rest, which is not periodic: the circulant C̃ (a spectral
@@ -136,6 +139,8 @@ impl Hybrid {
             corrections: Vec::new(),
             latest_inverse: None,
             tail: None,
+            observed: 0,
+            fitted_to: 0,
         })
     }
 
@@ -228,6 +233,7 @@ impl Hybrid {
             && finite(&q)
         {
             self.q = q;
+            self.fitted_to = self.observed;
         }
         Ok(())
     }
@@ -280,6 +286,7 @@ impl Strategy for Hybrid {
         Ok(self.model_inverse(target))
     }
     fn observe(&mut self, drive: &[Vec<f64>], response: &[Vec<f64>]) -> Result<()> {
+        self.observed += 1;
         self.refit(drive, response)?;
         if self.runs.len() == SECANT_MEMORY + 1 {
             self.runs.remove(0);
@@ -300,6 +307,9 @@ impl Strategy for Hybrid {
             axpy(1.0, &m_e, &mut p);
         }
         Ok(p)
+    }
+    fn refitted_nonlinearity(&self) -> Option<(&ResponseNonlinearity, usize)> {
+        Some((&self.q, self.fitted_to))
     }
 }
 

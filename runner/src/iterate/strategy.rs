@@ -1,6 +1,7 @@
 //! The interface the engine drives: a Jacobian strategy on channel-major records of any number
 //! of channels. A single-channel rig is the 1 × 1 case of the same strategies.
 
+use super::mimo::ResponseNonlinearity;
 use crate::error::Result;
 
 /// Samples of several channels, channel-major: `channels[channel][sample]`.
@@ -21,6 +22,12 @@ pub trait Strategy {
     fn observe(&mut self, drive: &[Vec<f64>], response: &[Vec<f64>]) -> Result<()>;
     /// p = Bₙ⁻¹ e at the most recently observed run (`n_inputs` channels).
     fn direction(&mut self, error: &[Vec<f64>]) -> Result<Channels>;
+    /// The static nonlinearity the strategy's model holds now, when it refits it from the runs
+    /// (the hybrid method), with the number of runs it was fitted to; `None` when the strategy
+    /// keeps the identified one or has none.
+    fn refitted_nonlinearity(&self) -> Option<(&ResponseNonlinearity, usize)> {
+        None
+    }
 }
 
 /// One-channel FRF bins as the 1 × 1 matrices the strategies take.

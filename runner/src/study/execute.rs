@@ -10,7 +10,8 @@ use std::path::{Path, PathBuf};
 
 use super::duffing::DuffingLinear;
 use super::kept::{
-    FRF_SPECTRA, IDENT_RESPONSE, check_kept_ident, periodic_measurement, provenance, read_kept, write_kept,
+    FRF_SPECTRA, IDENT_RESPONSE, check_kept_ident, periodic_measurement, provenance, read_kept, rewrite_refitted_model,
+    write_kept,
 };
 use super::manifest::{Settings, StudyInputs, study_manifest};
 use super::mass::rig_mass;
@@ -204,6 +205,7 @@ fn study(
     let mut on_run = |r: &RunRecord| progress.run(r);
     let executor = Executor::new(system, run.target, built.strategy.as_mut(), config)?.with_progress(&mut on_run);
     let outcome = if run.resume { executor.resume() } else { executor.run() }?;
+    rewrite_refitted_model(run.out_dir, &rig, &built)?;
 
     let drv = run.out_dir.join(BEST_DRIVE_DRV);
     let best_drive = if outcome.improved() {

@@ -15,6 +15,7 @@ use super::setup::{BuiltStrategy, StudySetup};
 use crate::error::{Error, Result};
 use crate::frf::{FrfMatrix, FrfProvenance, SpectraChannel};
 use crate::fs_util::write_atomic;
+use crate::ident::Polynomial;
 use crate::iterate::Channels;
 use crate::record_io::{self, WriteOptions, channel_record};
 use crate::rig::{Rig, RigUnits};
@@ -188,6 +189,15 @@ pub fn write_kept(
     write_model(&dir.join(MODEL_JSON), rig, built)
 }
 
+/// Writes `model.json` again after the runs, when the strategy refitted its nonlinearity (the
+/// hybrid method): the file then also holds the q its last step used.
+pub fn rewrite_refitted_model(dir: &Path, rig: &Rig, built: &BuiltStrategy) -> Result<()> {
+    match built.strategy.refitted_nonlinearity() {
+        Some(_) => write_model(&dir.join(MODEL_JSON), rig, built),
+        None => Ok(()),
+    }
+}
+
 #[derive(Serialize)]
 struct ModelFile<'a> {
     /// What the fit is of: H1, or H1/S with the rig's hold S removed (sysid's continuous plant).
@@ -196,6 +206,16 @@ struct ModelFile<'a> {
     frf_fit: Vec<FitEntry<'a>>,
     /// Sysid's q_ij(y_j) = Σ cₖ y_jᵏ, ascending powers (none for transformed coordinates).
     nonlinearity: Vec<PolynomialEntry<'a>>,
+    /// The hybrid method's q after its last refit (to the identification's points and those of
+    /// its first `runs` runs): the model its last step used. Absent for the other methods.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    nonlinearity_refitted: Option<Refitted<'a>>,
+}
+
+#[derive(Serialize)]
+struct Refitted<'a> {
+    runs: usize,
+    polynomials: Vec<PolynomialEntry<'a>>,
 }
 
 #[derive(Serialize)]
@@ -214,11 +234,11 @@ struct PolynomialEntry<'a> {
     coefficients: &'a [f64],
 }
 
-fn write_model(path: &Path, rig: &Rig, built: &BuiltStrategy) -> Result<()> {
+fn write_model<'a>(path: &Path, rig: &'a Rig, built: &'a BuiltStrategy) -> Result<()> {
     let (drives, responses) = (&rig.config.drive, &rig.config.response);
     let held = built.identification.as_ref().is_some_and(|id| id.hold.is_some());
     let fit_of = if held { "H1/S, the rig's hold S removed" } else { "H1" };
-    let mut file = ModelFile { fit_of, frf_fit: Vec::new(), nonlinearity: Vec::new() };
+    let mut file = ModelFile { fit_of, frf_fit: Vec::new(), nonlinearity: Vec::new(), nonlinearity_refitted: None };
     if let Some(fit) = &built.fit {
         for (i, r) in responses.iter().enumerate() {
             for (j, d) in drives.iter().enumerate() {
@@ -233,18 +253,23 @@ fn write_model(path: &Path, rig: &Rig, built: &BuiltStrategy) -> Result<()> {
             }
         }
     }
-    if let Some(id) = &built.identification {
+    let entries = |polynomial: &dyn Fn(usize, usize) -> Option<&'a Polynomial>| {
+        let mut out = Vec::new();
         for (i, d) in drives.iter().enumerate() {
             for (j, r) in responses.iter().enumerate() {
-                if let Some(p) = id.polynomial(i, j) {
-                    file.nonlinearity.push(PolynomialEntry {
-                        drive: &d.name,
-                        response: &r.name,
-                        coefficients: &p.coefficients,
-                    });
+                if let Some(p) = polynomial(i, j) {
+                    out.push(PolynomialEntry { drive: &d.name, response: &r.name, coefficients: &p.coefficients });
                 }
             }
         }
+        out
+    };
+    if let Some(id) = &built.identification {
+        file.nonlinearity = entries(&|i, j| id.polynomial(i, j));
+    }
+    if let Some((q, runs)) = built.strategy.refitted_nonlinearity() {
+        let polynomials = entries(&|i, j| q.terms.get(i)?.get(j)?.as_ref());
+        file.nonlinearity_refitted = Some(Refitted { runs, polynomials });
     }
     let text = serde_json::to_string_pretty(&file).map_err(|e| Error::invalid(format!("{}: {e}", path.display())))?;
     write_atomic(path, text.as_bytes())

@@ -231,6 +231,15 @@ fn nonlinearity_section(report: &mut Report, dir: &Path, r: &StudyReport, ident:
         "coefficients of q_ij(y_j) = a0 + a1 y_j + a2 y_j² + a3 y_j³ + ... (paper Tables 1, 3)",
         coefficient_rows(q, &names(r.drives), &names(r.responses)),
     ));
+    if let Some((refitted, runs)) = r.built.strategy.refitted_nonlinearity().filter(|(_, runs)| *runs > 0) {
+        report.push(table(
+            &format!(
+                "the hybrid method's q after its last refit, to these points and those of its first {runs} run(s): \
+                 the model of its last step (model.json: nonlinearity_refitted)"
+            ),
+            coefficient_rows(refitted, &names(r.drives), &names(r.responses)),
+        ));
+    }
     let n = ident.residual.first().map_or(0, Vec::len);
     let w = ident.options.selection.weights(n)?;
     let single = q.n_inputs() == 1 && q.n_outputs() == 1;
