@@ -7,6 +7,7 @@
 #![allow(dead_code)]
 
 use std::ffi::{CStr, CString};
+use std::path::Path;
 use std::ptr::null;
 use std::sync::Mutex;
 
@@ -51,6 +52,27 @@ impl Importer3 {
         fs: f64,
         inputs: &[u32],
     ) -> Result<Importer3, Vec<(Fmi3Status, String, String)>> {
+        Importer3::try_new_in::<P>(token, event_mode_used, None, fs, inputs)
+    }
+
+    /// Instantiates with the plant's token and `resources` as the resource path (FMI 3.0 passes
+    /// a native path with a trailing separator, not a URI as FMI 2.0 does), or none.
+    pub fn with_resources<P: Plant>(
+        resources: Option<&Path>,
+        fs: f64,
+        inputs: &[u32],
+    ) -> Result<Importer3, Vec<(Fmi3Status, String, String)>> {
+        Importer3::try_new_in::<P>(&description::<P>().guid, false, resources, fs, inputs)
+    }
+
+    /// [`Importer3::try_new`] with an optional resource path.
+    pub fn try_new_in<P: Plant>(
+        token: &str,
+        event_mode_used: bool,
+        resources: Option<&Path>,
+        fs: f64,
+        inputs: &[u32],
+    ) -> Result<Importer3, Vec<(Fmi3Status, String, String)>> {
         let layout = description::<P>().layout3.expect("an FMI 3.0 description");
         let slope = |vr: u32| {
             let k = layout.real_inputs.iter().position(|&p| P::VARIABLES[p].vr == vr).expect("a real input");
@@ -60,11 +82,12 @@ impl Importer3 {
         let log: Box<Log> = Box::new(Mutex::new(Vec::new()));
         let name = CString::new("test3").unwrap();
         let token = CString::new(token).unwrap();
+        let resources = resources.map(|p| CString::new(format!("{}/", p.display())).unwrap());
         let c = unsafe {
             fmi3InstantiateCoSimulation(
                 name.as_ptr(),
                 token.as_ptr(),
-                null(),
+                resources.as_ref().map_or(null(), |r| r.as_ptr()),
                 FMI3_FALSE,
                 FMI3_FALSE,
                 event_mode_used as Fmi3Boolean,

@@ -1,0 +1,253 @@
+//! The two-actuator FMU through its exported FMI 3.0 functions (feature `export-fmi3`), called
+//! in-process as an importer would: the symbol list, both drives and both `der(drive_*)` slopes
+//! against the plant struct bit for bit, the state machine and its messages, FMU state,
+//! independent instances, and the symmetric beam's heave/pitch decoupling.
+
+use std::f64::consts::PI;
+use std::path::PathBuf;
+use std::process::Command;
+use std::ptr::null_mut;
+
+use two_actuator::__fmi3_exports as fmi3;
+#[path = "../../testkit/importer3.rs"]
+mod importer3;
+use fmi3::*;
+use fmu_export::Plant;
+use importer3::Importer3;
+use two_actuator::TwoActuator;
+
+const FS: f64 = 64.0;
+const DRIVES: [u32; 2] = [two_actuator::DRIVE_FRONT.vr, two_actuator::DRIVE_REAR.vr];
+const OUTPUTS: [u32; 4] =
+    [two_actuator::Y_FRONT.vr, two_actuator::Y_REAR.vr, two_actuator::HEAVE.vr, two_actuator::PITCH.vr];
+const NAMES: [&str; 4] = ["y_front", "y_rear", "heave", "pitch"];
+const MASS: u32 = two_actuator::MASS.vr;
+const B_REAR: u32 = two_actuator::B_REAR.vr;
+const K_REAR: u32 = two_actuator::K_REAR.vr;
+const KP_FRONT: u32 = two_actuator::KP_FRONT.vr;
+const KP_REAR: u32 = two_actuator::KP_REAR.vr;
+const C_REAR: u32 = two_actuator::C_REAR.vr;
+const P_REAR: u32 = two_actuator::P_REAR.vr;
+const SUBSTEPS: u32 = two_actuator::SUBSTEPS.vr;
+
+fn instance() -> Importer3 {
+    Importer3::of::<TwoActuator>(FS, &DRIVES)
+}
+
+/// A deterministic drive that moves the two actuators differently (the cubic springs engaged).
+fn x(i: usize) -> [f64; 2] {
+    let t = i as f64;
+    [0.1 * (0.7 * t).sin() + 0.03 * (0.13 * t).cos(), 0.08 * (0.29 * t).cos() - 0.02 * (1.1 * t).sin()]
+}
+
+/// The four outputs of the plant struct, as its `outputs` computes them.
+fn outputs_of(plant: &TwoActuator) -> [f64; 4] {
+    let (s, p) = (plant.state(), plant.parameters());
+    [s[0] + p.p_front * s[2], s[0] - p.p_rear * s[2], s[0], s[2]]
+}
+
+fn bits(r: &[Vec<f64>]) -> Vec<u64> {
+    r.iter().flatten().map(|v| v.to_bits()).collect()
+}
+
+#[test]
+fn exports_exactly_the_fmi3_functions() {
+    let lib = export_library();
+    let out = Command::new("nm").args(["-D", "--defined-only"]).arg(&lib).output().expect("nm runs");
+    assert!(out.status.success(), "nm failed on {}", lib.display());
+    let text = String::from_utf8_lossy(&out.stdout);
+    let mut syms: Vec<&str> = text.lines().filter_map(|l| l.split_whitespace().nth(2)).collect();
+    syms.sort();
+    let mut expected: Vec<&str> = CO_SIMULATION_FUNCTIONS
+        .iter()
+        .chain(&OTHER_INTERFACE_FUNCTIONS)
+        .copied()
+        .chain(["fmu_export_model_description"])
+        .collect();
+    expected.sort();
+    assert_eq!(expected.len(), 62 + 13 + 1);
+    assert_eq!(syms, expected, "exported symbols of {}", lib.display());
+    assert!(!syms.iter().any(|s| s.starts_with("fmi2")));
+}
+
+/// Both drives and both slopes reach the plant as FMI 2.0's fmi2SetRealInputDerivatives does:
+/// the four responses equal the plant struct's, advanced with the same linear drives, bit for bit.
+#[test]
+fn both_drives_and_slopes_give_the_plant_structs_responses_bit_for_bit() {
+    let mut fmu = instance();
+    fmu.init(&[]);
+    let mut plant = <TwoActuator as Plant>::new();
+    let mut peak = [0.0f64; 4];
+    for i in 0..400 {
+        let y = fmu.sample(&x(i), &x(i + 1), &OUTPUTS);
+        let expected = outputs_of(&plant);
+        for o in 0..4 {
+            assert_eq!(y[o].to_bits(), expected[o].to_bits(), "{} at sample {i}: {} vs {}", NAMES[o], y[o], expected[o]);
+            peak[o] = peak[o].max(y[o].abs());
+        }
+        let (x0, x1) = (x(i), x(i + 1));
+        plant.advance(x0, [(x1[0] - x0[0]) * FS, (x1[1] - x0[1]) * FS], 1.0 / FS);
+    }
+    // the comparison is not of two resting beams
+    assert!(peak.iter().all(|&p| p > 1e-3), "peaks {peak:?}");
+    // each slope reads back as the one set for its own drive
+    let slopes = fmu.slopes().to_vec();
+    assert_eq!(slopes.len(), 2);
+    assert_ne!(slopes[0], slopes[1]);
+    for k in 0..2 {
+        assert_eq!(fmu.get(slopes[k]), (x(400)[k] - x(399)[k]) * FS, "slope of drive {k}");
+    }
+}
+
+#[test]
+fn illegal_calls_give_an_error_naming_the_state_and_leave_the_instance_in_error() {
+    let mut fmu = instance();
+    let expect = |got: Fmi3Status, fmu: &Importer3, text: &str| {
+        assert_eq!(got, FMI3_ERROR, "{text}");
+        let log = fmu.take_log();
+        assert!(
+            log.iter().any(|(s, c, m)| *s == FMI3_ERROR && c == "logStatusError" && m.contains(text)),
+            "expected a logged error containing {text:?}, got {log:?}"
+        );
+    };
+    // a step before initialisation; the instance is then in Error and refuses the next step
+    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Instantiated");
+    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Error");
+    assert_eq!(unsafe { fmi3Reset(fmu.c) }, FMI3_OK);
+    // a fixed parameter in Step Mode; then neither steps nor inputs are accepted
+    fmu.init(&[]);
+    expect(fmu.set(MASS, 400.0), &fmu, "variable 'mass' (Parameter, Fixed) cannot be set in state StepMode");
+    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Error");
+    expect(fmu.set(DRIVES[1], 0.1), &fmu, "fmi3SetFloat64 is not allowed in state Error");
+    unsafe { fmi3Reset(fmu.c) };
+    // the Int32 substeps likewise, and an output
+    fmu.init(&[]);
+    let n = 4i32;
+    let s = unsafe { fmi3SetInt32(fmu.c, &SUBSTEPS, 1, &n, 1) };
+    expect(s, &fmu, "variable 'substeps' (Parameter, Fixed) cannot be set in state StepMode");
+    unsafe { fmi3Reset(fmu.c) };
+    fmu.init(&[]);
+    expect(fmu.set(OUTPUTS[3], 0.0), &fmu, "variable 'pitch'");
+    // terminated: no more steps
+    unsafe { fmi3Reset(fmu.c) };
+    fmu.init(&[]);
+    assert_eq!(unsafe { fmi3Terminate(fmu.c) }, FMI3_OK);
+    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Terminated");
+    // after all that, a reset instance computes the plant's trajectory again
+    assert_eq!(unsafe { fmi3Reset(fmu.c) }, FMI3_OK);
+    fmu.init(&[]);
+    let mut plant = <TwoActuator as Plant>::new();
+    for i in 0..50 {
+        let y = fmu.sample(&x(i), &x(i + 1), &OUTPUTS);
+        assert_eq!(bits(&[y]), bits(&[outputs_of(&plant).to_vec()]), "sample {i}");
+        let (x0, x1) = (x(i), x(i + 1));
+        plant.advance(x0, [(x1[0] - x0[0]) * FS, (x1[1] - x0[1]) * FS], 1.0 / FS);
+    }
+}
+
+#[test]
+fn fmu_state_restores_and_serialises_bit_for_bit() {
+    let mut fmu = instance();
+    fmu.init(&[]);
+    for i in 0..300 {
+        fmu.sample(&x(i), &x(i + 1), &OUTPUTS);
+    }
+    let mut state: Fmi3FmuState = null_mut();
+    assert_eq!(unsafe { fmi3GetFMUState(fmu.c, &mut state) }, FMI3_OK);
+    let t_snap = fmu.t;
+    let first: Vec<Vec<f64>> = (300..600).map(|i| fmu.sample(&x(i), &x(i + 1), &OUTPUTS)).collect();
+
+    assert_eq!(unsafe { fmi3SetFMUState(fmu.c, state) }, FMI3_OK);
+    fmu.t = t_snap;
+    let again: Vec<Vec<f64>> = (300..600).map(|i| fmu.sample(&x(i), &x(i + 1), &OUTPUTS)).collect();
+    assert_eq!(bits(&first), bits(&again));
+
+    // serialised, then restored into an instance initialised with other parameters
+    let mut size = 0usize;
+    assert_eq!(unsafe { fmi3SerializedFMUStateSize(fmu.c, state, &mut size) }, FMI3_OK);
+    let mut bytes = vec![0u8; size];
+    assert_eq!(unsafe { fmi3SerializeFMUState(fmu.c, state, bytes.as_mut_ptr(), size) }, FMI3_OK);
+    let mut other = instance();
+    other.init(&[(KP_FRONT, 0.0), (KP_REAR, 0.0)]);
+    let mut state2: Fmi3FmuState = null_mut();
+    assert_eq!(unsafe { fmi3DeserializeFMUState(other.c, bytes.as_ptr(), size, &mut state2) }, FMI3_OK);
+    assert_eq!(unsafe { fmi3SetFMUState(other.c, state2) }, FMI3_OK);
+    other.t = t_snap;
+    let moved: Vec<Vec<f64>> = (300..600).map(|i| other.sample(&x(i), &x(i + 1), &OUTPUTS)).collect();
+    assert_eq!(bits(&first), bits(&moved));
+
+    let mut state3: Fmi3FmuState = null_mut();
+    assert_eq!(unsafe { fmi3DeserializeFMUState(other.c, bytes.as_ptr(), size - 3, &mut state3) }, FMI3_ERROR);
+    assert!(other.take_log().iter().any(|(_, _, m)| m.contains("truncated")));
+    unsafe {
+        assert_eq!(fmi3FreeFMUState(fmu.c, &mut state), FMI3_OK);
+        assert_eq!(fmi3FreeFMUState(other.c, &mut state2), FMI3_OK);
+        assert!(state.is_null() && state2.is_null());
+    }
+}
+
+#[test]
+fn two_instances_do_not_interfere() {
+    let xa = |i: usize| [0.1 * (0.3 * i as f64).sin(), 0.0];
+    let xb = |i: usize| [0.05 * (0.05 * i as f64).cos(), -0.1 * (0.4 * i as f64).sin()];
+    let linear = [(KP_FRONT, 0.0), (KP_REAR, 0.0)];
+    let alone = |x: &dyn Fn(usize) -> [f64; 2], params: &[(u32, f64)]| {
+        let mut f = instance();
+        f.init(params);
+        (0..600).map(|i| f.sample(&x(i), &x(i + 1), &OUTPUTS)).collect::<Vec<_>>()
+    };
+    let (ra, rb) = (alone(&xa, &[]), alone(&xb, &linear));
+    let (mut a, mut b) = (instance(), instance());
+    a.init(&[]);
+    b.init(&linear);
+    let (mut ia, mut ib) = (Vec::new(), Vec::new());
+    for i in 0..600 {
+        ia.push(a.sample(&xa(i), &xa(i + 1), &OUTPUTS));
+        ib.push(b.sample(&xb(i), &xb(i + 1), &OUTPUTS));
+    }
+    assert_eq!(bits(&ia), bits(&ra));
+    assert_eq!(bits(&ib), bits(&rb));
+    assert_ne!(ia, ib);
+}
+
+#[test]
+fn symmetric_beam_decouples_into_heave_and_pitch() {
+    // a = b, equal corners: in-phase drives give pure heave, anti-phase drives pure pitch,
+    // with the nonlinear springs active (the symmetry holds for the full equations).
+    let (a, k_f, c_f, p_f) = (1.2, 40_000.0, 1000.0, 1.6);
+    let symmetric = [(B_REAR, a), (K_REAR, k_f), (KP_REAR, 20.0), (C_REAR, c_f), (P_REAR, p_f)];
+    let x = |i: usize| 0.1 * (2.0 * PI * 1.7 * i as f64 / FS).sin() + 0.05 * (2.0 * PI * 3.1 * i as f64 / FS).sin();
+    // (sign of the rear drive, output that must stay silent: pitch, heave)
+    for (sign, silent) in [(1.0, 3), (-1.0, 2)] {
+        let mut fmu = instance();
+        fmu.init(&symmetric);
+        let mut moving: f64 = 0.0;
+        for i in 0..1024 {
+            let out = fmu.sample(&[x(i), sign * x(i)], &[x(i + 1), sign * x(i + 1)], &OUTPUTS);
+            assert!(out[silent].abs() < 1e-15, "{} should stay zero, got {}", NAMES[silent], out[silent]);
+            moving = moving.max(out[5 - silent].abs());
+        }
+        assert!(moving > 0.05, "{} should move", NAMES[5 - silent]);
+    }
+    // the default (asymmetric) beam pitches under in-phase drives: the check above can fail
+    let mut fmu = instance();
+    fmu.init(&[]);
+    let pitch: f64 = (0..256).map(|i| fmu.sample(&[x(i), x(i)], &[x(i + 1), x(i + 1)], &OUTPUTS)[3].abs()).fold(0.0, f64::max);
+    assert!(pitch > 1e-3, "asymmetric beam pitch {pitch}");
+}
+
+/// The cdylib as `fmu-pack` builds it for FMI 3.0 (`--features export-fmi3`), in a target
+/// directory of its own (see duffing's `abi.rs` for why not the shared one).
+fn export_library() -> PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    let target = exe.ancestors().nth(3).expect("test binary lies in <target>/<profile>/deps").join("abi-export3");
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let status = Command::new(cargo)
+        .args(["build", "--release", "--lib", "-p", "two_actuator", "--features", "export-fmi3", "--target-dir"])
+        .arg(&target)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .status()
+        .expect("cargo runs");
+    assert!(status.success(), "cargo build of the export library into {} failed", target.display());
+    target.join("release").join("libtwo_actuator.so")
+}
