@@ -1,0 +1,272 @@
+//! The quarter-car FMU through its exported FMI 3.0 functions (feature `export-fmi3`), called
+//! in-process as an importer would: the symbol list, the road and its `der(road)` slope against
+//! the plant struct bit for bit, the state machine and its messages, FMU state, independent
+//! instances, the bump stop under a road step and the tyre's direct feedthrough.
+
+use std::path::PathBuf;
+use std::process::Command;
+use std::ptr::null_mut;
+
+use quarter_car::__fmi3_exports as fmi3;
+#[path = "../../testkit/importer3.rs"]
+mod importer3;
+use fmi3::*;
+use fmu_export::Plant;
+use importer3::Importer3;
+use quarter_car::QuarterCar;
+
+const FS: f64 = 64.0;
+const ROAD: u32 = quarter_car::ROAD.vr;
+const OUTPUTS: [u32; 5] = [
+    quarter_car::BODY_ACC.vr,
+    quarter_car::TRAVEL.vr,
+    quarter_car::BODY_DISP.vr,
+    quarter_car::WHEEL_DISP.vr,
+    quarter_car::WHEEL_ACC.vr,
+];
+const NAMES: [&str; 5] = ["body_acc", "travel", "body_disp", "wheel_disp", "wheel_acc"];
+const K_S: u32 = quarter_car::K_S.vr;
+const C_REBOUND: u32 = quarter_car::C_REBOUND.vr;
+const C_BUMP: u32 = quarter_car::C_BUMP.vr;
+const V_KNEE: u32 = quarter_car::V_KNEE.vr;
+const BUMP_GAP: u32 = quarter_car::BUMP_GAP.vr;
+const SUBSTEPS: u32 = quarter_car::SUBSTEPS.vr;
+// Defaults of the plant.
+const M_U: f64 = 40.0;
+const K_T: f64 = 200_000.0;
+
+fn instance() -> Importer3 {
+    Importer3::of::<QuarterCar>(FS, &[ROAD])
+}
+
+/// A deterministic rough road that works the damper knee and reaches the bump stop.
+fn x(i: usize) -> f64 {
+    let t = i as f64;
+    0.05 * (0.7 * t).sin() + 0.03 * (0.13 * t).cos() + 0.01 * (1.9 * t).sin()
+}
+
+/// The five outputs of the plant struct with the road at `road`, as its `outputs` computes them.
+fn outputs_of(car: &QuarterCar, road: f64) -> [f64; 5] {
+    let s = car.state();
+    let (a_s, a_u) = car.parameters().accelerations(&s, road);
+    [a_s, s[0] - s[2], s[0], s[2], a_u]
+}
+
+fn bits(r: &[Vec<f64>]) -> Vec<u64> {
+    r.iter().flatten().map(|v| v.to_bits()).collect()
+}
+
+#[test]
+fn exports_exactly_the_fmi3_functions() {
+    let lib = export_library();
+    let out = Command::new("nm").args(["-D", "--defined-only"]).arg(&lib).output().expect("nm runs");
+    assert!(out.status.success(), "nm failed on {}", lib.display());
+    let text = String::from_utf8_lossy(&out.stdout);
+    let mut syms: Vec<&str> = text.lines().filter_map(|l| l.split_whitespace().nth(2)).collect();
+    syms.sort();
+    let mut expected: Vec<&str> = CO_SIMULATION_FUNCTIONS
+        .iter()
+        .chain(&OTHER_INTERFACE_FUNCTIONS)
+        .copied()
+        .chain(["fmu_export_model_description"])
+        .collect();
+    expected.sort();
+    assert_eq!(expected.len(), 62 + 13 + 1);
+    assert_eq!(syms, expected, "exported symbols of {}", lib.display());
+    assert!(!syms.iter().any(|s| s.starts_with("fmi2")));
+}
+
+/// The road and its slope reach the plant as FMI 2.0's fmi2SetRealInputDerivatives does: the
+/// five responses equal the plant struct's, advanced with the same linear road, bit for bit.
+#[test]
+fn the_road_and_its_slope_give_the_plant_structs_responses_bit_for_bit() {
+    let mut fmu = instance();
+    fmu.init(&[]);
+    let mut car = <QuarterCar as Plant>::new();
+    let (mut compression, mut rate): (f64, f64) = (0.0, 0.0);
+    let mut prev = 0.0;
+    for i in 0..600 {
+        let y = fmu.sample(&[x(i)], &[x(i + 1)], &OUTPUTS);
+        let expected = outputs_of(&car, x(i));
+        for o in 0..5 {
+            assert_eq!(y[o].to_bits(), expected[o].to_bits(), "{} at sample {i}: {} vs {}", NAMES[o], y[o], expected[o]);
+        }
+        compression = compression.max(-y[1]);
+        rate = rate.max(((y[1] - prev) * FS).abs());
+        prev = y[1];
+        car.advance(x(i), (x(i + 1) - x(i)) * FS, 1.0 / FS);
+    }
+    // the nonlinear parts take part in the comparison: bump stop (gap 0.05 m) and knee (0.25 m/s)
+    assert!(compression > 0.05 && rate > 0.25, "compression {compression}, travel rate {rate}");
+    let slope = fmu.slopes()[0];
+    assert_eq!(fmu.get(slope), (x(600) - x(599)) * FS);
+}
+
+#[test]
+fn illegal_calls_give_an_error_naming_the_state_and_leave_the_instance_in_error() {
+    let mut fmu = instance();
+    let expect = |got: Fmi3Status, fmu: &Importer3, text: &str| {
+        assert_eq!(got, FMI3_ERROR, "{text}");
+        let log = fmu.take_log();
+        assert!(
+            log.iter().any(|(s, c, m)| *s == FMI3_ERROR && c == "logStatusError" && m.contains(text)),
+            "expected a logged error containing {text:?}, got {log:?}"
+        );
+    };
+    // a step before initialisation; the instance is then in Error and refuses the next step
+    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Instantiated");
+    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Error");
+    assert_eq!(unsafe { fmi3Reset(fmu.c) }, FMI3_OK);
+    // leaving initialisation mode before entering it
+    expect(unsafe { fmi3ExitInitializationMode(fmu.c) }, &fmu, "not allowed in state Instantiated");
+    unsafe { fmi3Reset(fmu.c) };
+    // a fixed parameter in Step Mode; then neither steps nor the road are accepted
+    fmu.init(&[]);
+    expect(fmu.set(K_S, 25_000.0), &fmu, "variable 'k_s' (Parameter, Fixed) cannot be set in state StepMode");
+    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Error");
+    expect(fmu.set(ROAD, 0.01), &fmu, "fmi3SetFloat64 is not allowed in state Error");
+    unsafe { fmi3Reset(fmu.c) };
+    fmu.init(&[]);
+    let n = 8i32;
+    let s = unsafe { fmi3SetInt32(fmu.c, &SUBSTEPS, 1, &n, 1) };
+    expect(s, &fmu, "variable 'substeps' (Parameter, Fixed) cannot be set in state StepMode");
+    unsafe { fmi3Reset(fmu.c) };
+    fmu.init(&[]);
+    expect(fmu.set(OUTPUTS[4], 0.0), &fmu, "variable 'wheel_acc'");
+    // an invalid parameter is refused when initialisation mode is left, with its name
+    unsafe { fmi3Reset(fmu.c) };
+    assert_eq!(fmu.try_init(&[(V_KNEE, 0.0)]), FMI3_ERROR);
+    assert!(fmu.take_log().iter().any(|(_, _, m)| m.contains("v_knee")));
+    // terminated: no more steps
+    unsafe { fmi3Reset(fmu.c) };
+    fmu.init(&[]);
+    assert_eq!(unsafe { fmi3Terminate(fmu.c) }, FMI3_OK);
+    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Terminated");
+    // after all that, a reset instance computes the plant's trajectory again
+    assert_eq!(unsafe { fmi3Reset(fmu.c) }, FMI3_OK);
+    fmu.init(&[]);
+    let mut car = <QuarterCar as Plant>::new();
+    for i in 0..50 {
+        let y = fmu.sample(&[x(i)], &[x(i + 1)], &OUTPUTS);
+        assert_eq!(bits(&[y]), bits(&[outputs_of(&car, x(i)).to_vec()]), "sample {i}");
+        car.advance(x(i), (x(i + 1) - x(i)) * FS, 1.0 / FS);
+    }
+}
+
+#[test]
+fn fmu_state_restores_and_serialises_bit_for_bit() {
+    let mut fmu = instance();
+    fmu.init(&[]);
+    for i in 0..300 {
+        fmu.sample(&[x(i)], &[x(i + 1)], &OUTPUTS);
+    }
+    let mut state: Fmi3FmuState = null_mut();
+    assert_eq!(unsafe { fmi3GetFMUState(fmu.c, &mut state) }, FMI3_OK);
+    let t_snap = fmu.t;
+    let first: Vec<Vec<f64>> = (300..600).map(|i| fmu.sample(&[x(i)], &[x(i + 1)], &OUTPUTS)).collect();
+
+    assert_eq!(unsafe { fmi3SetFMUState(fmu.c, state) }, FMI3_OK);
+    fmu.t = t_snap;
+    let again: Vec<Vec<f64>> = (300..600).map(|i| fmu.sample(&[x(i)], &[x(i + 1)], &OUTPUTS)).collect();
+    assert_eq!(bits(&first), bits(&again));
+
+    // serialised, then restored into an instance initialised with a linear damper
+    let mut size = 0usize;
+    assert_eq!(unsafe { fmi3SerializedFMUStateSize(fmu.c, state, &mut size) }, FMI3_OK);
+    let mut bytes = vec![0u8; size];
+    assert_eq!(unsafe { fmi3SerializeFMUState(fmu.c, state, bytes.as_mut_ptr(), size) }, FMI3_OK);
+    let mut other = instance();
+    other.init(&[(C_REBOUND, 1500.0), (C_BUMP, 1500.0), (V_KNEE, 1e9), (BUMP_GAP, 1e9)]);
+    let mut state2: Fmi3FmuState = null_mut();
+    assert_eq!(unsafe { fmi3DeserializeFMUState(other.c, bytes.as_ptr(), size, &mut state2) }, FMI3_OK);
+    assert_eq!(unsafe { fmi3SetFMUState(other.c, state2) }, FMI3_OK);
+    other.t = t_snap;
+    let moved: Vec<Vec<f64>> = (300..600).map(|i| other.sample(&[x(i)], &[x(i + 1)], &OUTPUTS)).collect();
+    assert_eq!(bits(&first), bits(&moved));
+
+    let mut state3: Fmi3FmuState = null_mut();
+    assert_eq!(unsafe { fmi3DeserializeFMUState(other.c, bytes.as_ptr(), size - 3, &mut state3) }, FMI3_ERROR);
+    assert!(other.take_log().iter().any(|(_, _, m)| m.contains("truncated")));
+    unsafe {
+        assert_eq!(fmi3FreeFMUState(fmu.c, &mut state), FMI3_OK);
+        assert_eq!(fmi3FreeFMUState(other.c, &mut state2), FMI3_OK);
+        assert!(state.is_null() && state2.is_null());
+    }
+}
+
+#[test]
+fn two_instances_do_not_interfere() {
+    let xa = |i: usize| 0.04 * (0.3 * i as f64).sin();
+    let xb = |i: usize| 0.08 * (0.05 * i as f64).cos();
+    let linear = [(C_REBOUND, 1500.0), (C_BUMP, 1500.0), (V_KNEE, 1e9), (BUMP_GAP, 1e9)];
+    let alone = |x: &dyn Fn(usize) -> f64, params: &[(u32, f64)]| {
+        let mut f = instance();
+        f.init(params);
+        (0..600).map(|i| f.sample(&[x(i)], &[x(i + 1)], &OUTPUTS)).collect::<Vec<_>>()
+    };
+    let (ra, rb) = (alone(&xa, &[]), alone(&xb, &linear));
+    let (mut a, mut b) = (instance(), instance());
+    a.init(&[]);
+    b.init(&linear);
+    let (mut ia, mut ib) = (Vec::new(), Vec::new());
+    for i in 0..600 {
+        ia.push(a.sample(&[xa(i)], &[xa(i + 1)], &OUTPUTS));
+        ib.push(b.sample(&[xb(i)], &[xb(i + 1)], &OUTPUTS));
+    }
+    assert_eq!(bits(&ia), bits(&ra));
+    assert_eq!(bits(&ib), bits(&rb));
+    assert_ne!(ia, ib);
+}
+
+#[test]
+fn a_road_step_hits_the_bump_stop_and_settles_on_the_offset() {
+    // As abi.rs checks through FMI 2.0: a 0.1 m road step from rest compresses the suspension
+    // into the bump stop; without gravity the only equilibrium is both masses on the offset.
+    let mut fmu = instance();
+    fmu.init(&[]);
+    let offset = [0.1];
+    let mut max_compression: f64 = 0.0;
+    let mut last = Vec::new();
+    for _ in 0..(60.0 * FS) as usize {
+        last = fmu.sample(&offset, &offset, &OUTPUTS);
+        max_compression = max_compression.max(-last[1]);
+    }
+    assert!(max_compression > 0.05, "the step should reach the bump stop (gap 0.05 m): {max_compression}");
+    assert!((last[2] - 0.1).abs() < 1e-9, "body settles at {}", last[2]);
+    assert!((last[3] - 0.1).abs() < 1e-9, "wheel settles at {}", last[3]);
+    assert!(last[1].abs() < 1e-9 && last[0].abs() < 1e-6 && last[4].abs() < 1e-6, "{last:?}");
+}
+
+#[test]
+fn the_wheel_acceleration_feeds_the_road_through_and_the_body_acceleration_does_not() {
+    // wheel_acc depends on road directly (the tyre force), body_acc on the state only: setting
+    // the road between steps moves wheel_acc by k_t Δr / m_u and leaves body_acc unchanged.
+    let mut fmu = instance();
+    fmu.init(&[]);
+    for i in 0..200 {
+        fmu.sample(&[x(i)], &[x(i + 1)], &OUTPUTS);
+    }
+    let before: Vec<f64> = OUTPUTS.iter().map(|&vr| fmu.get(vr)).collect();
+    assert_eq!(fmu.set(ROAD, 0.02), FMI3_OK);
+    let after: Vec<f64> = OUTPUTS.iter().map(|&vr| fmu.get(vr)).collect();
+    assert_eq!(before[0].to_bits(), after[0].to_bits());
+    assert_eq!(&before[1..4], &after[1..4]);
+    let expected = K_T * (0.02 - x(200)) / M_U;
+    assert!(((after[4] - before[4]) - expected).abs() < 1e-9 * expected.abs(), "{} vs {expected}", after[4] - before[4]);
+}
+
+/// The cdylib as `fmu-pack` builds it for FMI 3.0 (`--features export-fmi3`), in a target
+/// directory of its own (see duffing's `abi.rs` for why not the shared one).
+fn export_library() -> PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    let target = exe.ancestors().nth(3).expect("test binary lies in <target>/<profile>/deps").join("abi-export3");
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let status = Command::new(cargo)
+        .args(["build", "--release", "--lib", "-p", "quarter_car", "--features", "export-fmi3", "--target-dir"])
+        .arg(&target)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .status()
+        .expect("cargo runs");
+    assert!(status.success(), "cargo build of the export library into {} failed", target.display());
+    target.join("release").join("libquarter_car.so")
+}
