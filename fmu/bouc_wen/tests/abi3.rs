@@ -86,7 +86,14 @@ fn the_slope_input_gives_the_plant_structs_responses_bit_for_bit() {
         let y = fmu.sample(&[x(i)], &[x(i + 1)], &OUTPUTS);
         let expected = outputs_of(&rig, x(i));
         for o in 0..5 {
-            assert_eq!(y[o].to_bits(), expected[o].to_bits(), "{} at sample {i}: {} vs {}", NAMES[o], y[o], expected[o]);
+            assert_eq!(
+                y[o].to_bits(),
+                expected[o].to_bits(),
+                "{} at sample {i}: {} vs {}",
+                NAMES[o],
+                y[o],
+                expected[o]
+            );
         }
         z_peak = z_peak.max(y[3].abs());
         rig.advance(x(i), (x(i + 1) - x(i)) * FS, 1.0 / FS);

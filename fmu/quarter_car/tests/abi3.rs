@@ -89,7 +89,14 @@ fn the_road_and_its_slope_give_the_plant_structs_responses_bit_for_bit() {
         let y = fmu.sample(&[x(i)], &[x(i + 1)], &OUTPUTS);
         let expected = outputs_of(&car, x(i));
         for o in 0..5 {
-            assert_eq!(y[o].to_bits(), expected[o].to_bits(), "{} at sample {i}: {} vs {}", NAMES[o], y[o], expected[o]);
+            assert_eq!(
+                y[o].to_bits(),
+                expected[o].to_bits(),
+                "{} at sample {i}: {} vs {}",
+                NAMES[o],
+                y[o],
+                expected[o]
+            );
         }
         compression = compression.max(-y[1]);
         rate = rate.max(((y[1] - prev) * FS).abs());
@@ -252,7 +259,11 @@ fn the_wheel_acceleration_feeds_the_road_through_and_the_body_acceleration_does_
     assert_eq!(before[0].to_bits(), after[0].to_bits());
     assert_eq!(&before[1..4], &after[1..4]);
     let expected = K_T * (0.02 - x(200)) / M_U;
-    assert!(((after[4] - before[4]) - expected).abs() < 1e-9 * expected.abs(), "{} vs {expected}", after[4] - before[4]);
+    assert!(
+        ((after[4] - before[4]) - expected).abs() < 1e-9 * expected.abs(),
+        "{} vs {expected}",
+        after[4] - before[4]
+    );
 }
 
 /// The cdylib as `fmu-pack` builds it for FMI 3.0 (`--features export-fmi3`), in a target

@@ -121,7 +121,14 @@ fn the_shipped_law_and_the_slope_input_give_the_plant_structs_responses_bit_for_
         let y = fmu.sample(&[x(i)], &[x(i + 1)], &OUTPUTS);
         let expected = outputs_of(&rig, &mut law, x(i));
         for o in 0..3 {
-            assert_eq!(y[o].to_bits(), expected[o].to_bits(), "{} at sample {i}: {} vs {}", NAMES[o], y[o], expected[o]);
+            assert_eq!(
+                y[o].to_bits(),
+                expected[o].to_bits(),
+                "{} at sample {i}: {} vs {}",
+                NAMES[o],
+                y[o],
+                expected[o]
+            );
         }
         peak = peak.max(y[0].abs());
         rig.advance(x(i), (x(i + 1) - x(i)) * FS, 1.0 / FS).unwrap();

@@ -82,7 +82,14 @@ fn both_drives_and_slopes_give_the_plant_structs_responses_bit_for_bit() {
         let y = fmu.sample(&x(i), &x(i + 1), &OUTPUTS);
         let expected = outputs_of(&plant);
         for o in 0..4 {
-            assert_eq!(y[o].to_bits(), expected[o].to_bits(), "{} at sample {i}: {} vs {}", NAMES[o], y[o], expected[o]);
+            assert_eq!(
+                y[o].to_bits(),
+                expected[o].to_bits(),
+                "{} at sample {i}: {} vs {}",
+                NAMES[o],
+                y[o],
+                expected[o]
+            );
             peak[o] = peak[o].max(y[o].abs());
         }
         let (x0, x1) = (x(i), x(i + 1));
@@ -232,7 +239,8 @@ fn symmetric_beam_decouples_into_heave_and_pitch() {
     // the default (asymmetric) beam pitches under in-phase drives: the check above can fail
     let mut fmu = instance();
     fmu.init(&[]);
-    let pitch: f64 = (0..256).map(|i| fmu.sample(&[x(i), x(i)], &[x(i + 1), x(i + 1)], &OUTPUTS)[3].abs()).fold(0.0, f64::max);
+    let pitch: f64 =
+        (0..256).map(|i| fmu.sample(&[x(i), x(i)], &[x(i + 1), x(i + 1)], &OUTPUTS)[3].abs()).fold(0.0, f64::max);
     assert!(pitch > 1e-3, "asymmetric beam pitch {pitch}");
 }
 
