@@ -101,8 +101,8 @@ fn both_drives_and_slopes_give_the_plant_structs_responses_bit_for_bit() {
     let slopes = fmu.slopes().to_vec();
     assert_eq!(slopes.len(), 2);
     assert_ne!(slopes[0], slopes[1]);
-    for k in 0..2 {
-        assert_eq!(fmu.get(slopes[k]), (x(400)[k] - x(399)[k]) * FS, "slope of drive {k}");
+    for (k, &slope) in slopes.iter().enumerate() {
+        assert_eq!(fmu.get(slope), (x(400)[k] - x(399)[k]) * FS, "slope of drive {k}");
     }
 }
 
