@@ -7,7 +7,8 @@
 #![allow(dead_code)]
 
 use std::ffi::{CStr, CString};
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::process::Command;
 use std::ptr::null;
 use std::sync::Mutex;
 
@@ -18,8 +19,15 @@ use super::fmi3::*;
 /// What the FMU logged: (status, category, message).
 pub type Log = Mutex<Vec<(Fmi3Status, String, String)>>;
 
-unsafe extern "C" fn log_message(env: Fmi3InstanceEnvironment, status: Fmi3Status, category: Fmi3String, message: Fmi3String) {
-    let text = |p: Fmi3String| if p.is_null() { String::new() } else { unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned() };
+unsafe extern "C" fn log_message(
+    env: Fmi3InstanceEnvironment,
+    status: Fmi3Status,
+    category: Fmi3String,
+    message: Fmi3String,
+) {
+    let text = |p: Fmi3String| {
+        if p.is_null() { String::new() } else { unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned() }
+    };
     let log = unsafe { &*(env as *const Log) };
     log.lock().unwrap().push((status, text(category), text(message)));
 }
@@ -180,4 +188,85 @@ impl Drop for Importer3 {
     fn drop(&mut self) {
         unsafe { fmi3FreeInstance(self.c) }
     }
+}
+
+/// Builds plant `package`'s FMI 3.0 shared library (feature `export-fmi3`) into a target
+/// directory of its own beside the test binary's, and returns its path: `nm` must see the
+/// library an importer loads, not the test binary that links the functions in.
+pub fn export_library(package: &str, manifest_dir: &str) -> PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    let target = exe.ancestors().nth(3).expect("test binary lies in <target>/<profile>/deps").join("abi-export3");
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let status = Command::new(cargo)
+        .args(["build", "--release", "--lib", "-p", package, "--features", "export-fmi3", "--target-dir"])
+        .arg(&target)
+        .current_dir(manifest_dir)
+        .status()
+        .expect("cargo runs");
+    assert!(status.success(), "cargo build of the export library into {} failed", target.display());
+    target.join("release").join(format!("lib{package}.so"))
+}
+
+/// Asserts that `lib` exports every function of fmi3Functions.h (62 of co-simulation and the
+/// common API, 13 of the other interfaces), `fmu_export_model_description`, and nothing else.
+pub fn assert_exports_exactly_the_fmi3_functions(lib: &Path) {
+    let out = Command::new("nm").args(["-D", "--defined-only"]).arg(lib).output().expect("nm runs");
+    assert!(out.status.success(), "nm failed on {}", lib.display());
+    let text = String::from_utf8_lossy(&out.stdout);
+    let mut syms: Vec<&str> = text.lines().filter_map(|l| l.split_whitespace().nth(2)).collect();
+    syms.sort();
+    let mut expected: Vec<&str> = CO_SIMULATION_FUNCTIONS
+        .iter()
+        .chain(&OTHER_INTERFACE_FUNCTIONS)
+        .copied()
+        .chain(["fmu_export_model_description"])
+        .collect();
+    expected.sort();
+    assert_eq!(expected.len(), 62 + 13 + 1);
+    assert_eq!(syms, expected, "exported symbols of {}", lib.display());
+    assert!(!syms.iter().any(|s| s.starts_with("fmi2")));
+}
+
+/// FMU state through the FMI 3.0 calls, on `fmu` initialised and stepped to sample `from`: the
+/// next `len` samples of drive `x` from the saved state, from that state set back, and from it
+/// serialised into `other` (initialised, perhaps with other parameters) are the same bit for bit;
+/// a truncated buffer is refused with a message. Returns the samples after the saved state.
+pub fn assert_fmu_state_round_trips(
+    fmu: &mut Importer3,
+    other: &mut Importer3,
+    x: impl Fn(usize) -> Vec<f64>,
+    outputs: &[u32],
+    (from, len): (usize, usize),
+) -> Vec<Vec<f64>> {
+    let bits = |r: &[Vec<f64>]| -> Vec<u64> { r.iter().flatten().map(|v| v.to_bits()).collect() };
+    let run = |f: &mut Importer3| -> Vec<Vec<f64>> {
+        (from..from + len).map(|i| f.sample(&x(i), &x(i + 1), outputs)).collect()
+    };
+    let mut state: Fmi3FmuState = std::ptr::null_mut();
+    assert_eq!(unsafe { fmi3GetFMUState(fmu.c, &mut state) }, FMI3_OK);
+    let t_snap = fmu.t;
+    let first = run(fmu);
+    assert_eq!(unsafe { fmi3SetFMUState(fmu.c, state) }, FMI3_OK);
+    fmu.t = t_snap;
+    assert_eq!(bits(&first), bits(&run(fmu)), "set back");
+
+    let mut size = 0usize;
+    assert_eq!(unsafe { fmi3SerializedFMUStateSize(fmu.c, state, &mut size) }, FMI3_OK);
+    let mut bytes = vec![0u8; size];
+    assert_eq!(unsafe { fmi3SerializeFMUState(fmu.c, state, bytes.as_mut_ptr(), size) }, FMI3_OK);
+    let mut state2: Fmi3FmuState = std::ptr::null_mut();
+    assert_eq!(unsafe { fmi3DeserializeFMUState(other.c, bytes.as_ptr(), size, &mut state2) }, FMI3_OK);
+    assert_eq!(unsafe { fmi3SetFMUState(other.c, state2) }, FMI3_OK);
+    other.t = t_snap;
+    assert_eq!(bits(&first), bits(&run(other)), "serialised into another instance");
+
+    let mut state3: Fmi3FmuState = std::ptr::null_mut();
+    assert_eq!(unsafe { fmi3DeserializeFMUState(other.c, bytes.as_ptr(), size - 3, &mut state3) }, FMI3_ERROR);
+    assert!(other.take_log().iter().any(|(_, _, m)| m.contains("truncated")));
+    unsafe {
+        assert_eq!(fmi3FreeFMUState(fmu.c, &mut state), FMI3_OK);
+        assert_eq!(fmi3FreeFMUState(other.c, &mut state2), FMI3_OK);
+        assert!(state.is_null() && state2.is_null());
+    }
+    first
 }

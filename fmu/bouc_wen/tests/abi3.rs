@@ -4,9 +4,6 @@
 //! variable included), independent instances, and the hysteresis loop's energy balance and area.
 
 use std::f64::consts::PI;
-use std::path::PathBuf;
-use std::process::Command;
-use std::ptr::null_mut;
 
 use bouc_wen::__fmi3_exports as fmi3;
 #[path = "../../testkit/importer3.rs"]
@@ -14,7 +11,7 @@ mod importer3;
 use bouc_wen::BoucWen;
 use fmi3::*;
 use fmu_export::Plant;
-use importer3::Importer3;
+use importer3::{Importer3, assert_exports_exactly_the_fmi3_functions, assert_fmu_state_round_trips, export_library};
 
 const FS: f64 = 64.0;
 const DRIVE: u32 = bouc_wen::DRIVE.vr;
@@ -56,22 +53,7 @@ fn bits(r: &[Vec<f64>]) -> Vec<u64> {
 
 #[test]
 fn exports_exactly_the_fmi3_functions() {
-    let lib = export_library();
-    let out = Command::new("nm").args(["-D", "--defined-only"]).arg(&lib).output().expect("nm runs");
-    assert!(out.status.success(), "nm failed on {}", lib.display());
-    let text = String::from_utf8_lossy(&out.stdout);
-    let mut syms: Vec<&str> = text.lines().filter_map(|l| l.split_whitespace().nth(2)).collect();
-    syms.sort();
-    let mut expected: Vec<&str> = CO_SIMULATION_FUNCTIONS
-        .iter()
-        .chain(&OTHER_INTERFACE_FUNCTIONS)
-        .copied()
-        .chain(["fmu_export_model_description"])
-        .collect();
-    expected.sort();
-    assert_eq!(expected.len(), 62 + 13 + 1);
-    assert_eq!(syms, expected, "exported symbols of {}", lib.display());
-    assert!(!syms.iter().any(|s| s.starts_with("fmi2")));
+    assert_exports_exactly_the_fmi3_functions(&export_library("bouc_wen", env!("CARGO_MANIFEST_DIR")));
 }
 
 /// The drive and its slope reach the plant as FMI 2.0's fmi2SetRealInputDerivatives does: the
@@ -159,40 +141,12 @@ fn fmu_state_restores_and_serialises_bit_for_bit() {
     for i in 0..500 {
         fmu.sample(&[x(i)], &[x(i + 1)], &OUTPUTS);
     }
-    let mut state: Fmi3FmuState = null_mut();
-    assert_eq!(unsafe { fmi3GetFMUState(fmu.c, &mut state) }, FMI3_OK);
-    let t_snap = fmu.t;
-    let first: Vec<Vec<f64>> = (500..1000).map(|i| fmu.sample(&[x(i)], &[x(i + 1)], &OUTPUTS)).collect();
-    // the hysteretic state matters: the run after the snapshot is not what a fresh start gives
-    assert!(first.iter().any(|o| o[3].abs() > 0.5));
-
-    assert_eq!(unsafe { fmi3SetFMUState(fmu.c, state) }, FMI3_OK);
-    fmu.t = t_snap;
-    let again: Vec<Vec<f64>> = (500..1000).map(|i| fmu.sample(&[x(i)], &[x(i + 1)], &OUTPUTS)).collect();
-    assert_eq!(bits(&first), bits(&again));
-
     // serialised, then restored into an instance initialised as a linear rig (β = γ = 0)
-    let mut size = 0usize;
-    assert_eq!(unsafe { fmi3SerializedFMUStateSize(fmu.c, state, &mut size) }, FMI3_OK);
-    let mut bytes = vec![0u8; size];
-    assert_eq!(unsafe { fmi3SerializeFMUState(fmu.c, state, bytes.as_mut_ptr(), size) }, FMI3_OK);
     let mut other = instance(FS);
     other.init(&[(BETA, 0.0), (GAMMA, 0.0)]);
-    let mut state2: Fmi3FmuState = null_mut();
-    assert_eq!(unsafe { fmi3DeserializeFMUState(other.c, bytes.as_ptr(), size, &mut state2) }, FMI3_OK);
-    assert_eq!(unsafe { fmi3SetFMUState(other.c, state2) }, FMI3_OK);
-    other.t = t_snap;
-    let moved: Vec<Vec<f64>> = (500..1000).map(|i| other.sample(&[x(i)], &[x(i + 1)], &OUTPUTS)).collect();
-    assert_eq!(bits(&first), bits(&moved));
-
-    let mut state3: Fmi3FmuState = null_mut();
-    assert_eq!(unsafe { fmi3DeserializeFMUState(other.c, bytes.as_ptr(), size - 3, &mut state3) }, FMI3_ERROR);
-    assert!(other.take_log().iter().any(|(_, _, m)| m.contains("truncated")));
-    unsafe {
-        assert_eq!(fmi3FreeFMUState(fmu.c, &mut state), FMI3_OK);
-        assert_eq!(fmi3FreeFMUState(other.c, &mut state2), FMI3_OK);
-        assert!(state.is_null() && state2.is_null());
-    }
+    let first = assert_fmu_state_round_trips(&mut fmu, &mut other, |i| vec![x(i)], &OUTPUTS, (500, 500));
+    // the hysteretic state matters: the run after the snapshot is not what a fresh start gives
+    assert!(first.iter().any(|o| o[3].abs() > 0.5));
 }
 
 #[test]
@@ -293,20 +247,4 @@ fn hysteretic_variable_stays_below_its_ultimate_value() {
     fmu.sample(&[0.5], &[0.5], &OUTPUTS);
     let (y, force) = (fmu.get(OUTPUTS[0]), fmu.get(OUTPUTS[4]));
     assert_eq!(force, k() * (1.0 * y + 0.0 * fmu.get(OUTPUTS[3])));
-}
-
-/// The cdylib as `fmu-pack` builds it for FMI 3.0 (`--features export-fmi3`), in a target
-/// directory of its own (see duffing's `abi.rs` for why not the shared one).
-fn export_library() -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    let target = exe.ancestors().nth(3).expect("test binary lies in <target>/<profile>/deps").join("abi-export3");
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let status = Command::new(cargo)
-        .args(["build", "--release", "--lib", "-p", "bouc_wen", "--features", "export-fmi3", "--target-dir"])
-        .arg(&target)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .status()
-        .expect("cargo runs");
-    assert!(status.success(), "cargo build of the export library into {} failed", target.display());
-    target.join("release").join("libbouc_wen.so")
 }

@@ -2,8 +2,6 @@
 //! in-process as an importer would: the symbol list, the state machine and its messages, FMU
 //! state, independent instances, and the first-order hold through `der(drive)`.
 
-use std::path::PathBuf;
-use std::process::Command;
 use std::ptr::null_mut;
 
 use duffing::__fmi3_exports as fmi3;
@@ -11,7 +9,9 @@ use duffing::__fmi3_exports as fmi3;
 mod importer3;
 use fmi3::*;
 use fmu_export::Plant;
-use importer3::{Importer3, description};
+use importer3::{
+    Importer3, assert_exports_exactly_the_fmi3_functions, assert_fmu_state_round_trips, description, export_library,
+};
 
 const FS: f64 = 64.0;
 const Y: u32 = 20;
@@ -29,23 +29,7 @@ fn x(i: usize) -> f64 {
 
 #[test]
 fn exports_exactly_the_fmi3_functions() {
-    let lib = export_library();
-    let out = Command::new("nm").args(["-D", "--defined-only"]).arg(&lib).output().expect("nm runs");
-    assert!(out.status.success(), "nm failed on {}", lib.display());
-    let text = String::from_utf8_lossy(&out.stdout);
-    let mut syms: Vec<&str> = text.lines().filter_map(|l| l.split_whitespace().nth(2)).collect();
-    syms.sort();
-    let mut expected: Vec<&str> = CO_SIMULATION_FUNCTIONS
-        .iter()
-        .chain(&OTHER_INTERFACE_FUNCTIONS)
-        .copied()
-        .chain(["fmu_export_model_description"])
-        .collect();
-    expected.sort();
-    // every function of fmi3Functions.h: 62 of co-simulation and the common API, 13 of the others
-    assert_eq!(expected.len(), 62 + 13 + 1);
-    assert_eq!(syms, expected, "exported symbols of {}", lib.display());
-    assert!(!syms.iter().any(|s| s.starts_with("fmi2")));
+    assert_exports_exactly_the_fmi3_functions(&export_library("duffing", env!("CARGO_MANIFEST_DIR")));
 }
 
 /// The drive and its slope reach the plant as FMI 2.0's fmi2SetRealInputDerivatives does: the
@@ -157,36 +141,8 @@ fn fmu_state_restores_and_serialises_bit_for_bit() {
     for i in 0..500 {
         fmu.sample1(x(i), x(i + 1), Y);
     }
-    let mut state: Fmi3FmuState = null_mut();
-    assert_eq!(unsafe { fmi3GetFMUState(fmu.c, &mut state) }, FMI3_OK);
-    let t_snap = fmu.t;
-    let first: Vec<f64> = (500..1000).map(|i| fmu.sample1(x(i), x(i + 1), Y)).collect();
-
-    assert_eq!(unsafe { fmi3SetFMUState(fmu.c, state) }, FMI3_OK);
-    fmu.t = t_snap;
-    let again: Vec<f64> = (500..1000).map(|i| fmu.sample1(x(i), x(i + 1), Y)).collect();
-    assert!(first.iter().zip(&again).all(|(a, b)| a.to_bits() == b.to_bits()));
-
-    let mut size = 0usize;
-    assert_eq!(unsafe { fmi3SerializedFMUStateSize(fmu.c, state, &mut size) }, FMI3_OK);
-    let mut bytes = vec![0u8; size];
-    assert_eq!(unsafe { fmi3SerializeFMUState(fmu.c, state, bytes.as_mut_ptr(), size) }, FMI3_OK);
-    let mut other = instance();
-    let mut state2: Fmi3FmuState = null_mut();
-    assert_eq!(unsafe { fmi3DeserializeFMUState(other.c, bytes.as_ptr(), size, &mut state2) }, FMI3_OK);
-    assert_eq!(unsafe { fmi3SetFMUState(other.c, state2) }, FMI3_OK);
-    other.t = t_snap;
-    let moved: Vec<f64> = (500..1000).map(|i| other.sample1(x(i), x(i + 1), Y)).collect();
-    assert!(first.iter().zip(&moved).all(|(a, b)| a.to_bits() == b.to_bits()));
-
-    let mut state3: Fmi3FmuState = null_mut();
-    assert_eq!(unsafe { fmi3DeserializeFMUState(other.c, bytes.as_ptr(), size - 3, &mut state3) }, FMI3_ERROR);
-    assert!(other.take_log().iter().any(|(_, _, m)| m.contains("truncated")));
-    unsafe {
-        assert_eq!(fmi3FreeFMUState(fmu.c, &mut state), FMI3_OK);
-        assert!(state.is_null());
-        assert_eq!(fmi3FreeFMUState(other.c, &mut state2), FMI3_OK);
-    }
+    // restored into a fresh instance, not even initialised: the state carries everything
+    assert_fmu_state_round_trips(&mut fmu, &mut instance(), |i| vec![x(i)], &[Y], (500, 500));
 }
 
 #[test]
@@ -225,20 +181,4 @@ fn the_description_is_the_exported_one() {
     assert!(d.xml.contains(r#"<Output valueReference="22" dependencies="10"/>"#));
     assert!(d.xml.contains(r#"<InitialUnknown valueReference="20"/>"#));
     assert_eq!(unsafe { std::ffi::CStr::from_ptr(fmi3GetVersion()) }.to_str(), Ok("3.0"));
-}
-
-/// The cdylib as `fmu-pack` builds it for FMI 3.0 (`--features export-fmi3`), in a target
-/// directory of its own (see `abi.rs` for why not the shared one).
-fn export_library() -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    let target = exe.ancestors().nth(3).expect("test binary lies in <target>/<profile>/deps").join("abi-export3");
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let status = Command::new(cargo)
-        .args(["build", "--release", "--lib", "-p", "duffing", "--features", "export-fmi3", "--target-dir"])
-        .arg(&target)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .status()
-        .expect("cargo runs");
-    assert!(status.success(), "cargo build of the export library into {} failed", target.display());
-    target.join("release").join("libduffing.so")
 }

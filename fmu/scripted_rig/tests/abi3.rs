@@ -6,8 +6,6 @@
 //! instances with different laws, and the static deflection of the scripted cubic.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
-use std::ptr::null_mut;
 
 use fmu_export::{Io, Plant};
 use scripted_rig::{Law, ScriptedRig};
@@ -16,7 +14,7 @@ use scripted_rig::__fmi3_exports as fmi3;
 #[path = "../../testkit/importer3.rs"]
 mod importer3;
 use fmi3::*;
-use importer3::Importer3;
+use importer3::{Importer3, assert_exports_exactly_the_fmi3_functions, assert_fmu_state_round_trips, export_library};
 
 const FS: f64 = 64.0;
 const SUBSTEPS: u32 = scripted_rig::SUBSTEPS.vr;
@@ -90,22 +88,7 @@ fn bits(r: &[Vec<f64>]) -> Vec<u64> {
 
 #[test]
 fn exports_exactly_the_fmi3_functions() {
-    let lib = export_library();
-    let out = Command::new("nm").args(["-D", "--defined-only"]).arg(&lib).output().expect("nm runs");
-    assert!(out.status.success(), "nm failed on {}", lib.display());
-    let text = String::from_utf8_lossy(&out.stdout);
-    let mut syms: Vec<&str> = text.lines().filter_map(|l| l.split_whitespace().nth(2)).collect();
-    syms.sort();
-    let mut expected: Vec<&str> = CO_SIMULATION_FUNCTIONS
-        .iter()
-        .chain(&OTHER_INTERFACE_FUNCTIONS)
-        .copied()
-        .chain(["fmu_export_model_description"])
-        .collect();
-    expected.sort();
-    assert_eq!(expected.len(), 62 + 13 + 1);
-    assert_eq!(syms, expected, "exported symbols of {}", lib.display());
-    assert!(!syms.iter().any(|s| s.starts_with("fmi2")));
+    assert_exports_exactly_the_fmi3_functions(&export_library("scripted_rig", env!("CARGO_MANIFEST_DIR")));
 }
 
 /// The shipped law, loaded through the 3.0 resource path, and the drive with its slope give
@@ -239,39 +222,11 @@ fn fmu_state_restores_and_serialises_bit_for_bit() {
     for i in 0..300 {
         fmu.sample(&[x(i)], &[x(i + 1)], &OUTPUTS);
     }
-    let mut state: Fmi3FmuState = null_mut();
-    assert_eq!(unsafe { fmi3GetFMUState(fmu.c, &mut state) }, FMI3_OK);
-    let t_snap = fmu.t;
-    let first: Vec<Vec<f64>> = (300..600).map(|i| fmu.sample(&[x(i)], &[x(i + 1)], &OUTPUTS)).collect();
-
-    assert_eq!(unsafe { fmi3SetFMUState(fmu.c, state) }, FMI3_OK);
-    fmu.t = t_snap;
-    let again: Vec<Vec<f64>> = (300..600).map(|i| fmu.sample(&[x(i)], &[x(i + 1)], &OUTPUTS)).collect();
-    assert_eq!(bits(&first), bits(&again));
-
     // serialised, then restored into an instance with the linear law's parameters: the state
     // carries p1..p4 into its law
-    let mut size = 0usize;
-    assert_eq!(unsafe { fmi3SerializedFMUStateSize(fmu.c, state, &mut size) }, FMI3_OK);
-    let mut bytes = vec![0u8; size];
-    assert_eq!(unsafe { fmi3SerializeFMUState(fmu.c, state, bytes.as_mut_ptr(), size) }, FMI3_OK);
     let mut other = instance(&res);
     other.init(&[]);
-    let mut state2: Fmi3FmuState = null_mut();
-    assert_eq!(unsafe { fmi3DeserializeFMUState(other.c, bytes.as_ptr(), size, &mut state2) }, FMI3_OK);
-    assert_eq!(unsafe { fmi3SetFMUState(other.c, state2) }, FMI3_OK);
-    other.t = t_snap;
-    let moved: Vec<Vec<f64>> = (300..600).map(|i| other.sample(&[x(i)], &[x(i + 1)], &OUTPUTS)).collect();
-    assert_eq!(bits(&first), bits(&moved));
-
-    let mut state3: Fmi3FmuState = null_mut();
-    assert_eq!(unsafe { fmi3DeserializeFMUState(other.c, bytes.as_ptr(), size - 3, &mut state3) }, FMI3_ERROR);
-    assert!(other.take_log().iter().any(|(_, _, m)| m.contains("truncated")));
-    unsafe {
-        assert_eq!(fmi3FreeFMUState(fmu.c, &mut state), FMI3_OK);
-        assert_eq!(fmi3FreeFMUState(other.c, &mut state2), FMI3_OK);
-        assert!(state.is_null() && state2.is_null());
-    }
+    assert_fmu_state_round_trips(&mut fmu, &mut other, |i| vec![x(i)], &OUTPUTS, (300, 300));
 }
 
 #[test]
@@ -328,20 +283,4 @@ fn constant_drive_settles_at_the_static_deflection_of_the_script() {
     }
     // the linear rig would settle on the drive itself: the script made the difference
     assert!((static_root(1.5, p) - 1.5).abs() > 0.1);
-}
-
-/// The cdylib as `fmu-pack` builds it for FMI 3.0 (`--features export-fmi3`), in a target
-/// directory of its own (see duffing's `abi.rs` for why not the shared one).
-fn export_library() -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    let target = exe.ancestors().nth(3).expect("test binary lies in <target>/<profile>/deps").join("abi-export3");
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let status = Command::new(cargo)
-        .args(["build", "--release", "--lib", "-p", "scripted_rig", "--features", "export-fmi3", "--target-dir"])
-        .arg(&target)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .status()
-        .expect("cargo runs");
-    assert!(status.success(), "cargo build of the export library into {} failed", target.display());
-    target.join("release").join("libscripted_rig.so")
 }

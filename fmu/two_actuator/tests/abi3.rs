@@ -4,16 +4,13 @@
 //! independent instances, and the symmetric beam's heave/pitch decoupling.
 
 use std::f64::consts::PI;
-use std::path::PathBuf;
-use std::process::Command;
-use std::ptr::null_mut;
 
 use two_actuator::__fmi3_exports as fmi3;
 #[path = "../../testkit/importer3.rs"]
 mod importer3;
 use fmi3::*;
 use fmu_export::Plant;
-use importer3::Importer3;
+use importer3::{Importer3, assert_exports_exactly_the_fmi3_functions, assert_fmu_state_round_trips, export_library};
 use two_actuator::TwoActuator;
 
 const FS: f64 = 64.0;
@@ -52,22 +49,7 @@ fn bits(r: &[Vec<f64>]) -> Vec<u64> {
 
 #[test]
 fn exports_exactly_the_fmi3_functions() {
-    let lib = export_library();
-    let out = Command::new("nm").args(["-D", "--defined-only"]).arg(&lib).output().expect("nm runs");
-    assert!(out.status.success(), "nm failed on {}", lib.display());
-    let text = String::from_utf8_lossy(&out.stdout);
-    let mut syms: Vec<&str> = text.lines().filter_map(|l| l.split_whitespace().nth(2)).collect();
-    syms.sort();
-    let mut expected: Vec<&str> = CO_SIMULATION_FUNCTIONS
-        .iter()
-        .chain(&OTHER_INTERFACE_FUNCTIONS)
-        .copied()
-        .chain(["fmu_export_model_description"])
-        .collect();
-    expected.sort();
-    assert_eq!(expected.len(), 62 + 13 + 1);
-    assert_eq!(syms, expected, "exported symbols of {}", lib.display());
-    assert!(!syms.iter().any(|s| s.starts_with("fmi2")));
+    assert_exports_exactly_the_fmi3_functions(&export_library("two_actuator", env!("CARGO_MANIFEST_DIR")));
 }
 
 /// Both drives and both slopes reach the plant as FMI 2.0's fmi2SetRealInputDerivatives does:
@@ -159,38 +141,10 @@ fn fmu_state_restores_and_serialises_bit_for_bit() {
     for i in 0..300 {
         fmu.sample(&x(i), &x(i + 1), &OUTPUTS);
     }
-    let mut state: Fmi3FmuState = null_mut();
-    assert_eq!(unsafe { fmi3GetFMUState(fmu.c, &mut state) }, FMI3_OK);
-    let t_snap = fmu.t;
-    let first: Vec<Vec<f64>> = (300..600).map(|i| fmu.sample(&x(i), &x(i + 1), &OUTPUTS)).collect();
-
-    assert_eq!(unsafe { fmi3SetFMUState(fmu.c, state) }, FMI3_OK);
-    fmu.t = t_snap;
-    let again: Vec<Vec<f64>> = (300..600).map(|i| fmu.sample(&x(i), &x(i + 1), &OUTPUTS)).collect();
-    assert_eq!(bits(&first), bits(&again));
-
     // serialised, then restored into an instance initialised with other parameters
-    let mut size = 0usize;
-    assert_eq!(unsafe { fmi3SerializedFMUStateSize(fmu.c, state, &mut size) }, FMI3_OK);
-    let mut bytes = vec![0u8; size];
-    assert_eq!(unsafe { fmi3SerializeFMUState(fmu.c, state, bytes.as_mut_ptr(), size) }, FMI3_OK);
     let mut other = instance();
     other.init(&[(KP_FRONT, 0.0), (KP_REAR, 0.0)]);
-    let mut state2: Fmi3FmuState = null_mut();
-    assert_eq!(unsafe { fmi3DeserializeFMUState(other.c, bytes.as_ptr(), size, &mut state2) }, FMI3_OK);
-    assert_eq!(unsafe { fmi3SetFMUState(other.c, state2) }, FMI3_OK);
-    other.t = t_snap;
-    let moved: Vec<Vec<f64>> = (300..600).map(|i| other.sample(&x(i), &x(i + 1), &OUTPUTS)).collect();
-    assert_eq!(bits(&first), bits(&moved));
-
-    let mut state3: Fmi3FmuState = null_mut();
-    assert_eq!(unsafe { fmi3DeserializeFMUState(other.c, bytes.as_ptr(), size - 3, &mut state3) }, FMI3_ERROR);
-    assert!(other.take_log().iter().any(|(_, _, m)| m.contains("truncated")));
-    unsafe {
-        assert_eq!(fmi3FreeFMUState(fmu.c, &mut state), FMI3_OK);
-        assert_eq!(fmi3FreeFMUState(other.c, &mut state2), FMI3_OK);
-        assert!(state.is_null() && state2.is_null());
-    }
+    assert_fmu_state_round_trips(&mut fmu, &mut other, |i| x(i).to_vec(), &OUTPUTS, (300, 300));
 }
 
 #[test]
@@ -242,20 +196,4 @@ fn symmetric_beam_decouples_into_heave_and_pitch() {
     let pitch: f64 =
         (0..256).map(|i| fmu.sample(&[x(i), x(i)], &[x(i + 1), x(i + 1)], &OUTPUTS)[3].abs()).fold(0.0, f64::max);
     assert!(pitch > 1e-3, "asymmetric beam pitch {pitch}");
-}
-
-/// The cdylib as `fmu-pack` builds it for FMI 3.0 (`--features export-fmi3`), in a target
-/// directory of its own (see duffing's `abi.rs` for why not the shared one).
-fn export_library() -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    let target = exe.ancestors().nth(3).expect("test binary lies in <target>/<profile>/deps").join("abi-export3");
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let status = Command::new(cargo)
-        .args(["build", "--release", "--lib", "-p", "two_actuator", "--features", "export-fmi3", "--target-dir"])
-        .arg(&target)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .status()
-        .expect("cargo runs");
-    assert!(status.success(), "cargo build of the export library into {} failed", target.display());
-    target.join("release").join("libtwo_actuator.so")
 }
