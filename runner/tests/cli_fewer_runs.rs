@@ -96,3 +96,48 @@ fn hybrid_with_a_gain_per_band_reaches_the_tolerance_in_three_runs_and_resumes_e
     let out = iterate(&rig, &target, &dir.path().join("zero"), &["--method", "sysid", "--continuation", "0"]);
     assert_fails(&out, 1, &["--continuation must be at least 1"]);
 }
+
+/// Sysid on a record from rest with `--settling-tail`: its circulant model no longer wraps the
+/// record's end onto its start, so it converges where plain sysid levels off (seed 1 at run 9:
+/// 0.011% against 0.41%; 30 of 30 targets reach 0.5% against 6, README "Fewer runs").
+#[test]
+fn sysid_with_the_settling_tail_converges_on_a_record_from_rest() {
+    if !built("duffing") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let rig = models().join("duffing.yaml");
+    let target = dir.path().join("target.csv");
+    succeed(runner(&[&"target", &"--rig", &rig, &"--mode", &"transient", &"--seed", &"1", &"--out", &target]));
+    let transient = ["--method", "sysid", "--mode", "transient", "--tol", "0"];
+    let (plain, tail) = (dir.path().join("plain"), dir.path().join("tail"));
+    exits(iterate(&rig, &target, &plain, &transient), 5);
+    exits(iterate(&rig, &target, &tail, &[&transient[..], &["--settling-tail"]].concat()), 5);
+    let (a, b) = (convergence(&plain), convergence(&tail));
+    println!("sysid {a:?}\nsysid + settling tail {b:?}");
+    let (last_a, last_b) = (a[a.len() - 1], b[b.len() - 1]);
+    assert!(last_a > 0.2 && last_b < 0.05, "run 9: {last_a}% without the tail, {last_b}% with it");
+    // with the tail every run gains: no plateau (each error below 0.8 × the one before)
+    assert!(b.windows(2).skip(1).all(|w| w[1] < 0.8 * w[0]), "{b:?}");
+    assert!(read(&tail, "manifest.yaml").contains("settling_tail: true"));
+    assert!(
+        read(&tail, "report.html").contains("settling tail") && !read(&plain, "report.html").contains("settling tail")
+    );
+    assert!(!read(&plain, "manifest.yaml").contains("settling_tail"));
+    // a resume without it is another study, refused by the field's name
+    assert_fails(
+        &iterate(&rig, &target, &tail, &[&transient[..], &["--runs", "10", "--resume"]].concat()),
+        1,
+        &["settling_tail differs"],
+    );
+    // where it would change nothing, it is refused by name
+    for (options, why) in [
+        (&["--method", "sysid"][..], "--mode transient"),
+        (&["--method", "conventional", "--mode", "transient"][..], "this study is conventional"),
+        (&["--method", "hybrid", "--mode", "transient"][..], "hybrid method extends every record"),
+        (&["--method", "sysid", "--mode", "transient", "--sysid-rate-of", "y"][..], "--sysid-rate-of"),
+    ] {
+        let out = iterate(&rig, &target, &dir.path().join("refused"), &[options, &["--settling-tail"]].concat());
+        assert_fails(&out, 1, &["--settling-tail does not apply", why]);
+    }
+}

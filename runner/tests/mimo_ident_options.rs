@@ -65,6 +65,7 @@ fn setup(ident: IdentExcitation) -> StudySetup {
         ident,
         ident_repeats: 1,
         ident_frame_len: None,
+        settling_tail: false,
         selection: RecordSelection::Full,
         degree: runner::ident::DegreeChoice::Fixed(3),
         pseudo_inverse: PseudoInverse::default(),

@@ -133,6 +133,7 @@ fn mimo_report_renders_every_figure() {
         ident: IdentExcitation::Sine { amplitude: 0.042, frequency_hz: 1.4 },
         ident_repeats: 1,
         ident_frame_len: None,
+        settling_tail: false,
         selection: RecordSelection::Full,
         degree: runner::ident::DegreeChoice::Fixed(3),
         pseudo_inverse: PseudoInverse::default(),

@@ -13,5 +13,5 @@ grids:
   - rig: ../../models/duffing.yaml
     parameters: { kp: 0.4 }
     target: { seeds: { from: 1, count: 30 }, rms: 1.0 }
-    method: [sysid+transient, sysid+adaptive+transient, hybrid+transient, hybrid+adaptive+transient]
+    method: [sysid+transient, sysid+transient+settling-tail, sysid+adaptive+transient, hybrid+transient, hybrid+adaptive+transient]
     frf_seed: 1000

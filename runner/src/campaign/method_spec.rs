@@ -5,7 +5,9 @@
 //! - `adaptive`: a gain per frequency band (`--adaptive-gain`);
 //! - `band-limited`: each update sees the band-limited error and response (`--band-limited-update`);
 //! - `continuationN`: level continuation over N runs (`--continuation N`);
-//! - `transient`: targets and runs from rest instead of the periodic steady state.
+//! - `transient`: targets and runs from rest instead of the periodic steady state;
+//! - `settling-tail`: sysid's model sees each record from rest with a settling tail
+//!   (`--settling-tail`; with `transient`).
 //!
 //! A plain method (`sysid`) is written as before, so the keys of older campaigns stay; the
 //! variants are written back in the order above, so `sysid+transient+adaptive` and
@@ -27,6 +29,7 @@ pub struct MethodSpec {
     /// 1: none.
     pub continuation: usize,
     pub transient: bool,
+    pub settling_tail: bool,
 }
 
 impl MethodSpec {
@@ -38,6 +41,7 @@ impl MethodSpec {
             band_limited_update: false,
             continuation: 1,
             transient: false,
+            settling_tail: false,
         }
     }
 
@@ -54,11 +58,12 @@ impl MethodSpec {
         o.band_limited_update = self.band_limited_update;
         o.continuation = self.continuation;
         o.mode = self.mode();
+        o.settling_tail = self.settling_tail;
         o
     }
 }
 
-const VARIANTS: &str = "line-search, adaptive, band-limited, continuationN, transient";
+const VARIANTS: &str = "line-search, adaptive, band-limited, continuationN, transient, settling-tail";
 
 impl FromStr for MethodSpec {
     type Err = Error;
@@ -73,6 +78,7 @@ impl FromStr for MethodSpec {
                 "adaptive" => std::mem::replace(&mut spec.adaptive_gain, true),
                 "band-limited" => std::mem::replace(&mut spec.band_limited_update, true),
                 "transient" => std::mem::replace(&mut spec.transient, true),
+                "settling-tail" => std::mem::replace(&mut spec.settling_tail, true),
                 _ => match part.strip_prefix("continuation").map(str::parse::<usize>) {
                     Some(Ok(n)) if n >= 2 => std::mem::replace(&mut spec.continuation, n) > 1,
                     Some(_) => {
@@ -114,6 +120,9 @@ impl fmt::Display for MethodSpec {
         if self.transient {
             f.write_str("+transient")?;
         }
+        if self.settling_tail {
+            f.write_str("+settling-tail")?;
+        }
         Ok(())
     }
 }
@@ -133,6 +142,9 @@ mod tests {
         assert_eq!((c.continuation, c.band_limited_update), (3, true));
         assert_eq!(c.to_string(), "conventional+band-limited+continuation3");
         assert_eq!("broyden".parse::<MethodSpec>().unwrap().to_string(), "broyden");
+        let d: MethodSpec = "sysid+settling-tail+transient".parse().unwrap();
+        assert_eq!(d.to_string(), "sysid+transient+settling-tail");
+        assert!(d.options().settling_tail && d.options().mode == RunMode::Transient);
     }
 
     #[test]

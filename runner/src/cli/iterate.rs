@@ -146,6 +146,11 @@ pub struct IterateArgs {
     /// --sysid-rate-of, whose fit refines the record's C̃ itself.
     #[arg(long, value_name = "N")]
     ident_frame_len: Option<usize>,
+    /// Sysid with --mode transient: the model acts on each record extended by a smooth decay to
+    /// rest (over one period of the band's low edge) at twice its length, so its circulant C̃
+    /// no longer wraps the record's end onto its start (the hybrid method always does this).
+    #[arg(long)]
+    settling_tail: bool,
     /// Samples the nonlinearity is fitted on [default: reduced; MIMO: full].
     #[arg(long, value_enum)]
     ident_record: Option<RecordKind>,
@@ -197,6 +202,7 @@ impl IterateArgs {
             frf_frames: self.frf_frames,
             frf_frame_len: self.frf_frame_len,
             ident_frame_len: self.ident_frame_len,
+            settling_tail: self.settling_tail,
             frf_seed: self.frf_seed,
             fit_num: self.fit_num,
             fit_den: self.fit_den,

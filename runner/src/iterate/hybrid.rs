@@ -21,6 +21,7 @@
 //! Before any run it is sysid: x⁽⁰⁾ is eq. 21's. Static polynomials of the responses only.
 
 use super::mimo::{Coupling, ResponseNonlinearity, fit_points, fit_response_nonlinearity};
+use super::settling_tail::SettlingTail;
 use super::stacked::{axpy, diff, dot, sum};
 use super::strategy::{Channels, Strategy};
 use crate::circulant::Circulant;
@@ -50,39 +51,6 @@ pub struct Hybrid {
     /// Runs observed, and how many of them the current q was fitted to (0: the identification's q).
     observed: usize,
     fitted_to: usize,
-}
-
-/// The model of a record from rest, which is not periodic: the circulant C̃ (a spectral
-/// derivative, in effect) applied to the record alone would see its end wrap onto its start.
-/// Extended by a tail that leaves its end smoothly (value and two derivatives) and is at rest
-/// before the wrap, the record is periodic and smooth at twice its length, so C̃ and the hold of
-/// that length act on it as on the plant's record from rest; the drive's first N samples are kept.
-#[derive(Clone)]
-struct SettlingTail {
-    c_tilde: BlockCirculant,
-    hold: Option<Circulant>,
-    /// Samples over which the tail decays to rest.
-    decay: usize,
-}
-
-impl SettlingTail {
-    /// `v` followed by its quintic decay to rest over `decay` samples, then rest, to `2 N`.
-    fn extend(&self, v: &[f64]) -> Vec<f64> {
-        let n = v.len();
-        let at = |k: usize| v[n - 1 - k.min(n - 1)];
-        let (x0, d1, d2) = (at(0), at(0) - at(1), at(0) - 2.0 * at(1) + at(2));
-        let l = self.decay as f64;
-        let mut out = Vec::with_capacity(2 * n);
-        out.extend_from_slice(v);
-        out.extend((1..=n).map(|k| {
-            let t = (k as f64 / l).min(1.0);
-            let h0 = 1.0 - t * t * t * (10.0 - 15.0 * t + 6.0 * t * t);
-            let h1 = t * (1.0 - t) * (1.0 - t) * (1.0 - t) * (1.0 + 3.0 * t);
-            let h2 = 0.5 * t * t * (1.0 - t) * (1.0 - t) * (1.0 - t);
-            x0 * h0 + d1 * l * h1 + d2 * l * l * h2
-        }));
-        out
-    }
 }
 
 /// The points q is fitted to, growing by one record per run: records of any lengths end to end
@@ -153,23 +121,8 @@ impl Hybrid {
         decay: usize,
         hold: Option<(AppliedHold, f64)>,
     ) -> Result<Hybrid> {
-        let n = self.c_tilde.len();
-        if c_tilde_2n.len() != 2 * n
-            || c_tilde_2n.rows() != self.c_tilde.rows()
-            || c_tilde_2n.cols() != self.c_tilde.cols()
-        {
-            return Err(Error::invalid(format!(
-                "the settling tail's linear inverse must be {} × {} at {} samples",
-                self.c_tilde.rows(),
-                self.c_tilde.cols(),
-                2 * n
-            )));
-        }
-        if decay < 3 || decay > n {
-            return Err(Error::invalid(format!("the settling tail decays over 3..={n} samples, got {decay}")));
-        }
-        let hold = hold.map(|(h, fs)| Circulant::new(&h.bins(2 * n, fs), 2 * n)).transpose()?;
-        self.tail = Some(SettlingTail { c_tilde: c_tilde_2n, hold, decay });
+        let c = &self.c_tilde;
+        self.tail = Some(SettlingTail::new(c_tilde_2n, (c.rows(), c.cols(), c.len()), decay, hold)?);
         Ok(self)
     }
 
@@ -186,17 +139,9 @@ impl Hybrid {
     /// f̂⁻¹(y) = S⁻¹(C̃y + q(y)), on the record with its settling tail in transient mode.
     fn model_inverse(&mut self, y: &[Vec<f64>]) -> Channels {
         if let Some(tail) = self.tail.as_mut() {
-            let n = y[0].len();
-            let ext: Channels = y.iter().map(|c| tail.extend(c)).collect();
-            let mut x = tail.c_tilde.apply(&ext);
-            axpy(1.0, &self.q.eval(&ext), &mut x);
-            return x
-                .iter()
-                .map(|c| match tail.hold.as_mut() {
-                    Some(s) => s.apply_inverse(c)[..n].to_vec(),
-                    None => c[..n].to_vec(),
-                })
-                .collect();
+            let ext = tail.extend_all(y);
+            let qv = self.q.eval(&ext);
+            return tail.inverse_of_extended(&ext, &qv, y[0].len());
         }
         let mut x = self.c_tilde.apply(y);
         axpy(1.0, &self.q.eval(y), &mut x);

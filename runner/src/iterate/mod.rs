@@ -17,6 +17,7 @@ pub mod records;
 mod restoring;
 mod stacked;
 mod strategy;
+mod settling_tail;
 mod sysid;
 
 pub use broyden::Broyden;

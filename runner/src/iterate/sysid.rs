@@ -12,6 +12,7 @@ use num_complex::Complex64;
 
 use super::inverse_nonlinearity::{InverseNonlinearity, PerChannel};
 use super::restoring::Restoring;
+use super::settling_tail::SettlingTail;
 use super::stacked::axpy;
 use super::strategy::{Channels, Strategy, one_by_one};
 use crate::circulant::Circulant;
@@ -27,6 +28,8 @@ pub struct SystemIdentification<Q> {
     response: Option<Channels>,
     /// The hold's transfer S, whose inverse is applied to every drive channel of C̃y + q(y).
     hold: Option<Circulant>,
+    /// Records from rest: C̃ and the hold act on each record extended by a settling tail.
+    tail: Option<SettlingTail>,
 }
 
 impl<R: Restoring> SystemIdentification<PerChannel<R>> {
@@ -62,7 +65,7 @@ impl<Q: InverseNonlinearity> SystemIdentification<Q> {
         if !q.is_finite() {
             return Err(Error::invalid("nonlinearity coefficients must be finite"));
         }
-        Ok(SystemIdentification { c_tilde, q, response: None, hold: None })
+        Ok(SystemIdentification { c_tilde, q, response: None, hold: None, tail: None })
     }
 
     /// Models the rig's hold: x = S⁻¹(C̃y + q(y)). Use it when C̃ is a continuous-time model
@@ -71,6 +74,29 @@ impl<Q: InverseNonlinearity> SystemIdentification<Q> {
     pub fn with_hold(mut self, hold: AppliedHold, sample_rate: f64) -> Result<SystemIdentification<Q>> {
         let n = self.c_tilde.len();
         self.hold = Some(Circulant::new(&hold.bins(n, sample_rate), n)?);
+        Ok(self)
+    }
+
+    /// For records from rest (transient mode): the model and its Jacobian act on each record
+    /// extended by a settling tail of `decay` samples, with `c_tilde_2n` the same inverse at twice
+    /// the record length ([`SettlingTail`]). Static nonlinearities only: a transformed one is
+    /// planned for the record's length.
+    pub fn with_settling_tail(
+        mut self,
+        c_tilde_2n: BlockCirculant,
+        decay: usize,
+        hold: Option<(AppliedHold, f64)>,
+    ) -> Result<SystemIdentification<Q>> {
+        if self.q.record_len().is_some() {
+            return Err(Error::invalid(
+                "the settling tail needs a static nonlinearity; transformed coordinates are planned for the record",
+            ));
+        }
+        if self.c_tilde.is_framed() {
+            return Err(Error::invalid("the settling tail needs the whole-record inverse, not overlap-add frames"));
+        }
+        let c = &self.c_tilde;
+        self.tail = Some(SettlingTail::new(c_tilde_2n, (c.rows(), c.cols(), c.len()), decay, hold)?);
         Ok(self)
     }
 
@@ -100,6 +126,11 @@ impl<Q: InverseNonlinearity> Strategy for SystemIdentification<Q> {
         self.c_tilde.cols()
     }
     fn initial_drive(&mut self, target: &[Vec<f64>]) -> Result<Channels> {
+        if let Some(tail) = self.tail.as_mut() {
+            let ext = tail.extend_all(target);
+            let qv = self.q.eval(&ext)?;
+            return Ok(tail.inverse_of_extended(&ext, &qv, target[0].len()));
+        }
         let mut x = self.c_tilde.apply(target)?;
         axpy(1.0, &self.q.eval(target)?, &mut x);
         Ok(self.unhold(x))
@@ -110,6 +141,11 @@ impl<Q: InverseNonlinearity> Strategy for SystemIdentification<Q> {
     }
     fn direction(&mut self, error: &[Vec<f64>]) -> Result<Channels> {
         let y = self.response.as_ref().ok_or_else(|| Error::invalid("sysid direction requested before any run"))?;
+        if let Some(tail) = self.tail.as_mut() {
+            let (ext_e, ext_y) = (tail.extend_all(error), tail.extend_all(y));
+            let jacobian = self.q.jacobian_apply(&ext_y, &ext_e)?;
+            return Ok(tail.inverse_of_extended(&ext_e, &jacobian, error[0].len()));
+        }
         let mut p = self.c_tilde.apply(error)?;
         axpy(1.0, &self.q.jacobian_apply(y, error)?, &mut p);
         Ok(self.unhold(p))

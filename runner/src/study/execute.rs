@@ -395,6 +395,14 @@ fn configuration(
             ),
         ));
     }
+    if setup.mode == RunMode::Transient && (setup.settling_tail || setup.method == Method::Hybrid) {
+        c.push((
+            "settling tail".to_owned(),
+            "the model sees each record from rest extended by a smooth decay to rest over one period of the \
+             band's low edge, at twice its length (its circulant C̃ then does not wrap the end onto the start)"
+                .to_owned(),
+        ));
+    }
     c.extend(warnings.iter().map(|w| ("warning".to_owned(), w.clone())));
     c
 }

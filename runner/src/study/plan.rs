@@ -104,6 +104,9 @@ pub struct StudyOptions {
     pub band_limited_update: bool,
     /// Level continuation over this many runs (1: none).
     pub continuation: usize,
+    /// Sysid in transient mode: the model acts on each record extended by a settling tail
+    /// (the hybrid always does so in transient mode).
+    pub settling_tail: bool,
     pub divergence_runs: usize,
     pub mode: RunMode,
     /// The drive band; `None`: from the target's spectrum.
@@ -150,6 +153,7 @@ impl StudyOptions {
             line_search: false,
             adaptive_gain: false,
             band_limited_update: false,
+            settling_tail: false,
             continuation: 1,
             divergence_runs: 3,
             mode: RunMode::Periodic { lead_in: 2 },
@@ -369,6 +373,7 @@ pub fn plan(o: &StudyOptions, inputs: &PlanInputs, spell: Spelling) -> Result<St
         frf_frames: kept.as_ref().map_or(o.frf_frames.unwrap_or(10), |k| k.frf.frames),
         frf_frame_len,
         ident_frame_len: ident_frame_len(o, band, fs, n, frf_frame_len, spell)?,
+        settling_tail: settling_tail(o, spell)?,
         frf_seed: o.frf_seed.unwrap_or(1000),
         frf_file: kept.clone(),
         fit_orders: (num, den),
@@ -475,6 +480,38 @@ fn ident_frame_len(
 /// fit to follow the FRF through the edge (4096 samples at 64 Hz, 6.4 bins below 0.1 Hz, fitted
 /// a long record to within 2.5% of the whole-record FRF's error at every run; README).
 const FRAME_BINS_BELOW_BAND: f64 = 8.0;
+
+/// Whether sysid's model gets the settling tail: only for records from rest and a static
+/// nonlinearity; the hybrid method has it in transient mode already.
+fn settling_tail(o: &StudyOptions, spell: Spelling) -> Result<bool> {
+    if !o.settling_tail {
+        return Ok(false);
+    }
+    let name = spell.name("settling_tail");
+    let why = if o.method != Method::Sysid {
+        Some(if o.method == Method::Hybrid {
+            "the hybrid method extends every record by the settling tail in transient mode already".to_owned()
+        } else {
+            format!("it extends sysid's model of records from rest, this study is {}", o.method.name())
+        })
+    } else if o.mode != RunMode::Transient {
+        Some(format!(
+            "it models records from rest; give {} (periodic records wrap around by themselves)",
+            spell.with_value("mode", "transient")
+        ))
+    } else if o.sysid_rate_of.is_some() {
+        Some(format!(
+            "the transformed coordinates of {} are planned for the record's length",
+            spell.name("sysid_rate_of")
+        ))
+    } else {
+        None
+    };
+    match why {
+        Some(why) => Err(Error::invalid(format!("{name} does not apply: {why}"))),
+        None => Ok(true),
+    }
+}
 
 /// The default FRF frame of a fitting method: the shortest power of two with
 /// [`FRAME_BINS_BELOW_BAND`] bins below the band's low edge, when that is shorter than the

@@ -99,6 +99,9 @@ pub struct StudySetup {
     /// identification runs need not be long; the strategy's C̃ stays at the record's bins. Not
     /// for transformed coordinates, whose fit refines the strategy's C̃ itself.
     pub ident_frame_len: Option<usize>,
+    /// Sysid in transient mode: its model acts on each record extended by a settling tail (the
+    /// hybrid method always does in transient mode).
+    pub settling_tail: bool,
     pub degree: DegreeChoice,
     pub selection: RecordSelection,
     /// Static polynomials of the responses (`degree` applies) or of transformed coordinates.
@@ -129,6 +132,7 @@ impl StudySetup {
             ident: IdentExcitation::Sine { amplitude: 2.0, frequency_hz: 1.4 },
             ident_repeats: 5,
             ident_frame_len: None,
+            settling_tail: false,
             degree: DegreeChoice::Fixed(3),
             selection: RecordSelection::Trim { fraction: 0.1 },
             structure: SysidStructure::default(),
@@ -293,6 +297,12 @@ fn sysid<Q: InverseNonlinearity + 'static>(
     })
 }
 
+/// The settling tail's decay: one period of the band's lowest frequency, smooth on the band's
+/// scale (its content lies below the band), at most the record.
+fn settling_decay(band: Band, n: usize, fs: f64) -> usize {
+    ((fs / band.lo.max(fs / n as f64)).round() as usize).clamp(3, n)
+}
+
 /// Fits q of `setup` to the averaged identification `response`: S·x − C̃y fitted on the record
 /// selection, low-passed first under noise, with C̃ = `framed` (the same inverse at the
 /// identification record's bins, [`StudySetup::ident_frame_len`]) or else `c_tilde` (which the
@@ -333,10 +343,8 @@ fn identify(
             let points = (fit_response.clone(), residual.clone(), options.selection.weights(len)?);
             let mut hybrid = Hybrid::new(c_tilde, q.clone(), points, options, *coupling, hold.map(|h| (h, fs)))?;
             if let Some(c_tilde_2n) = tail {
-                // A tail decaying over one period of the band's lowest frequency: smooth on the
-                // band's scale (its content lies below the band), at most the record.
-                let decay = ((fs / setup.band.lo.max(fs / n as f64)).round() as usize).clamp(3, n);
-                hybrid = hybrid.with_settling_tail(c_tilde_2n, decay, hold.map(|h| (h, fs)))?;
+                hybrid =
+                    hybrid.with_settling_tail(c_tilde_2n, settling_decay(setup.band, n, fs), hold.map(|h| (h, fs)))?;
             }
             (Box::new(hybrid) as Box<dyn Strategy>, Some(q))
         }
@@ -348,7 +356,15 @@ fn identify(
         }
         SysidStructure::Static(coupling) => {
             let q = identify_response_nonlinearity(&fitted, &response, ident_op, &options, *coupling)?;
-            (sysid(c_tilde, q.clone(), hold, fs)?, Some(q))
+            let strategy: Box<dyn Strategy> = match tail {
+                Some(c_tilde_2n) => Box::new(SystemIdentification::new(c_tilde, q.clone())?.with_settling_tail(
+                    c_tilde_2n,
+                    settling_decay(setup.band, n, fs),
+                    hold.map(|h| (h, fs)),
+                )?),
+                None => sysid(c_tilde, q.clone(), hold, fs)?,
+            };
+            (strategy, Some(q))
         }
         SysidStructure::Transformed(_) if framed.is_some() => {
             return Err(Error::invalid(
@@ -456,7 +472,7 @@ pub fn build_from(measured: Measurements, n: usize, fs: f64, setup: &StudySetup)
             let inverted = BlockCirculant::new(&bins, n)?.pseudo_inverse(setup.pseudo_inverse)?;
             let response = ident_response.ok_or_else(|| Error::invalid("sysid needs the identification response"))?;
             // Records from rest: the hybrid's model sees them with a settling tail, at 2N bins.
-            let tail = if setup.method == Method::Hybrid && setup.mode == RunMode::Transient {
+            let tail = if setup.mode == RunMode::Transient && (setup.method == Method::Hybrid || setup.settling_tail) {
                 let op = BlockCirculant::new(&fit.eval_bins(2 * n, fs), 2 * n)?.pseudo_inverse(setup.pseudo_inverse)?;
                 Some(op.operator)
             } else {

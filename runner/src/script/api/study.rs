@@ -25,7 +25,7 @@ use crate::study::{
 use crate::system::RunMode;
 
 /// Every option `study` reads.
-pub(super) const STUDY_KEYS: [&str; 37] = [
+pub(super) const STUDY_KEYS: [&str; 38] = [
     "method",
     "gain",
     "runs",
@@ -54,6 +54,7 @@ pub(super) const STUDY_KEYS: [&str; 37] = [
     "ident_repeats",
     "ident_record",
     "ident_frame_len",
+    "settling_tail",
     "degree",
     "sysid_rate_of",
     "frf",
@@ -121,6 +122,7 @@ fn study_options(o: &Options) -> Result<StudyOptions> {
     s.ident_seed = opt_usize(o, "ident_seed")?.map(|v| v as u64);
     s.ident_repeats = opt_usize(o, "ident_repeats")?;
     s.ident_frame_len = opt_usize(o, "ident_frame_len")?;
+    s.settling_tail = o.bool("settling_tail", false)?;
     s.ident_record = choice(o, "ident_record", &[("full", RecordKind::Full), ("reduced", RecordKind::Reduced)])?;
     s.degree = degree(o)?;
     s.sysid_rate_of = o.opt_string("sysid_rate_of")?;
