@@ -133,11 +133,47 @@ fn sysid_with_the_settling_tail_converges_on_a_record_from_rest() {
     // where it would change nothing, it is refused by name
     for (options, why) in [
         (&["--method", "sysid"][..], "--mode transient"),
-        (&["--method", "conventional", "--mode", "transient"][..], "this study is conventional"),
+        (&["--method", "inverse", "--mode", "transient"][..], "inverts the raw FRF bins"),
         (&["--method", "hybrid", "--mode", "transient"][..], "hybrid method extends every record"),
         (&["--method", "sysid", "--mode", "transient", "--sysid-rate-of", "y"][..], "--sysid-rate-of"),
     ] {
         let out = iterate(&rig, &target, &dir.path().join("refused"), &[options, &["--settling-tail"]].concat());
         assert_fails(&out, 1, &["--settling-tail does not apply", why]);
+    }
+}
+
+/// The FRF strategies take the same tail: on the two-actuator rig from rest (target seed 1,
+/// 0.1–6 Hz, rms 0.03), conventional at run 9 falls from 0.45% to 0.057% and keeps halving, and
+/// Broyden (whose update also needs the tail's transpose) from 0.24% to 0.095%.
+#[test]
+fn conventional_and_broyden_take_the_settling_tail_on_a_two_channel_rig() {
+    if !built("two_actuator") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let rig = models().join("two_actuator.yaml");
+    let target = dir.path().join("target.csv");
+    let made = ["target", "--rig"];
+    let rest = ["--band", "0.1:6", "--rms", "0.03", "--mode", "transient", "--out"];
+    succeed(runner(&[
+        &made[0], &made[1], &rig, &rest[0], &rest[1], &rest[2], &rest[3], &rest[4], &rest[5], &rest[6], &target,
+    ]));
+    for method in ["conventional", "broyden"] {
+        let options = ["--method", method, "--band", "0.1:6", "--mode", "transient", "--tol", "0"];
+        let (plain, tail) = (dir.path().join(format!("{method}-plain")), dir.path().join(format!("{method}-tail")));
+        exits(iterate(&rig, &target, &plain, &options), 5);
+        exits(iterate(&rig, &target, &tail, &[&options[..], &["--settling-tail"]].concat()), 5);
+        let (a, b) = (convergence(&plain), convergence(&tail));
+        println!("{method} {a:?}\n{method} + settling tail {b:?}");
+        let (last_a, last_b) = (a[a.len() - 1], b[b.len() - 1]);
+        assert!(
+            last_b < 0.5 * last_a && last_b < 0.15,
+            "{method} run 9: {last_a}% without the tail, {last_b}% with it"
+        );
+        assert!(read(&tail, "manifest.yaml").contains("settling_tail: true"), "{method}");
+        if method == "conventional" {
+            // no plateau: from run 5 on, every run below 0.6 × the one before
+            assert!(b[5..].windows(2).all(|w| w[1] < 0.6 * w[0]), "{b:?}");
+        }
     }
 }

@@ -6,8 +6,8 @@
 //! - `band-limited`: each update sees the band-limited error and response (`--band-limited-update`);
 //! - `continuationN`: level continuation over N runs (`--continuation N`);
 //! - `transient`: targets and runs from rest instead of the periodic steady state;
-//! - `settling-tail`: sysid's model sees each record from rest with a settling tail
-//!   (`--settling-tail`; with `transient`).
+//! - `settling-tail`: the model sees each record from rest with a settling tail
+//!   (`--settling-tail`; with `transient`; conventional, Broyden, sysid).
 //!
 //! A plain method (`sysid`) is written as before, so the keys of older campaigns stay; the
 //! variants are written back in the order above, so `sysid+transient+adaptive` and

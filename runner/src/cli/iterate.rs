@@ -146,9 +146,10 @@ pub struct IterateArgs {
     /// --sysid-rate-of, whose fit refines the record's C̃ itself.
     #[arg(long, value_name = "N")]
     ident_frame_len: Option<usize>,
-    /// Sysid with --mode transient: the model acts on each record extended by a smooth decay to
-    /// rest (over one period of the band's low edge) at twice its length, so its circulant C̃
-    /// no longer wraps the record's end onto its start (the hybrid method always does this).
+    /// With --mode transient (conventional, broyden, sysid): the model acts on each record
+    /// extended by a smooth decay to rest (over one period of the band's low edge) at twice its
+    /// length, so its circulant inverse no longer wraps the record's end onto its start (the
+    /// hybrid method always does this).
     #[arg(long)]
     settling_tail: bool,
     /// Samples the nonlinearity is fitted on [default: reduced; MIMO: full].

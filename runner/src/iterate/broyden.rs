@@ -12,6 +12,7 @@
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
+use super::settling_tail::SettlingTail;
 use super::stacked::{axpy, diff, dot};
 use super::strategy::{Channels, Strategy, one_by_one};
 use crate::circulant_block::{BlockCirculant, IllConditionedBin, PseudoInverse};
@@ -26,6 +27,8 @@ pub struct Broyden {
     v: Vec<Channels>,
     last: Option<(Channels, Channels)>,
     skipped: usize,
+    /// Records from rest: C_h⁺ acts on each record extended by a settling tail.
+    tail: Option<SettlingTail>,
 }
 
 impl Broyden {
@@ -39,6 +42,7 @@ impl Broyden {
             v: Vec::new(),
             last: None,
             skipped: 0,
+            tail: None,
         })
     }
 
@@ -50,6 +54,15 @@ impl Broyden {
     pub fn warnings(&self) -> &[IllConditionedBin] {
         &self.warnings
     }
+
+    /// For records from rest (transient mode): the base inverse C_h⁺ (and its transpose in the
+    /// update) acts on each record extended by a settling tail of `decay` samples, `inverse_2n`
+    /// the same inverse at twice the record length.
+    pub fn with_settling_tail(mut self, inverse_2n: BlockCirculant, decay: usize) -> Result<Broyden> {
+        let c = &self.inverse;
+        self.tail = Some(SettlingTail::new(inverse_2n, (c.rows(), c.cols(), c.len()), decay, None)?);
+        Ok(self)
+    }
     pub fn rank(&self) -> usize {
         self.u.len()
     }
@@ -57,9 +70,17 @@ impl Broyden {
         self.skipped
     }
 
+    /// C_h⁺ y, with the settling tail when there is one.
+    fn base(&mut self, y: &[Vec<f64>]) -> Channels {
+        match self.tail.as_mut() {
+            Some(tail) => tail.apply(y),
+            None => self.inverse.apply(y),
+        }
+    }
+
     /// H y.
     pub fn apply_inverse_jacobian(&mut self, y: &[Vec<f64>]) -> Channels {
-        let mut out = self.inverse.apply(y);
+        let mut out = self.base(y);
         for (u, v) in self.u.iter().zip(&self.v) {
             axpy(dot(v, y), u, &mut out);
         }
@@ -67,7 +88,10 @@ impl Broyden {
     }
 
     fn apply_inverse_jacobian_transpose(&mut self, x: &[Vec<f64>]) -> Channels {
-        let mut out = self.inverse.apply_transpose(x);
+        let mut out = match self.tail.as_mut() {
+            Some(tail) => tail.apply_transpose(x),
+            None => self.inverse.apply_transpose(x),
+        };
         for (u, v) in self.u.iter().zip(&self.v) {
             axpy(dot(u, x), v, &mut out);
         }
@@ -104,7 +128,7 @@ impl Strategy for Broyden {
         self.inverse.cols()
     }
     fn initial_drive(&mut self, target: &[Vec<f64>]) -> Result<Channels> {
-        Ok(self.inverse.apply(target))
+        Ok(self.base(target))
     }
     fn observe(&mut self, drive: &[Vec<f64>], response: &[Vec<f64>]) -> Result<()> {
         if let Some((x0, y0)) = self.last.take() {

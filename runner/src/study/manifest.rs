@@ -79,12 +79,12 @@ impl Settings {
                 ("warn_condition", setup.pseudo_inverse.warn_condition.into()),
             ]),
         );
+        // Only when on, so manifests without it stay as they were.
+        if setup.settling_tail {
+            s.set("settling_tail", true);
+        }
         if setup.method.identifies() {
             s.identification(setup.ident, setup.ident_repeats, setup.selection, setup.degree);
-            // Only when on, so manifests without it stay as they were.
-            if setup.settling_tail {
-                s.set("settling_tail", true);
-            }
             // Only when it differs from the record's, as `frf_frame_len`.
             if let Some(len) = setup.ident_frame_len {
                 s.set("ident_frame_len", len);

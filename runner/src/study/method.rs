@@ -6,7 +6,7 @@ use std::str::FromStr;
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
-use crate::circulant_block::{IllConditionedBin, PseudoInverse};
+use crate::circulant_block::{BlockCirculant, IllConditionedBin, PseudoInverse};
 use crate::error::{Error, Result};
 use crate::iterate::{Broyden, Conventional, Strategy};
 
@@ -28,7 +28,8 @@ pub enum Method {
 }
 
 impl Method {
-    pub const ALL: [Method; 5] = [Method::Conventional, Method::Broyden, Method::Sysid, Method::Hybrid, Method::Inverse];
+    pub const ALL: [Method; 5] =
+        [Method::Conventional, Method::Broyden, Method::Sysid, Method::Hybrid, Method::Inverse];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -57,23 +58,32 @@ impl Method {
         frf_bins: &[DMatrix<Complex64>],
         n: usize,
         pinv: PseudoInverse,
+        settling_tail: Option<(BlockCirculant, usize)>,
     ) -> Result<(Box<dyn Strategy>, Vec<IllConditionedBin>)> {
         match self {
             Method::Conventional => {
-                let s = Conventional::new(frf_bins, n, pinv)?;
+                let mut s = Conventional::new(frf_bins, n, pinv)?;
                 let warnings = s.warnings().to_vec();
+                if let Some((inverse_2n, decay)) = settling_tail {
+                    s = s.with_settling_tail(inverse_2n, decay)?;
+                }
                 Ok((Box::new(s), warnings))
             }
             Method::Broyden => {
-                let s = Broyden::new(frf_bins, n, pinv)?;
+                let mut s = Broyden::new(frf_bins, n, pinv)?;
                 let warnings = s.warnings().to_vec();
+                if let Some((inverse_2n, decay)) = settling_tail {
+                    s = s.with_settling_tail(inverse_2n, decay)?;
+                }
                 Ok((Box::new(s), warnings))
             }
+            Method::Inverse if settling_tail.is_some() => {
+                Err(Error::invalid("the inverse method uses the raw FRF bins of the record; it takes no settling tail"))
+            }
             Method::Inverse => Ok((Box::new(Conventional::from_inverse_bins(frf_bins, n)?), Vec::new())),
-            Method::Sysid | Method::Hybrid => Err(Error::invalid(format!(
-                "{} is built from an identification, not from an FRF alone",
-                self.name()
-            ))),
+            Method::Sysid | Method::Hybrid => {
+                Err(Error::invalid(format!("{} is built from an identification, not from an FRF alone", self.name())))
+            }
         }
     }
 

@@ -104,8 +104,8 @@ pub struct StudyOptions {
     pub band_limited_update: bool,
     /// Level continuation over this many runs (1: none).
     pub continuation: usize,
-    /// Sysid in transient mode: the model acts on each record extended by a settling tail
-    /// (the hybrid always does so in transient mode).
+    /// Transient mode: the strategy's model (conventional, Broyden, sysid) acts on each record
+    /// extended by a settling tail (the hybrid always does so in transient mode).
     pub settling_tail: bool,
     pub divergence_runs: usize,
     pub mode: RunMode,
@@ -481,19 +481,21 @@ fn ident_frame_len(
 /// a long record to within 2.5% of the whole-record FRF's error at every run; README).
 const FRAME_BINS_BELOW_BAND: f64 = 8.0;
 
-/// Whether sysid's model gets the settling tail: only for records from rest and a static
-/// nonlinearity; the hybrid method has it in transient mode already.
+/// Whether the strategy's model gets the settling tail: only for records from rest, a smoothed
+/// FRF (not the inverse method's raw bins) and a static nonlinearity; the hybrid method has it
+/// in transient mode already.
 fn settling_tail(o: &StudyOptions, spell: Spelling) -> Result<bool> {
     if !o.settling_tail {
         return Ok(false);
     }
     let name = spell.name("settling_tail");
-    let why = if o.method != Method::Sysid {
-        Some(if o.method == Method::Hybrid {
-            "the hybrid method extends every record by the settling tail in transient mode already".to_owned()
-        } else {
-            format!("it extends sysid's model of records from rest, this study is {}", o.method.name())
-        })
+    let why = if o.method == Method::Hybrid {
+        Some("the hybrid method extends every record by the settling tail in transient mode already".to_owned())
+    } else if o.method.uses_inverse_estimate() {
+        Some(format!(
+            "{} inverts the raw FRF bins of the record, which have no counterpart at twice its length",
+            spell.with_value("method", o.method.name())
+        ))
     } else if o.mode != RunMode::Transient {
         Some(format!(
             "it models records from rest; give {} (periodic records wrap around by themselves)",

@@ -99,8 +99,8 @@ pub struct StudySetup {
     /// identification runs need not be long; the strategy's C̃ stays at the record's bins. Not
     /// for transformed coordinates, whose fit refines the strategy's C̃ itself.
     pub ident_frame_len: Option<usize>,
-    /// Sysid in transient mode: its model acts on each record extended by a settling tail (the
-    /// hybrid method always does in transient mode).
+    /// Transient mode: the strategy's model (conventional, Broyden, sysid) acts on each record
+    /// extended by a settling tail (the hybrid method always does in transient mode).
     pub settling_tail: bool,
     pub degree: DegreeChoice,
     pub selection: RecordSelection,
@@ -458,7 +458,7 @@ pub fn build_from(measured: Measurements, n: usize, fs: f64, setup: &StudySetup)
             )));
         }
         let bins = frf.inverse_estimate_bins(INVERSE_ESTIMATE_CUTOFF);
-        let (strategy, ill_conditioned) = setup.method.frf_strategy(&bins, n, setup.pseudo_inverse)?;
+        let (strategy, ill_conditioned) = setup.method.frf_strategy(&bins, n, setup.pseudo_inverse, None)?;
         return Ok(BuiltStrategy { strategy, frf, fit: None, bins: Vec::new(), ill_conditioned, identification: None });
     }
     let fit_config = FitConfig { num_order: setup.fit_orders.0, den_order: setup.fit_orders.1, ..FitConfig::default() };
@@ -467,17 +467,18 @@ pub fn build_from(measured: Measurements, n: usize, fs: f64, setup: &StudySetup)
         None => Complex64::new(1.0, 0.0),
     })?;
     let bins = fit.eval_bins(n, fs);
+    // Records from rest: the hybrid's model, and the others' when asked, see them with a
+    // settling tail, through the fit's inverse at 2N bins.
+    let tail = if setup.mode == RunMode::Transient && (setup.method == Method::Hybrid || setup.settling_tail) {
+        let op = BlockCirculant::new(&fit.eval_bins(2 * n, fs), 2 * n)?.pseudo_inverse(setup.pseudo_inverse)?;
+        Some(op.operator)
+    } else {
+        None
+    };
     let (strategy, ill_conditioned, identification) = match setup.method {
         Method::Sysid | Method::Hybrid => {
             let inverted = BlockCirculant::new(&bins, n)?.pseudo_inverse(setup.pseudo_inverse)?;
             let response = ident_response.ok_or_else(|| Error::invalid("sysid needs the identification response"))?;
-            // Records from rest: the hybrid's model sees them with a settling tail, at 2N bins.
-            let tail = if setup.mode == RunMode::Transient && (setup.method == Method::Hybrid || setup.settling_tail) {
-                let op = BlockCirculant::new(&fit.eval_bins(2 * n, fs), 2 * n)?.pseudo_inverse(setup.pseudo_inverse)?;
-                Some(op.operator)
-            } else {
-                None
-            };
             // The identification's own C̃ when its record is shorter (or longer); the strategy's
             // bins are the record's, and their warnings are the ones reported.
             let framed = match setup.ident_frame_len.filter(|&len| len != n) {
@@ -490,7 +491,8 @@ pub fn build_from(measured: Measurements, n: usize, fs: f64, setup: &StudySetup)
             (strategy, inverted.warnings, Some(identification))
         }
         method => {
-            let (strategy, warnings) = method.frf_strategy(&bins, n, setup.pseudo_inverse)?;
+            let tail = tail.map(|op| (op, settling_decay(setup.band, n, fs)));
+            let (strategy, warnings) = method.frf_strategy(&bins, n, setup.pseudo_inverse, tail)?;
             (strategy, warnings, None)
         }
     };
