@@ -238,7 +238,6 @@ pub fn assert_fmu_state_round_trips(
     outputs: &[u32],
     (from, len): (usize, usize),
 ) -> Vec<Vec<f64>> {
-    let bits = |r: &[Vec<f64>]| -> Vec<u64> { r.iter().flatten().map(|v| v.to_bits()).collect() };
     let run = |f: &mut Importer3| -> Vec<Vec<f64>> {
         (from..from + len).map(|i| f.sample(&x(i), &x(i + 1), outputs)).collect()
     };
@@ -269,4 +268,19 @@ pub fn assert_fmu_state_round_trips(
         assert!(state.is_null() && state2.is_null());
     }
     first
+}
+
+/// The bit patterns of records, for comparisons that must be exact.
+pub fn bits(r: &[Vec<f64>]) -> Vec<u64> {
+    r.iter().flatten().map(|v| v.to_bits()).collect()
+}
+
+/// Asserts that a call returned fmi3Error and that the FMU logged an error containing `text`.
+pub fn expect_error(got: Fmi3Status, fmu: &Importer3, text: &str) {
+    assert_eq!(got, FMI3_ERROR, "{text}");
+    let log = fmu.take_log();
+    assert!(
+        log.iter().any(|(s, c, m)| *s == FMI3_ERROR && c == "logStatusError" && m.contains(text)),
+        "expected a logged error containing {text:?}, got {log:?}"
+    );
 }

@@ -11,7 +11,10 @@ mod importer3;
 use bouc_wen::BoucWen;
 use fmi3::*;
 use fmu_export::Plant;
-use importer3::{Importer3, assert_exports_exactly_the_fmi3_functions, assert_fmu_state_round_trips, export_library};
+use importer3::{
+    Importer3, assert_exports_exactly_the_fmi3_functions, assert_fmu_state_round_trips, bits, expect_error,
+    export_library,
+};
 
 const FS: f64 = 64.0;
 const DRIVE: u32 = bouc_wen::DRIVE.vr;
@@ -45,10 +48,6 @@ fn x(i: usize) -> f64 {
 fn outputs_of(rig: &BoucWen, x: f64) -> [f64; 5] {
     let ([y, v, z], c) = (rig.state(), rig.coefficients());
     [y, v, c.acceleration(y, v, z, x), z, c.restoring_force(y, z)]
-}
-
-fn bits(r: &[Vec<f64>]) -> Vec<u64> {
-    r.iter().flatten().map(|v| v.to_bits()).collect()
 }
 
 #[test]
@@ -89,31 +88,23 @@ fn the_slope_input_gives_the_plant_structs_responses_bit_for_bit() {
 #[test]
 fn illegal_calls_give_an_error_naming_the_state_and_leave_the_instance_in_error() {
     let mut fmu = instance(FS);
-    let expect = |got: Fmi3Status, fmu: &Importer3, text: &str| {
-        assert_eq!(got, FMI3_ERROR, "{text}");
-        let log = fmu.take_log();
-        assert!(
-            log.iter().any(|(s, c, m)| *s == FMI3_ERROR && c == "logStatusError" && m.contains(text)),
-            "expected a logged error containing {text:?}, got {log:?}"
-        );
-    };
     // a step before initialisation; the instance is then in Error and refuses the next step
-    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Instantiated");
-    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Error");
+    expect_error(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Instantiated");
+    expect_error(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Error");
     assert_eq!(unsafe { fmi3Reset(fmu.c) }, FMI3_OK);
     // initialising twice
     fmu.init(&[]);
     let s = unsafe { fmi3EnterInitializationMode(fmu.c, 0, 0.0, 0.0, 0, 0.0) };
-    expect(s, &fmu, "fmi3EnterInitializationMode is not allowed in state StepMode");
+    expect_error(s, &fmu, "fmi3EnterInitializationMode is not allowed in state StepMode");
     unsafe { fmi3Reset(fmu.c) };
     // a fixed parameter in Step Mode; then neither steps nor the drive are accepted
     fmu.init(&[]);
-    expect(fmu.set(BETA, 0.1), &fmu, "variable 'beta' (Parameter, Fixed) cannot be set in state StepMode");
-    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Error");
-    expect(fmu.set(DRIVE, 0.1), &fmu, "fmi3SetFloat64 is not allowed in state Error");
+    expect_error(fmu.set(BETA, 0.1), &fmu, "variable 'beta' (Parameter, Fixed) cannot be set in state StepMode");
+    expect_error(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Error");
+    expect_error(fmu.set(DRIVE, 0.1), &fmu, "fmi3SetFloat64 is not allowed in state Error");
     unsafe { fmi3Reset(fmu.c) };
     fmu.init(&[]);
-    expect(fmu.set(OUTPUTS[3], 0.0), &fmu, "variable 'z'");
+    expect_error(fmu.set(OUTPUTS[3], 0.0), &fmu, "variable 'z'");
     // an inadmissible loop (γ > β) is refused when initialisation mode is left, with its reason
     unsafe { fmi3Reset(fmu.c) };
     assert_eq!(fmu.try_init(&[(GAMMA, 0.8)]), FMI3_ERROR);
@@ -122,7 +113,7 @@ fn illegal_calls_give_an_error_naming_the_state_and_leave_the_instance_in_error(
     unsafe { fmi3Reset(fmu.c) };
     fmu.init(&[]);
     assert_eq!(unsafe { fmi3Terminate(fmu.c) }, FMI3_OK);
-    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Terminated");
+    expect_error(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Terminated");
     // after all that, a reset instance computes the plant's trajectory again
     assert_eq!(unsafe { fmi3Reset(fmu.c) }, FMI3_OK);
     fmu.init(&[]);

@@ -8,7 +8,10 @@ use quarter_car::__fmi3_exports as fmi3;
 mod importer3;
 use fmi3::*;
 use fmu_export::Plant;
-use importer3::{Importer3, assert_exports_exactly_the_fmi3_functions, assert_fmu_state_round_trips, export_library};
+use importer3::{
+    Importer3, assert_exports_exactly_the_fmi3_functions, assert_fmu_state_round_trips, bits, expect_error,
+    export_library,
+};
 use quarter_car::QuarterCar;
 
 const FS: f64 = 64.0;
@@ -46,10 +49,6 @@ fn outputs_of(car: &QuarterCar, road: f64) -> [f64; 5] {
     let s = car.state();
     let (a_s, a_u) = car.parameters().accelerations(&s, road);
     [a_s, s[0] - s[2], s[0], s[2], a_u]
-}
-
-fn bits(r: &[Vec<f64>]) -> Vec<u64> {
-    r.iter().flatten().map(|v| v.to_bits()).collect()
 }
 
 #[test]
@@ -93,34 +92,26 @@ fn the_road_and_its_slope_give_the_plant_structs_responses_bit_for_bit() {
 #[test]
 fn illegal_calls_give_an_error_naming_the_state_and_leave_the_instance_in_error() {
     let mut fmu = instance();
-    let expect = |got: Fmi3Status, fmu: &Importer3, text: &str| {
-        assert_eq!(got, FMI3_ERROR, "{text}");
-        let log = fmu.take_log();
-        assert!(
-            log.iter().any(|(s, c, m)| *s == FMI3_ERROR && c == "logStatusError" && m.contains(text)),
-            "expected a logged error containing {text:?}, got {log:?}"
-        );
-    };
     // a step before initialisation; the instance is then in Error and refuses the next step
-    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Instantiated");
-    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Error");
+    expect_error(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Instantiated");
+    expect_error(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Error");
     assert_eq!(unsafe { fmi3Reset(fmu.c) }, FMI3_OK);
     // leaving initialisation mode before entering it
-    expect(unsafe { fmi3ExitInitializationMode(fmu.c) }, &fmu, "not allowed in state Instantiated");
+    expect_error(unsafe { fmi3ExitInitializationMode(fmu.c) }, &fmu, "not allowed in state Instantiated");
     unsafe { fmi3Reset(fmu.c) };
     // a fixed parameter in Step Mode; then neither steps nor the road are accepted
     fmu.init(&[]);
-    expect(fmu.set(K_S, 25_000.0), &fmu, "variable 'k_s' (Parameter, Fixed) cannot be set in state StepMode");
-    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Error");
-    expect(fmu.set(ROAD, 0.01), &fmu, "fmi3SetFloat64 is not allowed in state Error");
+    expect_error(fmu.set(K_S, 25_000.0), &fmu, "variable 'k_s' (Parameter, Fixed) cannot be set in state StepMode");
+    expect_error(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Error");
+    expect_error(fmu.set(ROAD, 0.01), &fmu, "fmi3SetFloat64 is not allowed in state Error");
     unsafe { fmi3Reset(fmu.c) };
     fmu.init(&[]);
     let n = 8i32;
     let s = unsafe { fmi3SetInt32(fmu.c, &SUBSTEPS, 1, &n, 1) };
-    expect(s, &fmu, "variable 'substeps' (Parameter, Fixed) cannot be set in state StepMode");
+    expect_error(s, &fmu, "variable 'substeps' (Parameter, Fixed) cannot be set in state StepMode");
     unsafe { fmi3Reset(fmu.c) };
     fmu.init(&[]);
-    expect(fmu.set(OUTPUTS[4], 0.0), &fmu, "variable 'wheel_acc'");
+    expect_error(fmu.set(OUTPUTS[4], 0.0), &fmu, "variable 'wheel_acc'");
     // an invalid parameter is refused when initialisation mode is left, with its name
     unsafe { fmi3Reset(fmu.c) };
     assert_eq!(fmu.try_init(&[(V_KNEE, 0.0)]), FMI3_ERROR);
@@ -129,7 +120,7 @@ fn illegal_calls_give_an_error_naming_the_state_and_leave_the_instance_in_error(
     unsafe { fmi3Reset(fmu.c) };
     fmu.init(&[]);
     assert_eq!(unsafe { fmi3Terminate(fmu.c) }, FMI3_OK);
-    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Terminated");
+    expect_error(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Terminated");
     // after all that, a reset instance computes the plant's trajectory again
     assert_eq!(unsafe { fmi3Reset(fmu.c) }, FMI3_OK);
     fmu.init(&[]);

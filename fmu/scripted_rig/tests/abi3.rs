@@ -14,7 +14,10 @@ use scripted_rig::__fmi3_exports as fmi3;
 #[path = "../../testkit/importer3.rs"]
 mod importer3;
 use fmi3::*;
-use importer3::{Importer3, assert_exports_exactly_the_fmi3_functions, assert_fmu_state_round_trips, export_library};
+use importer3::{
+    Importer3, assert_exports_exactly_the_fmi3_functions, assert_fmu_state_round_trips, bits, expect_error,
+    export_library,
+};
 
 const FS: f64 = 64.0;
 const SUBSTEPS: u32 = scripted_rig::SUBSTEPS.vr;
@@ -80,10 +83,6 @@ fn plant(resources: &Path, params: &[(u32, f64)]) -> (ScriptedRig, Law) {
 fn outputs_of(rig: &ScriptedRig, law: &mut Law, x: f64) -> [f64; 3] {
     let (y, v) = (rig.displacement(), rig.velocity());
     [y, v, rig.coefficients().acceleration(y, law.eval(y).unwrap(), v, x)]
-}
-
-fn bits(r: &[Vec<f64>]) -> Vec<u64> {
-    r.iter().flatten().map(|v| v.to_bits()).collect()
 }
 
 #[test]
@@ -159,31 +158,23 @@ fn the_law_comes_from_the_resource_path_and_its_errors_fail_instantiation() {
 fn illegal_calls_and_script_errors_give_an_error_naming_the_state() {
     let res = shipped_resources();
     let mut fmu = instance(&res);
-    let expect = |got: Fmi3Status, fmu: &Importer3, text: &str| {
-        assert_eq!(got, FMI3_ERROR, "{text}");
-        let log = fmu.take_log();
-        assert!(
-            log.iter().any(|(s, c, m)| *s == FMI3_ERROR && c == "logStatusError" && m.contains(text)),
-            "expected a logged error containing {text:?}, got {log:?}"
-        );
-    };
     // a step before initialisation; the instance is then in Error and refuses the next step
-    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Instantiated");
-    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Error");
+    expect_error(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Instantiated");
+    expect_error(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Error");
     assert_eq!(unsafe { fmi3Reset(fmu.c) }, FMI3_OK);
     // a fixed parameter in Step Mode, then no more steps or inputs
     fmu.init(&[]);
-    expect(fmu.set(P4, 0.3), &fmu, "variable 'p4' (Parameter, Fixed) cannot be set in state StepMode");
-    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Error");
-    expect(fmu.set(DRIVE, 0.1), &fmu, "fmi3SetFloat64 is not allowed in state Error");
+    expect_error(fmu.set(P4, 0.3), &fmu, "variable 'p4' (Parameter, Fixed) cannot be set in state StepMode");
+    expect_error(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Error");
+    expect_error(fmu.set(DRIVE, 0.1), &fmu, "fmi3SetFloat64 is not allowed in state Error");
     unsafe { fmi3Reset(fmu.c) };
     fmu.init(&[]);
     let n = 4i32;
     let s = unsafe { fmi3SetInt32(fmu.c, &SUBSTEPS, 1, &n, 1) };
-    expect(s, &fmu, "variable 'substeps' (Parameter, Fixed) cannot be set in state StepMode");
+    expect_error(s, &fmu, "variable 'substeps' (Parameter, Fixed) cannot be set in state StepMode");
     unsafe { fmi3Reset(fmu.c) };
     fmu.init(&[]);
-    expect(fmu.set(Y, 0.0), &fmu, "variable 'y'");
+    expect_error(fmu.set(Y, 0.0), &fmu, "variable 'y'");
     unsafe { fmi3Reset(fmu.c) };
     assert_eq!(fmu.try_init(&[(M, 0.0)]), FMI3_ERROR);
     assert!(fmu.take_log().iter().any(|(_, _, m)| m.contains("parameter m must be positive")));
@@ -211,7 +202,7 @@ fn illegal_calls_and_script_errors_give_an_error_naming_the_state() {
     let status = (0..200).map(|_| fmu.step(1.0 / FS).0).find(|s| *s != FMI3_OK);
     assert_eq!(status, Some(FMI3_ERROR));
     assert!(fmu.take_log().iter().any(|(s, _, m)| *s == FMI3_ERROR && m.contains("too far")));
-    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Error");
+    expect_error(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Error");
 }
 
 #[test]

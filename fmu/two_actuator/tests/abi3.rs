@@ -10,7 +10,10 @@ use two_actuator::__fmi3_exports as fmi3;
 mod importer3;
 use fmi3::*;
 use fmu_export::Plant;
-use importer3::{Importer3, assert_exports_exactly_the_fmi3_functions, assert_fmu_state_round_trips, export_library};
+use importer3::{
+    Importer3, assert_exports_exactly_the_fmi3_functions, assert_fmu_state_round_trips, bits, expect_error,
+    export_library,
+};
 use two_actuator::TwoActuator;
 
 const FS: f64 = 64.0;
@@ -41,10 +44,6 @@ fn x(i: usize) -> [f64; 2] {
 fn outputs_of(plant: &TwoActuator) -> [f64; 4] {
     let (s, p) = (plant.state(), plant.parameters());
     [s[0] + p.p_front * s[2], s[0] - p.p_rear * s[2], s[0], s[2]]
-}
-
-fn bits(r: &[Vec<f64>]) -> Vec<u64> {
-    r.iter().flatten().map(|v| v.to_bits()).collect()
 }
 
 #[test]
@@ -91,37 +90,29 @@ fn both_drives_and_slopes_give_the_plant_structs_responses_bit_for_bit() {
 #[test]
 fn illegal_calls_give_an_error_naming_the_state_and_leave_the_instance_in_error() {
     let mut fmu = instance();
-    let expect = |got: Fmi3Status, fmu: &Importer3, text: &str| {
-        assert_eq!(got, FMI3_ERROR, "{text}");
-        let log = fmu.take_log();
-        assert!(
-            log.iter().any(|(s, c, m)| *s == FMI3_ERROR && c == "logStatusError" && m.contains(text)),
-            "expected a logged error containing {text:?}, got {log:?}"
-        );
-    };
     // a step before initialisation; the instance is then in Error and refuses the next step
-    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Instantiated");
-    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Error");
+    expect_error(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Instantiated");
+    expect_error(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Error");
     assert_eq!(unsafe { fmi3Reset(fmu.c) }, FMI3_OK);
     // a fixed parameter in Step Mode; then neither steps nor inputs are accepted
     fmu.init(&[]);
-    expect(fmu.set(MASS, 400.0), &fmu, "variable 'mass' (Parameter, Fixed) cannot be set in state StepMode");
-    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Error");
-    expect(fmu.set(DRIVES[1], 0.1), &fmu, "fmi3SetFloat64 is not allowed in state Error");
+    expect_error(fmu.set(MASS, 400.0), &fmu, "variable 'mass' (Parameter, Fixed) cannot be set in state StepMode");
+    expect_error(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Error");
+    expect_error(fmu.set(DRIVES[1], 0.1), &fmu, "fmi3SetFloat64 is not allowed in state Error");
     unsafe { fmi3Reset(fmu.c) };
     // the Int32 substeps likewise, and an output
     fmu.init(&[]);
     let n = 4i32;
     let s = unsafe { fmi3SetInt32(fmu.c, &SUBSTEPS, 1, &n, 1) };
-    expect(s, &fmu, "variable 'substeps' (Parameter, Fixed) cannot be set in state StepMode");
+    expect_error(s, &fmu, "variable 'substeps' (Parameter, Fixed) cannot be set in state StepMode");
     unsafe { fmi3Reset(fmu.c) };
     fmu.init(&[]);
-    expect(fmu.set(OUTPUTS[3], 0.0), &fmu, "variable 'pitch'");
+    expect_error(fmu.set(OUTPUTS[3], 0.0), &fmu, "variable 'pitch'");
     // terminated: no more steps
     unsafe { fmi3Reset(fmu.c) };
     fmu.init(&[]);
     assert_eq!(unsafe { fmi3Terminate(fmu.c) }, FMI3_OK);
-    expect(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Terminated");
+    expect_error(fmu.step(1.0 / FS).0, &fmu, "fmi3DoStep is not allowed in state Terminated");
     // after all that, a reset instance computes the plant's trajectory again
     assert_eq!(unsafe { fmi3Reset(fmu.c) }, FMI3_OK);
     fmu.init(&[]);
