@@ -12,7 +12,7 @@ use crate::error::{Error, Result};
 use crate::frf::{FitConfig, FrfMatrix, FrfMatrixConfig, RationalMatrix, measure_matrix};
 use crate::ident::{DegreeChoice, IdentOptions, Polynomial, RecordSelection, held_drive};
 use crate::iterate::mimo::{
-    ResponseNonlinearity, SysidStructure, averaged_response_mimo, fit_points, identify_response_nonlinearity,
+    Coupling, ResponseNonlinearity, SysidStructure, averaged_response_mimo, fit_points, fit_response_nonlinearity,
     identify_transformed_nonlinearity,
 };
 use crate::iterate::{Channels, Hybrid, InverseNonlinearity, Strategy, SystemIdentification};
@@ -337,10 +337,14 @@ fn identify(
     let fitted = fitted_drive(&drive, hold, fs)?;
     let ident_op = framed.as_mut().unwrap_or(&mut c_tilde);
     let (fit_response, residual) = fit_points(&fitted, &response, ident_op, &options, len)?;
+    // q of static polynomials from these points (identify_response_nonlinearity would form them again)
+    let weights = options.selection.weights(len)?;
+    let static_q =
+        |coupling: Coupling| fit_response_nonlinearity(&fit_response, &residual, &weights, options.degree, coupling);
     let (strategy, nonlinearity) = match &setup.structure {
         SysidStructure::Static(coupling) if setup.method == Method::Hybrid => {
-            let q = identify_response_nonlinearity(&fitted, &response, ident_op, &options, *coupling)?;
-            let points = (fit_response.clone(), residual.clone(), options.selection.weights(len)?);
+            let q = static_q(*coupling)?;
+            let points = (fit_response.clone(), residual.clone(), weights.clone());
             let mut hybrid = Hybrid::new(c_tilde, q.clone(), points, options, *coupling, hold.map(|h| (h, fs)))?;
             if let Some(c_tilde_2n) = tail {
                 hybrid =
@@ -355,7 +359,7 @@ fn identify(
             ));
         }
         SysidStructure::Static(coupling) => {
-            let q = identify_response_nonlinearity(&fitted, &response, ident_op, &options, *coupling)?;
+            let q = static_q(*coupling)?;
             let strategy: Box<dyn Strategy> = match tail {
                 Some(c_tilde_2n) => Box::new(SystemIdentification::new(c_tilde, q.clone())?.with_settling_tail(
                     c_tilde_2n,
