@@ -395,7 +395,7 @@ fn configuration(
             ),
         ));
     }
-    if setup.mode == RunMode::Transient && (setup.settling_tail || setup.method == Method::Hybrid) {
+    if setup.uses_settling_tail() {
         c.push((
             "settling tail".to_owned(),
             "the model sees each record from rest extended by a smooth decay to rest over one period of the \

@@ -153,6 +153,12 @@ impl StudySetup {
         self.hold.filter(|_| self.method.identifies())
     }
 
+    /// Whether the strategy's model sees each record with a settling tail: records from rest,
+    /// with the hybrid method or when asked.
+    pub fn uses_settling_tail(&self) -> bool {
+        self.mode == RunMode::Transient && (self.method == Method::Hybrid || self.settling_tail)
+    }
+
     /// Samples of the identification record for `n`-sample records.
     pub fn ident_len(&self, n: usize) -> usize {
         self.ident_frame_len.unwrap_or(n)
@@ -473,7 +479,7 @@ pub fn build_from(measured: Measurements, n: usize, fs: f64, setup: &StudySetup)
     let bins = fit.eval_bins(n, fs);
     // Records from rest: the hybrid's model, and the others' when asked, see them with a
     // settling tail, through the fit's inverse at 2N bins.
-    let tail = if setup.mode == RunMode::Transient && (setup.method == Method::Hybrid || setup.settling_tail) {
+    let tail = if setup.uses_settling_tail() {
         let op = BlockCirculant::new(&fit.eval_bins(2 * n, fs), 2 * n)?.pseudo_inverse(setup.pseudo_inverse)?;
         Some(op.operator)
     } else {
