@@ -1,6 +1,6 @@
 # The bundled two-actuator rig (2 drives, 2 responses): a beam on two actuators with cubic
 # corner springs, exported by `fmu-pack two_actuator`. Modes at 2.0 and 3.9 Hz; the MIMO study
-# (runner/tests/mimo_two_actuator.rs) uses fs = 64 Hz, N = 2048, band 0.1–6 Hz, drive rms 0.03 m:
+# (runner/core/tests/numerics/mimo_two_actuator.rs) uses fs = 64 Hz, N = 2048, band 0.1–6 Hz, drive rms 0.03 m:
 #   runner target --rig models/two_actuator.yaml --band 0.1:6 --rms 0.03 --out t.csv
 #   runner iterate --rig models/two_actuator.yaml --target t.csv --band 0.1:6 --method conventional --out it
 fmu: two_actuator.fmu

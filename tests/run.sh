@@ -4,7 +4,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 export CARGO_TERM_COLOR=never
 # Strict: a test whose input (a packed FMU, the venv, chromium) is missing fails instead of
-# skipping (runner/tests/skip_support, tests/python/conftest.py); everything is set up below.
+# skipping (runner/rig/tests/rig/skip_support, tests/python/conftest.py); everything is set up below.
 export CI=1
 
 bash tests/setup.sh --python

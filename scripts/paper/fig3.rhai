@@ -28,7 +28,7 @@ for s in series {
 let header = ["runs"];
 for i in 0..=12 { header.push(`${i}`); }
 table("Fig. 3 data: % error per run, k' = 0.3, λ = 0.5 (paper: both converge)", header, rows);
-// The fate at k' = 0.3 depends on the target realisation (runner/tests/iterate_conventional.rs):
+// The fate at k' = 0.3 depends on the target realisation (runner/core/tests/numerics/iterate_conventional.rs):
 // report it for six target seeds instead of choosing one that converges.
 let fates = [];
 for other in 1..=6 {

@@ -25,7 +25,7 @@ FS = 64.0
 
 
 def drive():
-    """The same multi-sine as runner/benches/simulate.rs."""
+    """The same multi-sine as runner/cli/benches/simulate.rs."""
     t = np.arange(N) / FS
     x = sum(0.63 * np.sin(2 * np.pi * f * t + j) for j, f in enumerate([0.3, 0.9, 1.7, 2.6, 4.1]))
     return t, x

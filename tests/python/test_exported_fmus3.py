@@ -6,7 +6,7 @@ with fmpy, and compared with the runner, as test_exported_fmus.py does for FMI 2
 - fmpy's low-level FMU3Slave in the runner's sample alignment (set x_i and, for the first-order
   hold, the slope input der(x), read y_i, step) agrees with the runner on every output.
 Agreement is required to 1e-9. The runner's 2.0 and 3.0 responses are compared (to 1e-12) in
-runner/tests/fmi3.rs.
+runner/cli/tests/cli/fmi3.rs.
 """
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""The runner's model-description corpus (runner/tests/model_descriptions/) against fmpy's validation.
+"""The runner's model-description corpus (runner/rig/tests/rig/model_descriptions/) against fmpy's validation.
 
 The goal is that the runner accepts every co-simulation model description fmpy's validation accepts
 (`fmpy validate`: schema, names, model structure). Each corpus file is checked with fmpy and, zipped as
@@ -19,7 +19,7 @@ from fmpy import read_model_description
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 TARGET = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
 RUNNER = pathlib.Path(os.environ.get("RUNNER_BIN", TARGET / "release" / "runner"))
-CORPUS = ROOT / "runner" / "tests" / "model_descriptions"
+CORPUS = ROOT / "runner" / "rig" / "tests" / "rig" / "model_descriptions"
 
 # Valid for fmpy, refused by the runner, and why.
 STRICTER = {

@@ -1,7 +1,7 @@
 """RPC III interop with the independent `rpc3-file` package (PyPI, imported as `rpc3`).
 
 Both directions:
-- files our writer makes (runner/examples/rpc3_tool.rs) read correctly with rpc3-file:
+- files our writer makes (runner/study/examples/rpc3_tool.rs) read correctly with rpc3-file:
   16-bit data within half a count of the original, with the quantisation error our writer
   reports equal to the error rpc3-file reads back; float32 data bit-exact;
 - files rpc3-file writes read correctly with ours: 16-bit values equal to rpc3-file's own
@@ -38,7 +38,7 @@ def tool():
     target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
     path = pathlib.Path(os.environ.get("RPC3_TOOL", target / "release" / "examples" / "rpc3_tool"))
     if not path.exists():
-        subprocess.run(["cargo", "build", "--release", "-q", "-p", "runner", "--example", "rpc3_tool"], cwd=ROOT, check=True)
+        subprocess.run(["cargo", "build", "--release", "-q", "-p", "runner-study", "--example", "rpc3_tool"], cwd=ROOT, check=True)
     return path
 
 

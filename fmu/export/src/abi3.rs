@@ -71,7 +71,10 @@ pub unsafe fn instantiate_co_simulation<P: Plant>(
         match unsafe { text(token) } {
             Some(g) if g == d.guid => {}
             Some(g) => {
-                return fail(format!("instantiationToken mismatch: the importer passed {g}, this binary is {}", d.guid));
+                return fail(format!(
+                    "instantiationToken mismatch: the importer passed {g}, this binary is {}",
+                    d.guid
+                ));
             }
             None => return fail("instantiationToken is NULL".into()),
         }
@@ -294,7 +297,9 @@ pub unsafe fn do_step<P: Plant>(
         call::<P>(c, "fmi3DoStep", Call::DoStep, |inst| {
             let flags = [event_handling_needed, terminate_simulation, early_return];
             if flags.iter().any(|p| p.is_null()) || last_successful_time.is_null() {
-                return Err(Failure::error("an output argument (eventHandlingNeeded, terminateSimulation, earlyReturn or lastSuccessfulTime) is NULL"));
+                return Err(Failure::error(
+                    "an output argument (eventHandlingNeeded, terminateSimulation, earlyReturn or lastSuccessfulTime) is NULL",
+                ));
             }
             let result = inst.do_step(t, h);
             for p in flags {

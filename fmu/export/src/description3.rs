@@ -131,7 +131,8 @@ pub fn render<P: Plant>(token: &str, layout: &Layout3) -> String {
         let _ = writeln!(x, r#"    <Output valueReference="{}"{}/>"#, v.vr, dependencies(vars, v));
     }
     for v in vars.iter().filter(|v| {
-        (v.causality == Causality::Output && matches!(v.effective_initial(), Some(Initial::Approx | Initial::Calculated)))
+        (v.causality == Causality::Output
+            && matches!(v.effective_initial(), Some(Initial::Approx | Initial::Calculated)))
             || v.causality == Causality::CalculatedParameter
     }) {
         let _ = writeln!(x, r#"    <InitialUnknown valueReference="{}"/>"#, v.vr);

@@ -25,9 +25,9 @@ pub mod fmi3 {
     pub use fmi3_types::*;
 }
 mod instance;
-mod layout3;
 pub mod integrate;
 mod io;
+mod layout3;
 #[allow(unsafe_code)]
 mod logger;
 pub mod parameters;
@@ -39,8 +39,8 @@ mod variable;
 pub use description::Description;
 #[doc(hidden)]
 pub use instance::Call;
-pub use layout3::Layout3;
 pub use io::Io;
+pub use layout3::Layout3;
 pub use plant::{DefaultExperiment, ModelInfo, Plant};
 pub use variable::{Causality, Initial, Var, VarType, Variability, check_declaration};
 

@@ -77,8 +77,7 @@ impl fmt::Debug for Fmi3Status {
 pub type Fmi3DependencyKind = c_int;
 
 /// `fmi3LogMessageCallback`: not variadic in FMI 3.0, the message is already formatted.
-pub type Fmi3LogMessageCallback =
-    unsafe extern "C" fn(Fmi3InstanceEnvironment, Fmi3Status, Fmi3String, Fmi3String);
+pub type Fmi3LogMessageCallback = unsafe extern "C" fn(Fmi3InstanceEnvironment, Fmi3Status, Fmi3String, Fmi3String);
 /// `fmi3IntermediateUpdateCallback`.
 pub type Fmi3IntermediateUpdateCallback = unsafe extern "C" fn(
     Fmi3InstanceEnvironment,
@@ -157,8 +156,7 @@ pub type Fmi3GetFmuStateFn = unsafe extern "C" fn(Fmi3Instance, *mut Fmi3FmuStat
 pub type Fmi3SetFmuStateFn = unsafe extern "C" fn(Fmi3Instance, Fmi3FmuState) -> Fmi3Status;
 pub type Fmi3FreeFmuStateFn = unsafe extern "C" fn(Fmi3Instance, *mut Fmi3FmuState) -> Fmi3Status;
 pub type Fmi3SerializedFmuStateSizeFn = unsafe extern "C" fn(Fmi3Instance, Fmi3FmuState, *mut usize) -> Fmi3Status;
-pub type Fmi3SerializeFmuStateFn =
-    unsafe extern "C" fn(Fmi3Instance, Fmi3FmuState, *mut Fmi3Byte, usize) -> Fmi3Status;
+pub type Fmi3SerializeFmuStateFn = unsafe extern "C" fn(Fmi3Instance, Fmi3FmuState, *mut Fmi3Byte, usize) -> Fmi3Status;
 pub type Fmi3DeserializeFmuStateFn =
     unsafe extern "C" fn(Fmi3Instance, *const Fmi3Byte, usize, *mut Fmi3FmuState) -> Fmi3Status;
 /// `fmi3GetDirectionalDerivative` and `fmi3GetAdjointDerivative`.
@@ -189,8 +187,13 @@ pub type Fmi3GetIntervalFractionFn = unsafe extern "C" fn(
 pub type Fmi3GetShiftDecimalFn =
     unsafe extern "C" fn(Fmi3Instance, *const Fmi3ValueReference, usize, *mut Fmi3Float64) -> Fmi3Status;
 /// `fmi3GetShiftFraction`.
-pub type Fmi3GetShiftFractionFn =
-    unsafe extern "C" fn(Fmi3Instance, *const Fmi3ValueReference, usize, *mut Fmi3UInt64, *mut Fmi3UInt64) -> Fmi3Status;
+pub type Fmi3GetShiftFractionFn = unsafe extern "C" fn(
+    Fmi3Instance,
+    *const Fmi3ValueReference,
+    usize,
+    *mut Fmi3UInt64,
+    *mut Fmi3UInt64,
+) -> Fmi3Status;
 /// `fmi3SetIntervalDecimal` and `fmi3SetShiftDecimal`.
 pub type Fmi3SetDecimalFn =
     unsafe extern "C" fn(Fmi3Instance, *const Fmi3ValueReference, usize, *const Fmi3Float64) -> Fmi3Status;

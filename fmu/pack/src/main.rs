@@ -85,7 +85,8 @@ impl Version {
             Version::Fmi3 => {
                 // Not fmi_schema::fmi3: its 0.8 Float64 has no `unit` attribute and refuses the
                 // file. fmpy validates the 3.0 description against the standard's XSD in CI.
-                let doc = roxmltree::Document::parse(xml).context("generated FMI 3.0 modelDescription.xml is not XML")?;
+                let doc =
+                    roxmltree::Document::parse(xml).context("generated FMI 3.0 modelDescription.xml is not XML")?;
                 let root = doc.root_element();
                 if root.attribute("fmiVersion") != Some("3.0") {
                     bail!("generated description is not FMI 3.0 (fmiVersion {:?})", root.attribute("fmiVersion"));

@@ -1,0 +1,775 @@
+//! The parts of `modelDescription.xml` the runner uses: read tolerantly, then checked strictly.
+//! FMI 2.0 here; FMI 3.0 in [`v3`], into the same [`ModelDescription`].
+//!
+//! Tolerant, because vendors' exporters bend the schema in harmless ways: namespaces and
+//! `xsi:*` attributes, annotations anywhere the schema allows them, attributes of newer schema
+//! revisions; anything outside the FMI 2.0 schema is a warning (see `schema`), and a
+//! `modelIdentifier` that is not a C identifier is a warning (the binary is found by file name).
+//! Strict, where the runner relies on it and the standard requires it: every variable has a
+//! name, a value reference and one type element; names are unique; a value reference is shared
+//! only by aliases, of which at most one can be set; ModelStructure indices are in range;
+//! start values are finite. Each refusal names the element and its line.
+
+use std::collections::HashMap;
+use std::fmt;
+use std::str::FromStr;
+
+use roxmltree::{Document, Node};
+
+use super::schema::{self, is_fmi};
+use crate::units::{BASE_UNITS, DisplayUnit, Unit, UnitDefinition};
+
+mod v3;
+
+/// A variable's type and start value.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Value {
+    Real(Option<f64>),
+    Integer(Option<i32>),
+    Boolean(Option<bool>),
+    String,
+    Enumeration,
+    /// An FMI 3.0 type the runner does not exchange (Float32, Int8…UInt64, Binary, Clock) or
+    /// an array variable, by its FMI 3.0 name ("Float32", "Float64 array").
+    Unsupported(String),
+}
+
+impl Value {
+    pub fn type_name(&self) -> &str {
+        match self {
+            Value::Real(_) => "Real",
+            Value::Integer(_) => "Integer",
+            Value::Boolean(_) => "Boolean",
+            Value::String => "String",
+            Value::Enumeration => "Enumeration",
+            Value::Unsupported(name) => name,
+        }
+    }
+
+    pub fn start_text(&self) -> String {
+        match self {
+            Value::Real(Some(v)) => format!("{v}"),
+            Value::Integer(Some(v)) => format!("{v}"),
+            Value::Boolean(Some(v)) => format!("{v}"),
+            _ => String::new(),
+        }
+    }
+
+    /// The value-reference namespace: Integer and Enumeration share one (FMI 2.0, 2.2.7).
+    fn base_type(&self) -> &str {
+        match self {
+            Value::Enumeration => "Integer",
+            other => other.type_name(),
+        }
+    }
+}
+
+/// Declares an enumeration of schema keywords, parsed from and shown as the XML spelling.
+macro_rules! keywords {
+    ($(#[$doc:meta])* $name:ident, default $default:ident { $($variant:ident = $text:literal,)* }) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        pub enum $name { $($variant,)* }
+
+        impl Default for $name {
+            fn default() -> Self { $name::$default }
+        }
+
+        impl FromStr for $name {
+            type Err = ();
+            fn from_str(s: &str) -> Result<Self, ()> {
+                match s.trim() { $($text => Ok($name::$variant),)* _ => Err(()) }
+            }
+        }
+
+        impl fmt::Display for $name {
+            fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str(match self { $($name::$variant => $text,)* })
+            }
+        }
+
+        impl $name {
+            const ALL: &'static str = concat!($($text, " "),*);
+        }
+    };
+}
+
+keywords!(
+    /// FMI 2.0 causality; absent means local.
+    Causality, default Local {
+        Parameter = "parameter",
+        CalculatedParameter = "calculatedParameter",
+        Input = "input",
+        Output = "output",
+        Local = "local",
+        Independent = "independent",
+    }
+);
+keywords!(
+    /// FMI 2.0 variability; absent means continuous.
+    Variability, default Continuous {
+        Constant = "constant",
+        Fixed = "fixed",
+        Tunable = "tunable",
+        Discrete = "discrete",
+        Continuous = "continuous",
+    }
+);
+keywords!(
+    /// FMI 2.0 initial; absent means the default of the causality/variability table.
+    Initial, default Exact {
+        Exact = "exact",
+        Approx = "approx",
+        Calculated = "calculated",
+    }
+);
+
+#[derive(Clone, Debug)]
+pub struct Variable {
+    pub name: String,
+    pub value_reference: u32,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub initial: Option<Initial>,
+    pub value: Value,
+    pub unit: Option<String>,
+    pub description: Option<String>,
+}
+
+/// The co-simulation capability flags (absent attributes are false, per the standard).
+#[derive(Clone, Debug, Default)]
+pub struct Capabilities {
+    pub needs_execution_tool: bool,
+    pub can_handle_variable_communication_step_size: bool,
+    pub can_interpolate_inputs: bool,
+    pub max_output_derivative_order: u32,
+    pub can_run_asynchronously: bool,
+    pub can_be_instantiated_only_once_per_process: bool,
+    pub can_not_use_memory_management_functions: bool,
+    pub can_get_and_set_fmu_state: bool,
+    pub can_serialize_fmu_state: bool,
+    pub provides_directional_derivative: bool,
+}
+
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct DefaultExperiment {
+    pub start_time: Option<f64>,
+    pub stop_time: Option<f64>,
+    pub tolerance: Option<f64>,
+    pub step_size: Option<f64>,
+}
+
+/// A validated FMI 2.0 co-simulation model description.
+#[derive(Clone, Debug)]
+pub struct ModelDescription {
+    pub fmi_version: String,
+    pub model_name: String,
+    pub guid: String,
+    pub description: Option<String>,
+    pub author: Option<String>,
+    pub version: Option<String>,
+    pub generation_tool: Option<String>,
+    pub generation_date_and_time: Option<String>,
+    pub model_identifier: String,
+    pub has_model_exchange: bool,
+    pub capabilities: Capabilities,
+    pub default_experiment: Option<DefaultExperiment>,
+    pub variables: Vec<Variable>,
+    /// `<UnitDefinitions>`: the FMU's own units, which take precedence over the runner's table
+    /// (see [`crate::units`]).
+    pub unit_definitions: Vec<UnitDefinition>,
+    /// FMI 3.0: (input, its slope) value references, from the Float64 inputs declared with
+    /// `derivative="<input>"`: how the first-order hold reaches a 3.0 FMU. Empty for 2.0.
+    pub input_derivatives: Vec<(u32, u32)>,
+    /// What was tolerated: parts outside the schema, a modelIdentifier that is not a C identifier.
+    pub warnings: Vec<String>,
+}
+
+const INVALID: &str = "modelDescription.xml is not a valid FMI model description";
+
+/// An element as messages name it: `<ScalarVariable name="x"> (line 12)`.
+fn describe(doc: &Document, node: Node) -> String {
+    let line = doc.text_pos_at(node.range().start).row;
+    match node.attribute("name") {
+        Some(name) => format!("<{} name=\"{name}\"> (line {line})", node.tag_name().name()),
+        None => format!("<{}> (line {line})", node.tag_name().name()),
+    }
+}
+
+/// Typed attribute access whose errors name the element, the attribute and the text.
+struct Attrs<'a, 'input> {
+    doc: &'a Document<'input>,
+    node: Node<'a, 'input>,
+}
+
+impl<'a, 'input> Attrs<'a, 'input> {
+    fn text(&self, name: &str) -> Option<&'a str> {
+        self.node.attribute(name)
+    }
+
+    fn required(&self, name: &str) -> Result<&'a str, String> {
+        self.text(name).ok_or_else(|| format!("{} has no {name} attribute (required)", describe(self.doc, self.node)))
+    }
+
+    fn parse<T>(&self, name: &str, kind: &str, parse: impl Fn(&str) -> Option<T>) -> Result<Option<T>, String> {
+        match self.text(name) {
+            None => Ok(None),
+            Some(text) => parse(text.trim())
+                .map(Some)
+                .ok_or_else(|| format!("{}: {name}=\"{text}\" is not {kind}", describe(self.doc, self.node))),
+        }
+    }
+
+    fn bool(&self, name: &str) -> Result<Option<bool>, String> {
+        self.parse(name, "a boolean (true, false, 1 or 0)", |t| match t {
+            "true" | "1" => Some(true),
+            "false" | "0" => Some(false),
+            _ => None,
+        })
+    }
+
+    fn flag(&self, name: &str) -> Result<bool, String> {
+        Ok(self.bool(name)?.unwrap_or(false))
+    }
+
+    fn f64(&self, name: &str) -> Result<Option<f64>, String> {
+        self.parse(name, "a number", |t| t.parse().ok())
+    }
+
+    fn i32(&self, name: &str) -> Result<Option<i32>, String> {
+        self.parse(name, "a 32-bit integer", |t| t.parse().ok())
+    }
+
+    fn u32(&self, name: &str) -> Result<Option<u32>, String> {
+        self.parse(name, "an unsigned 32-bit integer", |t| t.parse().ok())
+    }
+
+    fn keyword<T: FromStr>(&self, name: &str, all: &str) -> Result<Option<T>, String> {
+        self.parse(name, &format!("one of: {}", all.trim_end().replace(' ', ", ")), |t| t.parse().ok())
+    }
+}
+
+impl ModelDescription {
+    /// [`ModelDescription::parse`] of the file's bytes. FMI requires UTF-8, but some exporters
+    /// write ISO-8859-1 and say so in the XML declaration, which XML parsers such as fmpy's
+    /// honour: such a file is decoded, with a warning.
+    pub fn parse_bytes(bytes: &[u8]) -> Result<ModelDescription, String> {
+        match std::str::from_utf8(bytes) {
+            Ok(xml) => ModelDescription::parse(xml),
+            Err(e) => {
+                let head = String::from_utf8_lossy(&bytes[..bytes.len().min(256)]).to_lowercase();
+                let declaration = head.split("?>").next().unwrap_or("");
+                let latin1 = ["iso-8859-1", "iso8859-1", "latin1", "latin-1"].iter().any(|e| {
+                    declaration.contains(&format!("encoding=\"{e}\""))
+                        || declaration.contains(&format!("encoding='{e}'"))
+                });
+                if !latin1 {
+                    return Err(format!(
+                        "modelDescription.xml is not UTF-8, as FMI requires, and declares no ISO-8859-1 encoding: {e}"
+                    ));
+                }
+                let text: String = bytes.iter().map(|&b| char::from(b)).collect();
+                let mut md = ModelDescription::parse(&text)?;
+                md.warnings.insert(
+                    0,
+                    "modelDescription.xml is ISO-8859-1, not UTF-8 as FMI requires; decoded as declared".into(),
+                );
+                Ok(md)
+            }
+        }
+    }
+
+    /// Parses and checks (see the module comment); warnings are in [`ModelDescription::warnings`].
+    pub fn parse(xml: &str) -> Result<ModelDescription, String> {
+        let xml = xml.strip_prefix('\u{feff}').unwrap_or(xml);
+        let doc = Document::parse(xml).map_err(|e| format!("{INVALID}: not well-formed XML: {e}"))?;
+        let root = doc.root_element();
+        if root.tag_name().name() != schema::ROOT.name {
+            return Err(format!(
+                "{INVALID}: the root element is <{}>, not <fmiModelDescription>",
+                root.tag_name().name()
+            ));
+        }
+        let ns = root.tag_name().namespace();
+        let a = Attrs { doc: &doc, node: root };
+        let fmi_version = a.required("fmiVersion")?.trim().to_owned();
+        if fmi_version.starts_with("3.") {
+            return v3::parse(&doc, root, fmi_version);
+        }
+        if fmi_version != "2.0" {
+            return Err(format!("fmiVersion is \"{fmi_version}\"; the runner imports FMI 2.0 and 3.0"));
+        }
+        let child = |name: &str| root.children().find(|c| is_fmi(*c, ns) && c.tag_name().name() == name);
+        let Some(cs) = child("CoSimulation") else {
+            let kind =
+                if child("ModelExchange").is_some() { "is Model Exchange only" } else { "declares no interface" };
+            return Err(format!("the FMU {kind}; the runner needs FMI 2.0 Co-Simulation (no <CoSimulation> element)"));
+        };
+        let mut warnings = schema::unknown_parts(&doc);
+        let c = Attrs { doc: &doc, node: cs };
+        let model_identifier = c.required("modelIdentifier")?.trim().to_owned();
+        check_model_identifier(&model_identifier, &mut warnings)?;
+        let capabilities = Capabilities {
+            needs_execution_tool: c.flag("needsExecutionTool")?,
+            can_handle_variable_communication_step_size: c.flag("canHandleVariableCommunicationStepSize")?,
+            can_interpolate_inputs: c.flag("canInterpolateInputs")?,
+            max_output_derivative_order: c.u32("maxOutputDerivativeOrder")?.unwrap_or(0),
+            can_run_asynchronously: c.flag("canRunAsynchronuously")?,
+            can_be_instantiated_only_once_per_process: c.flag("canBeInstantiatedOnlyOncePerProcess")?,
+            can_not_use_memory_management_functions: c.flag("canNotUseMemoryManagementFunctions")?,
+            can_get_and_set_fmu_state: c.flag("canGetAndSetFMUstate")?,
+            can_serialize_fmu_state: c.flag("canSerializeFMUstate")?,
+            provides_directional_derivative: c.flag("providesDirectionalDerivative")?,
+        };
+        let default_experiment = match child("DefaultExperiment") {
+            Some(node) => {
+                let d = Attrs { doc: &doc, node };
+                Some(DefaultExperiment {
+                    start_time: d.f64("startTime")?,
+                    stop_time: d.f64("stopTime")?,
+                    tolerance: d.f64("tolerance")?,
+                    step_size: d.f64("stepSize")?,
+                })
+            }
+            None => None,
+        };
+        let types = simple_types(&doc, child("TypeDefinitions"), ns)?;
+        let unit_definitions = unit_definitions(&doc, child("UnitDefinitions"), ns)?;
+        let Some(model_variables) = child("ModelVariables") else {
+            return Err(format!("{INVALID}: <fmiModelDescription> has no <ModelVariables> element (required)"));
+        };
+        let nodes: Vec<Node> =
+            model_variables.children().filter(|n| is_fmi(*n, ns) && n.has_tag_name("ScalarVariable")).collect();
+        let variables = nodes
+            .iter()
+            .map(|&node| variable(&doc, node, ns, &types, nodes.len(), &mut warnings))
+            .collect::<Result<Vec<_>, _>>()?;
+        check_unique_names(&doc, &nodes, &variables)?;
+        check_aliases(&doc, &nodes, &variables)?;
+        if let Some(structure) = child("ModelStructure") {
+            check_model_structure(&doc, structure, ns, variables.len())?;
+        }
+        Ok(ModelDescription {
+            fmi_version,
+            model_name: a.required("modelName")?.to_owned(),
+            guid: a.required("guid")?.to_owned(),
+            description: a.text("description").map(str::to_owned),
+            author: a.text("author").map(str::to_owned),
+            version: a.text("version").map(str::to_owned),
+            generation_tool: a.text("generationTool").map(str::to_owned),
+            generation_date_and_time: a.text("generationDateAndTime").map(str::to_owned),
+            model_identifier,
+            has_model_exchange: child("ModelExchange").is_some(),
+            capabilities,
+            default_experiment,
+            variables,
+            unit_definitions,
+            input_derivatives: Vec::new(),
+            warnings,
+        })
+    }
+
+    /// Whether the FMU is FMI 3.0 (its functions are `fmi3*`), read from the archive's description.
+    pub fn is_fmi3(&self) -> bool {
+        self.fmi_version.starts_with("3.")
+    }
+
+    pub fn variable(&self, name: &str) -> Option<&Variable> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// The FMU's definition of unit `name`, if it has one.
+    pub fn unit_definition(&self, name: &str) -> Option<&UnitDefinition> {
+        self.unit_definitions.iter().find(|u| u.name == name)
+    }
+
+    pub fn with_causality(&self, causality: Causality) -> impl Iterator<Item = &Variable> {
+        self.variables.iter().filter(move |v| v.causality == causality)
+    }
+}
+
+/// The binary is `binaries/linux64/<modelIdentifier>.so`: it must be a plain file name. The
+/// standard also asks for a C identifier, but FMUs whose identifier has a hyphen or a dot
+/// load fine (their functions are unprefixed), so that is only a warning.
+fn check_model_identifier(id: &str, warnings: &mut Vec<String>) -> Result<(), String> {
+    if id.is_empty() || id.contains(['/', '\\', '\0']) || id.starts_with('.') {
+        return Err(format!("CoSimulation modelIdentifier \"{id}\" cannot name a binary file"));
+    }
+    let c_identifier =
+        id.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') && !id.starts_with(|c: char| c.is_ascii_digit());
+    if !c_identifier {
+        warnings.push(format!(
+            "CoSimulation modelIdentifier \"{id}\" is not a C identifier, as the standard requires; \
+             accepted, since the binary is found by its file name"
+        ));
+    }
+    Ok(())
+}
+
+/// `<UnitDefinitions>`: each `<Unit name>` with its optional `<BaseUnit>` (integer exponents of
+/// kg, m, s, A, K, mol, cd, rad; `factor`, default 1, nonzero; `offset`, default 0) and its
+/// `<DisplayUnit>`s. A malformed one is refused naming the element and line, since a wrong unit
+/// would convert drive files wrongly.
+fn unit_definitions(
+    doc: &Document,
+    definitions: Option<Node>,
+    ns: Option<&str>,
+) -> Result<Vec<UnitDefinition>, String> {
+    let mut units: Vec<UnitDefinition> = Vec::new();
+    for node in definitions.into_iter().flat_map(|d| d.children()).filter(|n| is_fmi(*n, ns) && n.has_tag_name("Unit"))
+    {
+        let a = Attrs { doc, node };
+        let name = a.required("name")?.to_owned();
+        if units.iter().any(|u| u.name == name) {
+            return Err(format!("{}: the unit is defined twice in <UnitDefinitions>", describe(doc, node)));
+        }
+        let finite = |attrs: &Attrs, key: &str, default: f64| -> Result<f64, String> {
+            let v = attrs.f64(key)?.unwrap_or(default);
+            if v.is_finite() && (key != "factor" || v != 0.0) {
+                Ok(v)
+            } else {
+                Err(format!(
+                    "{}: {key}=\"{v}\" must be a finite{} number",
+                    describe(doc, attrs.node),
+                    if key == "factor" { ", nonzero" } else { "" }
+                ))
+            }
+        };
+        let mut base = None;
+        let mut display_units = Vec::new();
+        for child in node.children().filter(|n| is_fmi(*n, ns)) {
+            let c = Attrs { doc, node: child };
+            if child.has_tag_name("BaseUnit") {
+                let mut exponents = [0i32; 8];
+                for (e, key) in exponents.iter_mut().zip(BASE_UNITS) {
+                    *e = c.i32(key)?.unwrap_or(0);
+                }
+                base = Some(Unit::new(exponents, finite(&c, "factor", 1.0)?, finite(&c, "offset", 0.0)?));
+            } else if child.has_tag_name("DisplayUnit") {
+                display_units.push(DisplayUnit {
+                    name: c.required("name")?.to_owned(),
+                    factor: finite(&c, "factor", 1.0)?,
+                    offset: finite(&c, "offset", 0.0)?,
+                });
+            }
+        }
+        units.push(UnitDefinition { name, base, display_units });
+    }
+    Ok(units)
+}
+
+/// `<SimpleType>` name → (base type, unit), for declaredType checks and inherited units.
+fn simple_types<'a>(
+    doc: &Document,
+    definitions: Option<Node<'a, '_>>,
+    ns: Option<&str>,
+) -> Result<HashMap<&'a str, (&'a str, Option<&'a str>)>, String> {
+    let mut types = HashMap::new();
+    for node in definitions.into_iter().flat_map(|d| d.children()).filter(|n| is_fmi(*n, ns)) {
+        if !node.has_tag_name("SimpleType") {
+            continue;
+        }
+        let Some(name) = node.attribute("name") else {
+            return Err(format!("{} has no name attribute (required)", describe(doc, node)));
+        };
+        let Some(elem) = node.children().find(|n| is_fmi(*n, ns)) else {
+            return Err(format!(
+                "{} has no type element: one of <Real>, <Integer>, <Boolean>, <String> or <Enumeration> is required",
+                describe(doc, node)
+            ));
+        };
+        types.insert(name, (elem.tag_name().name(), elem.attribute("unit")));
+    }
+    Ok(types)
+}
+
+fn variable(
+    doc: &Document,
+    node: Node,
+    ns: Option<&str>,
+    types: &HashMap<&str, (&str, Option<&str>)>,
+    count: usize,
+    warnings: &mut Vec<String>,
+) -> Result<Variable, String> {
+    let a = Attrs { doc, node };
+    let name = a.required("name")?;
+    let Some(value_reference) = a.u32("valueReference")? else {
+        return Err(format!("{} has no valueReference attribute (required)", describe(doc, node)));
+    };
+    let causality = a.keyword("causality", Causality::ALL)?.unwrap_or_default();
+    let variability = a.keyword("variability", Variability::ALL)?.unwrap_or_default();
+    let initial = a.keyword("initial", Initial::ALL)?;
+    a.bool("canHandleMultipleSetPerTimeInstant")?;
+    const TYPES: [&str; 5] = ["Real", "Integer", "Boolean", "String", "Enumeration"];
+    let typed: Vec<Node> = node.children().filter(|n| is_fmi(*n, ns) && TYPES.contains(&n.tag_name().name())).collect();
+    let elem = match typed.as_slice() {
+        [one] => *one,
+        [] => {
+            return Err(format!(
+                "{} has no type element: one of <Real>, <Integer>, <Boolean>, <String> or <Enumeration> is required",
+                describe(doc, node)
+            ));
+        }
+        [_, second, ..] => {
+            return Err(format!(
+                "{} has more than one type element (<{}> on line {})",
+                describe(doc, node),
+                second.tag_name().name(),
+                doc.text_pos_at(second.range().start).row
+            ));
+        }
+    };
+    let t = Attrs { doc, node: elem };
+    let kind = elem.tag_name().name();
+    let declared = t.text("declaredType");
+    let declared_unit = match declared {
+        None => None,
+        Some(d) => match types.get(d) {
+            None => {
+                return Err(format!(
+                    "{}: <{kind} declaredType=\"{d}\"> names no <SimpleType> in <TypeDefinitions>",
+                    describe(doc, node)
+                ));
+            }
+            Some((base, _)) if *base != kind => {
+                warnings.push(format!(
+                    "{}: <{kind} declaredType=\"{d}\"> names a SimpleType of type {base}, not {kind}; the type is ignored",
+                    describe(doc, node)
+                ));
+                None
+            }
+            Some((_, unit)) => *unit,
+        },
+    };
+    let value = match kind {
+        "Real" => {
+            let start = t.f64("start")?;
+            if let Some(v) = start.filter(|v| !v.is_finite()) {
+                return Err(format!("{}: <Real start=\"{v}\"> is not a finite number", describe(doc, node)));
+            }
+            if let Some(d) = t.u32("derivative")?.filter(|&d| d == 0 || d as usize > count) {
+                return Err(format!(
+                    "{}: <Real derivative=\"{d}\"> is not the index of a ScalarVariable (1 to {count})",
+                    describe(doc, node)
+                ));
+            }
+            Value::Real(start)
+        }
+        "Integer" => Value::Integer(t.i32("start")?),
+        "Boolean" => Value::Boolean(t.bool("start")?),
+        "Enumeration" => {
+            t.i32("start")?;
+            Value::Enumeration
+        }
+        _ => Value::String,
+    };
+    let unit = match value {
+        Value::Real(_) => t.text("unit").or(declared_unit).map(str::to_owned),
+        _ => None,
+    };
+    Ok(Variable {
+        name: name.to_owned(),
+        value_reference,
+        causality,
+        variability,
+        initial,
+        value,
+        unit,
+        description: a.text("description").map(str::to_owned),
+    })
+}
+
+fn line(doc: &Document, node: Node) -> u32 {
+    doc.text_pos_at(node.range().start).row
+}
+
+fn check_unique_names(doc: &Document, nodes: &[Node], variables: &[Variable]) -> Result<(), String> {
+    let mut seen: HashMap<&str, usize> = HashMap::new();
+    for (i, v) in variables.iter().enumerate() {
+        if let Some(first) = seen.insert(&v.name, i) {
+            return Err(format!(
+                "{} has the name of the ScalarVariable on line {}; variable names must be unique",
+                describe(doc, nodes[i]),
+                line(doc, nodes[first])
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Variables of one base type that share a value reference are aliases (FMI 2.0, 2.2.7).
+/// The runner sets inputs and parameters by value reference, so an alias set with two
+/// settable members would make setting one silently set the other: refused.
+fn check_aliases(doc: &Document, nodes: &[Node], variables: &[Variable]) -> Result<(), String> {
+    let mut settable: HashMap<(&str, u32), usize> = HashMap::new();
+    for (i, v) in variables.iter().enumerate() {
+        if !matches!(v.causality, Causality::Input | Causality::Parameter) {
+            continue;
+        }
+        if let Some(first) = settable.insert((v.value.base_type(), v.value_reference), i) {
+            let other = &variables[first];
+            return Err(format!(
+                "{} has valueReference {} of the {} {} '{}' (line {}); aliases may share a value reference, \
+                 but at most one of them may be an input or parameter",
+                describe(doc, nodes[i]),
+                v.value_reference,
+                other.value.base_type(),
+                other.causality,
+                other.name,
+                line(doc, nodes[first])
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Every `<Unknown index>` and each of its `dependencies` must be a ScalarVariable index.
+fn check_model_structure(doc: &Document, structure: Node, ns: Option<&str>, count: usize) -> Result<(), String> {
+    for list in structure.children().filter(|n| is_fmi(*n, ns)) {
+        for unknown in list.children().filter(|n| is_fmi(*n, ns) && n.has_tag_name("Unknown")) {
+            let a = Attrs { doc, node: unknown };
+            let at = || format!("ModelStructure/{}/Unknown (line {})", list.tag_name().name(), line(doc, unknown));
+            let in_range = |i: u64| i >= 1 && i <= count as u64;
+            let index = a.u32("index")?.ok_or_else(|| format!("{} has no index attribute (required)", at()))?;
+            if !in_range(u64::from(index)) {
+                return Err(format!(
+                    "{}: index=\"{index}\" is not the index of a ScalarVariable (there are {count})",
+                    at()
+                ));
+            }
+            for dep in a.text("dependencies").unwrap_or("").split_whitespace() {
+                match dep.parse::<u64>() {
+                    Ok(d) if in_range(d) => {}
+                    _ => {
+                        return Err(format!(
+                            "{}: dependencies entry \"{dep}\" is not the index of a ScalarVariable (there are {count})",
+                            at()
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const XML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="M" guid="{abc}" generationTool="hand">
+  <CoSimulation modelIdentifier="m_1" canInterpolateInputs="true"/>
+  <TypeDefinitions><SimpleType name="Len"><Real unit="mm"/></SimpleType></TypeDefinitions>
+  <DefaultExperiment startTime="0" stopTime="2" stepSize="0.01"/>
+  <ModelVariables>
+    <ScalarVariable name="k" valueReference="1" causality="parameter" variability="fixed"><Real start="0.4" unit="1/m2"/></ScalarVariable>
+    <ScalarVariable name="u" valueReference="2" causality="input"><Real start="0" declaredType="Len"/></ScalarVariable>
+    <ScalarVariable name="n" valueReference="3" causality="parameter" variability="fixed"><Integer start="8"/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure/>
+</fmiModelDescription>"#;
+
+    #[test]
+    fn parses_capabilities_units_and_starts() {
+        let md = ModelDescription::parse(XML).unwrap();
+        assert_eq!(md.model_identifier, "m_1");
+        assert!(md.capabilities.can_interpolate_inputs);
+        assert!(!md.capabilities.can_get_and_set_fmu_state);
+        assert_eq!(md.default_experiment.as_ref().unwrap().step_size, Some(0.01));
+        let k = md.variable("k").unwrap();
+        assert_eq!((k.unit.as_deref(), &k.value), (Some("1/m2"), &Value::Real(Some(0.4))));
+        assert_eq!((k.causality, k.variability), (Causality::Parameter, Variability::Fixed));
+        assert_eq!(md.variable("u").unwrap().unit.as_deref(), Some("mm"));
+        assert_eq!(md.variable("u").unwrap().variability, Variability::Continuous);
+        assert_eq!(md.variable("n").unwrap().value, Value::Integer(Some(8)));
+        assert!(md.warnings.is_empty(), "{:?}", md.warnings);
+    }
+
+    #[test]
+    fn rejects_other_versions_and_model_exchange_only() {
+        let v1 = XML.replace("fmiVersion=\"2.0\"", "fmiVersion=\"1.0\"");
+        assert!(
+            ModelDescription::parse(&v1)
+                .unwrap_err()
+                .contains("fmiVersion is \"1.0\"; the runner imports FMI 2.0 and 3.0")
+        );
+        let me = XML.replace(
+            "<CoSimulation modelIdentifier=\"m_1\" canInterpolateInputs=\"true\"/>",
+            "<ModelExchange modelIdentifier=\"m_1\"/>",
+        );
+        assert!(ModelDescription::parse(&me).unwrap_err().contains("Model Exchange only"));
+    }
+
+    #[test]
+    fn unknown_attributes_and_elements_are_counted_warnings() {
+        let xml = XML
+            .replace("valueReference=\"1\"", "valueReference=\"1\" vendorFlag=\"x\"")
+            .replace("valueReference=\"2\"", "valueReference=\"2\" vendorFlag=\"y\"")
+            .replace("<ModelStructure/>", "<ModelStructure/><Extras/>");
+        let md = ModelDescription::parse(&xml).unwrap();
+        assert_eq!(
+            md.warnings,
+            [
+                "attribute 'vendorFlag' on <ModelVariables/ScalarVariable> (2 times, first on line 7) is not part of the FMI 2.0 schema; ignored",
+                "element <Extras> (line 11) is not part of the FMI 2.0 schema; ignored",
+            ]
+        );
+    }
+
+    #[test]
+    fn iso_8859_1_is_decoded_when_declared() {
+        let latin1 = |xml: &str| -> Vec<u8> { xml.chars().map(|c| c as u32 as u8).collect() };
+        let xml = XML
+            .replace("UTF-8", "ISO-8859-1")
+            .replace("description=\"", "description=\"")
+            .replace("generationTool=\"hand\"", "generationTool=\"h\u{e9}\"");
+        let md = ModelDescription::parse_bytes(&latin1(&xml)).unwrap();
+        assert_eq!(md.generation_tool.as_deref(), Some("h\u{e9}"));
+        assert!(md.warnings[0].contains("ISO-8859-1"), "{:?}", md.warnings);
+        let undeclared = latin1(&XML.replace("generationTool=\"hand\"", "generationTool=\"h\u{e9}\""));
+        assert!(ModelDescription::parse_bytes(&undeclared).unwrap_err().contains("not UTF-8"));
+    }
+
+    #[test]
+    fn keywords_name_the_allowed_values() {
+        let err = ModelDescription::parse(&XML.replace("causality=\"input\"", "causality=\"inpt\"")).unwrap_err();
+        assert!(
+            err.contains("<ScalarVariable name=\"u\"> (line 8): causality=\"inpt\" is not one of: parameter, calculatedParameter, input, output, local, independent"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn unit_definitions_as_in_the_standard() {
+        // FMI 2.0, section 2.2.2
+        let xml = XML.replace(
+            "<TypeDefinitions>",
+            r#"<UnitDefinitions>
+    <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
+    <Unit name="rad/s"><BaseUnit s="-1" rad="1"/><DisplayUnit name="deg/s" factor="57.29577951308232"/></Unit>
+    <Unit name="bar"><BaseUnit kg="1" m="-1" s="-2" factor="100000"/></Unit>
+    <Unit name="degC"><BaseUnit K="1" offset="273.15"/><DisplayUnit name="degF" factor="1.8" offset="32"/></Unit>
+    <Unit name="m"/>
+  </UnitDefinitions>
+  <TypeDefinitions>"#,
+        );
+        let md = ModelDescription::parse(&xml).unwrap();
+        assert!(md.warnings.is_empty(), "{:?}", md.warnings);
+        let bar = md.unit_definition("bar").unwrap().base.unwrap();
+        assert_eq!((bar.exponents, bar.factor, bar.offset), ([1, -1, -2, 0, 0, 0, 0, 0], 1e5, 0.0));
+        let deg_c = md.unit_definition("degC").unwrap();
+        assert_eq!(deg_c.base.unwrap().offset, 273.15);
+        assert_eq!(deg_c.display_units[0].name, "degF");
+        assert_eq!((deg_c.display_units[0].factor, deg_c.display_units[0].offset), (1.8, 32.0));
+        assert_eq!(md.unit_definition("m").unwrap().base, None);
+        let units = crate::units::Units::with_definitions(&md.unit_definitions);
+        let c = crate::units::Conversion::between(&units.parse("degF").unwrap(), &units.parse("K").unwrap()).unwrap();
+        assert!((c.apply(212.0) - 373.15).abs() < 1e-9);
+        // malformed: a fractional exponent, a zero factor
+        let bad = xml.replace(r#"kg="1" m="-1""#, r#"kg="1.5" m="-1""#);
+        assert!(ModelDescription::parse(&bad).unwrap_err().contains("kg=\"1.5\" is not a 32-bit integer"));
+        let bad = xml.replace(r#"factor="100000""#, r#"factor="0""#);
+        assert!(ModelDescription::parse(&bad).unwrap_err().contains("factor=\"0\" must be a finite, nonzero number"));
+    }
+}

@@ -1,0 +1,102 @@
+//! The study manifest of a script's `iterate`: the same [`study_manifest`] as the CLI's, with
+//! the strategy's settings taken from what it is built from. A script hands `iterate` fitted
+//! objects, not the options that made them, so the FRF fits and identified nonlinearities enter
+//! as fingerprints of their numbers: a resume with another FRF or q is refused.
+
+use super::iterate::Setup;
+use crate::error::Result;
+use crate::script::options::Options;
+use crate::script::types::{FrfHandle, MimoQ, MimoStrategyHandle, NonlinearityHandle, RigHandle, StrategyHandle};
+use crate::study::{Settings, StudyInputs, debug_sha256, study_manifest};
+
+fn frf(s: &mut Settings, f: &FrfHandle) {
+    s.set("frf_frames", f.raw.frames).set("frf_model", debug_sha256(&*f.model));
+}
+
+/// What the strategy of `handle` is built from.
+fn settings(handle: &StrategyHandle) -> Settings {
+    let mut s = Settings::default();
+    match handle {
+        StrategyHandle::Conventional(f) | StrategyHandle::Broyden(f) => frf(&mut s, f),
+        // 1/H2 uses the measured spectra, not a fit.
+        StrategyHandle::Inverse(f) => {
+            s.set("frf_frames", f.raw.frames).set("frf_measured", debug_sha256(&*f.raw));
+        }
+        StrategyHandle::Sysid(f, nl) => {
+            // Sysid models the plant without the hold: C̃ comes from the unheld fit.
+            s.set("frf_frames", f.raw.frames)
+                .set("frf_model_without_hold", debug_sha256(&*f.unheld))
+                .set("hold_modelled", format!("{:?}", f.hold));
+            match nl {
+                NonlinearityHandle::Polynomial(p) => s.set("nonlinearity", p.coefficients.clone()),
+                NonlinearityHandle::Model(m) => s
+                    .set("nonlinearity_model", m.model.origin().display().to_string())
+                    .set("nonlinearity_parameters", m.theta.clone()),
+            };
+        }
+        StrategyHandle::Mimo(m) => {
+            let f = m.frf();
+            s.set("frf_frames", f.raw.frames);
+            let pseudo_inverse = |s: &mut Settings, p: &runner_core::circulant_block::PseudoInverse| {
+                s.set(
+                    "pseudo_inverse",
+                    format!("cutoff {} σ_max, warn above condition {}", p.relative_cutoff, p.warn_condition),
+                );
+            };
+            match m {
+                MimoStrategyHandle::Conventional(f, p) | MimoStrategyHandle::Broyden(f, p) => {
+                    s.set("frf_model", debug_sha256(&*f.model));
+                    pseudo_inverse(&mut s, p);
+                }
+                MimoStrategyHandle::Sysid(f, nl) => {
+                    s.set("frf_model", debug_sha256(&*f.model));
+                    pseudo_inverse(&mut s, &nl.pseudo_inverse);
+                    let q = match &nl.q {
+                        MimoQ::Static(q) => format!("static polynomials, sha256 {}", debug_sha256(&**q)),
+                        MimoQ::Transformed(q) => format!(
+                            "transformed coordinates, sha256 {}",
+                            debug_sha256(&(&q.structure, &q.curves, &q.offset))
+                        ),
+                        MimoQ::PerChannel(q) => {
+                            let laws: Vec<String> = q
+                                .laws
+                                .iter()
+                                .map(|m| format!("{} {:?}", m.model.origin().display(), m.theta))
+                                .collect();
+                            format!("rhai models per channel: {}", laws.join("; "))
+                        }
+                    };
+                    s.set("nonlinearity", q);
+                }
+                // G = Sxy Syy⁺ uses the measured bins, not a fit.
+                MimoStrategyHandle::Inverse(f, cutoff) => {
+                    s.set("frf_measured", debug_sha256(&*f.raw)).set("inverse_cutoff", *cutoff);
+                }
+            }
+        }
+    }
+    s
+}
+
+/// Writes the manifest into the iteration's directory, or on resume checks it first.
+pub(super) fn begin(
+    o: &Options,
+    rig: &RigHandle,
+    target: &[Vec<f64>],
+    strategy: &StrategyHandle,
+    setup: &Setup,
+) -> Result<()> {
+    let manifest = {
+        let system = rig.system.lock().expect("not poisoned");
+        study_manifest(StudyInputs {
+            system: &system,
+            target,
+            target_source: "a script's record".into(),
+            method: strategy.name(),
+            config: &setup.config,
+            records: crate::records::RecordFormat::Csv,
+            settings: settings(strategy),
+        })?
+    };
+    manifest.begin(&setup.out_dir, setup.resume, "option 'resume'", (false, "option 'force'")).map_err(|e| o.invalid(e))
+}
