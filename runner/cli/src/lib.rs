@@ -83,7 +83,7 @@ pub enum Command {
     /// Make a target response the paper's way: the rig's response to band-limited noise.
     Target(target::TargetArgs),
     /// Iterate a drive until the rig reproduces a target response; records, plots and a report.
-    Iterate(iterate::IterateArgs),
+    Iterate(Box<iterate::IterateArgs>),
     /// Run many studies from a campaign file: in parallel here, or in shards on Slurm.
     Campaign(campaign::CampaignArgs),
     /// Convert a time history between CSV and RPC III (.drv, .rsp, .rpc, .tim), by extension.

@@ -48,6 +48,7 @@ pub struct UnitDefinition {
     pub display_units: Vec<DisplayUnit>,
 }
 
+#[allow(clippy::too_many_arguments, reason = "one argument per SI base dimension, in the table's order")]
 const fn dim(kg: i32, m: i32, s: i32, a: i32, k: i32, mol: i32, cd: i32, rad: i32) -> [i32; 8] {
     [kg, m, s, a, k, mol, cd, rad]
 }
@@ -232,11 +233,10 @@ impl<'a> Units<'a> {
     /// A name defined as a whole: the FMU's own units and display units, then table atoms.
     fn whole(&self, text: &str) -> Result<Option<Unit>, UnitError> {
         for d in self.definitions {
-            if d.name == text {
-                if let Some(base) = d.base {
+            if d.name == text
+                && let Some(base) = d.base {
                     return Ok(Some(base));
                 }
-            }
         }
         for d in self.definitions {
             if let Some(du) = d.display_units.iter().find(|du| du.name == text) {
@@ -266,11 +266,10 @@ impl<'a> Units<'a> {
             return Ok(unit);
         }
         for (prefix, scale) in PREFIXES {
-            if let Some(rest) = text.strip_prefix(prefix) {
-                if let Some(&(_, e, f, _, true)) = ATOMS.iter().find(|a| a.0 == rest) {
+            if let Some(rest) = text.strip_prefix(prefix)
+                && let Some(&(_, e, f, _, true)) = ATOMS.iter().find(|a| a.0 == rest) {
                     return Ok(Unit { exponents: e, factor: scale * f, offset: 0.0 });
                 }
-            }
         }
         Err(UnitError(format!("'{text}' is not a unit the runner knows")))
     }

@@ -313,7 +313,8 @@ fn time_columns_printed_to_their_precision_are_accepted_and_irregular_ones_refus
     let d = dir.path();
     let rig64 = rig(d);
     let rig300 = rig_with(d, "r300.yaml", 300.0, "unit: m,", ", unit: m");
-    let cases: [(&str, &PathBuf, f64, f64, Box<dyn Fn(f64) -> String>); 3] = [
+    type Case<'a> = (&'a str, &'a PathBuf, f64, f64, Box<dyn Fn(f64) -> String>);
+    let cases: [Case; 3] = [
         ("f6_300.csv", &rig300, 300.0, 0.0, Box::new(|t| format!("{t:.6}"))),
         ("f4_64.csv", &rig64, 64.0, 0.0, Box::new(|t| format!("{t:.4}"))),
         ("g9_1000s.csv", &rig300, 300.0, 1000.0, Box::new(g9)),

@@ -53,15 +53,15 @@ fn fmu_matches_native_plant_in_both_modes_and_across_runs() {
     let x = drive(n, 64.0);
     let mut native = NativeSystem::<duffing::Duffing>::new(64.0, &[("kp", 0.4)], &["drive"], &["y"]).unwrap();
     for mode in [RunMode::Transient, RunMode::Periodic { lead_in: 2 }] {
-        let a = fmu.run(&[x.clone()], mode).unwrap();
-        let b = native.run(&[x.clone()], mode).unwrap();
+        let a = fmu.run(std::slice::from_ref(&x), mode).unwrap();
+        let b = native.run(std::slice::from_ref(&x), mode).unwrap();
         let err = a[0].iter().zip(&b[0]).fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
         let peak = b[0].iter().fold(0.0f64, |m, v| m.max(v.abs()));
         assert!(peak > 0.5, "the drive should move the rig into its nonlinear range (peak {peak})");
         assert!(err <= 1e-12 * peak, "{mode:?}: FMU and native differ by {err:e}");
     }
     // the reset instance reproduces its first run exactly
-    let first = fmu.run(&[x.clone()], RunMode::Transient).unwrap();
+    let first = fmu.run(std::slice::from_ref(&x), RunMode::Transient).unwrap();
     let again = fmu.run(&[x], RunMode::Transient).unwrap();
     assert_eq!(first, again);
     assert!(!fmu.last_limit_report().any());
@@ -80,7 +80,7 @@ fn linear_rig_matches_the_sampled_analytic_frf() {
     let mut sys = FmuSystem::new(rig).unwrap();
     let (fs, n) = (64.0, 2048usize);
     let (m, k) = (100.0, 100.0 * (2.0 * PI).powi(2));
-    let c = 2.0 * 0.1 * (k * m as f64).sqrt();
+    let c = 2.0 * 0.1 * (k * m).sqrt();
     let h = |f: f64| {
         let w = 2.0 * PI * f;
         Complex64::new(k, 0.0) / Complex64::new(k - m * w * w, c * w)
@@ -89,7 +89,7 @@ fn linear_rig_matches_the_sampled_analytic_frf() {
     for bin in [16usize, 32, 64, 128] {
         let f = bin as f64 * fs / n as f64;
         let x: Vec<f64> = (0..n).map(|i| (2.0 * PI * bin as f64 * i as f64 / n as f64).cos()).collect();
-        let y = sys.run(&[x.clone()], RunMode::Periodic { lead_in: 3 }).unwrap().remove(0);
+        let y = sys.run(std::slice::from_ref(&x), RunMode::Periodic { lead_in: 3 }).unwrap().remove(0);
         let dft = |s: &[f64]| -> Complex64 {
             s.iter().enumerate().map(|(i, v)| Complex64::from_polar(*v, -2.0 * PI * (bin * i) as f64 / n as f64)).sum()
         };
@@ -119,7 +119,7 @@ fn settling_time_lead_in_reaches_the_same_steady_state() {
         assert!(rig.lead_in_samples(2, n) < 2 * n);
         let mut fmu = FmuSystem::new(rig).unwrap();
         let x = drive(n, 64.0);
-        let a = fmu.run(&[x.clone()], RunMode::Periodic { lead_in: 2 }).unwrap();
+        let a = fmu.run(std::slice::from_ref(&x), RunMode::Periodic { lead_in: 2 }).unwrap();
         let b = native.run(&[x], RunMode::Periodic { lead_in: 2 }).unwrap();
         let err = a[0].iter().zip(&b[0]).fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
         let peak = b[0].iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -128,7 +128,7 @@ fn settling_time_lead_in_reaches_the_same_steady_state() {
     // too short a settling time shows: 2 s of lead-in leaves the start in the response
     let rig = Rig::parse(&models().join("duffing_settling.yaml"), &format!("{yaml}\nsettling_time: 2\n")).unwrap();
     let x = drive(16384, 64.0);
-    let a = FmuSystem::new(rig).unwrap().run(&[x.clone()], RunMode::Periodic { lead_in: 2 }).unwrap();
+    let a = FmuSystem::new(rig).unwrap().run(std::slice::from_ref(&x), RunMode::Periodic { lead_in: 2 }).unwrap();
     let b = native.run(&[x], RunMode::Periodic { lead_in: 2 }).unwrap();
     let err = a[0].iter().zip(&b[0]).fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
     assert!(err > 1e-6, "a 2 s lead-in should not reach the steady state ({err:e})");

@@ -319,10 +319,10 @@ mod tests {
             [vec![0.1, 0.0, 0.0, 0.4], vec![0.0, 0.0, -0.2, 0.0]],
             [vec![0.0, 0.05, 0.0, 0.0], vec![0.0, 0.0, 0.0, 0.3]],
         ];
-        for i in 0..2 {
-            for j in 0..2 {
+        for (i, row) in expect.iter().enumerate() {
+            for (j, want) in row.iter().enumerate() {
                 let got = &q.terms[i][j].as_ref().unwrap().coefficients;
-                for (a, b) in got.iter().zip(&expect[i][j]) {
+                for (a, b) in got.iter().zip(want) {
                     assert!((a - b).abs() < 1e-9, "q_{i}{j}: {got:?}");
                 }
             }

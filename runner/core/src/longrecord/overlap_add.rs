@@ -77,7 +77,7 @@ mod tests {
         for (a, b) in y[0].iter().zip(&x[0]) {
             assert!((a - 3.0 * b).abs() < 1e-14);
         }
-        assert!(ola.apply(&vec![vec![0.0; 60]], &mut |f| f.to_vec()).is_err(), "60 is not a multiple of the hop 8");
+        assert!(ola.apply(&[vec![0.0; 60]], &mut |f| f.to_vec()).is_err(), "60 is not a multiple of the hop 8");
         assert!(OverlapAdd::new(7).is_err());
     }
 }

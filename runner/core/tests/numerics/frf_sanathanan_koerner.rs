@@ -39,7 +39,9 @@ fn largest_cosine(f: &[f64], h: &[Complex64], w: &[f64], model: &RationalModel) 
 }
 
 /// (label, frequencies, FRF, weights): two cases a 1/2 model misses.
-fn cases() -> Vec<(&'static str, Vec<f64>, Vec<Complex64>, Vec<f64>)> {
+type Case = (&'static str, Vec<f64>, Vec<Complex64>, Vec<f64>);
+
+fn cases() -> Vec<Case> {
     // A measured-looking FRF: the paper rig's linear part (m 100 kg, f_n 1 Hz, ζ 0.1) over 0.1–5 Hz
     // with a deterministic ±20% distortion per bin, uniform weights.
     let f1: Vec<f64> = (3..=160).map(|l| l as f64 / 32.0).collect();

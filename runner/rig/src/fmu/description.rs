@@ -722,7 +722,6 @@ mod tests {
         let latin1 = |xml: &str| -> Vec<u8> { xml.chars().map(|c| c as u32 as u8).collect() };
         let xml = XML
             .replace("UTF-8", "ISO-8859-1")
-            .replace("description=\"", "description=\"")
             .replace("generationTool=\"hand\"", "generationTool=\"h\u{e9}\"");
         let md = ModelDescription::parse_bytes(&latin1(&xml)).unwrap();
         assert_eq!(md.generation_tool.as_deref(), Some("h\u{e9}"));

@@ -157,7 +157,7 @@ impl LocalSimulator {
         let instance = self.instance.as_mut().expect("initialize made an instance");
         let start = range.start;
         for i in range {
-            if (i - start) % 1024 == 0 {
+            if (i - start).is_multiple_of(1024) {
                 runner_core::stop::check()?;
             }
             for (c, d) in drive.iter().enumerate() {

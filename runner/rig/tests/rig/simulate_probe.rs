@@ -39,7 +39,7 @@ fn first_order_hold_aligns_samples_and_sets_start_values() {
     assert_eq!(sys.hold(), AppliedHold::FirstOrder);
     assert_eq!((sys.n_inputs(), sys.n_outputs(), sys.sample_rate()), (1, 3, FS));
     let x = sine(3.0, 0.4);
-    let out = sys.play(&[x.clone()], RunMode::Transient).unwrap();
+    let out = sys.play(std::slice::from_ref(&x), RunMode::Transient).unwrap();
     let echo: Vec<f64> = x.iter().map(|v| 2.5 * v).collect();
     close(&out[0], &echo, 1e-15);
     // trapezoid rule of the linear-in-step drive
@@ -57,7 +57,7 @@ fn instance_is_reset_and_reused_between_runs() {
     let (_dir, mut sys) = system(&Xml::default(), "", &[]);
     let a = sine(2.0, 0.0);
     let b = sine(5.0, 1.0);
-    let first = sys.play(&[a.clone()], RunMode::Transient).unwrap();
+    let first = sys.play(std::slice::from_ref(&a), RunMode::Transient).unwrap();
     let _ = sys.play(&[b], RunMode::Transient).unwrap();
     let again = sys.play(&[a], RunMode::Transient).unwrap();
     assert_eq!(first, again, "a reset instance reproduces the first run bit for bit");
@@ -68,7 +68,7 @@ fn instance_is_reset_and_reused_between_runs() {
 fn periodic_mode_discards_lead_in_periods() {
     let (_dir, mut sys) = system(&Xml::default(), "", &[]);
     let x = sine(1.0, 0.3);
-    let out = sys.play(&[x.clone()], RunMode::Periodic { lead_in: 2 }).unwrap();
+    let out = sys.play(std::slice::from_ref(&x), RunMode::Periodic { lead_in: 2 }).unwrap();
     close(&out[0], &x, 0.0);
     close(&out[2], &(0..N).map(|i| (2 * N + i) as f64).collect::<Vec<_>>(), 0.0);
     // the trapezoid sum over a whole period of a zero-mean bin sine is zero: steady state = transient
@@ -81,7 +81,7 @@ fn explicit_zero_order_hold_is_the_rectangle_rule() {
     let (_dir, mut sys) = system(&Xml::default(), "hold: zoh\n", &[]);
     assert_eq!(sys.hold(), AppliedHold::ZeroOrder);
     let x = sine(3.0, 0.4);
-    let out = sys.play(&[x.clone()], RunMode::Transient).unwrap();
+    let out = sys.play(std::slice::from_ref(&x), RunMode::Transient).unwrap();
     let mut acc = 0.0;
     for i in 0..N {
         assert!((out[1][i] - acc).abs() < 1e-13, "integral at {i}");

@@ -101,7 +101,7 @@ fn pythonfmu_oscillator_matches_numpy_reference() {
             .collect();
         let mut sys = FmuSystem::new(rig).unwrap();
         assert_eq!(sys.hold(), applied);
-        let ours = sys.run(&[force.clone()], RunMode::Transient).unwrap();
+        let ours = sys.run(std::slice::from_ref(&force), RunMode::Transient).unwrap();
 
         let ref_csv = dir.path().join(format!("reference_{hold}.csv"));
         let mut cmd = Command::new(&python);

@@ -200,7 +200,7 @@ fn identify_models(
     let kept: Vec<usize> = (0..n).filter(|&i| weights[i] > 0.0).collect();
     let constants: Vec<(&str, Dynamic)> =
         if o.has("degree") { vec![("degree", (o.usize("degree", 3)? as i64).into())] } else { Vec::new() };
-    let model = Arc::new(Model::load(&model_path(name), &constants)?);
+    let model = Arc::new(Model::load(model_path(name), &constants)?);
     let (mut laws, mut coefficients, mut residuals) = (Vec::new(), Map::new(), Vec::new());
     for (c, drive) in rig.drives.iter().enumerate() {
         let yk: Vec<f64> = kept.iter().map(|&i| y[c][i]).collect();
