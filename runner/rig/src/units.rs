@@ -234,9 +234,10 @@ impl<'a> Units<'a> {
     fn whole(&self, text: &str) -> Result<Option<Unit>, UnitError> {
         for d in self.definitions {
             if d.name == text
-                && let Some(base) = d.base {
-                    return Ok(Some(base));
-                }
+                && let Some(base) = d.base
+            {
+                return Ok(Some(base));
+            }
         }
         for d in self.definitions {
             if let Some(du) = d.display_units.iter().find(|du| du.name == text) {
@@ -267,9 +268,10 @@ impl<'a> Units<'a> {
         }
         for (prefix, scale) in PREFIXES {
             if let Some(rest) = text.strip_prefix(prefix)
-                && let Some(&(_, e, f, _, true)) = ATOMS.iter().find(|a| a.0 == rest) {
-                    return Ok(Unit { exponents: e, factor: scale * f, offset: 0.0 });
-                }
+                && let Some(&(_, e, f, _, true)) = ATOMS.iter().find(|a| a.0 == rest)
+            {
+                return Ok(Unit { exponents: e, factor: scale * f, offset: 0.0 });
+            }
         }
         Err(UnitError(format!("'{text}' is not a unit the runner knows")))
     }

@@ -720,9 +720,7 @@ mod tests {
     #[test]
     fn iso_8859_1_is_decoded_when_declared() {
         let latin1 = |xml: &str| -> Vec<u8> { xml.chars().map(|c| c as u32 as u8).collect() };
-        let xml = XML
-            .replace("UTF-8", "ISO-8859-1")
-            .replace("generationTool=\"hand\"", "generationTool=\"h\u{e9}\"");
+        let xml = XML.replace("UTF-8", "ISO-8859-1").replace("generationTool=\"hand\"", "generationTool=\"h\u{e9}\"");
         let md = ModelDescription::parse_bytes(&latin1(&xml)).unwrap();
         assert_eq!(md.generation_tool.as_deref(), Some("h\u{e9}"));
         assert!(md.warnings[0].contains("ISO-8859-1"), "{:?}", md.warnings);
