@@ -15,8 +15,9 @@
 //!   export a symbol beyond the 34 FMI functions, one that reads a NULL category and panics
 //!   (an abort, across `extern "C"`) on an unexpected status.
 //!
-//! So this crate has no dependencies and no code beyond a status's name. The `fmi` crate stays
-//! the runner's modelDescription.xml reader.
+//! So this crate has no dependencies and no code beyond a status's name. The runner reads
+//! modelDescription.xml itself (roxmltree, `runner/rig/src/fmu/description/`); `fmu-pack`
+//! checks the generated FMI 2.0 description with `fmi-schema`.
 //!
 //! `fmi2Status` is a C enum, and a vendor library may return any `int`: [`Fmi2Status`] is a
 //! transparent wrapper of the integer, never a Rust enum, so every value is valid. It is a type
