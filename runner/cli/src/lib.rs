@@ -1,5 +1,6 @@
 //! The `runner` command line: argument definitions and dispatch, a thin layer over
 //! `runner_study`.
+#![deny(unsafe_code)]
 
 pub mod args;
 mod campaign;

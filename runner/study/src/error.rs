@@ -1,36 +1,23 @@
-//! The study's one error type, and the runner's: every error of the rig and the numerics comes
-//! out as one of its variants, with the same message. Messages name the file, channel, FMU
-//! function or line involved.
+//! The study's one error type, and the runner's. The numerics' and the rig's errors come out as
+//! its variants with the same messages: the kinds every layer shares (bad input, numerical
+//! failure, a stop, I/O) as the study's own, the FMU's failures as [`Error::Rig`]. Messages name
+//! the file, channel, FMU function or line involved.
 
 use std::path::PathBuf;
 
 use runner_core::error::SystemFailure;
 use runner_rig::error::location;
 
+/// A rig error that only the rig has: an FMU that failed, crashed, hung or cannot be imported
+/// ([`runner_rig::Error`]'s `Fmu`, `FmuCrashed`, `FmuHung` and `Import`).
+pub type RigFailure = runner_rig::Error;
+
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// An FMI call failed, or the FMU produced a non-finite output.
-    #[error("FMU '{fmu}': {function} failed at t = {time} s: {message}")]
-    Fmu { fmu: String, function: String, time: f64, message: String },
-
-    /// The isolated FMU host process died while it ran the FMU: a signal (segmentation fault,
-    /// bus error, abort) or an exit. The runner itself carries on; run records stay intact.
-    #[error(
-        "FMU '{fmu}' crashed in {function} at t = {time} s: the host process {how}; the runner survived \
-         (isolation: process) and the records written so far are intact"
-    )]
-    FmuCrashed { fmu: String, function: String, time: f64, how: String },
-
-    /// An FMI call did not return within the watchdog time, so the host process was killed.
-    #[error(
-        "FMU '{fmu}' hung in {function} at t = {time} s: no return within the {seconds} s watchdog \
-         (rig key `watchdog`), so its host process was killed"
-    )]
-    FmuHung { fmu: String, function: String, time: f64, seconds: f64 },
-
-    /// The FMU archive or its model description cannot be used.
-    #[error("FMU '{path}': {message}")]
-    Import { path: PathBuf, message: String },
+    /// The FMU failed, crashed its host, hung past the watchdog, or cannot be imported: the
+    /// rig's own error, whole.
+    #[error(transparent)]
+    Rig(RigFailure),
 
     /// A configuration file is invalid; line and column are 1-based where known.
     #[error("{path}{}: {message}", location(*.line, *.column))]
@@ -79,16 +66,13 @@ impl From<runner_rig::Error> for Error {
     fn from(e: runner_rig::Error) -> Error {
         use runner_rig::Error as Rig;
         match e {
-            Rig::Fmu { fmu, function, time, message } => Error::Fmu { fmu, function, time, message },
-            Rig::FmuCrashed { fmu, function, time, how } => Error::FmuCrashed { fmu, function, time, how },
-            Rig::FmuHung { fmu, function, time, seconds } => Error::FmuHung { fmu, function, time, seconds },
-            Rig::Import { path, message } => Error::Import { path, message },
             Rig::Config { path, line, column, message } => Error::Config { path, line, column, message },
             Rig::InvalidArgument(m) => Error::InvalidArgument(m),
             Rig::Numeric(m) => Error::Numeric(m),
             Rig::Interrupted(s) => Error::Interrupted(s),
             Rig::Io { path, source } => Error::Io { path, source },
             Rig::System(f) => Error::from(runner_core::Error::System(f)),
+            e @ (Rig::Fmu { .. } | Rig::FmuCrashed { .. } | Rig::FmuHung { .. } | Rig::Import { .. }) => Error::Rig(e),
         }
     }
 }
@@ -121,10 +105,8 @@ impl From<Error> for runner_core::Error {
             Error::Numeric(m) => runner_core::Error::Numeric(m),
             Error::Interrupted(s) => runner_core::Error::Interrupted(s),
             Error::System(f) => runner_core::Error::System(f),
-            e => {
-                let run_failed = matches!(e, Error::Fmu { .. });
-                runner_core::Error::System(SystemFailure { run_failed, source: Box::new(e) })
-            }
+            Error::Rig(e) => e.into(),
+            e => runner_core::Error::System(SystemFailure { run_failed: false, source: Box::new(e) }),
         }
     }
 }

@@ -2,7 +2,7 @@
 //! shell script or a rig's controller can tell a converged drive from a diverged study without
 //! reading the printout (README, "Exit codes").
 
-use crate::error::Error;
+use crate::error::{Error, RigFailure};
 use runner_core::iterate::StopReason;
 
 /// Success; for `iterate`, the error fell below the tolerance.
@@ -30,12 +30,12 @@ pub const FMU_HUNG: i32 = 9;
 /// The exit code for an error.
 pub fn exit_code(error: &Error) -> i32 {
     match error {
-        Error::Fmu { .. } => FMU_FAILED,
+        Error::Rig(RigFailure::Fmu { .. }) => FMU_FAILED,
         Error::Numeric(_) => NUMERICAL,
-        Error::FmuCrashed { .. } => FMU_CRASHED,
-        Error::FmuHung { .. } => FMU_HUNG,
+        Error::Rig(RigFailure::FmuCrashed { .. }) => FMU_CRASHED,
+        Error::Rig(RigFailure::FmuHung { .. }) => FMU_HUNG,
         Error::Interrupted(signal) => signal.exit_code(),
-        Error::Import { .. }
+        Error::Rig(_)
         | Error::Config { .. }
         | Error::FileFormat { .. }
         | Error::InvalidArgument(_)

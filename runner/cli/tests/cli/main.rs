@@ -32,6 +32,7 @@ mod duffing_fmu;
 mod fmi3;
 mod ident_frames;
 mod isolation;
+mod layering;
 mod paper_tables;
 mod script_cli;
 mod script_limits;
