@@ -1,27 +1,37 @@
-//! The FMI 2.0 C ABI, generic over the plant, and the parts FMI 3.0 shares (`abi3`): with
-//! `abi3`, the only modules with raw pointers.
+//! The C ABI FMI 2.0 and 3.0 share, generic over the version ([`Fmi`]) and the plant: the
+//! instance behind the opaque pointer, the panic guard, the state-machine check and logging of
+//! every call, instantiation, variable access and FMU state. `abi2` and `abi3` add what only one
+//! version has; with them, the only modules with raw pointers.
 //!
 //! Every entry point checks its pointers and lengths, runs its body under `catch_unwind`
-//! (a panic becomes `fmi2Fatal` and never unwinds into the importer), checks the call against
-//! the state machine, and logs failures through the importer's callback.
+//! (a panic becomes the fatal status and never unwinds into the importer), checks the call
+//! against the state machine, and logs failures through the importer's callback.
 
-use std::ffi::{CStr, c_char};
+use std::ffi::{CStr, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::PathBuf;
 
 use crate::description::Description;
-use crate::ffi::*;
 use crate::instance::{Call, Failure, Instance, Outcome, Phase, Snapshot};
-use crate::logger::{Category, Logger};
+use crate::logger::{Callback, Category, Logger};
 use crate::plant::Plant;
 use crate::variable::VarType;
+use crate::version::{Fmi, Status};
 
-pub(crate) const COMPONENT_MAGIC: u64 = 0x5249_4746_4d55_3230; // "RIGFMU20"
+const COMPONENT_MAGIC: u64 = 0x5249_4746_4d55_3230; // "RIGFMU20"
 const STATE_MAGIC: u64 = 0x5249_4746_5354_3230;
 
+/// `fmi2Component` and `fmi3Instance`.
+pub type Handle = *mut c_void;
+/// `fmi2FMUstate` and `fmi3FMUState`.
+pub type FmuState = *mut c_void;
+/// `fmi2String` and `fmi3String`.
+pub type Text = *const c_char;
+
 #[repr(C)]
-pub(crate) struct Component<P: Plant> {
-    pub(crate) magic: u64,
-    pub(crate) instance: Instance<P>,
+struct Component<P: Plant> {
+    magic: u64,
+    instance: Instance<P>,
 }
 
 #[repr(C)]
@@ -33,7 +43,24 @@ struct StateBox {
 /// The description, or the reason the declaration is invalid.
 pub type Described = Result<Description, String>;
 
-pub(crate) fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
+/// The description of version `V` for the generated `described()`; a panic becomes the reason.
+pub fn describe<V: Fmi, P: Plant>() -> Described {
+    catch_unwind(V::describe::<P>).unwrap_or_else(|_| Err("panic while generating the model description".into()))
+}
+
+pub fn model_description(d: &Described) -> *const c_char {
+    match d {
+        Ok(d) => d.xml_c.as_ptr(),
+        Err(_) => std::ptr::null(),
+    }
+}
+
+/// `fmi2GetVersion`, `fmi3GetVersion`.
+pub fn version<V: Fmi>() -> *const c_char {
+    V::VERSION.as_ptr()
+}
+
+fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
     p.downcast_ref::<&str>()
         .map(|s| s.to_string())
         .or_else(|| p.downcast_ref::<String>().cloned())
@@ -42,7 +69,7 @@ pub(crate) fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
 
 /// # Safety
 /// `c` must be null or a pointer returned by [`instantiate`] for the same plant and not yet freed.
-pub(crate) unsafe fn component<'a, P: Plant>(c: Fmi2Component) -> Option<&'a mut Component<P>> {
+unsafe fn component<'a, P: Plant>(c: Handle) -> Option<&'a mut Component<P>> {
     if c.is_null() {
         return None;
     }
@@ -57,13 +84,13 @@ pub(crate) unsafe fn component<'a, P: Plant>(c: Fmi2Component) -> Option<&'a mut
 /// # Safety
 /// As for [`component`]; `body` must only dereference pointers that the caller has checked.
 #[inline(always)]
-pub(crate) unsafe fn call<P: Plant>(
-    c: Fmi2Component,
+pub(crate) unsafe fn call<V: Fmi, P: Plant>(
+    c: Handle,
     name: &str,
     kind: Call,
     body: impl FnOnce(&mut Instance<P>) -> Outcome,
-) -> Fmi2Status {
-    let Some(comp) = (unsafe { component::<P>(c) }) else { return FMI2_ERROR };
+) -> V::Status {
+    let Some(comp) = (unsafe { component::<P>(c) }) else { return V::status(Status::Error) };
     let inst = &mut comp.instance;
     let result = catch_unwind(AssertUnwindSafe(|| {
         if inst.logger.calls_enabled() {
@@ -73,37 +100,37 @@ pub(crate) unsafe fn call<P: Plant>(
         body(inst)
     }));
     match result {
-        Ok(Ok(())) => FMI2_OK,
-        failed => fail(inst, name, failed),
+        Ok(Ok(())) => V::status(Status::Ok),
+        failed => V::status(fail(inst, name, failed)),
     }
 }
 
 #[cold]
 #[inline(never)]
 fn log_call<P: Plant>(inst: &Instance<P>, name: &str) {
-    inst.logger.log(FMI2_OK, Category::CALLS, name);
+    inst.logger.log(Status::Ok, Category::CALLS, name);
 }
 
 /// A failed or panicking call: logs it, moves the instance to the error or fatal state and
 /// returns the status.
 #[cold]
 #[inline(never)]
-fn fail<P: Plant>(inst: &mut Instance<P>, name: &str, result: std::thread::Result<Outcome>) -> Fmi2Status {
+fn fail<P: Plant>(inst: &mut Instance<P>, name: &str, result: std::thread::Result<Outcome>) -> Status {
     let status = match result {
-        Ok(Ok(())) => return FMI2_OK,
+        Ok(Ok(())) => return Status::Ok,
         Ok(Err(f)) => {
             let _ = catch_unwind(AssertUnwindSafe(|| inst.logger.error(&format!("{name}: {}", f.message()))));
             f.status()
         }
         Err(p) => {
             let msg = format!("{name}: internal error (panic: {})", panic_text(p.as_ref()));
-            let _ = catch_unwind(AssertUnwindSafe(|| inst.logger.log(FMI2_FATAL, Category::STATUS_ERROR, &msg)));
-            FMI2_FATAL
+            let _ = catch_unwind(AssertUnwindSafe(|| inst.logger.log(Status::Fatal, Category::STATUS_ERROR, &msg)));
+            Status::Fatal
         }
     };
     match status {
-        FMI2_ERROR if inst.phase != Phase::Fatal => inst.phase = Phase::Error,
-        FMI2_FATAL => inst.phase = Phase::Fatal,
+        Status::Error if inst.phase != Phase::Fatal => inst.phase = Phase::Error,
+        Status::Fatal => inst.phase = Phase::Fatal,
         _ => {}
     }
     status
@@ -117,7 +144,7 @@ pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize, what: &'static str) -> 
     if p.is_null() || n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
         return Err(bad_array(what, n, p.is_null()));
     }
-    // SAFETY: the importer promises `n` readable elements at `p` (FMI 2.0 calling convention).
+    // SAFETY: the importer promises `n` readable elements at `p` (the FMI calling convention).
     Ok(unsafe { std::slice::from_raw_parts(p, n) })
 }
 
@@ -144,48 +171,30 @@ pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &'static str) -
     Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
 }
 
-pub(crate) unsafe fn text(p: Fmi2String) -> Option<String> {
-    // SAFETY: a non-null fmi2String is a NUL-terminated C string.
+pub(crate) unsafe fn text(p: Text) -> Option<String> {
+    // SAFETY: a non-null FMI string is a NUL-terminated C string.
     (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
 }
 
-pub fn types_platform() -> *const c_char {
-    c"default".as_ptr()
-}
-
-pub fn version() -> *const c_char {
-    c"2.0".as_ptr()
-}
-
-pub fn model_description(d: &Described) -> *const c_char {
-    match d {
-        Ok(d) => d.xml_c.as_ptr(),
-        Err(_) => std::ptr::null(),
-    }
-}
-
+/// What the instantiation functions share: the instance name, the logger, the checks of the
+/// name, the declaration and the token, the resources and the instance. `accept` checks the
+/// version's own arguments (calling [`check_token`] where the version checks the token) and
+/// returns the resource directory.
+///
 /// # Safety
-/// FMI 2.0 `fmi2Instantiate` contract.
-pub unsafe fn instantiate<P: Plant>(
+/// `instance_name` is NULL or NUL-terminated; `callback` is valid for the instance's lifetime.
+pub(crate) unsafe fn instantiate<V: Fmi, P: Plant>(
     d: &Described,
-    instance_name: Fmi2String,
-    fmu_type: Fmi2Type,
-    guid: Fmi2String,
-    resource_location: Fmi2String,
-    functions: *const Fmi2CallbackFunctions,
-    _visible: Fmi2Boolean,
-    logging_on: Fmi2Boolean,
-) -> Fmi2Component {
+    callback: Callback,
+    instance_name: Text,
+    logging_on: bool,
+    accept: impl FnOnce(&Description) -> Result<Option<PathBuf>, String>,
+) -> Handle {
     let r = catch_unwind(AssertUnwindSafe(|| {
-        if functions.is_null() {
-            return std::ptr::null_mut();
-        }
-        // SAFETY: non-null and provided by the importer for the lifetime of the instance.
-        let callbacks = unsafe { *functions };
         let name = unsafe { text(instance_name) }.unwrap_or_default();
-        let logger = Logger::new(callbacks, &name, P::INFO.log_categories, logging_on != FMI2_FALSE);
+        let logger = Logger::new(callback, &name, P::INFO.log_categories, logging_on);
         let fail = |msg: String| {
-            Logger::new(callbacks, &name, P::INFO.log_categories, true).error(&format!("fmi2Instantiate: {msg}"));
+            Logger::new(callback, &name, P::INFO.log_categories, true).error(&format!("{}: {msg}", V::INSTANTIATE));
             std::ptr::null_mut()
         };
         if name.is_empty() {
@@ -195,30 +204,35 @@ pub unsafe fn instantiate<P: Plant>(
             Ok(d) => d,
             Err(e) => return fail(format!("the plant's variable declaration is invalid: {e}")),
         };
-        if fmu_type != FMI2_CO_SIMULATION {
-            return fail(format!(
-                "this FMU supports only co-simulation (fmi2CoSimulation = 1), got fmuType {fmu_type}"
-            ));
-        }
-        match unsafe { text(guid) } {
-            Some(g) if g == d.guid => {}
-            Some(g) => return fail(format!("GUID mismatch: the importer passed {g}, this binary is {}", d.guid)),
-            None => return fail("fmuGUID is NULL".into()),
-        }
-        let resources = unsafe { text(resource_location) }.and_then(|uri| crate::resources::path_from_uri(&uri));
+        let resources = match accept(d) {
+            Ok(resources) => resources,
+            Err(e) => return fail(e),
+        };
         let mut instance = Instance::<P>::new(logger);
+        instance.step_mode = V::STEP_MODE;
         if let Err(e) = instance.load_resources(resources.as_deref()) {
             return fail(format!("loading resources: {e}"));
         }
-        let comp = Box::new(Component::<P> { magic: COMPONENT_MAGIC, instance });
-        Box::into_raw(comp) as Fmi2Component
+        Box::into_raw(Box::new(Component::<P> { magic: COMPONENT_MAGIC, instance })) as Handle
     }));
     r.unwrap_or(std::ptr::null_mut())
 }
 
+/// The GUID (FMI 2.0) or instantiation token (3.0) the importer passed, against this binary's.
+///
+/// # Safety
+/// `token` is NULL or NUL-terminated.
+pub(crate) unsafe fn check_token<V: Fmi>(d: &Description, token: Text) -> Result<(), String> {
+    match unsafe { text(token) } {
+        Some(g) if g == d.guid => Ok(()),
+        Some(g) => Err(format!("{} mismatch: the importer passed {g}, this binary is {}", V::TOKEN, d.guid)),
+        None => Err(format!("{} is NULL", V::TOKEN_ARGUMENT)),
+    }
+}
+
 /// # Safety
 /// `c` is null or an instance of this plant that is not used again.
-pub unsafe fn free_instance<P: Plant>(c: Fmi2Component) {
+pub unsafe fn free_instance<P: Plant>(c: Handle) {
     if unsafe { component::<P>(c) }.is_none() {
         return;
     }
@@ -230,137 +244,151 @@ pub unsafe fn free_instance<P: Plant>(c: Fmi2Component) {
     }));
 }
 
-pub unsafe fn set_debug_logging<P: Plant>(
+/// # Safety
+/// `c` is null or an instance of this plant; `categories` holds `n` strings.
+pub unsafe fn set_debug_logging<V: Fmi, P: Plant>(
     name: &str,
-    c: Fmi2Component,
-    on: Fmi2Boolean,
+    c: Handle,
+    on: V::Boolean,
     n: usize,
-    categories: *const Fmi2String,
-) -> Fmi2Status {
+    categories: *const Text,
+) -> V::Status {
     unsafe {
-        call::<P>(c, name, Call::SetDebugLogging, |inst| {
+        call::<V, P>(c, name, Call::SetDebugLogging, |inst| {
             let cats = slice(categories, n, "categories")?;
             let names = cats
                 .iter()
                 .map(|&p| text(p).ok_or_else(|| Failure::error("a category name is NULL")))
                 .collect::<Outcome<Vec<_>>>()?;
-            inst.logger.set(on != FMI2_FALSE, &names).map_err(Failure::error)
+            inst.logger.set(V::is_true(on), &names).map_err(Failure::error)
         })
     }
 }
 
-pub unsafe fn setup_experiment<P: Plant>(
-    c: Fmi2Component,
-    _tol_defined: Fmi2Boolean,
-    _tol: f64,
-    start: f64,
-    stop_defined: Fmi2Boolean,
-    stop: f64,
-) -> Fmi2Status {
+/// # Safety
+/// `c` is null or an instance of this plant.
+pub unsafe fn exit_initialization_mode<V: Fmi, P: Plant>(name: &str, c: Handle) -> V::Status {
+    unsafe { call::<V, P>(c, name, Call::ExitInitializationMode, |i| i.exit_initialization()) }
+}
+
+/// # Safety
+/// `c` is null or an instance of this plant.
+pub unsafe fn terminate<V: Fmi, P: Plant>(name: &str, c: Handle) -> V::Status {
+    unsafe { call::<V, P>(c, name, Call::Terminate, |i| i.terminate()) }
+}
+
+/// # Safety
+/// `c` is null or an instance of this plant.
+pub unsafe fn reset<V: Fmi, P: Plant>(name: &str, c: Handle) -> V::Status {
     unsafe {
-        call::<P>(c, "fmi2SetupExperiment", Call::SetupExperiment, |inst| {
-            inst.setup_experiment(start, (stop_defined != FMI2_FALSE).then_some(stop))
-        })
-    }
-}
-
-pub unsafe fn enter_initialization_mode<P: Plant>(c: Fmi2Component) -> Fmi2Status {
-    unsafe { call::<P>(c, "fmi2EnterInitializationMode", Call::EnterInitializationMode, |i| i.enter_initialization()) }
-}
-
-pub unsafe fn exit_initialization_mode<P: Plant>(name: &str, c: Fmi2Component) -> Fmi2Status {
-    unsafe { call::<P>(c, name, Call::ExitInitializationMode, |i| i.exit_initialization()) }
-}
-
-pub unsafe fn terminate<P: Plant>(name: &str, c: Fmi2Component) -> Fmi2Status {
-    unsafe { call::<P>(c, name, Call::Terminate, |i| i.terminate()) }
-}
-
-pub unsafe fn reset<P: Plant>(name: &str, c: Fmi2Component) -> Fmi2Status {
-    unsafe {
-        call::<P>(c, name, Call::Reset, |i| {
+        call::<V, P>(c, name, Call::Reset, |i| {
             i.reset();
             Ok(())
         })
     }
 }
 
+/// Scalar variables only: `nValues` (FMI 3.0) must equal `nValueReferences`. FMI 2.0 has one
+/// length for both arrays and passes it twice.
 #[inline(always)]
-unsafe fn get<P: Plant, T>(
-    c: Fmi2Component,
+pub(crate) fn scalar(name: &str, nvr: usize, nvalues: usize) -> Outcome {
+    if nvr == nvalues { Ok(()) } else { Err(not_scalar(name, nvr, nvalues)) }
+}
+
+#[cold]
+#[inline(never)]
+fn not_scalar(name: &str, nvr: usize, nvalues: usize) -> Failure {
+    Failure::error_fmt(format_args!(
+        "{name}: nValues = {nvalues} differs from nValueReferences = {nvr} (this model has no arrays)"
+    ))
+}
+
+/// Gets the plant's variables of type `ty` (FMI 2.0 Real, Integer and Boolean; FMI 3.0 Int32
+/// and Boolean), each value converted by `conv`.
+///
+/// # Safety
+/// `c` is null or an instance of this plant; the arrays hold `nvr` and `nvalues` elements.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub unsafe fn get<V: Fmi, P: Plant, T>(
+    c: Handle,
     name: &str,
     ty: VarType,
     vr: *const u32,
-    n: usize,
-    out: *mut T,
+    nvr: usize,
+    values: *mut T,
+    nvalues: usize,
     conv: impl Fn(f64) -> T,
-) -> Fmi2Status {
+) -> V::Status {
     unsafe {
-        call::<P>(c, name, Call::Get, |inst| {
-            let vrs = slice(vr, n, "vr")?;
-            let out = slice_mut(out, n, "value")?;
+        call::<V, P>(c, name, Call::Get, |inst| {
+            scalar(name, nvr, nvalues)?;
+            let vrs = slice(vr, nvr, V::VALUE_REFERENCES)?;
+            let out = slice_mut(values, nvr, V::VALUES)?;
             inst.get(ty, vrs, |i, v| out[i] = conv(v))
         })
     }
 }
 
+/// Sets the plant's variables of type `ty`, as [`get`].
+///
+/// # Safety
+/// As for [`get`].
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
-unsafe fn set<P: Plant, T: Copy>(
-    c: Fmi2Component,
+pub unsafe fn set<V: Fmi, P: Plant, T: Copy>(
+    c: Handle,
     name: &str,
     ty: VarType,
     vr: *const u32,
-    n: usize,
+    nvr: usize,
     values: *const T,
+    nvalues: usize,
     conv: impl Fn(T) -> f64,
-) -> Fmi2Status {
+) -> V::Status {
     unsafe {
-        call::<P>(c, name, Call::Set, |inst| {
-            let vrs = slice(vr, n, "vr")?;
-            let values = slice(values, n, "value")?;
+        call::<V, P>(c, name, Call::Set, |inst| {
+            scalar(name, nvr, nvalues)?;
+            let vrs = slice(vr, nvr, V::VALUE_REFERENCES)?;
+            let values = slice(values, nvr, V::VALUES)?;
             inst.set(ty, vrs, |i| conv(values[i]))
         })
     }
 }
 
-pub unsafe fn get_real<P: Plant>(c: Fmi2Component, vr: *const u32, n: usize, v: *mut f64) -> Fmi2Status {
-    unsafe { get::<P, f64>(c, "fmi2GetReal", VarType::Real, vr, n, v, |x| x) }
-}
-pub unsafe fn get_integer<P: Plant>(c: Fmi2Component, vr: *const u32, n: usize, v: *mut Fmi2Integer) -> Fmi2Status {
-    unsafe { get::<P, Fmi2Integer>(c, "fmi2GetInteger", VarType::Integer, vr, n, v, |x| x as Fmi2Integer) }
-}
-pub unsafe fn get_boolean<P: Plant>(c: Fmi2Component, vr: *const u32, n: usize, v: *mut Fmi2Boolean) -> Fmi2Status {
-    unsafe { get::<P, Fmi2Boolean>(c, "fmi2GetBoolean", VarType::Boolean, vr, n, v, |x| (x != 0.0) as Fmi2Boolean) }
-}
-pub unsafe fn set_real<P: Plant>(c: Fmi2Component, vr: *const u32, n: usize, v: *const f64) -> Fmi2Status {
-    unsafe { set::<P, f64>(c, "fmi2SetReal", VarType::Real, vr, n, v, |x| x) }
-}
-pub unsafe fn set_integer<P: Plant>(c: Fmi2Component, vr: *const u32, n: usize, v: *const Fmi2Integer) -> Fmi2Status {
-    unsafe { set::<P, Fmi2Integer>(c, "fmi2SetInteger", VarType::Integer, vr, n, v, |x| x as f64) }
-}
-pub unsafe fn set_boolean<P: Plant>(c: Fmi2Component, vr: *const u32, n: usize, v: *const Fmi2Boolean) -> Fmi2Status {
+/// A get or set of a type the plant declares no variables of (String; in FMI 3.0 also the other
+/// integer and float widths, Binary and Clock): legal only for no value references.
+///
+/// # Safety
+/// `c` is null or an instance of this plant; `vr` holds `nvr` elements.
+pub unsafe fn no_variables<V: Fmi, P: Plant>(
+    c: Handle,
+    name: &str,
+    kind: Call,
+    type_name: &str,
+    vr: *const u32,
+    nvr: usize,
+) -> V::Status {
     unsafe {
-        set::<P, Fmi2Boolean>(c, "fmi2SetBoolean", VarType::Boolean, vr, n, v, |x| (x != FMI2_FALSE) as i32 as f64)
+        call::<V, P>(c, name, kind, |_| match slice(vr, nvr, V::VALUE_REFERENCES)?.first() {
+            None => Ok(()),
+            Some(vr) => Err(Failure::error(format!(
+                "unknown {type_name} value reference {vr} (this model has no {type_name} variables)"
+            ))),
+        })
     }
 }
 
-/// Plants declare no String variables, so every value reference is unknown.
-pub unsafe fn get_string<P: Plant>(c: Fmi2Component, vr: *const u32, n: usize, _v: *mut Fmi2String) -> Fmi2Status {
-    unsafe { call::<P>(c, "fmi2GetString", Call::Get, |_| no_strings(vr, n)) }
-}
-pub unsafe fn set_string<P: Plant>(c: Fmi2Component, vr: *const u32, n: usize, _v: *const Fmi2String) -> Fmi2Status {
-    unsafe { call::<P>(c, "fmi2SetString", Call::Set, |_| no_strings(vr, n)) }
-}
-unsafe fn no_strings(vr: *const u32, n: usize) -> Outcome {
-    match unsafe { slice(vr, n, "vr") }?.first() {
-        None => Ok(()),
-        Some(vr) => {
-            Err(Failure::error(format!("unknown String value reference {vr} (this model has no String variables)")))
-        }
-    }
+/// A function of a capability this FMU does not declare (derivatives; in FMI 3.0 also event
+/// mode, clocks, …): the error status, saying which.
+///
+/// # Safety
+/// `c` is null or an instance of this plant.
+pub unsafe fn unsupported<V: Fmi, P: Plant>(c: Handle, name: &str, kind: Call, why: &str) -> V::Status {
+    unsafe { call::<V, P>(c, name, kind, |_| Err(Failure::error(why.to_owned()))) }
 }
 
-unsafe fn state_box<'a>(s: Fmi2FmuState) -> Outcome<&'a mut StateBox> {
+unsafe fn state_box<'a>(s: FmuState) -> Outcome<&'a mut StateBox> {
     if s.is_null() {
         return Err(Failure::error("FMUstate is NULL"));
     }
@@ -372,30 +400,45 @@ unsafe fn state_box<'a>(s: Fmi2FmuState) -> Outcome<&'a mut StateBox> {
     Ok(b)
 }
 
-pub unsafe fn get_fmu_state<P: Plant>(name: &str, c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
+/// Stores `snapshot` in `*state`: a new state where it is NULL, else the one there.
+///
+/// # Safety
+/// `state` is non-null and `*state` NULL or a state of this FMU.
+unsafe fn store(state: *mut FmuState, snapshot: Snapshot) -> Outcome {
     unsafe {
-        call::<P>(c, name, Call::FmuState, |inst| {
+        if (*state).is_null() {
+            *state = Box::into_raw(Box::new(StateBox { magic: STATE_MAGIC, snapshot })) as FmuState;
+        } else {
+            state_box(*state)?.snapshot = snapshot;
+        }
+    }
+    Ok(())
+}
+
+/// # Safety
+/// `c` is null or an instance of this plant; `state` is NULL or points to NULL or a state.
+pub unsafe fn get_fmu_state<V: Fmi, P: Plant>(name: &str, c: Handle, state: *mut FmuState) -> V::Status {
+    unsafe {
+        call::<V, P>(c, name, Call::FmuState, |inst| {
             if state.is_null() {
                 return Err(Failure::error("FMUstate pointer is NULL"));
             }
-            let snapshot = inst.snapshot();
-            if (*state).is_null() {
-                *state = Box::into_raw(Box::new(StateBox { magic: STATE_MAGIC, snapshot })) as Fmi2FmuState;
-            } else {
-                state_box(*state)?.snapshot = snapshot;
-            }
-            Ok(())
+            store(state, inst.snapshot())
         })
     }
 }
 
-pub unsafe fn set_fmu_state<P: Plant>(name: &str, c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
-    unsafe { call::<P>(c, name, Call::FmuState, |inst| inst.restore(&state_box(state)?.snapshot)) }
+/// # Safety
+/// `c` is null or an instance of this plant; `state` is NULL or a state of this FMU.
+pub unsafe fn set_fmu_state<V: Fmi, P: Plant>(name: &str, c: Handle, state: FmuState) -> V::Status {
+    unsafe { call::<V, P>(c, name, Call::FmuState, |inst| inst.restore(&state_box(state)?.snapshot)) }
 }
 
-pub unsafe fn free_fmu_state<P: Plant>(name: &str, c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
+/// # Safety
+/// As for [`get_fmu_state`].
+pub unsafe fn free_fmu_state<V: Fmi, P: Plant>(name: &str, c: Handle, state: *mut FmuState) -> V::Status {
     unsafe {
-        call::<P>(c, name, Call::FmuState, |_| {
+        call::<V, P>(c, name, Call::FmuState, |_| {
             if state.is_null() || (*state).is_null() {
                 return Ok(());
             }
@@ -408,15 +451,17 @@ pub unsafe fn free_fmu_state<P: Plant>(name: &str, c: Fmi2Component, state: *mut
     }
 }
 
-pub unsafe fn serialized_fmu_state_size<P: Plant>(
+/// # Safety
+/// As for [`set_fmu_state`]; `size` is NULL or writable.
+pub unsafe fn serialized_fmu_state_size<V: Fmi, P: Plant>(
     name: &str,
     d: &Described,
-    c: Fmi2Component,
-    state: Fmi2FmuState,
+    c: Handle,
+    state: FmuState,
     size: *mut usize,
-) -> Fmi2Status {
+) -> V::Status {
     unsafe {
-        call::<P>(c, name, Call::FmuState, |_| {
+        call::<V, P>(c, name, Call::FmuState, |_| {
             let hash = guid_hash(d)?;
             let len = state_box(state)?.snapshot.serialize(hash).len();
             *slice_mut(size, 1, "size")?.first_mut().expect("one") = len;
@@ -425,16 +470,18 @@ pub unsafe fn serialized_fmu_state_size<P: Plant>(
     }
 }
 
-pub unsafe fn serialize_fmu_state<P: Plant>(
+/// # Safety
+/// As for [`set_fmu_state`]; `bytes` holds `size` writable bytes.
+pub unsafe fn serialize_fmu_state<V: Fmi, P: Plant>(
     name: &str,
     d: &Described,
-    c: Fmi2Component,
-    state: Fmi2FmuState,
-    bytes: *mut Fmi2Byte,
+    c: Handle,
+    state: FmuState,
+    bytes: *mut V::Byte,
     size: usize,
-) -> Fmi2Status {
+) -> V::Status {
     unsafe {
-        call::<P>(c, name, Call::FmuState, |_| {
+        call::<V, P>(c, name, Call::FmuState, |_| {
             let data = state_box(state)?.snapshot.serialize(guid_hash(d)?);
             if size < data.len() {
                 return Err(Failure::error(format!(
@@ -449,16 +496,18 @@ pub unsafe fn serialize_fmu_state<P: Plant>(
     }
 }
 
-pub unsafe fn de_serialize_fmu_state<P: Plant>(
+/// # Safety
+/// As for [`get_fmu_state`]; `bytes` holds `size` readable bytes.
+pub unsafe fn de_serialize_fmu_state<V: Fmi, P: Plant>(
     name: &str,
     d: &Described,
-    c: Fmi2Component,
-    bytes: *const Fmi2Byte,
+    c: Handle,
+    bytes: *const V::Byte,
     size: usize,
-    state: *mut Fmi2FmuState,
-) -> Fmi2Status {
+    state: *mut FmuState,
+) -> V::Status {
     unsafe {
-        call::<P>(c, name, Call::FmuState, |_| {
+        call::<V, P>(c, name, Call::FmuState, |_| {
             if state.is_null() {
                 return Err(Failure::error("FMUstate pointer is NULL"));
             }
@@ -467,89 +516,11 @@ pub unsafe fn de_serialize_fmu_state<P: Plant>(
             if P::VARIABLES.len() != snapshot.values.len() {
                 return Err(Failure::error("serialized state has the wrong number of variables"));
             }
-            if (*state).is_null() {
-                *state = Box::into_raw(Box::new(StateBox { magic: STATE_MAGIC, snapshot })) as Fmi2FmuState;
-            } else {
-                state_box(*state)?.snapshot = snapshot;
-            }
-            Ok(())
+            store(state, snapshot)
         })
     }
 }
 
-pub(crate) fn guid_hash(d: &Described) -> Outcome<u64> {
+fn guid_hash(d: &Described) -> Outcome<u64> {
     d.as_ref().map(|d| d.guid_hash).map_err(|e| Failure::error(e.clone()))
-}
-
-pub unsafe fn get_directional_derivative<P: Plant>(c: Fmi2Component) -> Fmi2Status {
-    unsafe {
-        call::<P>(c, "fmi2GetDirectionalDerivative", Call::DirectionalDerivative, |_| {
-            Err(Failure::error("directional derivatives are not provided (providesDirectionalDerivative=\"false\")"))
-        })
-    }
-}
-
-pub unsafe fn set_real_input_derivatives<P: Plant>(
-    c: Fmi2Component,
-    vr: *const u32,
-    n: usize,
-    order: *const Fmi2Integer,
-    value: *const f64,
-) -> Fmi2Status {
-    unsafe {
-        call::<P>(c, "fmi2SetRealInputDerivatives", Call::SetInputDerivatives, |inst| {
-            inst.set_input_derivatives(slice(vr, n, "vr")?, slice(order, n, "order")?, slice(value, n, "value")?)
-        })
-    }
-}
-
-pub unsafe fn get_real_output_derivatives<P: Plant>(c: Fmi2Component) -> Fmi2Status {
-    unsafe {
-        call::<P>(c, "fmi2GetRealOutputDerivatives", Call::GetOutputDerivatives, |_| {
-            Err(Failure::error("output derivatives are not provided (maxOutputDerivativeOrder=\"0\")"))
-        })
-    }
-}
-
-pub unsafe fn do_step<P: Plant>(c: Fmi2Component, t: f64, h: f64, _no_prior: Fmi2Boolean) -> Fmi2Status {
-    unsafe { call::<P>(c, "fmi2DoStep", Call::DoStep, |inst| inst.do_step(t, h)) }
-}
-
-pub unsafe fn cancel_step<P: Plant>(c: Fmi2Component) -> Fmi2Status {
-    unsafe { call::<P>(c, "fmi2CancelStep", Call::CancelStep, |_| Ok(())) }
-}
-
-/// The status functions: only `fmi2LastSuccessfulTime` and `fmi2Terminated` have values,
-/// since steps are never asynchronous; other kinds return `fmi2Discard` as the standard says.
-pub unsafe fn get_status<P: Plant, T>(
-    c: Fmi2Component,
-    name: &str,
-    kind: Fmi2StatusKind,
-    value: *mut T,
-    read: fn(&Instance<P>, Fmi2StatusKind) -> Option<T>,
-) -> Fmi2Status {
-    unsafe {
-        call::<P>(c, name, Call::GetStatus, |inst| {
-            let out = slice_mut(value, 1, "value")?;
-            match read(inst, kind) {
-                Some(v) => {
-                    out[0] = v;
-                    Ok(())
-                }
-                None => Err(Failure::discard(format!("status kind {kind} is not available from {name}"))),
-            }
-        })
-    }
-}
-
-pub fn real_status<P: Plant>(inst: &Instance<P>, kind: Fmi2StatusKind) -> Option<f64> {
-    (kind == FMI2_LAST_SUCCESSFUL_TIME).then(|| inst.time())
-}
-
-pub fn boolean_status<P: Plant>(_: &Instance<P>, kind: Fmi2StatusKind) -> Option<Fmi2Boolean> {
-    (kind == FMI2_TERMINATED).then_some(FMI2_FALSE)
-}
-
-pub fn no_status<P: Plant, T>(_: &Instance<P>, _: Fmi2StatusKind) -> Option<T> {
-    None
 }

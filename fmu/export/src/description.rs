@@ -1,6 +1,12 @@
 //! `modelDescription.xml` in the FMI 2.0 or 3.0 schema, generated from the plant's declaration.
 //! The GUID (3.0: the instantiation token) is a hash of the rest of the description, so any
 //! change to the declaration changes it.
+//!
+//! Both schemas write the same skeleton ([`render`]): the root element, `<CoSimulation>`, the
+//! units, the log categories, the default experiment, the variables and the model structure.
+//! What differs is named in a [`Schema`] and written by `description2` and `description3`: the
+//! root's and `<CoSimulation>`'s attributes, how a variable is written, and whether the model
+//! structure refers to variables by index (2.0) or value reference (3.0).
 
 use std::collections::BTreeSet;
 use std::fmt::Write;
@@ -28,7 +34,7 @@ impl Description {
     /// The FMI 2.0 description.
     pub fn of<P: Plant>() -> Result<Description, String> {
         check_declaration(P::VARIABLES)?;
-        Description::hashed(render::<P>(GUID_PLACEHOLDER), None)
+        Description::hashed(crate::description2::render::<P>(GUID_PLACEHOLDER), None)
     }
 
     /// The FMI 3.0 description of the same declaration, with the time and the input slopes
@@ -61,97 +67,51 @@ fn fnv1a64(bytes: &[u8], basis: u64) -> u64 {
     bytes.iter().fold(basis, |h, &b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3))
 }
 
-pub(crate) fn esc(s: &str) -> String {
-    let mut o = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => o.push_str("&amp;"),
-            '<' => o.push_str("&lt;"),
-            '>' => o.push_str("&gt;"),
-            '"' => o.push_str("&quot;"),
-            '\'' => o.push_str("&apos;"),
-            c => o.push(c),
-        }
-    }
-    o
+/// What one FMI version writes differently in the shared skeleton.
+pub(crate) struct Schema<'a> {
+    /// `fmiVersion`.
+    pub fmi_version: &'static str,
+    /// The attribute that carries the GUID placeholder: `guid` or `instantiationToken`.
+    pub token_attribute: &'static str,
+    /// Attributes of the root element after the common ones (with a leading space).
+    pub root_attributes: &'static str,
+    /// Attributes of `<CoSimulation>` after `modelIdentifier` (with a leading space).
+    pub co_simulation_attributes: &'static str,
+    /// `<UnitDefinitions>`, in order; the element is left out where there are none.
+    pub units: BTreeSet<String>,
+    /// Writes the elements inside `<ModelVariables>`.
+    pub variables: &'a dyn Fn(&mut String),
+    /// Writes the elements inside `<ModelStructure>`.
+    pub structure: &'a dyn Fn(&mut String),
 }
 
-pub(crate) fn causality(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::CalculatedParameter => "calculatedParameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-        Causality::Independent => "independent",
-    }
-}
-
-pub(crate) fn variability(v: Variability) -> &'static str {
-    match v {
-        Variability::Constant => "constant",
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
-}
-
-pub(crate) fn initial(i: Initial) -> &'static str {
-    match i {
-        Initial::Exact => "exact",
-        Initial::Approx => "approx",
-        Initial::Calculated => "calculated",
-    }
-}
-
-/// ` dependencies="i j"` (1-based indices), or nothing when the output declares none.
-fn dependencies(vars: &[Var], v: &Var) -> String {
-    match v.depends_on {
-        None => String::new(),
-        Some(names) => {
-            let idx: Vec<String> = names
-                .iter()
-                .filter_map(|n| vars.iter().position(|w| w.name == *n))
-                .map(|p| (p + 1).to_string())
-                .collect();
-            format!(r#" dependencies="{}""#, idx.join(" "))
-        }
-    }
-}
-
-fn start_text(v: &Var, start: f64) -> String {
-    match v.ty {
-        VarType::Real => format!("{start:?}"),
-        VarType::Integer => format!("{}", start as i32),
-        VarType::Boolean => (if start != 0.0 { "true" } else { "false" }).to_string(),
-    }
-}
-
-fn render<P: Plant>(guid: &str) -> String {
+/// The description of plant `P` in `schema`, with `token` in its token attribute.
+pub(crate) fn render<P: Plant>(token: &str, schema: Schema) -> String {
     let info = P::INFO;
-    let vars = P::VARIABLES;
     let mut x = String::new();
     let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         x,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{}" description="{}" author="{}" version="{}" generationTool="rig-iteration fmu-export {}" variableNamingConvention="flat" numberOfEventIndicators="0">"#,
+        r#"<fmiModelDescription fmiVersion="{}" modelName="{}" {}="{}" description="{}" author="{}" version="{}" generationTool="rig-iteration fmu-export {}" variableNamingConvention="flat"{}>"#,
+        schema.fmi_version,
         esc(info.model_name),
-        guid,
+        schema.token_attribute,
+        token,
         esc(info.description),
         esc(info.author),
         esc(info.version),
-        env!("CARGO_PKG_VERSION")
+        env!("CARGO_PKG_VERSION"),
+        schema.root_attributes
     );
     let _ = writeln!(
         x,
-        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
-        esc(info.model_identifier)
+        r#"  <CoSimulation modelIdentifier="{}"{}/>"#,
+        esc(info.model_identifier),
+        schema.co_simulation_attributes
     );
-    let units: BTreeSet<&str> = vars.iter().filter_map(|v| v.unit).collect();
-    if !units.is_empty() {
+    if !schema.units.is_empty() {
         let _ = writeln!(x, "  <UnitDefinitions>");
-        for u in &units {
+        for u in &schema.units {
             let _ = writeln!(x, r#"    <Unit name="{}"/>"#, esc(u));
         }
         let _ = writeln!(x, "  </UnitDefinitions>");
@@ -168,59 +128,109 @@ fn render<P: Plant>(guid: &str) -> String {
         d.start_time, d.stop_time, d.tolerance, d.step_size
     );
     let _ = writeln!(x, "  <ModelVariables>");
-    for v in vars {
-        let _ = write!(
-            x,
-            r#"    <ScalarVariable name="{}" valueReference="{}" description="{}" causality="{}" variability="{}""#,
-            esc(v.name),
-            v.vr,
-            esc(v.description),
-            causality(v.causality),
-            variability(v.variability)
-        );
-        if let Some(init) = v.initial {
-            let _ = write!(x, r#" initial="{}""#, initial(init));
-        }
-        let tag = match v.ty {
-            VarType::Real => "Real",
-            VarType::Integer => "Integer",
-            VarType::Boolean => "Boolean",
-        };
-        let _ = write!(x, "><{tag}");
-        if let Some(u) = v.unit {
-            let _ = write!(x, r#" unit="{}""#, esc(u));
-        }
-        if let Some(s) = v.start {
-            let _ = write!(x, r#" start="{}""#, start_text(v, s));
-        }
-        let _ = writeln!(x, "/></ScalarVariable>");
-    }
+    (schema.variables)(&mut x);
     let _ = writeln!(x, "  </ModelVariables>");
     let _ = writeln!(x, "  <ModelStructure>");
-    let index = |pred: &dyn Fn(&Var) -> bool| -> Vec<usize> {
-        vars.iter().enumerate().filter(|(_, v)| pred(v)).map(|(i, _)| i + 1).collect()
-    };
-    let outputs = index(&|v| v.causality == Causality::Output);
-    if !outputs.is_empty() {
-        let _ = writeln!(x, "    <Outputs>");
-        for i in &outputs {
-            let _ = writeln!(x, r#"      <Unknown index="{i}"{}/>"#, dependencies(vars, &vars[i - 1]));
-        }
-        let _ = writeln!(x, "    </Outputs>");
-    }
-    let initial_unknowns = index(&|v| {
-        (v.causality == Causality::Output
-            && matches!(v.effective_initial(), Some(Initial::Approx | Initial::Calculated)))
-            || v.causality == Causality::CalculatedParameter
-    });
-    if !initial_unknowns.is_empty() {
-        let _ = writeln!(x, "    <InitialUnknowns>");
-        for i in &initial_unknowns {
-            let _ = writeln!(x, r#"      <Unknown index="{i}"/>"#);
-        }
-        let _ = writeln!(x, "    </InitialUnknowns>");
-    }
+    (schema.structure)(&mut x);
     let _ = writeln!(x, "  </ModelStructure>");
     let _ = writeln!(x, "</fmiModelDescription>");
     x
+}
+
+/// The plant's units.
+pub(crate) fn units(vars: &[Var]) -> impl Iterator<Item = String> + '_ {
+    vars.iter().filter_map(|v| v.unit.map(str::to_owned))
+}
+
+/// ` name="…" valueReference="…" description="…" causality="…" variability="…"`, and
+/// ` initial="…"` where declared: a variable's attributes in both schemas.
+pub(crate) fn write_attributes(x: &mut String, v: &Var) {
+    let _ = write!(
+        x,
+        r#" name="{}" valueReference="{}" description="{}" causality="{}" variability="{}""#,
+        esc(v.name),
+        v.vr,
+        esc(v.description),
+        causality(v.causality),
+        variability(v.variability)
+    );
+    if let Some(init) = v.initial {
+        let _ = write!(x, r#" initial="{}""#, initial(init));
+    }
+}
+
+/// The `start` attribute's text.
+pub(crate) fn start_text(v: &Var, start: f64) -> String {
+    match v.ty {
+        VarType::Real => format!("{start:?}"),
+        VarType::Integer => format!("{}", start as i32),
+        VarType::Boolean => (if start != 0.0 { "true" } else { "false" }).to_string(),
+    }
+}
+
+pub(crate) fn is_output(v: &Var) -> bool {
+    v.causality == Causality::Output
+}
+
+/// The variables of `<InitialUnknowns>` (2.0) or `<InitialUnknown>` (3.0).
+pub(crate) fn is_initial_unknown(v: &Var) -> bool {
+    (is_output(v) && matches!(v.effective_initial(), Some(Initial::Approx | Initial::Calculated)))
+        || v.causality == Causality::CalculatedParameter
+}
+
+/// ` dependencies="…"`, each variable an output depends on named by `id` (of its position), or
+/// nothing when the output declares none (then it may depend on every input).
+pub(crate) fn dependencies(vars: &[Var], v: &Var, id: impl Fn(usize) -> String) -> String {
+    match v.depends_on {
+        None => String::new(),
+        Some(names) => {
+            let ids: Vec<String> =
+                names.iter().filter_map(|n| vars.iter().position(|w| w.name == *n)).map(id).collect();
+            format!(r#" dependencies="{}""#, ids.join(" "))
+        }
+    }
+}
+
+pub(crate) fn esc(s: &str) -> String {
+    let mut o = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => o.push_str("&amp;"),
+            '<' => o.push_str("&lt;"),
+            '>' => o.push_str("&gt;"),
+            '"' => o.push_str("&quot;"),
+            '\'' => o.push_str("&apos;"),
+            c => o.push(c),
+        }
+    }
+    o
+}
+
+fn causality(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+        Causality::Independent => "independent",
+    }
+}
+
+fn variability(v: Variability) -> &'static str {
+    match v {
+        Variability::Constant => "constant",
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+fn initial(i: Initial) -> &'static str {
+    match i {
+        Initial::Exact => "exact",
+        Initial::Approx => "approx",
+        Initial::Calculated => "calculated",
+    }
 }

@@ -15,39 +15,30 @@ macro_rules! export_fmi3 {
         #[allow(clippy::too_many_arguments)]
         pub mod __fmi3_exports {
             use super::*;
-            use std::ffi::c_char;
             use $crate::abi;
             use $crate::abi3;
-            use $crate::abi3::status;
             pub use $crate::fmi3::*;
-            use $crate::{Call, VarType};
+            use $crate::{Call, Fmi3, VarType};
             type P = $plant;
 
-            fn described() -> &'static abi::Described {
-                static D: std::sync::OnceLock<abi::Described> = std::sync::OnceLock::new();
-                D.get_or_init(|| {
-                    std::panic::catch_unwind(|| $crate::Description::of_fmi3::<P>())
-                        .unwrap_or_else(|_| Err("panic while generating the model description".into()))
-                })
+            $crate::__export_shared! {
+                version: Fmi3,
+                types: (instance: Fmi3Instance, status: Fmi3Status, boolean: Fmi3Boolean, string: Fmi3String,
+                    fmu_state: Fmi3FmuState, byte: Fmi3Byte),
+                get_version: fmi3GetVersion,
+                set_debug_logging: fmi3SetDebugLogging,
+                free_instance: fmi3FreeInstance,
+                exit_initialization_mode: fmi3ExitInitializationMode,
+                terminate: fmi3Terminate,
+                reset: fmi3Reset,
+                get_fmu_state: fmi3GetFMUState,
+                set_fmu_state: fmi3SetFMUState,
+                free_fmu_state: fmi3FreeFMUState,
+                serialized_fmu_state_size: fmi3SerializedFMUStateSize,
+                serialize_fmu_state: fmi3SerializeFMUState,
+                deserialize_fmu_state: fmi3DeserializeFMUState,
             }
 
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmu_export_model_description() -> *const c_char {
-                abi::model_description(described())
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi3GetVersion() -> *const c_char {
-                abi3::version()
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetDebugLogging(
-                c: Fmi3Instance,
-                on: Fmi3Boolean,
-                n: usize,
-                cats: *const Fmi3String,
-            ) -> Fmi3Status {
-                unsafe { abi3::set_debug_logging::<P>(c, on, n, cats) }
-            }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
                 name: Fmi3String,
@@ -82,10 +73,6 @@ macro_rules! export_fmi3 {
                 }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3FreeInstance(c: Fmi3Instance) {
-                unsafe { abi::free_instance::<P>(c) }
-            }
-            #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3EnterInitializationMode(
                 c: Fmi3Instance,
                 tol_def: Fmi3Boolean,
@@ -95,18 +82,6 @@ macro_rules! export_fmi3 {
                 stop: Fmi3Float64,
             ) -> Fmi3Status {
                 unsafe { abi3::enter_initialization_mode::<P>(c, tol_def, tol, start, stop_def, stop) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3ExitInitializationMode(c: Fmi3Instance) -> Fmi3Status {
-                status(unsafe { abi::exit_initialization_mode::<P>("fmi3ExitInitializationMode", c) })
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3Terminate(c: Fmi3Instance) -> Fmi3Status {
-                status(unsafe { abi::terminate::<P>("fmi3Terminate", c) })
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3Reset(c: Fmi3Instance) -> Fmi3Status {
-                status(unsafe { abi::reset::<P>("fmi3Reset", c) })
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3GetFloat64(
@@ -136,7 +111,7 @@ macro_rules! export_fmi3 {
                 v: *mut Fmi3Int32,
                 nv: usize,
             ) -> Fmi3Status {
-                unsafe { abi3::get::<P, Fmi3Int32>(c, "fmi3GetInt32", VarType::Integer, vr, nvr, v, nv, |x| x as Fmi3Int32) }
+                unsafe { abi::get::<Fmi3, P, Fmi3Int32>(c, "fmi3GetInt32", VarType::Integer, vr, nvr, v, nv, |x| x as Fmi3Int32) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3SetInt32(
@@ -146,7 +121,7 @@ macro_rules! export_fmi3 {
                 v: *const Fmi3Int32,
                 nv: usize,
             ) -> Fmi3Status {
-                unsafe { abi3::set::<P, Fmi3Int32>(c, "fmi3SetInt32", VarType::Integer, vr, nvr, v, nv, |x| x as f64) }
+                unsafe { abi::set::<Fmi3, P, Fmi3Int32>(c, "fmi3SetInt32", VarType::Integer, vr, nvr, v, nv, |x| x as f64) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3GetBoolean(
@@ -157,7 +132,7 @@ macro_rules! export_fmi3 {
                 nv: usize,
             ) -> Fmi3Status {
                 unsafe {
-                    abi3::get::<P, Fmi3Boolean>(c, "fmi3GetBoolean", VarType::Boolean, vr, nvr, v, nv, |x| (x != 0.0) as Fmi3Boolean)
+                    abi::get::<Fmi3, P, Fmi3Boolean>(c, "fmi3GetBoolean", VarType::Boolean, vr, nvr, v, nv, |x| (x != 0.0) as Fmi3Boolean)
                 }
             }
             #[unsafe(no_mangle)]
@@ -169,7 +144,7 @@ macro_rules! export_fmi3 {
                 nv: usize,
             ) -> Fmi3Status {
                 unsafe {
-                    abi3::set::<P, Fmi3Boolean>(c, "fmi3SetBoolean", VarType::Boolean, vr, nvr, v, nv, |x| (x != FMI3_FALSE) as i32 as f64)
+                    abi::set::<Fmi3, P, Fmi3Boolean>(c, "fmi3SetBoolean", VarType::Boolean, vr, nvr, v, nv, |x| (x != FMI3_FALSE) as i32 as f64)
                 }
             }
             #[unsafe(no_mangle)]
@@ -180,7 +155,7 @@ macro_rules! export_fmi3 {
                 _v: *mut Fmi3Float32,
                 _nv: usize,
             ) -> Fmi3Status {
-                unsafe { abi3::no_variables::<P>(c, "fmi3GetFloat32", Call::Get, "Float32", vr, nvr) }
+                unsafe { abi::no_variables::<Fmi3, P>(c, "fmi3GetFloat32", Call::Get, "Float32", vr, nvr) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3SetFloat32(
@@ -190,7 +165,7 @@ macro_rules! export_fmi3 {
                 _v: *const Fmi3Float32,
                 _nv: usize,
             ) -> Fmi3Status {
-                unsafe { abi3::no_variables::<P>(c, "fmi3SetFloat32", Call::Set, "Float32", vr, nvr) }
+                unsafe { abi::no_variables::<Fmi3, P>(c, "fmi3SetFloat32", Call::Set, "Float32", vr, nvr) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3GetInt8(
@@ -200,7 +175,7 @@ macro_rules! export_fmi3 {
                 _v: *mut Fmi3Int8,
                 _nv: usize,
             ) -> Fmi3Status {
-                unsafe { abi3::no_variables::<P>(c, "fmi3GetInt8", Call::Get, "Int8", vr, nvr) }
+                unsafe { abi::no_variables::<Fmi3, P>(c, "fmi3GetInt8", Call::Get, "Int8", vr, nvr) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3SetInt8(
@@ -210,7 +185,7 @@ macro_rules! export_fmi3 {
                 _v: *const Fmi3Int8,
                 _nv: usize,
             ) -> Fmi3Status {
-                unsafe { abi3::no_variables::<P>(c, "fmi3SetInt8", Call::Set, "Int8", vr, nvr) }
+                unsafe { abi::no_variables::<Fmi3, P>(c, "fmi3SetInt8", Call::Set, "Int8", vr, nvr) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3GetUInt8(
@@ -220,7 +195,7 @@ macro_rules! export_fmi3 {
                 _v: *mut Fmi3UInt8,
                 _nv: usize,
             ) -> Fmi3Status {
-                unsafe { abi3::no_variables::<P>(c, "fmi3GetUInt8", Call::Get, "UInt8", vr, nvr) }
+                unsafe { abi::no_variables::<Fmi3, P>(c, "fmi3GetUInt8", Call::Get, "UInt8", vr, nvr) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3SetUInt8(
@@ -230,7 +205,7 @@ macro_rules! export_fmi3 {
                 _v: *const Fmi3UInt8,
                 _nv: usize,
             ) -> Fmi3Status {
-                unsafe { abi3::no_variables::<P>(c, "fmi3SetUInt8", Call::Set, "UInt8", vr, nvr) }
+                unsafe { abi::no_variables::<Fmi3, P>(c, "fmi3SetUInt8", Call::Set, "UInt8", vr, nvr) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3GetInt16(
@@ -240,7 +215,7 @@ macro_rules! export_fmi3 {
                 _v: *mut Fmi3Int16,
                 _nv: usize,
             ) -> Fmi3Status {
-                unsafe { abi3::no_variables::<P>(c, "fmi3GetInt16", Call::Get, "Int16", vr, nvr) }
+                unsafe { abi::no_variables::<Fmi3, P>(c, "fmi3GetInt16", Call::Get, "Int16", vr, nvr) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3SetInt16(
@@ -250,7 +225,7 @@ macro_rules! export_fmi3 {
                 _v: *const Fmi3Int16,
                 _nv: usize,
             ) -> Fmi3Status {
-                unsafe { abi3::no_variables::<P>(c, "fmi3SetInt16", Call::Set, "Int16", vr, nvr) }
+                unsafe { abi::no_variables::<Fmi3, P>(c, "fmi3SetInt16", Call::Set, "Int16", vr, nvr) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3GetUInt16(
@@ -260,7 +235,7 @@ macro_rules! export_fmi3 {
                 _v: *mut Fmi3UInt16,
                 _nv: usize,
             ) -> Fmi3Status {
-                unsafe { abi3::no_variables::<P>(c, "fmi3GetUInt16", Call::Get, "UInt16", vr, nvr) }
+                unsafe { abi::no_variables::<Fmi3, P>(c, "fmi3GetUInt16", Call::Get, "UInt16", vr, nvr) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3SetUInt16(
@@ -270,7 +245,7 @@ macro_rules! export_fmi3 {
                 _v: *const Fmi3UInt16,
                 _nv: usize,
             ) -> Fmi3Status {
-                unsafe { abi3::no_variables::<P>(c, "fmi3SetUInt16", Call::Set, "UInt16", vr, nvr) }
+                unsafe { abi::no_variables::<Fmi3, P>(c, "fmi3SetUInt16", Call::Set, "UInt16", vr, nvr) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3GetUInt32(
@@ -280,7 +255,7 @@ macro_rules! export_fmi3 {
                 _v: *mut Fmi3UInt32,
                 _nv: usize,
             ) -> Fmi3Status {
-                unsafe { abi3::no_variables::<P>(c, "fmi3GetUInt32", Call::Get, "UInt32", vr, nvr) }
+                unsafe { abi::no_variables::<Fmi3, P>(c, "fmi3GetUInt32", Call::Get, "UInt32", vr, nvr) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3SetUInt32(
@@ -290,7 +265,7 @@ macro_rules! export_fmi3 {
                 _v: *const Fmi3UInt32,
                 _nv: usize,
             ) -> Fmi3Status {
-                unsafe { abi3::no_variables::<P>(c, "fmi3SetUInt32", Call::Set, "UInt32", vr, nvr) }
+                unsafe { abi::no_variables::<Fmi3, P>(c, "fmi3SetUInt32", Call::Set, "UInt32", vr, nvr) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3GetInt64(
@@ -300,7 +275,7 @@ macro_rules! export_fmi3 {
                 _v: *mut Fmi3Int64,
                 _nv: usize,
             ) -> Fmi3Status {
-                unsafe { abi3::no_variables::<P>(c, "fmi3GetInt64", Call::Get, "Int64", vr, nvr) }
+                unsafe { abi::no_variables::<Fmi3, P>(c, "fmi3GetInt64", Call::Get, "Int64", vr, nvr) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3SetInt64(
@@ -310,7 +285,7 @@ macro_rules! export_fmi3 {
                 _v: *const Fmi3Int64,
                 _nv: usize,
             ) -> Fmi3Status {
-                unsafe { abi3::no_variables::<P>(c, "fmi3SetInt64", Call::Set, "Int64", vr, nvr) }
+                unsafe { abi::no_variables::<Fmi3, P>(c, "fmi3SetInt64", Call::Set, "Int64", vr, nvr) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3GetUInt64(
@@ -320,7 +295,7 @@ macro_rules! export_fmi3 {
                 _v: *mut Fmi3UInt64,
                 _nv: usize,
             ) -> Fmi3Status {
-                unsafe { abi3::no_variables::<P>(c, "fmi3GetUInt64", Call::Get, "UInt64", vr, nvr) }
+                unsafe { abi::no_variables::<Fmi3, P>(c, "fmi3GetUInt64", Call::Get, "UInt64", vr, nvr) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3SetUInt64(
@@ -330,7 +305,7 @@ macro_rules! export_fmi3 {
                 _v: *const Fmi3UInt64,
                 _nv: usize,
             ) -> Fmi3Status {
-                unsafe { abi3::no_variables::<P>(c, "fmi3SetUInt64", Call::Set, "UInt64", vr, nvr) }
+                unsafe { abi::no_variables::<Fmi3, P>(c, "fmi3SetUInt64", Call::Set, "UInt64", vr, nvr) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3GetString(
@@ -340,7 +315,7 @@ macro_rules! export_fmi3 {
                 _v: *mut Fmi3String,
                 _nv: usize,
             ) -> Fmi3Status {
-                unsafe { abi3::no_variables::<P>(c, "fmi3GetString", Call::Get, "String", vr, nvr) }
+                unsafe { abi::no_variables::<Fmi3, P>(c, "fmi3GetString", Call::Get, "String", vr, nvr) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3SetString(
@@ -350,7 +325,7 @@ macro_rules! export_fmi3 {
                 _v: *const Fmi3String,
                 _nv: usize,
             ) -> Fmi3Status {
-                unsafe { abi3::no_variables::<P>(c, "fmi3SetString", Call::Set, "String", vr, nvr) }
+                unsafe { abi::no_variables::<Fmi3, P>(c, "fmi3SetString", Call::Set, "String", vr, nvr) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3GetBinary(
@@ -361,7 +336,7 @@ macro_rules! export_fmi3 {
                 _v: *mut Fmi3Binary,
                 _nv: usize,
             ) -> Fmi3Status {
-                unsafe { abi3::no_variables::<P>(c, "fmi3GetBinary", Call::Get, "Binary", vr, nvr) }
+                unsafe { abi::no_variables::<Fmi3, P>(c, "fmi3GetBinary", Call::Get, "Binary", vr, nvr) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3SetBinary(
@@ -372,7 +347,7 @@ macro_rules! export_fmi3 {
                 _v: *const Fmi3Binary,
                 _nv: usize,
             ) -> Fmi3Status {
-                unsafe { abi3::no_variables::<P>(c, "fmi3SetBinary", Call::Set, "Binary", vr, nvr) }
+                unsafe { abi::no_variables::<Fmi3, P>(c, "fmi3SetBinary", Call::Set, "Binary", vr, nvr) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3GetClock(
@@ -381,7 +356,7 @@ macro_rules! export_fmi3 {
                 nvr: usize,
                 _v: *mut Fmi3Clock,
             ) -> Fmi3Status {
-                unsafe { abi3::no_variables::<P>(c, "fmi3GetClock", Call::Get, "Clock", vr, nvr) }
+                unsafe { abi::no_variables::<Fmi3, P>(c, "fmi3GetClock", Call::Get, "Clock", vr, nvr) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3SetClock(
@@ -390,45 +365,7 @@ macro_rules! export_fmi3 {
                 nvr: usize,
                 _v: *const Fmi3Clock,
             ) -> Fmi3Status {
-                unsafe { abi3::no_variables::<P>(c, "fmi3SetClock", Call::Set, "Clock", vr, nvr) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetFMUState(c: Fmi3Instance, s: *mut Fmi3FmuState) -> Fmi3Status {
-                status(unsafe { abi::get_fmu_state::<P>("fmi3GetFMUState", c, s) })
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetFMUState(c: Fmi3Instance, s: Fmi3FmuState) -> Fmi3Status {
-                status(unsafe { abi::set_fmu_state::<P>("fmi3SetFMUState", c, s) })
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3FreeFMUState(c: Fmi3Instance, s: *mut Fmi3FmuState) -> Fmi3Status {
-                status(unsafe { abi::free_fmu_state::<P>("fmi3FreeFMUState", c, s) })
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
-                c: Fmi3Instance,
-                s: Fmi3FmuState,
-                size: *mut usize,
-            ) -> Fmi3Status {
-                status(unsafe { abi::serialized_fmu_state_size::<P>("fmi3SerializedFMUStateSize", described(), c, s, size) })
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SerializeFMUState(
-                c: Fmi3Instance,
-                s: Fmi3FmuState,
-                bytes: *mut Fmi3Byte,
-                size: usize,
-            ) -> Fmi3Status {
-                status(unsafe { abi::serialize_fmu_state::<P>("fmi3SerializeFMUState", described(), c, s, bytes.cast(), size) })
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3DeserializeFMUState(
-                c: Fmi3Instance,
-                bytes: *const Fmi3Byte,
-                size: usize,
-                s: *mut Fmi3FmuState,
-            ) -> Fmi3Status {
-                status(unsafe { abi::de_serialize_fmu_state::<P>("fmi3DeserializeFMUState", described(), c, bytes.cast(), size, s) })
+                unsafe { abi::no_variables::<Fmi3, P>(c, "fmi3SetClock", Call::Set, "Clock", vr, nvr) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3DoStep(

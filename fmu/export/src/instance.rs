@@ -2,11 +2,11 @@
 //! section 4.2.4; FMI 3.0 section 4.2 without event mode, whose states map one to one) and the
 //! legality rules for getting and setting variables.
 
-use crate::ffi::{FMI2_DISCARD, FMI2_ERROR, Fmi2Status};
 use crate::io::Io;
 use crate::logger::Logger;
 use crate::plant::Plant;
 use crate::variable::{Causality, Initial, Var, VarType, Variability};
+use crate::version::Status;
 
 /// States of the co-simulation state machine that this FMU can be in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -65,16 +65,16 @@ impl Call {
 /// A failed call: the status to return and the message to log. Boxed, so that an [`Outcome`]
 /// is one pointer (null for success) and returns in a register on every call.
 #[derive(Debug)]
-pub struct Failure(Box<(Fmi2Status, String)>);
+pub struct Failure(Box<(Status, String)>);
 
 impl Failure {
     #[cold]
     pub fn error(message: impl Into<String>) -> Failure {
-        Failure(Box::new((FMI2_ERROR, message.into())))
+        Failure(Box::new((Status::Error, message.into())))
     }
     #[cold]
     pub fn discard(message: impl Into<String>) -> Failure {
-        Failure(Box::new((FMI2_DISCARD, message.into())))
+        Failure(Box::new((Status::Discard, message.into())))
     }
     /// [`Failure::error`] from `format_args!`, formatted out of line: the call sites on the fast
     /// paths stay small.
@@ -83,7 +83,7 @@ impl Failure {
     pub fn error_fmt(args: std::fmt::Arguments) -> Failure {
         Failure::error(args.to_string())
     }
-    pub fn status(&self) -> Fmi2Status {
+    pub fn status(&self) -> Status {
         self.0.0
     }
     pub fn message(&self) -> &str {
@@ -143,7 +143,7 @@ pub enum Extra {
 pub struct Instance<P: Plant> {
     pub logger: Logger,
     /// Name states as FMI 3.0 does (Step Mode) in messages.
-    pub fmi3: bool,
+    pub step_mode: bool,
     pub phase: Phase,
     plant: P,
     io: Io,
@@ -159,7 +159,7 @@ impl<P: Plant> Instance<P> {
     pub fn new(logger: Logger) -> Instance<P> {
         Instance {
             logger,
-            fmi3: false,
+            step_mode: false,
             phase: Phase::Instantiated,
             plant: P::new(),
             io: Io::new(P::VARIABLES),
@@ -186,7 +186,7 @@ impl<P: Plant> Instance<P> {
 
     /// The current state as the standard of this instance names it.
     pub fn phase_name(&self) -> &'static str {
-        match (self.phase, self.fmi3) {
+        match (self.phase, self.step_mode) {
             (Phase::Instantiated, _) => "Instantiated",
             (Phase::InitializationMode, _) => "InitializationMode",
             (Phase::StepComplete, false) => "StepComplete",

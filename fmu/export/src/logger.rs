@@ -3,7 +3,8 @@
 
 use std::ffi::CString;
 
-use crate::ffi::{FMI2_ERROR, Fmi2CallbackFunctions, Fmi2Status};
+use crate::ffi::{Fmi2CallbackFunctions, Fmi2Status};
+use crate::version::Status;
 use fmi3_types::{Fmi3InstanceEnvironment, Fmi3LogMessageCallback, Fmi3Status};
 
 /// Where messages go: the FMI 2.0 callback struct, or FMI 3.0's callback and environment.
@@ -98,9 +99,8 @@ impl Logger {
         self.enabled.get(category.0).copied().unwrap_or(false)
     }
 
-    /// Logs `message` if its category is on. The status values of FMI 2.0 and 3.0 coincide
-    /// (OK, Warning, Discard, Error, Fatal are 0 to 4), so one status type serves both.
-    pub fn log(&self, status: Fmi2Status, category: Category, message: &str) {
+    /// Logs `message` if its category is on, with the status in the callback's own type.
+    pub fn log(&self, status: Status, category: Category, message: &str) {
         if !self.is_enabled(category) {
             return;
         }
@@ -116,7 +116,7 @@ impl Logger {
                     logger(
                         callbacks.component_environment,
                         self.instance_name.as_ptr(),
-                        status,
+                        Fmi2Status(status as i32),
                         category,
                         c"%s".as_ptr(),
                         message.as_ptr(),
@@ -126,13 +126,13 @@ impl Logger {
             Callback::Fmi3 { log_message, environment } => {
                 let Some(log_message) = log_message else { return };
                 // SAFETY: as above; FMI 3.0's callback takes the message already formatted.
-                unsafe { log_message(environment, Fmi3Status(status.0), category, message.as_ptr()) }
+                unsafe { log_message(environment, Fmi3Status(status as i32), category, message.as_ptr()) }
             }
         }
     }
 
     pub fn error(&self, message: &str) {
-        self.log(FMI2_ERROR, Category::STATUS_ERROR, message);
+        self.log(Status::Error, Category::STATUS_ERROR, message);
     }
 }
 
