@@ -198,7 +198,7 @@ impl<P: Plant> Instance<P> {
     }
 
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Outcome {
-        if !start.is_finite() || stop.is_some_and(|s| !(s >= start)) {
+        if !start.is_finite() || stop.is_some_and(|s| s.is_nan() || s < start) {
             return Err(Failure::error(format!("invalid experiment: start {start}, stop {stop:?}")));
         }
         self.time = start;

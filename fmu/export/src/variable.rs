@@ -161,15 +161,14 @@ pub fn check_declaration(vars: &[Var]) -> Result<(), String> {
         if !seen_name.insert(v.name) {
             return Err(format!("variable '{}' is declared twice", v.name));
         }
-        let ok = match (v.causality, v.variability) {
-            (C::Parameter, V::Fixed | V::Tunable) => true,
-            (C::CalculatedParameter, V::Fixed | V::Tunable) => true,
-            (C::Input, V::Discrete | V::Continuous) => true,
-            (C::Output, V::Constant | V::Discrete | V::Continuous) => true,
-            (C::Local, _) => true,
-            (C::Independent, V::Continuous) => true,
-            _ => false,
-        };
+        let ok = matches!(
+            (v.causality, v.variability),
+            (C::Parameter | C::CalculatedParameter, V::Fixed | V::Tunable)
+                | (C::Input, V::Discrete | V::Continuous)
+                | (C::Output, V::Constant | V::Discrete | V::Continuous)
+                | (C::Local, _)
+                | (C::Independent, V::Continuous)
+        );
         if !ok {
             return Err(format!(
                 "variable '{}': causality {:?} with variability {:?} is not allowed",

@@ -62,7 +62,12 @@ use __fmi3_exports::*;
 
 type Log = Mutex<Vec<(Fmi3Status, String)>>;
 
-unsafe extern "C" fn log_message(env: Fmi3InstanceEnvironment, status: Fmi3Status, _category: Fmi3String, message: Fmi3String) {
+unsafe extern "C" fn log_message(
+    env: Fmi3InstanceEnvironment,
+    status: Fmi3Status,
+    _category: Fmi3String,
+    message: Fmi3String,
+) {
     let text = unsafe { CStr::from_ptr(message) }.to_string_lossy().into_owned();
     unsafe { &*(env as *const Log) }.lock().unwrap().push((status, text));
 }
@@ -71,7 +76,20 @@ fn instance(log: &Log) -> Fmi3Instance {
     let token = CString::new(Description::of_fmi3::<Fragile>().unwrap().guid).unwrap();
     let env = log as *const Log as Fmi3InstanceEnvironment;
     let c = unsafe {
-        fmi3InstantiateCoSimulation(c"t".as_ptr(), token.as_ptr(), null(), 0, 0, 0, 0, null(), 0, env, Some(log_message), None)
+        fmi3InstantiateCoSimulation(
+            c"t".as_ptr(),
+            token.as_ptr(),
+            null(),
+            0,
+            0,
+            0,
+            0,
+            null(),
+            0,
+            env,
+            Some(log_message),
+            None,
+        )
     };
     assert!(!c.is_null());
     unsafe {
@@ -96,7 +114,9 @@ fn a_panic_in_the_plant_returns_fatal_and_the_instance_stays_dead() {
         assert_eq!(step(c, 0.0, 0.1), FMI3_FATAL);
         let logged = log.lock().unwrap().clone();
         assert!(
-            logged.iter().any(|(s, m)| *s == FMI3_FATAL && m.contains("fmi3DoStep: internal error (panic: input too large)")),
+            logged
+                .iter()
+                .any(|(s, m)| *s == FMI3_FATAL && m.contains("fmi3DoStep: internal error (panic: input too large)")),
             "{logged:?}"
         );
         // fatal: nothing but freeing is allowed any more
@@ -152,7 +172,8 @@ fn debug_logging_accepts_declared_categories_only() {
 fn model_exchange_is_refused_with_a_message() {
     let log = Log::default();
     let env = &log as *const Log as Fmi3InstanceEnvironment;
-    let c = unsafe { fmi3InstantiateModelExchange(c"me".as_ptr(), c"x".as_ptr(), null(), 0, 0, env, Some(log_message)) };
+    let c =
+        unsafe { fmi3InstantiateModelExchange(c"me".as_ptr(), c"x".as_ptr(), null(), 0, 0, env, Some(log_message)) };
     assert!(c.is_null());
     assert!(log.lock().unwrap()[0].1.contains("supports only Co-Simulation"));
     assert_eq!(unsafe { fmi3SetTime(null_mut(), 0.0) }, FMI3_ERROR);
