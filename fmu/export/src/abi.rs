@@ -265,6 +265,29 @@ pub unsafe fn set_debug_logging<V: Fmi, P: Plant>(
     }
 }
 
+/// `fmi2SetupExperiment`, and `fmi3EnterInitializationMode`, which takes the same arguments and
+/// enters initialization mode as well ([`Fmi::EXPERIMENT_ENTERS_INITIALIZATION`]).
+///
+/// # Safety
+/// `c` is null or an instance of this plant.
+pub unsafe fn setup_experiment<V: Fmi, P: Plant>(
+    name: &str,
+    c: Handle,
+    _tol_defined: V::Boolean,
+    _tol: f64,
+    start: f64,
+    stop_defined: V::Boolean,
+    stop: f64,
+) -> V::Status {
+    let kind = if V::EXPERIMENT_ENTERS_INITIALIZATION { Call::EnterInitializationMode } else { Call::SetupExperiment };
+    unsafe {
+        call::<V, P>(c, name, kind, |inst| {
+            inst.setup_experiment(start, V::is_true(stop_defined).then_some(stop))?;
+            if V::EXPERIMENT_ENTERS_INITIALIZATION { inst.enter_initialization() } else { Ok(()) }
+        })
+    }
+}
+
 /// # Safety
 /// `c` is null or an instance of this plant.
 pub unsafe fn exit_initialization_mode<V: Fmi, P: Plant>(name: &str, c: Handle) -> V::Status {

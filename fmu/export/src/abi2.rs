@@ -1,6 +1,6 @@
 //! What only the FMI 2.0 co-simulation C ABI has, over the shared one (`abi`): instantiation
-//! with the callback struct, the fmuType and a resource URI; `fmi2SetupExperiment`; the
-//! input-derivative and status functions.
+//! with the callback struct, the fmuType and a resource URI; `fmi2EnterInitializationMode` (the
+//! experiment is set up before); the input-derivative and status functions.
 
 use std::ffi::c_char;
 
@@ -42,23 +42,6 @@ pub unsafe fn instantiate<P: Plant>(
             }
             check_token::<Fmi2>(d, guid)?;
             Ok(abi::text(resource_location).and_then(|uri| crate::resources::path_from_uri(&uri)))
-        })
-    }
-}
-
-/// # Safety
-/// `c` is null or an instance of this plant.
-pub unsafe fn setup_experiment<P: Plant>(
-    c: Handle,
-    _tol_defined: Fmi2Boolean,
-    _tol: f64,
-    start: f64,
-    stop_defined: Fmi2Boolean,
-    stop: f64,
-) -> Fmi2Status {
-    unsafe {
-        call::<Fmi2, P>(c, "fmi2SetupExperiment", Call::SetupExperiment, |inst| {
-            inst.setup_experiment(start, (stop_defined != FMI2_FALSE).then_some(stop))
         })
     }
 }

@@ -1,10 +1,9 @@
 //! What only the FMI 3.0 co-simulation C ABI has, over the shared one (`abi`): instantiation
-//! with the log callback and its capability flags, the refused other interface types,
-//! `fmi3EnterInitializationMode` with the experiment, Float64 access to the time and the input
-//! slopes (`layout3`), and `fmi3DoStep`'s output flags. Functions of capabilities the
-//! description does not advertise (event mode, clocks, configuration mode, intermediate update,
-//! derivatives, variable dependencies) exist, as the standard requires, and return `fmi3Error`
-//! with a log message (`abi::unsupported`).
+//! with the log callback and its capability flags, the refused other interface types, Float64
+//! access to the time and the input slopes (`layout3`), and `fmi3DoStep`'s output flags.
+//! Functions of capabilities the description does not advertise (event mode, clocks,
+//! configuration mode, intermediate update, derivatives, variable dependencies) exist, as the
+//! standard requires, and return `fmi3Error` with a log message ([`unsupported`]).
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
@@ -78,27 +77,6 @@ pub unsafe fn refuse_instantiation<P: Plant>(
             .error(&format!("{function}: this FMU supports only Co-Simulation (fmi3InstantiateCoSimulation)"));
     }));
     std::ptr::null_mut()
-}
-
-/// `fmi3EnterInitializationMode`: FMI 2.0's `fmi2SetupExperiment` and
-/// `fmi2EnterInitializationMode` in one call.
-///
-/// # Safety
-/// `c` is null or an instance of this plant.
-pub unsafe fn enter_initialization_mode<P: Plant>(
-    c: Handle,
-    _tol_defined: Fmi3Boolean,
-    _tol: f64,
-    start: f64,
-    stop_defined: Fmi3Boolean,
-    stop: f64,
-) -> Fmi3Status {
-    unsafe {
-        call::<Fmi3, P>(c, "fmi3EnterInitializationMode", Call::EnterInitializationMode, |inst| {
-            inst.setup_experiment(start, (stop_defined != FMI3_FALSE).then_some(stop))?;
-            inst.enter_initialization()
-        })
-    }
 }
 
 /// The plant's Real variables and the time and input slopes the 3.0 description adds.

@@ -5,36 +5,9 @@
 #[macro_export]
 macro_rules! export_fmu {
     ($plant:ty) => {
-        /// The generated FMI 2.0 entry points and the C types they take (callable from Rust for
-        /// in-process tests). The only place in a plant crate where `unsafe` is allowed.
-        #[doc(hidden)]
-        #[allow(unsafe_code)]
-        pub mod __fmi2_exports {
-            use super::*;
+        $crate::__export_module! { Fmi2, __fmi2_exports, $plant, ffi, {
             use std::ffi::c_char;
-            use $crate::abi;
-            use $crate::abi2;
-            pub use $crate::ffi::*;
-            use $crate::{Call, Fmi2, VarType};
-            type P = $plant;
-
-            $crate::__export_shared! {
-                version: Fmi2,
-                types: (instance: Fmi2Component, status: Fmi2Status, boolean: Fmi2Boolean, string: Fmi2String,
-                    fmu_state: Fmi2FmuState, byte: Fmi2Byte),
-                get_version: fmi2GetVersion,
-                set_debug_logging: fmi2SetDebugLogging,
-                free_instance: fmi2FreeInstance,
-                exit_initialization_mode: fmi2ExitInitializationMode,
-                terminate: fmi2Terminate,
-                reset: fmi2Reset,
-                get_fmu_state: fmi2GetFMUstate,
-                set_fmu_state: fmi2SetFMUstate,
-                free_fmu_state: fmi2FreeFMUstate,
-                serialized_fmu_state_size: fmi2SerializedFMUstateSize,
-                serialize_fmu_state: fmi2SerializeFMUstate,
-                deserialize_fmu_state: fmi2DeSerializeFMUstate,
-            }
+            use $crate::{Call, Fmi2, VarType, abi, abi2};
 
             #[unsafe(no_mangle)]
             pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
@@ -51,17 +24,6 @@ macro_rules! export_fmu {
                 logging: Fmi2Boolean,
             ) -> Fmi2Component {
                 unsafe { abi2::instantiate::<P>(described(), name, ty, guid, res, f, visible, logging) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetupExperiment(
-                c: Fmi2Component,
-                tol_def: Fmi2Boolean,
-                tol: Fmi2Real,
-                start: Fmi2Real,
-                stop_def: Fmi2Boolean,
-                stop: Fmi2Real,
-            ) -> Fmi2Status {
-                unsafe { abi2::setup_experiment::<P>(c, tol_def, tol, start, stop_def, stop) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
@@ -257,18 +219,11 @@ macro_rules! export_fmu {
                 }
             }
 
-            // Each definition above has the signature the importer binds (fmi2-types).
+            // Each definition here has the signature the importer binds (fmi2-types).
             const _: () = {
                 let _: Fmi2GetTypesPlatformFn = fmi2GetTypesPlatform;
-                let _: Fmi2GetVersionFn = fmi2GetVersion;
-                let _: Fmi2SetDebugLoggingFn = fmi2SetDebugLogging;
                 let _: Fmi2InstantiateFn = fmi2Instantiate;
-                let _: Fmi2FreeInstanceFn = fmi2FreeInstance;
-                let _: Fmi2SetupExperimentFn = fmi2SetupExperiment;
                 let _: Fmi2EnterInitializationModeFn = fmi2EnterInitializationMode;
-                let _: Fmi2ExitInitializationModeFn = fmi2ExitInitializationMode;
-                let _: Fmi2TerminateFn = fmi2Terminate;
-                let _: Fmi2ResetFn = fmi2Reset;
                 let _: Fmi2GetRealFn = fmi2GetReal;
                 let _: Fmi2GetIntegerFn = fmi2GetInteger;
                 let _: Fmi2GetBooleanFn = fmi2GetBoolean;
@@ -277,12 +232,6 @@ macro_rules! export_fmu {
                 let _: Fmi2SetIntegerFn = fmi2SetInteger;
                 let _: Fmi2SetBooleanFn = fmi2SetBoolean;
                 let _: Fmi2SetStringFn = fmi2SetString;
-                let _: Fmi2GetFmuStateFn = fmi2GetFMUstate;
-                let _: Fmi2SetFmuStateFn = fmi2SetFMUstate;
-                let _: Fmi2FreeFmuStateFn = fmi2FreeFMUstate;
-                let _: Fmi2SerializedFmuStateSizeFn = fmi2SerializedFMUstateSize;
-                let _: Fmi2SerializeFmuStateFn = fmi2SerializeFMUstate;
-                let _: Fmi2DeSerializeFmuStateFn = fmi2DeSerializeFMUstate;
                 let _: Fmi2GetDirectionalDerivativeFn = fmi2GetDirectionalDerivative;
                 let _: Fmi2SetRealInputDerivativesFn = fmi2SetRealInputDerivatives;
                 let _: Fmi2GetRealOutputDerivativesFn = fmi2GetRealOutputDerivatives;
@@ -294,6 +243,6 @@ macro_rules! export_fmu {
                 let _: Fmi2GetBooleanStatusFn = fmi2GetBooleanStatus;
                 let _: Fmi2GetStringStatusFn = fmi2GetStringStatus;
             };
-        }
+        }}
     };
 }

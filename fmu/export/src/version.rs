@@ -33,6 +33,9 @@ pub trait Fmi: 'static {
     const VERSION: &'static CStr;
     /// FMI 3.0 names the state after initialization Step Mode, FMI 2.0 StepComplete.
     const STEP_MODE: bool;
+    /// `fmi3EnterInitializationMode` takes the experiment that FMI 2.0 sets up before, in
+    /// `fmi2SetupExperiment` (the same arguments).
+    const EXPERIMENT_ENTERS_INITIALIZATION: bool;
     /// The function that instantiates a co-simulation instance.
     const INSTANTIATE: &'static str;
     /// The identity the importer passes, as the mismatch message names it (`GUID mismatch`)…
@@ -61,6 +64,7 @@ impl Fmi for Fmi2 {
     type Byte = Fmi2Byte;
     const VERSION: &'static CStr = c"2.0";
     const STEP_MODE: bool = false;
+    const EXPERIMENT_ENTERS_INITIALIZATION: bool = false;
     const INSTANTIATE: &'static str = "fmi2Instantiate";
     const TOKEN: &'static str = "GUID";
     const TOKEN_ARGUMENT: &'static str = "fmuGUID";
@@ -86,6 +90,7 @@ impl Fmi for Fmi3 {
     type Byte = Fmi3Byte;
     const VERSION: &'static CStr = c"3.0";
     const STEP_MODE: bool = true;
+    const EXPERIMENT_ENTERS_INITIALIZATION: bool = true;
     const INSTANTIATE: &'static str = "fmi3InstantiateCoSimulation";
     const TOKEN: &'static str = "instantiationToken";
     const TOKEN_ARGUMENT: &'static str = "instantiationToken";
