@@ -5,55 +5,14 @@ use std::ffi::CString;
 use std::ptr::{null, null_mut};
 
 use fmu_export::ffi::*;
-use fmu_export::{DefaultExperiment, Description, Io, ModelInfo, Plant, Var, check_declaration};
+use fmu_export::{Description, Var, check_declaration};
 
 const GAIN: Var = Var::parameter("gain", 0, 2.0).tunable();
 const U: Var = Var::input("u", 1, 0.0);
 const Y: Var = Var::output("y", 2);
 
-/// An integrator y' = gain·u that panics when u exceeds 100, to exercise catch_unwind.
-struct Fragile {
-    y: f64,
-}
-
-impl Plant for Fragile {
-    const INFO: ModelInfo = ModelInfo {
-        model_name: "Fragile",
-        model_identifier: "fragile",
-        description: "test plant",
-        version: "1",
-        author: "tests",
-        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1, tolerance: 1e-6 },
-        log_categories: &[("logPhysics", "plant messages")],
-    };
-    const VARIABLES: &'static [Var] = &[GAIN, U, Y];
-    fn new() -> Self {
-        Fragile { y: 0.0 }
-    }
-    fn initialize(&mut self, _io: &Io) -> Result<(), String> {
-        self.y = 0.0;
-        Ok(())
-    }
-    fn do_step(&mut self, io: &Io, _t: f64, h: f64) -> Result<(), String> {
-        let u = io.get(U);
-        if u > 100.0 {
-            panic!("input too large");
-        }
-        // Exact integral of a linear input over the step.
-        self.y += io.get(GAIN) * (u * h + 0.5 * io.input_derivative(U) * h * h);
-        Ok(())
-    }
-    fn outputs(&self, io: &mut Io) {
-        io.set(Y, self.y);
-    }
-    fn save(&self) -> Vec<f64> {
-        vec![self.y]
-    }
-    fn restore(&mut self, s: &[f64]) -> Result<(), String> {
-        self.y = *s.first().ok_or("empty state")?;
-        Ok(())
-    }
-}
+mod fragile;
+use fragile::Fragile;
 
 fmu_export::export_fmu!(Fragile);
 use __fmi2_exports::*;
@@ -198,12 +157,8 @@ fn a_tunable_parameter_can_change_between_steps_and_variable_steps_work() {
 #[test]
 fn debug_logging_accepts_declared_categories_only() {
     let (c, _cb) = instance();
-    let good = [c"logPhysics".as_ptr(), c"logCalls".as_ptr()];
-    let bad = [c"logNonsense".as_ptr()];
     unsafe {
-        assert_eq!(fmi2SetDebugLogging(c, 1, 2, good.as_ptr()), FMI2_OK);
-        assert_eq!(fmi2SetDebugLogging(c, 1, 0, null()), FMI2_OK);
-        assert_eq!(fmi2SetDebugLogging(c, 1, 1, bad.as_ptr()), FMI2_ERROR);
+        fragile::check_debug_logging(fmi2SetDebugLogging, c, (FMI2_OK, FMI2_ERROR));
         fmi2FreeInstance(c);
     }
 }
