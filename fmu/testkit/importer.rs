@@ -1,8 +1,9 @@
 //! A minimal in-process FMI 2.0 importer shared by the plant crates' C ABI tests.
 //!
 //! Included with `#[path]` (it is not a crate, so `fmu-pack` does not take it for a plant). The
-//! including test file declares `use <plant>::__fmi2_exports as fmi;` next to it (the exported
-//! functions and the FMI types), so the same code drives each plant exactly as an importer would.
+//! including test file declares `use <plant>::__fmi2_exports as fmi;` and `fmu.rs` as `mod fmu;`
+//! next to it (the exported functions and the FMI types, and the trait both importers
+//! implement), so the same code drives each plant exactly as an importer would.
 #![allow(dead_code)]
 
 use std::f64::consts::PI;
@@ -14,6 +15,7 @@ use fmu_export::{Description, Plant};
 use num_complex::Complex64;
 
 use super::fmi::*;
+use super::fmu::Fmu;
 
 /// One instance with the runner's sample alignment: at t_i set x_i (slope to x_{i+1}), read y_i, step.
 pub struct Importer {
@@ -60,18 +62,8 @@ impl Importer {
         (!c.is_null()).then(|| Importer { c, t: 0.0, fs, inputs: inputs.to_vec(), _name: name, _callbacks: callbacks })
     }
 
-    pub fn set_real(&mut self, vr: u32, v: f64) -> Fmi2Status {
-        unsafe { fmi2SetReal(self.c, &vr, 1, &v) }
-    }
-
     pub fn set_integer(&mut self, vr: u32, v: i32) -> Fmi2Status {
         unsafe { fmi2SetInteger(self.c, &vr, 1, &v) }
-    }
-
-    pub fn get_real(&mut self, vr: u32) -> f64 {
-        let (status, v) = self.try_get_real(vr);
-        assert_eq!(status, FMI2_OK, "fmi2GetReal({vr})");
-        v
     }
 
     /// `fmi2GetReal` of one variable, for tests of calls the exporter must refuse.
@@ -80,12 +72,23 @@ impl Importer {
         let status = unsafe { fmi2GetReal(self.c, &vr, 1, &mut v) };
         (status, v)
     }
+}
 
-    /// Sets real parameters, then runs initialisation; returns the status of leaving it.
-    pub fn try_init(&mut self, params: &[(u32, f64)]) -> Fmi2Status {
-        for &(vr, v) in params {
-            assert_eq!(self.set_real(vr, v), FMI2_OK, "setting parameter {vr}");
-        }
+impl Fmu for Importer {
+    type Status = Fmi2Status;
+    const OK: Fmi2Status = FMI2_OK;
+
+    fn set_real(&mut self, vr: u32, v: f64) -> Fmi2Status {
+        unsafe { fmi2SetReal(self.c, &vr, 1, &v) }
+    }
+
+    fn get_real(&mut self, vr: u32) -> f64 {
+        let (status, v) = self.try_get_real(vr);
+        assert_eq!(status, FMI2_OK, "fmi2GetReal({vr})");
+        v
+    }
+
+    fn initialize(&mut self) -> Fmi2Status {
         self.t = 0.0;
         unsafe {
             assert_eq!(fmi2SetupExperiment(self.c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
@@ -94,13 +97,7 @@ impl Importer {
         }
     }
 
-    pub fn init(&mut self, params: &[(u32, f64)]) {
-        assert_eq!(self.try_init(params), FMI2_OK, "initialisation failed");
-    }
-
-    /// One sample: set the inputs to `x` with first-order-hold slopes towards `x_next`, read
-    /// `outputs`, then step by 1/fs.
-    pub fn sample(&mut self, x: &[f64], x_next: &[f64], outputs: &[u32]) -> Vec<f64> {
+    fn sample(&mut self, x: &[f64], x_next: &[f64], outputs: &[u32]) -> Vec<f64> {
         let n = self.inputs.len();
         assert_eq!(unsafe { fmi2SetReal(self.c, self.inputs.as_ptr(), n, x.as_ptr()) }, FMI2_OK);
         let der: Vec<f64> = x.iter().zip(x_next).map(|(a, b)| (b - a) * self.fs).collect();
@@ -111,11 +108,6 @@ impl Importer {
         assert_eq!(unsafe { fmi2DoStep(self.c, self.t, 1.0 / self.fs, 1) }, FMI2_OK, "fmi2DoStep at t = {}", self.t);
         self.t += 1.0 / self.fs;
         y
-    }
-
-    /// [`Importer::sample`] for a single-input plant, reading one output.
-    pub fn sample1(&mut self, x: f64, x_next: f64, output: u32) -> f64 {
-        self.sample(&[x], &[x_next], &[output])[0]
     }
 }
 

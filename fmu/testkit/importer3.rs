@@ -1,7 +1,7 @@
 //! A minimal in-process FMI 3.0 co-simulation importer shared by the plants' FMI 3.0 C ABI tests.
 //!
 //! Included with `#[path]`, like `importer.rs`; the including test file declares
-//! `use <plant>::__fmi3_exports as fmi3;` next to it. It keeps what the FMU logs, so that tests
+//! `use <plant>::__fmi3_exports as fmi3;` and `fmu.rs` as `mod fmu;` next to it. It keeps what the FMU logs, so that tests
 //! can check the message of a refused call, and drives the first-order hold through the
 //! `der(<input>)` slope inputs of the 3.0 description.
 #![allow(dead_code)]
@@ -15,6 +15,7 @@ use std::sync::Mutex;
 use fmu_export::{Description, Plant};
 
 use super::fmi3::*;
+use super::fmu::Fmu;
 
 /// What the FMU logged: (status, category, message).
 pub type Log = Mutex<Vec<(Fmi3Status, String, String)>>;
@@ -139,22 +140,6 @@ impl Importer3 {
         v
     }
 
-    /// Sets real parameters, then runs initialisation; returns the status of leaving it.
-    pub fn try_init(&mut self, params: &[(u32, f64)]) -> Fmi3Status {
-        for &(vr, v) in params {
-            assert_eq!(self.set(vr, v), FMI3_OK, "setting parameter {vr}");
-        }
-        self.t = 0.0;
-        unsafe {
-            assert_eq!(fmi3EnterInitializationMode(self.c, 0, 0.0, 0.0, 0, 0.0), FMI3_OK);
-            fmi3ExitInitializationMode(self.c)
-        }
-    }
-
-    pub fn init(&mut self, params: &[(u32, f64)]) {
-        assert_eq!(self.try_init(params), FMI3_OK, "initialisation failed: {:?}", self.take_log());
-    }
-
     /// One step of length `h` from the current time; the four output arguments of fmi3DoStep.
     pub fn step(&mut self, h: f64) -> (Fmi3Status, [u8; 3], f64) {
         let (mut event, mut terminate, mut early, mut last) = (9u8, 9u8, 9u8, f64::NAN);
@@ -164,10 +149,31 @@ impl Importer3 {
         }
         (s, [event, terminate, early], last)
     }
+}
 
-    /// One sample as the runner takes it: set the inputs to `x` and their slopes towards
-    /// `x_next`, read `outputs`, then step by 1/fs.
-    pub fn sample(&mut self, x: &[f64], x_next: &[f64], outputs: &[u32]) -> Vec<f64> {
+impl Fmu for Importer3 {
+    type Status = Fmi3Status;
+    const OK: Fmi3Status = FMI3_OK;
+
+    fn set_real(&mut self, vr: u32, v: f64) -> Fmi3Status {
+        self.set(vr, v)
+    }
+
+    fn get_real(&mut self, vr: u32) -> f64 {
+        self.get(vr)
+    }
+
+    fn initialize(&mut self) -> Fmi3Status {
+        self.t = 0.0;
+        unsafe {
+            assert_eq!(fmi3EnterInitializationMode(self.c, 0, 0.0, 0.0, 0, 0.0), FMI3_OK);
+            fmi3ExitInitializationMode(self.c)
+        }
+    }
+
+    /// As the runner takes it: the inputs and their slopes (`der(<input>)`), then the outputs
+    /// and the step, whose output flags must stay false.
+    fn sample(&mut self, x: &[f64], x_next: &[f64], outputs: &[u32]) -> Vec<f64> {
         let n = self.inputs.len();
         assert_eq!(unsafe { fmi3SetFloat64(self.c, self.inputs.as_ptr(), n, x.as_ptr(), n) }, FMI3_OK);
         let der: Vec<f64> = x.iter().zip(x_next).map(|(a, b)| (b - a) * self.fs).collect();
@@ -179,8 +185,10 @@ impl Importer3 {
         y
     }
 
-    pub fn sample1(&mut self, x: f64, x_next: f64, output: u32) -> f64 {
-        self.sample(&[x], &[x_next], &[output])[0]
+    /// With what the FMU logged, where it refuses.
+    fn init(&mut self, params: &[(u32, f64)]) {
+        let status = self.try_init(params);
+        assert_eq!(status, FMI3_OK, "initialisation failed: {:?}", self.take_log());
     }
 }
 

@@ -6,28 +6,15 @@ use std::ptr::null_mut;
 use num_complex::Complex64;
 
 use bouc_wen::__fmi2_exports as fmi;
+mod common;
+#[path = "../../testkit/fmu.rs"]
+mod fmu;
 #[path = "../../testkit/importer.rs"]
 mod importer;
+use common::{A_BW, ALPHA, BETA, DRIVE, FS, GAMMA, M, OUTPUTS, SUBSTEPS, c, k};
 use fmi::*;
+use fmu::Fmu;
 use importer::{Importer, gain_error, measured_gains, sampled_frf};
-
-const FS: f64 = 64.0;
-const DRIVE: u32 = 20;
-const OUTPUTS: [u32; 5] = [30, 31, 32, 33, 34]; // y, v, a, z, restoring_force
-const ALPHA: u32 = 3;
-const A_BW: u32 = 4;
-const BETA: u32 = 5;
-const GAMMA: u32 = 6;
-const SUBSTEPS: u32 = 8;
-const M: f64 = 100.0;
-
-fn k() -> f64 {
-    M * (2.0 * PI).powi(2)
-}
-
-fn c() -> f64 {
-    2.0 * 0.1 * (k() * M).sqrt()
-}
 
 fn instance(fs: f64) -> Importer {
     Importer::of::<bouc_wen::BoucWen>(fs, &[DRIVE])
@@ -79,100 +66,16 @@ fn linear_limit_matches_analytic_frf() {
 }
 
 /// Steady-state hysteresis loop under a slow sine drive, sampled finely.
-struct Cycle {
-    x: Vec<f64>,
-    y: Vec<f64>,
-    v: Vec<f64>,
-    z: Vec<f64>,
-    h: f64,
-}
-
-fn steady_cycle(f: f64, amplitude: f64, fs: f64, cycles: usize) -> Cycle {
-    let mut fmu = instance(fs);
-    assert_eq!(fmu.set_integer(SUBSTEPS, 1), FMI2_OK);
-    fmu.init(&[]);
-    let per = (fs / f).round() as usize;
-    let x = |i: usize| [amplitude * (2.0 * PI * i as f64 / per as f64).sin()];
-    let mut cyc = Cycle { x: vec![], y: vec![], v: vec![], z: vec![], h: 1.0 / fs };
-    for i in 0..=cycles * per {
-        let out = fmu.sample(&x(i), &x(i + 1), &OUTPUTS);
-        if i >= (cycles - 1) * per {
-            cyc.x.push(x(i)[0]);
-            cyc.y.push(out[0]);
-            cyc.v.push(out[1]);
-            cyc.z.push(out[3]);
-        }
-    }
-    cyc
-}
-
-/// Trapezoidal ∫ f g' dt over the cycle, with g' given as samples.
-fn trapezoid(f: &[f64], g: &[f64], h: f64) -> f64 {
-    (1..f.len()).map(|i| 0.5 * h * (f[i - 1] * g[i - 1] + f[i] * g[i])).sum()
-}
-
 #[test]
 fn hysteresis_loop_area_is_the_dissipated_energy_per_cycle() {
-    // Defaults: α = 0.2, A = 1, β = γ = 0.5, n = 1. A 0.2 Hz drive (well below resonance) of
-    // amplitude 1.5 yields the hysteretic spring; 10 cycles settle it to a periodic loop.
-    let cyc = steady_cycle(0.2, 1.5, 4096.0, 10);
-    let (k, c, alpha) = (k(), c(), 0.2);
-    let n = cyc.y.len();
-    assert!(
-        (cyc.y[n - 1] - cyc.y[0]).abs() < 1e-9 && (cyc.z[n - 1] - cyc.z[0]).abs() < 1e-9,
-        "the loop must be closed (periodic)"
-    );
-    let reversals = (1..n).filter(|&i| cyc.v[i - 1].signum() != cyc.v[i].signum()).count();
-    assert_eq!(reversals, 2, "y must move monotonically between its extremes");
-
-    // Energy balance over one cycle: input work = viscous + hysteretic dissipation (+ the
-    // change of kinetic and elastic energy, which vanishes on a closed cycle).
-    let work_in: f64 = trapezoid(&cyc.x.iter().map(|x| k * x).collect::<Vec<_>>(), &cyc.v, cyc.h);
-    let viscous = trapezoid(&cyc.v.iter().map(|v| c * v).collect::<Vec<_>>(), &cyc.v, cyc.h);
-    let hysteretic = (1.0 - alpha) * k * trapezoid(&cyc.z, &cyc.v, cyc.h);
-    let stored = |i: usize| 0.5 * M * cyc.v[i].powi(2) + 0.5 * alpha * k * cyc.y[i].powi(2);
-    let balance = work_in - viscous - hysteretic - (stored(n - 1) - stored(0));
-    println!(
-        "per cycle: input {work_in:.6} J, viscous {viscous:.6} J, hysteretic {hysteretic:.6} J, residual {balance:.3e} J"
-    );
-    assert!(hysteretic > 0.5 * work_in, "the hysteretic spring should dissipate most of the work here");
-    assert!(balance.abs() < 1e-6 * work_in, "energy balance residual {balance:e} J of {work_in} J");
-
-    // The loop area ∮ z dy depends only on the displacement amplitude Y0 (rate independence).
-    // For A = 1, β = γ = 1/2, n = 1 the branches are closed-form: rising from (−Y0, −Z0), z grows
-    // with slope 1 while negative, then as 1 − e^{−s}; symmetry gives Z0 = 1 − e^{−(2 Y0 − Z0)}
-    // and ∮ z dy = 2 (2 Y0 − 2 Z0 − Z0²/2).
-    let y_max = cyc.y.iter().cloned().fold(f64::MIN, f64::max);
-    let y_min = cyc.y.iter().cloned().fold(f64::MAX, f64::min);
-    assert!((y_max + y_min).abs() < 1e-6 * y_max, "loop should be symmetric: {y_min} .. {y_max}");
-    let y0 = 0.5 * (y_max - y_min);
-    let mut z0 = 0.5;
-    for _ in 0..200 {
-        z0 = 1.0 - (-(2.0 * y0 - z0)).exp();
-    }
-    let area = 2.0 * (2.0 * y0 - 2.0 * z0 - 0.5 * z0 * z0);
-    let z_max = cyc.z.iter().cloned().fold(f64::MIN, f64::max);
-    let measured = hysteretic / ((1.0 - alpha) * k);
-    println!(
-        "Y0 = {y0:.6} m, Z0 = {z0:.8} (measured {z_max:.8}), loop area {measured:.8} m², closed form {area:.8} m²"
-    );
-    assert!((z_max - z0).abs() < 1e-6, "peak z {z_max}, closed form {z0}");
-    assert!((measured / area - 1.0).abs() < 1e-5, "loop area {measured}, closed form {area}");
+    let mut fmu = instance(4096.0);
+    assert_eq!(fmu.set_integer(SUBSTEPS, 1), FMI2_OK);
+    common::hysteresis_loop_area_is_the_dissipated_energy_per_cycle(fmu);
 }
 
 #[test]
 fn hysteretic_variable_stays_below_its_ultimate_value() {
-    // With β ≥ |γ|, |z| never exceeds (A/(β+γ))^(1/n), here (1/0.8)^(1/2), however hard the drive.
-    let mut fmu = instance(FS);
-    fmu.init(&[(BETA, 0.5), (GAMMA, 0.3), (7, 2.0)]);
-    let x = |i: usize| [6.0 * (2.0 * PI * 0.7 * i as f64 / FS).sin() + 2.0 * (2.0 * PI * 2.3 * i as f64 / FS).sin()];
-    let z_u = (1.0f64 / 0.8).sqrt();
-    let mut z_peak: f64 = 0.0;
-    for i in 0..4096 {
-        z_peak = z_peak.max(fmu.sample(&x(i), &x(i + 1), &OUTPUTS)[3].abs());
-    }
-    println!("peak |z| {z_peak:.6}, ultimate {z_u:.6}");
-    assert!(z_peak < z_u && z_peak > 0.99 * z_u, "peak |z| {z_peak}, ultimate {z_u}");
+    common::hysteretic_variable_stays_below_its_ultimate_value(instance(FS));
 }
 
 #[test]

@@ -8,18 +8,15 @@ use std::ptr::{null, null_mut};
 use num_complex::Complex64;
 
 use duffing::__fmi2_exports as fmi;
+mod common;
+#[path = "../../testkit/fmu.rs"]
+mod fmu;
 #[path = "../../testkit/importer.rs"]
 mod importer;
+use common::{A, DRIVE, FS, KP, SUBSTEPS, V, Y};
 use fmi::*;
+use fmu::Fmu;
 use importer::{Importer, gain_error, guid, measured_gains, sampled_frf};
-
-const FS: f64 = 64.0;
-const Y: u32 = 20;
-const V: u32 = 21;
-const A: u32 = 22;
-const DRIVE: u32 = 10;
-const KP: u32 = 3;
-const SUBSTEPS: u32 = 4;
 
 /// An instance with the logger NULL (the fmpy harness exercises logging).
 fn instance() -> Importer {
@@ -126,27 +123,7 @@ fn snapshot_restore_reproduces_the_run_bit_for_bit() {
 
 #[test]
 fn two_instances_do_not_interfere() {
-    let xa = |i: usize| (0.3 * i as f64).sin();
-    let xb = |i: usize| 2.0 * (0.05 * i as f64).cos();
-    let alone = |x: &dyn Fn(usize) -> f64, kp: f64| {
-        let mut f = instance();
-        f.init(&[(KP, kp)]);
-        (0..800).map(|i| f.sample1(x(i), x(i + 1), Y)).collect::<Vec<_>>()
-    };
-    let (ra, rb) = (alone(&xa, 0.0), alone(&xb, 0.4));
-    let mut a = instance();
-    let mut b = instance();
-    a.init(&[(KP, 0.0)]);
-    b.init(&[(KP, 0.4)]);
-    let mut ia = Vec::new();
-    let mut ib = Vec::new();
-    for i in 0..800 {
-        ia.push(a.sample1(xa(i), xa(i + 1), Y));
-        ib.push(b.sample1(xb(i), xb(i + 1), Y));
-    }
-    assert_eq!(ia, ra);
-    assert_eq!(ib, rb);
-    assert_ne!(ia, ib);
+    common::two_instances_do_not_interfere(instance);
 }
 
 #[test]

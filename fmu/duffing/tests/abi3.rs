@@ -5,19 +5,18 @@
 use std::ptr::null_mut;
 
 use duffing::__fmi3_exports as fmi3;
+mod common;
+#[path = "../../testkit/fmu.rs"]
+mod fmu;
 #[path = "../../testkit/importer3.rs"]
 mod importer3;
+use common::{DRIVE, FS, KP, SUBSTEPS, Y};
 use fmi3::*;
+use fmu::Fmu;
 use fmu_export::Plant;
 use importer3::{
     Importer3, assert_exports_exactly_the_fmi3_functions, assert_fmu_state_round_trips, description, export_library,
 };
-
-const FS: f64 = 64.0;
-const Y: u32 = 20;
-const DRIVE: u32 = 10;
-const KP: u32 = 3;
-const SUBSTEPS: u32 = 4;
 
 fn instance() -> Importer3 {
     Importer3::of::<duffing::Duffing>(FS, &[DRIVE])
@@ -147,25 +146,7 @@ fn fmu_state_restores_and_serialises_bit_for_bit() {
 
 #[test]
 fn two_instances_do_not_interfere() {
-    let xa = |i: usize| (0.3 * i as f64).sin();
-    let xb = |i: usize| 2.0 * (0.05 * i as f64).cos();
-    let alone = |x: &dyn Fn(usize) -> f64, kp: f64| {
-        let mut f = instance();
-        f.init(&[(KP, kp)]);
-        (0..800).map(|i| f.sample1(x(i), x(i + 1), Y)).collect::<Vec<_>>()
-    };
-    let (ra, rb) = (alone(&xa, 0.0), alone(&xb, 0.4));
-    let (mut a, mut b) = (instance(), instance());
-    a.init(&[(KP, 0.0)]);
-    b.init(&[(KP, 0.4)]);
-    let (mut ia, mut ib) = (Vec::new(), Vec::new());
-    for i in 0..800 {
-        ia.push(a.sample1(xa(i), xa(i + 1), Y));
-        ib.push(b.sample1(xb(i), xb(i + 1), Y));
-    }
-    assert_eq!(ia, ra);
-    assert_eq!(ib, rb);
-    assert_ne!(ia, ib);
+    common::two_instances_do_not_interfere(instance);
 }
 
 #[test]

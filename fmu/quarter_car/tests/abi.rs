@@ -5,17 +5,17 @@ use std::f64::consts::PI;
 use num_complex::Complex64;
 
 use quarter_car::__fmi2_exports as fmi;
+mod common;
+#[path = "../../testkit/fmu.rs"]
+mod fmu;
 #[path = "../../testkit/importer.rs"]
 mod importer;
+use common::{FS, K_T, M_U, OUTPUTS, ROAD};
+use fmu::Fmu;
 use importer::{Importer, gain_error, measured_gains, sampled_frf, solve2};
 
-const FS: f64 = 64.0;
-const ROAD: u32 = 20;
-const OUTPUTS: [u32; 5] = [30, 31, 32, 33, 34]; // body_acc, travel, body_disp, wheel_disp, wheel_acc
 const M_S: f64 = 300.0;
-const M_U: f64 = 40.0;
 const K_S: f64 = 20_000.0;
-const K_T: f64 = 200_000.0;
 const C_LINEAR: f64 = 1500.0;
 
 fn instance() -> Importer {
@@ -125,45 +125,14 @@ fn default_integration_error_is_small() {
 
 #[test]
 fn constant_road_offset_settles_body_and_wheel_on_the_offset() {
-    // A 0.1 m road step from rest with the default nonlinear damper and bump stop: the step
-    // compresses the suspension into the bump stop, and without gravity the only equilibrium is
-    // both masses on the road offset (all spring forces zero).
-    let mut fmu = instance();
-    fmu.init(&[]);
-    let offset = [0.1];
-    let mut max_compression: f64 = 0.0;
-    let mut last = Vec::new();
-    for _ in 0..(60.0 * FS) as usize {
-        last = fmu.sample(&offset, &offset, &OUTPUTS);
-        max_compression = max_compression.max(-last[1]);
-    }
-    println!("max compression {max_compression:.4} m; final {last:?}");
-    assert!(
-        max_compression > 0.05,
-        "the step should reach the bump stop (gap 0.05 m), max compression {max_compression}"
-    );
-    assert!((last[2] - 0.1).abs() < 1e-9, "body settles at {}", last[2]);
-    assert!((last[3] - 0.1).abs() < 1e-9, "wheel settles at {}", last[3]);
-    assert!(last[1].abs() < 1e-9 && last[0].abs() < 1e-6 && last[4].abs() < 1e-6);
+    common::a_road_step_hits_the_bump_stop_and_settles_on_the_offset(instance());
 }
 
 #[test]
 fn body_acceleration_is_the_suspension_force_over_the_body_mass() {
-    // body_acc depends on the state only (declared without dependencies): changing the road
-    // input between steps changes wheel_acc by k_t Δr / m_u and leaves body_acc unchanged.
-    let mut fmu = instance();
-    fmu.init(&[]);
-    let x = |i: usize| [0.03 * (0.4 * i as f64).sin()];
-    for i in 0..200 {
-        fmu.sample(&x(i), &x(i + 1), &OUTPUTS);
-    }
-    let before: Vec<f64> = OUTPUTS.iter().map(|&vr| fmu.get_real(vr)).collect();
-    assert_eq!(fmu.set_real(ROAD, 0.02), fmi::FMI2_OK);
-    let after: Vec<f64> = OUTPUTS.iter().map(|&vr| fmu.get_real(vr)).collect();
-    let road_before = x(200)[0];
-    assert_eq!(before[0], after[0]);
-    let expected = K_T * (0.02 - road_before) / M_U;
-    assert!(((after[4] - before[4]) - expected).abs() < 1e-9 * expected.abs());
+    common::the_wheel_acceleration_feeds_the_road_through_and_the_body_acceleration_does_not(instance(), |i| {
+        0.03 * (0.4 * i as f64).sin()
+    });
 }
 
 #[test]

@@ -4,9 +4,14 @@
 //! instances, the bump stop under a road step and the tyre's direct feedthrough.
 
 use quarter_car::__fmi3_exports as fmi3;
+mod common;
+#[path = "../../testkit/fmu.rs"]
+mod fmu;
 #[path = "../../testkit/importer3.rs"]
 mod importer3;
+use common::{FS, OUTPUTS, ROAD};
 use fmi3::*;
+use fmu::Fmu;
 use fmu_export::Plant;
 use importer3::{
     Importer3, assert_exports_exactly_the_fmi3_functions, assert_fmu_state_round_trips, bits, expect_error,
@@ -14,15 +19,6 @@ use importer3::{
 };
 use quarter_car::QuarterCar;
 
-const FS: f64 = 64.0;
-const ROAD: u32 = quarter_car::ROAD.vr;
-const OUTPUTS: [u32; 5] = [
-    quarter_car::BODY_ACC.vr,
-    quarter_car::TRAVEL.vr,
-    quarter_car::BODY_DISP.vr,
-    quarter_car::WHEEL_DISP.vr,
-    quarter_car::WHEEL_ACC.vr,
-];
 const NAMES: [&str; 5] = ["body_acc", "travel", "body_disp", "wheel_disp", "wheel_acc"];
 const K_S: u32 = quarter_car::K_S.vr;
 const C_REBOUND: u32 = quarter_car::C_REBOUND.vr;
@@ -30,9 +26,6 @@ const C_BUMP: u32 = quarter_car::C_BUMP.vr;
 const V_KNEE: u32 = quarter_car::V_KNEE.vr;
 const BUMP_GAP: u32 = quarter_car::BUMP_GAP.vr;
 const SUBSTEPS: u32 = quarter_car::SUBSTEPS.vr;
-// Defaults of the plant.
-const M_U: f64 = 40.0;
-const K_T: f64 = 200_000.0;
 
 fn instance() -> Importer3 {
     Importer3::of::<QuarterCar>(FS, &[ROAD])
@@ -171,41 +164,10 @@ fn two_instances_do_not_interfere() {
 
 #[test]
 fn a_road_step_hits_the_bump_stop_and_settles_on_the_offset() {
-    // As abi.rs checks through FMI 2.0: a 0.1 m road step from rest compresses the suspension
-    // into the bump stop; without gravity the only equilibrium is both masses on the offset.
-    let mut fmu = instance();
-    fmu.init(&[]);
-    let offset = [0.1];
-    let mut max_compression: f64 = 0.0;
-    let mut last = Vec::new();
-    for _ in 0..(60.0 * FS) as usize {
-        last = fmu.sample(&offset, &offset, &OUTPUTS);
-        max_compression = max_compression.max(-last[1]);
-    }
-    assert!(max_compression > 0.05, "the step should reach the bump stop (gap 0.05 m): {max_compression}");
-    assert!((last[2] - 0.1).abs() < 1e-9, "body settles at {}", last[2]);
-    assert!((last[3] - 0.1).abs() < 1e-9, "wheel settles at {}", last[3]);
-    assert!(last[1].abs() < 1e-9 && last[0].abs() < 1e-6 && last[4].abs() < 1e-6, "{last:?}");
+    common::a_road_step_hits_the_bump_stop_and_settles_on_the_offset(instance());
 }
 
 #[test]
 fn the_wheel_acceleration_feeds_the_road_through_and_the_body_acceleration_does_not() {
-    // wheel_acc depends on road directly (the tyre force), body_acc on the state only: setting
-    // the road between steps moves wheel_acc by k_t Δr / m_u and leaves body_acc unchanged.
-    let mut fmu = instance();
-    fmu.init(&[]);
-    for i in 0..200 {
-        fmu.sample(&[x(i)], &[x(i + 1)], &OUTPUTS);
-    }
-    let before: Vec<f64> = OUTPUTS.iter().map(|&vr| fmu.get(vr)).collect();
-    assert_eq!(fmu.set(ROAD, 0.02), FMI3_OK);
-    let after: Vec<f64> = OUTPUTS.iter().map(|&vr| fmu.get(vr)).collect();
-    assert_eq!(before[0].to_bits(), after[0].to_bits());
-    assert_eq!(&before[1..4], &after[1..4]);
-    let expected = K_T * (0.02 - x(200)) / M_U;
-    assert!(
-        ((after[4] - before[4]) - expected).abs() < 1e-9 * expected.abs(),
-        "{} vs {expected}",
-        after[4] - before[4]
-    );
+    common::the_wheel_acceleration_feeds_the_road_through_and_the_body_acceleration_does_not(instance(), x);
 }

@@ -2,7 +2,7 @@
 //! would, with the resource location pointing at a `resources/` directory.
 
 use std::f64::consts::PI;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::ptr::null_mut;
 
 use fmu_export::Plant;
@@ -10,32 +10,18 @@ use num_complex::Complex64;
 use scripted_rig::ScriptedRig;
 
 use scripted_rig::__fmi2_exports as fmi;
+mod common;
+#[path = "../../testkit/fmu.rs"]
+mod fmu;
 #[path = "../../testkit/importer.rs"]
 mod importer;
+use common::{DRIVE, FS, OUTPUTS, P2, P4, SUBSTEPS, Y, resources_with, shipped_resources};
 use fmi::*;
+use fmu::Fmu;
 use importer::{Importer, gain_error, guid, measured_gains, sampled_frf};
 
-const FS: f64 = 64.0;
-const SUBSTEPS: u32 = 3;
-const P1: u32 = 5;
-const P2: u32 = 6;
-const P3: u32 = 7;
-const P4: u32 = 8;
-const DRIVE: u32 = 10;
-const Y: u32 = 20;
-const V: u32 = 21;
-const A: u32 = 22;
-
-fn shipped_resources() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("resources")
-}
-
-/// A `resources/` directory holding `restoring.rhai` with the given source.
-fn resources_with(law: &str) -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("restoring.rhai"), law).unwrap();
-    dir
-}
+const V: u32 = OUTPUTS[1];
+const A: u32 = OUTPUTS[2];
 
 /// An instance with the given resource location (or none); the logger is NULL (the fmpy harness
 /// exercises logging).
@@ -81,32 +67,9 @@ fn linear_limit_matches_the_analytic_frf_with_hold() {
     println!("worst magnitude error vs sampled analytic FRF: {worst:e}");
 }
 
-/// Root of y + g(y) = x for the cubic g by Newton's method (the static equilibrium).
-fn static_root(x: f64, p: [f64; 4]) -> f64 {
-    let mut y = x;
-    for _ in 0..100 {
-        let f = y + p[0] + y * (p[1] + y * (p[2] + y * p[3])) - x;
-        let d = 1.0 + p[1] + y * (2.0 * p[2] + 3.0 * y * p[3]);
-        y -= f / d;
-    }
-    y
-}
-
 #[test]
 fn constant_drive_settles_at_the_static_deflection() {
-    let p = [0.05, 0.1, 0.02, 0.4];
-    for x in [1.5, -0.8] {
-        let mut fmu = instance(&shipped_resources());
-        fmu.init(&[(P1, p[0]), (P2, p[1]), (P3, p[2]), (P4, p[3])]);
-        let mut y = 0.0;
-        for _ in 0..(50.0 * FS) as usize {
-            y = fmu.sample1(x, x, Y);
-        }
-        let expected = static_root(x, p);
-        assert!((y - expected).abs() < 1e-9, "x = {x}: y = {y}, static solution {expected}");
-        // The state is at rest: velocity and acceleration vanish.
-        assert!(fmu.get_real(V).abs() < 1e-9 && fmu.get_real(A).abs() < 1e-7);
-    }
+    common::constant_drive_settles_at_the_static_deflection(|| instance(&shipped_resources()));
 }
 
 #[test]

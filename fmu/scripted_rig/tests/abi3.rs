@@ -5,45 +5,30 @@
 //! the state machine and its messages (script errors included), FMU state, independent
 //! instances with different laws, and the static deflection of the scripted cubic.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use fmu_export::{Io, Plant};
 use scripted_rig::{Law, ScriptedRig};
 
 use scripted_rig::__fmi3_exports as fmi3;
+mod common;
+#[path = "../../testkit/fmu.rs"]
+mod fmu;
 #[path = "../../testkit/importer3.rs"]
 mod importer3;
+use common::{DRIVE, FS, OUTPUTS, P1, P2, P3, P4, SUBSTEPS, Y, resources_with, shipped_resources};
 use fmi3::*;
+use fmu::Fmu;
 use importer3::{
     Importer3, assert_exports_exactly_the_fmi3_functions, assert_fmu_state_round_trips, bits, expect_error,
     export_library,
 };
 
-const FS: f64 = 64.0;
-const SUBSTEPS: u32 = scripted_rig::SUBSTEPS.vr;
 const M: u32 = scripted_rig::M.vr;
-const P1: u32 = scripted_rig::P1.vr;
-const P2: u32 = scripted_rig::P2.vr;
-const P3: u32 = scripted_rig::P3.vr;
-const P4: u32 = scripted_rig::P4.vr;
-const DRIVE: u32 = scripted_rig::DRIVE.vr;
-const OUTPUTS: [u32; 3] = [scripted_rig::Y.vr, scripted_rig::V.vr, scripted_rig::A.vr];
 const NAMES: [&str; 3] = ["y", "v", "a"];
-const Y: u32 = OUTPUTS[0];
 
 /// What the FMU logged on a refused instantiation: (status, category, message).
 type Messages = Vec<(Fmi3Status, String, String)>;
-
-fn shipped_resources() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("resources")
-}
-
-/// A `resources/` directory holding `restoring.rhai` with the given source.
-fn resources_with(law: &str) -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join(scripted_rig::LAW_FILE), law).unwrap();
-    dir
-}
 
 fn try_instance(resources: Option<&Path>) -> Result<Importer3, Messages> {
     Importer3::with_resources::<ScriptedRig>(resources, FS, &[DRIVE])
@@ -246,32 +231,9 @@ fn two_instances_with_different_laws_do_not_interfere() {
     assert_ne!(alone(&shipped, &xa, &CUBIC), alone(&linear, &xa, &CUBIC));
 }
 
-/// Root of y + g(y) = x for the cubic g by Newton's method (the static equilibrium).
-fn static_root(x: f64, p: [f64; 4]) -> f64 {
-    let mut y = x;
-    for _ in 0..100 {
-        let f = y + p[0] + y * (p[1] + y * (p[2] + y * p[3])) - x;
-        let d = 1.0 + p[1] + y * (2.0 * p[2] + 3.0 * y * p[3]);
-        y -= f / d;
-    }
-    y
-}
-
 #[test]
 fn constant_drive_settles_at_the_static_deflection_of_the_script() {
-    // As abi.rs checks through FMI 2.0.
-    let p = [0.05, 0.1, 0.02, 0.4];
-    for x in [1.5, -0.8] {
-        let mut fmu = instance(&shipped_resources());
-        fmu.init(&[(P1, p[0]), (P2, p[1]), (P3, p[2]), (P4, p[3])]);
-        let mut y = 0.0;
-        for _ in 0..(50.0 * FS) as usize {
-            y = fmu.sample1(x, x, Y);
-        }
-        let expected = static_root(x, p);
-        assert!((y - expected).abs() < 1e-9, "x = {x}: y = {y}, static solution {expected}");
-        assert!(fmu.get(OUTPUTS[1]).abs() < 1e-9 && fmu.get(OUTPUTS[2]).abs() < 1e-7);
-    }
+    common::constant_drive_settles_at_the_static_deflection(|| instance(&shipped_resources()));
     // the linear rig would settle on the drive itself: the script made the difference
-    assert!((static_root(1.5, p) - 1.5).abs() > 0.1);
+    assert!((common::static_root(1.5, [0.05, 0.1, 0.02, 0.4]) - 1.5).abs() > 0.1);
 }

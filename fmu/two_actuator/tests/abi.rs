@@ -6,16 +6,15 @@ use std::ptr::null_mut;
 use num_complex::Complex64;
 
 use two_actuator::__fmi2_exports as fmi;
+mod common;
+#[path = "../../testkit/fmu.rs"]
+mod fmu;
 #[path = "../../testkit/importer.rs"]
 mod importer;
+use common::{DRIVES, FS, NAMES, OUTPUTS, SUBSTEPS};
 use fmi::*;
+use fmu::Fmu;
 use importer::{Importer, gain_error, measured_gains, sampled_frf, solve2};
-
-const FS: f64 = 64.0;
-const DRIVES: [u32; 2] = [20, 21]; // drive_front, drive_rear
-const OUTPUTS: [u32; 4] = [30, 31, 32, 33]; // y_front, y_rear, heave, pitch
-const NAMES: [&str; 4] = ["y_front", "y_rear", "heave", "pitch"];
-const SUBSTEPS: u32 = 12;
 
 // Defaults of the plant.
 const MASS: f64 = 500.0;
@@ -59,6 +58,8 @@ fn h_linear(f: f64) -> [[Complex64; 2]; 4] {
 }
 
 #[test]
+// `drive` is the input channel of measured_gains as well as an index of `worst`
+#[allow(clippy::needless_range_loop)]
 fn linear_limit_matches_analytic_frf_matrix() {
     // Coupled heave/pitch modes near 2.0 and 3.9 Hz; up to 20 Hz. Default 8 substeps.
     let freqs = [0.1, 0.5, 1.0, 1.5, 1.8, 2.0, 2.2, 2.5, 3.0, 3.5, 3.75, 4.0, 4.5, 5.0, 6.0, 8.0, 12.0, 20.0];
@@ -125,21 +126,7 @@ fn constant_drives_settle_to_the_kinematic_equilibrium() {
 
 #[test]
 fn symmetric_beam_decouples_into_heave_and_pitch() {
-    // a = b, equal corners: in-phase drives give pure heave, anti-phase drives pure pitch,
-    // with the nonlinear springs active (the symmetry holds for the full equations).
-    let symmetric = [(3, A), (5, K_F), (7, 20.0), (9, C_F), (11, P_F)];
-    let x = |i: usize| 0.1 * (2.0 * PI * 1.7 * i as f64 / FS).sin() + 0.05 * (2.0 * PI * 3.1 * i as f64 / FS).sin();
-    for (sign, silent) in [(1.0, 3), (-1.0, 2)] {
-        let mut fmu = instance();
-        fmu.init(&symmetric);
-        let mut moving: f64 = 0.0;
-        for i in 0..1024 {
-            let out = fmu.sample(&[x(i), sign * x(i)], &[x(i + 1), sign * x(i + 1)], &OUTPUTS);
-            assert!(out[silent].abs() < 1e-15, "{} should stay zero, got {}", NAMES[silent], out[silent]);
-            moving = moving.max(out[5 - silent].abs());
-        }
-        assert!(moving > 0.05, "{} should move", NAMES[5 - silent]);
-    }
+    common::symmetric_beam_decouples_into_heave_and_pitch(instance);
 }
 
 #[test]

@@ -3,12 +3,15 @@
 //! against the plant struct bit for bit, the state machine and its messages, FMU state,
 //! independent instances, and the symmetric beam's heave/pitch decoupling.
 
-use std::f64::consts::PI;
-
 use two_actuator::__fmi3_exports as fmi3;
+mod common;
+#[path = "../../testkit/fmu.rs"]
+mod fmu;
 #[path = "../../testkit/importer3.rs"]
 mod importer3;
+use common::{DRIVES, FS, NAMES, OUTPUTS, SUBSTEPS};
 use fmi3::*;
+use fmu::Fmu;
 use fmu_export::Plant;
 use importer3::{
     Importer3, assert_exports_exactly_the_fmi3_functions, assert_fmu_state_round_trips, bits, expect_error,
@@ -16,19 +19,9 @@ use importer3::{
 };
 use two_actuator::TwoActuator;
 
-const FS: f64 = 64.0;
-const DRIVES: [u32; 2] = [two_actuator::DRIVE_FRONT.vr, two_actuator::DRIVE_REAR.vr];
-const OUTPUTS: [u32; 4] =
-    [two_actuator::Y_FRONT.vr, two_actuator::Y_REAR.vr, two_actuator::HEAVE.vr, two_actuator::PITCH.vr];
-const NAMES: [&str; 4] = ["y_front", "y_rear", "heave", "pitch"];
 const MASS: u32 = two_actuator::MASS.vr;
-const B_REAR: u32 = two_actuator::B_REAR.vr;
-const K_REAR: u32 = two_actuator::K_REAR.vr;
 const KP_FRONT: u32 = two_actuator::KP_FRONT.vr;
 const KP_REAR: u32 = two_actuator::KP_REAR.vr;
-const C_REAR: u32 = two_actuator::C_REAR.vr;
-const P_REAR: u32 = two_actuator::P_REAR.vr;
-const SUBSTEPS: u32 = two_actuator::SUBSTEPS.vr;
 
 fn instance() -> Importer3 {
     Importer3::of::<TwoActuator>(FS, &DRIVES)
@@ -164,24 +157,9 @@ fn two_instances_do_not_interfere() {
 
 #[test]
 fn symmetric_beam_decouples_into_heave_and_pitch() {
-    // a = b, equal corners: in-phase drives give pure heave, anti-phase drives pure pitch,
-    // with the nonlinear springs active (the symmetry holds for the full equations).
-    let (a, k_f, c_f, p_f) = (1.2, 40_000.0, 1000.0, 1.6);
-    let symmetric = [(B_REAR, a), (K_REAR, k_f), (KP_REAR, 20.0), (C_REAR, c_f), (P_REAR, p_f)];
-    let x = |i: usize| 0.1 * (2.0 * PI * 1.7 * i as f64 / FS).sin() + 0.05 * (2.0 * PI * 3.1 * i as f64 / FS).sin();
-    // (sign of the rear drive, output that must stay silent: pitch, heave)
-    for (sign, silent) in [(1.0, 3), (-1.0, 2)] {
-        let mut fmu = instance();
-        fmu.init(&symmetric);
-        let mut moving: f64 = 0.0;
-        for i in 0..1024 {
-            let out = fmu.sample(&[x(i), sign * x(i)], &[x(i + 1), sign * x(i + 1)], &OUTPUTS);
-            assert!(out[silent].abs() < 1e-15, "{} should stay zero, got {}", NAMES[silent], out[silent]);
-            moving = moving.max(out[5 - silent].abs());
-        }
-        assert!(moving > 0.05, "{} should move", NAMES[5 - silent]);
-    }
+    common::symmetric_beam_decouples_into_heave_and_pitch(instance);
     // the default (asymmetric) beam pitches under in-phase drives: the check above can fail
+    let x = common::symmetric_drive;
     let mut fmu = instance();
     fmu.init(&[]);
     let pitch: f64 =
