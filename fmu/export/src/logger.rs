@@ -48,7 +48,7 @@ pub struct Logger {
 impl Logger {
     /// Warnings and errors are on by default; `logCalls` follows `loggingOn`.
     pub fn new(
-        callbacks: impl Into<Callback>,
+        callbacks: Callback,
         instance_name: &str,
         plant_categories: &[(&'static str, &'static str)],
         logging_on: bool,
@@ -58,7 +58,7 @@ impl Logger {
         let categories_c = categories.iter().map(|c| c_string(c)).collect();
         let enabled = (0..categories.len()).map(|i| i != Category::CALLS.0 || logging_on).collect();
         Logger {
-            callbacks: callbacks.into(),
+            callbacks,
             instance_name: c_string(instance_name),
             categories,
             categories_c,
@@ -136,12 +136,6 @@ impl Logger {
     }
 }
 
-impl From<Fmi2CallbackFunctions> for Callback {
-    fn from(callbacks: Fmi2CallbackFunctions) -> Callback {
-        Callback::Fmi2(callbacks)
-    }
-}
-
 /// A C string from arbitrary text; interior NULs become spaces rather than truncating the text.
 pub fn c_string(s: &str) -> CString {
     CString::new(s.replace('\0', " ")).expect("NULs were replaced")
@@ -168,7 +162,7 @@ mod tests {
             step_finished: None,
             component_environment: std::ptr::null_mut(),
         };
-        let mut l = Logger::new(callbacks, "i", &[("logPhysics", "")], false);
+        let mut l = Logger::new(Callback::Fmi2(callbacks), "i", &[("logPhysics", "")], false);
         assert!(!l.calls_enabled() && l.is_enabled(Category::STATUS_ERROR));
         l.set(true, &["logCalls".into()]).unwrap();
         assert!(l.calls_enabled());

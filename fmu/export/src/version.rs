@@ -1,7 +1,7 @@
 //! What differs between FMI 2.0 and FMI 3.0 where the two standards otherwise agree: the
 //! status, boolean and byte types, the version string, and the names the messages use. The
-//! shared C ABI (`abi`) is generic over [`Fmi`]; `abi2` and `abi3` hold what only one version
-//! has.
+//! shared C ABI (`abi`) is generic over [`Fmi`]; `abi::fmi2` and `abi3` hold what only one
+//! version has.
 
 use std::ffi::CStr;
 

@@ -157,8 +157,8 @@ fn a_tunable_parameter_can_change_between_steps_and_variable_steps_work() {
 #[test]
 fn debug_logging_accepts_declared_categories_only() {
     let (c, _cb) = instance();
+    fragile::check_debug_logging(|n, names| unsafe { fmi2SetDebugLogging(c, 1, n, names) }, (FMI2_OK, FMI2_ERROR));
     unsafe {
-        fragile::check_debug_logging(fmi2SetDebugLogging, c, (FMI2_OK, FMI2_ERROR));
         fmi2FreeInstance(c);
     }
 }

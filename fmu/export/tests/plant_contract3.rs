@@ -116,8 +116,8 @@ fn the_slope_input_is_linear_over_the_step_and_steps_may_vary() {
 fn debug_logging_accepts_declared_categories_only() {
     let log = Log::default();
     let c = instance(&log);
+    fragile::check_debug_logging(|n, names| unsafe { fmi3SetDebugLogging(c, 1, n, names) }, (FMI3_OK, FMI3_ERROR));
     unsafe {
-        fragile::check_debug_logging(fmi3SetDebugLogging, c, (FMI3_OK, FMI3_ERROR));
         assert!(log.lock().unwrap().iter().any(|(_, m)| m.contains("unknown log category 'logNonsense'")));
         fmi3FreeInstance(c);
     }

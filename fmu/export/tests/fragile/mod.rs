@@ -1,7 +1,7 @@
 //! The plant of `plant_contract.rs` (FMI 2.0) and `plant_contract3.rs` (FMI 3.0), on the variables
 //! `GAIN`, `U` and `Y` each of them declares.
 
-use std::ffi::{c_char, c_void};
+use std::ffi::c_char;
 use std::fmt::Debug;
 
 use fmu_export::{DefaultExperiment, Io, ModelInfo, Plant, Var};
@@ -52,22 +52,17 @@ impl Plant for Fragile {
     }
 }
 
-/// Through either version's `fmi2SetDebugLogging`/`fmi3SetDebugLogging` on instance `c`, with
-/// that version's OK and error statuses: the declared categories are accepted, all of them when
-/// none is named, an undeclared one is refused.
-///
-/// # Safety
-/// `c` is an instance of [`Fragile`] of the version of `set_debug_logging`.
-pub unsafe fn check_debug_logging<B: From<u8>, S: PartialEq + Debug>(
-    set_debug_logging: unsafe extern "C" fn(*mut c_void, B, usize, *const *const c_char) -> S,
-    c: *mut c_void,
+/// Through `set_debug_logging(n, categories)`, either version's `fmi2SetDebugLogging` or
+/// `fmi3SetDebugLogging` on an instance, and that version's OK and error
+/// statuses: the declared categories are accepted, all of them when none is named, an undeclared
+/// one is refused.
+pub fn check_debug_logging<S: PartialEq + Debug>(
+    set_debug_logging: impl Fn(usize, *const *const c_char) -> S,
     (ok, error): (S, S),
 ) {
     let good = [c"logPhysics".as_ptr(), c"logCalls".as_ptr()];
     let bad = [c"logNonsense".as_ptr()];
-    unsafe {
-        assert_eq!(set_debug_logging(c, B::from(1), 2, good.as_ptr()), ok);
-        assert_eq!(set_debug_logging(c, B::from(1), 0, std::ptr::null()), ok);
-        assert_eq!(set_debug_logging(c, B::from(1), 1, bad.as_ptr()), error);
-    }
+    assert_eq!(set_debug_logging(2, good.as_ptr()), ok);
+    assert_eq!(set_debug_logging(0, std::ptr::null()), ok);
+    assert_eq!(set_debug_logging(1, bad.as_ptr()), error);
 }
