@@ -166,7 +166,7 @@ pub fn callbacks(sink: &LogSink) -> ffi::CallbackFunctions {
 ///
 /// # Safety
 /// `ptr` is NULL or points to a NUL-terminated string.
-unsafe fn text(ptr: *const c_char, missing: &str) -> String {
+pub(super) unsafe fn text(ptr: *const c_char, missing: &str) -> String {
     if ptr.is_null() {
         missing.to_owned()
     } else {

@@ -11,18 +11,15 @@ use super::callbacks::{LogVerbosity, log_verbosity};
 use super::description::ModelDescription;
 use super::extraction::{self, Extraction};
 use super::inflight::{self, Call};
-use super::instance::Instance;
+use super::instance::{CoSimulation, Instance};
 use crate::error::{Error, Result};
-
-/// The bound functions of one FMI version.
-pub(super) enum Api {
-    Fmi2(Functions),
-    Fmi3(Functions3),
-}
 
 /// Keeps the library loaded and its extraction directory alive while instances exist.
 pub(super) struct Loaded {
-    pub api: Api,
+    /// The bound functions of the FMU's FMI version.
+    pub api: Box<dyn CoSimulation>,
+    /// Whether the FMU is FMI 3.0, for the names of its functions and statuses.
+    pub fmi3: bool,
     /// FMI 2.0: the `file://` URI of `resources/`; FMI 3.0: its native path with a trailing `/`.
     pub resource_uri: String,
     _dir: Option<Arc<Extraction>>,
@@ -153,23 +150,24 @@ impl Fmu {
     pub fn load(file: FmuFile) -> Result<Fmu> {
         let import = |message: String| Error::Import { path: file.path.clone(), message };
         let binary = file.root.join(binary_entry(&file.description));
-        let api = {
+        let fmi3 = file.description.is_fmi3();
+        let api: Box<dyn CoSimulation> = {
             let _busy = inflight::busy(Call::Load, 0.0);
-            if file.description.is_fmi3() {
-                Api::Fmi3(Functions3::load(&binary).map_err(import)?)
+            if fmi3 {
+                Box::new(Functions3::load(&binary).map_err(import)?)
             } else {
-                Api::Fmi2(Functions::load(&binary).map_err(import)?)
+                Box::new(Functions::load(&binary).map_err(import)?)
             }
         };
         let resources = file.root.join("resources");
-        let resource_uri = if file.description.is_fmi3() {
+        let resource_uri = if fmi3 {
             format!("{}/", resources.display())
         } else {
             url::Url::from_directory_path(&resources)
                 .map_err(|()| import(format!("cannot form a file URI for {}", resources.display())))?
                 .to_string()
         };
-        let loaded = Loaded { api, resource_uri, _dir: file.extraction };
+        let loaded = Loaded { api, fmi3, resource_uri, _dir: file.extraction };
         Ok(Fmu { path: file.path, description: file.description, loaded: Arc::new(loaded) })
     }
 
