@@ -10,7 +10,6 @@
 //! only by aliases, of which at most one can be set; ModelStructure indices are in range;
 //! start values are finite. Each refusal names the element and its line.
 
-use std::collections::HashMap;
 use std::fmt;
 use std::str::FromStr;
 
@@ -19,6 +18,7 @@ use roxmltree::{Document, Node};
 use super::schema::{self, is_fmi};
 use crate::units::{BASE_UNITS, DisplayUnit, Unit, UnitDefinition};
 
+mod v2;
 mod v3;
 
 /// A variable's type and start value.
@@ -290,83 +290,14 @@ impl ModelDescription {
                 root.tag_name().name()
             ));
         }
-        let ns = root.tag_name().namespace();
-        let a = Attrs { doc: &doc, node: root };
-        let fmi_version = a.required("fmiVersion")?.trim().to_owned();
+        let fmi_version = Attrs { doc: &doc, node: root }.required("fmiVersion")?.trim().to_owned();
         if fmi_version.starts_with("3.") {
-            return v3::parse(&doc, root, fmi_version);
+            return parse_as::<v3::Fmi3>(&doc, fmi_version);
         }
         if fmi_version != "2.0" {
             return Err(format!("fmiVersion is \"{fmi_version}\"; the runner imports FMI 2.0 and 3.0"));
         }
-        let child = |name: &str| root.children().find(|c| is_fmi(*c, ns) && c.tag_name().name() == name);
-        let Some(cs) = child("CoSimulation") else {
-            let kind =
-                if child("ModelExchange").is_some() { "is Model Exchange only" } else { "declares no interface" };
-            return Err(format!("the FMU {kind}; the runner needs FMI 2.0 Co-Simulation (no <CoSimulation> element)"));
-        };
-        let mut warnings = schema::unknown_parts(&doc);
-        let c = Attrs { doc: &doc, node: cs };
-        let model_identifier = c.required("modelIdentifier")?.trim().to_owned();
-        check_model_identifier(&model_identifier, &mut warnings)?;
-        let capabilities = Capabilities {
-            needs_execution_tool: c.flag("needsExecutionTool")?,
-            can_handle_variable_communication_step_size: c.flag("canHandleVariableCommunicationStepSize")?,
-            can_interpolate_inputs: c.flag("canInterpolateInputs")?,
-            max_output_derivative_order: c.u32("maxOutputDerivativeOrder")?.unwrap_or(0),
-            can_run_asynchronously: c.flag("canRunAsynchronuously")?,
-            can_be_instantiated_only_once_per_process: c.flag("canBeInstantiatedOnlyOncePerProcess")?,
-            can_not_use_memory_management_functions: c.flag("canNotUseMemoryManagementFunctions")?,
-            can_get_and_set_fmu_state: c.flag("canGetAndSetFMUstate")?,
-            can_serialize_fmu_state: c.flag("canSerializeFMUstate")?,
-            provides_directional_derivative: c.flag("providesDirectionalDerivative")?,
-        };
-        let default_experiment = match child("DefaultExperiment") {
-            Some(node) => {
-                let d = Attrs { doc: &doc, node };
-                Some(DefaultExperiment {
-                    start_time: d.f64("startTime")?,
-                    stop_time: d.f64("stopTime")?,
-                    tolerance: d.f64("tolerance")?,
-                    step_size: d.f64("stepSize")?,
-                })
-            }
-            None => None,
-        };
-        let types = simple_types(&doc, child("TypeDefinitions"), ns)?;
-        let unit_definitions = unit_definitions(&doc, child("UnitDefinitions"), ns)?;
-        let Some(model_variables) = child("ModelVariables") else {
-            return Err(format!("{INVALID}: <fmiModelDescription> has no <ModelVariables> element (required)"));
-        };
-        let nodes: Vec<Node> =
-            model_variables.children().filter(|n| is_fmi(*n, ns) && n.has_tag_name("ScalarVariable")).collect();
-        let variables = nodes
-            .iter()
-            .map(|&node| variable(&doc, node, ns, &types, nodes.len(), &mut warnings))
-            .collect::<Result<Vec<_>, _>>()?;
-        check_unique_names(&doc, &nodes, &variables)?;
-        check_aliases(&doc, &nodes, &variables)?;
-        if let Some(structure) = child("ModelStructure") {
-            check_model_structure(&doc, structure, ns, variables.len())?;
-        }
-        Ok(ModelDescription {
-            fmi_version,
-            model_name: a.required("modelName")?.to_owned(),
-            guid: a.required("guid")?.to_owned(),
-            description: a.text("description").map(str::to_owned),
-            author: a.text("author").map(str::to_owned),
-            version: a.text("version").map(str::to_owned),
-            generation_tool: a.text("generationTool").map(str::to_owned),
-            generation_date_and_time: a.text("generationDateAndTime").map(str::to_owned),
-            model_identifier,
-            has_model_exchange: child("ModelExchange").is_some(),
-            capabilities,
-            default_experiment,
-            variables,
-            unit_definitions,
-            input_derivatives: Vec::new(),
-            warnings,
-        })
+        parse_as::<v2::Fmi2>(&doc, fmi_version)
     }
 
     /// Whether the FMU is FMI 3.0 (its functions are `fmi3*`), read from the archive's description.
@@ -458,199 +389,210 @@ fn unit_definitions(
     Ok(units)
 }
 
-/// `<SimpleType>` name → (base type, unit), for declaredType checks and inherited units.
-fn simple_types<'a>(
-    doc: &Document,
-    definitions: Option<Node<'a, '_>>,
-    ns: Option<&str>,
-) -> Result<HashMap<&'a str, (&'a str, Option<&'a str>)>, String> {
-    let mut types = HashMap::new();
-    for node in definitions.into_iter().flat_map(|d| d.children()).filter(|n| is_fmi(*n, ns)) {
-        if !node.has_tag_name("SimpleType") {
-            continue;
-        }
-        let Some(name) = node.attribute("name") else {
-            return Err(format!("{} has no name attribute (required)", describe(doc, node)));
-        };
-        let Some(elem) = node.children().find(|n| is_fmi(*n, ns)) else {
-            return Err(format!(
-                "{} has no type element: one of <Real>, <Integer>, <Boolean>, <String> or <Enumeration> is required",
-                describe(doc, node)
-            ));
-        };
-        types.insert(name, (elem.tag_name().name(), elem.attribute("unit")));
-    }
-    Ok(types)
+/// Where the FMI 2.0 and 3.0 schemas differ in what both versions describe alike.
+trait Dialect {
+    /// "FMI 2.0", for messages.
+    const NAME: &'static str;
+    /// The root attribute that holds the GUID (2.0) or instantiation token (3.0).
+    const TOKEN: &'static str;
+    /// The interfaces besides co-simulation, each with what an FMU that has only it is.
+    const OTHER_INTERFACES: &'static [(&'static str, &'static str)];
+    /// The co-simulation capabilities whose attributes are spelled differently, or that one
+    /// version does not declare.
+    const CAPABILITIES: CapabilityAttributes;
+    /// What is outside the version's schema, as warnings.
+    fn schema_warnings(doc: &Document) -> Vec<String>;
+    /// Types, units, variables and model structure, in the version's terms, checked.
+    fn model(doc: &Document, sections: Sections, warnings: &mut Vec<String>) -> Result<Model, String>;
 }
 
-fn variable(
-    doc: &Document,
-    node: Node,
-    ns: Option<&str>,
-    types: &HashMap<&str, (&str, Option<&str>)>,
-    count: usize,
-    warnings: &mut Vec<String>,
-) -> Result<Variable, String> {
-    let a = Attrs { doc, node };
+/// A capability flag: read from an attribute, or fixed where the version has no attribute for it.
+enum Flag {
+    Attribute(&'static str),
+    Fixed(bool),
+}
+
+struct CapabilityAttributes {
+    can_interpolate_inputs: Flag,
+    can_run_asynchronously: Flag,
+    can_not_use_memory_management_functions: Flag,
+    can_get_and_set_fmu_state: &'static str,
+    can_serialize_fmu_state: &'static str,
+    provides_directional_derivative: &'static str,
+}
+
+/// The version-specific part of a description.
+struct Model {
+    variables: Vec<Variable>,
+    unit_definitions: Vec<UnitDefinition>,
+    input_derivatives: Vec<(u32, u32)>,
+    /// FMI 3.0: whether every continuous input has a slope input, in place of the attribute.
+    can_interpolate_inputs: Option<bool>,
+}
+
+/// The parts both versions have: the interface, the capabilities, the default experiment and
+/// the root's attributes; the rest is `D::model`.
+fn parse_as<D: Dialect>(doc: &Document, fmi_version: String) -> Result<ModelDescription, String> {
+    let root = doc.root_element();
+    let a = Attrs { doc, node: root };
+    let sections = Sections { root, ns: root.tag_name().namespace() };
+    let Some(cs) = sections.get("CoSimulation") else {
+        let kind = D::OTHER_INTERFACES
+            .iter()
+            .find(|(element, _)| sections.get(element).is_some())
+            .map_or("declares no interface", |(_, only)| only);
+        return Err(format!("the FMU {kind}; the runner needs {} Co-Simulation (no <CoSimulation> element)", D::NAME));
+    };
+    let mut warnings = D::schema_warnings(doc);
+    let c = Attrs { doc, node: cs };
+    let model_identifier = c.required("modelIdentifier")?.trim().to_owned();
+    check_model_identifier(&model_identifier, &mut warnings)?;
+    let mut capabilities = capabilities(&c, &D::CAPABILITIES)?;
+    let default_experiment =
+        sections.get("DefaultExperiment").map(|node| default_experiment(&Attrs { doc, node })).transpose()?;
+    let model = D::model(doc, sections, &mut warnings)?;
+    if let Some(interpolates) = model.can_interpolate_inputs {
+        capabilities.can_interpolate_inputs = interpolates;
+    }
+    Ok(ModelDescription {
+        fmi_version,
+        model_name: a.required("modelName")?.to_owned(),
+        guid: a.required(D::TOKEN)?.to_owned(),
+        description: a.text("description").map(str::to_owned),
+        author: a.text("author").map(str::to_owned),
+        version: a.text("version").map(str::to_owned),
+        generation_tool: a.text("generationTool").map(str::to_owned),
+        generation_date_and_time: a.text("generationDateAndTime").map(str::to_owned),
+        model_identifier,
+        has_model_exchange: sections.get("ModelExchange").is_some(),
+        capabilities,
+        default_experiment,
+        variables: model.variables,
+        unit_definitions: model.unit_definitions,
+        input_derivatives: model.input_derivatives,
+        warnings,
+    })
+}
+
+/// The `<CoSimulation>` flags; absent ones are false, per the standard.
+fn capabilities(c: &Attrs, names: &CapabilityAttributes) -> Result<Capabilities, String> {
+    let flag = |flag: &Flag| match flag {
+        Flag::Attribute(name) => c.flag(name),
+        Flag::Fixed(value) => Ok(*value),
+    };
+    Ok(Capabilities {
+        needs_execution_tool: c.flag("needsExecutionTool")?,
+        can_handle_variable_communication_step_size: c.flag("canHandleVariableCommunicationStepSize")?,
+        can_interpolate_inputs: flag(&names.can_interpolate_inputs)?,
+        max_output_derivative_order: c.u32("maxOutputDerivativeOrder")?.unwrap_or(0),
+        can_run_asynchronously: flag(&names.can_run_asynchronously)?,
+        can_be_instantiated_only_once_per_process: c.flag("canBeInstantiatedOnlyOncePerProcess")?,
+        can_not_use_memory_management_functions: flag(&names.can_not_use_memory_management_functions)?,
+        can_get_and_set_fmu_state: c.flag(names.can_get_and_set_fmu_state)?,
+        can_serialize_fmu_state: c.flag(names.can_serialize_fmu_state)?,
+        provides_directional_derivative: c.flag(names.provides_directional_derivative)?,
+    })
+}
+
+fn default_experiment(d: &Attrs) -> Result<DefaultExperiment, String> {
+    Ok(DefaultExperiment {
+        start_time: d.f64("startTime")?,
+        stop_time: d.f64("stopTime")?,
+        tolerance: d.f64("tolerance")?,
+        step_size: d.f64("stepSize")?,
+    })
+}
+
+/// The root's elements in the description's namespace, found by name.
+#[derive(Clone, Copy)]
+struct Sections<'a, 'input> {
+    root: Node<'a, 'input>,
+    ns: Option<&'a str>,
+}
+
+impl<'a, 'input> Sections<'a, 'input> {
+    fn get(&self, name: &str) -> Option<Node<'a, 'input>> {
+        self.root.children().find(|c| is_fmi(*c, self.ns) && c.tag_name().name() == name)
+    }
+
+    /// `<ModelVariables>`, which both versions require.
+    fn model_variables(&self) -> Result<Node<'a, 'input>, String> {
+        self.get("ModelVariables")
+            .ok_or_else(|| format!("{INVALID}: <fmiModelDescription> has no <ModelVariables> element (required)"))
+    }
+}
+
+/// What every variable element has, in both versions, before its type.
+struct Head<'a> {
+    name: &'a str,
+    value_reference: u32,
+    causality: Causality,
+    variability: Variability,
+    initial: Option<Initial>,
+}
+
+/// The variable's name and value reference, both required.
+fn identity<'a>(a: &Attrs<'a, '_>) -> Result<(&'a str, u32), String> {
     let name = a.required("name")?;
     let Some(value_reference) = a.u32("valueReference")? else {
-        return Err(format!("{} has no valueReference attribute (required)", describe(doc, node)));
+        return Err(format!("{} has no valueReference attribute (required)", describe(a.doc, a.node)));
     };
-    let causality = a.keyword("causality", Causality::ALL)?.unwrap_or_default();
-    let variability = a.keyword("variability", Variability::ALL)?.unwrap_or_default();
-    let initial = a.keyword("initial", Initial::ALL)?;
-    a.bool("canHandleMultipleSetPerTimeInstant")?;
-    const TYPES: [&str; 5] = ["Real", "Integer", "Boolean", "String", "Enumeration"];
-    let typed: Vec<Node> = node.children().filter(|n| is_fmi(*n, ns) && TYPES.contains(&n.tag_name().name())).collect();
-    let elem = match typed.as_slice() {
-        [one] => *one,
-        [] => {
-            return Err(format!(
-                "{} has no type element: one of <Real>, <Integer>, <Boolean>, <String> or <Enumeration> is required",
-                describe(doc, node)
-            ));
+    Ok((name, value_reference))
+}
+
+impl<'a> Head<'a> {
+    /// Reads causality, variability (absent: `default_variability`) and initial.
+    fn read(
+        a: &Attrs<'a, '_>,
+        (name, value_reference): (&'a str, u32),
+        default_variability: Variability,
+    ) -> Result<Head<'a>, String> {
+        Ok(Head {
+            name,
+            value_reference,
+            causality: a.keyword("causality", Causality::ALL)?.unwrap_or_default(),
+            variability: a.keyword("variability", Variability::ALL)?.unwrap_or(default_variability),
+            initial: a.keyword("initial", Initial::ALL)?,
+        })
+    }
+
+    /// The variable, with `unit` (or the declared type's) if it is Real.
+    fn variable(self, a: &Attrs, value: Value, unit: Option<&str>, declared_unit: Option<&str>) -> Variable {
+        let unit = match value {
+            Value::Real(_) => unit.or(declared_unit).map(str::to_owned),
+            _ => None,
+        };
+        Variable {
+            name: self.name.to_owned(),
+            value_reference: self.value_reference,
+            causality: self.causality,
+            variability: self.variability,
+            initial: self.initial,
+            value,
+            unit,
+            description: a.text("description").map(str::to_owned),
         }
-        [_, second, ..] => {
-            return Err(format!(
-                "{} has more than one type element (<{}> on line {})",
-                describe(doc, node),
-                second.tag_name().name(),
-                doc.text_pos_at(second.range().start).row
-            ));
+    }
+}
+
+/// One ModelStructure entry: `key` (an index in 2.0, a value reference in 3.0) and each of its
+/// `dependencies` must name a variable (`known`); `at` names the entry, `none` says what a
+/// number that names none is.
+fn check_unknown(a: &Attrs, at: &str, key: &str, known: impl Fn(u64) -> bool, none: &str) -> Result<(), String> {
+    let id = a.u32(key)?.ok_or_else(|| format!("{at} has no {key} attribute (required)"))?;
+    if !known(u64::from(id)) {
+        return Err(format!("{at}: {key}=\"{id}\" {none}"));
+    }
+    for dep in a.text("dependencies").unwrap_or("").split_whitespace() {
+        if !dep.parse::<u64>().is_ok_and(&known) {
+            return Err(format!("{at}: dependencies entry \"{dep}\" {none}"));
         }
-    };
-    let t = Attrs { doc, node: elem };
-    let kind = elem.tag_name().name();
-    let declared = t.text("declaredType");
-    let declared_unit = match declared {
-        None => None,
-        Some(d) => match types.get(d) {
-            None => {
-                return Err(format!(
-                    "{}: <{kind} declaredType=\"{d}\"> names no <SimpleType> in <TypeDefinitions>",
-                    describe(doc, node)
-                ));
-            }
-            Some((base, _)) if *base != kind => {
-                warnings.push(format!(
-                    "{}: <{kind} declaredType=\"{d}\"> names a SimpleType of type {base}, not {kind}; the type is ignored",
-                    describe(doc, node)
-                ));
-                None
-            }
-            Some((_, unit)) => *unit,
-        },
-    };
-    let value = match kind {
-        "Real" => {
-            let start = t.f64("start")?;
-            if let Some(v) = start.filter(|v| !v.is_finite()) {
-                return Err(format!("{}: <Real start=\"{v}\"> is not a finite number", describe(doc, node)));
-            }
-            if let Some(d) = t.u32("derivative")?.filter(|&d| d == 0 || d as usize > count) {
-                return Err(format!(
-                    "{}: <Real derivative=\"{d}\"> is not the index of a ScalarVariable (1 to {count})",
-                    describe(doc, node)
-                ));
-            }
-            Value::Real(start)
-        }
-        "Integer" => Value::Integer(t.i32("start")?),
-        "Boolean" => Value::Boolean(t.bool("start")?),
-        "Enumeration" => {
-            t.i32("start")?;
-            Value::Enumeration
-        }
-        _ => Value::String,
-    };
-    let unit = match value {
-        Value::Real(_) => t.text("unit").or(declared_unit).map(str::to_owned),
-        _ => None,
-    };
-    Ok(Variable {
-        name: name.to_owned(),
-        value_reference,
-        causality,
-        variability,
-        initial,
-        value,
-        unit,
-        description: a.text("description").map(str::to_owned),
-    })
+    }
+    Ok(())
 }
 
 fn line(doc: &Document, node: Node) -> u32 {
     doc.text_pos_at(node.range().start).row
-}
-
-fn check_unique_names(doc: &Document, nodes: &[Node], variables: &[Variable]) -> Result<(), String> {
-    let mut seen: HashMap<&str, usize> = HashMap::new();
-    for (i, v) in variables.iter().enumerate() {
-        if let Some(first) = seen.insert(&v.name, i) {
-            return Err(format!(
-                "{} has the name of the ScalarVariable on line {}; variable names must be unique",
-                describe(doc, nodes[i]),
-                line(doc, nodes[first])
-            ));
-        }
-    }
-    Ok(())
-}
-
-/// Variables of one base type that share a value reference are aliases (FMI 2.0, 2.2.7).
-/// The runner sets inputs and parameters by value reference, so an alias set with two
-/// settable members would make setting one silently set the other: refused.
-fn check_aliases(doc: &Document, nodes: &[Node], variables: &[Variable]) -> Result<(), String> {
-    let mut settable: HashMap<(&str, u32), usize> = HashMap::new();
-    for (i, v) in variables.iter().enumerate() {
-        if !matches!(v.causality, Causality::Input | Causality::Parameter) {
-            continue;
-        }
-        if let Some(first) = settable.insert((v.value.base_type(), v.value_reference), i) {
-            let other = &variables[first];
-            return Err(format!(
-                "{} has valueReference {} of the {} {} '{}' (line {}); aliases may share a value reference, \
-                 but at most one of them may be an input or parameter",
-                describe(doc, nodes[i]),
-                v.value_reference,
-                other.value.base_type(),
-                other.causality,
-                other.name,
-                line(doc, nodes[first])
-            ));
-        }
-    }
-    Ok(())
-}
-
-/// Every `<Unknown index>` and each of its `dependencies` must be a ScalarVariable index.
-fn check_model_structure(doc: &Document, structure: Node, ns: Option<&str>, count: usize) -> Result<(), String> {
-    for list in structure.children().filter(|n| is_fmi(*n, ns)) {
-        for unknown in list.children().filter(|n| is_fmi(*n, ns) && n.has_tag_name("Unknown")) {
-            let a = Attrs { doc, node: unknown };
-            let at = || format!("ModelStructure/{}/Unknown (line {})", list.tag_name().name(), line(doc, unknown));
-            let in_range = |i: u64| i >= 1 && i <= count as u64;
-            let index = a.u32("index")?.ok_or_else(|| format!("{} has no index attribute (required)", at()))?;
-            if !in_range(u64::from(index)) {
-                return Err(format!(
-                    "{}: index=\"{index}\" is not the index of a ScalarVariable (there are {count})",
-                    at()
-                ));
-            }
-            for dep in a.text("dependencies").unwrap_or("").split_whitespace() {
-                match dep.parse::<u64>() {
-                    Ok(d) if in_range(d) => {}
-                    _ => {
-                        return Err(format!(
-                            "{}: dependencies entry \"{dep}\" is not the index of a ScalarVariable (there are {count})",
-                            at()
-                        ));
-                    }
-                }
-            }
-        }
-    }
-    Ok(())
 }
 
 #[cfg(test)]

@@ -17,8 +17,8 @@ use std::collections::HashMap;
 use roxmltree::{Document, Node};
 
 use super::{
-    Attrs, Capabilities, Causality, DefaultExperiment, INVALID, Initial, ModelDescription, Value, Variability,
-    Variable, check_model_identifier, describe, line, unit_definitions,
+    Attrs, CapabilityAttributes, Causality, Dialect, Flag, Head, Model, Sections, Value, Variability, Variable,
+    check_unknown, describe, identity, line, unit_definitions,
 };
 use crate::fmu::schema::is_fmi;
 
@@ -41,62 +41,62 @@ const TYPES: [&str; 15] = [
     "Clock",
 ];
 
-pub(super) fn parse(doc: &Document, root: Node, fmi_version: String) -> Result<ModelDescription, String> {
-    let ns = root.tag_name().namespace();
-    let a = Attrs { doc, node: root };
-    let child = |name: &str| root.children().find(|c| is_fmi(*c, ns) && c.tag_name().name() == name);
-    let Some(cs) = child("CoSimulation") else {
-        let kind = if child("ModelExchange").is_some() {
-            "is Model Exchange only"
-        } else if child("ScheduledExecution").is_some() {
-            "is Scheduled Execution only"
-        } else {
-            "declares no interface"
-        };
-        return Err(format!("the FMU {kind}; the runner needs FMI 3.0 Co-Simulation (no <CoSimulation> element)"));
+pub(super) struct Fmi3;
+
+impl Dialect for Fmi3 {
+    const NAME: &'static str = "FMI 3.0";
+    const TOKEN: &'static str = "instantiationToken";
+    const OTHER_INTERFACES: &'static [(&'static str, &'static str)] =
+        &[("ModelExchange", "is Model Exchange only"), ("ScheduledExecution", "is Scheduled Execution only")];
+    const CAPABILITIES: CapabilityAttributes = CapabilityAttributes {
+        // read from the input derivatives instead (see `can_interpolate_inputs`)
+        can_interpolate_inputs: Flag::Fixed(false),
+        can_run_asynchronously: Flag::Fixed(false),
+        // FMI 3.0 hands the FMU no memory functions
+        can_not_use_memory_management_functions: Flag::Fixed(true),
+        can_get_and_set_fmu_state: "canGetAndSetFMUState",
+        can_serialize_fmu_state: "canSerializeFMUState",
+        provides_directional_derivative: "providesDirectionalDerivatives",
     };
-    let mut warnings = Vec::new();
-    let c = Attrs { doc, node: cs };
-    let model_identifier = c.required("modelIdentifier")?.trim().to_owned();
-    check_model_identifier(&model_identifier, &mut warnings)?;
-    let mut capabilities = Capabilities {
-        needs_execution_tool: c.flag("needsExecutionTool")?,
-        can_handle_variable_communication_step_size: c.flag("canHandleVariableCommunicationStepSize")?,
-        can_interpolate_inputs: false,
-        max_output_derivative_order: c.u32("maxOutputDerivativeOrder")?.unwrap_or(0),
-        can_run_asynchronously: false,
-        can_be_instantiated_only_once_per_process: c.flag("canBeInstantiatedOnlyOncePerProcess")?,
-        can_not_use_memory_management_functions: true,
-        can_get_and_set_fmu_state: c.flag("canGetAndSetFMUState")?,
-        can_serialize_fmu_state: c.flag("canSerializeFMUState")?,
-        provides_directional_derivative: c.flag("providesDirectionalDerivatives")?,
-    };
-    let default_experiment = match child("DefaultExperiment") {
-        Some(node) => {
-            let d = Attrs { doc, node };
-            Some(DefaultExperiment {
-                start_time: d.f64("startTime")?,
-                stop_time: d.f64("stopTime")?,
-                tolerance: d.f64("tolerance")?,
-                step_size: d.f64("stepSize")?,
-            })
-        }
-        None => None,
-    };
-    let unit_definitions = unit_definitions(doc, child("UnitDefinitions"), ns)?;
-    let types = simple_types(doc, child("TypeDefinitions"), ns)?;
-    let Some(model_variables) = child("ModelVariables") else {
-        return Err(format!("{INVALID}: <fmiModelDescription> has no <ModelVariables> element (required)"));
-    };
-    let nodes: Vec<Node> =
-        model_variables.children().filter(|n| is_fmi(*n, ns) && TYPES.contains(&n.tag_name().name())).collect();
-    let mut variables = Vec::with_capacity(nodes.len());
-    let mut derivative_of: Vec<Option<u32>> = Vec::with_capacity(nodes.len());
-    for &node in &nodes {
-        let (v, derivative) = variable(doc, node, ns, &types)?;
-        variables.push(v);
-        derivative_of.push(derivative);
+
+    /// The runner checks FMI 3.0 descriptions against no schema table.
+    fn schema_warnings(_: &Document) -> Vec<String> {
+        Vec::new()
     }
+
+    fn model(doc: &Document, sections: Sections, _: &mut Vec<String>) -> Result<Model, String> {
+        let ns = sections.ns;
+        let unit_definitions = unit_definitions(doc, sections.get("UnitDefinitions"), ns)?;
+        let types = simple_types(doc, sections.get("TypeDefinitions"), ns)?;
+        let nodes: Vec<Node> = sections
+            .model_variables()?
+            .children()
+            .filter(|n| is_fmi(*n, ns) && TYPES.contains(&n.tag_name().name()))
+            .collect();
+        let mut variables = Vec::with_capacity(nodes.len());
+        let mut derivative_of: Vec<Option<u32>> = Vec::with_capacity(nodes.len());
+        for &node in &nodes {
+            let (v, derivative) = variable(doc, node, ns, &types)?;
+            variables.push(v);
+            derivative_of.push(derivative);
+        }
+        let by_vr = check_value_references(doc, &nodes, &variables)?;
+        check_clocks(doc, &nodes, &variables)?;
+        let input_derivatives = input_derivatives(doc, &nodes, &variables, &derivative_of, &by_vr)?;
+        let can_interpolate_inputs = Some(can_interpolate_inputs(&variables, &input_derivatives));
+        if let Some(structure) = sections.get("ModelStructure") {
+            check_model_structure(doc, structure, ns, &by_vr)?;
+        }
+        Ok(Model { variables, unit_definitions, input_derivatives, can_interpolate_inputs })
+    }
+}
+
+/// FMI 3.0 value references are unique across all types: value reference → variable index.
+fn check_value_references(
+    doc: &Document,
+    nodes: &[Node],
+    variables: &[Variable],
+) -> Result<HashMap<u32, usize>, String> {
     let mut by_vr: HashMap<u32, usize> = HashMap::new();
     for (i, v) in variables.iter().enumerate() {
         if let Some(first) = by_vr.insert(v.value_reference, i) {
@@ -109,6 +109,11 @@ pub(super) fn parse(doc: &Document, root: Node, fmi_version: String) -> Result<M
             ));
         }
     }
+    Ok(by_vr)
+}
+
+/// Clocks and clocked variables need event mode.
+fn check_clocks(doc: &Document, nodes: &[Node], variables: &[Variable]) -> Result<(), String> {
     if let Some(i) = variables.iter().position(|v| v.value.type_name() == "Clock") {
         return Err(format!(
             "{} is a Clock: clocked FMUs need event mode, and the runner runs FMI 3.0 co-simulation without it",
@@ -123,7 +128,17 @@ pub(super) fn parse(doc: &Document, root: Node, fmi_version: String) -> Result<M
             nodes[i].attribute("clocks").unwrap_or_default()
         ));
     }
-    // input derivatives: a Float64 input whose `derivative` names another input
+    Ok(())
+}
+
+/// (input, its slope) value references: a Float64 input whose `derivative` names another input.
+fn input_derivatives(
+    doc: &Document,
+    nodes: &[Node],
+    variables: &[Variable],
+    derivative_of: &[Option<u32>],
+    by_vr: &HashMap<u32, usize>,
+) -> Result<Vec<(u32, u32)>, String> {
     let mut input_derivatives = Vec::new();
     for (i, d) in derivative_of.iter().enumerate() {
         let Some(target) = *d else { continue };
@@ -137,6 +152,12 @@ pub(super) fn parse(doc: &Document, root: Node, fmi_version: String) -> Result<M
             input_derivatives.push((variables[t].value_reference, variables[i].value_reference));
         }
     }
+    Ok(input_derivatives)
+}
+
+/// `canInterpolateInputs` as FMI 3.0 means it here: every continuous Float64 input that is not
+/// itself a slope has one.
+fn can_interpolate_inputs(variables: &[Variable], input_derivatives: &[(u32, u32)]) -> bool {
     let slopes: Vec<u32> = input_derivatives.iter().map(|&(_, s)| s).collect();
     let driven: Vec<&Variable> = variables
         .iter()
@@ -147,29 +168,7 @@ pub(super) fn parse(doc: &Document, root: Node, fmi_version: String) -> Result<M
                 && !slopes.contains(&v.value_reference)
         })
         .collect();
-    capabilities.can_interpolate_inputs =
-        !driven.is_empty() && driven.iter().all(|v| input_derivatives.iter().any(|&(u, _)| u == v.value_reference));
-    if let Some(structure) = child("ModelStructure") {
-        check_model_structure(doc, structure, ns, &by_vr)?;
-    }
-    Ok(ModelDescription {
-        fmi_version,
-        model_name: a.required("modelName")?.to_owned(),
-        guid: a.required("instantiationToken")?.to_owned(),
-        description: a.text("description").map(str::to_owned),
-        author: a.text("author").map(str::to_owned),
-        version: a.text("version").map(str::to_owned),
-        generation_tool: a.text("generationTool").map(str::to_owned),
-        generation_date_and_time: a.text("generationDateAndTime").map(str::to_owned),
-        model_identifier,
-        has_model_exchange: child("ModelExchange").is_some(),
-        capabilities,
-        default_experiment,
-        variables,
-        unit_definitions,
-        input_derivatives,
-        warnings,
-    })
+    !driven.is_empty() && driven.iter().all(|v| input_derivatives.iter().any(|&(u, _)| u == v.value_reference))
 }
 
 /// `<TypeDefinitions>`: FMI 3.0 names the element by its type (`<Float64Type name unit>`).
@@ -196,24 +195,17 @@ fn variable(
     types: &HashMap<&str, (String, Option<&str>)>,
 ) -> Result<(Variable, Option<u32>), String> {
     let a = Attrs { doc, node };
-    let name = a.required("name")?;
-    let Some(value_reference) = a.u32("valueReference")? else {
-        return Err(format!("{} has no valueReference attribute (required)", describe(doc, node)));
-    };
-    let causality = match a.text("causality") {
-        Some("structuralParameter") => {
-            return Err(format!(
-                "{}: causality=\"structuralParameter\" needs configuration mode, which the runner does not use",
-                describe(doc, node)
-            ));
-        }
-        _ => a.keyword("causality", Causality::ALL)?.unwrap_or_default(),
-    };
+    let identity = identity(&a)?;
+    if a.text("causality") == Some("structuralParameter") {
+        return Err(format!(
+            "{}: causality=\"structuralParameter\" needs configuration mode, which the runner does not use",
+            describe(doc, node)
+        ));
+    }
     let kind = node.tag_name().name();
     // FMI 3.0: variability defaults to continuous for Float32/Float64 only, discrete otherwise
     let default_variability = if kind.starts_with("Float") { Variability::Continuous } else { Variability::Discrete };
-    let variability = a.keyword("variability", Variability::ALL)?.unwrap_or(default_variability);
-    let initial = a.keyword("initial", Initial::ALL)?;
+    let head = Head::read(&a, identity, default_variability)?;
     let declared = a.text("declaredType");
     let declared_unit = match declared {
         None => None,
@@ -246,22 +238,8 @@ fn variable(
             other => Value::Unsupported(other.to_owned()),
         }
     };
-    let unit = match value {
-        Value::Real(_) => a.text("unit").or(declared_unit).map(str::to_owned),
-        _ => None,
-    };
     let derivative = if kind.starts_with("Float") { a.u32("derivative")? } else { None };
-    let variable = Variable {
-        name: name.to_owned(),
-        value_reference,
-        causality,
-        variability,
-        initial,
-        value,
-        unit,
-        description: a.text("description").map(str::to_owned),
-    };
-    Ok((variable, derivative))
+    Ok((head.variable(&a, value, a.text("unit"), declared_unit), derivative))
 }
 
 /// Every `<Output>`, `<InitialUnknown>`… names a variable by value reference, and so does each
@@ -272,25 +250,16 @@ fn check_model_structure(
     ns: Option<&str>,
     by_vr: &HashMap<u32, usize>,
 ) -> Result<(), String> {
+    let known = |vr: u64| u32::try_from(vr).is_ok_and(|vr| by_vr.contains_key(&vr));
     for unknown in structure.children().filter(|n| is_fmi(*n, ns)) {
-        let a = Attrs { doc, node: unknown };
-        let at = || format!("ModelStructure/{} (line {})", unknown.tag_name().name(), line(doc, unknown));
-        let vr =
-            a.u32("valueReference")?.ok_or_else(|| format!("{} has no valueReference attribute (required)", at()))?;
-        if !by_vr.contains_key(&vr) {
-            return Err(format!("{}: valueReference=\"{vr}\" is the value reference of no variable", at()));
-        }
-        for dep in a.text("dependencies").unwrap_or("").split_whitespace() {
-            match dep.parse::<u32>() {
-                Ok(d) if by_vr.contains_key(&d) => {}
-                _ => {
-                    return Err(format!(
-                        "{}: dependencies entry \"{dep}\" is the value reference of no variable",
-                        at()
-                    ));
-                }
-            }
-        }
+        let at = format!("ModelStructure/{} (line {})", unknown.tag_name().name(), line(doc, unknown));
+        check_unknown(
+            &Attrs { doc, node: unknown },
+            &at,
+            "valueReference",
+            known,
+            "is the value reference of no variable",
+        )?;
     }
     Ok(())
 }
