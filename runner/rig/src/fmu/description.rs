@@ -1,5 +1,6 @@
 //! The parts of `modelDescription.xml` the runner uses: read tolerantly, then checked strictly.
-//! FMI 2.0 here; FMI 3.0 in [`v3`], into the same [`ModelDescription`].
+//! What FMI 2.0 and 3.0 describe alike is read here, once; where the versions differ is a
+//! [`Dialect`] each ([`v2`], [`v3`]), and both give the same [`ModelDescription`].
 //!
 //! Tolerant, because vendors' exporters bend the schema in harmless ways: namespaces and
 //! `xsi:*` attributes, annotations anywhere the schema allows them, attributes of newer schema
@@ -10,6 +11,7 @@
 //! only by aliases, of which at most one can be set; ModelStructure indices are in range;
 //! start values are finite. Each refusal names the element and its line.
 
+use std::collections::HashMap;
 use std::fmt;
 use std::str::FromStr;
 
@@ -159,7 +161,7 @@ pub struct DefaultExperiment {
     pub step_size: Option<f64>,
 }
 
-/// A validated FMI 2.0 co-simulation model description.
+/// A validated FMI 2.0 or 3.0 co-simulation model description.
 #[derive(Clone, Debug)]
 pub struct ModelDescription {
     pub fmi_version: String,
@@ -515,11 +517,29 @@ impl<'a, 'input> Sections<'a, 'input> {
         self.root.children().find(|c| is_fmi(*c, self.ns) && c.tag_name().name() == name)
     }
 
-    /// `<ModelVariables>`, which both versions require.
-    fn model_variables(&self) -> Result<Node<'a, 'input>, String> {
-        self.get("ModelVariables")
-            .ok_or_else(|| format!("{INVALID}: <fmiModelDescription> has no <ModelVariables> element (required)"))
+    /// The variable elements in `<ModelVariables>`, which both versions require.
+    fn variables(&self, is_variable: impl Fn(&str) -> bool) -> Result<Vec<Node<'a, 'input>>, String> {
+        let Some(model_variables) = self.get("ModelVariables") else {
+            return Err(format!("{INVALID}: <fmiModelDescription> has no <ModelVariables> element (required)"));
+        };
+        Ok(model_variables.children().filter(|n| is_fmi(*n, self.ns) && is_variable(n.tag_name().name())).collect())
     }
+}
+
+/// `<TypeDefinitions>` by name: the type as variable elements name it, and its unit.
+type Types<'a> = HashMap<&'a str, (&'a str, Option<&'a str>)>;
+
+/// The type that `declared` (a variable's declaredType) names, if given; a name that is no type
+/// is refused, naming the variable and saying `no_such`.
+fn declared_type<'t>(
+    doc: &Document,
+    variable: Node,
+    types: &'t Types,
+    declared: Option<&str>,
+    no_such: impl Fn(&str) -> String,
+) -> Result<Option<&'t (&'t str, Option<&'t str>)>, String> {
+    let Some(name) = declared else { return Ok(None) };
+    types.get(name).map(Some).ok_or_else(|| format!("{}: {}", describe(doc, variable), no_such(name)))
 }
 
 /// What every variable element has, in both versions, before its type.

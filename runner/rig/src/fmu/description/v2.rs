@@ -7,8 +7,8 @@ use std::collections::HashMap;
 use roxmltree::{Document, Node};
 
 use super::{
-    Attrs, CapabilityAttributes, Causality, Dialect, Flag, Head, Model, Sections, Value, Variability, Variable,
-    check_unknown, describe, identity, line, unit_definitions,
+    Attrs, CapabilityAttributes, Causality, Dialect, Flag, Head, Model, Sections, Types, Value, Variability, Variable,
+    check_unknown, declared_type, describe, identity, line, unit_definitions,
 };
 use crate::fmu::schema::{self, is_fmi};
 
@@ -35,11 +35,7 @@ impl Dialect for Fmi2 {
         let ns = sections.ns;
         let types = simple_types(doc, sections.get("TypeDefinitions"), ns)?;
         let unit_definitions = unit_definitions(doc, sections.get("UnitDefinitions"), ns)?;
-        let nodes: Vec<Node> = sections
-            .model_variables()?
-            .children()
-            .filter(|n| is_fmi(*n, ns) && n.has_tag_name("ScalarVariable"))
-            .collect();
+        let nodes = sections.variables(|tag| tag == "ScalarVariable")?;
         let variables = nodes
             .iter()
             .map(|&node| variable(doc, node, ns, &types, nodes.len(), warnings))
@@ -54,11 +50,7 @@ impl Dialect for Fmi2 {
 }
 
 /// `<SimpleType>` name → (base type, unit), for declaredType checks and inherited units.
-fn simple_types<'a>(
-    doc: &Document,
-    definitions: Option<Node<'a, '_>>,
-    ns: Option<&str>,
-) -> Result<HashMap<&'a str, (&'a str, Option<&'a str>)>, String> {
+fn simple_types<'a>(doc: &Document, definitions: Option<Node<'a, '_>>, ns: Option<&str>) -> Result<Types<'a>, String> {
     let mut types = HashMap::new();
     for node in definitions.into_iter().flat_map(|d| d.children()).filter(|n| is_fmi(*n, ns)) {
         if !node.has_tag_name("SimpleType") {
@@ -82,7 +74,7 @@ fn variable(
     doc: &Document,
     node: Node,
     ns: Option<&str>,
-    types: &HashMap<&str, (&str, Option<&str>)>,
+    types: &Types,
     count: usize,
     warnings: &mut Vec<String>,
 ) -> Result<Variable, String> {
@@ -111,24 +103,18 @@ fn variable(
     let t = Attrs { doc, node: elem };
     let kind = elem.tag_name().name();
     let declared = t.text("declaredType");
-    let declared_unit = match declared {
+    let no_such = |d: &str| format!("<{kind} declaredType=\"{d}\"> names no <SimpleType> in <TypeDefinitions>");
+    let declared_unit = match declared_type(doc, node, types, declared, no_such)? {
         None => None,
-        Some(d) => match types.get(d) {
-            None => {
-                return Err(format!(
-                    "{}: <{kind} declaredType=\"{d}\"> names no <SimpleType> in <TypeDefinitions>",
-                    describe(doc, node)
-                ));
-            }
-            Some((base, _)) if *base != kind => {
-                warnings.push(format!(
-                    "{}: <{kind} declaredType=\"{d}\"> names a SimpleType of type {base}, not {kind}; the type is ignored",
-                    describe(doc, node)
-                ));
-                None
-            }
-            Some((_, unit)) => *unit,
-        },
+        Some((base, _)) if *base != kind => {
+            warnings.push(format!(
+                "{}: <{kind} declaredType=\"{}\"> names a SimpleType of type {base}, not {kind}; the type is ignored",
+                describe(doc, node),
+                declared.unwrap_or_default()
+            ));
+            None
+        }
+        Some((_, unit)) => *unit,
     };
     let value = match kind {
         "Real" => {

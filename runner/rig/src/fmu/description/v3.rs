@@ -17,8 +17,8 @@ use std::collections::HashMap;
 use roxmltree::{Document, Node};
 
 use super::{
-    Attrs, CapabilityAttributes, Causality, Dialect, Flag, Head, Model, Sections, Value, Variability, Variable,
-    check_unknown, describe, identity, line, unit_definitions,
+    Attrs, CapabilityAttributes, Causality, Dialect, Flag, Head, Model, Sections, Types, Value, Variability, Variable,
+    check_unknown, declared_type, describe, identity, line, unit_definitions,
 };
 use crate::fmu::schema::is_fmi;
 
@@ -68,11 +68,7 @@ impl Dialect for Fmi3 {
         let ns = sections.ns;
         let unit_definitions = unit_definitions(doc, sections.get("UnitDefinitions"), ns)?;
         let types = simple_types(doc, sections.get("TypeDefinitions"), ns)?;
-        let nodes: Vec<Node> = sections
-            .model_variables()?
-            .children()
-            .filter(|n| is_fmi(*n, ns) && TYPES.contains(&n.tag_name().name()))
-            .collect();
+        let nodes = sections.variables(|tag| TYPES.contains(&tag))?;
         let mut variables = Vec::with_capacity(nodes.len());
         let mut derivative_of: Vec<Option<u32>> = Vec::with_capacity(nodes.len());
         for &node in &nodes {
@@ -172,28 +168,19 @@ fn can_interpolate_inputs(variables: &[Variable], input_derivatives: &[(u32, u32
 }
 
 /// `<TypeDefinitions>`: FMI 3.0 names the element by its type (`<Float64Type name unit>`).
-fn simple_types<'a>(
-    doc: &Document,
-    definitions: Option<Node<'a, '_>>,
-    ns: Option<&str>,
-) -> Result<HashMap<&'a str, (String, Option<&'a str>)>, String> {
+fn simple_types<'a>(doc: &Document, definitions: Option<Node<'a, '_>>, ns: Option<&str>) -> Result<Types<'a>, String> {
     let mut types = HashMap::new();
     for node in definitions.into_iter().flat_map(|d| d.children()).filter(|n| is_fmi(*n, ns)) {
         let Some(kind) = node.tag_name().name().strip_suffix("Type") else { continue };
         let Some(name) = node.attribute("name") else {
             return Err(format!("{} has no name attribute (required)", describe(doc, node)));
         };
-        types.insert(name, (kind.to_owned(), node.attribute("unit")));
+        types.insert(name, (kind, node.attribute("unit")));
     }
     Ok(types)
 }
 
-fn variable(
-    doc: &Document,
-    node: Node,
-    ns: Option<&str>,
-    types: &HashMap<&str, (String, Option<&str>)>,
-) -> Result<(Variable, Option<u32>), String> {
+fn variable(doc: &Document, node: Node, ns: Option<&str>, types: &Types) -> Result<(Variable, Option<u32>), String> {
     let a = Attrs { doc, node };
     let identity = identity(&a)?;
     if a.text("causality") == Some("structuralParameter") {
@@ -206,19 +193,8 @@ fn variable(
     // FMI 3.0: variability defaults to continuous for Float32/Float64 only, discrete otherwise
     let default_variability = if kind.starts_with("Float") { Variability::Continuous } else { Variability::Discrete };
     let head = Head::read(&a, identity, default_variability)?;
-    let declared = a.text("declaredType");
-    let declared_unit = match declared {
-        None => None,
-        Some(d) => match types.get(d) {
-            None => {
-                return Err(format!(
-                    "{}: declaredType=\"{d}\" names no type in <TypeDefinitions>",
-                    describe(doc, node)
-                ));
-            }
-            Some((_, unit)) => *unit,
-        },
-    };
+    let no_such = |d: &str| format!("declaredType=\"{d}\" names no type in <TypeDefinitions>");
+    let declared_unit = declared_type(doc, node, types, a.text("declaredType"), no_such)?.and_then(|(_, unit)| *unit);
     let array = node.children().any(|n| is_fmi(n, ns) && n.has_tag_name("Dimension"));
     let value = if array {
         Value::Unsupported(format!("{kind} array"))
