@@ -15,7 +15,7 @@ mod api_docs;
 mod context;
 mod errors;
 mod limits;
-mod options;
+pub(crate) mod options;
 mod records;
 mod run;
 pub mod sandbox;

@@ -1,9 +1,14 @@
 //! Option maps (`#{ rms: 0.1, seed: 3 }`) read with types checked and unknown keys refused,
 //! so a misspelt option is an error naming the function, the key and the nearest valid key.
 
+use std::path::PathBuf;
+
 use rhai::{Dynamic, Map};
 
 use crate::error::{Error, Result};
+use crate::records::RecordFormat;
+use crate::study::{IdentKind, RecordKind};
+use runner_core::ident::DegreeChoice;
 use runner_core::signal::{Band, MeasurementNoise};
 use runner_core::system::RunMode;
 use runner_rig::rig::nearest;
@@ -111,6 +116,15 @@ impl Options {
         self.map.get(key)
     }
 
+    /// One of `values` by name (`None`: not given).
+    pub fn choice<T: Copy>(&self, key: &str, values: &[(&str, T)]) -> Result<Option<T>> {
+        let Some(given) = self.opt_string(key)? else { return Ok(None) };
+        values.iter().find(|(name, _)| *name == given).map(|(_, v)| Some(*v)).ok_or_else(|| {
+            let names: Vec<String> = values.iter().map(|(n, _)| format!("\"{n}\"")).collect();
+            self.invalid(format!("option '{key}' must be one of {}, got \"{given}\"", names.join(", ")))
+        })
+    }
+
     /// `band: [lo, hi]` in Hz.
     pub fn opt_band(&self, key: &str) -> Result<Option<Band>> {
         let Some(d) = self.map.get(key) else { return Ok(None) };
@@ -145,6 +159,72 @@ impl Options {
         }
         let seed = self.usize("noise_seed", 5)? as u64;
         Ok((level > 0.0).then_some(MeasurementNoise { level, seed, reference_rms }))
+    }
+}
+
+/// A study setting's value read from an options map by its key, `default` when not given
+/// (`study`'s options: [`crate::study::StudyOptions::read_script`]).
+pub trait FromScript: Sized {
+    /// The value of `key`, which the map holds.
+    fn given(o: &Options, key: &str) -> Result<Self>;
+
+    fn read(o: &Options, key: &str, default: Self) -> Result<Self> {
+        if o.has(key) { Self::given(o, key) } else { Ok(default) }
+    }
+}
+
+macro_rules! from_script {
+    ($($t:ty => |$o:ident, $key:ident| $read:expr;)*) => {$(
+        impl FromScript for $t {
+            fn given($o: &Options, $key: &str) -> Result<$t> {
+                $read
+            }
+        }
+    )*};
+}
+
+from_script! {
+    f64 => |o, key| o.f64(key, 0.0);
+    usize => |o, key| o.usize(key, 0);
+    u64 => |o, key| Ok(o.usize(key, 0)? as u64);
+    bool => |o, key| o.bool(key, false);
+    String => |o, key| o.string(key, "");
+    PathBuf => |o, key| Ok(PathBuf::from(o.string(key, "")?));
+    // `band: [lo, hi]` in Hz.
+    Band => |o, key| Ok(o.opt_band(key)?.expect("given"));
+    // `mode: "periodic"` (two lead-in periods, as the CLI's) or `"transient"`.
+    RunMode => |o, key| {
+        let modes = [("periodic", RunMode::Periodic { lead_in: 2 }), ("transient", RunMode::Transient)];
+        Ok(o.choice(key, &modes)?.expect("given"))
+    };
+    // `degree: 3` or `degree: "auto"` (lowest BIC up to 7, as the CLI's `--degree auto`).
+    DegreeChoice => |o, key| match o.get(key) {
+        Some(d) if d.clone().into_string().is_ok_and(|s| s == "auto") => Ok(DegreeChoice::Bic { max: 7 }),
+        _ => Ok(DegreeChoice::Fixed(o.usize(key, 3)?)),
+    };
+}
+
+/// The CLI's value names (`ident: "sine"`, `records: "rpc3"`).
+macro_rules! value_enum_from_script {
+    ($($t:ty),*) => {$(
+        impl FromScript for $t {
+            fn given(o: &Options, key: &str) -> Result<$t> {
+                let names: Vec<(String, $t)> = <$t as clap::ValueEnum>::value_variants()
+                    .iter()
+                    .filter_map(|v| Some((clap::ValueEnum::to_possible_value(v)?.get_name().to_owned(), *v)))
+                    .collect();
+                let values: Vec<(&str, $t)> = names.iter().map(|(n, v)| (n.as_str(), *v)).collect();
+                Ok(o.choice(key, &values)?.expect("given"))
+            }
+        }
+    )*};
+}
+value_enum_from_script!(IdentKind, RecordKind, RecordFormat);
+
+/// Given (`Some`) or not.
+impl<T: FromScript> FromScript for Option<T> {
+    fn given(o: &Options, key: &str) -> Result<Option<T>> {
+        T::given(o, key).map(Some)
     }
 }
 

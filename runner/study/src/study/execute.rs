@@ -17,6 +17,7 @@ use super::manifest::{Settings, StudyInputs, study_manifest};
 use super::method::Method;
 use super::plan::{StudyPlan, pooled_rms};
 use super::report::{ReportChannel, StudyReport, gain_policy_text, write_study_report};
+use super::settings::{Shown, label};
 use super::setup::{BuiltStrategy, build_from, measure};
 use super::summary::{Files, Summary};
 use super::target_checks::band_text;
@@ -119,7 +120,7 @@ pub fn execute(system: &mut FmuSystem, run: &StudyRun, progress: &mut dyn StudyP
         method: setup.method.name(),
         config: &config,
         records: plan.recording.format,
-        settings: Settings::of_setup(setup),
+        settings: Settings::of_setup(setup, &plan.options),
     })?;
     if kept.0.is_some() {
         manifest.reused.push(format!("the FRF kept in {FRF_SPECTRA}"));
@@ -338,17 +339,20 @@ fn configuration(
             rig.config.response.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(", "),
         ),
         ("target".to_owned(), format!("{} ({n} samples, rms {:.4e})", run.target_source, pooled_rms(run.target))),
-        ("mode".to_owned(), mode_text(setup.mode, rig.config.settling_time)),
-        ("band".to_owned(), format!("{}, {}", band_text(setup.band), plan.band_source)),
+        (label("mode"), mode_text(setup.mode, rig.config.settling_time)),
+        (label("band"), format!("{}, {}", band_text(setup.band), plan.band_source)),
         ("method".to_owned(), format!("{} ({})", setup.method.name(), gain_policy_text(plan.config.gain_policy))),
-        ("gain λ".to_owned(), plan.config.gain.to_string()),
-        (
-            "runs, tolerance, divergence guard".to_owned(),
-            format!("{}, {}, {} growing runs", o.runs, o.tol, o.divergence_runs),
-        ),
+    ];
+    // The settings shown as `label: value`, in the table's order.
+    c.extend(o.values().into_iter().filter_map(|(s, text, ..)| match s.shown {
+        Shown::Value(label) => Some((label.to_owned(), text)),
+        _ => None,
+    }));
+    c.extend([
+        (label("runs"), format!("{}, {}, {} growing runs", o.runs, o.tol, o.divergence_runs)),
         ("resumed".to_owned(), if run.resume { "yes" } else { "no" }.to_owned()),
         (
-            "FRF".to_owned(),
+            label("frf_frames"),
             format!(
                 "{}; {}; {} ill-conditioned bins",
                 frf_text(plan, rig.config.drive.len()),
@@ -360,16 +364,16 @@ fn configuration(
             ),
         ),
         (
-            "measurement noise".to_owned(),
+            label("noise"),
             setup.noise.map_or("none".to_owned(), |z| match z.reference_rms {
                 Some(r) => format!("{} of the target rms ({r:.4e}), seed {}", z.level, z.seed),
                 None => format!("{} of each measured response's rms, seed {}", z.level, z.seed),
             }),
         ),
-    ];
+    ]);
     if let Some(id) = &built.identification {
         c.push((
-            "identification".to_owned(),
+            label("ident"),
             format!(
                 "{}, {} runs{} averaged, {}, polynomial degree {}, {}{}",
                 id.excitation.describe(id.frequency_hz, rig.config.drive.len()),
@@ -399,7 +403,7 @@ fn configuration(
     }
     if setup.uses_settling_tail() {
         c.push((
-            "settling tail".to_owned(),
+            label("settling_tail"),
             "the model sees each record from rest extended by a smooth decay to rest over one period of the \
              band's low edge, at twice its length (its circulant C̃ then does not wrap the end onto the start)"
                 .to_owned(),

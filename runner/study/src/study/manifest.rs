@@ -4,11 +4,11 @@
 //! continue a different study under the old records (a sysid study resumed as conventional with
 //! another gain would otherwise go on silently, its report calling every run conventional).
 //!
-//! On resume every field must match except those in [`MAY_CHANGE`]: where the study stops (more
-//! runs, a tighter tolerance, a longer divergence guard: the records stay those of one
-//! uninterrupted study with the new rule, as the engine replays the stored runs through the same
-//! stop test) and the paths the rig, FMU and target were read from (their contents are compared
-//! by SHA-256). The FMU archive may change when its GUID does not (a vendor's fixed binary
+//! On resume every field must match except those [`may_change`]: the settings that say where the
+//! study stops (`Resume::MayChange` in the settings table: more runs, a tighter tolerance, a
+//! longer divergence guard: the records stay those of one uninterrupted study with the new rule,
+//! as the engine replays the stored runs through the same stop test) and the paths the rig, FMU
+//! and target were read from (their contents are compared by SHA-256). The FMU archive may change when its GUID does not (a vendor's fixed binary
 //! behind the same model description), with a warning. The report window is not in the
 //! manifest: it changes no record. A directory with
 //! records but no manifest (written by a runner before manifests) is refused: its settings
@@ -23,6 +23,7 @@ use serde_yaml::{Mapping, Value};
 use sha2::{Digest, Sha256};
 
 use super::method::Method;
+use super::settings::{Recorded, StudyOptions, may_change_fields};
 use super::setup::{INVERSE_ESTIMATE_CUTOFF, IdentExcitation, StudySetup};
 use crate::error::{Error, Result};
 use crate::fs_util::write_atomic;
@@ -37,10 +38,15 @@ use runner_rig::simulate::FmuSystem;
 /// The manifest's file name in the output directory.
 pub const MANIFEST_FILE: &str = "manifest.yaml";
 
-/// Fields a resume may change (see the module documentation); the manifest is rewritten with
-/// the new values.
-pub const MAY_CHANGE: [&str; 8] =
-    ["runs", "tolerance", "divergence_runs", "rig.path", "fmu.path", "target.path", "strategy.frf.path", "reused"];
+/// Fields besides the settings' that a resume may change: where the inputs were read from (their
+/// contents are compared by SHA-256) and which measurements were reused.
+const INPUT_PATHS: [&str; 5] = ["rig.path", "fmu.path", "target.path", "strategy.frf.path", "reused"];
+
+/// Whether a resume may change `field` (see the module documentation); the manifest is
+/// rewritten with the new values.
+pub fn may_change(field: &str) -> bool {
+    INPUT_PATHS.contains(&field) || may_change_fields().contains(&field)
+}
 
 /// The method's own settings, in the order they are written: the FRF the strategy is built
 /// from, the identification, the pseudo-inverse. Only settings that change the records belong
@@ -55,9 +61,17 @@ impl Settings {
         self
     }
 
-    /// The settings `build_strategy` resolves from `setup`.
-    pub fn of_setup(setup: &StudySetup) -> Settings {
+    /// The settings `build_strategy` resolves from `setup`, and the table-written options
+    /// ([`Recorded::Given`]) of `options` not at their defaults.
+    pub fn of_setup(setup: &StudySetup, options: &StudyOptions) -> Settings {
         let mut s = Settings::default();
+        let given = |s: &mut Settings| {
+            for (setting, _, value, changed) in options.values() {
+                if let (Recorded::Given(field, _), true) = (setting.recorded, changed) {
+                    s.set(field.strip_prefix("strategy.").unwrap_or(field), value);
+                }
+            }
+        };
         match &setup.frf_file {
             Some(kept) => s.set(
                 "frf",
@@ -71,6 +85,7 @@ impl Settings {
         }
         if setup.method == Method::Inverse {
             s.set("inverse_cutoff", INVERSE_ESTIMATE_CUTOFF);
+            given(&mut s);
             return s;
         }
         s.set("frf_fit", format!("{}/{}", setup.fit_orders.0, setup.fit_orders.1)).set(
@@ -80,10 +95,7 @@ impl Settings {
                 ("warn_condition", setup.pseudo_inverse.warn_condition.into()),
             ]),
         );
-        // Only when on, so manifests without it stay as they were.
-        if setup.settling_tail {
-            s.set("settling_tail", true);
-        }
+        given(&mut s);
         if setup.method.identifies() {
             s.identification(setup.ident, setup.ident_repeats, setup.selection, setup.degree);
             // Only when it differs from the record's, as `frf_frame_len`.
@@ -351,7 +363,7 @@ pub fn study_manifest(inputs: StudyInputs) -> Result<Manifest> {
 
 impl Manifest {
     /// Starts the study in `dir`: writes the manifest for a new study; on resume first checks it
-    /// against the stored one and refuses any difference outside [`MAY_CHANGE`], naming every
+    /// against the stored one and refuses any difference outside [`may_change`], naming every
     /// differing field with both values. `flag` names the resume option in messages; `force`
     /// (given, and its name) lets a new study replace another one's files.
     pub fn begin(&self, dir: &Path, resume: bool, flag: &str, force: (bool, &str)) -> Result<()> {
@@ -363,13 +375,16 @@ impl Manifest {
         }
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
         let text = serde_yaml::to_string(self).map_err(|e| Error::invalid(format!("{}: {e}", path.display())))?;
-        let header = "# The study in this directory, written by runner before its first run; a resume must match it\n\
-                      # (only runs, tolerance, divergence_runs and the paths may change).\n";
+        let header = format!(
+            "# The study in this directory, written by runner before its first run; a resume must match it\n\
+             # (only {} and the paths may change).\n",
+            may_change_fields().join(", ")
+        );
         write_atomic(&path, format!("{header}{text}").as_bytes())
     }
 
     /// A study starts afresh only in a new or empty directory, or in one holding the same study
-    /// (its manifest matches but for [`MAY_CHANGE`]), whose earlier records are then removed so
+    /// (its manifest matches but for [`may_change`]), whose earlier records are then removed so
     /// none is left behind; another study's directory, or one with files but no manifest, is
     /// refused with what is there, and nothing is written. With `force`, another study's
     /// directory is accepted and its files go (only those a study writes: [`written_by_a_study`]
@@ -433,7 +448,7 @@ impl Manifest {
         Ok(())
     }
 
-    /// The stored manifest's fields that differ from this one's, but for [`MAY_CHANGE`].
+    /// The stored manifest's fields that differ from this one's, but for [`may_change`].
     fn differences(&self, path: &Path) -> Result<Vec<Difference>> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
         let stored: Value = serde_yaml::from_str(&text).map_err(|e| Error::Config {
@@ -445,7 +460,7 @@ impl Manifest {
         let current = serde_yaml::to_value(self).map_err(|e| Error::invalid(format!("{}: {e}", path.display())))?;
         let mut differences = Vec::new();
         compare("", &stored, &current, &mut differences);
-        differences.retain(|d| !MAY_CHANGE.contains(&d.field.as_str()));
+        differences.retain(|d| !may_change(&d.field));
         Ok(differences)
     }
 

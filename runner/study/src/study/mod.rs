@@ -19,6 +19,7 @@ mod manifest;
 mod method;
 mod plan;
 mod report;
+mod settings;
 mod setup;
 mod summary;
 mod tables;
@@ -29,16 +30,16 @@ pub use duffing::DuffingLinear;
 pub use execute::{BEST_DRIVE_DRV, Silent, StudyProgress, StudyResult, StudyRun, check_resume, execute};
 pub use kept::{FRF_SPECTRA, IDENT_RESPONSE, KeptFrf, MODEL_JSON, periodic_measurement, provenance, read_kept_frf};
 pub use manifest::{
-    MANIFEST_FILE, MAY_CHANGE, Manifest, Settings, StudyInputs, debug_sha256, study_manifest, written_by_a_study,
+    MANIFEST_FILE, Manifest, Settings, StudyInputs, debug_sha256, may_change, study_manifest, written_by_a_study,
 };
 pub use method::Method;
 pub use plan::{
-    ADAPTIVE_BANDS, IdentKind, PlanInputs, RecordKind, Spelling, StudyOptions, StudyPlan, check_options, plan,
-    pooled_rms,
+    ADAPTIVE_BANDS, IdentKind, PlanInputs, RecordKind, Spelling, StudyPlan, check_options, plan, pooled_rms,
 };
 pub use report::{
     ReportChannel, StudyReport, gain_policy_text, write_frf_matrix_csv, write_frf_matrix_svg, write_study_report,
 };
+pub use settings::{Recorded, Resume, SETTINGS, Setting, SettingValue, Shown, StudyOptions};
 pub use setup::{
     BuiltStrategy, INVERSE_ESTIMATE_CUTOFF, IdentExcitation, Identification, Measurements, StudySetup, build_from,
     build_strategy, ident_drive, ill_conditioned_raw_bins, measure, measure_frf_matrix, whole_period_frequency,

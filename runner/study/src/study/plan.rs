@@ -23,14 +23,13 @@
 //!   on records of the FRF frame when that is shorter than the target (`ident_frame_len`
 //!   chooses another; not for transformed coordinates), else of the target.
 
-use std::path::PathBuf;
-
 use super::kept::{KeptFrf, check_kept_for};
 use super::method::Method;
+use super::settings::StudyOptions;
 use super::setup::{IdentExcitation, StudySetup};
 use super::target_checks::check_target;
 use crate::error::{Error, Result};
-use crate::records::{ChannelNames, Column, RecordFormat, Recording};
+use crate::records::{ChannelNames, Column, Recording};
 use runner_core::AppliedHold;
 use runner_core::circulant_block::PseudoInverse;
 use runner_core::ident::{DegreeChoice, RecordSelection};
@@ -86,101 +85,6 @@ impl Spelling {
 /// Sub-bands of the adaptive gain: log-spaced, so the paper's 0.1–5 Hz gives bands of about an
 /// octave (ratio 1.92), one of them holding the Duffing rig's resonance.
 pub const ADAPTIVE_BANDS: usize = 6;
-
-/// A study's options as given; `None` is "not given" (the plan's defaults apply).
-#[derive(Clone, Debug, PartialEq)]
-pub struct StudyOptions {
-    pub method: Method,
-    pub gain: f64,
-    pub runs: usize,
-    pub tol: f64,
-    /// Measurement noise rms as a fraction of the target rms, on every measured response.
-    pub noise: Option<f64>,
-    pub noise_seed: u64,
-    pub line_search: bool,
-    /// A gain per frequency band ([`GainPolicy::PerBand`]), a method of its own.
-    pub adaptive_gain: bool,
-    /// Each update sees the error band-limited to the drive band and the response to its
-    /// harmonics (`IterationConfig::band_limited_update`).
-    pub band_limited_update: bool,
-    /// Level continuation over this many runs (1: none).
-    pub continuation: usize,
-    /// Transient mode: the strategy's model (conventional, Broyden, sysid) acts on each record
-    /// extended by a settling tail (the hybrid always does so in transient mode).
-    pub settling_tail: bool,
-    pub divergence_runs: usize,
-    pub mode: RunMode,
-    /// The drive band; `None`: from the target's spectrum.
-    pub band: Option<Band>,
-    pub frf_rms: Option<f64>,
-    pub sysid_frf_rms: Option<f64>,
-    /// FRF frames averaged [default: 10].
-    pub frf_frames: Option<usize>,
-    /// Samples per FRF frame [default: the target's length].
-    pub frf_frame_len: Option<usize>,
-    /// Samples per identification record [default: the FRF frame when shorter than the
-    /// target, else the target's length].
-    pub ident_frame_len: Option<usize>,
-    /// Seed of the FRF excitation [default: 1000].
-    pub frf_seed: Option<u64>,
-    pub fit_num: Option<usize>,
-    pub fit_den: Option<usize>,
-    pub ident: Option<IdentKind>,
-    pub ident_amplitude: Option<f64>,
-    pub ident_frequency: Option<f64>,
-    pub ident_rms: Option<f64>,
-    pub ident_seed: Option<u64>,
-    pub ident_repeats: Option<usize>,
-    pub ident_record: Option<RecordKind>,
-    pub degree: Option<DegreeChoice>,
-    /// Fit q in the coordinates of this response channel and its rate.
-    pub sysid_rate_of: Option<String>,
-    /// An FRF measured before (`runner frf`), reused instead of measuring one.
-    pub frf_file: Option<PathBuf>,
-    /// CSV run records, or CSV and RPC III copies.
-    pub records: RecordFormat,
-}
-
-impl StudyOptions {
-    /// The CLI's defaults for everything not given.
-    pub fn new(method: Method) -> StudyOptions {
-        StudyOptions {
-            method,
-            gain: 0.5,
-            runs: 9,
-            tol: 1e-3,
-            noise: None,
-            noise_seed: 5,
-            line_search: false,
-            adaptive_gain: false,
-            band_limited_update: false,
-            settling_tail: false,
-            continuation: 1,
-            divergence_runs: 3,
-            mode: RunMode::Periodic { lead_in: 2 },
-            band: None,
-            frf_rms: None,
-            sysid_frf_rms: None,
-            frf_frames: None,
-            frf_frame_len: None,
-            ident_frame_len: None,
-            frf_seed: None,
-            fit_num: None,
-            fit_den: None,
-            ident: None,
-            ident_amplitude: None,
-            ident_frequency: None,
-            ident_rms: None,
-            ident_seed: None,
-            ident_repeats: None,
-            ident_record: None,
-            degree: None,
-            sysid_rate_of: None,
-            frf_file: None,
-            records: RecordFormat::Csv,
-        }
-    }
-}
 
 /// What the plan is made for: the rig, its hold, the target and (when known) the drive that
 /// made it.
