@@ -394,3 +394,87 @@ fn print_tables(
     }
     println!("records -> {}; report -> {}; exit code {code}", args.out.display(), report.display());
 }
+
+/// The clap flags are written out here (typed parsers, value names and help text are clap's);
+/// these tests hold them to the settings table, so neither can drift from the other.
+#[cfg(test)]
+mod tests {
+    use clap::{CommandFactory, FromArgMatches, Parser};
+
+    use super::*;
+    use runner_study::study::{SETTINGS, Setting};
+
+    #[derive(Parser)]
+    struct Wrapper {
+        #[command(flatten)]
+        args: IterateArgs,
+    }
+
+    /// Flags of `runner iterate` that are no study setting: its inputs and outputs, the
+    /// required method (given to `StudyOptions::new`), how it runs and prints.
+    const CLI_ONLY: [&str; 9] = ["rig", "target", "method", "resume", "force", "window", "out", "json", "help"];
+
+    /// A value other than the default, for each setting that takes one.
+    fn example(key: &str) -> Option<&'static str> {
+        Some(match key {
+            "mode" => "transient",
+            "records" => "rpc3",
+            "band" => "0.2:4",
+            "ident" => "random",
+            "ident_record" => "full",
+            "degree" => "auto",
+            "sysid_rate_of" => "y",
+            "frf" => "kept.frf.json",
+            "line_search" | "adaptive_gain" | "band_limited_update" | "settling_tail" => return None,
+            _ => "7",
+        })
+    }
+
+    #[test]
+    fn every_setting_has_its_flag_and_default_and_every_flag_is_a_setting() {
+        let mut command = Wrapper::command();
+        command.build();
+        for s in SETTINGS {
+            let long = &s.flag[2..];
+            let arg = command.get_arguments().find(|a| a.get_long() == Some(long));
+            let arg = arg.unwrap_or_else(|| panic!("no {} in runner iterate for setting '{}'", s.flag, s.key));
+            let defaults: Vec<String> =
+                arg.get_default_values().iter().map(|v| v.to_string_lossy().into_owned()).collect();
+            let help = arg.get_help().map(|h| h.to_string()).unwrap_or_default();
+            if s.default.is_empty() {
+                // An option given or not (`None`) has no default for clap.
+                let text = Some(s.default_text()).filter(|t| t != "none");
+                assert_eq!(defaults, Vec::from_iter(text), "{}: clap's default is not the table's", s.flag);
+            } else {
+                assert!(defaults.is_empty(), "{}: the plan's rule is its default, clap has {defaults:?}", s.flag);
+                let said = format!("[default: {}", s.default);
+                assert!(help.contains(&said), "{}: its help does not say {said:?}: {help}", s.flag);
+            }
+        }
+        for arg in command.get_arguments() {
+            let long = arg.get_long().unwrap_or_default();
+            let setting = SETTINGS.iter().any(|s| &s.flag[2..] == long);
+            assert!(setting || CLI_ONLY.contains(&long), "--{long} is neither a study setting nor in CLI_ONLY");
+        }
+    }
+
+    #[test]
+    fn every_flag_reaches_its_setting() {
+        let parse = |extra: &[&str]| {
+            let base = ["iterate", "--rig", "r.yaml", "--target", "t.csv", "--method", "sysid", "--out", "o"];
+            let matches = Wrapper::command().try_get_matches_from(base.iter().chain(extra)).unwrap();
+            Wrapper::from_arg_matches(&matches).unwrap().args.options()
+        };
+        let defaults = parse(&[]);
+        assert_eq!(defaults, StudyOptions::new(Method::Sysid), "the CLI's defaults are the table's");
+        for s in SETTINGS {
+            let given = parse(&[Some(s.flag), example(s.key)].into_iter().flatten().collect::<Vec<_>>());
+            let changed: Vec<&str> = SETTINGS
+                .iter()
+                .filter(|t| given.text(t.key) != defaults.text(t.key))
+                .map(|t: &Setting| t.key)
+                .collect();
+            assert_eq!(changed, [s.key], "{} sets other settings than its own", s.flag);
+        }
+    }
+}
