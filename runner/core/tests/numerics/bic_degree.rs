@@ -38,10 +38,12 @@ fn bic_chooses_degree_three_on_cubic_data() {
     let scores: Vec<String> = nl.scores.iter().map(|s| format!("{}: {:.1}", s.degree, s.bic)).collect();
     assert_eq!(nl.scores.len(), 7);
     assert_eq!(nl.polynomial.degree(), 3, "BIC per degree {}", scores.join(", "));
-    // The chosen fit is the cubic, within 5 standard errors of least squares (σ/√n·(E y⁶)^-½ ≈ 1e-4
-    // for a3; 5e-3 is generous).
+    // The chosen fit is the cubic, near least squares: with y ~ N(0, 1) the odd-power block of
+    // the Gram matrix is [[1, 3], [3, 15]], so the standard errors are σ/√n·√(1/6) ≈ 4.5e-4 for
+    // a3 and σ/√n·√2.5 ≈ 1.7e-3 for a1. Measured 1.6e-4 and 1.9e-3 off; bounds 2.5e-3 (5.5
+    // standard errors) and 5e-3 (2.9: a1 is the noisier, and this seed puts it at 1.1).
     let a = &nl.polynomial.coefficients;
-    assert!((a[3] - 0.4).abs() < 5e-3 && (a[1] + 0.02).abs() < 5e-3, "a = {a:?}");
+    assert!((a[3] - 0.4).abs() < 2.5e-3 && (a[1] + 0.02).abs() < 5e-3, "a = {a:?}");
     // Its residual is the noise: rms within 5% of σ (n = 2048 gives a relative spread of 1/√(2n) ≈ 1.6%).
     assert!((nl.residual_rms / SIGMA - 1.0).abs() < 0.05, "residual rms {}", nl.residual_rms);
 }

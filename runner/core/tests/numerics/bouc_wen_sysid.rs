@@ -47,7 +47,10 @@ fn sysid_on_the_hysteretic_rig_is_measured() {
     cfg.tolerance = 0.0;
     cfg.divergence_runs = 9;
     let mut finals = Vec::new();
-    for level in [0.1, 0.3, 1.0] {
+    // Conventional run 9 per level, measured 3.4e-4 / 2.3e-3 / 9.2e-3: each bound ≈ 3× its
+    // level's value (under two runs of slack at the measured contraction 0.5–0.6 per run).
+    // One bound for all would be loose at 0.1 or fragile at 1.0.
+    for (level, conv_bound) in [(0.1, 1e-3), (0.3, 7e-3), (1.0, 0.03)] {
         let mut sys = rig();
         let t = sys.run(&[noise(level, 1)], PERIODIC).unwrap().swap_remove(0);
         let low = smoothed(&mut sys, 0.1 * level);
@@ -76,7 +79,7 @@ fn sysid_on_the_hysteretic_rig_is_measured() {
         // slower than conventional with the full-level FRF: the hysteretic damping is in the
         // full-level equivalent linearisation and missing from C̃ + q(y).
         assert!(out.runs.windows(2).all(|w| w[1].error < w[0].error), "level {level}: sysid must contract");
-        assert!(conv9 < 0.01, "level {level}: conventional run 9 {conv9}");
+        assert!(conv9 < conv_bound, "level {level}: conventional run 9 {conv9} (bound {conv_bound})");
         // The mean contraction per run, (run 9 / run 1)^(1/8): 1 − λ = 0.5 for an exact model.
         let contraction = (sysid9 / out.runs[0].error).powf(1.0 / 8.0);
         finals.push((level, sysid9, conv9, contraction));

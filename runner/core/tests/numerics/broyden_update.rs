@@ -51,21 +51,24 @@ fn check_good_update(mut h0: Broyden, label: &str) {
     h1.observe(&x1, &y1).unwrap();
     assert_eq!(h1.rank(), 1, "{label}: one secant pair stored");
 
-    // Secant condition, both updates: H₊Δy = Δx (rounding: a few FFTs on O(1) data).
+    // Secant condition, both updates: H₊Δy = Δx (rounding: a few FFTs on O(1) data, measured
+    // 5e-16 to 1e-15 relative; 1e-13 allows 100×).
     let secant = diff(&h1.apply_inverse_jacobian(&dy), &dx);
-    assert!(norm(&secant) < 1e-10 * norm(&dx), "{label}: |H₊Δy − Δx| = {:e}", norm(&secant));
+    assert!(norm(&secant) < 1e-13 * norm(&dx), "{label}: |H₊Δy − Δx| = {:e}", norm(&secant));
 
     // z with Δxᵀ H z = 0, from two unrelated records z1, z2: z = (ΔxᵀHz2) z1 − (ΔxᵀHz1) z2.
     let (z1, z2) = (record(n_out, 0.71, 0.3), record(n_out, 0.13, 2.9));
     let (a, b) = (dot(&dx, &h0.apply_inverse_jacobian(&z1)), dot(&dx, &h0.apply_inverse_jacobian(&z2)));
     let z = combine(b, &z1, -a, &z2);
-    assert!(dot(&dx, &h0.apply_inverse_jacobian(&z)).abs() < 1e-9 * norm(&dx) * norm(&z));
+    // (measured 2e-17 relative)
+    assert!(dot(&dx, &h0.apply_inverse_jacobian(&z)).abs() < 1e-15 * norm(&dx) * norm(&z));
     let before = h0.apply_inverse_jacobian(&z);
     let moved = diff(&h1.apply_inverse_jacobian(&z), &before);
     // The good update leaves H z unchanged to rounding; the bad one moves it by
-    // (Δx − HΔy)(Δyᵀz)/(ΔyᵀΔy), of the order of |H z| for these records.
+    // (Δx − HΔy)(Δyᵀz)/(ΔyᵀΔy), of the order of |H z| for these records. Measured 6e-16 to
+    // 4e-15 relative; 1e-13 allows 25×.
     assert!(
-        norm(&moved) < 1e-10 * norm(&before),
+        norm(&moved) < 1e-13 * norm(&before),
         "{label}: H₊z − Hz = {:e} for Δxᵀ H z = 0 (|Hz| = {:e}): not the good Broyden update",
         norm(&moved),
         norm(&before)

@@ -43,12 +43,14 @@ fn the_gain_per_band_rises_to_the_newton_step_where_the_model_holds() {
     let banded = iterate(&mut sys, &yd, &mut scaled_conventional(1.25), &config(adaptive)).unwrap();
     let (rf, rb) = (ratios(&fixed), ratios(&banded));
     println!("fixed {rf:.4?}\nper band {rb:.4?}");
+    // The ratios are exact up to the rig's integration error against the analytic model:
+    // measured 3e-8 (at 0.6) and 6e-8 (at 0.2) off; 1e-6 allows 16×.
     for r in &rf {
-        assert!((r - 0.6).abs() < 1e-4, "fixed gain: {rf:?}");
+        assert!((r - 0.6).abs() < 1e-6, "fixed gain: {rf:?}");
     }
-    assert!((rb[0] - 0.6).abs() < 1e-4, "run 2 is still at λ = 0.5: {rb:?}");
+    assert!((rb[0] - 0.6).abs() < 1e-6, "run 2 is still at λ = 0.5: {rb:?}");
     for r in &rb[1..5] {
-        assert!((r - 0.2).abs() < 1e-4, "from run 3 at λ = 1: {rb:?}");
+        assert!((r - 0.2).abs() < 1e-6, "from run 3 at λ = 1: {rb:?}");
     }
     assert!(banded.runs[1].band_gains.iter().all(|&g| g == 1.0), "{:?}", banded.runs[1].band_gains);
     assert!(banded.runs[0].band_gains.iter().all(|&g| g == 0.5) && banded.runs[0].band_gains.len() == 6);
@@ -65,7 +67,8 @@ fn a_band_whose_error_grows_halves_its_gain_instead_of_rejecting_the_run() {
     let out = iterate(&mut sys, &yd, &mut scaled_conventional(0.4), &config(adaptive)).unwrap();
     let r = ratios(&out);
     println!("ratios {r:.4?}, gains {:?}", out.runs.iter().map(|r| r.band_gains.clone()).collect::<Vec<_>>());
-    assert!((r[0] - 0.25).abs() < 1e-4 && (r[1] - 1.5).abs() < 1e-4 && (r[2] - 0.25).abs() < 1e-4, "{r:?}");
+    // Measured 9.5e-8 (at 0.25) and 1.9e-7 (at 1.5) off: the rig's integration error; 1e-6 allows 5×.
+    assert!((r[0] - 0.25).abs() < 1e-6 && (r[1] - 1.5).abs() < 1e-6 && (r[2] - 0.25).abs() < 1e-6, "{r:?}");
     assert_eq!(out.runs.len(), 9, "never three rises in a row: {:?}", out.stop);
     assert!(out.error_percent()[9] < out.error_percent()[1], "{:?}", out.error_percent());
 }
@@ -83,8 +86,9 @@ fn continuation_raises_the_aim_to_the_full_target_by_run_n() {
     let e = out.error_percent();
     println!("{}", table("continuation 3", &e));
     let expected = [100.0, 200.0 / 3.0, 50.0, 25.0, 12.5, 6.25];
+    // Measured at most 3.2e-6 percentage points off (the rig's integration error); 2e-5 allows 6×.
     for (run, (a, b)) in e.iter().zip(expected).enumerate() {
-        assert!((a - b).abs() < 1e-4, "run {run}: {a} vs {b}");
+        assert!((a - b).abs() < 2e-5, "run {run}: {a} vs {b}");
     }
     cfg.continuation = 0;
     let err = iterate(&mut sys, &yd, &mut scaled_conventional(1.0), &cfg).unwrap_err().to_string();

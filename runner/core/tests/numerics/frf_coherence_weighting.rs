@@ -67,6 +67,7 @@ fn coherence_weighting_discounts_spoiled_bins() {
     assert!(k_w < bound * k_u && c_w < bound * c_u, "weighted k {k_w:e}, c {c_w:e} vs uniform k {k_u:e}, c {c_u:e}");
     // The case matters: unweighted, the spoiled bins move c by more than 0.5% ...
     assert!(c_u > 5e-3, "uniform c error {c_u:e}: the spoiled bins do not matter");
-    // ... while weighted, k and c stay well under DESIGN.md note 5's 1%: within 0.1%.
-    assert!(k_w < 1e-3 && c_w < 1e-3, "weighted k {k_w:e}, c {c_w:e}");
+    // ... while weighted, k and c stay well under DESIGN.md note 5's 1%: measured k 1.7e-5,
+    // c 1.4e-4; bounds 6× and 7× those.
+    assert!(k_w < 1e-4 && c_w < 1e-3, "weighted k {k_w:e}, c {c_w:e}");
 }

@@ -18,13 +18,17 @@ fn periodic_h1_matches_sampled_analytic_frf_and_fit_recovers_m_c_k() {
     // Without the hold factor the mismatch is the 2% droop at 5 Hz: the comparison is sharp.
     let h1_error_bare = worst_relative_error(&frf, excited, &frf.h1(), h_lin);
     println!("linear periodic: worst |H1 − H_lin·sinc²|/|H| = {h1_error:.2e} (vs bare H_lin {h1_error_bare:.4})");
-    assert!(h1_error < 0.01);
+    // Noise-free: what is left is the integration error, measured 8.2e-5 for H1, H2 and Hv
+    // alike; 4e-4 allows 5× and stays 50× below the hold factor's 2% that it must not miss.
+    assert!(h1_error < 4e-4, "H1 {h1_error:e}");
     assert!(h1_error_bare > 0.015);
     for est in [Estimator::H2, Estimator::Hv] {
-        assert!(worst_relative_error(&frf, excited, &frf.estimate(est), h_sampled) < 0.01, "{est:?}");
+        let e = worst_relative_error(&frf, excited, &frf.estimate(est), h_sampled);
+        assert!(e < 4e-4, "{est:?} {e:e}");
     }
+    // Without noise the coherence is 1 to rounding (measured 1 − 7.8e-16).
     let (coh_mean, coh_min) = coherence_stats(&frf, excited);
-    assert!(coh_min > 0.9999, "noise-free linear coherence {coh_mean} / {coh_min}");
+    assert!(coh_min > 1.0 - 1e-12, "noise-free linear coherence {coh_mean} / 1 − {:e}", 1.0 - coh_min);
 
     // Smoothed 1/2 fit: m is supplied (a displacement FRF fixes only k/m and c/m).
     let model = fit_rational(&frf, &FitConfig::default()).unwrap();
@@ -46,9 +50,12 @@ fn periodic_h1_matches_sampled_analytic_frf_and_fit_recovers_m_c_k() {
         model.residual(),
         model.iterations()
     );
-    assert!(ek.abs() < 0.005 && ec.abs() < 0.005);
+    // Measured: k −6.3e-5, c −4.3e-5, f_n −3.1e-5 Hz, ζ −1.1e-6 (relative to the rig's values;
+    // the fit absorbs the hold factor). Bounds 5–10× those.
+    assert!(ek.abs() < 3e-4 && ec.abs() < 3e-4, "k {ek:e}, c {ec:e}");
     assert!((p.drive_stiffness / K - 1.0).abs() < 0.005, "static gain 1: force = k·x");
-    assert!((so.natural_frequency_hz - 1.0).abs() < 0.0025 && (so.damping_ratio - 0.1).abs() < 0.0005);
+    let (ef, ez) = (so.natural_frequency_hz - 1.0, so.damping_ratio - 0.1);
+    assert!(ef.abs() < 2e-4 && ez.abs() < 1e-5, "f_n {ef:e} Hz, zeta {ez:e}");
     assert!(model.residual() < 0.005 && model.converged());
 }
 
@@ -95,7 +102,9 @@ fn continuous_welch_mode_is_close_but_leakage_biased_at_resonance() {
     let model = fit_rational(&frf, &FitConfig::default()).unwrap();
     let p = model.mass_spring_damper(M).unwrap();
     println!("continuous fit: k {:+.3}%, c {:+.3}%", 100.0 * (p.k / K - 1.0), 100.0 * (p.c / C - 1.0));
-    assert!((p.k / K - 1.0).abs() < 0.01 && (p.c / C - 1.0).abs() < 0.03);
+    // Leakage biases the damping near resonance (measured c +0.18%), the stiffness, set by
+    // the bins below resonance, hardly at all (measured k +2.6e-5; 2e-4 allows 8×).
+    assert!((p.k / K - 1.0).abs() < 2e-4 && (p.c / C - 1.0).abs() < 0.03);
 }
 
 #[test]
@@ -115,6 +124,7 @@ fn pink_excitation_measures_the_same_frf() {
     let error = worst_relative_error(&frf, excitation.band, &frf.h1(), h_sampled);
     println!("pink 0.2–8 Hz: worst H1 error {error:.2e}");
     assert!(error < 0.01);
-    // The 1/f drive puts 32× less power per bin at 8 Hz (bin 256) than at 0.25 Hz (bin 8).
-    assert!((frf.sxx[8] / frf.sxx[256] - 32.0).abs() < 1e-6);
+    // The 1/f drive puts 32× less power per bin at 8 Hz (bin 256) than at 0.25 Hz (bin 8):
+    // exactly, up to rounding (measured 7e-15 off).
+    assert!((frf.sxx[8] / frf.sxx[256] - 32.0).abs() < 1e-12);
 }

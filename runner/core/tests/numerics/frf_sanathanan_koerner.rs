@@ -77,10 +77,10 @@ fn the_fit_is_the_sanathanan_koerner_fixed_point() {
         );
         assert!(sk.residual() > 1e-3, "{label}: the model must miss the data for the test to mean anything");
         // Converged to a relative coefficient change of 1e-12 (FitConfig::default): D_prev and D
-        // then differ by about that, and so does the orthogonality; 1e-8 leaves four decades
-        // for rounding in sums over a few hundred bins.
+        // then differ by about that, and so does the orthogonality (measured 1.3e-13 and 3e-14);
+        // 1e-10 leaves two decades for rounding in sums over a few hundred bins.
         assert!(sk.converged(), "{label}: SK did not converge in {} passes", sk.iterations());
-        assert!(cos_sk < 1e-8, "{label}: the SK fit's misfit is not orthogonal to its basis: cosine {cos_sk:e}");
+        assert!(cos_sk < 1e-10, "{label}: the SK fit's misfit is not orthogonal to its basis: cosine {cos_sk:e}");
         // Plain Levy's answer is a different point: the check tells the two apart.
         assert!(cos_levy > 1e-3, "{label}: plain Levy's misfit passes the SK check too: cosine {cos_levy:e}");
     }

@@ -126,9 +126,9 @@ fn stiffness_and_level_are_one_knob() {
     let a = run(&study(0.3, 0.8), false, 0.5, 15, None).error_percent();
     let b = run(&study(0.4, 0.8 * (0.75f64).sqrt()), false, 0.5, 15, None).error_percent();
     let worst = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
-    // Rounding: ~1e-13 relative per operation, amplified at most a few times by a converging
-    // iteration; 1e-6 percentage points is far above that and far below any real difference.
-    assert!(worst < 1e-6, "largest difference {worst:e} percentage points:\n{a:?}\n{b:?}");
+    // Rounding: measured 2.1e-13 percentage points (of errors up to 100); 1e-11 allows 50× for
+    // rounding that a converging iteration amplifies, and is far below any real difference.
+    assert!(worst < 1e-11, "largest difference {worst:e} percentage points:\n{a:?}\n{b:?}");
 }
 
 #[test]

@@ -28,15 +28,16 @@ fn mismatched_bins() -> Vec<Complex64> {
 }
 
 #[test]
-fn exact_frf_gets_run_1_within_one_percent_for_every_strategy() {
+fn exact_frf_gets_run_1_to_the_discretisation_error_for_every_strategy() {
     let mut sys = rig(0.0);
     let t = target(&mut sys, PERIODIC, 1);
     let h = analytic_bins(N);
     let x = band_noise(1.0, 99);
     let y = averaged_response(&mut sys, &x, PERIODIC, 5, None).unwrap();
     let q = identify_nonlinearity(&x, &y, &h, &IdentOptions::new(FS)).unwrap().polynomial;
-    // On a linear rig the identified nonlinearity vanishes.
-    assert!(q.coefficients.iter().all(|a| a.abs() < 1e-4), "{:?}", q.coefficients);
+    // On a linear rig the identified nonlinearity vanishes: measured |a_k| ≤ 9.0e-7 (the
+    // discretised rig against the analytic FRF); 5e-6 allows 5×.
+    assert!(q.coefficients.iter().all(|a| a.abs() < 5e-6), "{:?}", q.coefficients);
     let mut strategies: Vec<Box<dyn Strategy>> = vec![
         Box::new(Conventional::single_channel(&h, N).unwrap()),
         Box::new(Broyden::single_channel(&h, N).unwrap()),
@@ -45,7 +46,11 @@ fn exact_frf_gets_run_1_within_one_percent_for_every_strategy() {
     for s in strategies.iter_mut() {
         let out = iterate(&mut sys, std::slice::from_ref(&t), s.as_mut(), &config()).unwrap();
         println!("{}", table(&format!("linear exact FRF {}", out.strategy), &out.error_percent()));
-        assert!(out.runs[0].error < 0.01, "{} run 1 error {}", out.strategy, out.runs[0].error);
+        println!("  run 1 error {:.2e}", out.runs[0].error);
+        // The analytic FRF misses the discretised rig only by its integration error: measured
+        // run 1 error 1.2e-6 (conventional, Broyden) and 2.9e-6 (sysid, whose q is not quite 0);
+        // 1e-5 is 3.4× the worst. A Jacobian off by even 0.1% would leave ~1e-3.
+        assert!(out.runs[0].error < 1e-5, "{} run 1 error {:e}", out.strategy, out.runs[0].error);
         assert_eq!(out.stop, StopReason::Converged);
     }
 }

@@ -55,15 +55,17 @@ fn overlap_add_matches_the_whole_record() {
     let e: Channels = t.iter().zip(&y0).map(|(a, b)| a.iter().zip(b).map(|(p, q)| p - q).collect()).collect();
     whole.observe(&x0_whole, &y0).unwrap();
     let p_whole = whole.direction(&e).unwrap();
-    for frame_len in [1024, 2048, 4096] {
+    // Measured: x⁽⁰⁾ 3.4e-5 / 7.1e-6 / 1.4e-6, step 9.6e-5 / 5.4e-5 / 2.5e-5 for frames 1024 /
+    // 2048 / 4096. The x⁽⁰⁾ bound per frame length, about 3×, so that a longer frame must
+    // really shrink the framing error; the step's 2e-4 is within 8× of all three.
+    for (frame_len, dx_bound) in [(1024, 1e-4), (2048, 2.5e-5), (4096, 5e-6)] {
         let mut framed = make(LongRecordMethod::Framed { frame_len });
         let x0 = framed.initial_drive(&t).unwrap();
         framed.observe(&x0_whole, &y0).unwrap();
         let p = framed.direction(&e).unwrap();
         let (dx, dp) = (rel_diff(&x0, &x0_whole), rel_diff(&p, &p_whole));
         println!("frame {frame_len}: x⁽⁰⁾ differs by {dx:.2e}, the step by {dp:.2e} (relative rms)");
-        // Measured: x⁽⁰⁾ 3.4e-5 / 7.1e-6 / 1.4e-6, step 9.6e-5 / 5.4e-5 / 2.5e-5 for frames 1024 / 2048 / 4096.
-        assert!(dx < 1e-4 && dp < 2e-4, "frame {frame_len}: {dx:e} {dp:e}");
+        assert!(dx < dx_bound && dp < 2e-4, "frame {frame_len}: {dx:e} {dp:e}");
     }
 
     // Whole iterations: the error tables agree.
@@ -75,9 +77,11 @@ fn overlap_add_matches_the_whole_record() {
     // Both converge on the same drive: the iteration corrects the framing error of x⁽⁰⁾.
     let dd = rel_diff(&framed_out.best_drive, &whole_out.best_drive);
     println!("best drives differ by {dd:.2e}");
-    assert!(dd < 1e-6, "{dd:e}");
-    assert!(whole_out.runs[8].error < 0.01);
+    // Measured: the drives 1.4e-8 apart, run 9 at 1.9e-4, the errors per run within 2.3e-6 of
+    // each other (relative). Bounds about 5× each.
+    assert!(dd < 1e-7, "{dd:e}");
+    assert!(whole_out.runs[8].error < 1e-3, "run 9 {:e}", whole_out.runs[8].error);
     for (a, b) in whole_out.runs.iter().zip(&framed_out.runs) {
-        assert!((a.error - b.error).abs() < 1e-3 * a.error, "run {}: {} vs {}", a.run, a.error, b.error);
+        assert!((a.error - b.error).abs() < 1e-5 * a.error, "run {}: {} vs {}", a.run, a.error, b.error);
     }
 }

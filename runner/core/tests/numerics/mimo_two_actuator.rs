@@ -31,8 +31,10 @@ fn frf_matrix_of_the_linear_rig_matches_the_analytic_matrix() {
     println!(
         "worst relative matrix error {worst:.2e}, lowest multiple coherence {worst_coh:.9}, condition {cond_min:.2}..{cond_max:.2}"
     );
-    assert!(worst < 1e-4, "H1 vs analytic: {worst:e}");
-    assert!(worst_coh > 1.0 - 1e-9);
+    // Noise-free periodic records: H1 is exact up to the integration error, measured 1.4e-7;
+    // 1e-6 allows 7×. Coherence is 1 to rounding (measured 1 − 8.9e-16).
+    assert!(worst < 1e-6, "H1 vs analytic: {worst:e}");
+    assert!(worst_coh > 1.0 - 1e-12, "multiple coherence 1 − {:e}", 1.0 - worst_coh);
     assert!(cond_min > 1.05 && cond_max < 100.0, "condition {cond_min}..{cond_max}");
     assert!(frf.h1_at(0).is_none(), "DC is not excited");
     // The rational 3/4 fit of every entry extrapolates to DC within 1%; above the band it drifts
@@ -60,15 +62,19 @@ fn three_strategies_on_the_nonlinear_rig() {
     let full = smoothed(&mut sys, s, s.level, 3, 4);
     let low = smoothed(&mut sys, s, 0.1 * s.level, 3, 4);
     let cfg = nine_runs(s);
+    // Run 9 measured 3.6e-4 (conventional, Broyden), 2.9e-4 / 2.8e-4 (sysid diagonal / full).
+    // At λ = 0.5 the error halves per run, so 1e-3 (≈3× the worst) is about one and a half runs
+    // of slack: a strategy that lags by two runs fails.
+    const RUN_9: f64 = 1e-3;
 
     let mut conv = Conventional::new(&full, s.n, PseudoInverse::default()).unwrap();
     let conv_out = iterate(&mut sys, &t, &mut conv, &cfg).unwrap();
     println!("{}", table("conventional", &conv_out.error_percent()));
-    assert!(conv_out.runs[8].error < 0.01, "conventional run 9: {}", conv_out.runs[8].error);
+    assert!(conv_out.runs[8].error < RUN_9, "conventional run 9: {}", conv_out.runs[8].error);
     let mut broyden = Broyden::new(&full, s.n, PseudoInverse::default()).unwrap();
     let broyden_out = iterate(&mut sys, &t, &mut broyden, &cfg).unwrap();
     println!("{}", table("broyden     ", &broyden_out.error_percent()));
-    assert!(broyden_out.runs[8].error < 0.01, "broyden run 9: {}", broyden_out.runs[8].error);
+    assert!(broyden_out.runs[8].error < RUN_9, "broyden run 9: {}", broyden_out.runs[8].error);
     for coupling in [Coupling::Diagonal, Coupling::Full] {
         let mut sysid_s = sysid(&mut sys, s, &low, coupling);
         let out = iterate(&mut sys, &t, &mut sysid_s, &cfg).unwrap();
@@ -76,7 +82,7 @@ fn three_strategies_on_the_nonlinear_rig() {
         println!("{}", table("  y_front", &out.channel_error_percent(0)));
         println!("{}", table("  y_rear ", &out.channel_error_percent(1)));
         assert_eq!(out.stop, StopReason::MaxRuns);
-        assert!(out.runs[8].error < 0.01, "{coupling:?}: run 9 error {}", out.runs[8].error);
+        assert!(out.runs[8].error < RUN_9, "{coupling:?}: run 9 error {}", out.runs[8].error);
         assert!(out.runs.windows(2).all(|w| w[1].error < w[0].error), "{coupling:?}: not monotone");
     }
 }
