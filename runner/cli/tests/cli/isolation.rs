@@ -46,10 +46,63 @@ impl Scratch {
         cmd
     }
 
+    /// `run_within` a deadline no working command here comes near.
     fn run(&self, args: &[&dyn AsRef<std::ffi::OsStr>]) -> (Output, Duration) {
+        self.run_within(args, Duration::from_secs(300))
+    }
+
+    /// Runs the runner to completion like `Command::output`, but fails the test after
+    /// `deadline` instead of waiting for ever: a watchdog that never fires must not hang the
+    /// suite. On the deadline the runner and its hosts are killed (by pid) before the panic.
+    fn run_within(&self, args: &[&dyn AsRef<std::ffi::OsStr>], deadline: Duration) -> (Output, Duration) {
         let start = Instant::now();
-        let out = self.command(args).output().unwrap();
-        (out, start.elapsed())
+        let mut child =
+            self.command(args).stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+        // The pipes are read on threads, so neither fills up, and waited for with the same
+        // deadline: a host left running would hold stderr open.
+        let (tx, rx) = std::sync::mpsc::channel();
+        let pipes: [(usize, Box<dyn std::io::Read + Send>); 2] =
+            [(0, Box::new(child.stdout.take().unwrap())), (1, Box::new(child.stderr.take().unwrap()))];
+        for (i, mut pipe) in pipes {
+            let tx = tx.clone();
+            std::thread::spawn(move || {
+                let mut bytes = Vec::new();
+                let _ = pipe.read_to_end(&mut bytes);
+                let _ = tx.send((i, bytes));
+            });
+        }
+        let overdue = |child: &mut std::process::Child| -> ! {
+            let hosts = self.live_hosts();
+            let _ = child.kill();
+            let _ = child.wait();
+            for pid in &hosts {
+                let _ = Command::new("kill").arg("-KILL").arg(pid.to_string()).status();
+            }
+            let args: Vec<_> = args.iter().map(|a| a.as_ref().to_string_lossy().into_owned()).collect();
+            panic!(
+                "`runner {}` still running after {deadline:?}, far beyond the rig's watchdog: killed it and its \
+                 hosts {hosts:?}. Did the watchdog not fire?",
+                args.join(" ")
+            );
+        };
+        let status = loop {
+            if let Some(status) = child.try_wait().unwrap() {
+                break status;
+            }
+            if start.elapsed() > deadline {
+                overdue(&mut child);
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        };
+        let mut streams = [Vec::new(), Vec::new()];
+        for _ in 0..2 {
+            match rx.recv_timeout(deadline.saturating_sub(start.elapsed())) {
+                Ok((i, bytes)) => streams[i] = bytes,
+                Err(_) => overdue(&mut child),
+            }
+        }
+        let [stdout, stderr] = streams;
+        (Output { status, stdout, stderr }, start.elapsed())
     }
 
     /// What the runner left in its TMPDIR.
@@ -102,9 +155,11 @@ impl Scratch {
         path
     }
 
+    /// Simulates the 64-sample drive: a fraction of a second when the FMU works or crashes,
+    /// the watchdog time when it hangs, so it runs within `DEADLINE`.
     fn simulate(&self, rig: &Path) -> (Output, Duration) {
         let (drive, out) = (self.drive(), self.path().join("response.csv"));
-        self.run(&[&"simulate", &"--rig", &rig, &"--drive", &drive, &"--out", &out])
+        self.run_within(&[&"simulate", &"--rig", &rig, &"--drive", &drive, &"--out", &out], DEADLINE)
     }
 }
 
@@ -128,6 +183,10 @@ fn assert_failure(s: &Scratch, (out, elapsed): (Output, Duration), code: i32, li
 /// Every failure is reported within the watchdog time (1 s here) plus 1 s; crashes at once.
 const LIMIT: Duration = Duration::from_secs(2);
 const WATCHDOG: &str = "watchdog: 1\n";
+/// How long a `simulate` here may take before the test kills it and fails (`Scratch::run_within`):
+/// 10× the watchdog and 5× `LIMIT`, so a slow but working runner fails on `LIMIT`'s clearer
+/// message, while one whose watchdog never fires fails here instead of hanging the suite.
+const DEADLINE: Duration = Duration::from_secs(10);
 
 #[test]
 fn segfault_in_do_step_is_a_crash_error_naming_call_time_and_signal() {
