@@ -48,7 +48,7 @@ fn drive(n: usize) -> Vec<f64> {
 }
 
 fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
 fn load_average() -> String {

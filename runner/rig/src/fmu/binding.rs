@@ -167,6 +167,7 @@ impl Functions {
 // SAFETY of every call below: the caller passes a component of this library that is not freed
 // (the contract of `CoSimulation`), and slices of the lengths passed with them.
 impl CoSimulation for Functions {
+    #[inline]
     unsafe fn instantiate(&self, args: &Instantiation) -> ffi::Component {
         // SAFETY: all strings are NUL-terminated; the callbacks outlive the instance.
         unsafe {
@@ -182,6 +183,7 @@ impl CoSimulation for Functions {
         }
     }
 
+    #[inline]
     unsafe fn setup_experiment(
         &self,
         component: ffi::Component,
@@ -193,46 +195,55 @@ impl CoSimulation for Functions {
         Some(unsafe { (self.setup_experiment)(component, on, tol, start, ffi::FMI2_FALSE, 0.0) })
     }
 
+    #[inline]
     unsafe fn enter_initialization_mode(&self, component: ffi::Component, _: Option<f64>, _: f64) -> ffi::Status {
         // SAFETY: see the impl.
         unsafe { (self.enter_initialization_mode)(component) }
     }
 
+    #[inline]
     unsafe fn exit_initialization_mode(&self, component: ffi::Component) -> ffi::Status {
         // SAFETY: see the impl.
         unsafe { (self.exit_initialization_mode)(component) }
     }
 
+    #[inline]
     unsafe fn reset(&self, component: ffi::Component) -> ffi::Status {
         // SAFETY: see the impl.
         unsafe { (self.reset)(component) }
     }
 
+    #[inline]
     unsafe fn terminate(&self, component: ffi::Component) -> ffi::Status {
         // SAFETY: see the impl.
         unsafe { (self.terminate)(component) }
     }
 
+    #[inline]
     unsafe fn free_instance(&self, component: ffi::Component) {
         // SAFETY: see the impl; the instance frees it exactly once.
         unsafe { (self.free_instance)(component) }
     }
 
+    #[inline]
     unsafe fn set_real(&self, component: ffi::Component, vrs: &[u32], values: &[f64]) -> ffi::Status {
         // SAFETY: see the impl.
         unsafe { (self.set_real)(component, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
     }
 
+    #[inline]
     unsafe fn get_real(&self, component: ffi::Component, vrs: &[u32], values: &mut [f64]) -> ffi::Status {
         // SAFETY: see the impl.
         unsafe { (self.get_real)(component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) }
     }
 
+    #[inline]
     unsafe fn set_integer(&self, component: ffi::Component, vrs: &[u32], values: &[i32]) -> ffi::Status {
         // SAFETY: see the impl.
         unsafe { (self.set_integer)(component, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
     }
 
+    #[inline]
     unsafe fn set_boolean(&self, component: ffi::Component, vrs: &[u32], values: &[bool]) -> ffi::Status {
         let values: Vec<ffi::Boolean> = values.iter().map(|&b| fmi2_boolean(b)).collect();
         // SAFETY: see the impl.
@@ -240,6 +251,7 @@ impl CoSimulation for Functions {
     }
 
     /// fmi2SetRealInputDerivatives on the inputs themselves.
+    #[inline]
     unsafe fn set_input_slopes(&self, component: ffi::Component, slopes: &Slopes) -> ffi::Status {
         // SAFETY: see the impl.
         unsafe {
@@ -253,6 +265,7 @@ impl CoSimulation for Functions {
         }
     }
 
+    #[inline]
     unsafe fn do_step(&self, component: ffi::Component, t: f64, h: f64) -> (ffi::Status, Option<String>) {
         // SAFETY: see the impl.
         (unsafe { (self.do_step)(component, t, h, ffi::FMI2_TRUE) }, None)

@@ -54,6 +54,7 @@ fn fmi3_boolean(b: bool) -> Fmi3Boolean {
 impl CoSimulation for Functions3 {
     /// No event mode, no early return, no intermediate variables; the log sink is the
     /// instance environment of our logMessage callback.
+    #[inline]
     unsafe fn instantiate(&self, args: &Instantiation) -> ffi::Component {
         // SAFETY: all strings are NUL-terminated; the sink outlives the instance.
         unsafe {
@@ -75,10 +76,12 @@ impl CoSimulation for Functions3 {
     }
 
     /// FMI 3.0 has no such call: the experiment is passed at fmi3EnterInitializationMode.
+    #[inline]
     unsafe fn setup_experiment(&self, _: ffi::Component, _: Option<f64>, _: f64) -> Option<ffi::Status> {
         None
     }
 
+    #[inline]
     unsafe fn enter_initialization_mode(
         &self,
         instance: Fmi3Instance,
@@ -90,41 +93,49 @@ impl CoSimulation for Functions3 {
         status(unsafe { (self.enter_initialization_mode)(instance, on, tol, start, FMI3_FALSE, 0.0) })
     }
 
+    #[inline]
     unsafe fn exit_initialization_mode(&self, instance: Fmi3Instance) -> ffi::Status {
         // SAFETY: see the impl.
         status(unsafe { (self.exit_initialization_mode)(instance) })
     }
 
+    #[inline]
     unsafe fn reset(&self, instance: Fmi3Instance) -> ffi::Status {
         // SAFETY: see the impl.
         status(unsafe { (self.reset)(instance) })
     }
 
+    #[inline]
     unsafe fn terminate(&self, instance: Fmi3Instance) -> ffi::Status {
         // SAFETY: see the impl.
         status(unsafe { (self.terminate)(instance) })
     }
 
+    #[inline]
     unsafe fn free_instance(&self, instance: Fmi3Instance) {
         // SAFETY: see the impl; the instance frees it exactly once.
         unsafe { (self.free_instance)(instance) }
     }
 
+    #[inline]
     unsafe fn set_real(&self, instance: Fmi3Instance, vrs: &[u32], values: &[f64]) -> ffi::Status {
         // SAFETY: see the impl.
         status(unsafe { (self.set_float64)(instance, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len()) })
     }
 
+    #[inline]
     unsafe fn get_real(&self, instance: Fmi3Instance, vrs: &[u32], values: &mut [f64]) -> ffi::Status {
         // SAFETY: see the impl.
         status(unsafe { (self.get_float64)(instance, vrs.as_ptr(), vrs.len(), values.as_mut_ptr(), values.len()) })
     }
 
+    #[inline]
     unsafe fn set_integer(&self, instance: Fmi3Instance, vrs: &[u32], values: &[i32]) -> ffi::Status {
         // SAFETY: see the impl.
         status(unsafe { (self.set_int32)(instance, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len()) })
     }
 
+    #[inline]
     unsafe fn set_boolean(&self, instance: Fmi3Instance, vrs: &[u32], values: &[bool]) -> ffi::Status {
         let values: Vec<Fmi3Boolean> = values.iter().map(|&b| fmi3_boolean(b)).collect();
         // SAFETY: see the impl; fmi3Boolean is one byte.
@@ -133,6 +144,7 @@ impl CoSimulation for Functions3 {
 
     /// The first-order hold is an fmi3SetFloat64 of the inputs' slope variables (the
     /// description's `derivative` inputs).
+    #[inline]
     unsafe fn set_input_slopes(&self, instance: Fmi3Instance, slopes: &Slopes) -> ffi::Status {
         assert_eq!(slopes.slope_inputs.len(), slopes.values.len());
         // SAFETY: see the impl.
@@ -141,6 +153,7 @@ impl CoSimulation for Functions3 {
 
     /// The step must reach `t + h`: the runner asks for no early return and has no event mode,
     /// so a step that ends early, asks for event handling or to terminate is refused.
+    #[inline]
     unsafe fn do_step(&self, instance: Fmi3Instance, t: f64, h: f64) -> (ffi::Status, Option<String>) {
         let mut flags = [FMI3_FALSE; 3];
         let mut last = f64::NAN;

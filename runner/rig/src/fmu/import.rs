@@ -11,13 +11,13 @@ use super::callbacks::{LogVerbosity, log_verbosity};
 use super::description::ModelDescription;
 use super::extraction::{self, Extraction};
 use super::inflight::{self, Call};
-use super::instance::{CoSimulation, Instance};
+use super::instance::{Api, Instance};
 use crate::error::{Error, Result};
 
 /// Keeps the library loaded and its extraction directory alive while instances exist.
 pub(super) struct Loaded {
     /// The bound functions of the FMU's FMI version.
-    pub api: Box<dyn CoSimulation>,
+    pub api: Api,
     /// Whether the FMU is FMI 3.0, for the names of its functions and statuses.
     pub fmi3: bool,
     /// FMI 2.0: the `file://` URI of `resources/`; FMI 3.0: its native path with a trailing `/`.
@@ -151,12 +151,12 @@ impl Fmu {
         let import = |message: String| Error::Import { path: file.path.clone(), message };
         let binary = file.root.join(binary_entry(&file.description));
         let fmi3 = file.description.is_fmi3();
-        let api: Box<dyn CoSimulation> = {
+        let api = {
             let _busy = inflight::busy(Call::Load, 0.0);
             if fmi3 {
-                Box::new(Functions3::load(&binary).map_err(import)?)
+                Api::Fmi3(Functions3::load(&binary).map_err(import)?)
             } else {
-                Box::new(Functions::load(&binary).map_err(import)?)
+                Api::Fmi2(Functions::load(&binary).map_err(import)?)
             }
         };
         let resources = file.root.join("resources");
