@@ -4,7 +4,7 @@
 // rate), so it is expected to fail here; sysid_rate fits polynomials of travel and its rate
 // instead (identify option rate_of); G = Sxy Syy⁺ is the exact inverse seen through both
 // responses. Measured at run 9, 5 mm: conventional 0.353%, Broyden 0.119%, inverse 0.096%,
-// sysid_rate 2.51%, sysid diverges; at --set level=0.01 only inverse converges (0.078%;
+// sysid_rate 2.57%, sysid diverges; at --set level=0.01 only inverse converges (0.078%;
 // conventional 50%, Broyden 13.7%).
 //   runner run scripts/mimo/quarter_car.rhai [--set level=0.005] [--set runs=9]
 let level = setting("level", 0.005);

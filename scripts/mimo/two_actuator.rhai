@@ -22,7 +22,7 @@ let low = measure_frf(r, #{ lo: band[0], hi: band[1], rms: 0.1 * level, seed: 10
 table("FRF matrices (rational 3/4 fit per entry)", ["level", "rms", "worst condition", "min multiple coherence", "worst fit residual"],
       [["full", level, full.condition_max, full.coherence_min, full.residual],
        ["low", 0.1 * level, low.condition_max, low.coherence_min, low.residual]]);
-write_frf_matrix("frf_full.csv", full.frf);
+write_frf("frf_full.csv", full.frf);
 plot_frf("frf_full.svg", full.frf);
 figure("FRF matrix at the full level: |H| per entry (raw H1 and fit), multiple coherence, condition number.",
     "frf_full.svg");

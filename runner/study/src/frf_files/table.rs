@@ -1,79 +1,104 @@
-//! The FRF as a CSV table: one row per DFT bin above DC.
+//! The FRF as a CSV table for other tools: one row per excited bin, any channel count.
 
 use std::path::Path;
 
-use crate::error::{Error, Result};
-use runner_core::frf::{Frf, RationalModel};
+use crate::error::Result;
+use runner_core::frf::{FrfMatrix, RationalMatrix};
 
-/// Writes columns `frequency_hz, raw_magnitude, raw_phase_deg, [smoothed_magnitude,
-/// smoothed_phase_deg,] coherence, excited` for bins 1..=N/2. Raw is H1; phases are wrapped to
-/// (−180°, 180°]; the smoothed columns appear only when a model is given. `excited` is 1 at the
-/// bins the excitation band drove and 0 elsewhere, where H1 is a ratio of rounding residues
-/// (values up to 1e13 are seen there) and no estimate: a reader must not take it for one.
-pub fn write_csv(path: &Path, frf: &Frf, model: Option<&RationalModel>) -> Result<()> {
-    let io_err = |e: csv::Error| Error::io(path, std::io::Error::other(e.to_string()));
-    let mut writer = csv::Writer::from_path(path).map_err(io_err)?;
-    let mut header = vec!["frequency_hz", "raw_magnitude", "raw_phase_deg"];
-    if model.is_some() {
-        header.extend(["smoothed_magnitude", "smoothed_phase_deg"]);
-    }
-    header.extend(["coherence", "excited"]);
-    writer.write_record(&header).map_err(io_err)?;
-    let (h1, coherence) = (frf.h1(), frf.coherence());
-    let excited = |l: usize| frf.band.is_none_or(|b| b.bins(frf.frame_len, frf.fs).contains(&l));
-    for l in 1..frf.n_bins() {
-        let f = frf.frequency(l);
-        let mut row = vec![f, h1[l].norm(), h1[l].arg().to_degrees()];
-        if let Some(model) = model {
-            let hs = model.eval(f);
-            row.extend([hs.norm(), hs.arg().to_degrees()]);
+/// Writes `frequency [Hz]`, then per (output, input) entry `|H o/i|` and `phase o/i [deg]` of
+/// H1 (and `|fit o/i|`, `fit phase o/i [deg]` of the rational fit when given), then
+/// `coherence o` (multiple coherence) per output and `condition` (σ_max/σ_min of H1), at every
+/// excited bin: outside the band H1 is a ratio of rounding residues, no estimate. Phases are
+/// wrapped to (−180°, 180°].
+pub fn write_csv(
+    path: &Path,
+    frf: &FrfMatrix,
+    fit: Option<&RationalMatrix>,
+    inputs: &[String],
+    outputs: &[String],
+) -> Result<()> {
+    let mut header = vec!["frequency [Hz]".to_owned()];
+    for o in outputs {
+        for i in inputs {
+            header.push(format!("|H {o}/{i}|"));
+            header.push(format!("phase {o}/{i} [deg]"));
+            if fit.is_some() {
+                header.push(format!("|fit {o}/{i}|"));
+                header.push(format!("fit phase {o}/{i} [deg]"));
+            }
         }
-        row.extend([coherence[l], if excited(l) { 1.0 } else { 0.0 }]);
-        writer.write_record(row.iter().map(|v| v.to_string())).map_err(io_err)?;
     }
-    writer.flush().map_err(|e| Error::io(path, e))
+    header.extend(outputs.iter().map(|o| format!("coherence {o}")));
+    header.push("condition".to_owned());
+    let mut text = header.join(",");
+    text.push('\n');
+    for l in frf.band_bins() {
+        let Some(h) = frf.h1_at(l) else { continue };
+        let f = frf.frequency(l);
+        let fitted = fit.map(|m| m.eval(f));
+        let mut row = vec![format!("{f:e}")];
+        for o in 0..outputs.len() {
+            for i in 0..inputs.len() {
+                let entry = std::iter::once(h[(o, i)]).chain(fitted.as_ref().map(|m| m[(o, i)]));
+                row.extend(entry.flat_map(|z| [format!("{:e}", z.norm()), format!("{:e}", z.arg().to_degrees())]));
+            }
+        }
+        row.extend((0..outputs.len()).map(|o| format!("{:e}", frf.multiple_coherence(o, l))));
+        row.push(format!("{:e}", frf.condition(l)));
+        text.push_str(&row.join(","));
+        text.push('\n');
+    }
+    crate::fs_util::write_atomic(path, text.as_bytes())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::DMatrix;
     use num_complex::Complex64;
+    use runner_core::frf::RationalModel;
+    use runner_core::signal::Band;
 
     #[test]
-    fn writes_header_and_one_row_per_bin() {
+    fn writes_header_and_one_row_per_excited_bin() {
         let n = 8;
-        let frf = Frf {
+        let one = |z: Complex64| DMatrix::from_element(1, 1, z);
+        let frf = FrfMatrix {
             fs: 8.0,
             frame_len: n,
             frames: 1,
-            band: None,
-            sxx: vec![1.0; n / 2 + 1],
-            syy: vec![4.0; n / 2 + 1],
-            sxy: vec![Complex64::new(0.0, -2.0); n / 2 + 1],
+            band: Band::new(1.0, 3.0).unwrap(),
+            sxx: vec![one(Complex64::new(1.0, 0.0)); n / 2 + 1],
+            syx: vec![one(Complex64::new(0.0, -2.0)); n / 2 + 1],
+            syy: vec![one(Complex64::new(4.0, 0.0)); n / 2 + 1],
         };
         let model = RationalModel::from_coefficients(&[1.0], &[1.0, 1.0]).unwrap();
+        let fit = RationalMatrix { rows: 1, cols: 1, models: vec![model] };
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("frf.csv");
-        write_csv(&path, &frf, Some(&model)).unwrap();
+        let names = |n: &str| vec![n.to_owned()];
+        write_csv(&path, &frf, Some(&fit), &names("drive"), &names("y")).unwrap();
         let text = std::fs::read_to_string(&path).unwrap();
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(
             lines[0],
-            "frequency_hz,raw_magnitude,raw_phase_deg,smoothed_magnitude,smoothed_phase_deg,coherence,excited"
+            "frequency [Hz],|H y/drive|,phase y/drive [deg],|fit y/drive|,fit phase y/drive [deg],coherence y,condition"
         );
-        assert_eq!(lines.len(), 1 + n / 2);
+        assert_eq!(lines.len(), 1 + 3, "bins 1, 2 and 3 Hz");
         let first: Vec<f64> = lines[1].split(',').map(|v| v.parse().unwrap()).collect();
         assert_eq!(&first[..3], &[1.0, 2.0, -90.0]);
         let expected = Complex64::new(1.0, 0.0) / Complex64::new(1.0, 2.0 * std::f64::consts::PI);
         assert!((first[3] - expected.norm()).abs() < 1e-12);
-        assert_eq!((first[5], first[6]), (1.0, 1.0), "no band given: every bin counts as excited");
-        write_csv(&path, &frf, None).unwrap();
+        assert_eq!((first[5], first[6]), (1.0, 1.0));
+        write_csv(&path, &frf, None, &names("drive"), &names("y")).unwrap();
         assert!(
             std::fs::read_to_string(&path)
                 .unwrap()
-                .starts_with("frequency_hz,raw_magnitude,raw_phase_deg,coherence,excited\n")
+                .starts_with("frequency [Hz],|H y/drive|,phase y/drive [deg],coherence y,condition\n")
         );
-        let err = write_csv(&dir.path().join("missing/frf.csv"), &frf, None).unwrap_err().to_string();
+        let err = write_csv(&dir.path().join("missing/frf.csv"), &frf, None, &names("drive"), &names("y"))
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("missing/frf.csv"), "{err}");
     }
 }

@@ -2,7 +2,6 @@
 
 pub mod convergence;
 pub mod frf;
-pub mod frf_matrix;
 pub mod scatter;
 pub mod thin;
 pub mod time_history;

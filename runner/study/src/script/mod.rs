@@ -1,8 +1,8 @@
 //! Experiments as rhai scripts: `runner run <script.rhai> [--set key=value ...] [--out DIR]`.
 //!
 //! One engine per run, with the API registered once ([`api`]): rigs, signals, simulation, FRFs,
-//! identification, iteration, files, plots and the HTML report; on rigs with several channels
-//! the same functions take and return maps of channels, FRF matrices and the MIMO strategies. Scripts run in a sandbox
+//! identification, iteration, files, plots and the HTML report, channel-major for a rig of any
+//! channel count (records of several channels are maps of channels). Scripts run in a sandbox
 //! ([`sandbox`]): no `import`/`eval`, limits on call depth and container sizes, an operations
 //! guard against endless loops, writes only inside the output directory; records the API makes
 //! are limited in size and in the memory a script holds ([`Limits`]).
@@ -28,10 +28,7 @@ use rhai::Dynamic;
 
 pub use context::Context;
 pub use limits::{DEFAULT_MEMORY, DEFAULT_OPERATIONS, DEFAULT_SAMPLES, Limits};
-pub use types::{
-    FrfHandle, FrfMatrixHandle, MimoNonlinearityHandle, MimoStrategyHandle, NonlinearityHandle, RigHandle, Signal,
-    StrategyHandle,
-};
+pub use types::{FrfHandle, NonlinearityHandle, RigHandle, Signal, StrategyHandle};
 
 use crate::error::{Error, Result};
 

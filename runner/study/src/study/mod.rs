@@ -36,11 +36,9 @@ pub use plan::{
     ADAPTIVE_BANDS, IdentKind, PlanInputs, RecordKind, Spelling, StudyOptions, StudyPlan, check_options, plan,
     pooled_rms,
 };
-pub use report::{
-    ReportChannel, StudyReport, gain_policy_text, write_frf_matrix_csv, write_frf_matrix_svg, write_study_report,
-};
+pub use report::{ReportChannel, StudyReport, gain_policy_text, write_frf_svg, write_study_report};
 pub use setup::{
-    BuiltStrategy, INVERSE_ESTIMATE_CUTOFF, IdentExcitation, Identification, Measurements, StudySetup, build_from,
+    BuiltStrategy, INVERSE_ESTIMATE_CUTOFF, IdentExcitation, fit_orders, Identification, Measurements, StudySetup, build_from,
     build_strategy, ident_drive, ill_conditioned_raw_bins, measure, measure_frf_matrix, whole_period_frequency,
 };
 pub use summary::{Files, SUMMARY_FILE, Summary, interrupted_message};

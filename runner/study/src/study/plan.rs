@@ -27,7 +27,7 @@ use std::path::PathBuf;
 
 use super::kept::{KeptFrf, check_kept_for};
 use super::method::Method;
-use super::setup::{IdentExcitation, StudySetup};
+use super::setup::{IdentExcitation, StudySetup, fit_orders};
 use super::target_checks::check_target;
 use crate::error::{Error, Result};
 use crate::records::{ChannelNames, Column, RecordFormat, Recording};
@@ -310,8 +310,7 @@ pub fn plan(o: &StudyOptions, inputs: &PlanInputs, spell: Spelling) -> Result<St
         }
         _ => full,
     };
-    let den = o.fit_den.unwrap_or(2 * n_responses);
-    let num = o.fit_num.unwrap_or(den.saturating_sub(1));
+    let (num, den) = fit_orders(n_responses, o.fit_num, o.fit_den);
     let ident_kind = ident_kind(o, one_channel);
     let ident = match ident_kind {
         IdentKind::Sine => IdentExcitation::Sine {

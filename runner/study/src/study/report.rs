@@ -8,11 +8,12 @@ use super::setup::{BuiltStrategy, Identification};
 use super::tables::{Rows, coefficient_rows, convergence_rows, frf_fit_rows};
 use crate::error::{Error, Result};
 use crate::plot::convergence::{self, ConvergenceSeries};
-use crate::plot::frf as frf_plot;
-use crate::plot::frf_matrix::{self, ChannelLabel, FrfMatrixPlot};
+use crate::plot::frf::{self as frf_plot, ChannelLabel, FrfPlot};
 use crate::plot::scatter::{self, ScatterSet};
 use crate::plot::time_history::{self, Trace};
 use crate::report::{Block, Report};
+use nalgebra::DMatrix;
+use num_complex::Complex64;
 use runner_core::frf::{FrfMatrix, RationalMatrix};
 use runner_core::iterate::{GainPolicy, IterationOutcome};
 
@@ -88,23 +89,35 @@ fn channel_file(prefix: &str, parts: &[(usize, &str)]) -> String {
     format!("{prefix}_{}.svg", parts.join("_"))
 }
 
-/// The figure of the FRF matrix (`runner frf` and the report of a rig with several channels).
-pub fn write_frf_matrix_svg(
+/// The FRF figure (`runner frf`, `plot_frf` and the study report), with `reference` when the
+/// rig's linear part is known (the bundled Duffing: its sampled analytic FRF).
+pub fn write_frf_svg(
     path: &Path,
     frf: &FrfMatrix,
     fit: Option<&RationalMatrix>,
-    drives: &[ReportChannel],
-    responses: &[ReportChannel],
+    reference: Option<DuffingLinear>,
+    channels: (&[ReportChannel], &[ReportChannel]),
     marked_bins: &[usize],
 ) -> Result<()> {
+    let (drives, responses) = channels;
     let inputs: Vec<ChannelLabel> = drives.iter().map(|c| ChannelLabel { name: c.name, unit: c.unit }).collect();
     let outputs: Vec<ChannelLabel> = responses.iter().map(|c| ChannelLabel { name: c.name, unit: c.unit }).collect();
-    let title = format!("FRF matrix: {} outputs × {} inputs, H1 of {} frames", outputs.len(), inputs.len(), frf.frames);
-    frf_matrix::write_svg(
-        path,
-        frf,
-        &FrfMatrixPlot { title: &title, inputs: &inputs, outputs: &outputs, fit, marked_bins },
-    )
+    let title = match (outputs.len(), inputs.len()) {
+        (1, 1) => format!("FRF: H1 of {} frames", frf.frames),
+        (o, i) => format!("FRF matrix: {o} outputs × {i} inputs, H1 of {} frames", frf.frames),
+    };
+    let analytic = reference.map(|lin| lin.sampled_frf(frf.fs));
+    let one_by_one = analytic.as_ref().map(|h| move |f: f64| DMatrix::from_element(1, 1, h(f)));
+    let reference = one_by_one.as_ref().filter(|_| frf.n_inputs() == 1 && frf.n_outputs() == 1);
+    let plot = FrfPlot {
+        title: &title,
+        inputs: &inputs,
+        outputs: &outputs,
+        fit,
+        reference: reference.map(|h| h as &dyn Fn(f64) -> DMatrix<Complex64>),
+        marked_bins,
+    };
+    frf_plot::write_svg(path, frf, &plot)
 }
 
 /// Writes `convergence.svg`, `frf.svg`, the nonlinearity figures (sysid with static
@@ -164,51 +177,38 @@ fn frf_section(report: &mut Report, dir: &Path, r: &StudyReport) -> Result<()> {
     let fit = built.fit.as_ref();
     let path = dir.join(FRF_SVG);
     report.push(Block::Heading("Frequency response".into()));
-    if let Some(frf) = built.frf.single() {
-        let model = fit.map(|f| f.entry(0, 0));
-        let units = (r.responses[0].unit, r.drives[0].unit);
-        if let Some(model) = model {
-            let (num, den) = (model.numerator_order(), model.denominator_order());
-            report.push(table(
-                &format!("rational {num}/{den} fit of H1, {}", r.frf_description),
-                frf_fit_rows(model, r.mass.or(r.linear.map(|l| l.m))),
-            ));
-        }
-        match r.linear {
-            Some(lin) => {
-                let h = lin.sampled_frf(r.sample_rate);
-                frf_plot::write_svg(&path, &frf, model, Some(&h), units)?
-            }
-            None => frf_plot::write_svg(&path, &frf, model, None, units)?,
-        }
-        report.figure_from_file(
-            format!(
-                "Raw H1{} and (bundled Duffing) analytic FRF with coherence, {} (paper Figs. 2, 5).",
-                if model.is_some() { ", the rational fit the strategy inverts" } else { "" },
-                r.frf_description
-            ),
-            &path,
-        )?;
-        return Ok(());
+    let one_entry = built.frf.n_inputs() == 1 && built.frf.n_outputs() == 1;
+    if let Some(model) = fit.filter(|_| one_entry).map(|f| f.entry(0, 0)) {
+        let (num, den) = (model.numerator_order(), model.denominator_order());
+        report.push(table(
+            &format!("rational {num}/{den} fit of H1, {}", r.frf_description),
+            frf_fit_rows(model, r.mass.or(r.linear.map(|l| l.m))),
+        ));
     }
     // The strategy's bins are the record's; the figure's are the FRF frame's (shorter with
     // --frf-frame-len): each marked at the nearest frame bin.
     let (n, frame) = (r.target[0].len().max(1), built.frf.frame_len);
     let mut marked: Vec<usize> = built.ill_conditioned.iter().map(|w| (w.bin * frame + n / 2) / n).collect();
     marked.dedup();
-    write_frf_matrix_svg(&path, &built.frf, fit, r.drives, r.responses, &marked)?;
-    report.figure_from_file(
+    write_frf_svg(&path, &built.frf, fit, r.linear, (r.drives, r.responses), &marked)?;
+    let fitted = if fit.is_some() { " and the rational fit the strategy inverts" } else { "" };
+    let caption = if one_entry {
         format!(
-            "|H_ij| of every output/input entry, raw H1{} ({}); multiple coherence per output and the \
-             condition number per bin; the pseudo-inverse regularised or warned about {} bins, the {} in the \
+            "Raw H1{fitted}, magnitude and phase, with the (bundled Duffing) analytic FRF and the coherence, {} \
+             (paper Figs. 2, 5).",
+            r.frf_description
+        )
+    } else {
+        format!(
+            "|H_ij| and phase of every output/input entry, raw H1{fitted} ({}); multiple coherence per output and \
+             the condition number per bin; the pseudo-inverse regularised or warned about {} bins, the {} in the \
              band marked in red.",
-            if fit.is_some() { " and the rational fit the strategy inverts" } else { "" },
             r.frf_description,
             marked.len(),
             marked.iter().filter(|l| built.frf.band_bins().contains(l)).count()
-        ),
-        &path,
-    )?;
+        )
+    };
+    report.figure_from_file(caption, &path)?;
     Ok(())
 }
 
@@ -353,35 +353,4 @@ fn time_history_section(report: &mut Report, dir: &Path, r: &StudyReport) -> Res
         &path,
     )?;
     Ok(())
-}
-
-/// The FRF matrix table: frequency, |H_ij| and phase (degrees) per entry, multiple coherence per
-/// output, condition number, at every excited bin.
-pub fn write_frf_matrix_csv(path: &Path, frf: &FrfMatrix, inputs: &[String], outputs: &[String]) -> Result<()> {
-    let mut header = vec!["frequency [Hz]".to_owned()];
-    for o in outputs {
-        for i in inputs {
-            header.push(format!("|H {o}/{i}|"));
-            header.push(format!("phase {o}/{i} [deg]"));
-        }
-    }
-    header.extend(outputs.iter().map(|o| format!("coherence {o}")));
-    header.push("condition".to_owned());
-    let mut text = header.join(",");
-    text.push('\n');
-    for l in frf.band_bins() {
-        let Some(h) = frf.h1_at(l) else { continue };
-        let mut row = vec![format!("{:e}", frf.frequency(l))];
-        for o in 0..outputs.len() {
-            for i in 0..inputs.len() {
-                row.push(format!("{:e}", h[(o, i)].norm()));
-                row.push(format!("{:e}", h[(o, i)].arg().to_degrees()));
-            }
-        }
-        row.extend((0..outputs.len()).map(|o| format!("{:e}", frf.multiple_coherence(o, l))));
-        row.push(format!("{:e}", frf.condition(l)));
-        text.push_str(&row.join(","));
-        text.push('\n');
-    }
-    crate::fs_util::write_atomic(path, text.as_bytes())
 }

@@ -25,6 +25,14 @@ use runner_core::system::{RunMode, System};
 /// singular values carry the nonlinear part G must see. On one channel G is 1/H2.
 pub const INVERSE_ESTIMATE_CUTOFF: f64 = 1e-6;
 
+/// The orders of the rational fit smoothing every FRF entry, as given or by default: a
+/// denominator of 2 × the response channels (a mass per response) and a numerator one below the
+/// denominator (1/2 on a one-channel rig, the paper's; 3/4 on two responses).
+pub fn fit_orders(responses: usize, num: Option<usize>, den: Option<usize>) -> (usize, usize) {
+    let den = den.unwrap_or(2 * responses);
+    (num.unwrap_or(den.saturating_sub(1)), den)
+}
+
 /// The excitation the nonlinearity is identified from (paper section 5).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum IdentExcitation {

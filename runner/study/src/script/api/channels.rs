@@ -123,6 +123,16 @@ pub fn signal_map(ctx: &Context, names: &[String], records: Vec<Vec<f64>>, fs: f
         .collect()
 }
 
+/// A record of the channels `names`: a Signal on one channel, else `#{ channel: Signal }`
+/// (checked against the limits by the caller before they were made).
+pub fn record_value(ctx: &Context, names: &[String], records: Vec<Vec<f64>>, fs: f64, band: Option<Band>) -> Dynamic {
+    if names.len() == 1 {
+        Dynamic::from(ctx.records.signal(records.into_iter().next().unwrap_or_default(), fs, band))
+    } else {
+        signal_map(ctx, names, records, fs, band).into()
+    }
+}
+
 /// A map's Signals in the order of its keys, for functions not tied to a rig.
 pub fn signals(function: &str, what: &str, map: &Map) -> Result<Vec<(String, Signal)>> {
     map.iter()

@@ -9,88 +9,56 @@ use std::sync::Arc;
 
 use rhai::{Array, Dynamic, Engine, Map};
 
-use super::channels::{Side, channel_records, signal_map};
-use super::identify_mimo::check_channels;
+use super::channels::{Side, channel_records, record_value};
+use super::identify::check_channels;
 use super::{Counted, call, progress};
 use crate::error::{Error, Result};
 use crate::records::{ChannelNames, Column, Recording, iterate_recorded};
 use crate::script::context::Context;
 use crate::script::options::{MODE_KEYS, NOISE_KEYS, Options, keys};
-use crate::script::types::{MimoQ, MimoStrategyHandle, NonlinearityHandle, RigHandle, StrategyHandle};
+use crate::script::types::{Q, RigHandle, StrategyHandle};
 use crate::study::{ADAPTIVE_BANDS, Files, Summary, interrupted_message};
-use num_complex::Complex64;
 use runner_core::circulant_block::BlockCirculant;
 use runner_core::iterate::{
     Broyden, Conventional, GainPolicy, IterationConfig, IterationOutcome, StopReason, Strategy, SystemIdentification,
-    one_by_one,
 };
 use runner_core::signal::Band;
 
 /// The strategy of `handle` for `n`-sample records and the number of bins its pseudo-inverse
-/// regularised.
+/// regularised or warned about.
 fn build(handle: &StrategyHandle, n: usize, fs: f64) -> Result<(Box<dyn Strategy>, usize)> {
     Ok(match handle {
-        StrategyHandle::Conventional(f) => (Box::new(Conventional::single_channel(&f.model.eval_bins(n, fs), n)?), 0),
-        StrategyHandle::Broyden(f) => (Box::new(Broyden::single_channel(&f.model.eval_bins(n, fs), n)?), 0),
-        // Sysid models the plant without the hold, x = S⁻¹(C̃y + q(y)), as `identify` fitted q.
-        StrategyHandle::Sysid(f, NonlinearityHandle::Polynomial(p)) => (
-            Box::new(
-                SystemIdentification::single_channel(&f.unheld.eval_bins(n, fs), p.clone(), n)?
-                    .with_hold(f.hold, fs)?,
-            ),
-            0,
-        ),
-        StrategyHandle::Sysid(f, NonlinearityHandle::Model(m)) => (
-            Box::new(
-                SystemIdentification::single_channel(&f.unheld.eval_bins(n, fs), m.clone(), n)?
-                    .with_hold(f.hold, fs)?,
-            ),
-            0,
-        ),
-        StrategyHandle::Inverse(f) => {
-            let frf = &f.raw;
-            if frf.frame_len != n {
-                return Err(Error::invalid(format!(
-                    "the inverse strategy uses the measured bins: the FRF has frames of {} samples, the target {n} \
-                     (measure it with n: {n})",
-                    frf.frame_len
-                )));
-            }
-            // G = Syx*/Syy (1/H2) at the excited bins, zero elsewhere (every update is band-limited).
-            let excited = frf.band.map(|b| b.bins(frf.frame_len, frf.fs));
-            let g: Vec<Complex64> = (0..frf.n_bins())
-                .map(|l| match &excited {
-                    Some(bins) if bins.contains(&l) && frf.syy[l] > 0.0 => frf.sxy[l].conj() / frf.syy[l],
-                    _ => Complex64::default(),
-                })
-                .collect();
-            (Box::new(Conventional::from_inverse_bins(&one_by_one(&g), n)?), 0)
-        }
-        StrategyHandle::Mimo(MimoStrategyHandle::Conventional(f, p)) => {
+        StrategyHandle::Conventional(f, p) => {
             let s = Conventional::new(&f.model.eval_bins(n, fs), n, *p)?;
             let w = s.warnings().len();
             (Box::new(s), w)
         }
-        StrategyHandle::Mimo(MimoStrategyHandle::Broyden(f, p)) => {
+        StrategyHandle::Broyden(f, p) => {
             let s = Broyden::new(&f.model.eval_bins(n, fs), n, *p)?;
             let w = s.warnings().len();
             (Box::new(s), w)
         }
-        StrategyHandle::Mimo(MimoStrategyHandle::Sysid(f, nl)) => {
-            let inverted = BlockCirculant::new(&f.model.eval_bins(n, fs), n)?.pseudo_inverse(nl.pseudo_inverse)?;
+        // Sysid models the plant without the hold, x = S⁻¹(C̃y + q(y)), as `identify` fitted q.
+        StrategyHandle::Sysid(f, nl) => {
+            let inverted = BlockCirculant::new(&f.unheld.eval_bins(n, fs), n)?.pseudo_inverse(nl.pseudo_inverse)?;
             let w = inverted.warnings.len();
+            let c_tilde = inverted.operator;
             let strategy: Box<dyn Strategy> = match &nl.q {
-                MimoQ::Static(q) => Box::new(SystemIdentification::new(inverted.operator, (**q).clone())?),
-                MimoQ::Transformed(q) => Box::new(SystemIdentification::new(inverted.operator, (**q).clone())?),
-                MimoQ::PerChannel(q) => Box::new(SystemIdentification::new(inverted.operator, (**q).clone())?),
+                Q::Static(q) => Box::new(SystemIdentification::new(c_tilde, (**q).clone())?.with_hold(f.hold, fs)?),
+                Q::Transformed(q) => {
+                    Box::new(SystemIdentification::new(c_tilde, (**q).clone())?.with_hold(f.hold, fs)?)
+                }
+                Q::PerChannel(q) => {
+                    Box::new(SystemIdentification::new(c_tilde, (**q).clone())?.with_hold(f.hold, fs)?)
+                }
             };
             (strategy, w)
         }
-        StrategyHandle::Mimo(MimoStrategyHandle::Inverse(f, cutoff)) => {
+        StrategyHandle::Inverse(f, cutoff) => {
             if f.raw.frame_len != n {
                 return Err(Error::invalid(format!(
-                    "the inverse strategy uses the measured bins: the FRF matrix has frames of {} samples, the \
-                     target {n} (measure it with n: {n})",
+                    "the inverse strategy uses the measured bins: the FRF has frames of {} samples, the target {n} \
+                     (measure it with n: {n})",
                     f.raw.frame_len
                 )));
             }
@@ -101,25 +69,13 @@ fn build(handle: &StrategyHandle, n: usize, fs: f64) -> Result<(Box<dyn Strategy
 
 /// Refuses a strategy built for another rig than `rig`.
 fn check_strategy(o: &Options, rig: &RigHandle, strategy: &StrategyHandle) -> Result<()> {
-    match strategy {
-        StrategyHandle::Mimo(handle) => {
-            check_channels("iterate", rig, handle.frf())?;
-            if let MimoStrategyHandle::Sysid(_, nl) = handle
-                && (nl.inputs != rig.drives || nl.outputs != rig.responses)
-            {
-                return Err(o.invalid(format!("the nonlinearity was identified on another rig than {}", rig.path)));
-            }
-            Ok(())
-        }
-        _ if rig.is_multichannel() => Err(o.invalid(format!(
-            "the {} strategy was built from a one-channel Frf; rig {} has responses {}: build it from \
-             measure_frf(rig, ...).frf (an FrfMatrix)",
-            strategy.name(),
-            rig.path,
-            rig.responses.join(", ")
-        ))),
-        _ => Ok(()),
+    check_channels("iterate", rig, strategy.frf())?;
+    if let StrategyHandle::Sysid(_, nl) = strategy
+        && (nl.inputs != rig.drives || nl.outputs != rig.responses)
+    {
+        return Err(o.invalid(format!("the nonlinearity was identified on another rig than {}", rig.path)));
     }
+    Ok(())
 }
 
 /// The iteration options `iterate` reads beside the run mode and noise.
@@ -220,15 +176,6 @@ pub(super) fn floats(v: &[f64]) -> Dynamic {
     v.iter().map(|&x| Dynamic::from_float(x)).collect::<Array>().into()
 }
 
-/// A record of the rig's `names`: a Signal on one channel, else a map of Signals.
-fn signals_of(ctx: &Context, names: &[String], records: Vec<Vec<f64>>, fs: f64, band: Option<Band>) -> Dynamic {
-    if names.len() == 1 {
-        Dynamic::from(ctx.records.signal(records.into_iter().next().unwrap_or_default(), fs, band))
-    } else {
-        signal_map(ctx, names, records, fs, band).into()
-    }
-}
-
 /// Refuses an iteration of `n`-sample records whose best drive and response (what
 /// [`outcome_map`] returns) the limits would refuse, before any run.
 pub(super) fn check_outcome(ctx: &Context, function: &str, rig: &RigHandle, n: usize) -> Result<()> {
@@ -259,10 +206,10 @@ pub(super) fn outcome_map(
     out.insert("runs".into(), (outcome.runs.len() as i64).into());
     out.insert("best_run".into(), (outcome.best_run as i64).into());
     out.insert("best_error".into(), errors[outcome.best_run].into());
-    out.insert("best_drive".into(), signals_of(ctx, &rig.drives, outcome.best_drive.clone(), rig.fs, Some(band)));
+    out.insert("best_drive".into(), record_value(ctx, &rig.drives, outcome.best_drive.clone(), rig.fs, Some(band)));
     out.insert(
         "best_response".into(),
-        signals_of(ctx, &rig.responses, outcome.best_response.clone(), rig.fs, Some(band)),
+        record_value(ctx, &rig.responses, outcome.best_response.clone(), rig.fs, Some(band)),
     );
     out.insert("ill_conditioned_bins".into(), (ill_conditioned as i64).into());
     out

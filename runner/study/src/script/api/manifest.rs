@@ -6,73 +6,42 @@
 use super::iterate::Setup;
 use crate::error::Result;
 use crate::script::options::Options;
-use crate::script::types::{FrfHandle, MimoQ, MimoStrategyHandle, NonlinearityHandle, RigHandle, StrategyHandle};
+use crate::script::types::{Q, RigHandle, StrategyHandle};
+use runner_core::circulant_block::PseudoInverse;
 use crate::study::{Settings, StudyInputs, debug_sha256, study_manifest};
-
-fn frf(s: &mut Settings, f: &FrfHandle) {
-    s.set("frf_frames", f.raw.frames).set("frf_model", debug_sha256(&*f.model));
-}
 
 /// What the strategy of `handle` is built from.
 fn settings(handle: &StrategyHandle) -> Settings {
     let mut s = Settings::default();
+    s.set("frf_frames", handle.frf().raw.frames);
+    let pseudo_inverse = |s: &mut Settings, p: &PseudoInverse| {
+        s.set("pseudo_inverse", format!("cutoff {} σ_max, warn above condition {}", p.relative_cutoff, p.warn_condition));
+    };
     match handle {
-        StrategyHandle::Conventional(f) | StrategyHandle::Broyden(f) => frf(&mut s, f),
-        // 1/H2 uses the measured spectra, not a fit.
-        StrategyHandle::Inverse(f) => {
-            s.set("frf_frames", f.raw.frames).set("frf_measured", debug_sha256(&*f.raw));
+        StrategyHandle::Conventional(f, p) | StrategyHandle::Broyden(f, p) => {
+            s.set("frf_model", debug_sha256(&*f.model));
+            pseudo_inverse(&mut s, p);
         }
         StrategyHandle::Sysid(f, nl) => {
             // Sysid models the plant without the hold: C̃ comes from the unheld fit.
-            s.set("frf_frames", f.raw.frames)
-                .set("frf_model_without_hold", debug_sha256(&*f.unheld))
-                .set("hold_modelled", format!("{:?}", f.hold));
-            match nl {
-                NonlinearityHandle::Polynomial(p) => s.set("nonlinearity", p.coefficients.clone()),
-                NonlinearityHandle::Model(m) => s
-                    .set("nonlinearity_model", m.model.origin().display().to_string())
-                    .set("nonlinearity_parameters", m.theta.clone()),
+            s.set("frf_model_without_hold", debug_sha256(&*f.unheld)).set("hold_modelled", format!("{:?}", f.hold));
+            pseudo_inverse(&mut s, &nl.pseudo_inverse);
+            let q = match &nl.q {
+                Q::Static(q) => format!("static polynomials, sha256 {}", debug_sha256(&**q)),
+                Q::Transformed(q) => {
+                    format!("transformed coordinates, sha256 {}", debug_sha256(&(&q.structure, &q.curves, &q.offset)))
+                }
+                Q::PerChannel(q) => {
+                    let laws: Vec<String> =
+                        q.laws.iter().map(|m| format!("{} {:?}", m.model.origin().display(), m.theta)).collect();
+                    format!("rhai models per channel: {}", laws.join("; "))
+                }
             };
+            s.set("nonlinearity", q);
         }
-        StrategyHandle::Mimo(m) => {
-            let f = m.frf();
-            s.set("frf_frames", f.raw.frames);
-            let pseudo_inverse = |s: &mut Settings, p: &runner_core::circulant_block::PseudoInverse| {
-                s.set(
-                    "pseudo_inverse",
-                    format!("cutoff {} σ_max, warn above condition {}", p.relative_cutoff, p.warn_condition),
-                );
-            };
-            match m {
-                MimoStrategyHandle::Conventional(f, p) | MimoStrategyHandle::Broyden(f, p) => {
-                    s.set("frf_model", debug_sha256(&*f.model));
-                    pseudo_inverse(&mut s, p);
-                }
-                MimoStrategyHandle::Sysid(f, nl) => {
-                    s.set("frf_model", debug_sha256(&*f.model));
-                    pseudo_inverse(&mut s, &nl.pseudo_inverse);
-                    let q = match &nl.q {
-                        MimoQ::Static(q) => format!("static polynomials, sha256 {}", debug_sha256(&**q)),
-                        MimoQ::Transformed(q) => format!(
-                            "transformed coordinates, sha256 {}",
-                            debug_sha256(&(&q.structure, &q.curves, &q.offset))
-                        ),
-                        MimoQ::PerChannel(q) => {
-                            let laws: Vec<String> = q
-                                .laws
-                                .iter()
-                                .map(|m| format!("{} {:?}", m.model.origin().display(), m.theta))
-                                .collect();
-                            format!("rhai models per channel: {}", laws.join("; "))
-                        }
-                    };
-                    s.set("nonlinearity", q);
-                }
-                // G = Sxy Syy⁺ uses the measured bins, not a fit.
-                MimoStrategyHandle::Inverse(f, cutoff) => {
-                    s.set("frf_measured", debug_sha256(&*f.raw)).set("inverse_cutoff", *cutoff);
-                }
-            }
+        // G = Sxy Syy⁺ uses the measured bins, not a fit.
+        StrategyHandle::Inverse(f, cutoff) => {
+            s.set("frf_measured", debug_sha256(&*f.raw)).set("inverse_cutoff", *cutoff);
         }
     }
     s

@@ -5,9 +5,7 @@
 mod channels;
 mod files;
 mod frf;
-mod frf_matrix;
 mod identify;
-mod identify_mimo;
 mod iterate;
 mod manifest;
 mod plots;
@@ -32,9 +30,7 @@ pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
     signals::register(engine, ctx);
     rig::register(engine, ctx);
     frf::register(engine, ctx);
-    frf_matrix::register(engine, ctx);
     identify::register(engine, ctx);
-    identify_mimo::register(engine, ctx);
     iterate::register(engine, ctx);
     strategies::register(engine, ctx);
     files::register(engine, ctx);

@@ -1,4 +1,4 @@
-//! SVG figures written into the output directory: convergence, FRF (one channel or a matrix),
+//! SVG figures written into the output directory: convergence, FRF,
 //! nonlinearity scatter, time history. Each returns the path written.
 
 use std::sync::Arc;
@@ -10,8 +10,9 @@ use crate::error::{Error, Result};
 use crate::plot;
 use crate::script::context::Context;
 use crate::script::options::{Options, number};
-use crate::script::types::{FrfHandle, FrfMatrixHandle, NonlinearityHandle, Signal};
-use crate::study::{ReportChannel, ill_conditioned_raw_bins, write_frf_matrix_svg};
+use super::identify::q_values;
+use crate::script::types::{FrfHandle, NonlinearityHandle, Signal};
+use crate::study::{ReportChannel, ill_conditioned_raw_bins, write_frf_svg};
 use runner_core::circulant_block::PseudoInverse;
 
 fn field<T: Clone + 'static>(function: &str, map: &Map, key: &str, what: &str) -> Result<T> {
@@ -47,32 +48,34 @@ fn convergence(ctx: &Context, file: &str, title: &str, series: Array) -> Result<
     Ok(path.display().to_string())
 }
 
-fn frf(ctx: &Context, file: &str, f: &FrfHandle) -> Result<String> {
-    let path = ctx.out_path(file)?;
-    plot::frf::write_svg(&path, &f.raw, Some(&f.model), None, (None, None))?;
-    Ok(path.display().to_string())
-}
-
 fn labels(names: &[String]) -> Vec<ReportChannel<'_>> {
     names.iter().map(|n| ReportChannel { name: n, unit: None }).collect()
 }
 
-/// One panel per entry (raw H1 and fit), multiple coherence and condition number; bins the
-/// default pseudo-inverse would regularise are marked.
-fn frf_matrix(ctx: &Context, file: &str, f: &FrfMatrixHandle) -> Result<String> {
+/// Per entry raw H1 and the fit, magnitude and phase; the coherence per output and, with several
+/// entries, the condition number, the bins the default pseudo-inverse would regularise marked.
+fn frf(ctx: &Context, file: &str, f: &FrfHandle) -> Result<String> {
     let path = ctx.out_path(file)?;
     let marked = ill_conditioned_raw_bins(&f.raw, PseudoInverse::default());
-    write_frf_matrix_svg(&path, &f.raw, Some(&f.model), &labels(&f.inputs), &labels(&f.outputs), &marked)?;
+    write_frf_svg(&path, &f.raw, Some(&f.model), None, (&labels(&f.inputs), &labels(&f.outputs)), &marked)?;
     Ok(path.display().to_string())
 }
 
-/// The points (y, x − C̃y) of an `identify` result, with the fitted q drawn through them.
+/// The points (y, S·x − C̃y) of an `identify` result on a one-channel rig, with the fitted q
+/// drawn through them.
 fn scatter(ctx: &Context, file: &str, title: &str, ident: Map) -> Result<String> {
     let path = ctx.out_path(file)?;
+    let nl: NonlinearityHandle = field("plot_scatter", &ident, "nonlinearity", "a Nonlinearity (an identify result)")?;
+    if nl.inputs.len() != 1 || nl.outputs.len() != 1 {
+        return Err(Error::invalid(format!(
+            "plot_scatter: draws one drive against one response; the nonlinearity is of drives {} and responses {}",
+            nl.inputs.join(", "),
+            nl.outputs.join(", ")
+        )));
+    }
     let y: Signal = field("plot_scatter", &ident, "y", "a Signal (an identify result)")?;
     let r: Signal = field("plot_scatter", &ident, "r", "a Signal (an identify result)")?;
-    let nl: NonlinearityHandle = field("plot_scatter", &ident, "nonlinearity", "a Nonlinearity (an identify result)")?;
-    let q = move |v: f64| nl.eval(&[v]).ok().and_then(|q| q.first().copied()).unwrap_or(f64::NAN);
+    let q = move |v: f64| q_values(&nl, &[v]).ok().and_then(|q| q.first().copied()).unwrap_or(f64::NAN);
     let sets = [plot::scatter::ScatterSet { label: "x - C~ y", y: &y.data, residual: &r.data }];
     plot::scatter::write_svg(&path, title, &sets, Some(("fitted q(y)", &q)), ("y", "x - C~ y"))?;
     Ok(path.display().to_string())
@@ -123,8 +126,6 @@ pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
     });
     let c = ctx.clone();
     engine.register_fn("plot_frf", move |file: &str, f: FrfHandle| call(&c, || frf(&c, file, &f)));
-    let c = ctx.clone();
-    engine.register_fn("plot_frf", move |file: &str, f: FrfMatrixHandle| call(&c, || frf_matrix(&c, file, &f)));
     let c = ctx.clone();
     engine.register_fn("plot_scatter", move |file: &str, title: &str, ident: Map| {
         call(&c, || scatter(&c, file, title, ident))

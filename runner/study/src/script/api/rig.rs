@@ -6,7 +6,7 @@ use std::sync::{Arc, Mutex};
 use rhai::{Dynamic, Engine, Map};
 
 use super::call;
-use super::channels::{Side, channel_records, signal_map};
+use super::channels::{Side, channel_records, record_value};
 use crate::error::{Error, Result};
 use crate::script::context::Context;
 use crate::script::options::{MODE_KEYS, Options, number};
@@ -58,11 +58,8 @@ fn simulate(ctx: &Context, rig: &RigHandle, drive: Dynamic, options: Map) -> Res
     let drive = channel_records("simulate", rig, Side::Drive, &drive, false)?;
     ctx.records.check("simulate", rig.responses.len(), drive.n)?;
     // One run is quick: no progress bar.
-    let mut responses = rig.system.lock().expect("not poisoned").run(&drive.records, mode)?;
-    if responses.len() == 1 {
-        return Ok(Dynamic::from(ctx.records.signal(responses.remove(0), rig.fs, drive.band)));
-    }
-    Ok(Dynamic::from_map(signal_map(ctx, &rig.responses, responses, rig.fs, drive.band)))
+    let responses = rig.system.lock().expect("not poisoned").run(&drive.records, mode)?;
+    Ok(record_value(ctx, &rig.responses, responses, rig.fs, drive.band))
 }
 
 pub fn register(engine: &mut Engine, ctx: &Arc<Context>) {
