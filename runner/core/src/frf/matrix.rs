@@ -151,20 +151,6 @@ impl FrfMatrix {
         h.iter().all(|v| v.re.is_finite() && v.im.is_finite()).then_some(h)
     }
 
-    /// The spectra of a one-input, one-output measurement as a single-channel [`Frf`] (for its
-    /// figure and H2); `None` on a matrix of several entries.
-    pub fn single(&self) -> Option<Frf> {
-        (self.n_inputs() == 1 && self.n_outputs() == 1).then(|| Frf {
-            fs: self.fs,
-            frame_len: self.frame_len,
-            frames: self.frames,
-            band: Some(self.band),
-            sxx: self.sxx.iter().map(|s| s[(0, 0)].re).collect(),
-            syy: self.syy.iter().map(|s| s[(0, 0)].re).collect(),
-            sxy: self.syx.iter().map(|s| s[(0, 0)]).collect(),
-        })
-    }
-
     /// Multiple coherence of output i at bin l: the fraction of its power the inputs explain
     /// linearly, (Syx Sxx⁻¹ Sxy)_ii / Syy_ii, in [0, 1] (0 where H1 does not exist).
     pub fn multiple_coherence(&self, output: usize, l: usize) -> f64 {

@@ -119,7 +119,7 @@ pub fn write_svg(path: &Path, frf: &FrfMatrix, p: &FrfPlot) -> Result<()> {
         .collect();
     let curve = |h: &dyn Fn(f64) -> DMatrix<Complex64>| grid.iter().map(|&f| h(f)).collect::<Vec<_>>();
     let fitted = p.fit.map(|m| curve(&|f| m.eval(f)));
-    let reference = p.reference.map(|h| curve(h));
+    let reference = p.reference.map(curve);
     let x_axis = || f_range.clone().log_scale().with_key_points(decade_ticks(&f_range));
 
     let width = PANEL_W * n_in.max(2) as u32;

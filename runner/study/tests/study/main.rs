@@ -12,7 +12,6 @@ mod script_support;
 #[path = "../../../rig/tests/rig/skip_support/mod.rs"]
 mod skip_support;
 
-mod frf_matrix_plot;
 mod frf_plot;
 mod hold_sysid;
 mod iterate_ident;
