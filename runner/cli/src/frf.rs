@@ -56,7 +56,7 @@ pub struct FrfArgs {
     noise_seed: u64,
     #[arg(long, value_enum, default_value_t = FrfModeArg::Periodic)]
     mode: FrfModeArg,
-        /// Numerator order of the rational fit of every FRF entry [default: the denominator's less
+    /// Numerator order of the rational fit of every FRF entry [default: the denominator's less
     /// one: 1 on a one-channel rig (the paper's), 3 on two responses], as `runner iterate`.
     #[arg(long)]
     fit_num: Option<usize>,
@@ -109,7 +109,9 @@ pub fn run(args: &FrfArgs, quiet: bool) -> Result<()> {
     let noise = args.noise.map(|level| MeasurementNoise { level, seed: args.noise_seed, reference_rms: None });
     let progress = spinner(format!("measuring the FRF: {} frames of {frame_len} samples", args.frames), quiet);
     let frf = match args.mode {
-        FrfModeArg::Periodic => measure_frf_matrix(&mut system, frame_len, band, args.rms, args.frames, args.seed, noise),
+        FrfModeArg::Periodic => {
+            measure_frf_matrix(&mut system, frame_len, band, args.rms, args.frames, args.seed, noise)
+        }
         FrfModeArg::Continuous => continuous(&mut system, frame_len, band, args, noise),
     };
     progress.finish_and_clear();

@@ -124,25 +124,32 @@ fn frf_writes_the_matrix_table() {
     let mut lines = table.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "frequency [Hz],|H y_front/drive_front|,phase y_front/drive_front [deg],|H y_front/drive_rear|,\
-         phase y_front/drive_rear [deg],|H y_rear/drive_front|,phase y_rear/drive_front [deg],\
-         |H y_rear/drive_rear|,phase y_rear/drive_rear [deg],coherence y_front,coherence y_rear,condition"
+        "frequency [Hz],|H y_front/drive_front|,phase y_front/drive_front [deg],|fit y_front/drive_front|,\
+         fit phase y_front/drive_front [deg],|H y_front/drive_rear|,phase y_front/drive_rear [deg],\
+         |fit y_front/drive_rear|,fit phase y_front/drive_rear [deg],|H y_rear/drive_front|,\
+         phase y_rear/drive_front [deg],|fit y_rear/drive_front|,fit phase y_rear/drive_front [deg],\
+         |H y_rear/drive_rear|,phase y_rear/drive_rear [deg],|fit y_rear/drive_rear|,\
+         fit phase y_rear/drive_rear [deg],coherence y_front,coherence y_rear,condition"
     );
     let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
     assert!(rows.len() > 150, "{} rows", rows.len());
     for r in &rows {
-        assert_eq!(r.len(), 12);
+        assert_eq!(r.len(), 20);
         assert!(r[0] >= 0.1 && r[0] <= 6.0);
-        assert!(r[9] > 0.99 && r[10] > 0.99, "coherence at {} Hz: {} {}", r[0], r[9], r[10]);
-        assert!(r[11] >= 1.0 && r[11] < 100.0, "condition at {} Hz: {}", r[0], r[11]);
+        assert!(r[17] > 0.99 && r[18] > 0.99, "coherence at {} Hz: {} {}", r[0], r[17], r[18]);
+        assert!(r[19] >= 1.0 && r[19] < 100.0, "condition at {} Hz: {}", r[0], r[19]);
     }
     // Near DC the beam follows the actuators rigidly: z + aθ = u_f, z − bθ = u_r, so
     // y_front = z + p_f θ = ((b + p_f) u_f + (a − p_f) u_r) / (a + b) and y_rear likewise, with
     // a = 1.2, b = 1.5, p_f = 1.6, p_r = 1.9: diagonal 3.1/2.7, off-diagonal −0.4/2.7.
     let first = &rows[0];
     let (diag, off) = (3.1 / 2.7, 0.4 / 2.7);
+    // and the 3/4 fit of the diagonal entries follows H1 there
+    for e in [1, 13] {
+        assert!((first[e + 2] / first[e] - 1.0).abs() < 0.01, "fit of entry {e}: {first:?}");
+    }
     for (gain, phase, expected, expected_phase) in
-        [(1, 2, diag, 0.0), (3, 4, off, 180.0), (5, 6, off, 180.0), (7, 8, diag, 0.0)]
+        [(1, 2, diag, 0.0), (5, 6, off, 180.0), (9, 10, off, 180.0), (13, 14, diag, 0.0)]
     {
         let g: f64 = first[gain];
         // within 1% of the diagonal gain (the 2 Hz mode adds ~(0.125/2)² at the first bin)

@@ -58,20 +58,24 @@ fn frf_on_the_linear_rig_recovers_fn_and_zeta_and_writes_csv_and_svg() {
     assert!(row_value(&stdout, "fit residual") < 0.01);
     let table = std::fs::read_to_string(&csv).unwrap();
     let mut lines = table.lines();
+    // The one-channel FRF is the 1 × 1 matrix: the table `runner frf` writes on every rig.
     assert_eq!(
         lines.next().unwrap(),
-        "frequency_hz,raw_magnitude,raw_phase_deg,smoothed_magnitude,smoothed_phase_deg,coherence,excited"
+        "frequency [Hz],|H y/drive|,phase y/drive [deg],|fit y/drive|,fit phase y/drive [deg],coherence y,condition"
     );
     let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
-    assert_eq!(rows.len(), 1024);
-    // The default band 0.1–5 Hz drives bins 4..=160 (1/32 Hz apart); the rest are marked.
-    let excited: Vec<f64> = rows.iter().map(|r| r[6]).collect();
-    assert!(excited[2] == 0.0 && excited[3] == 1.0 && excited[159] == 1.0 && excited[160] == 0.0, "{excited:?}");
-    // bin 32 is 1 Hz, the resonance: |H| = 1/(2ζ) = 5 (times the hold's sinc², 0.9992).
-    assert_eq!(rows[31][0], 1.0);
-    assert!((rows[31][1] - 5.0 * 0.9992).abs() < 0.01, "{:?}", rows[31]);
+    // The default band 0.1–5 Hz drives bins 4..=160 (1/32 Hz apart), one row each.
+    assert_eq!(rows.len(), 157);
+    assert_eq!((rows[0][0], rows[156][0]), (4.0 / 32.0, 5.0));
+    // bin 32 is 1 Hz, the resonance: |H| = 1/(2ζ) = 5 (times the hold's sinc², 0.9992), the fit
+    // within 1% of it, coherence 1 and one entry its own condition.
+    let at_1hz = &rows[28];
+    assert_eq!(at_1hz[0], 1.0);
+    assert!((at_1hz[1] - 5.0 * 0.9992).abs() < 0.01, "{at_1hz:?}");
+    assert!((at_1hz[3] / at_1hz[1] - 1.0).abs() < 0.01, "{at_1hz:?}");
+    assert!(at_1hz[5] > 0.99 && at_1hz[5] <= 1.0 && at_1hz[6] == 1.0, "{at_1hz:?}");
     let svg = std::fs::read_to_string(dir.path().join("frf.svg")).unwrap();
-    for label in ["raw H1", "smoothed (rational fit)", "analytic |H_lin|", "coherence"] {
+    for label in ["raw H1", "rational fit", "analytic H_lin", "coherence", "phase [deg]", "|H| [m/m]"] {
         assert!(svg.contains(label), "SVG lacks {label}");
     }
 }
@@ -143,7 +147,7 @@ fn target_then_sysid_iteration_records_report_and_resume() {
         "<svg",
         "x - C~ y",
         "target against achieved",
-        "analytic |H_lin|",
+        "analytic H_lin",
         "run</th><th>error %",
     ] {
         assert!(html.contains(part), "report lacks {part:?}");

@@ -11,7 +11,7 @@ use rhai::Map;
 use runner_core::RunMode;
 use runner_core::circulant_block::{BlockCirculant, PseudoInverse};
 use runner_core::frf::FitConfig;
-use runner_core::ident::{Coupling, averaged_response_mimo, identify_response_nonlinearity};
+use runner_core::ident::{Coupling, averaged_response_mimo, held_drive, identify_response_nonlinearity};
 use runner_core::ident::{DegreeChoice, IdentOptions, RecordSelection};
 use runner_core::iterate::{Broyden, Conventional, Strategy, SystemIdentification, iterate};
 use runner_core::iterate::{GainPolicy, IterationConfig};
@@ -92,7 +92,11 @@ fn script_iterations_equal_iterate_mimo_called_directly() {
     let full = measure_frf_matrix(&mut sys, n, BAND, LEVEL, 10, 1000, None).unwrap();
     let low = measure_frf_matrix(&mut sys, n, BAND, 0.1 * LEVEL, 10, 1000, None).unwrap();
     let fit = FitConfig { num_order: 3, den_order: 4, ..FitConfig::default() };
-    let (full_fit, low_fit) = (full.fit_rational(&fit).unwrap(), low.fit_rational(&fit).unwrap());
+    // Sysid models the rig's hold S, as `runner iterate`: C̃ from the fit of H1/S, q fitted
+    // against S·x, x = S⁻¹(C̃y + q(y)).
+    let hold = sys.hold();
+    let full_fit = full.fit_rational(&fit).unwrap();
+    let low_fit = low.fit_rational_divided(&fit, |f| hold.transfer(f, 64.0)).unwrap();
     let condition_max = full.band_bins().map(|l| full.condition(l)).fold(0.0, f64::max);
     assert_eq!(float(&m, "condition_max"), condition_max);
     assert_eq!(float(&m, "cond2"), full.condition(64));
@@ -160,16 +164,23 @@ fn script_iterations_equal_iterate_mimo_called_directly() {
         lowpass_hz: None,
         sample_rate: 64.0,
     };
-    let q = identify_response_nonlinearity(&x, &y, &mut c_tilde, &opts, Coupling::Full).unwrap();
+    let held: Vec<Vec<f64>> = x.iter().map(|c| held_drive(c, hold, 64.0).unwrap()).collect();
+    let q = identify_response_nonlinearity(&held, &y, &mut c_tilde, &opts, Coupling::Full).unwrap();
     assert_eq!(float(&m, "a3"), q.terms[0][0].as_ref().unwrap().coefficients[3]);
     let auto = IdentOptions { degree: DegreeChoice::Bic { max: 5 }, ..opts };
-    let q_bic = identify_response_nonlinearity(&x, &y, &mut c_tilde, &auto, Coupling::Full).unwrap();
+    let q_bic = identify_response_nonlinearity(&held, &y, &mut c_tilde, &auto, Coupling::Full).unwrap();
     let bic_degree = q_bic.terms[1][1].as_ref().unwrap().coefficients.len() - 1;
     assert_eq!(m.get("bic_degree").unwrap().as_int().unwrap() as usize, bic_degree);
     assert_eq!(float(&m, "bic_a1"), q_bic.terms[1][1].as_ref().unwrap().coefficients[1]);
     println!("identify with bic: 5 chose degree {bic_degree}");
     assert_eq!(float(&m, "q_rear"), q.eval(&[vec![0.05], vec![-0.02]])[1][0]);
-    let sysid = iterate(&mut sys, &target.response, &mut SystemIdentification::new(c_tilde, q).unwrap(), &cfg).unwrap();
+    let sysid = iterate(
+        &mut sys,
+        &target.response,
+        &mut SystemIdentification::new(c_tilde, q).unwrap().with_hold(hold, 64.0).unwrap(),
+        &cfg,
+    )
+    .unwrap();
     assert_same("sysid", &floats(&m, "s"), &sysid.error_percent());
     assert_same("sysid y_front", &floats(&m, "s_front"), &sysid.channel_error_percent(0));
     assert_same("sysid y_rear", &floats(&m, "s_rear"), &sysid.channel_error_percent(1));
@@ -206,11 +217,11 @@ fn multichannel_mistakes_are_errors_naming_the_channel_or_type() {
         ),
         (
             "let d = rig(RIG); let f = measure_frf(r, #{}).frf; identify(d, f, #{ drive: sine(d, #{ freq: 1.0 }) }, #{})",
-            &["identify: the FRF matrix is of outputs y_front, y_rear", "duffing.yaml"],
+            &["identify: the FRF is of outputs y_front, y_rear", "duffing.yaml"],
         ),
         (
             "let d = rig(RIG); let f = measure_frf(d, #{}).frf; let t = simulate(r, x); iterate(r, t, conventional(f))",
-            &["one-channel Frf", "FrfMatrix"],
+            &["iterate: the FRF is of outputs y against inputs drive", "two_actuator.yaml"],
         ),
         (
             "conventional(measure_frf(r, #{}).frf, #{ cutof: 1e-4 })",

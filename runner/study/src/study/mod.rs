@@ -38,8 +38,9 @@ pub use plan::{
 };
 pub use report::{ReportChannel, StudyReport, gain_policy_text, write_frf_svg, write_study_report};
 pub use setup::{
-    BuiltStrategy, INVERSE_ESTIMATE_CUTOFF, IdentExcitation, fit_orders, Identification, Measurements, StudySetup, build_from,
-    build_strategy, ident_drive, ill_conditioned_raw_bins, measure, measure_frf_matrix, whole_period_frequency,
+    BuiltStrategy, INVERSE_ESTIMATE_CUTOFF, IdentExcitation, Identification, Measurements, StudySetup, build_from,
+    build_strategy, fit_orders, ident_drive, ill_conditioned_raw_bins, measure, measure_frf_matrix,
+    whole_period_frequency,
 };
 pub use summary::{Files, SUMMARY_FILE, Summary, interrupted_message};
 pub use tables::{coefficient_rows, convergence_rows, frf_fit_rows, text_table};

@@ -86,10 +86,8 @@ fn one_channel_figure_has_raw_fit_and_analytic_magnitude_and_phase() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("frf.svg");
     let reference = |f: f64| DMatrix::from_element(1, 1, h_lin(f));
-    let (inputs, outputs) = ([ChannelLabel { name: "drive", unit: Some("m") }], [ChannelLabel {
-        name: "y",
-        unit: Some("m"),
-    }]);
+    let (inputs, outputs) =
+        ([ChannelLabel { name: "drive", unit: Some("m") }], [ChannelLabel { name: "y", unit: Some("m") }]);
     let plot = FrfPlot {
         title: "FRF",
         inputs: &inputs,

@@ -10,10 +10,10 @@ use rhai::{Array, Dynamic, Engine, Map};
 
 use super::{Counted, call, progress};
 use crate::error::{Error, Result};
+use crate::frf_files::write_csv;
 use crate::script::context::Context;
 use crate::script::options::{NOISE_KEYS, Options, keys};
 use crate::script::types::{FrfHandle, RigHandle};
-use crate::frf_files::write_csv;
 use crate::study::fit_orders;
 use runner_core::frf::{FitConfig, FrfMatrixConfig, measure_matrix};
 use runner_core::signal::{Band, RandomSpec, Spectrum};
@@ -168,12 +168,17 @@ fn entries(f: &FrfHandle, h: &DMatrix<Complex64>) -> Dynamic {
 fn channel(function: &str, word: &str, names: &[String], which: &Dynamic) -> Result<usize> {
     if let Ok(i) = which.as_int() {
         return usize::try_from(i).ok().filter(|&i| i < names.len()).ok_or_else(|| {
-            Error::invalid(format!("{function}: {word} index {i} is out of range: 0..{} ({})", names.len(), names.join(", ")))
+            Error::invalid(format!(
+                "{function}: {word} index {i} is out of range: 0..{} ({})",
+                names.len(),
+                names.join(", ")
+            ))
         });
     }
-    let name = which.clone().into_string().map_err(|t| {
-        Error::invalid(format!("{function}: the {word} must be a channel name or index, got {t}"))
-    })?;
+    let name = which
+        .clone()
+        .into_string()
+        .map_err(|t| Error::invalid(format!("{function}: the {word} must be a channel name or index, got {t}")))?;
     names.iter().position(|n| *n == name).ok_or_else(|| {
         let hint = nearest(&name, names.iter().map(String::as_str))
             .map(|n| format!("; did you mean '{n}'?"))

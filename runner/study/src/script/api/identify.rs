@@ -199,7 +199,12 @@ fn identify(ctx: &Context, rig: &RigHandle, linear: &FrfHandle, drive: &Dynamic,
 
 /// The coefficients of static polynomials: `[a0, a1, ...]` on a one-channel rig, else
 /// `#{ drive: #{ response: [a0, a1, ...] } }`; with their names, residuals, degree and coupling.
-fn insert_polynomials(rig: &RigHandle, q: &runner_core::ident::ResponseNonlinearity, coupling: Coupling, out: &mut Map) {
+fn insert_polynomials(
+    rig: &RigHandle,
+    q: &runner_core::ident::ResponseNonlinearity,
+    coupling: Coupling,
+    out: &mut Map,
+) {
     let list = |c: &[f64]| c.iter().map(|&a| Dynamic::from_float(a)).collect::<Array>();
     let degree = q.degree();
     let coefficients: Dynamic = match q.terms.as_slice() {
@@ -314,7 +319,13 @@ fn q_at_value(nl: &NonlinearityHandle, y: f64) -> Result<Dynamic> {
     let values = q_values(nl, &[y])?;
     Ok(match values.as_slice() {
         [q] => Dynamic::from_float(*q),
-        _ => nl.inputs.iter().zip(values).map(|(d, q)| (d.as_str().into(), Dynamic::from_float(q))).collect::<Map>().into(),
+        _ => nl
+            .inputs
+            .iter()
+            .zip(values)
+            .map(|(d, q)| (d.as_str().into(), Dynamic::from_float(q)))
+            .collect::<Map>()
+            .into(),
     })
 }
 
@@ -335,7 +346,9 @@ fn describe(nl: &mut NonlinearityHandle) -> String {
     let kind = match &nl.q {
         Q::Static(q) => format!("polynomials of degree {}", q.degree()),
         Q::Transformed(_) => "curves of a response and its rate".to_owned(),
-        Q::PerChannel(q) => format!("model {}", q.laws.first().map(|m| m.model.origin().display().to_string()).unwrap_or_default()),
+        Q::PerChannel(q) => {
+            format!("model {}", q.laws.first().map(|m| m.model.origin().display().to_string()).unwrap_or_default())
+        }
     };
     format!("Nonlinearity({} drives × {} responses, {kind})", nl.inputs.len(), nl.outputs.len())
 }

@@ -48,9 +48,7 @@ fn build(handle: &StrategyHandle, n: usize, fs: f64) -> Result<(Box<dyn Strategy
                 Q::Transformed(q) => {
                     Box::new(SystemIdentification::new(c_tilde, (**q).clone())?.with_hold(f.hold, fs)?)
                 }
-                Q::PerChannel(q) => {
-                    Box::new(SystemIdentification::new(c_tilde, (**q).clone())?.with_hold(f.hold, fs)?)
-                }
+                Q::PerChannel(q) => Box::new(SystemIdentification::new(c_tilde, (**q).clone())?.with_hold(f.hold, fs)?),
             };
             (strategy, w)
         }

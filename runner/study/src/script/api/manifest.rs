@@ -7,15 +7,18 @@ use super::iterate::Setup;
 use crate::error::Result;
 use crate::script::options::Options;
 use crate::script::types::{Q, RigHandle, StrategyHandle};
-use runner_core::circulant_block::PseudoInverse;
 use crate::study::{Settings, StudyInputs, debug_sha256, study_manifest};
+use runner_core::circulant_block::PseudoInverse;
 
 /// What the strategy of `handle` is built from.
 fn settings(handle: &StrategyHandle) -> Settings {
     let mut s = Settings::default();
     s.set("frf_frames", handle.frf().raw.frames);
     let pseudo_inverse = |s: &mut Settings, p: &PseudoInverse| {
-        s.set("pseudo_inverse", format!("cutoff {} σ_max, warn above condition {}", p.relative_cutoff, p.warn_condition));
+        s.set(
+            "pseudo_inverse",
+            format!("cutoff {} σ_max, warn above condition {}", p.relative_cutoff, p.warn_condition),
+        );
     };
     match handle {
         StrategyHandle::Conventional(f, p) | StrategyHandle::Broyden(f, p) => {

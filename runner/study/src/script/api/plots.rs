@@ -6,11 +6,11 @@ use std::sync::Arc;
 use rhai::{Array, Dynamic, Engine, Map};
 
 use super::call;
+use super::identify::q_values;
 use crate::error::{Error, Result};
 use crate::plot;
 use crate::script::context::Context;
 use crate::script::options::{Options, number};
-use super::identify::q_values;
 use crate::script::types::{FrfHandle, NonlinearityHandle, Signal};
 use crate::study::{ReportChannel, ill_conditioned_raw_bins, write_frf_svg};
 use runner_core::circulant_block::PseudoInverse;
