@@ -9,7 +9,7 @@ use plotters::prelude::*;
 
 use super::stats::GroupStats;
 use crate::error::{Error, Result};
-use crate::plot::{PALETTE, plot_error};
+use crate::plot::{PALETTE, legend, plot_error};
 
 /// One line of the fraction figure: (drive rms, fraction, interval) points.
 pub struct FractionSeries {
@@ -69,13 +69,7 @@ pub fn fraction_svg(path: &Path, title: &str, series: &[FractionSeries]) -> Resu
             .draw_series(points.into_iter().map(|p| Circle::new(p, 3, color.filled())))
             .map_err(|e| plot_error(path, e))?;
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::MiddleRight)
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|e| plot_error(path, e))?;
+    legend(path, &mut chart, SeriesLabelPosition::MiddleRight)?;
     root.present().map_err(|e| plot_error(path, e))
 }
 
@@ -120,13 +114,7 @@ pub fn runs_to_tolerance_svg(path: &Path, groups: &[GroupStats]) -> Result<()> {
             .label(format!("{} (n = {})", g.key.label(), g.studies))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|e| plot_error(path, e))?;
+    legend(path, &mut chart, SeriesLabelPosition::UpperLeft)?;
     root.present().map_err(|e| plot_error(path, e))
 }
 
@@ -183,12 +171,6 @@ pub fn error_band_svg(path: &Path, group: &GroupStats) -> Result<()> {
         .map_err(|e| plot_error(path, e))?
         .label("median")
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerLeft)
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|e| plot_error(path, e))?;
+    legend(path, &mut chart, SeriesLabelPosition::LowerLeft)?;
     root.present().map_err(|e| plot_error(path, e))
 }

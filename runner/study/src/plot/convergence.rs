@@ -5,7 +5,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::{PALETTE, plot_error};
+use super::{PALETTE, legend, plot_error};
 use crate::error::{Error, Result};
 
 /// One strategy's curve: errors in percent for runs 0, 1, 2, ...
@@ -60,12 +60,6 @@ pub fn write_svg(path: &Path, title: &str, series: &[ConvergenceSeries]) -> Resu
             .map_err(|e| plot_error(path, e))?;
     }
     // Lower left stays clear: every iteration starts at 100% at run 0.
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerLeft)
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|e| plot_error(path, e))?;
+    legend(path, &mut chart, SeriesLabelPosition::LowerLeft)?;
     root.present().map_err(|e| plot_error(path, e))
 }

@@ -13,7 +13,7 @@ use num_complex::Complex64;
 use plotters::prelude::*;
 
 use super::thin::{FRF_BINS, label, log_spaced};
-use super::{PALETTE, plot_error, ratio_unit};
+use super::{PALETTE, legend, plot_error, ratio_unit};
 use crate::error::{Error, Result};
 use runner_core::frf::{FrfMatrix, RationalMatrix};
 
@@ -162,13 +162,7 @@ pub fn write_svg(path: &Path, frf: &FrfMatrix, p: &FrfPlot) -> Result<()> {
         let points = keep.iter().map(|&k| (frf.frequency(bins[k]), frf.multiple_coherence(o, bins[k])));
         draw_line(&mut chart, points, PALETTE[o % PALETTE.len()], false, out.name).map_err(|e| plot_error(path, e))?;
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerLeft)
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|e| plot_error(path, e))?;
+    legend(path, &mut chart, SeriesLabelPosition::LowerLeft)?;
     // One entry is its own σ_max and σ_min: the condition number is 1 everywhere.
     if several {
         condition_panel(path, frf, &right, x_axis(), &bins, &keep, p.marked_bins)?;
@@ -187,7 +181,7 @@ fn magnitude_panel<DB: DrawingBackend>(
     x_axis: LogAxis,
     series: &[Series],
     unit: String,
-    legend: bool,
+    with_legend: bool,
 ) -> Result<()> {
     let y_range = log_range(series.iter().flat_map(|s| s.points.iter().map(|p| p.1.norm())));
     let mut chart = ChartBuilder::on(area)
@@ -208,14 +202,8 @@ fn magnitude_panel<DB: DrawingBackend>(
         let points = s.points.iter().map(|p| (p.0, p.1.norm()));
         draw_line(&mut chart, points, s.color, s.dashed, &s.label).map_err(|e| plot_error(path, e))?;
     }
-    if legend {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerLeft)
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| plot_error(path, e))?;
+    if with_legend {
+        legend(path, &mut chart, SeriesLabelPosition::LowerLeft)?;
     }
     Ok(())
 }
@@ -291,13 +279,7 @@ fn condition_panel<DB: DrawingBackend>(
             .label(MARKED_LABEL)
             .legend(|(x, y)| Circle::new((x + 10, y), 4, RED.filled()));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|e| plot_error(path, e))?;
+    legend(path, &mut chart, SeriesLabelPosition::UpperLeft)?;
     Ok(())
 }
 

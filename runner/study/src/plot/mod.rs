@@ -8,6 +8,10 @@ pub mod time_history;
 
 use std::path::Path;
 
+use plotters::chart::{ChartContext, SeriesLabelPosition};
+use plotters::coord::CoordTranslate;
+use plotters::prelude::{BLACK, Color, DrawingBackend, WHITE};
+
 use crate::error::Error;
 
 /// Line colours shared by all figures, so a strategy keeps its colour across figures.
@@ -23,6 +27,21 @@ pub const PALETTE: [plotters::style::RGBColor; 6] = [
 /// A plotting failure as the runner's error, naming the file.
 pub(crate) fn plot_error(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::io(path, std::io::Error::other(format!("SVG plot: {e}")))
+}
+
+/// The legend of every series drawn on `chart`, boxed on a translucent white ground at `position`.
+pub(crate) fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    path: &Path,
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+) -> Result<(), Error> {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| plot_error(path, e))
 }
 
 /// Range covering all finite values, widened when flat so an axis always has extent.
