@@ -8,6 +8,7 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 use rhai::{Array, Dynamic, Engine, Map};
 
+use super::iterate::floats;
 use super::{Counted, call, progress};
 use crate::error::{Error, Result};
 use crate::frf_files::write_csv;
@@ -21,10 +22,6 @@ use runner_rig::rig::nearest;
 
 fn names(v: &[String]) -> Dynamic {
     v.iter().map(|s| Dynamic::from(s.clone())).collect::<Array>().into()
-}
-
-fn floats(v: &[f64]) -> Dynamic {
-    v.iter().map(|&x| Dynamic::from_float(x)).collect::<Array>().into()
 }
 
 fn measure(ctx: &Context, rig: &RigHandle, options: Map) -> Result<Map> {

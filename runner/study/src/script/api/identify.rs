@@ -11,6 +11,7 @@ use std::sync::Arc;
 use rhai::{Array, Dynamic, Engine, Map};
 
 use super::channels::{Side, channel_records, record_value};
+use super::iterate::floats;
 use super::{Counted, call, progress};
 use crate::error::{Error, Result};
 use crate::nonlinearity::FittedModel;
@@ -36,10 +37,6 @@ pub(super) fn model_path(name: &str) -> PathBuf {
     } else {
         Path::new(MODEL_DIR).join(format!("{name}.rhai"))
     }
-}
-
-fn floats(v: &[f64]) -> Dynamic {
-    v.iter().map(|&x| Dynamic::from_float(x)).collect::<Array>().into()
 }
 
 pub(super) fn selection(o: &Options) -> Result<RecordSelection> {
