@@ -36,13 +36,12 @@ pub use method::Method;
 pub use plan::{
     ADAPTIVE_BANDS, IdentKind, PlanInputs, RecordKind, Spelling, StudyPlan, check_options, plan, pooled_rms,
 };
-pub use report::{
-    ReportChannel, StudyReport, gain_policy_text, write_frf_matrix_csv, write_frf_matrix_svg, write_study_report,
-};
+pub use report::{ReportChannel, StudyReport, gain_policy_text, write_frf_svg, write_study_report};
 pub use settings::{Recorded, Resume, SETTINGS, Setting, SettingValue, Shown, StudyOptions};
 pub use setup::{
     BuiltStrategy, INVERSE_ESTIMATE_CUTOFF, IdentExcitation, Identification, Measurements, StudySetup, build_from,
-    build_strategy, ident_drive, ill_conditioned_raw_bins, measure, measure_frf_matrix, whole_period_frequency,
+    build_strategy, fit_orders, ident_drive, ill_conditioned_raw_bins, measure, measure_frf_matrix,
+    whole_period_frequency,
 };
 pub use summary::{Files, SUMMARY_FILE, Summary, interrupted_message};
 pub use tables::{coefficient_rows, convergence_rows, frf_fit_rows, text_table};
